@@ -1,0 +1,196 @@
+"""Glyph image datasets built from font files (``glyph2vec dataset``).
+
+A dataset is an ``.npz`` file holding
+
+* ``images``: uint8 (fonts, chars, size, size), 255 = paper, 0 = ink,
+* ``paths``: the source file of each font (``path#index`` inside collections),
+* ``chars``, ``size``, ``convention_version`` and ``format_version``.
+
+Glyphs are rendered by :func:`glyph2vec.fontio.render_font`, i.e. with the same
+coordinate convention the font writer uses.
+"""
+
+from __future__ import annotations
+
+import os
+from collections import Counter
+from concurrent.futures import ProcessPoolExecutor
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Callable, Iterable, Sequence
+
+import numpy as np
+
+from .convention import CONVENTION_VERSION, DEFAULT
+from .fontio import FONT_SUFFIXES, FontReadError, open_fonts, render_font
+
+DATASET_FORMAT_VERSION = 1
+DEFAULT_CHARS = "ABCDEFGHIJKLMNOPQRSTUVWXYZ"
+
+
+class DatasetError(Exception):
+    """A dataset file is missing, malformed or of another version."""
+
+
+@dataclass(frozen=True)
+class GlyphDataset:
+    images: np.ndarray  # (F, C, S, S) uint8
+    paths: tuple[str, ...]
+    chars: str
+    size: int
+
+    def __len__(self) -> int:
+        return self.images.shape[0]
+
+    def floats(self) -> np.ndarray:
+        """Images as float32 in [0, 1], white = 1 (a new array)."""
+        return self.images.astype(np.float32) / 255.0
+
+
+@dataclass
+class BuildReport:
+    fonts_read: int = 0
+    kept: int = 0
+    skipped: Counter = field(default_factory=Counter)  # reason -> count
+    examples: dict = field(default_factory=dict)  # reason -> first "path: detail"
+
+    def summary(self) -> str:
+        parts = [f"fonts read: {self.fonts_read}", f"kept: {self.kept}"]
+        parts += [f"skipped ({reason}): {n}" for reason, n in sorted(self.skipped.items())]
+        return ", ".join(parts)
+
+
+def collect_font_paths(inputs: Iterable[Path]) -> list[Path]:
+    """Expand font files, folders (recursive) and list files (one path a line)."""
+    out: list[Path] = []
+    for item in inputs:
+        item = Path(item)
+        if item.is_dir():
+            out += sorted(p for p in item.rglob("*") if p.suffix.lower() in FONT_SUFFIXES and p.is_file())
+        elif item.suffix.lower() in FONT_SUFFIXES:
+            if not item.is_file():
+                raise DatasetError(f"{item}: no such font file")
+            out.append(item)
+        elif item.is_file():
+            base = item.parent
+            for line in item.read_text(encoding="utf-8").splitlines():
+                line = line.strip()
+                if line and not line.startswith("#"):
+                    p = Path(line)
+                    out.append(p if p.is_absolute() else base / p)
+        else:
+            raise DatasetError(f"{item}: no such file or folder")
+    return out
+
+
+def _render_path(args):
+    path, chars, size = args
+    results = []
+    try:
+        fonts = open_fonts(Path(path))
+    except FontReadError as exc:
+        return [(str(path), None, exc.reason, exc.detail)]
+    for index, font in enumerate(fonts):
+        name = f"{path}#{index}" if len(fonts) > 1 else str(path)
+        try:
+            g = render_font(font, chars, size)
+            results.append((name, g, None, None))
+        except FontReadError as exc:
+            results.append((name, None, exc.reason, exc.detail))
+    return results
+
+
+def build_dataset(
+    paths: Sequence[Path],
+    chars: str = DEFAULT_CHARS,
+    size: int = 64,
+    jobs: int | None = None,
+    progress: Callable[[int], None] | None = None,
+) -> tuple[GlyphDataset, BuildReport]:
+    """Render every usable face of ``paths``; drop exact duplicates (same outlines)."""
+    if not chars:
+        raise DatasetError("the character set is empty")
+    if size < 8:
+        raise DatasetError(f"size {size} is too small (at least 8)")
+    jobs = jobs or os.cpu_count() or 1
+    report = BuildReport()
+    kept_images, kept_paths, seen = [], [], set()
+    tasks = [(str(p), chars, size) for p in paths]
+
+    def consume(results):
+        for name, glyphs, reason, detail in results:
+            report.fonts_read += 1
+            if glyphs is not None and glyphs.outline_hash in seen:
+                reason, detail, glyphs = "duplicate", "same outlines as a kept font", None
+            if glyphs is None:
+                report.skipped[reason] += 1
+                report.examples.setdefault(reason, f"{name}: {detail}" if detail else name)
+                continue
+            seen.add(glyphs.outline_hash)
+            kept_images.append(glyphs.images)
+            kept_paths.append(name)
+            report.kept += 1
+        if progress:
+            progress(1)
+
+    if jobs == 1:
+        for t in tasks:
+            consume(_render_path(t))
+    else:
+        with ProcessPoolExecutor(jobs) as pool:
+            for results in pool.map(_render_path, tasks, chunksize=8):
+                consume(results)
+    images = np.stack(kept_images) if kept_images else np.zeros((0, len(chars), size, size), np.uint8)
+    return GlyphDataset(images, tuple(kept_paths), chars, size), report
+
+
+def save_dataset(ds: GlyphDataset, path: Path) -> None:
+    """Write atomically (temp file, then rename)."""
+    path = Path(path)
+    tmp = path.with_name(path.name + ".tmp.npz")
+    np.savez(
+        tmp,
+        images=ds.images,
+        paths=np.array(ds.paths, dtype=str),
+        chars=np.array(ds.chars),
+        size=np.array(ds.size),
+        convention_version=np.array(CONVENTION_VERSION),
+        format_version=np.array(DATASET_FORMAT_VERSION),
+    )
+    os.replace(tmp, path)
+
+
+def load_dataset(path: Path) -> GlyphDataset:
+    """Load a dataset, checking its format and convention versions."""
+    path = Path(path)
+    try:
+        with np.load(path, allow_pickle=False) as z:
+            keys = set(z.files)
+            need = {"images", "paths", "chars", "size", "convention_version", "format_version"}
+            if not need <= keys:
+                raise DatasetError(f"{path}: not a glyph2vec dataset (missing {sorted(need - keys)})")
+            fv, cv = int(z["format_version"]), int(z["convention_version"])
+            if fv != DATASET_FORMAT_VERSION:
+                raise DatasetError(f"{path}: dataset format version {fv}, expected {DATASET_FORMAT_VERSION}")
+            if cv != CONVENTION_VERSION:
+                raise DatasetError(f"{path}: convention version {cv}, expected {CONVENTION_VERSION}; rebuild it")
+            images = z["images"]
+            ds = GlyphDataset(images, tuple(str(p) for p in z["paths"]), str(z["chars"]), int(z["size"]))
+    except DatasetError:
+        raise
+    except (OSError, ValueError, EOFError) as exc:
+        raise DatasetError(f"{path}: cannot read dataset ({exc})") from None
+    if ds.images.ndim != 4 or ds.images.shape[1:] != (len(ds.chars), ds.size, ds.size) or ds.images.dtype != np.uint8:
+        raise DatasetError(f"{path}: images have shape {ds.images.shape}, inconsistent with chars/size")
+    return ds
+
+
+def contact_sheet(ds: GlyphDataset, fonts: int = 16) -> np.ndarray:
+    """One row per font (the first ``fonts``), one column per char: uint8 (H, W)."""
+    n = min(fonts, len(ds))
+    s, c = ds.size, len(ds.chars)
+    sheet = np.full((max(n, 1) * (s + 1), c * (s + 1)), 200, dtype=np.uint8)
+    for i in range(n):
+        for j in range(c):
+            sheet[i * (s + 1): i * (s + 1) + s, j * (s + 1): j * (s + 1) + s] = ds.images[i, j]
+    return sheet

@@ -1,0 +1,121 @@
+"""Implicit glyph representation: curve parameters ``P`` -> field values.
+
+Pure torch, no I/O. A glyph is ``v`` primitives of ``p`` quadratic curves each.
+For a point ``(x, y)`` in the field square ``[-1, 1]^2`` (y pointing *down*, like
+image rows; see :mod:`glyph2vec.convention`)::
+
+    d_ij(x, y) = [x^2, xy, y^2, x, y, 1] . P_ij       # one curve
+    D_i        = max_j d_ij                            # primitive: intersection
+    SDF        = min_i D_i                             # glyph: union, <= 0 inside
+
+The relaxed training field of the paper (Methodology, Representation Learning)::
+
+    D+_i  = sum_j ReLU(sigma_ij d_ij)
+    SDF+  = 1 - clamp(sum_i W_i (1 - D+_i), 0, 1)     # ~0 inside, (0, 1] outside
+    L_W   = sum_i |W_i - 1|
+
+and a smooth version of the exact field (log-sum-exp max/min at a temperature
+``tau``) which equals the exact field at ``tau = 0``.
+"""
+
+from __future__ import annotations
+
+import torch
+
+#: Number of curve features ``[x^2, xy, y^2, x, y, 1]``.
+N_FEATURES = 6
+#: Index of the first linear feature; features before it are quadratic.
+FIRST_LINEAR = 3
+
+
+def features(points: torch.Tensor) -> torch.Tensor:
+    """Curve features of points.
+
+    points: (..., 2) as (x, y)  ->  (..., 6) as [x^2, xy, y^2, x, y, 1]
+    """
+    x, y = points[..., 0], points[..., 1]
+    return torch.stack([x * x, x * y, y * y, x, y, torch.ones_like(x)], dim=-1)
+
+
+def lines_only(params: torch.Tensor) -> torch.Tensor:
+    """Zero the quadratic coefficients (the paper's "w/o curves" ablation).
+
+    params: (B, v, p, 6) -> (B, v, p, 6)
+    """
+    mask = torch.ones(N_FEATURES, dtype=params.dtype, device=params.device)
+    mask[:FIRST_LINEAR] = 0
+    return params * mask
+
+
+def curve_values(params: torch.Tensor, points: torch.Tensor) -> torch.Tensor:
+    """Signed values of every curve at every point.
+
+    params: (B, v, p, 6); points: (N, 2) shared by the batch, or (B, N, 2)
+    returns d: (B, N, v, p)
+    """
+    f = features(points)  # (N, 6) or (B, N, 6)
+    if f.dim() == 2:
+        return torch.einsum("nk,bvpk->bnvp", f, params)
+    return torch.einsum("bnk,bvpk->bnvp", f, params)
+
+
+def primitive_field(params: torch.Tensor, points: torch.Tensor) -> torch.Tensor:
+    """Exact primitive fields ``D_i = max_j d_ij``.
+
+    params: (B, v, p, 6); points: (N, 2) or (B, N, 2)  ->  (B, N, v)
+    """
+    return curve_values(params, points).amax(dim=-1)
+
+
+def exact_field(params: torch.Tensor, points: torch.Tensor) -> torch.Tensor:
+    """Exact glyph field ``SDF = min_i max_j d_ij`` (<= 0 inside).
+
+    params: (B, v, p, 6); points: (N, 2) or (B, N, 2)  ->  (B, N)
+    """
+    return primitive_field(params, points).amin(dim=-1)
+
+
+def smooth_field(params: torch.Tensor, points: torch.Tensor, tau: float) -> torch.Tensor:
+    """Exact field with max/min replaced by log-sum-exp at temperature ``tau``.
+
+    ``tau -> 0`` gives :func:`exact_field`; ``tau == 0`` is computed exactly.
+    params: (B, v, p, 6); points: (N, 2) or (B, N, 2)  ->  (B, N)
+    """
+    if tau <= 0:
+        return exact_field(params, points)
+    d = curve_values(params, points)  # (B, N, v, p)
+    prim = tau * torch.logsumexp(d / tau, dim=-1)  # (B, N, v)  smooth max
+    return -tau * torch.logsumexp(-prim / tau, dim=-1)  # (B, N)  smooth min
+
+
+def relaxed_field(
+    params: torch.Tensor, points: torch.Tensor, sigma: torch.Tensor, weights: torch.Tensor
+) -> torch.Tensor:
+    """The paper's relaxed occupancy ``SDF+`` in [0, 1] (0 inside, 1 outside).
+
+    params: (B, v, p, 6); points: (N, 2) or (B, N, 2)
+    sigma: (v, p); weights: (v,)  ->  (B, N)
+    """
+    d = curve_values(params, points)  # (B, N, v, p)
+    prim = torch.relu(sigma * d).sum(dim=-1)  # (B, N, v)   D+_i
+    union = ((1.0 - prim) * weights).sum(dim=-1)  # (B, N)
+    return 1.0 - union.clamp(0.0, 1.0)
+
+
+def weight_loss(weights: torch.Tensor) -> torch.Tensor:
+    """``L_W = sum_i |W_i - 1|`` keeping the relaxed union close to a min."""
+    return (weights - 1.0).abs().sum()
+
+
+def pixel_centres(height: int, width: int, window=(-1.0, -1.0, 1.0, 1.0), *, dtype=torch.float32,
+                  device=None) -> torch.Tensor:
+    """Field coordinates of the centres of a ``height x width`` pixel grid.
+
+    window: (x0, y0, x1, y1) in field units covered by the grid (row 0 at y0).
+    returns (height * width, 2) in row-major order.
+    """
+    x0, y0, x1, y1 = window
+    xs = x0 + (torch.arange(width, dtype=dtype, device=device) + 0.5) * ((x1 - x0) / width)
+    ys = y0 + (torch.arange(height, dtype=dtype, device=device) + 0.5) * ((y1 - y0) / height)
+    gy, gx = torch.meshgrid(ys, xs, indexing="ij")
+    return torch.stack([gx.reshape(-1), gy.reshape(-1)], dim=-1)

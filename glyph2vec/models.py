@@ -1,0 +1,176 @@
+"""Networks that predict curve parameters ``P`` from glyph images.
+
+The models only *predict parameters*; fields come from :mod:`glyph2vec.implicit`
+and rendering, contouring and fitting live outside the ``nn.Module``.
+
+Shapes: images (B, 1, 64, 64) with paper = 1, ink = 0; params (B, v, p, 6).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import asdict, dataclass, field
+
+import torch
+import torch.nn as nn
+import torch.nn.functional as F
+
+from . import implicit
+
+CHECKPOINT_FORMAT_VERSION = 1
+
+
+@dataclass
+class ReconConfig:
+    v: int = 16  # primitives per glyph
+    p: int = 6  # curves per primitive
+    canvas: int = 64  # input image side in pixels
+    width: int = 32  # channels of the first ResNet stage (the paper's ResNet-18: 64)
+    blocks: tuple = (2, 2, 2, 2)  # residual blocks per stage (ResNet-18: 2, 2, 2, 2)
+    latent: int = 256  # size of z
+    hidden: int = 256  # width of the two M_param layers
+    field: str = "exact"  # training field: "exact" (sigmoid of min/max) or "relaxed" (paper's SDF+)
+    sharpness: float = 20.0  # occupancy = sigmoid(sharpness * SDF) in the exact field
+    lines_only: bool = False  # zero quadratic coefficients ("w/o curves" ablation)
+    init_radius: float = 0.22  # initial primitives: hexagons of this radius on a grid
+    init_spread: float = 0.5  # spacing of that grid, in field units
+    head_gain: float = 0.05  # scale of the last layer's initial weights around the init bias
+
+    def __post_init__(self):
+        self.blocks = tuple(self.blocks)
+        if self.field not in ("exact", "relaxed"):
+            raise ValueError(f"field must be 'exact' or 'relaxed', got {self.field!r}")
+
+
+class BasicBlock(nn.Module):
+    def __init__(self, cin: int, cout: int, stride: int):
+        super().__init__()
+        self.conv1 = nn.Conv2d(cin, cout, 3, stride, 1, bias=False)
+        self.bn1 = nn.BatchNorm2d(cout)
+        self.conv2 = nn.Conv2d(cout, cout, 3, 1, 1, bias=False)
+        self.bn2 = nn.BatchNorm2d(cout)
+        self.skip = None
+        if stride != 1 or cin != cout:
+            self.skip = nn.Sequential(nn.Conv2d(cin, cout, 1, stride, bias=False), nn.BatchNorm2d(cout))
+
+    def forward(self, x):
+        y = F.leaky_relu(self.bn1(self.conv1(x)), 0.2)
+        y = self.bn2(self.conv2(y))
+        return F.leaky_relu(y + (x if self.skip is None else self.skip(x)), 0.2)
+
+
+class Encoder(nn.Module):
+    """ResNet-style image encoder E_I: (B, 1, S, S) -> z (B, latent)."""
+
+    def __init__(self, width: int, blocks: tuple, latent: int, canvas: int):
+        super().__init__()
+        self.stem = nn.Sequential(nn.Conv2d(1, width, 3, 2, 1, bias=False), nn.BatchNorm2d(width),
+                                  nn.LeakyReLU(0.2))  # S -> S/2
+        layers, cin = [], width
+        for i, n in enumerate(blocks):
+            cout = width * 2 ** i
+            for k in range(n):
+                layers.append(BasicBlock(cin, cout, 2 if (k == 0 and i > 0) else 1))
+                cin = cout
+        self.stages = nn.Sequential(*layers)
+        side = canvas // 2 // 2 ** (len(blocks) - 1)
+        self.fc = nn.Linear(cin * side * side, latent)  # keeps where things are
+
+    def forward(self, img):
+        x = self.stages(self.stem(img * 2.0 - 1.0))  # (B, C, side, side)
+        return self.fc(x.flatten(1))  # (B, latent)
+
+
+def init_params(cfg: ReconConfig) -> torch.Tensor:
+    """Initial curves: primitive i is a hexagon of lines centred on a grid cell.
+
+    With this start the occupancy is in its linear range near many boundaries,
+    so neither the exact nor the relaxed field saturates. -> (v, p, 6)
+    """
+    n = math.ceil(math.sqrt(cfg.v))
+    P = torch.zeros(cfg.v, cfg.p, implicit.N_FEATURES)
+    for i in range(cfg.v):
+        cx = (i % n - (n - 1) / 2) * cfg.init_spread
+        cy = (i // n - (n - 1) / 2) * cfg.init_spread
+        for j in range(cfg.p):
+            a = 2 * math.pi * j / cfg.p
+            nx, ny = math.cos(a), math.sin(a)
+            # n . (x - c) - r <= 0 inside
+            P[i, j, 3], P[i, j, 4] = nx, ny
+            P[i, j, 5] = -(nx * cx + ny * cy) - cfg.init_radius
+    return P
+
+
+class ReconModel(nn.Module):
+    """Glyph image -> curve parameters (the paper's representation-learning model)."""
+
+    def __init__(self, cfg: ReconConfig):
+        super().__init__()
+        self.cfg = cfg
+        self.encoder = Encoder(cfg.width, cfg.blocks, cfg.latent, cfg.canvas)
+        n_out = cfg.v * cfg.p * implicit.N_FEATURES
+        self.head = nn.Sequential(nn.LeakyReLU(0.2), nn.Linear(cfg.latent, cfg.hidden), nn.LeakyReLU(0.2),
+                                  nn.Linear(cfg.hidden, n_out))  # M_param
+        last = self.head[-1]
+        with torch.no_grad():
+            last.weight.mul_(cfg.head_gain)
+            last.bias.copy_(init_params(cfg).reshape(-1))
+        # relaxed-field coefficients (used only when cfg.field == "relaxed")
+        self.sigma = nn.Parameter(torch.full((cfg.v, cfg.p), 10.0))  # (v, p)
+        self.weights = nn.Parameter(torch.ones(cfg.v))  # (v,)
+
+    def decode(self, z: torch.Tensor) -> torch.Tensor:
+        """z (B, latent) -> params (B, v, p, 6)."""
+        P = self.head(z).view(-1, self.cfg.v, self.cfg.p, implicit.N_FEATURES)
+        return implicit.lines_only(P) if self.cfg.lines_only else P
+
+    def forward(self, img: torch.Tensor) -> torch.Tensor:
+        """img (B, 1, S, S) in [0, 1] -> params (B, v, p, 6)."""
+        return self.decode(self.encoder(img))
+
+    def occupancy(self, params: torch.Tensor, points: torch.Tensor) -> torch.Tensor:
+        """Training field as a pixel value (0 ink, 1 paper): (B, v, p, 6), (N, 2) -> (B, N)."""
+        if self.cfg.field == "relaxed":
+            return implicit.relaxed_field(params, points, self.sigma, self.weights)
+        return torch.sigmoid(self.cfg.sharpness * implicit.exact_field(params, points))
+
+    def aux_loss(self) -> torch.Tensor:
+        if self.cfg.field == "relaxed":
+            return implicit.weight_loss(self.weights)
+        return torch.zeros(())
+
+
+def save_checkpoint(path, model: ReconModel, extra: dict, half: bool = False) -> None:
+    """Versioned checkpoint: plain dicts and tensors only (loads with weights_only=True)."""
+    import os
+
+    from . import __version__
+
+    state = {k: (v.half() if half and v.is_floating_point() else v).cpu() for k, v in model.state_dict().items()}
+    blob = {"format_version": CHECKPOINT_FORMAT_VERSION, "glyph2vec_version": __version__, "kind": "recon",
+            "config": asdict(model.cfg), "state_dict": state, **extra}
+    tmp = f"{path}.tmp"
+    torch.save(blob, tmp)
+    os.replace(tmp, path)
+
+
+class CheckpointError(Exception):
+    pass
+
+
+def load_checkpoint(path, map_location="cpu") -> tuple[ReconModel, dict]:
+    try:
+        blob = torch.load(path, map_location=map_location, weights_only=True)
+    except FileNotFoundError:
+        raise CheckpointError(f"{path}: no such checkpoint") from None
+    except Exception as exc:  # noqa: BLE001 - torch raises many kinds for a bad file
+        raise CheckpointError(f"{path}: not a loadable checkpoint ({type(exc).__name__})") from None
+    if not isinstance(blob, dict) or blob.get("kind") != "recon":
+        raise CheckpointError(f"{path}: not a glyph2vec reconstruction checkpoint")
+    if blob.get("format_version") != CHECKPOINT_FORMAT_VERSION:
+        raise CheckpointError(f"{path}: checkpoint format {blob.get('format_version')}, "
+                              f"expected {CHECKPOINT_FORMAT_VERSION}")
+    model = ReconModel(ReconConfig(**blob["config"]))
+    model.load_state_dict({k: v.float() for k, v in blob["state_dict"].items()})
+    model.eval()
+    return model, blob
