@@ -9,6 +9,7 @@ The field -> font-units mapping, with its single y-flip, is
 from __future__ import annotations
 
 import hashlib
+import math
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Callable, Iterable, Sequence
@@ -144,3 +145,242 @@ def _cap_height_units(font, chars, boxes, glyphset, cmap) -> float:
     if cap and cap > 0:
         return float(cap)
     return float(max(b[3] for b in boxes))
+
+
+# --------------------------------------------------------------------------- outlines
+
+#: Contours enclosing less than this many square font units are specks and dropped.
+DEFAULT_SPECK_AREA = 100.0
+#: Default fitting tolerance in font units (0.1% of a 1000-unit em).
+DEFAULT_TOLERANCE = 1.0
+
+
+@dataclass(frozen=True)
+class OutlineSettings:
+    resolution: int = 512  # marching-squares cells per side of the field square
+    tolerance: float = DEFAULT_TOLERANCE  # max curve deviation from the contour, font units
+    speck_area: float = DEFAULT_SPECK_AREA  # smaller contours are dropped, square font units
+    corner_angle: float = 40.0  # degrees of turning that make a corner
+
+
+@dataclass(frozen=True)
+class GlyphOutline:
+    """A fitted outline in font units (y up), TrueType orientation, no overlaps."""
+
+    recording: tuple  # RecordingPen value
+    bounds: tuple | None  # (xMin, yMin, xMax, yMax) or None when empty
+    advance: int
+    x_shift: float = 0.0  # X = units_per_field * x + x_shift maps the field onto this outline
+
+    def draw(self, pen) -> None:
+        from fontTools.pens.recordingPen import replayRecording
+
+        replayRecording(self.recording, pen)
+
+
+def glyph_outline(params, convention: Convention = DEFAULT, settings: OutlineSettings = OutlineSettings()
+                  ) -> GlyphOutline:
+    """Curve parameters (v, p, 6) -> fitted, overlap-free outline in font units.
+
+    Zero-level contours of the exact field are mapped to font units by
+    :meth:`Convention.field_to_font` (the y-flip), shifted so the ink starts at the
+    left side bearing, fitted with quadratic splines and cleaned by skia-pathops
+    (union, TrueType winding: outer contours clockwise).
+    """
+    import pathops
+
+    from .bezier import FitSettings, fit_closed, polygon_area
+    from .contours import field_contours
+
+    polys = field_contours(params, settings.resolution)
+    a, _, _, d, _, f = convention.field_to_font()
+    fit = FitSettings(tolerance=settings.tolerance, corner_angle=settings.corner_angle,
+                      corner_span=2.0 * convention.units_per_field * 2.0 / settings.resolution)
+    font_polys = []
+    for poly in polys:
+        q = np.stack([a * poly[:, 0], d * poly[:, 1] + f], axis=1)
+        if abs(polygon_area(q)) >= settings.speck_area:
+            font_polys.append(q)
+    if not font_polys:
+        return GlyphOutline((), None, 2 * convention.side_bearing_units)
+    x_shift = convention.side_bearing_units - min(float(q[:, 0].min()) for q in font_polys)
+    path = pathops.Path()
+    pen = path.getPen()
+    for q in font_polys:
+        fit_closed(q + np.array([x_shift, 0.0]), pen, fit)
+    path = pathops.simplify(path, fix_winding=True, clockwise=True)
+    rec = RecordingPen()
+    path.draw(rec)
+    bounds = None
+    if rec.value:
+        bp = BoundsPen(None)
+        rec.replay(bp)
+        bounds = bp.bounds
+    if bounds is None:
+        return GlyphOutline((), None, 2 * convention.side_bearing_units)
+    advance = int(round(bounds[2] + convention.side_bearing_units))
+    return GlyphOutline(tuple(rec.value), bounds, advance, x_shift)
+
+
+# --------------------------------------------------------------------------- SVG
+
+
+def svg_document(outline: GlyphOutline, convention: Convention = DEFAULT) -> str:
+    """An SVG document of one glyph; viewBox in font units with y down.
+
+    The font outline (y up) is drawn through the inverse of the single y-flip,
+    ``Y_svg = ascender - Y``, so the viewBox is ``0 0 advance (ascender - descender)``.
+    """
+    import svgwrite
+    from fontTools.pens.svgPathPen import SVGPathPen
+
+    height = convention.ascender_units - convention.descender_units
+    pen = SVGPathPen(None, ntos=lambda v: f"{v:.2f}".rstrip("0").rstrip("."))
+    outline.draw(TransformPen(pen, (1, 0, 0, -1, 0, convention.ascender_units)))
+    doc = svgwrite.Drawing(size=(f"{outline.advance}", f"{height}"), profile="tiny",
+                           viewBox=f"0 0 {outline.advance} {height}")
+    if pen.getCommands():
+        doc.add(doc.path(d=pen.getCommands(), fill="black", fill_rule="nonzero"))
+    return doc.tostring()
+
+
+# --------------------------------------------------------------------------- fonts
+
+#: head.created / head.modified of reproducible fonts (seconds since 1904-01-01: 2024-01-01).
+FIXED_TIMESTAMP = 3786825600
+FONT_FORMATS = ("ttf", "otf", "woff2")
+
+
+class FontWriteError(Exception):
+    pass
+
+
+def glyph_name(char: str) -> str:
+    from fontTools.agl import UV2AGL
+
+    cp = ord(char)
+    return UV2AGL.get(cp, f"uni{cp:04X}" if cp <= 0xFFFF else f"u{cp:05X}")
+
+
+def _notdef(convention: Convention) -> GlyphOutline:
+    rec = RecordingPen()
+    w, h, t = 500, convention.cap_height_units, 50
+    for box, cw in (((50, 0, 50 + w, h), True), ((50 + t, t, 50 + w - t, h - t), False)):
+        x0, y0, x1, y1 = box
+        pts = [(x0, y0), (x0, y1), (x1, y1), (x1, y0)] if cw else [(x0, y0), (x1, y0), (x1, y1), (x0, y1)]
+        rec.moveTo(pts[0])
+        for p in pts[1:]:
+            rec.lineTo(p)
+        rec.closePath()
+    return GlyphOutline(tuple(rec.value), (50, 0, 50 + w, h), w + 100)
+
+
+def build_font(outlines: dict[str, GlyphOutline], fmt: str, family: str = "Glyph2vec", style: str = "Regular",
+               version: str = "1.000", convention: Convention = DEFAULT, timestamp: int | None = FIXED_TIMESTAMP):
+    """Build a TTFont from per-character outlines; ``fmt`` is ttf, otf or woff2."""
+    from fontTools.fontBuilder import FontBuilder
+    from fontTools.pens.reverseContourPen import ReverseContourPen
+    from fontTools.pens.t2CharStringPen import T2CharStringPen
+    from fontTools.pens.ttGlyphPen import TTGlyphPen
+
+    if fmt not in FONT_FORMATS:
+        raise FontWriteError(f"unknown font format {fmt!r} (use one of {', '.join(FONT_FORMATS)})")
+    if not family.strip():
+        raise FontWriteError("the family name is empty")
+    c = convention
+    cff = fmt == "otf"
+    glyphs = {".notdef": _notdef(c), "space": GlyphOutline((), None, c.upm // 4)}
+    cmap = {0x20: "space"}
+    for ch, outline in sorted(outlines.items()):
+        name = glyph_name(ch)
+        glyphs[name] = outline
+        cmap[ord(ch)] = name
+    order = list(glyphs)
+    fb = FontBuilder(c.upm, isTTF=not cff)
+    fb.setupGlyphOrder(order)
+    fb.setupCharacterMap(cmap)
+    drawn = {}
+    for name, outline in glyphs.items():
+        if cff:
+            pen = T2CharStringPen(outline.advance, None)
+            outline.draw(ReverseContourPen(pen))  # CFF: outer contours counter-clockwise
+            drawn[name] = pen.getCharString()
+        else:
+            pen = TTGlyphPen(None)
+            outline.draw(pen)
+            drawn[name] = pen.glyph()
+    ps_family = "".join(ch for ch in family if ch.isalnum() or ch in "-_") or "Glyph2vec"
+    ps_style = "".join(ch for ch in style if ch.isalnum()) or "Regular"
+    ps_name = f"{ps_family}-{ps_style}"
+    if cff:
+        fb.setupCFF(ps_name, {"FullName": f"{family} {style}"}, drawn, {})
+    else:
+        fb.setupGlyf(drawn)
+    # hmtx lsb must equal the xMin of the stored control box, or renderers shift the glyph
+    if cff:
+        top = fb.font["CFF "].cff.topDictIndex[0]
+        boxes = {n: top.CharStrings[n].calcBounds(top.CharStrings) for n in order}
+        lsb = {n: (int(math.floor(b[0])) if b else 0) for n, b in boxes.items()}
+    else:
+        glyf = fb.font["glyf"]
+        lsb = {}
+        for n in order:
+            g = glyf[n]
+            g.recalcBounds(glyf)
+            lsb[n] = int(getattr(g, "xMin", 0)) if g.numberOfContours else 0
+    fb.setupHorizontalMetrics({n: (o.advance, lsb[n]) for n, o in glyphs.items()})
+    y_max = max([o.bounds[3] for o in glyphs.values() if o.bounds] + [c.ascender_units])
+    y_min = min([o.bounds[1] for o in glyphs.values() if o.bounds] + [c.descender_units])
+    fb.setupHorizontalHeader(ascent=c.ascender_units, descent=c.descender_units, lineGap=0)
+    fb.setupNameTable({"familyName": family, "styleName": style, "uniqueFontIdentifier": f"{version};{ps_name}",
+                       "fullName": f"{family} {style}", "psName": ps_name, "version": f"Version {version}"})
+    fb.setupOS2(sTypoAscender=c.ascender_units, sTypoDescender=c.descender_units, sTypoLineGap=0,
+                usWinAscent=int(round(y_max)), usWinDescent=int(round(-y_min)), sxHeight=c.x_height_units,
+                sCapHeight=c.cap_height_units, achVendID="G2V ", fsType=0,
+                fsSelection=_fs_selection(style), usWeightClass=700 if "bold" in style.lower() else 400, version=4)
+    fb.setupPost()
+    if timestamp is not None:
+        fb.updateHead(created=timestamp, modified=timestamp, fontRevision=float(version))
+        fb.font.recalcTimestamp = False
+    if fmt == "woff2":
+        fb.font.flavor = "woff2"
+    return fb.font
+
+
+def _fs_selection(style: str) -> int:
+    """OS/2 fsSelection: ITALIC 0x01, BOLD 0x20, REGULAR 0x40, USE_TYPO_METRICS 0x80."""
+    s = style.lower()
+    bits = (0x01 if "italic" in s or "oblique" in s else 0) | (0x20 if "bold" in s else 0)
+    return (bits or 0x40) | 0x80
+
+
+def write_font(outlines: dict[str, GlyphOutline], path: Path, fmt: str | None = None, **kwargs) -> None:
+    """Build and save a font atomically; ``fmt`` defaults to the file's suffix."""
+    path = Path(path)
+    fmt = fmt or path.suffix.lower().lstrip(".")
+    font = build_font(outlines, fmt, **kwargs)
+    tmp = path.with_name(path.name + ".tmp")
+    try:
+        font.save(str(tmp))
+        tmp.replace(path)
+    finally:
+        if tmp.exists():
+            tmp.unlink()
+
+
+def font_coverage(path: Path, char: str, size: int, window_units: tuple) -> np.ndarray:
+    """Render one glyph of a font file with FreeType: coverage (size, size), 1 = ink.
+
+    ``window_units`` = (x0, y0, x1, y1) in font units, mapped onto the bitmap
+    (y up, as FreeType's bitmaps are).
+    """
+    from fontTools.pens.freetypePen import FreeTypePen
+
+    font = TTFont(str(path))
+    glyphset = font.getGlyphSet()
+    name = font.getBestCmap()[ord(char)]
+    pen = FreeTypePen(glyphset)
+    glyphset[name].draw(pen)
+    x0, y0, x1, y1 = window_units
+    sx, sy = size / (x1 - x0), size / (y1 - y0)
+    return pen.array(width=size, height=size, transform=(sx, 0, 0, sy, -x0 * sx, -y0 * sy))

@@ -1,0 +1,14 @@
+PYTHON ?= python
+
+.PHONY: install test bench
+
+install:
+	$(PYTHON) -m pip install torch==2.13.0
+	$(PYTHON) -m pip install -e ".[test]"
+
+test:
+	$(PYTHON) -m pytest -q
+
+bench:
+	$(PYTHON) -m pip install -q potracer
+	$(PYTHON) -m glyph2vec.bench

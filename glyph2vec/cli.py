@@ -1,0 +1,350 @@
+"""The ``glyph2vec`` command line: a thin shell over the library. Nobody imports it."""
+
+from __future__ import annotations
+
+import sys
+import time
+from pathlib import Path
+
+import click
+
+from . import __version__
+
+# --------------------------------------------------------------------------- options, defined once
+
+output_file = click.option("-o", "--output", type=click.Path(dir_okay=False, path_type=Path), required=True,
+                           help="File to write.")
+output_any = click.option("-o", "--output", type=click.Path(path_type=Path), required=True,
+                          help="File or directory to write.")
+force = click.option("--force", is_flag=True, help="Overwrite existing output.")
+checkpoint = click.option("--checkpoint", type=click.Path(dir_okay=False, path_type=Path), default=None,
+                          help="Reconstruction checkpoint (default: the one shipped in the package).")
+refine_opt = click.option("--refine", type=click.IntRange(min=0), default=0, show_default=True,
+                          help="Test-time refinement steps on the curve parameters.")
+size_opt = click.option("--size", type=click.IntRange(min=1, max=16384), default=2048, show_default=True,
+                        help="Image side in pixels.")
+in_path = click.Path(exists=False, path_type=Path)
+
+
+class Ctx:
+    def __init__(self, verbosity: int):
+        self.verbosity = verbosity
+
+    def info(self, msg: str) -> None:
+        if self.verbosity >= 1:
+            click.echo(msg, err=True)
+
+    def debug(self, msg: str) -> None:
+        if self.verbosity >= 2:
+            click.echo(msg, err=True)
+
+
+def fail(msg: str):
+    raise click.ClickException(msg)
+
+
+def check_output(path: Path, overwrite: bool) -> None:
+    if path.exists() and not overwrite:
+        fail(f"{path}: already exists (use --force to overwrite)")
+    if path.suffix and not path.parent.exists():
+        fail(f"{path}: the folder {path.parent} does not exist")
+
+
+def _load_model(path: Path | None):
+    from .models import CheckpointError, load_checkpoint
+    from .pipeline import default_checkpoint
+
+    path = path or default_checkpoint()
+    try:
+        return load_checkpoint(path)[0]
+    except CheckpointError as exc:
+        fail(str(exc))
+
+
+def _load_image(path: Path):
+    from .pipeline import InputError, load_glyph_image
+
+    try:
+        return load_glyph_image(path)
+    except InputError as exc:
+        fail(str(exc))
+
+
+@click.group(context_settings={"help_option_names": ["-h", "--help"]})
+@click.version_option(__version__, prog_name="glyph2vec")
+@click.option("-q", "--quiet", "quiet", is_flag=True, help="Only errors.")
+@click.option("-v", "--verbose", count=True, help="More detail (repeatable).")
+@click.pass_context
+def main(ctx, quiet, verbose):
+    """glyph2vec: glyph images <-> implicit quadratic curves <-> SVG and fonts."""
+    ctx.obj = Ctx(0 if quiet else 1 + verbose)
+
+
+# --------------------------------------------------------------------------- core
+
+
+def _load_curves(path: Path):
+    from .curves import CurvesError, load_curves
+
+    try:
+        return load_curves(path)
+    except CurvesError as exc:
+        fail(str(exc))
+
+
+@main.command()
+@click.argument("curves_file", type=in_path)
+@size_opt
+@click.option("--char", default=None, help="Character to render (default: the first in the file).")
+@output_file
+@force
+@click.pass_obj
+def render(obj, curves_file, size, char, output, force):
+    """Render one glyph of a curves file to a PNG at any size."""
+    from .raster import render as render_field, save_png
+
+    curves = _load_curves(curves_file)
+    if not curves.glyphs:
+        fail(f"{curves_file}: the file has no glyphs")
+    char = char if char is not None else sorted(curves.glyphs)[0]
+    if char not in curves.glyphs:
+        fail(f"{curves_file}: no glyph for {char!r} (has {''.join(sorted(curves.glyphs))})")
+    check_output(output, force)
+    t = time.time()
+    image = render_field(curves.glyphs[char], size)
+    save_png(image, output)
+    obj.info(f"wrote {output} ({size}x{size}, {time.time() - t:.2f} s)")
+
+
+@main.command()
+@click.argument("curves_file", type=in_path)
+@output_any
+@click.option("--family", default="Glyph2vec", show_default=True, help="Font family name.")
+@click.option("--style", default="Regular", show_default=True, help="Font style name.")
+@force
+@click.pass_obj
+def export(obj, curves_file, output, family, style, force):
+    """Export a curves file as a font (.ttf .otf .woff2) or SVGs into a directory."""
+    from .fontio import FontWriteError
+    from .pipeline import InputError, export as run_export
+
+    curves = _load_curves(curves_file)
+    if not curves.glyphs:
+        fail(f"{curves_file}: the file has no glyphs")
+    if output.suffix:
+        check_output(output, force)
+    elif output.exists() and any(output.iterdir()) and not force:
+        fail(f"{output}: directory is not empty (use --force to overwrite)")
+    try:
+        written = run_export(curves, output, family=family, style=style)
+    except (InputError, FontWriteError) as exc:
+        fail(str(exc))
+    obj.info(f"wrote {len(written)} file(s) to {output}")
+
+
+# --------------------------------------------------------------------------- dataset
+
+
+@main.group()
+def dataset():
+    """Build and inspect glyph image datasets from font files."""
+
+
+@dataset.command("build")
+@click.argument("inputs", nargs=-1, required=True, type=in_path)
+@output_file
+@click.option("--chars", default="ABCDEFGHIJKLMNOPQRSTUVWXYZ", show_default=True, help="Characters to render.")
+@click.option("--size", type=click.IntRange(min=8, max=2048), default=64, show_default=True, help="Image side.")
+@click.option("--jobs", type=click.IntRange(min=1), default=None, help="Worker processes (default: all cores).")
+@force
+@click.pass_obj
+def dataset_build(obj, inputs, output, chars, size, jobs, force):
+    """Render glyph images from fonts, folders of fonts or list files."""
+    from .dataset import DatasetError, build_dataset, collect_font_paths, save_dataset
+
+    check_output(output, force)
+    try:
+        paths = collect_font_paths(inputs)
+    except DatasetError as exc:
+        fail(str(exc))
+    if not paths:
+        fail("no font files found in " + ", ".join(map(str, inputs)))
+    t = time.time()
+    with click.progressbar(length=len(paths), label="fonts", file=sys.stderr,
+                           hidden=obj.verbosity == 0) as bar:
+        ds, report = build_dataset(paths, chars, size, jobs, progress=bar.update)
+    for reason, example in sorted(report.examples.items()):
+        obj.info(f"skipped ({reason}), e.g. {example}")
+    obj.info(report.summary() + f" in {time.time() - t:.1f} s")
+    if len(ds) == 0:
+        fail("no usable fonts; nothing written")
+    save_dataset(ds, output)
+    obj.info(f"wrote {output}: {len(ds)} fonts x {len(ds.chars)} chars at {size}x{size}")
+
+
+@dataset.command("show")
+@click.argument("data", type=in_path)
+@output_file
+@click.option("--fonts", type=click.IntRange(min=1), default=16, show_default=True, help="Rows (fonts) to show.")
+@force
+@click.pass_obj
+def dataset_show(obj, data, output, fonts, force):
+    """Contact sheet of a dataset: one row per font."""
+    from PIL import Image
+
+    from .dataset import DatasetError, contact_sheet, load_dataset
+
+    try:
+        ds = load_dataset(data)
+    except DatasetError as exc:
+        fail(str(exc))
+    check_output(output, force)
+    Image.fromarray(contact_sheet(ds, fonts)).save(output)
+    obj.info(f"wrote {output}")
+
+
+# --------------------------------------------------------------------------- training
+
+
+@main.group()
+def train():
+    """Train models."""
+
+
+@train.command("recon")
+@click.option("--data", type=in_path, required=True, help="Training dataset (.npz).")
+@click.option("--val", type=in_path, required=True, help="Validation dataset (.npz).")
+@click.option("--out", type=click.Path(file_okay=False, path_type=Path), required=True, help="Run directory.")
+@click.option("--steps", type=click.IntRange(min=1), default=18000, show_default=True)
+@click.option("--batch", type=click.IntRange(min=1), default=32, show_default=True)
+@click.option("--lr", type=float, default=5e-4, show_default=True)
+@click.option("--lr-final", type=float, default=2e-5, show_default=True)
+@click.option("--width", type=click.IntRange(min=4), default=32, show_default=True, help="Encoder base width.")
+@click.option("--blocks", default="1,1,1,1", show_default=True, help="Residual blocks per stage.")
+@click.option("--field", type=click.Choice(["exact", "relaxed"]), default="exact", show_default=True,
+              help="Training field: exact min/max through a sigmoid, or the paper's relaxed sum.")
+@click.option("--lines-only", is_flag=True, help="Ablation: straight lines only.")
+@click.option("--seed", type=int, default=0, show_default=True)
+@click.option("--val-every", type=click.IntRange(min=1), default=1000, show_default=True)
+@click.option("--device", default="auto", show_default=True, help="auto, cpu or cuda.")
+@click.option("--resume", is_flag=True, help="Continue from OUT/last.pt.")
+@click.pass_obj
+def train_recon(obj, data, val, out, steps, batch, lr, lr_final, width, blocks, field, lines_only, seed,
+                val_every, device, resume):
+    """Train the reconstruction model (image -> curves)."""
+    from .dataset import DatasetError, load_dataset
+    from .models import ReconConfig
+    from .train import TrainConfig, train as run_train
+
+    try:
+        train_ds, val_ds = load_dataset(data), load_dataset(val)
+    except DatasetError as exc:
+        fail(str(exc))
+    try:
+        blocks_t = tuple(int(b) for b in blocks.split(","))
+    except ValueError:
+        fail(f"--blocks {blocks!r}: expected comma-separated integers such as 1,1,1,1")
+    if (out / "last.pt").exists() and not resume:
+        fail(f"{out}: holds a run already (use --resume to continue it)")
+    cfg = ReconConfig(width=width, blocks=blocks_t, field=field, lines_only=lines_only)
+    tcfg = TrainConfig(steps=steps, batch=batch, lr=lr, lr_final=lr_final, seed=seed, val_every=val_every)
+    run_train(cfg, tcfg, train_ds, val_ds, out, resume=resume, device=device, log=obj.info)
+
+
+# --------------------------------------------------------------------------- model commands
+
+
+def _params_for(model, image, refine_steps):
+    from .pipeline import encode, refine
+
+    import numpy as np
+
+    P = encode(model, image[None])
+    return refine(model, P, image[None], refine_steps)[0]
+
+
+@main.command()
+@click.argument("image", type=in_path)
+@size_opt
+@output_file
+@checkpoint
+@refine_opt
+@force
+@click.pass_obj
+def reconstruct(obj, image, size, output, checkpoint, refine, force):
+    """Reconstruct a glyph image at any resolution (e.g. 64x64 in, 2048x2048 out)."""
+    from .raster import render as render_field, save_png
+
+    check_output(output, force)
+    model = _load_model(checkpoint)
+    P = _params_for(model, _load_image(image), refine)
+    save_png(render_field(P, size), output)
+    obj.info(f"wrote {output} ({size}x{size})")
+
+
+@main.command()
+@click.argument("inputs", nargs=-1, required=True, type=in_path)
+@click.option("-o", "--output", type=click.Path(file_okay=False, path_type=Path), required=True,
+              help="Directory for the SVGs and the curves file.")
+@click.option("--font", type=click.Path(dir_okay=False, path_type=Path), default=None,
+              help="Also write a font (.ttf .otf .woff2) from images whose names name characters.")
+@checkpoint
+@refine_opt
+@click.option("--jobs", type=click.IntRange(min=1), default=1, show_default=True, help="Torch threads.")
+@force
+@click.pass_obj
+def vectorize(obj, inputs, output, font, checkpoint, refine, jobs, force):
+    """Glyph images (files or folders) -> one SVG each, a curves file and optionally a font."""
+    import torch
+
+    from .curves import Curves, save_curves
+    from .fontio import FontWriteError, glyph_outline, svg_document, write_font
+    from .pipeline import InputError, char_from_filename, collect_images, load_glyph_image
+
+    torch.set_num_threads(jobs)
+    paths = collect_images(inputs)
+    if not paths:
+        fail("no images found in " + ", ".join(map(str, inputs)))
+    if font is not None:
+        check_output(font, force)
+        if font.suffix.lower() not in (".ttf", ".otf", ".woff2"):
+            fail(f"{font}: unknown font type {font.suffix!r} (use .ttf, .otf or .woff2)")
+    curves_path = output / "curves.json"
+    if curves_path.exists() and not force:
+        fail(f"{curves_path}: already exists (use --force to overwrite)")
+    model = _load_model(checkpoint)
+    output.mkdir(parents=True, exist_ok=True)
+    failed, glyphs, outlines_by_char = 0, {}, {}
+    with click.progressbar(paths, label="glyphs", file=sys.stderr, hidden=obj.verbosity == 0) as bar:
+        for path in bar:
+            try:
+                image = load_glyph_image(path)
+            except InputError as exc:
+                click.echo(f"error: {exc}", err=True)
+                failed += 1
+                continue
+            P = _params_for(model, image, refine)
+            outline = glyph_outline(P.numpy())
+            (output / f"{path.stem}.svg").write_text(svg_document(outline), encoding="utf-8")
+            ch = char_from_filename(path)
+            if ch is not None:
+                glyphs[ch] = P.numpy()
+                outlines_by_char[ch] = outline
+    save_curves(Curves(glyphs, model.cfg.v, model.cfg.p), curves_path)
+    if font is not None:
+        if outlines_by_char:
+            try:
+                write_font(outlines_by_char, font)
+            except FontWriteError as exc:
+                fail(str(exc))
+            obj.info(f"wrote {font} ({len(outlines_by_char)} glyphs)")
+        else:
+            click.echo("error: no image is named after a character (A.png, U+0041.png); no font written", err=True)
+            failed += 1
+    obj.info(f"vectorized {len(paths) - failed} of {len(paths)} image(s) into {output}")
+    if failed:
+        sys.exit(1)
+
+
+if __name__ == "__main__":  # pragma: no cover
+    main()

@@ -1,0 +1,68 @@
+from pathlib import Path
+
+import numpy as np
+import pytest
+from fontTools.fontBuilder import FontBuilder
+from fontTools.pens.ttGlyphPen import TTGlyphPen
+
+from glyph2vec.curves import example_shapes
+
+
+@pytest.fixture(scope="session")
+def shapes():
+    return example_shapes()
+
+
+def _rect(pen, x0, y0, x1, y1):
+    pen.moveTo((x0, y0)); pen.lineTo((x0, y1)); pen.lineTo((x1, y1)); pen.lineTo((x1, y0)); pen.closePath()
+
+
+def box_font(path: Path, chars="HIO", upm=1000, cap=700, widths=None, descender_char=None, symbol=False,
+             empty=()):
+    """A TrueType font whose glyphs are rectangles: char -> box (width, 0 .. cap).
+
+    ``descender_char`` gets a box from -200 to cap. Returns {char: (x0, y0, x1, y1)}.
+    """
+    widths = widths or {}
+    fb = FontBuilder(upm, isTTF=True)
+    names = [".notdef"] + [f"g{ord(c)}" for c in chars]
+    fb.setupGlyphOrder(names)
+    cmap = {ord(c): f"g{ord(c)}" for c in chars}
+    fb.setupCharacterMap(cmap)
+    glyphs, boxes = {}, {}
+    pen = TTGlyphPen(None)
+    _rect(pen, 50, 0, 450, cap)
+    glyphs[".notdef"] = pen.glyph()
+    for c in chars:
+        pen = TTGlyphPen(None)
+        w = widths.get(c, 300)
+        y0 = -200 if c == descender_char else 0
+        if c not in empty:
+            _rect(pen, 100, y0, 100 + w, cap)
+        glyphs[f"g{ord(c)}"] = pen.glyph()
+        boxes[c] = (100, y0, 100 + w, cap)
+    fb.setupGlyf(glyphs)
+    fb.setupHorizontalMetrics({n: (600, 100 if n != ".notdef" else 50) for n in names})
+    fb.setupHorizontalHeader(ascent=800, descent=-200)
+    fb.setupNameTable({"familyName": "Box", "styleName": "Regular"})
+    fb.setupOS2(sCapHeight=cap)
+    fb.setupPost()
+    if symbol:
+        from fontTools.ttLib.tables._c_m_a_p import cmap_format_4
+        t = cmap_format_4(4)
+        t.platformID, t.platEncID, t.language, t.cmap = 3, 0, 0, cmap
+        fb.font["cmap"].tables = [t]
+    fb.save(str(path))
+    return boxes
+
+
+@pytest.fixture
+def box_font_factory(tmp_path):
+    def make(name="box.ttf", **kw):
+        path = tmp_path / name
+        return path, box_font(path, **kw)
+    return make
+
+
+def iou(a: np.ndarray, b: np.ndarray) -> float:
+    return float((a & b).sum() / max((a | b).sum(), 1))

@@ -1,0 +1,101 @@
+import math
+
+import numpy as np
+import pytest
+import torch
+
+from glyph2vec import implicit
+from glyph2vec.curves import box, disc, glyph
+
+
+def slow_exact(P, pts):
+    """Reference: per point, per primitive, per curve loops."""
+    out = []
+    for b in range(P.shape[0]):
+        row = []
+        for x, y in pts.tolist():
+            f = [x * x, x * y, y * y, x, y, 1.0]
+            prims = [max(sum(f[k] * float(P[b, i, j, k]) for k in range(6)) for j in range(P.shape[2]))
+                     for i in range(P.shape[1])]
+            row.append(min(prims))
+        out.append(row)
+    return torch.tensor(out)
+
+
+def slow_relaxed(P, pts, sigma, W):
+    out = []
+    for x, y in pts.tolist():
+        f = [x * x, x * y, y * y, x, y, 1.0]
+        total = 0.0
+        for i in range(P.shape[1]):
+            d = [sum(f[k] * float(P[0, i, j, k]) for k in range(6)) for j in range(P.shape[2])]
+            Dp = sum(max(0.0, float(sigma[i, j]) * d[j]) for j in range(P.shape[2]))
+            total += float(W[i]) * (1 - Dp)
+        out.append(1 - min(max(total, 0.0), 1.0))
+    return torch.tensor([out])
+
+
+@pytest.mark.parametrize("v,p", [(16, 6), (3, 4), (1, 1)])
+def test_exact_field_matches_loop(v, p):
+    g = torch.Generator().manual_seed(v * 10 + p)
+    P = torch.randn(2, v, p, 6, generator=g)
+    pts = torch.rand(40, 2, generator=g) * 2 - 1
+    np.testing.assert_allclose(implicit.exact_field(P, pts), slow_exact(P, pts), rtol=1e-5, atol=1e-5)
+
+
+def test_relaxed_field_matches_loop():
+    g = torch.Generator().manual_seed(3)
+    P = torch.randn(1, 5, 3, 6, generator=g) * 0.3
+    sigma = torch.rand(5, 3, generator=g) * 3
+    W = torch.rand(5, generator=g)
+    pts = torch.rand(50, 2, generator=g) * 2 - 1
+    got = implicit.relaxed_field(P, pts, sigma, W)
+    np.testing.assert_allclose(got, slow_relaxed(P, pts, sigma, W), rtol=1e-5, atol=1e-5)
+    assert float(implicit.weight_loss(torch.tensor([1.0, 0.5, 2.0]))) == pytest.approx(1.5)
+
+
+def test_analytic_disc_and_square():
+    P = torch.from_numpy(glyph([disc(0.1, -0.2, 0.5)]))[None]
+    pts = torch.tensor([[0.1, -0.2], [0.1, 0.29], [0.1, 0.31], [0.7, -0.2]])
+    inside = (implicit.exact_field(P, pts)[0] <= 0).tolist()
+    assert inside == [True, True, False, False]
+    Q = torch.from_numpy(glyph([box(-0.5, -0.5, 0.5, 0.5)]))[None]
+    pts = torch.tensor([[0.0, 0.0], [0.49, -0.49], [0.51, 0.0], [0.0, -0.51]])
+    assert (implicit.exact_field(Q, pts)[0] <= 0).tolist() == [True, True, False, False]
+
+
+def test_per_batch_points_and_primitive_field():
+    P = torch.randn(3, 4, 2, 6)
+    pts = torch.rand(3, 7, 2)
+    per = implicit.exact_field(P, pts)
+    for b in range(3):
+        np.testing.assert_allclose(per[b], implicit.exact_field(P[b:b + 1], pts[b])[0], rtol=1e-6)
+    assert implicit.primitive_field(P, pts).shape == (3, 7, 4)
+
+
+def test_smooth_field_tends_to_exact():
+    P = torch.randn(2, 16, 6, 6)
+    pts = torch.rand(100, 2) * 2 - 1
+    exact = implicit.exact_field(P, pts)
+    err = [float((implicit.smooth_field(P, pts, t) - exact).abs().max()) for t in (0.1, 0.01, 0.001)]
+    assert err[0] > err[1] > err[2] and err[2] < 0.02
+    assert torch.equal(implicit.smooth_field(P, pts, 0.0), exact)
+
+
+def test_lines_only_zeroes_quadratic_terms():
+    P = torch.randn(2, 16, 6, 6)
+    L = implicit.lines_only(P)
+    assert torch.all(L[..., :3] == 0) and torch.equal(L[..., 3:], P[..., 3:])
+
+
+def test_pixel_centres_layout():
+    pts = implicit.pixel_centres(2, 4)
+    assert pts.shape == (8, 2)
+    np.testing.assert_allclose(pts[0], [-0.75, -0.5])  # row 0 is the top (y = -1 side)
+    np.testing.assert_allclose(pts[-1], [0.75, 0.5])
+
+
+def test_field_is_differentiable():
+    P = torch.randn(1, 16, 6, 6, requires_grad=True)
+    implicit.exact_field(P, torch.rand(30, 2)).sum().backward()
+    assert P.grad is not None and P.grad.abs().sum() > 0
