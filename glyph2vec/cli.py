@@ -346,5 +346,103 @@ def vectorize(obj, inputs, output, font, checkpoint, refine, jobs, force):
         sys.exit(1)
 
 
+@main.command()
+@click.argument("image_a", type=in_path)
+@click.argument("image_b", type=in_path)
+@click.option("--steps", type=click.IntRange(min=2), default=8, show_default=True, help="Frames, ends included.")
+@click.option("--size", type=click.IntRange(min=16, max=4096), default=128, show_default=True,
+              help="Side of each frame in pixels.")
+@output_file
+@click.option("--svg-dir", type=click.Path(file_okay=False, path_type=Path), default=None,
+              help="Also write one SVG per frame here.")
+@checkpoint
+@force
+@click.pass_obj
+def interpolate(obj, image_a, image_b, steps, size, output, svg_dir, checkpoint, force):
+    """Linear interpolation between the latents of two glyph images, as a strip."""
+    import numpy as np
+    import torch
+
+    from .fontio import glyph_outline, svg_document
+    from .raster import render as render_field, save_png
+
+    check_output(output, force)
+    model = _load_model(checkpoint)
+    a, b = _load_image(image_a), _load_image(image_b)
+    with torch.no_grad():
+        z = model.encoder(torch.from_numpy(np.stack([a, b]))[:, None])  # (2, latent)
+        t = torch.linspace(0, 1, steps)[:, None]
+        P = model.decode((1 - t) * z[0] + t * z[1])  # (steps, v, p, 6)
+    frames = [render_field(P[i], size) for i in range(steps)]
+    save_png(np.hstack(frames), output)
+    if svg_dir is not None:
+        svg_dir.mkdir(parents=True, exist_ok=True)
+        for i in range(steps):
+            (svg_dir / f"frame{i:02d}.svg").write_text(svg_document(glyph_outline(P[i].numpy())), encoding="utf-8")
+    obj.info(f"wrote {output} ({steps} frames)")
+
+
+@main.command()
+@click.argument("image", type=in_path)
+@output_file
+@click.option("--size", type=click.IntRange(min=16, max=2048), default=128, show_default=True,
+              help="Side of each panel in pixels.")
+@checkpoint
+@refine_opt
+@force
+@click.pass_obj
+def explain(obj, image, output, size, checkpoint, refine, force):
+    """Show the input, the reconstruction and each primitive on its own."""
+    from .evaluate import explain_sheet
+    from .raster import save_png
+
+    check_output(output, force)
+    model = _load_model(checkpoint)
+    img = _load_image(image)
+    P = _params_for(model, img, refine)
+    save_png(explain_sheet(img, P, size), output)
+    obj.info(f"wrote {output}")
+
+
+@main.group()
+def evaluate():
+    """Measure models against datasets."""
+
+
+@evaluate.command("recon")
+@click.option("--data", type=in_path, required=True, help="Dataset (.npz) at the model's size, e.g. val.npz.")
+@click.option("--hires", type=in_path, default=None,
+              help="The same fonts at a higher size (e.g. 256) for vector IoU against the true outline.")
+@checkpoint
+@click.option("--glyphs", type=click.IntRange(min=1), default=520, show_default=True,
+              help="Glyphs to score (a fixed, seeded sample).")
+@refine_opt
+@click.option("--potrace", "with_potrace", is_flag=True, help="Also score potrace (needs potracer).")
+@click.option("--json", "json_out", type=click.Path(dir_okay=False, path_type=Path), default=None,
+              help="Write the metrics as JSON here.")
+@click.pass_obj
+def evaluate_recon(obj, data, hires, checkpoint, glyphs, refine, with_potrace, json_out):
+    """SSIM and L1 of the model raster and of the exported vectors; IoU against potrace."""
+    import json
+
+    from .dataset import DatasetError, load_dataset
+    from .evaluate import evaluate_reconstruction
+
+    try:
+        ds = load_dataset(data)
+        hi = load_dataset(hires) if hires else None
+    except DatasetError as exc:
+        fail(str(exc))
+    model = _load_model(checkpoint)
+    try:
+        metrics = evaluate_reconstruction(model, ds, hi, glyphs, refine, with_potrace)
+    except ValueError as exc:
+        fail(str(exc))
+    text = json.dumps(metrics, indent=1)
+    click.echo(text)
+    if json_out:
+        json_out.write_text(text + "\n", encoding="utf-8")
+
+
 if __name__ == "__main__":  # pragma: no cover
     main()

@@ -384,3 +384,28 @@ def font_coverage(path: Path, char: str, size: int, window_units: tuple) -> np.n
     x0, y0, x1, y1 = window_units
     sx, sy = size / (x1 - x0), size / (y1 - y0)
     return pen.array(width=size, height=size, transform=(sx, 0, 0, sy, -x0 * sx, -y0 * sy))
+
+
+def recording_coverage(recording, size: int, transform) -> np.ndarray:
+    """Rasterise a pen recording with FreeType: coverage (size, size), 1 = ink.
+
+    ``transform`` maps the recording's coordinates to FreeType's bitmap space
+    (origin bottom-left, y up, one unit per pixel).
+    """
+    from fontTools.pens.freetypePen import FreeTypePen
+
+    from fontTools.pens.recordingPen import replayRecording
+
+    pen = FreeTypePen(None)
+    replayRecording(recording, pen)
+    return pen.array(width=size, height=size, transform=transform)
+
+
+def outline_coverage(outline: GlyphOutline, size: int, convention: Convention = DEFAULT) -> np.ndarray:
+    """An outline (font units) rendered back onto the field square at ``size``: (size, size), 1 = ink.
+
+    The inverse of the mapping :func:`glyph_outline` used, composed as the dataset does.
+    """
+    s = convention.units_per_field
+    to_field = Transform(1 / s, 0, 0, -1 / s, -outline.x_shift / s, convention.baseline_y)
+    return recording_coverage(outline.recording, size, _field_to_pixels(size).transform(to_field))

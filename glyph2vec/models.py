@@ -174,3 +174,11 @@ def load_checkpoint(path, map_location="cpu") -> tuple[ReconModel, dict]:
     model.load_state_dict({k: v.float() for k, v in blob["state_dict"].items()})
     model.eval()
     return model, blob
+
+
+def slim_checkpoint(src, dst) -> dict:
+    """Copy a training checkpoint for shipping: fp16 weights, configs, step and history; no optimiser."""
+    model, blob = load_checkpoint(src)
+    keep = {k: blob[k] for k in ("train_config", "step", "best_ssim", "history") if k in blob}
+    save_checkpoint(dst, model, keep, half=True)
+    return keep

@@ -1,0 +1,98 @@
+import json
+
+import numpy as np
+import pytest
+from click.testing import CliRunner
+from PIL import Image
+
+from glyph2vec import __version__
+from glyph2vec.cli import main
+from glyph2vec.curves import Curves, CurvesError, load_curves, save_curves
+
+
+@pytest.fixture
+def curves_file(shapes, tmp_path):
+    path = tmp_path / "shapes.json"
+    save_curves(Curves({c: shapes[c] for c in "HO"}), path)
+    return path
+
+
+def run(*args):
+    return CliRunner().invoke(main, [str(a) for a in args], catch_exceptions=False)
+
+
+def test_curves_round_trip(shapes, curves_file):
+    back = load_curves(curves_file)
+    assert sorted(back.glyphs) == ["H", "O"] and back.v == 16 and back.p == 6
+    np.testing.assert_allclose(back.glyphs["O"], shapes["O"], atol=1e-6)
+    doc = json.loads(curves_file.read_text())
+    assert doc["format_version"] == 1 and doc["convention"]["baseline_y"] == 0.5 and doc["features"][0] == "x^2"
+
+
+@pytest.mark.parametrize("mutate,message", [
+    (lambda d: d.update(format="other"), "not a glyph2vec curves file"),
+    (lambda d: d.update(format_version=7), "format version 7"),
+    (lambda d: d["glyphs"].update(A=[[1, 2]]), "glyph 'A' has shape"),
+    (lambda d: d["glyphs"].update(AB=d["glyphs"]["H"]), "not a single character"),
+    (lambda d: d["convention"].update(version=0), "convention version 0"),
+])
+def test_curves_errors(curves_file, mutate, message):
+    doc = json.loads(curves_file.read_text())
+    mutate(doc)
+    curves_file.write_text(json.dumps(doc))
+    with pytest.raises(CurvesError, match=message):
+        load_curves(curves_file)
+
+
+def test_version_and_help():
+    r = run("--version")
+    assert r.exit_code == 0 and __version__ in r.output
+    for cmd in (["render"], ["export"], ["dataset", "build"], ["dataset", "show"], ["train", "recon"],
+                ["vectorize"], ["reconstruct"], ["interpolate"], ["explain"], ["evaluate", "recon"]):
+        r = run(*cmd, "--help")
+        assert r.exit_code == 0 and "Usage" in r.output, cmd
+
+
+def test_render(curves_file, tmp_path):
+    out = tmp_path / "o.png"
+    r = run("render", curves_file, "--size", 300, "--char", "O", "-o", out)
+    assert r.exit_code == 0, r.output
+    im = np.asarray(Image.open(out))
+    assert im.shape == (300, 300) and im[150, 150] == 255 and im.min() == 0  # the hole is paper
+
+
+def test_export_formats_and_force(curves_file, tmp_path):
+    for name in ("f.ttf", "f.otf", "f.woff2"):
+        r = run("-q", "export", curves_file, "-o", tmp_path / name, "--family", "My Font")
+        assert r.exit_code == 0 and r.output == "", r.output
+    before = (tmp_path / "f.ttf").read_bytes()
+    r = run("export", curves_file, "-o", tmp_path / "f.ttf")
+    assert r.exit_code != 0 and "already exists" in r.output and "--force" in r.output
+    assert (tmp_path / "f.ttf").read_bytes() == before
+    r = run("export", curves_file, "-o", tmp_path / "f.ttf", "--force", "--style", "Bold")
+    assert r.exit_code == 0
+    r = run("export", curves_file, "-o", tmp_path / "svgs")
+    assert r.exit_code == 0 and sorted(p.name for p in (tmp_path / "svgs").iterdir()) == ["H.svg", "O.svg"]
+
+
+@pytest.mark.parametrize("content,message", [
+    (None, "no such file"),
+    ("{not json", "not a JSON file"),
+    ('{"format": "x"}', "not a glyph2vec curves file"),
+])
+def test_bad_curves_file_one_line_error(tmp_path, content, message):
+    path = tmp_path / "bad.json"
+    if content is not None:
+        path.write_text(content)
+    out = tmp_path / "o.png"
+    r = run("render", path, "-o", out)
+    assert r.exit_code == 1 and message in r.output and str(path) in r.output
+    assert "Traceback" not in r.output and len(r.output.strip().splitlines()) == 1
+    assert not out.exists()
+
+
+def test_render_unknown_char_and_bad_suffix(curves_file, tmp_path):
+    r = run("render", curves_file, "--char", "Z", "-o", tmp_path / "z.png")
+    assert r.exit_code == 1 and "no glyph for 'Z'" in r.output
+    r = run("export", curves_file, "-o", tmp_path / "f.pdf")
+    assert r.exit_code == 1 and "unknown output type" in r.output and not (tmp_path / "f.pdf").exists()

@@ -1,0 +1,91 @@
+import hashlib
+
+import numpy as np
+import ots
+import pytest
+from fontTools.ttLib import TTFont
+from PIL import ImageFont
+
+from glyph2vec.curves import Curves
+from glyph2vec.fontio import FontWriteError, build_font, glyph_name, glyph_outline, svg_document, write_font
+from glyph2vec.pipeline import export
+
+FORMATS = ["ttf", "otf", "woff2"]
+
+
+@pytest.fixture(scope="module")
+def outlines(shapes):
+    return {ch: glyph_outline(P) for ch, P in shapes.items()}
+
+
+@pytest.mark.parametrize("fmt", FORMATS)
+def test_fonts_are_valid_and_reopen(outlines, tmp_path, fmt):
+    path = tmp_path / f"f.{fmt}"
+    write_font(outlines, path, family="Test Family", style="Bold")
+    r = ots.sanitize(str(path), str(tmp_path / "out"), capture_output=True)
+    assert r.returncode == 0, r.stderr
+    f = TTFont(str(path))
+    names = {n.nameID: n.toUnicode() for n in f["name"].names if n.platformID == 3}
+    assert names[1] == "Test Family" and names[2] == "Bold" and names[4] == "Test Family Bold"
+    assert names[6] == "TestFamily-Bold" and names[5].startswith("Version 1.000")
+    os2 = f["OS/2"]
+    assert os2.sCapHeight == 700 and os2.sxHeight == 500 and os2.usWeightClass == 700
+    assert os2.usWinDescent >= 250  # the J descends below the descender line
+    assert f["hhea"].ascent == 800 and f["hhea"].descent == -250
+    cmap = f.getBestCmap()
+    assert cmap[ord("A") if "A" in outlines else ord("O")] == "O" and cmap[0x20] == "space"
+    order = f.getGlyphOrder()
+    assert order[:2] == [".notdef", "space"] and set(order[2:]) == {glyph_name(c) for c in outlines}
+    # .notdef is a visible box, space is empty with an advance
+    gs = f.getGlyphSet()
+    from fontTools.pens.recordingPen import RecordingPen
+    rec = RecordingPen()
+    gs[".notdef"].draw(rec)
+    assert sum(op == "closePath" for op, _ in rec.value) == 2
+    assert f["hmtx"]["space"][0] > 0
+    # advance = ink box + side bearings
+    adv, lsb = f["hmtx"]["H"]
+    assert adv == pytest.approx(outlines["H"].bounds[2] + 60, abs=1)
+    font = ImageFont.truetype(str(path), 100)
+    assert font.getbbox("H")[2] > 0
+
+
+def test_glyph_names_from_agl():
+    assert glyph_name("A") == "A" and glyph_name("&") == "ampersand" and glyph_name("\u0416") == "uni0416"
+
+
+@pytest.mark.parametrize("fmt", FORMATS)
+def test_reproducible_bytes(outlines, tmp_path, fmt):
+    a, b = tmp_path / f"a.{fmt}", tmp_path / f"b.{fmt}"
+    write_font(outlines, a)
+    write_font(outlines, b)
+    assert hashlib.sha256(a.read_bytes()).digest() == hashlib.sha256(b.read_bytes()).digest()
+    assert TTFont(str(a))["head"].created == TTFont(str(a))["head"].modified
+
+
+def test_unknown_format_and_empty_family(outlines):
+    with pytest.raises(FontWriteError):
+        build_font(outlines, "pdf")
+    with pytest.raises(FontWriteError):
+        build_font(outlines, "ttf", family=" ")
+
+
+def test_svg_document(outlines, tmp_path):
+    svg = svg_document(outlines["H"])
+    assert 'viewBox="0 0 %d 1050"' % outlines["H"].advance in svg and "<path" in svg
+    # round trip: rasterise the SVG and check the square lands where the font says
+    import io
+
+    import resvg_py
+    from PIL import Image
+    png = bytes(resvg_py.svg_to_bytes(svg_string=svg))
+    img = np.asarray(Image.open(io.BytesIO(png)).convert("LA"))[..., 1] > 127  # alpha = ink
+    rows, cols = np.nonzero(img)
+    x0, y0, x1, y1 = outlines["H"].bounds
+    assert abs(cols.min() - x0) <= 2 and abs(cols.max() + 1 - x1) <= 2
+    assert abs(rows.min() - (800 - y1)) <= 2 and abs(rows.max() + 1 - (800 - y0)) <= 2  # y-down, ascender at 0
+
+
+def test_export_svg_directory(shapes, tmp_path):
+    written = export(Curves(shapes), tmp_path / "svgs")
+    assert sorted(p.name for p in written) == sorted(f"{c}.svg" for c in shapes)
