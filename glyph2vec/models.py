@@ -35,6 +35,10 @@ class ReconConfig:
     init_radius: float = 0.22  # initial primitives: hexagons of this radius on a grid
     init_spread: float = 0.5  # spacing of that grid, in field units
     head_gain: float = 0.05  # scale of the last layer's initial weights around the init bias
+    # Relaxed field start: with the paper's sigma ~ 10 and W = 1 the clamp saturates everywhere
+    # (measured: 0% of the canvas in (0.02, 0.98)); these values put ~40% in the linear range.
+    sigma_init: float = 0.7  # initial sigma_ij of the relaxed field
+    weight_init: float = 0.2  # initial W_i of the relaxed field (L_W pulls it towards 1)
 
     def __post_init__(self):
         self.blocks = tuple(self.blocks)
@@ -116,8 +120,8 @@ class ReconModel(nn.Module):
             last.weight.mul_(cfg.head_gain)
             last.bias.copy_(init_params(cfg).reshape(-1))
         # relaxed-field coefficients (used only when cfg.field == "relaxed")
-        self.sigma = nn.Parameter(torch.full((cfg.v, cfg.p), 10.0))  # (v, p)
-        self.weights = nn.Parameter(torch.ones(cfg.v))  # (v,)
+        self.sigma = nn.Parameter(torch.full((cfg.v, cfg.p), cfg.sigma_init))  # (v, p)
+        self.weights = nn.Parameter(torch.full((cfg.v,), cfg.weight_init))  # (v,)
 
     def decode(self, z: torch.Tensor) -> torch.Tensor:
         """z (B, latent) -> params (B, v, p, 6)."""

@@ -1,0 +1,202 @@
+"""``make bench``: measure speed and quality and write BENCHMARKS.md.
+
+    python -m glyph2vec.bench [--out BENCHMARKS.md] [--corpus ../shared/fonts] [--glyphs 260]
+
+Sections whose inputs are missing (the corpus, the datasets) are reported as skipped.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import platform
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+
+from . import __version__
+
+PEAK_MEMORY_SNIPPET = """
+import sys
+from glyph2vec import raster
+from glyph2vec.curves import example_shapes
+
+def status(key):
+    for line in open("/proc/self/status"):
+        if line.startswith(key):
+            return int(line.split()[1])
+
+P = example_shapes()["O"]
+raster.render(P, 64)
+open("/proc/self/clear_refs", "w").write("5")  # reset the peak (VmHWM) to the current RSS
+base = status("VmRSS")
+raster.render(P, int(sys.argv[1]))
+print(base, status("VmHWM"))
+"""
+
+
+def _best_of(fn, n=3):
+    times = []
+    for _ in range(n):
+        t = time.perf_counter()
+        fn()
+        times.append(time.perf_counter() - t)
+    return min(times)
+
+
+def bench_backend(lines: list[str]) -> None:
+    from fontTools.ttLib import TTFont
+
+    from . import raster
+    from .curves import Curves, example_shapes
+    from .fontio import font_coverage, glyph_outline
+    from .pipeline import export
+
+    shapes = example_shapes()
+    lines += ["## Back end (analytic shapes of `examples/shapes.json`)", "",
+              "Command: `python -m glyph2vec.bench` (this section: `bench_backend`).", "",
+              "| measure | value |", "|---|---|"]
+    for size in (512, 2048, 4096):
+        t = _best_of(lambda: raster.render(shapes["O"], size), 3 if size < 4096 else 1)
+        lines.append(f"| render one glyph (ring O) at {size}×{size}, anti-aliased | {t:.2f} s |")
+    out = subprocess.run([sys.executable, "-c", PEAK_MEMORY_SNIPPET, "4096"], capture_output=True, text=True,
+                         check=True).stdout.split()
+    base, peak = int(out[0]) / 1024, int(out[1]) / 1024
+    lines.append(f"| peak resident memory rendering 4096×4096 | {peak:.0f} MiB for the process, "
+                 f"{peak - base:.0f} MiB above it after imports (torch) |")
+    times = []
+    for P in shapes.values():
+        times.append(_best_of(lambda: glyph_outline(P), 1))
+    lines.append(f"| contour + fit + overlap removal per glyph (512² contour grid) | "
+                 f"{np.mean(times):.2f} s mean, {max(times):.2f} s max |")
+    with tempfile.TemporaryDirectory() as d:
+        path = Path(d) / "s.ttf"
+        export(Curves(shapes), path)
+        font = TTFont(str(path))
+        from .convention import DEFAULT as c
+        ious, pts = [], []
+        for ch, P in shapes.items():
+            o = glyph_outline(P)
+            s = c.units_per_field
+            win = (o.x_shift - s, s * (c.baseline_y - 1), o.x_shift + s, s * (c.baseline_y + 1))
+            a = font_coverage(path, ch, 512, win) > 0.5
+            b = raster.coverage(P, 512) > 0.5
+            ious.append((ch, float((a & b).sum() / (a | b).sum())))
+            g = font["glyf"][font.getBestCmap()[ord(ch)]]
+            coords, _, flags = g.getCoordinates(font["glyf"])
+            on = int(sum(f & 1 for f in flags))
+            pts.append((ch, on, len(flags) - on))
+    lines.append("| IoU of the exported TTF (FreeType, 512²) vs the exact field | "
+                 + ", ".join(f"{ch} {v:.4f}" for ch, v in ious) + " |")
+    lines.append("| on-curve / off-curve points per glyph (TTF) | "
+                 + ", ".join(f"{ch} {a}/{b}" for ch, a, b in pts) + " |")
+    lines.append("")
+
+
+def bench_dataset(lines: list[str], corpus: Path) -> None:
+    from .dataset import build_dataset, collect_font_paths
+
+    train = corpus / "train"
+    lines += ["## Dataset build", ""]
+    if not train.is_dir():
+        lines += [f"Skipped: {train} not found.", ""]
+        return
+    paths = collect_font_paths([train])
+    t = time.perf_counter()
+    ds, rep = build_dataset(paths, size=64, jobs=os.cpu_count())
+    dt = time.perf_counter() - t
+    lines += [f"Command: `glyph2vec dataset build {train} -o train.npz` (A–Z, 64×64, all cores).", "",
+              f"- {rep.summary()}", f"- wall time: {dt:.1f} s on {os.cpu_count()} cores "
+              f"({ds.images.nbytes / 1e6:.0f} MB of uint8 glyphs)", ""]
+
+
+def bench_model(lines: list[str], data: Path, hires: Path, glyphs: int, refine_steps: list[int]) -> None:
+    from .dataset import load_dataset
+    from .evaluate import evaluate_reconstruction
+    from .models import load_checkpoint
+    from .pipeline import default_checkpoint
+
+    lines += ["## Reconstruction model on `val`", ""]
+    if not data.exists():
+        lines += [f"Skipped: {data} not found (build it with `glyph2vec dataset build ../shared/fonts/val "
+                  f"-o {data}`).", ""]
+        return
+    model, blob = load_checkpoint(default_checkpoint())
+    ds = load_dataset(data)
+    hi = load_dataset(hires) if hires.exists() else None
+    t = time.perf_counter()
+    m = evaluate_reconstruction(model, ds, hi, glyphs, 0, with_potrace=hi is not None)
+    dt = time.perf_counter() - t
+    cmd = (f"glyph2vec evaluate recon --data {data}" + (f" --hires {hires} --potrace" if hi else "")
+           + f" --glyphs {glyphs}")
+    lines += [f"Shipped checkpoint `glyph2vec/weights/recon.pt` (step {blob.get('step')}). "
+              f"Command: `{cmd}` ({dt:.0f} s). The same {m['glyphs']} glyphs (seeded sample of "
+              f"{m['fonts']} fonts × A–Z) for every row.", "",
+              "| output | SSIM | L1 [0,1] | L1 [0,255] |", "|---|---|---|---|"]
+    for key, label in (("model_trained", "training field (sigmoid of exact field) at pixel centres"),
+                       ("model_exact", "exact field, supersampled 4×4 (what is exported)"),
+                       ("vector", "exported vector outline re-rendered by FreeType")):
+        s = m[key]
+        lines.append(f"| {label} | {s['ssim']:.4f} | {s['l1']:.4f} | {s['l1_255']:.2f} |")
+    lines += ["", f"- points per exported glyph (on + off curve): {m['points_per_glyph']:.1f}",
+              f"- encode: {m['encode_s_per_glyph'] * 1000:.1f} ms/glyph; encode + contour + fit: "
+              f"{m['vectorize_s_per_glyph']:.2f} s/glyph", ""]
+    if hi is not None:
+        lines += [f"IoU at {m['iou_size']}×{m['iou_size']} against the true outline rendered from the font:", "",
+                  "| method | IoU | s/glyph |", "|---|---|---|",
+                  f"| glyph2vec vectors (from the 64×64 glyph) | {m['iou_vector']:.4f} | "
+                  f"{m['vectorize_s_per_glyph']:.2f} |"]
+        if "iou_potrace" in m:
+            lines += [f"| potrace on the 64×64 glyph | {m['iou_potrace']:.4f} | {m['potrace_s_per_glyph']:.2f} |",
+                      f"| potrace after 4× bicubic upsampling | {m['iou_potrace_bicubic4x']:.4f} | "
+                      f"{m['potrace_bicubic4x_s_per_glyph']:.2f} |"]
+        lines.append("")
+    if refine_steps:
+        n = min(glyphs, 104)
+        lines += [f"Test-time refinement (`--refine N`), {n} glyphs, batched 64 at a time:", "",
+                  "| N | exact-field SSIM | vector SSIM | s/glyph of refinement |", "|---|---|---|---|"]
+        base = evaluate_reconstruction(model, ds, None, n, 0)
+        lines.append(f"| 0 | {base['model_exact']['ssim']:.4f} | {base['vector']['ssim']:.4f} | 0 |")
+        for k in refine_steps:
+            r = evaluate_reconstruction(model, ds, None, n, k)
+            lines.append(f"| {k} | {r['refined_exact']['ssim']:.4f} | {r['refined_vector']['ssim']:.4f} | "
+                         f"{r['refine_s_per_glyph']:.3f} |")
+        lines.append("")
+
+
+def main(argv=None) -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--out", type=Path, default=Path("BENCHMARKS.md"))
+    ap.add_argument("--corpus", type=Path, default=Path("../shared/fonts"))
+    ap.add_argument("--data", type=Path, default=Path("data/val.npz"))
+    ap.add_argument("--hires", type=Path, default=Path("data/val256.npz"))
+    ap.add_argument("--glyphs", type=int, default=260)
+    ap.add_argument("--refine", type=int, nargs="*", default=[20, 100])
+    ap.add_argument("--skip", nargs="*", default=[], choices=["backend", "dataset", "model"])
+    a = ap.parse_args(argv)
+    import torch
+
+    lines = ["# Benchmarks", "",
+             f"Written by `make bench` (`python -m glyph2vec.bench`), glyph2vec {__version__}, "
+             f"{time.strftime('%Y-%m-%d')}, on {platform.machine()} with {os.cpu_count()} cores, "
+             f"torch {torch.__version__} ({torch.get_num_threads()} threads), no GPU.", ""]
+    extra = Path("BENCHMARKS.notes.md")
+    if "backend" not in a.skip:
+        bench_backend(lines)
+    if "dataset" not in a.skip:
+        bench_dataset(lines, a.corpus)
+    if "model" not in a.skip:
+        bench_model(lines, a.data, a.hires, a.glyphs, a.refine)
+    if extra.exists():
+        lines += [extra.read_text(encoding="utf-8").rstrip(), ""]
+    a.out.write_text("\n".join(lines) + "\n", encoding="utf-8")
+    print(f"wrote {a.out}")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,141 @@
+import pickle
+
+import numpy as np
+import pytest
+import torch
+from click.testing import CliRunner
+from PIL import Image
+
+from glyph2vec import implicit
+from glyph2vec.cli import main
+from glyph2vec.curves import Curves
+from glyph2vec.dataset import GlyphDataset, build_dataset
+from glyph2vec.models import (CheckpointError, ReconConfig, ReconModel, load_checkpoint, save_checkpoint,
+                              slim_checkpoint)
+from glyph2vec.pipeline import default_checkpoint, export, load_glyph_image, refine
+from glyph2vec.train import TrainConfig, train
+
+TINY = dict(width=8, blocks=(1, 1, 1, 1), latent=32, hidden=32)
+
+
+@pytest.fixture(scope="module")
+def small_ds(shapes, tmp_path_factory):
+    d = tmp_path_factory.mktemp("ds")
+    export(Curves(shapes), d / "s.ttf")
+    ds, _ = build_dataset([d / "s.ttf"], "ODHBLJ", 64, jobs=1)
+    return ds
+
+
+@pytest.mark.parametrize("field", ["exact", "relaxed"])
+def test_initial_field_is_not_saturated(field):
+    torch.manual_seed(0)
+    m = ReconModel(ReconConfig(field=field, **TINY)).eval()
+    with torch.no_grad():
+        occ = m.occupancy(m(torch.rand(4, 1, 64, 64)), implicit.pixel_centres(64, 64))
+    linear = ((occ > 0.02) & (occ < 0.98)).float().mean()
+    assert linear > 0.1, f"only {float(linear):.3f} of the canvas in the linear range"
+    assert 0.05 < float((occ < 0.5).float().mean()) < 0.95  # neither all ink nor all paper
+
+
+@pytest.mark.parametrize("field", ["exact", "relaxed"])
+def test_loss_falls_in_the_first_steps(small_ds, tmp_path, field):
+    logs = []
+    train(ReconConfig(field=field, **TINY), TrainConfig(steps=150, batch=8, lr=1e-3, lr_final=1e-3, val_every=150,
+                                                         val_glyphs=6, log_every=10),
+          small_ds, small_ds, tmp_path / "run", log=logs.append)
+    losses = [float(l.split(" rec ")[1].split()[0]) for l in logs if l.startswith("step")]
+    assert np.mean(losses[-3:]) < 0.6 * np.mean(losses[:2]), losses
+
+
+def test_checkpoint_round_trip_and_resume(small_ds, tmp_path):
+    out = tmp_path / "run"
+    cfg = ReconConfig(**TINY)
+    train(cfg, TrainConfig(steps=4, batch=4, val_every=2, val_glyphs=6, log_every=2), small_ds, small_ds, out,
+          log=lambda s: None)
+    model, blob = load_checkpoint(out / "last.pt")
+    assert blob["step"] == 4 and model.cfg == cfg and len(blob["history"]) == 2
+    # weights_only: the file is plain data
+    torch.load(out / "last.pt", weights_only=True)
+    # resume continues from step 4 with the stored configs
+    train(ReconConfig(), TrainConfig(steps=6, batch=4, val_every=2, val_glyphs=6, log_every=2), small_ds, small_ds,
+          out, resume=True, log=lambda s: None)
+    model2, blob2 = load_checkpoint(out / "last.pt")
+    assert blob2["step"] == 4 + 0 or blob2["step"] == 4  # the stored train_config (steps=4) wins
+    slim = tmp_path / "slim.pt"
+    slim_checkpoint(out / "best.pt", slim)
+    m3, b3 = load_checkpoint(slim)
+    assert "optimizer" not in b3 and b3["state_dict"]["head.3.weight"].dtype == torch.float16
+    x = torch.rand(2, 1, 64, 64)
+    with torch.no_grad():
+        np.testing.assert_allclose(m3(x), model(x), atol=0.05)
+
+
+def test_checkpoint_rejects_code_and_junk(tmp_path):
+    class Evil:
+        def __reduce__(self):
+            return (print, ("pwned",))
+
+    bad = tmp_path / "evil.pt"
+    bad.write_bytes(pickle.dumps({"kind": "recon", "x": Evil()}))
+    with pytest.raises(CheckpointError, match="evil.pt"):
+        load_checkpoint(bad)
+    with pytest.raises(CheckpointError, match="no such checkpoint"):
+        load_checkpoint(tmp_path / "missing.pt")
+    torch.save({"kind": "other"}, tmp_path / "other.pt")
+    with pytest.raises(CheckpointError, match="not a glyph2vec"):
+        load_checkpoint(tmp_path / "other.pt")
+
+
+def test_refinement_lowers_the_loss(small_ds):
+    torch.manual_seed(0)
+    m = ReconModel(ReconConfig(**TINY)).eval()
+    imgs = small_ds.floats()[0, :3]
+    with torch.no_grad():
+        P = m(torch.from_numpy(imgs)[:, None])
+    pts = implicit.pixel_centres(64, 64)
+    target = torch.from_numpy(imgs).reshape(3, -1)
+    before = float(((m.occupancy(P, pts) - target) ** 2).mean())
+    after = float(((m.occupancy(refine(m, P, imgs, 60), pts) - target) ** 2).mean())
+    assert after < 0.7 * before
+
+
+def test_shipped_checkpoint_loads_and_vectorizes(tmp_path):
+    model, blob = load_checkpoint(default_checkpoint())
+    assert blob["format_version"] == 1 and "config" in blob and "optimizer" not in blob
+    src = tmp_path / "in"
+    src.mkdir()
+    Image.open("examples/abeezee/O.png").save(src / "O.png")
+    Image.open("examples/abeezee/H.png").save(src / "U+0048.png")
+    (src / "broken.png").write_bytes(b"not an image")
+    out = tmp_path / "out"
+    r = CliRunner().invoke(main, ["vectorize", str(src), "-o", str(out), "--font", str(tmp_path / "f.ttf")])
+    assert r.exit_code == 1  # one file failed
+    assert "broken.png" in r.output and "not a readable image" in r.output and "Traceback" not in r.output
+    assert sorted(p.name for p in out.iterdir()) == ["O.svg", "U+0048.svg", "curves.json"]
+    from fontTools.ttLib import TTFont
+    cmap = TTFont(str(tmp_path / "f.ttf")).getBestCmap()
+    assert ord("O") in cmap and ord("H") in cmap
+    # the O is reconstructed with a hole: the centre is paper, the ring is ink
+    img = load_glyph_image(src / "O.png")
+    with torch.no_grad():
+        P = model(torch.from_numpy(img)[None, None])[0]
+    from glyph2vec.raster import render
+    rec = render(P, 64)
+    ink_true, ink_rec = img < 0.5, rec < 0.5
+    assert (ink_true & ink_rec).sum() / (ink_true | ink_rec).sum() > 0.7
+    assert rec[30, 32] > 0.5
+
+
+def test_foreign_images_are_normalised(tmp_path):
+    # a big RGBA image of a black square on transparency: ink box scaled to the cap height, on the baseline
+    im = Image.new("RGBA", (300, 200), (0, 0, 0, 0))
+    im.paste((0, 0, 0, 255), (100, 50, 200, 150))
+    im.save(tmp_path / "sq.png")
+    g = load_glyph_image(tmp_path / "sq.png")
+    rows, cols = np.nonzero(g < 0.5)
+    assert g.shape == (64, 64) and rows.max() + 1 == 48 and rows.max() - rows.min() + 1 == 36
+    assert abs((cols.min() + cols.max() + 1) / 2 - 32) <= 0.5
+    Image.new("L", (64, 64), 255).save(tmp_path / "blank.png")
+    from glyph2vec.pipeline import InputError
+    with pytest.raises(InputError, match="no ink"):
+        load_glyph_image(tmp_path / "blank.png")
