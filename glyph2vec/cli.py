@@ -211,29 +211,34 @@ def train():
     """Train models."""
 
 
-@train.command("recon")
-@click.option("--data", type=in_path, required=True, help="Training dataset (.npz).")
-@click.option("--val", type=in_path, required=True, help="Validation dataset (.npz).")
-@click.option("--out", type=click.Path(file_okay=False, path_type=Path), required=True, help="Run directory.")
-@click.option("--steps", type=click.IntRange(min=1), default=18000, show_default=True)
-@click.option("--batch", type=click.IntRange(min=1), default=32, show_default=True)
-@click.option("--lr", type=float, default=5e-4, show_default=True)
-@click.option("--lr-final", type=float, default=2e-5, show_default=True)
-@click.option("--width", type=click.IntRange(min=4), default=32, show_default=True, help="Encoder base width.")
-@click.option("--blocks", default="1,1,1,1", show_default=True, help="Residual blocks per stage.")
-@click.option("--field", type=click.Choice(["exact", "relaxed"]), default="exact", show_default=True,
-              help="Training field: exact min/max through a sigmoid, or the paper's relaxed sum.")
-@click.option("--lines-only", is_flag=True, help="Ablation: straight lines only.")
-@click.option("--seed", type=int, default=0, show_default=True)
-@click.option("--val-every", type=click.IntRange(min=1), default=1000, show_default=True)
-@click.option("--device", default="auto", show_default=True, help="auto, cpu or cuda.")
-@click.option("--resume", is_flag=True, help="Continue from OUT/last.pt.")
-@click.pass_obj
-def train_recon(obj, data, val, out, steps, batch, lr, lr_final, width, blocks, field, lines_only, seed,
-                val_every, device, resume):
-    """Train the reconstruction model (image -> curves)."""
+def _train_options(fn):
+    """Options shared by every ``train`` command (defined once)."""
+    opts = [
+        click.option("--data", type=in_path, required=True, help="Training dataset (.npz)."),
+        click.option("--val", type=in_path, required=True, help="Validation dataset (.npz)."),
+        click.option("--out", type=click.Path(file_okay=False, path_type=Path), required=True,
+                     help="Run directory (last.pt, best.pt)."),
+        click.option("--steps", type=click.IntRange(min=1), default=None,
+                     help="Optimisation steps [default: 18000]; with --resume, a new total length."),
+        click.option("--batch", type=click.IntRange(min=1), default=32, show_default=True),
+        click.option("--lr", type=float, default=5e-4, show_default=True, help="Adam learning rate."),
+        click.option("--lr-final", type=float, default=2e-5, show_default=True, help="Learning rate at the end."),
+        click.option("--width", type=click.IntRange(min=4), default=32, show_default=True, help="Encoder base width."),
+        click.option("--blocks", default="1,1,1,1", show_default=True, help="Residual blocks per stage."),
+        click.option("--seed", type=int, default=0, show_default=True),
+        click.option("--val-every", type=click.IntRange(min=1), default=1000, show_default=True),
+        click.option("--device", default="auto", show_default=True, help="auto, cpu or cuda."),
+        click.option("--resume", is_flag=True, help="Continue from OUT/last.pt with its stored configs."),
+    ]
+    for opt in reversed(opts):
+        fn = opt(fn)
+    return fn
+
+
+def _run_training(obj, model_cfg_fn, data, val, out, steps, batch, lr, lr_final, width, blocks, seed, val_every,
+                  device, resume):
     from .dataset import DatasetError, load_dataset
-    from .models import ReconConfig
+    from .models import CheckpointError
     from .train import TrainConfig, train as run_train
 
     try:
@@ -246,9 +251,36 @@ def train_recon(obj, data, val, out, steps, batch, lr, lr_final, width, blocks, 
         fail(f"--blocks {blocks!r}: expected comma-separated integers such as 1,1,1,1")
     if (out / "last.pt").exists() and not resume:
         fail(f"{out}: holds a run already (use --resume to continue it)")
-    cfg = ReconConfig(width=width, blocks=blocks_t, field=field, lines_only=lines_only)
-    tcfg = TrainConfig(steps=steps, batch=batch, lr=lr, lr_final=lr_final, seed=seed, val_every=val_every)
-    run_train(cfg, tcfg, train_ds, val_ds, out, resume=resume, device=device, log=obj.info)
+    tcfg = TrainConfig(steps=steps or 18000, batch=batch, lr=lr, lr_final=lr_final, seed=seed, val_every=val_every)
+    try:
+        run_train(model_cfg_fn(width, blocks_t), tcfg, train_ds, val_ds, out, resume=resume, device=device,
+                  log=obj.info, steps=steps if resume else None)
+    except CheckpointError as exc:
+        fail(str(exc))
+
+
+@train.command("recon")
+@_train_options
+@click.option("--field", type=click.Choice(["exact", "relaxed"]), default="exact", show_default=True,
+              help="Training field: exact min/max through a sigmoid, or the paper's relaxed sum.")
+@click.option("--lines-only", is_flag=True, help="Ablation: straight lines only.")
+@click.pass_obj
+def train_recon(obj, field, lines_only, **kw):
+    """Train the reconstruction model (image -> curves)."""
+    from .models import ReconConfig
+
+    _run_training(obj, lambda w, b: ReconConfig(width=w, blocks=b, field=field, lines_only=lines_only), **kw)
+
+
+@train.command("vae")
+@_train_options
+@click.option("--beta", type=float, default=1e-3, show_default=True, help="KL weight against per-pixel L2.")
+@click.pass_obj
+def train_vae(obj, beta, **kw):
+    """Train the VAE baseline on the same data."""
+    from .models import VAEConfig
+
+    _run_training(obj, lambda w, b: VAEConfig(width=w, blocks=b, beta=beta), **kw)
 
 
 # --------------------------------------------------------------------------- model commands
@@ -418,10 +450,12 @@ def evaluate():
               help="Glyphs to score (a fixed, seeded sample).")
 @refine_opt
 @click.option("--potrace", "with_potrace", is_flag=True, help="Also score potrace (needs potracer).")
+@click.option("--vae", type=click.Path(dir_okay=False, path_type=Path), default=None,
+              help="Also score a VAE baseline checkpoint on the same glyphs.")
 @click.option("--json", "json_out", type=click.Path(dir_okay=False, path_type=Path), default=None,
               help="Write the metrics as JSON here.")
 @click.pass_obj
-def evaluate_recon(obj, data, hires, checkpoint, glyphs, refine, with_potrace, json_out):
+def evaluate_recon(obj, data, hires, checkpoint, glyphs, refine, with_potrace, vae, json_out):
     """SSIM and L1 of the model raster and of the exported vectors; IoU against potrace."""
     import json
 
@@ -434,9 +468,14 @@ def evaluate_recon(obj, data, hires, checkpoint, glyphs, refine, with_potrace, j
     except DatasetError as exc:
         fail(str(exc))
     model = _load_model(checkpoint)
+    from .evaluate import evaluate_vae
+    from .models import CheckpointError, load_checkpoint
+
     try:
         metrics = evaluate_reconstruction(model, ds, hi, glyphs, refine, with_potrace)
-    except ValueError as exc:
+        if vae is not None:
+            metrics["vae"] = evaluate_vae(load_checkpoint(vae, kind="vae")[0], ds, glyphs)
+    except (ValueError, CheckpointError) as exc:
         fail(str(exc))
     text = json.dumps(metrics, indent=1)
     click.echo(text)

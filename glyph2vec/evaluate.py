@@ -124,6 +124,16 @@ def evaluate_reconstruction(model, ds: GlyphDataset, hires: GlyphDataset | None 
     return out
 
 
+@torch.no_grad()
+def evaluate_vae(vae, ds: GlyphDataset, n_glyphs: int = 520) -> dict:
+    """SSIM and L1 of the VAE baseline's reconstructions on the same glyph sample."""
+    idx = _sample(ds, n_glyphs)
+    target = ds.images.reshape(-1, ds.size, ds.size)[idx].astype(np.float32) / 255.0
+    x = torch.from_numpy(target)[:, None]
+    pred = torch.cat([vae(x[i:i + 128])[:, 0] for i in range(0, len(x), 128)]).numpy()
+    return _scores(pred, target)
+
+
 def explain_sheet(image: np.ndarray, params: torch.Tensor, size: int) -> np.ndarray:
     """Input | reconstruction | each primitive alone: float image (2 rows)."""
     from PIL import Image

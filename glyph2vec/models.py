@@ -108,6 +108,8 @@ def init_params(cfg: ReconConfig) -> torch.Tensor:
 class ReconModel(nn.Module):
     """Glyph image -> curve parameters (the paper's representation-learning model)."""
 
+    selection_metric = "ssim_exact"  # validation metric that picks the best checkpoint
+
     def __init__(self, cfg: ReconConfig):
         super().__init__()
         self.cfg = cfg
@@ -143,15 +145,92 @@ class ReconModel(nn.Module):
             return implicit.weight_loss(self.weights)
         return torch.zeros(())
 
+    def loss(self, x: torch.Tensor, lambda_w: float) -> tuple[torch.Tensor, torch.Tensor]:
+        """x (B, 1, S, S) -> (total loss, L_rec): L2 of the training field at every pixel centre."""
+        pts = implicit.pixel_centres(x.shape[-2], x.shape[-1], device=x.device)  # (S*S, 2)
+        rec = ((self.occupancy(self(x), pts) - x.flatten(1)) ** 2).mean()
+        return rec + lambda_w * self.aux_loss(), rec
 
-def save_checkpoint(path, model: ReconModel, extra: dict, half: bool = False) -> None:
+    @torch.no_grad()
+    def reconstruct(self, x: torch.Tensor) -> dict:
+        """x (B, 1, S, S) -> rasters (B, S, S): the training field and the exact (exported) field."""
+        from .raster import render_batch
+
+        size = x.shape[-1]
+        P = self(x)
+        pts = implicit.pixel_centres(size, size, device=x.device)
+        return {"trained": self.occupancy(P, pts).view(-1, size, size), "exact": render_batch(P, size)}
+
+
+@dataclass
+class VAEConfig:
+    canvas: int = 64  # image side in pixels
+    width: int = 32  # channels of the first encoder stage; the decoder mirrors it
+    blocks: tuple = (1, 1, 1, 1)  # residual blocks per encoder stage
+    latent: int = 256  # size of z
+    beta: float = 1e-3  # weight of the KL term against the per-pixel L2
+
+    def __post_init__(self):
+        self.blocks = tuple(self.blocks)
+
+
+class VAE(nn.Module):
+    """The paper's pixel baseline: a convolutional VAE, (B, 1, S, S) -> (B, 1, S, S)."""
+
+    selection_metric = "ssim_pixels"
+
+    def __init__(self, cfg: VAEConfig):
+        super().__init__()
+        self.cfg = cfg
+        self.encoder = Encoder(cfg.width, cfg.blocks, 2 * cfg.latent, cfg.canvas)  # -> (mu, logvar)
+        self.side = cfg.canvas // 2 ** len(cfg.blocks)  # 4 for 64 and four stages
+        c = cfg.width * 2 ** (len(cfg.blocks) - 1)
+        self.fc = nn.Linear(cfg.latent, c * self.side * self.side)
+        ups = []
+        for _ in range(len(cfg.blocks)):
+            ups += [nn.ConvTranspose2d(c, max(c // 2, 8), 4, 2, 1), nn.BatchNorm2d(max(c // 2, 8)), nn.LeakyReLU(0.2)]
+            c = max(c // 2, 8)
+        self.up = nn.Sequential(*ups, nn.Conv2d(c, 1, 3, 1, 1))
+
+    def encode(self, x):
+        mu, logvar = self.encoder(x).chunk(2, dim=1)  # (B, latent) each
+        return mu, logvar.clamp(-10, 10)
+
+    def decode(self, z):
+        h = self.fc(z).view(z.shape[0], -1, self.side, self.side)
+        return torch.sigmoid(self.up(h))  # (B, 1, S, S), paper = 1
+
+    def forward(self, x):
+        return self.decode(self.encode(x)[0])
+
+    def loss(self, x: torch.Tensor, lambda_w: float = 0.0) -> tuple[torch.Tensor, torch.Tensor]:
+        mu, logvar = self.encode(x)
+        z = mu + torch.randn_like(mu) * (0.5 * logvar).exp()
+        rec = ((self.decode(z) - x) ** 2).mean()
+        kl = -0.5 * (1 + logvar - mu ** 2 - logvar.exp()).sum(1).mean() / x[0].numel()
+        return rec + self.cfg.beta * kl, rec
+
+    @torch.no_grad()
+    def reconstruct(self, x: torch.Tensor) -> dict:
+        return {"pixels": self(x)[:, 0]}
+
+
+#: Checkpoint kinds and the classes that rebuild them.
+KINDS = {"recon": (ReconConfig, ReconModel), "vae": (VAEConfig, VAE)}
+
+
+def kind_of(model: nn.Module) -> str:
+    return next(k for k, (_, cls) in KINDS.items() if isinstance(model, cls))
+
+
+def save_checkpoint(path, model: nn.Module, extra: dict, half: bool = False) -> None:
     """Versioned checkpoint: plain dicts and tensors only (loads with weights_only=True)."""
     import os
 
     from . import __version__
 
     state = {k: (v.half() if half and v.is_floating_point() else v).cpu() for k, v in model.state_dict().items()}
-    blob = {"format_version": CHECKPOINT_FORMAT_VERSION, "glyph2vec_version": __version__, "kind": "recon",
+    blob = {"format_version": CHECKPOINT_FORMAT_VERSION, "glyph2vec_version": __version__, "kind": kind_of(model),
             "config": asdict(model.cfg), "state_dict": state, **extra}
     tmp = f"{path}.tmp"
     torch.save(blob, tmp)
@@ -162,27 +241,29 @@ class CheckpointError(Exception):
     pass
 
 
-def load_checkpoint(path, map_location="cpu") -> tuple[ReconModel, dict]:
+def load_checkpoint(path, map_location="cpu", kind: str = "recon") -> tuple[nn.Module, dict]:
+    """Load a checkpoint of the given kind with ``torch.load(weights_only=True)``."""
     try:
         blob = torch.load(path, map_location=map_location, weights_only=True)
     except FileNotFoundError:
         raise CheckpointError(f"{path}: no such checkpoint") from None
     except Exception as exc:  # noqa: BLE001 - torch raises many kinds for a bad file
         raise CheckpointError(f"{path}: not a loadable checkpoint ({type(exc).__name__})") from None
-    if not isinstance(blob, dict) or blob.get("kind") != "recon":
-        raise CheckpointError(f"{path}: not a glyph2vec reconstruction checkpoint")
+    if not isinstance(blob, dict) or blob.get("kind") != kind:
+        raise CheckpointError(f"{path}: not a glyph2vec {kind} checkpoint")
     if blob.get("format_version") != CHECKPOINT_FORMAT_VERSION:
         raise CheckpointError(f"{path}: checkpoint format {blob.get('format_version')}, "
                               f"expected {CHECKPOINT_FORMAT_VERSION}")
-    model = ReconModel(ReconConfig(**blob["config"]))
+    config_cls, model_cls = KINDS[kind]
+    model = model_cls(config_cls(**blob["config"]))
     model.load_state_dict({k: v.float() for k, v in blob["state_dict"].items()})
     model.eval()
     return model, blob
 
 
-def slim_checkpoint(src, dst) -> dict:
+def slim_checkpoint(src, dst, kind: str = "recon") -> dict:
     """Copy a training checkpoint for shipping: fp16 weights, configs, step and history; no optimiser."""
-    model, blob = load_checkpoint(src)
+    model, blob = load_checkpoint(src, kind=kind)
     keep = {k: blob[k] for k in ("train_config", "step", "best_ssim", "history") if k in blob}
     save_checkpoint(dst, model, keep, half=True)
     return keep

@@ -10,17 +10,15 @@ from __future__ import annotations
 import json
 import math
 import time
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, replace
 from pathlib import Path
 from typing import Callable
 
 import numpy as np
 import torch
 
-from . import implicit
 from .dataset import GlyphDataset
-from .models import ReconConfig, ReconModel, load_checkpoint, save_checkpoint
-from .raster import render_batch
+from .models import KINDS, load_checkpoint, save_checkpoint
 
 
 @dataclass
@@ -57,63 +55,69 @@ def ssim_batch(a: np.ndarray, b: np.ndarray) -> np.ndarray:
 
 
 @torch.no_grad()
-def evaluate_model(model: ReconModel, glyphs: torch.Tensor, device, batch: int = 256) -> dict:
-    """SSIM of the trained field and of the exact (exported) field against the input.
+def evaluate_model(model, glyphs: torch.Tensor, device, batch: int = 256) -> dict:
+    """SSIM and L1 (on [0, 1]) of each raster the model reconstructs, against the input.
 
-    glyphs: (N, 1, S, S) uint8. Returns mean SSIM and L1 (on [0, 1]) of both.
+    glyphs: (N, 1, S, S) uint8. For the reconstruction model the rasters are the
+    training field and the exact (exported) field; for the VAE, its pixels.
     """
+    was_training = model.training
     model.eval()
-    size = glyphs.shape[-1]
-    pts = implicit.pixel_centres(size, size, device=device)
-    trained, exact, target = [], [], []
+    outs, target = {}, []
     for i in range(0, glyphs.shape[0], batch):
         x = glyphs[i:i + batch].to(device).float() / 255.0
-        P = model(x)
-        trained.append(model.occupancy(P, pts).view(-1, size, size).cpu())
-        exact.append(render_batch(P, size).cpu())
+        for k, v in model.reconstruct(x).items():
+            outs.setdefault(k, []).append(v.cpu())
         target.append(x[:, 0].cpu())
-    t, tr, ex = (torch.cat(v).numpy() for v in (target, trained, exact))
-    model.train()
-    return {
-        "ssim_trained": float(ssim_batch(tr, t).mean()),
-        "ssim_exact": float(ssim_batch(ex, t).mean()),
-        "l1_trained": float(np.abs(tr - t).mean()),
-        "l1_exact": float(np.abs(ex - t).mean()),
-    }
+    t = torch.cat(target).numpy()
+    metrics = {}
+    for k, v in outs.items():
+        r = torch.cat(v).numpy()
+        metrics[f"ssim_{k}"] = float(ssim_batch(r, t).mean())
+        metrics[f"l1_{k}"] = float(np.abs(r - t).mean())
+    model.train(was_training)
+    return metrics
 
 
-def train(model_cfg: ReconConfig, cfg: TrainConfig, train_ds: GlyphDataset, val_ds: GlyphDataset, out: Path,
-          resume: bool = False, device: str = "auto", log: Callable[[str], None] = print) -> dict:
+def train(model_cfg, cfg: TrainConfig, train_ds: GlyphDataset, val_ds: GlyphDataset, out: Path,
+          resume: bool = False, device: str = "auto", log: Callable[[str], None] = print,
+          steps: int | None = None, threads: int | None = None) -> dict:
+    """Train a model of ``model_cfg`` (ReconConfig or VAEConfig); return the last validation metrics.
+
+    With ``resume`` the configs stored in ``out/last.pt`` win, except ``steps`` when given
+    (the cosine schedule then follows the new length) and ``threads``.
+    """
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     dev = pick_device(device)
-    if cfg.threads:
-        torch.set_num_threads(cfg.threads)
-    start, best, history = 0, -1.0, []
+    kind = next(k for k, (c, _) in KINDS.items() if isinstance(model_cfg, c))
+    start, best, history, blob = 0, -1.0, [], None
     if resume and (out / "last.pt").exists():
-        model, blob = load_checkpoint(out / "last.pt", map_location="cpu")
+        model, blob = load_checkpoint(out / "last.pt", map_location="cpu", kind=kind)
         cfg = TrainConfig(**blob["train_config"])
         start, best, history = blob["step"], blob["best_ssim"], blob["history"]
-        model_cfg = model.cfg
     else:
         torch.manual_seed(cfg.seed)
-        model = ReconModel(model_cfg)
-        blob = None
+        model = KINDS[kind][1](model_cfg)
+    if steps is not None:
+        cfg = replace(cfg, steps=steps)
+    if threads is not None:
+        cfg = replace(cfg, threads=threads)
+    if cfg.threads:
+        torch.set_num_threads(cfg.threads)
     model.to(dev).train()
     opt = torch.optim.Adam(model.parameters(), lr=cfg.lr, betas=(0.9, 0.999))
     if blob is not None:
         opt.load_state_dict(blob["optimizer"])
         torch.set_rng_state(blob["rng"])
     glyphs = _glyph_tensor(train_ds)
-    gen = torch.Generator().manual_seed(cfg.seed)
     vg = _glyph_tensor(val_ds)
     val_idx = torch.randperm(vg.shape[0], generator=torch.Generator().manual_seed(1234))[:cfg.val_glyphs]
     val_glyphs = vg[val_idx]
-    pts = implicit.pixel_centres(train_ds.size, train_ds.size, device=dev)  # (S*S, 2)
-    gen.manual_seed(cfg.seed + start)
+    gen = torch.Generator().manual_seed(cfg.seed + start)
     t0, seen = time.time(), 0
     n_params = sum(p.numel() for p in model.parameters())
-    log(f"model: {n_params / 1e6:.2f}M parameters, device {dev}, steps {start}->{cfg.steps}")
+    log(f"{kind} model: {n_params / 1e6:.2f}M parameters, device {dev}, steps {start}->{cfg.steps}")
 
     def ckpt(path, step):
         save_checkpoint(path, model, {"train_config": asdict(cfg), "step": step, "best_ssim": best,
@@ -126,10 +130,7 @@ def train(model_cfg: ReconConfig, cfg: TrainConfig, train_ds: GlyphDataset, val_
             g["lr"] = lr
         idx = torch.randint(0, glyphs.shape[0], (cfg.batch,), generator=gen)
         x = glyphs[idx].to(dev).float() / 255.0  # (B, 1, S, S)
-        P = model(x)
-        pred = model.occupancy(P, pts)  # (B, S*S)
-        rec = ((pred - x.view(cfg.batch, -1)) ** 2).mean()
-        loss = rec + cfg.lambda_w * model.aux_loss()
+        loss, rec = model.loss(x, cfg.lambda_w)
         opt.zero_grad(set_to_none=True)
         loss.backward()
         opt.step()
@@ -137,8 +138,7 @@ def train(model_cfg: ReconConfig, cfg: TrainConfig, train_ds: GlyphDataset, val_
         done = step + 1
         if done % cfg.log_every == 0 or done == cfg.steps:
             el = time.time() - t0
-            rate = (done - start) / el
-            eta = (cfg.steps - done) / max(rate, 1e-9)
+            eta = (cfg.steps - done) * el / (done - start)
             log(f"step {done}/{cfg.steps} loss {loss.item():.5f} rec {rec.item():.5f} lr {lr:.2e} "
                 f"{seen / el:.0f} glyphs/s eta {eta / 60:.1f} min")
         if done % cfg.val_every == 0 or done == cfg.steps:
@@ -146,8 +146,8 @@ def train(model_cfg: ReconConfig, cfg: TrainConfig, train_ds: GlyphDataset, val_
             m.update(step=done, wall_s=round(time.time() - t0, 1))
             history.append(m)
             log("val " + json.dumps(m))
-            if m["ssim_exact"] > best:
-                best = m["ssim_exact"]
+            if m[model.selection_metric] > best:
+                best = m[model.selection_metric]
                 ckpt(out / "best.pt", done)
             ckpt(out / "last.pt", done)
     return history[-1] if history else {}

@@ -96,3 +96,29 @@ def test_collect_paths(box_font_factory, tmp_path):
     assert collect_font_paths([lst]) == [a, b]
     with pytest.raises(DatasetError, match="nope"):
         collect_font_paths([tmp_path / "nope"])
+
+
+def test_cli_build_and_show(box_font_factory, tmp_path):
+    from click.testing import CliRunner
+    from PIL import Image
+
+    from glyph2vec.cli import main
+
+    (tmp_path / "fonts").mkdir()
+    box_font_factory("fonts/a.ttf", chars="AB")
+    box_font_factory("fonts/b.ttf", chars="A")
+    (tmp_path / "fonts" / "c.otf").write_bytes(b"garbage")
+    out = tmp_path / "d.npz"
+    r = CliRunner().invoke(main, ["dataset", "build", str(tmp_path / "fonts"), "--chars", "AB", "--size", "32",
+                                  "--jobs", "1", "-o", str(out)])
+    assert r.exit_code == 0, r.output
+    assert "fonts read: 3, kept: 1" in r.output and "skipped (missing-char): 1" in r.output
+    assert "skipped (unreadable): 1" in r.output and "c.otf" in r.output
+    ds = load_dataset(out)
+    assert ds.images.shape == (1, 2, 32, 32)
+    r = CliRunner().invoke(main, ["dataset", "build", str(tmp_path / "fonts"), "-o", str(out)])
+    assert r.exit_code == 1 and "already exists" in r.output
+    r = CliRunner().invoke(main, ["dataset", "show", str(out), "-o", str(tmp_path / "g.png")])
+    assert r.exit_code == 0 and Image.open(tmp_path / "g.png").size == (66, 33)
+    r = CliRunner().invoke(main, ["dataset", "build", str(tmp_path / "nothing-here"), "-o", str(tmp_path / "x.npz")])
+    assert r.exit_code == 1 and "nothing-here" in r.output and not (tmp_path / "x.npz").exists()

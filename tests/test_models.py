@@ -60,7 +60,7 @@ def test_checkpoint_round_trip_and_resume(small_ds, tmp_path):
     train(ReconConfig(), TrainConfig(steps=6, batch=4, val_every=2, val_glyphs=6, log_every=2), small_ds, small_ds,
           out, resume=True, log=lambda s: None)
     model2, blob2 = load_checkpoint(out / "last.pt")
-    assert blob2["step"] == 4 + 0 or blob2["step"] == 4  # the stored train_config (steps=4) wins
+    assert blob2["step"] == 4  # the stored train_config (steps=4) wins: nothing left to do
     slim = tmp_path / "slim.pt"
     slim_checkpoint(out / "best.pt", slim)
     m3, b3 = load_checkpoint(slim)
@@ -139,3 +139,26 @@ def test_foreign_images_are_normalised(tmp_path):
     from glyph2vec.pipeline import InputError
     with pytest.raises(InputError, match="no ink"):
         load_glyph_image(tmp_path / "blank.png")
+
+
+def test_train_cli_vae_and_recon(small_ds, tmp_path):
+    from glyph2vec.dataset import save_dataset
+    from glyph2vec.models import VAE
+
+    save_dataset(small_ds, tmp_path / "d.npz")
+    for kind in ("vae", "recon"):
+        out = tmp_path / kind
+        args = ["-q", "train", kind, "--data", str(tmp_path / "d.npz"), "--val", str(tmp_path / "d.npz"), "--out",
+                str(out), "--steps", "3", "--batch", "4", "--width", "8", "--val-every", "3"]
+        r = CliRunner().invoke(main, args)
+        assert r.exit_code == 0, r.output
+        model, blob = load_checkpoint(out / "best.pt", kind=kind)
+        assert blob["step"] == 3
+        r = CliRunner().invoke(main, args)  # a second run into the same folder needs --resume
+        assert r.exit_code == 1 and "--resume" in r.output
+        r = CliRunner().invoke(main, args[:-6] + ["--steps", "5", "--resume", "--val-every", "3"])
+        assert r.exit_code == 0, r.output
+        assert load_checkpoint(out / "last.pt", kind=kind)[1]["step"] == 5
+    assert isinstance(load_checkpoint(tmp_path / "vae" / "best.pt", kind="vae")[0], VAE)
+    with pytest.raises(CheckpointError, match="not a glyph2vec recon checkpoint"):
+        load_checkpoint(tmp_path / "vae" / "best.pt")
