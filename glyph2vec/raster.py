@@ -11,6 +11,7 @@ strokes narrower than a pixel still show. Memory per step is bounded by
 
 from __future__ import annotations
 
+import math
 from pathlib import Path
 
 import numpy as np
@@ -25,6 +26,8 @@ DEFAULT_TILE_POINTS = 1 << 17
 FULL_SUPERSAMPLE_MAX = 256 * 256
 #: Sub-samples per pixel side at the boundary.
 DEFAULT_SUPERSAMPLE = 4
+#: Block side (pixels) for skipping regions far from the boundary in large renders.
+CELL = 8
 
 Window = tuple  # (x0, y0, x1, y1) in field units; row 0 at y0
 
@@ -79,7 +82,7 @@ def coverage(params, height: int, width: int | None = None, window: Window = (-1
             return (field_image(params, height, width, window, tile_points) <= 0).astype(np.float32)
         inside = field_image(params, height * s, width * s, window, tile_points) <= 0
         return inside.reshape(height, s, width, s).mean(axis=(1, 3), dtype=np.float32)
-    centre = torch.from_numpy(field_image(params, height, width, window, tile_points) <= 0)
+    centre = _inside_at_centres(p, height, width, window, tile_points)  # (H, W) bool
     cov = centre.to(torch.float32)
     # boundary: the 3x3 neighbourhood holds both signs
     c = cov[None, None]
@@ -98,6 +101,50 @@ def coverage(params, height: int, width: int | None = None, window: Window = (-1
             vals = _field_at(p, pts, tile_points).reshape(-1, s * s)
             cov[r, q] = (vals <= 0).to(torch.float32).mean(dim=1)
     return cov.numpy()
+
+
+def lipschitz_bound(params: torch.Tensor, window: Window) -> float:
+    """An upper bound of |grad SDF| over ``window`` for params (1, v, p, 6).
+
+    For d = a x^2 + b xy + c y^2 + d x + e y + f, |dd/dx| <= 2|a|X + |b|Y + |d| and
+    |dd/dy| <= |b|X + 2|c|Y + |e| with X, Y the largest |x|, |y| in the window;
+    max and min of L-Lipschitz functions are L-Lipschitz.
+    """
+    x0, y0, x1, y1 = window
+    X, Y = max(abs(x0), abs(x1)), max(abs(y0), abs(y1))
+    a, b, c, d, e = (params[..., k].abs() for k in range(5))
+    gx = 2 * a * X + b * Y + d
+    gy = b * X + 2 * c * Y + e
+    return float(torch.sqrt(gx * gx + gy * gy).max())
+
+
+def _inside_at_centres(p: torch.Tensor, height: int, width: int, window: Window, tile: int) -> torch.Tensor:
+    """Sign of the exact field at pixel centres, (H, W) bool, skipping blocks far from the boundary.
+
+    The image is cut into CELL x CELL blocks; a block whose centre value exceeds the
+    Lipschitz bound times its radius (grown by one pixel, so neighbours agree too)
+    has one sign throughout and is filled without evaluating its pixels.
+    """
+    x0, y0, x1, y1 = window
+    pw, ph = (x1 - x0) / width, (y1 - y0) / height
+    k = CELL
+    hc, wc = -(-height // k), -(-width // k)
+    cells = implicit.pixel_centres(hc, wc, (x0, y0, x0 + wc * k * pw, y0 + hc * k * ph))
+    fc = _field_at(p, cells, tile).reshape(hc, wc)
+    grown = (x0 - pw, y0 - ph, x0 + (wc * k + 1) * pw, y0 + (hc * k + 1) * ph)
+    radius = 0.5 * math.hypot((k + 2) * pw, (k + 2) * ph)
+    unsure = fc.abs() <= lipschitz_bound(p, grown) * radius  # (hc, wc)
+    inside = (fc <= 0).repeat_interleave(k, 0).repeat_interleave(k, 1)[:height, :width].clone()
+    cr, cc = torch.nonzero(unsure, as_tuple=True)
+    if cr.numel():
+        offs = torch.arange(k)
+        rows = (cr[:, None, None] * k + offs[None, :, None]).expand(-1, k, k).reshape(-1)
+        cols = (cc[:, None, None] * k + offs[None, None, :]).expand(-1, k, k).reshape(-1)
+        keep = (rows < height) & (cols < width)
+        rows, cols = rows[keep], cols[keep]
+        pts = torch.stack([x0 + (cols + 0.5) * pw, y0 + (rows + 0.5) * ph], -1).to(torch.float32)
+        inside[rows, cols] = _field_at(p, pts, tile) <= 0
+    return inside
 
 
 def render(params, height: int, width: int | None = None, window: Window = (-1.0, -1.0, 1.0, 1.0),

@@ -59,3 +59,14 @@ def test_png(tmp_path, disc_params):
     raster.save_png(raster.render(disc_params, 32), tmp_path / "a.png")
     im = Image.open(tmp_path / "a.png")
     assert im.size == (32, 32) and im.mode == "L" and im.getpixel((16, 16)) == 0 and im.getpixel((0, 0)) == 255
+
+
+@pytest.mark.parametrize("seed", [0, 1, 2])
+def test_block_skipping_agrees_with_every_pixel(seed):
+    import torch
+    g = torch.Generator().manual_seed(seed)
+    P = torch.randn(16, 6, 6, generator=g) * 0.5
+    fast = raster._inside_at_centres(P[None], 301, 517, (-1.0, -0.5, 1.0, 1.0), 5000).numpy()
+    brute = raster.field_image(P, 301, 517, (-1.0, -0.5, 1.0, 1.0)) <= 0
+    assert fast.any() and (~fast).any()
+    np.testing.assert_array_equal(fast, brute)
