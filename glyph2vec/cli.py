@@ -342,8 +342,10 @@ def vectorize(obj, inputs, output, font, checkpoint, refine, jobs, force):
         if font.suffix.lower() not in (".ttf", ".otf", ".woff2"):
             fail(f"{font}: unknown font type {font.suffix!r} (use .ttf, .otf or .woff2)")
     curves_path = output / "curves.json"
-    if curves_path.exists() and not force:
-        fail(f"{curves_path}: already exists (use --force to overwrite)")
+    if not force:
+        for target in [curves_path] + [output / f"{p.stem}.svg" for p in paths]:
+            if target.exists():
+                fail(f"{target}: already exists (use --force to overwrite)")
     model = _load_model(checkpoint)
     output.mkdir(parents=True, exist_ok=True)
     failed, glyphs, outlines_by_char = 0, {}, {}

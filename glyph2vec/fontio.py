@@ -335,8 +335,9 @@ def build_font(outlines: dict[str, GlyphOutline], fmt: str, family: str = "Glyph
     fb.setupNameTable({"familyName": family, "styleName": style, "uniqueFontIdentifier": f"{version};{ps_name}",
                        "fullName": f"{family} {style}", "psName": ps_name, "version": f"Version {version}"})
     fb.setupOS2(sTypoAscender=c.ascender_units, sTypoDescender=c.descender_units, sTypoLineGap=0,
-                usWinAscent=int(round(y_max)), usWinDescent=int(round(-y_min)), sxHeight=c.x_height_units,
-                sCapHeight=c.cap_height_units, achVendID="G2V ", fsType=0,
+                usWinAscent=int(round(y_max)), usWinDescent=int(round(-y_min)),
+                sxHeight=_measured_height(outlines, "x", c.x_height_units),
+                sCapHeight=_measured_height(outlines, "H", c.cap_height_units), achVendID="G2V ", fsType=0,
                 fsSelection=_fs_selection(style), usWeightClass=700 if "bold" in style.lower() else 400, version=4)
     fb.setupPost()
     if timestamp is not None:
@@ -345,6 +346,12 @@ def build_font(outlines: dict[str, GlyphOutline], fmt: str, family: str = "Glyph
     if fmt == "woff2":
         fb.font.flavor = "woff2"
     return fb.font
+
+
+def _measured_height(outlines: dict, char: str, default: int) -> int:
+    """Top of ``char``'s ink when the font has it (OS/2 capHeight from H, xHeight from x), else ``default``."""
+    o = outlines.get(char)
+    return int(round(o.bounds[3])) if o is not None and o.bounds else default
 
 
 def _fs_selection(style: str) -> int:

@@ -115,7 +115,10 @@ def train(model_cfg, cfg: TrainConfig, train_ds: GlyphDataset, val_ds: GlyphData
     val_idx = torch.randperm(vg.shape[0], generator=torch.Generator().manual_seed(1234))[:cfg.val_glyphs]
     val_glyphs = vg[val_idx]
     gen = torch.Generator().manual_seed(cfg.seed + start)
-    t0, seen = time.time(), 0
+    t0, c0, seen = time.time(), time.process_time(), 0
+    # wall and CPU seconds accumulate over resumed segments
+    wall0 = history[-1].get("wall_total_s", history[-1]["wall_s"]) if history else 0.0
+    cpu0 = history[-1].get("cpu_total_s", 0.0) if history else 0.0
     n_params = sum(p.numel() for p in model.parameters())
     log(f"{kind} model: {n_params / 1e6:.2f}M parameters, device {dev}, steps {start}->{cfg.steps}")
 
@@ -143,7 +146,9 @@ def train(model_cfg, cfg: TrainConfig, train_ds: GlyphDataset, val_ds: GlyphData
                 f"{seen / el:.0f} glyphs/s eta {eta / 60:.1f} min")
         if done % cfg.val_every == 0 or done == cfg.steps:
             m = evaluate_model(model, val_glyphs, dev)
-            m.update(step=done, wall_s=round(time.time() - t0, 1))
+            m.update(step=done, wall_s=round(time.time() - t0, 1),
+                     wall_total_s=round(wall0 + time.time() - t0, 1),
+                     cpu_total_s=round(cpu0 + time.process_time() - c0, 1))
             history.append(m)
             log("val " + json.dumps(m))
             if m[model.selection_metric] > best:

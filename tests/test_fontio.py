@@ -29,7 +29,8 @@ def test_fonts_are_valid_and_reopen(outlines, tmp_path, fmt):
     assert names[1] == "Test Family" and names[2] == "Bold" and names[4] == "Test Family Bold"
     assert names[6] == "TestFamily-Bold" and names[5].startswith("Version 1.000")
     os2 = f["OS/2"]
-    assert os2.sCapHeight == 700 and os2.sxHeight == 500 and os2.usWeightClass == 700
+    # capHeight measured from the H (a box up to the cap line), xHeight from the convention (no x)
+    assert abs(os2.sCapHeight - 700) <= 1 and os2.sxHeight == 500 and os2.usWeightClass == 700
     assert os2.usWinDescent >= 250  # the J descends below the descender line
     assert f["hhea"].ascent == 800 and f["hhea"].descent == -250
     cmap = f.getBestCmap()
