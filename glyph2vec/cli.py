@@ -289,7 +289,6 @@ def train_vae(obj, beta, **kw):
 def _params_for(model, image, refine_steps):
     from .pipeline import encode, refine
 
-    import numpy as np
 
     P = encode(model, image[None])
     return refine(model, P, image[None], refine_steps)[0]

@@ -18,7 +18,6 @@ It is what the models emit and what the back end (render, export) consumes::
 from __future__ import annotations
 
 import json
-import math
 import os
 from dataclasses import asdict, dataclass, field
 from pathlib import Path

@@ -21,7 +21,7 @@ from typing import Callable, Iterable, Sequence
 
 import numpy as np
 
-from .convention import CONVENTION_VERSION, DEFAULT
+from .convention import CONVENTION_VERSION
 from .fontio import FONT_SUFFIXES, FontReadError, open_fonts, render_font
 
 DATASET_FORMAT_VERSION = 1

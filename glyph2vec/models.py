@@ -9,7 +9,7 @@ Shapes: images (B, 1, 64, 64) with paper = 1, ink = 0; params (B, v, p, 6).
 from __future__ import annotations
 
 import math
-from dataclasses import asdict, dataclass, field
+from dataclasses import asdict, dataclass
 
 import torch
 import torch.nn as nn

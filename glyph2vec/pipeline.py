@@ -6,7 +6,6 @@ Nothing here prints; the CLI reports. Functions take and return value types.
 from __future__ import annotations
 
 import re
-from dataclasses import dataclass
 from importlib import resources
 from pathlib import Path
 

@@ -2,7 +2,6 @@ import numpy as np
 import pytest
 
 from glyph2vec import raster
-from glyph2vec.convention import DEFAULT
 from glyph2vec.curves import Curves
 from glyph2vec.dataset import (DatasetError, build_dataset, collect_font_paths, contact_sheet, load_dataset,
                                save_dataset)

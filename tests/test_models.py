@@ -9,9 +9,8 @@ from PIL import Image
 from glyph2vec import implicit
 from glyph2vec.cli import main
 from glyph2vec.curves import Curves
-from glyph2vec.dataset import GlyphDataset, build_dataset
-from glyph2vec.models import (CheckpointError, ReconConfig, ReconModel, load_checkpoint, save_checkpoint,
-                              slim_checkpoint)
+from glyph2vec.dataset import build_dataset
+from glyph2vec.models import (CheckpointError, ReconConfig, ReconModel, load_checkpoint, slim_checkpoint)
 from glyph2vec.pipeline import default_checkpoint, export, load_glyph_image, refine
 from glyph2vec.train import TrainConfig, train
 
@@ -70,6 +69,7 @@ def test_checkpoint_round_trip_and_resume(small_ds, tmp_path):
         np.testing.assert_allclose(m3(x), model(x), atol=0.05)
 
 
+@pytest.mark.filterwarnings("ignore:Detected pickle protocol")
 def test_checkpoint_rejects_code_and_junk(tmp_path):
     class Evil:
         def __reduce__(self):
