@@ -121,3 +121,15 @@ def test_cli_build_and_show(box_font_factory, tmp_path):
     assert r.exit_code == 0 and Image.open(tmp_path / "g.png").size == (66, 33)
     r = CliRunner().invoke(main, ["dataset", "build", str(tmp_path / "nothing-here"), "-o", str(tmp_path / "x.npz")])
     assert r.exit_code == 1 and "nothing-here" in r.output and not (tmp_path / "x.npz").exists()
+
+
+def test_collections_give_one_font_per_face(box_font_factory, tmp_path):
+    from fontTools.ttLib import TTCollection, TTFont
+
+    a, _ = box_font_factory("a.ttf", chars="AB")
+    b, _ = box_font_factory("b.ttf", chars="AB", widths={"A": 500})
+    coll = TTCollection()
+    coll.fonts = [TTFont(str(a)), TTFont(str(b))]
+    coll.save(str(tmp_path / "c.ttc"))
+    ds, rep = build_dataset([tmp_path / "c.ttc"], "AB", 32, jobs=1)
+    assert rep.kept == 2 and ds.paths == (f"{tmp_path / 'c.ttc'}#0", f"{tmp_path / 'c.ttc'}#1")
