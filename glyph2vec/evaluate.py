@@ -60,15 +60,19 @@ def potrace_coverage(gray: np.ndarray, out_size: int, upsample: int = 1) -> np.n
         im = Image.fromarray(np.round(gray * 255).astype(np.uint8))
         im = im.resize((gray.shape[1] * upsample, gray.shape[0] * upsample), Image.BICUBIC)
         src = np.asarray(im, dtype=np.float32) / 255.0
+    def xy(p):
+        return (p.x, p.y)
+
     rec = RecordingPen()
-    for curve in potrace.Bitmap(src).trace():
-        rec.moveTo(tuple(curve.start_point))
+    # potracer thresholds uint8 data at 127 (brighter = paper)
+    for curve in potrace.Bitmap(np.round(src * 255).astype(np.uint8)).trace():
+        rec.moveTo(xy(curve.start_point))
         for seg in curve.segments:
             if seg.is_corner:
-                rec.lineTo(tuple(seg.c))
-                rec.lineTo(tuple(seg.end_point))
+                rec.lineTo(xy(seg.c))
+                rec.lineTo(xy(seg.end_point))
             else:
-                rec.curveTo(tuple(seg.c1), tuple(seg.c2), tuple(seg.end_point))
+                rec.curveTo(xy(seg.c1), xy(seg.c2), xy(seg.end_point))
         rec.closePath()
     k = out_size / src.shape[0]
     # potrace points are (column, row) in source pixels, y down; FreeType bitmaps are y up

@@ -9,7 +9,7 @@ from PIL import Image
 from glyph2vec import implicit
 from glyph2vec.cli import main
 from glyph2vec.curves import Curves
-from glyph2vec.dataset import build_dataset
+from glyph2vec.dataset import GlyphDataset, build_dataset
 from glyph2vec.models import (CheckpointError, ReconConfig, ReconModel, load_checkpoint, slim_checkpoint)
 from glyph2vec.pipeline import default_checkpoint, export, load_glyph_image, refine
 from glyph2vec.train import TrainConfig, train
@@ -162,3 +162,38 @@ def test_train_cli_vae_and_recon(small_ds, tmp_path):
     assert isinstance(load_checkpoint(tmp_path / "vae" / "best.pt", kind="vae")[0], VAE)
     with pytest.raises(CheckpointError, match="not a glyph2vec recon checkpoint"):
         load_checkpoint(tmp_path / "vae" / "best.pt")
+
+
+def test_evaluation_reports_consistent_scores(shapes, tmp_path):
+    from glyph2vec.evaluate import evaluate_reconstruction, evaluate_vae, explain_sheet
+    from glyph2vec.models import VAE, VAEConfig
+
+    export(Curves(shapes), tmp_path / "s.ttf")
+    ds, _ = build_dataset([tmp_path / "s.ttf"], "ODHBLJ", 64, jobs=1)
+    hi, _ = build_dataset([tmp_path / "s.ttf"], "ODHBLJ", 128, jobs=1)
+    model, _ = load_checkpoint(default_checkpoint())
+    m = evaluate_reconstruction(model, ds, hi, 6, refine_steps=5)
+    for key in ("model_trained", "model_exact", "vector", "refined_exact", "refined_vector"):
+        assert 0.0 < m[key]["ssim"] <= 1.0 and m[key]["l1_255"] == pytest.approx(255 * m[key]["l1"])
+    # the exported vectors are the exact field's shape: their scores agree closely
+    assert abs(m["vector"]["ssim"] - m["model_exact"]["ssim"]) < 0.03
+    assert 0.5 < m["iou_vector"] <= 1.0 and m["glyphs"] == 6
+    with pytest.raises(ValueError, match="same fonts"):
+        evaluate_reconstruction(model, ds, GlyphDataset(hi.images[:, :2], hi.paths, "OD", 128), 6)
+    v = evaluate_vae(VAE(VAEConfig(width=8)).eval(), ds, 6)
+    assert 0 <= v["l1"] <= 1
+    with torch.no_grad():
+        P = model(torch.from_numpy(ds.floats()[0, :1])[:, None])[0]
+    sheet = explain_sheet(ds.floats()[0, 0], P, 32)
+    assert sheet.shape == (2 * 32 + 2, 9 * 34)
+
+
+def test_potrace_baseline_traces_the_glyph():
+    pytest.importorskip("potrace")
+    from glyph2vec.evaluate import potrace_coverage
+
+    img = load_glyph_image("examples/abeezee/O.png")
+    for up in (1, 4):
+        cov = potrace_coverage(img, 256, up) >= 0.5
+        truth = np.asarray(Image.fromarray(np.uint8(img * 255)).resize((256, 256), Image.BICUBIC)) < 128
+        assert (cov & truth).sum() / (cov | truth).sum() > 0.85
