@@ -121,11 +121,13 @@ def render(obj, curves_file, size, char, output, force):
 @output_any
 @click.option("--family", default="Glyph2vec", show_default=True, help="Font family name.")
 @click.option("--style", default="Regular", show_default=True, help="Font style name.")
+@click.option("--now", "stamp_now", is_flag=True,
+              help="Stamp head.created/modified with the current time (default: a fixed date, reproducible bytes).")
 @force
 @click.pass_obj
-def export(obj, curves_file, output, family, style, force):
+def export(obj, curves_file, output, family, style, stamp_now, force):
     """Export a curves file as a font (.ttf .otf .woff2) or SVGs into a directory."""
-    from .fontio import FontWriteError
+    from .fontio import FIXED_TIMESTAMP, FontWriteError
     from .pipeline import InputError, export as run_export
 
     curves = _load_curves(curves_file)
@@ -136,7 +138,7 @@ def export(obj, curves_file, output, family, style, force):
     elif output.exists() and any(output.iterdir()) and not force:
         fail(f"{output}: directory is not empty (use --force to overwrite)")
     try:
-        written = run_export(curves, output, family=family, style=style)
+        written = run_export(curves, output, family=family, style=style, timestamp=None if stamp_now else FIXED_TIMESTAMP)
     except (InputError, FontWriteError) as exc:
         fail(str(exc))
     obj.info(f"wrote {len(written)} file(s) to {output}")

@@ -246,7 +246,7 @@ def svg_document(outline: GlyphOutline, convention: Convention = DEFAULT) -> str
 # --------------------------------------------------------------------------- fonts
 
 #: head.created / head.modified of reproducible fonts (seconds since 1904-01-01: 2024-01-01).
-FIXED_TIMESTAMP = 3786825600
+FIXED_TIMESTAMP = 3786912000
 FONT_FORMATS = ("ttf", "otf", "woff2")
 
 

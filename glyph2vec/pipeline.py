@@ -15,7 +15,7 @@ import torch
 from . import implicit
 from .convention import DEFAULT, Convention
 from .curves import Curves
-from .fontio import GlyphOutline, OutlineSettings, glyph_outline, svg_document, write_font
+from .fontio import FIXED_TIMESTAMP, GlyphOutline, OutlineSettings, glyph_outline, svg_document, write_font
 
 IMAGE_SUFFIXES = (".png", ".jpg", ".jpeg", ".bmp", ".gif", ".tif", ".tiff", ".webp")
 #: Pixel value below which a pixel counts as ink when finding the ink box of a foreign image.
@@ -39,13 +39,13 @@ def outlines(curves: Curves, settings: OutlineSettings = OutlineSettings()) -> d
 
 
 def export(curves: Curves, output: Path, family: str = "Glyph2vec", style: str = "Regular",
-           settings: OutlineSettings = OutlineSettings()) -> list[Path]:
+           settings: OutlineSettings = OutlineSettings(), timestamp: int | None = FIXED_TIMESTAMP) -> list[Path]:
     """Write a font (by suffix: .ttf .otf .woff2) or, for a directory, one SVG per glyph."""
     output = Path(output)
     outs = outlines(curves, settings)
     suffix = output.suffix.lower()
     if suffix in (".ttf", ".otf", ".woff2"):
-        write_font(outs, output, suffix[1:], family=family, style=style)
+        write_font(outs, output, suffix[1:], family=family, style=style, timestamp=timestamp)
         return [output]
     if suffix:
         raise InputError(f"{output}: unknown output type {suffix!r} (use .ttf, .otf, .woff2 or a directory)")

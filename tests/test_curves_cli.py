@@ -71,6 +71,11 @@ def test_export_formats_and_force(curves_file, tmp_path):
     assert (tmp_path / "f.ttf").read_bytes() == before
     r = run("export", curves_file, "-o", tmp_path / "f.ttf", "--force", "--style", "Bold")
     assert r.exit_code == 0
+    from fontTools.ttLib import TTFont
+    from glyph2vec.fontio import FIXED_TIMESTAMP
+    assert TTFont(str(tmp_path / "f.ttf"))["head"].modified == FIXED_TIMESTAMP
+    r = run("export", curves_file, "-o", tmp_path / "f.ttf", "--force", "--now")
+    assert r.exit_code == 0 and TTFont(str(tmp_path / "f.ttf"))["head"].modified > FIXED_TIMESTAMP
     r = run("export", curves_file, "-o", tmp_path / "svgs")
     assert r.exit_code == 0 and sorted(p.name for p in (tmp_path / "svgs").iterdir()) == ["H.svg", "O.svg"]
 
