@@ -24,7 +24,7 @@ from . import implicit
 from .dataset import GlyphDataset
 from .fontio import glyph_outline, outline_coverage, recording_coverage
 from .pipeline import refine as refine_params
-from .raster import render, render_batch
+from .raster import render
 from .train import ssim_batch
 
 #: Seed of the glyph sample, so every method is scored on the same glyphs.
@@ -94,7 +94,7 @@ def evaluate_reconstruction(model, ds: GlyphDataset, hires: GlyphDataset | None 
         trained = torch.cat([model.occupancy(P[i:i + 128], pts) for i in range(0, len(P), 128)])
     encode_s = (time.time() - t0) / len(x)
     trained = trained.view(-1, ds.size, ds.size).numpy()
-    exact = render_batch(P, ds.size).numpy()
+    exact = implicit.exact_raster(P, ds.size).numpy()
     out = {"glyphs": int(len(idx)), "fonts": len(ds), "model_trained": _scores(trained, target),
            "model_exact": _scores(exact, target), "encode_s_per_glyph": encode_s}
     t0 = time.time()
@@ -109,7 +109,7 @@ def evaluate_reconstruction(model, ds: GlyphDataset, hires: GlyphDataset | None 
                         for i in range(0, len(P), 64)])
         out["refine_steps"] = refine_steps
         out["refine_s_per_glyph"] = (time.time() - t0) / len(P)
-        out["refined_exact"] = _scores(render_batch(Pr, ds.size).numpy(), target)
+        out["refined_exact"] = _scores(implicit.exact_raster(Pr, ds.size).numpy(), target)
         out["refined_vector"] = _scores(
             np.stack([1.0 - outline_coverage(glyph_outline(Pr[i].numpy()), ds.size) for i in range(len(Pr))]),
             target)

@@ -119,3 +119,20 @@ def pixel_centres(height: int, width: int, window=(-1.0, -1.0, 1.0, 1.0), *, dty
     ys = y0 + (torch.arange(height, dtype=dtype, device=device) + 0.5) * ((y1 - y0) / height)
     gy, gx = torch.meshgrid(ys, xs, indexing="ij")
     return torch.stack([gx.reshape(-1), gy.reshape(-1)], dim=-1)
+
+
+@torch.no_grad()
+def exact_raster(params: torch.Tensor, size: int, supersample: int = 4, chunk: int = 32) -> torch.Tensor:
+    """Small batched renders of the exact field, e.g. at the model's 64 x 64.
+
+    Supersampled ``supersample x supersample`` per pixel; ``chunk`` glyphs at a time.
+    params: (B, v, p, 6) -> (B, size, size) in [0, 1], 0 = ink, 1 = paper.
+    For large single images use :mod:`glyph2vec.raster`, which bounds memory.
+    """
+    s = supersample
+    pts = pixel_centres(size * s, size * s, device=params.device)  # (size^2 s^2, 2)
+    out = []
+    for i in range(0, params.shape[0], chunk):
+        inside = exact_field(params[i:i + chunk].float(), pts) <= 0  # (b, N)
+        out.append(1.0 - inside.float().reshape(-1, size, s, size, s).mean(dim=(2, 4)))
+    return torch.cat(out)

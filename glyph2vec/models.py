@@ -154,12 +154,10 @@ class ReconModel(nn.Module):
     @torch.no_grad()
     def reconstruct(self, x: torch.Tensor) -> dict:
         """x (B, 1, S, S) -> rasters (B, S, S): the training field and the exact (exported) field."""
-        from .raster import render_batch
-
         size = x.shape[-1]
         P = self(x)
         pts = implicit.pixel_centres(size, size, device=x.device)
-        return {"trained": self.occupancy(P, pts).view(-1, size, size), "exact": render_batch(P, size)}
+        return {"trained": self.occupancy(P, pts).view(-1, size, size), "exact": implicit.exact_raster(P, size)}
 
 
 @dataclass

@@ -161,20 +161,3 @@ def save_png(image: np.ndarray, path: Path) -> None:
     from PIL import Image
 
     Image.fromarray(to_uint8(image), mode="L").save(path)
-
-
-@torch.no_grad()
-def render_batch(params: torch.Tensor, size: int, supersample: int = DEFAULT_SUPERSAMPLE) -> torch.Tensor:
-    """Small batched renders for evaluation: params (B, v, p, 6) -> (B, size, size) in [0, 1].
-
-    Full supersampling; meant for model-sized images (e.g. 64 x 64).
-    """
-    s = supersample
-    pts = implicit.pixel_centres(size * s, size * s, device=params.device)
-    out = []
-    per = max(1, DEFAULT_TILE_POINTS // pts.shape[0] * 8)
-    for i in range(0, params.shape[0], per):
-        inside = implicit.exact_field(params[i:i + per].float(), pts) <= 0  # (b, N)
-        img = inside.float().reshape(-1, size, s, size, s).mean(dim=(2, 4))
-        out.append(1.0 - img)
-    return torch.cat(out)

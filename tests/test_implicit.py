@@ -98,3 +98,11 @@ def test_field_is_differentiable():
     P = torch.randn(1, 16, 6, 6, requires_grad=True)
     implicit.exact_field(P, torch.rand(30, 2)).sum().backward()
     assert P.grad is not None and P.grad.abs().sum() > 0
+
+
+def test_exact_raster_matches_the_bounded_renderer():
+    from glyph2vec import raster
+    P = torch.from_numpy(np.stack([glyph([disc(0.1, -0.2, 0.5)]), glyph([box(-0.5, -0.5, 0.3, 0.5)])]))
+    batch = implicit.exact_raster(P, 64)
+    for i in range(2):
+        np.testing.assert_allclose(batch[i].numpy(), raster.render(P[i].numpy(), 64), atol=1e-6)
