@@ -119,13 +119,19 @@ model_card_inputs: dict = {}
 
 
 def bench_model(lines: list[str], data: Path, hires: Path, glyphs: int, refine_steps: list[int],
-                vae: Path | None = None) -> None:
+                vaes: list[Path], corpus: Path) -> None:
     from .dataset import load_dataset
     from .evaluate import evaluate_reconstruction
     from .models import load_checkpoint
     from .pipeline import default_checkpoint
 
     lines += ["## Reconstruction model on `val`", ""]
+    for path, size in ((data, 64), (hires, 256)):
+        if not path.exists() and (corpus / "val").is_dir():  # build what is missing from the corpus
+            from .dataset import build_dataset, collect_font_paths, save_dataset
+
+            path.parent.mkdir(parents=True, exist_ok=True)
+            save_dataset(build_dataset(collect_font_paths([corpus / "val"]), size=size)[0], path)
     if not data.exists():
         lines += [f"Skipped: {data} not found (build it with `glyph2vec dataset build ../shared/fonts/val "
                   f"-o {data}`).", ""]
@@ -162,15 +168,21 @@ def bench_model(lines: list[str], data: Path, hires: Path, glyphs: int, refine_s
                       f"| potrace after 4× bicubic upsampling | {m['iou_potrace_bicubic4x']:.4f} | "
                       f"{m['potrace_bicubic4x_s_per_glyph']:.2f} |"]
         lines.append("")
-    if vae is not None and vae.exists():
+    for vae in vaes:
+        if not vae.exists():
+            lines += [f"VAE baseline `{vae}`: not found, skipped.", ""]
+            continue
         from .evaluate import evaluate_vae
 
         v, vblob = load_checkpoint(vae, kind="vae")
         r = evaluate_vae(v, ds, glyphs)
-        cpu_h = vblob["history"][-1].get("cpu_total_s", 0) / 3600 if vblob.get("history") else 0
-        lines += [f"VAE baseline (`{vae}`, step {vblob.get('step')}, {cpu_h:.2f} CPU-hours; "
-                  f"`glyph2vec evaluate recon --data {data} --vae {vae}`), same glyphs: SSIM {r['ssim']:.4f}, "
-                  f"L1 {r['l1']:.4f} ({r['l1_255']:.2f} on 0–255).", ""]
+        h = vblob["history"][-1] if vblob.get("history") else {}
+        wall = h.get("wall_total_s", h.get("wall_s", 0))
+        cost = f"{wall / 60:.0f} min wall" + (f", {h['cpu_total_s'] / 3600:.2f} CPU-hours" if "cpu_total_s" in h else "")
+        lines += [f"VAE baseline `{vae}` (β = {vblob['config']['beta']}, step {vblob.get('step')}, "
+                  f"{cost}, 1 thread; `glyph2vec evaluate recon --data {data} "
+                  f"--vae {vae}`), same glyphs: SSIM {r['ssim']:.4f}, L1 {r['l1']:.4f} ({r['l1_255']:.2f} on 0–255).",
+                  ""]
     if refine_steps:
         n = min(glyphs, 104)
         lines += [f"Test-time refinement (`--refine N`), {n} glyphs, batched 64 at a time:", "",
@@ -222,7 +234,8 @@ def main(argv=None) -> None:
     ap.add_argument("--hires", type=Path, default=Path("data/val256.npz"))
     ap.add_argument("--glyphs", type=int, default=260)
     ap.add_argument("--refine", type=int, nargs="*", default=[20, 100])
-    ap.add_argument("--vae", type=Path, default=Path("runs/vae-w32/best.pt"))
+    ap.add_argument("--vae", type=Path, nargs="*",
+                    default=[Path("benchmarks/vae-beta1.pt"), Path("benchmarks/vae-beta0.001.pt")])
     ap.add_argument("--card", type=Path, default=Path("glyph2vec/weights/MODEL_CARD.md"))
     ap.add_argument("--skip", nargs="*", default=[], choices=["backend", "dataset", "model"])
     a = ap.parse_args(argv)
@@ -238,7 +251,7 @@ def main(argv=None) -> None:
     if "dataset" not in a.skip:
         bench_dataset(lines, a.corpus)
     if "model" not in a.skip:
-        bench_model(lines, a.data, a.hires, a.glyphs, a.refine, a.vae)
+        bench_model(lines, a.data, a.hires, a.glyphs, a.refine, a.vae, a.corpus)
         if "blob" in model_card_inputs:
             notes = Path("glyph2vec/weights/TRAINING_NOTES.md")
             write_model_card(a.card, model_card_inputs["blob"], model_card_inputs.get("metrics"),
