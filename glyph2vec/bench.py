@@ -185,14 +185,19 @@ def bench_model(lines: list[str], data: Path, hires: Path, glyphs: int, refine_s
                   ""]
     if refine_steps:
         n = min(glyphs, 104)
-        lines += [f"Test-time refinement (`--refine N`), {n} glyphs, batched 64 at a time:", "",
-                  "| N | exact-field SSIM | vector SSIM | s/glyph of refinement |", "|---|---|---|---|"]
-        base = evaluate_reconstruction(model, ds, None, n, 0)
-        lines.append(f"| 0 | {base['model_exact']['ssim']:.4f} | {base['vector']['ssim']:.4f} | 0 |")
+        iou_col = hi is not None
+        lines += [f"Test-time refinement (`--refine N`), {n} glyphs, batched 64 at a time"
+                  f" (`glyph2vec evaluate recon --data {data} --glyphs {n} --refine N`):", "",
+                  "| N | exact-field SSIM | vector SSIM |" + (f" vector IoU at {hi.size} |" if iou_col else "")
+                  + " s/glyph of refinement |", "|---|---|---|" + ("---|" if iou_col else "") + "---|"]
+        base = evaluate_reconstruction(model, ds, hi, n, 0)
+        lines.append(f"| 0 | {base['model_exact']['ssim']:.4f} | {base['vector']['ssim']:.4f} |"
+                     + (f" {base['iou_vector']:.4f} |" if iou_col else "") + " 0 |")
         for k in refine_steps:
-            r = evaluate_reconstruction(model, ds, None, n, k)
-            lines.append(f"| {k} | {r['refined_exact']['ssim']:.4f} | {r['refined_vector']['ssim']:.4f} | "
-                         f"{r['refine_s_per_glyph']:.3f} |")
+            r = evaluate_reconstruction(model, ds, hi, n, k)
+            lines.append(f"| {k} | {r['refined_exact']['ssim']:.4f} | {r['refined_vector']['ssim']:.4f} |"
+                         + (f" {r['iou_refined_vector']:.4f} |" if iou_col else "")
+                         + f" {r['refine_s_per_glyph']:.3f} |")
         lines.append("")
 
 

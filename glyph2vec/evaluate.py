@@ -110,15 +110,19 @@ def evaluate_reconstruction(model, ds: GlyphDataset, hires: GlyphDataset | None 
         out["refine_steps"] = refine_steps
         out["refine_s_per_glyph"] = (time.time() - t0) / len(P)
         out["refined_exact"] = _scores(implicit.exact_raster(Pr, ds.size).numpy(), target)
-        out["refined_vector"] = _scores(
-            np.stack([1.0 - outline_coverage(glyph_outline(Pr[i].numpy()), ds.size) for i in range(len(Pr))]),
-            target)
+        refined = [glyph_outline(Pr[i].numpy()) for i in range(len(Pr))]
+        out["refined_vector"] = _scores(np.stack([1.0 - outline_coverage(o, ds.size) for o in refined]), target)
     if hires is not None:
         size = hires.size
         truth = hires.images.reshape(-1, size, size)[idx] < 128
+
+        def mean_iou(outs):
+            return float(np.mean([_iou(outline_coverage(o, size) >= IOU_LEVEL, t) for o, t in zip(outs, truth)]))
+
         out["iou_size"] = size
-        out["iou_vector"] = float(np.mean([_iou(outline_coverage(o, size) >= IOU_LEVEL, t)
-                                           for o, t in zip(outlines, truth)]))
+        out["iou_vector"] = mean_iou(outlines)
+        if refine_steps:
+            out["iou_refined_vector"] = mean_iou(refined)
         if with_potrace:
             for name, up in (("potrace", 1), ("potrace_bicubic4x", 4)):
                 t0 = time.time()
