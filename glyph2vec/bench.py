@@ -160,13 +160,14 @@ def bench_model(lines: list[str], data: Path, hires: Path, glyphs: int, refine_s
               f"{m['vectorize_s_per_glyph']:.2f} s/glyph", ""]
     if hi is not None:
         lines += [f"IoU at {m['iou_size']}×{m['iou_size']} against the true outline rendered from the font:", "",
-                  "| method | IoU | s/glyph |", "|---|---|---|",
+                  "| method | IoU | ms/glyph |", "|---|---|---|",
                   f"| glyph2vec vectors (from the 64×64 glyph) | {m['iou_vector']:.4f} | "
-                  f"{m['vectorize_s_per_glyph']:.2f} |"]
+                  f"{m['vectorize_s_per_glyph'] * 1000:.0f} |"]
         if "iou_potrace" in m:
-            lines += [f"| potrace on the 64×64 glyph | {m['iou_potrace']:.4f} | {m['potrace_s_per_glyph']:.2f} |",
+            lines += [f"| potrace (potracer) on the 64×64 glyph | {m['iou_potrace']:.4f} | "
+                      f"{m['potrace_s_per_glyph'] * 1000:.0f} |",
                       f"| potrace after 4× bicubic upsampling | {m['iou_potrace_bicubic4x']:.4f} | "
-                      f"{m['potrace_bicubic4x_s_per_glyph']:.2f} |"]
+                      f"{m['potrace_bicubic4x_s_per_glyph'] * 1000:.0f} |"]
         lines.append("")
     for vae in vaes:
         if not vae.exists():
