@@ -239,7 +239,7 @@ def main(argv=None) -> None:
     ap.add_argument("--data", type=Path, default=Path("data/val.npz"))
     ap.add_argument("--hires", type=Path, default=Path("data/val256.npz"))
     ap.add_argument("--glyphs", type=int, default=260)
-    ap.add_argument("--refine", type=int, nargs="*", default=[20, 100])
+    ap.add_argument("--refine", type=int, nargs="*", default=[20, 100, 300])
     ap.add_argument("--vae", type=Path, nargs="*",
                     default=[Path("benchmarks/vae-beta1.pt"), Path("benchmarks/vae-beta0.001.pt")])
     ap.add_argument("--card", type=Path, default=Path("glyph2vec/weights/MODEL_CARD.md"))

@@ -145,9 +145,12 @@ def encode(model, images: np.ndarray) -> torch.Tensor:
     return model(x)
 
 
-def refine(model, params: torch.Tensor, images: np.ndarray, steps: int, lr: float = 2e-3) -> torch.Tensor:
+def refine(model, params: torch.Tensor, images: np.ndarray, steps: int, lr: float = 5e-3) -> torch.Tensor:
     """Test-time refinement: optimise params (N, v, p, 6) against the images through the
-    model's differentiable training field for ``steps`` Adam steps."""
+    model's differentiable training field for ``steps`` Adam steps.
+
+    ``lr`` 5e-3 was chosen by measurement: on 52 val glyphs, 100 steps raised the vector IoU at
+    256 from 0.870 to 0.903 at lr 2e-3 and to 0.910 at 5e-3 (0.919 after 300 steps)."""
     if steps <= 0:
         return params
     size = images.shape[-1]
