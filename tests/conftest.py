@@ -66,3 +66,15 @@ def box_font_factory(tmp_path):
 
 def iou(a: np.ndarray, b: np.ndarray) -> float:
     return float((a & b).sum() / max((a | b).sum(), 1))
+
+
+def assert_valid_font(path: Path) -> None:
+    """A font written by glyph2vec passes OTS and reopens in fontTools and Pillow."""
+    import ots
+    from fontTools.ttLib import TTFont
+    from PIL import ImageFont
+
+    r = ots.sanitize(str(path), str(path.with_name(path.name + ".ots")), capture_output=True)
+    assert r.returncode == 0, r.stderr
+    TTFont(str(path)).getBestCmap()
+    ImageFont.truetype(str(path), 40).getbbox("A")

@@ -9,6 +9,8 @@ from glyph2vec import __version__
 from glyph2vec.cli import main
 from glyph2vec.curves import Curves, CurvesError, load_curves, save_curves
 
+from conftest import assert_valid_font
+
 
 @pytest.fixture
 def curves_file(shapes, tmp_path):
@@ -65,6 +67,7 @@ def test_export_formats_and_force(curves_file, tmp_path):
     for name in ("f.ttf", "f.otf", "f.woff2"):
         r = run("-q", "export", curves_file, "-o", tmp_path / name, "--family", "My Font")
         assert r.exit_code == 0 and r.output == "", r.output
+        assert_valid_font(tmp_path / name)
     before = (tmp_path / "f.ttf").read_bytes()
     r = run("export", curves_file, "-o", tmp_path / "f.ttf")
     assert r.exit_code != 0 and "already exists" in r.output and "--force" in r.output

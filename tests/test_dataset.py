@@ -8,7 +8,7 @@ from glyph2vec.dataset import (DatasetError, build_dataset, collect_font_paths, 
 from glyph2vec.fontio import open_fonts, render_font
 from glyph2vec.pipeline import export
 
-from conftest import iou
+from conftest import assert_valid_font, iou
 
 
 def ink_box(img):
@@ -42,6 +42,7 @@ def test_too_wide_font_is_scaled_down_as_a_whole(box_font_factory):
 def test_written_font_renders_back_onto_its_field(shapes, tmp_path):
     curves = Curves({ch: shapes[ch] for ch in "HODBL"})
     export(curves, tmp_path / "g.ttf")
+    assert_valid_font(tmp_path / "g.ttf")
     g = render_font(open_fonts(tmp_path / "g.ttf")[0], "HODBL", 64)
     for i, ch in enumerate("HODBL"):
         P = shapes[ch]

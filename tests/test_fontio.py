@@ -10,6 +10,8 @@ from glyph2vec.curves import Curves
 from glyph2vec.fontio import FontWriteError, build_font, glyph_name, glyph_outline, svg_document, write_font
 from glyph2vec.pipeline import export
 
+from conftest import assert_valid_font
+
 FORMATS = ["ttf", "otf", "woff2"]
 
 
@@ -60,6 +62,7 @@ def test_reproducible_bytes(outlines, tmp_path, fmt):
     a, b = tmp_path / f"a.{fmt}", tmp_path / f"b.{fmt}"
     write_font(outlines, a)
     write_font(outlines, b)
+    assert_valid_font(a)
     assert hashlib.sha256(a.read_bytes()).digest() == hashlib.sha256(b.read_bytes()).digest()
     assert TTFont(str(a))["head"].created == TTFont(str(a))["head"].modified
 

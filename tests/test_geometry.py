@@ -15,7 +15,7 @@ from glyph2vec.curves import Curves
 from glyph2vec.fontio import font_coverage, glyph_outline
 from glyph2vec.pipeline import export
 
-from conftest import iou
+from conftest import assert_valid_font, iou
 
 RES = 512
 EM = DEFAULT.upm
@@ -28,6 +28,7 @@ def exported(shapes, tmp_path_factory):
     for fmt in ("ttf", "otf"):
         paths[fmt] = d / f"shapes.{fmt}"
         export(Curves(shapes), paths[fmt])
+        assert_valid_font(paths[fmt])
     return paths
 
 

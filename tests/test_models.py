@@ -14,6 +14,8 @@ from glyph2vec.models import (CheckpointError, ReconConfig, ReconModel, load_che
 from glyph2vec.pipeline import default_checkpoint, export, load_glyph_image, refine
 from glyph2vec.train import TrainConfig, train
 
+from conftest import assert_valid_font
+
 TINY = dict(width=8, blocks=(1, 1, 1, 1), latent=32, hidden=32)
 
 
@@ -21,6 +23,7 @@ TINY = dict(width=8, blocks=(1, 1, 1, 1), latent=32, hidden=32)
 def small_ds(shapes, tmp_path_factory):
     d = tmp_path_factory.mktemp("ds")
     export(Curves(shapes), d / "s.ttf")
+    assert_valid_font(d / "s.ttf")
     ds, _ = build_dataset([d / "s.ttf"], "ODHBLJ", 64, jobs=1)
     return ds
 
@@ -113,6 +116,7 @@ def test_shipped_checkpoint_loads_and_vectorizes(tmp_path):
     assert "broken.png" in r.output and "not a readable image" in r.output and "Traceback" not in r.output
     assert sorted(p.name for p in out.iterdir()) == ["O.svg", "U+0048.svg", "curves.json"]
     from fontTools.ttLib import TTFont
+    assert_valid_font(tmp_path / "f.ttf")
     cmap = TTFont(str(tmp_path / "f.ttf")).getBestCmap()
     assert ord("O") in cmap and ord("H") in cmap
     # the O is reconstructed with a hole: the centre is paper, the ring is ink
