@@ -251,7 +251,6 @@ def main(argv=None) -> None:
              f"Written by `make bench` (`python -m glyph2vec.bench`), glyph2vec {__version__}, "
              f"{time.strftime('%Y-%m-%d')}, on {platform.machine()} with {os.cpu_count()} cores, "
              f"torch {torch.__version__} ({torch.get_num_threads()} threads), no GPU.", ""]
-    extra = Path("BENCHMARKS.notes.md")
     if "backend" not in a.skip:
         bench_backend(lines)
     if "dataset" not in a.skip:
@@ -262,8 +261,6 @@ def main(argv=None) -> None:
             notes = Path("glyph2vec/weights/TRAINING_NOTES.md")
             write_model_card(a.card, model_card_inputs["blob"], model_card_inputs.get("metrics"),
                              notes.read_text(encoding="utf-8") if notes.exists() else "")
-    if extra.exists():
-        lines += [extra.read_text(encoding="utf-8").rstrip(), ""]
     a.out.write_text("\n".join(lines) + "\n", encoding="utf-8")
     print(f"wrote {a.out}")
 

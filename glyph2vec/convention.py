@@ -63,10 +63,10 @@ class Convention:
         return (s, 0.0, 0.0, -s, x_shift, s * self.baseline_y)
 
     def font_to_field(self, units_per_field: float, x_centre: float):
-        """Inverse of :meth:`field_to_font` with ``x_shift = -s * x_centre_field``.
+        """Inverse of :meth:`field_to_font`: font units -> field, ``X = x_centre`` landing on ``x = 0``.
 
-        Takes font units of a glyph whose ink box is centred on ``X = x_centre``
-        to the field, centred on ``x = 0``.
+        ``x_centre`` is the ink-box centre for dataset glyphs (so they are centred) and
+        the outline's ``x_shift`` when rendering a written glyph back onto its field.
         """
         k = 1.0 / units_per_field
         return (k, 0.0, 0.0, -k, -k * x_centre, self.baseline_y)

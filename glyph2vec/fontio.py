@@ -18,7 +18,7 @@ from fontTools.misc.transform import Transform
 from fontTools.pens.boundsPen import BoundsPen
 from fontTools.pens.recordingPen import DecomposingRecordingPen, RecordingPen
 from fontTools.pens.transformPen import TransformPen
-from fontTools.ttLib import TTCollection, TTFont, TTLibError
+from fontTools.ttLib import TTCollection, TTFont
 
 from .convention import DEFAULT, Convention
 
@@ -43,7 +43,7 @@ def open_fonts(path: Path) -> list[TTFont]:
         if path.suffix.lower() in (".ttc", ".otc"):
             return list(TTCollection(str(path), lazy=True).fonts)
         return [TTFont(str(path), lazy=True)]
-    except (TTLibError, OSError, ValueError, AssertionError, KeyError, Exception) as exc:  # noqa: BLE001
+    except Exception as exc:  # noqa: BLE001 - fontTools raises many kinds for a broken file
         raise FontReadError("unreadable", f"{type(exc).__name__}: {exc}") from None
 
 
@@ -410,8 +410,9 @@ def recording_coverage(recording, size: int, transform) -> np.ndarray:
 def outline_coverage(outline: GlyphOutline, size: int, convention: Convention = DEFAULT) -> np.ndarray:
     """An outline (font units) rendered back onto the field square at ``size``: (size, size), 1 = ink.
 
-    The inverse of the mapping :func:`glyph_outline` used, composed as the dataset does.
+    The inverse of the mapping :func:`glyph_outline` used (``Convention.font_to_field``),
+    composed with the bitmap mapping exactly as the dataset does.
     """
     s = convention.units_per_field
-    to_field = Transform(1 / s, 0, 0, -1 / s, -outline.x_shift / s, convention.baseline_y)
+    to_field = Transform(*convention.font_to_field(s, outline.x_shift))
     return recording_coverage(outline.recording, size, _field_to_pixels(size).transform(to_field))
