@@ -231,6 +231,8 @@ def _train_options(fn):
         click.option("--val-every", type=click.IntRange(min=1), default=1000, show_default=True),
         click.option("--device", default="auto", show_default=True, help="auto, cpu or cuda."),
         click.option("--resume", is_flag=True, help="Continue from OUT/last.pt with its stored configs."),
+        click.option("--threads", type=click.IntRange(min=0), default=0, show_default=True,
+                     help="Torch threads on CPU (0: torch's default)."),
     ]
     for opt in reversed(opts):
         fn = opt(fn)
@@ -238,7 +240,7 @@ def _train_options(fn):
 
 
 def _run_training(obj, model_cfg_fn, data, val, out, steps, batch, lr, lr_final, width, blocks, seed, val_every,
-                  device, resume):
+                  device, resume, threads, **extra):
     from .dataset import DatasetError, load_dataset
     from .models import CheckpointError
     from .train import TrainConfig, train as run_train
@@ -253,25 +255,40 @@ def _run_training(obj, model_cfg_fn, data, val, out, steps, batch, lr, lr_final,
         fail(f"--blocks {blocks!r}: expected comma-separated integers such as 1,1,1,1")
     if (out / "last.pt").exists() and not resume:
         fail(f"{out}: holds a run already (use --resume to continue it)")
-    tcfg = TrainConfig(steps=steps or 18000, batch=batch, lr=lr, lr_final=lr_final, seed=seed, val_every=val_every)
+    tcfg = TrainConfig(steps=steps or 18000, batch=batch, lr=lr, lr_final=lr_final, seed=seed, val_every=val_every,
+                       threads=threads, **extra)
     try:
         run_train(model_cfg_fn(width, blocks_t), tcfg, train_ds, val_ds, out, resume=resume, device=device,
-                  log=obj.info, steps=steps if resume else None)
+                  log=obj.info, steps=steps if resume else None, threads=threads or None)
     except CheckpointError as exc:
         fail(str(exc))
 
 
 @train.command("recon")
 @_train_options
-@click.option("--field", type=click.Choice(["exact", "relaxed"]), default="exact", show_default=True,
-              help="Training field: exact min/max through a sigmoid, or the paper's relaxed sum.")
+@click.option("--field", type=click.Choice(["exact", "distance", "relaxed"]), default="exact", show_default=True,
+              help="Training field: exact min/max through a sigmoid, the same as a distance in pixels, "
+                   "or the paper's relaxed sum.")
 @click.option("--lines-only", is_flag=True, help="Ablation: straight lines only.")
+@click.option("--init", "init", type=click.Path(exists=True, dir_okay=False, path_type=Path), default=None,
+              help="Start from this checkpoint's weights (fine-tuning; same --width and --blocks).")
+@click.option("--tau", "tau", type=(float, float), default=(0.0, 0.0), show_default=True, metavar="START END",
+              help="Smooth max/min temperature of the distance field (field units), annealed from START to "
+                   "END over the first 60%% of the steps, hard afterwards.")
+@click.option("--pixels", type=click.IntRange(min=0), default=0, show_default=True,
+              help="Pixels sampled per step for the loss (0: all).")
+@click.option("--revive", type=click.FloatRange(min=0.0, max=1.0), default=0.0, show_default=True,
+              help="At the start, reset primitives owning less than this share of the ink.")
 @click.pass_obj
-def train_recon(obj, field, lines_only, **kw):
+def train_recon(obj, field, lines_only, init, tau, pixels, revive, **kw):
     """Train the reconstruction model (image -> curves)."""
     from .models import ReconConfig
 
-    _run_training(obj, lambda w, b: ReconConfig(width=w, blocks=b, field=field, lines_only=lines_only), **kw)
+    if tau[0] > 0 and field != "distance":
+        fail("--tau smooths the distance field only: add --field distance")
+    _run_training(obj, lambda w, b: ReconConfig(width=w, blocks=b, field=field, lines_only=lines_only),
+                  init=str(init) if init else "", tau_start=tau[0], tau_end=tau[1], pixels=pixels,
+                  revive_below=revive, **kw)
 
 
 @train.command("vae")

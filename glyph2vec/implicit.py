@@ -75,6 +75,41 @@ def exact_field(params: torch.Tensor, points: torch.Tensor) -> torch.Tensor:
     return primitive_field(params, points).amin(dim=-1)
 
 
+def curve_distances(params: torch.Tensor, points: torch.Tensor, eps: float = 1e-3) -> torch.Tensor:
+    """Every curve's value divided by its gradient norm: the first-order signed
+    Euclidean distance (field units) to that curve's zero set.
+
+    Dividing by a positive number keeps every sign, so a max/min of these values has
+    exactly the zero set and the inside of :func:`exact_field`; only the values near
+    the boundary become comparable to pixel sizes. ``eps`` keeps flat curves finite.
+    params: (B, v, p, 6); points: (N, 2)  ->  (B, N, v, p)
+    """
+    x, y = points[..., 0], points[..., 1]
+    zero, one = torch.zeros_like(x), torch.ones_like(x)
+    fx = torch.stack([2 * x, y, zero, one, zero, zero], dim=-1)  # d/dx of the features, (N, 6)
+    fy = torch.stack([zero, x, 2 * y, zero, one, zero], dim=-1)  # d/dy
+    d = curve_values(params, points)  # (B, N, v, p)
+    gx = torch.einsum("nk,bvpk->bnvp", fx, params)
+    gy = torch.einsum("nk,bvpk->bnvp", fy, params)
+    return d * torch.rsqrt(gx * gx + gy * gy + eps * eps)
+
+
+def distance_field(params: torch.Tensor, points: torch.Tensor, tau: float = 0.0) -> torch.Tensor:
+    """Approximate signed distance of the glyph (field units), ``<= 0`` inside.
+
+    Max over each primitive's :func:`curve_distances`, min over primitives; with
+    ``tau > 0`` (field units) both become log-sum-exp at that temperature, which
+    gives every curve and primitive a gradient (training anneals ``tau`` to 0).
+    At ``tau == 0`` the inside is exactly that of :func:`exact_field`.
+    params: (B, v, p, 6); points: (N, 2)  ->  (B, N)
+    """
+    d = curve_distances(params, points)  # (B, N, v, p)
+    if tau <= 0:
+        return d.amax(dim=-1).amin(dim=-1)
+    prim = tau * torch.logsumexp(d / tau, dim=-1)  # (B, N, v)  smooth max
+    return -tau * torch.logsumexp(-prim / tau, dim=-1)  # (B, N)  smooth min
+
+
 def smooth_field(params: torch.Tensor, points: torch.Tensor, tau: float) -> torch.Tensor:
     """Exact field with max/min replaced by log-sum-exp at temperature ``tau``.
 

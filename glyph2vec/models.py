@@ -9,7 +9,7 @@ Shapes: images (B, 1, 64, 64) with paper = 1, ink = 0; params (B, v, p, 6).
 from __future__ import annotations
 
 import math
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, replace
 
 import torch
 import torch.nn as nn
@@ -18,6 +18,13 @@ import torch.nn.functional as F
 from . import implicit
 
 CHECKPOINT_FORMAT_VERSION = 1
+#: Training fields: the exact min/max through a sigmoid, the same as an approximate
+#: distance in pixels through a sigmoid, and the paper's relaxed sum.
+FIELDS = ("exact", "distance", "relaxed")
+#: Slope at the edge of the "distance" occupancy, per pixel of distance: a pixel's
+#: coverage by a straight edge at distance r (pixels) from its centre has slope 1 at
+#: r = 0, and sigmoid(4 r) has the same slope there.
+DISTANCE_SLOPE = 4.0
 
 
 @dataclass
@@ -29,7 +36,8 @@ class ReconConfig:
     blocks: tuple = (2, 2, 2, 2)  # residual blocks per stage (ResNet-18: 2, 2, 2, 2)
     latent: int = 256  # size of z
     hidden: int = 256  # width of the two M_param layers
-    field: str = "exact"  # training field: "exact" (sigmoid of min/max) or "relaxed" (paper's SDF+)
+    field: str = "exact"  # training field, one of FIELDS: "exact" = sigmoid(sharpness * min/max),
+    #   "distance" = sigmoid(DISTANCE_SLOPE * distance in pixels), "relaxed" = the paper's SDF+
     sharpness: float = 20.0  # occupancy = sigmoid(sharpness * SDF) in the exact field
     lines_only: bool = False  # zero quadratic coefficients ("w/o curves" ablation)
     init_radius: float = 0.22  # initial primitives: hexagons of this radius on a grid
@@ -42,8 +50,8 @@ class ReconConfig:
 
     def __post_init__(self):
         self.blocks = tuple(self.blocks)
-        if self.field not in ("exact", "relaxed"):
-            raise ValueError(f"field must be 'exact' or 'relaxed', got {self.field!r}")
+        if self.field not in FIELDS:
+            raise ValueError(f"field must be one of {', '.join(FIELDS)}, got {self.field!r}")
 
 
 class BasicBlock(nn.Module):
@@ -134,10 +142,15 @@ class ReconModel(nn.Module):
         """img (B, 1, S, S) in [0, 1] -> params (B, v, p, 6)."""
         return self.decode(self.encoder(img))
 
-    def occupancy(self, params: torch.Tensor, points: torch.Tensor) -> torch.Tensor:
-        """Training field as a pixel value (0 ink, 1 paper): (B, v, p, 6), (N, 2) -> (B, N)."""
+    def occupancy(self, params: torch.Tensor, points: torch.Tensor, tau: float = 0.0) -> torch.Tensor:
+        """Training field as a pixel value (0 ink, 1 paper): (B, v, p, 6), (N, 2) -> (B, N).
+
+        ``tau`` (field units) smooths the max/min of the "distance" field; 0 is the hard one."""
         if self.cfg.field == "relaxed":
             return implicit.relaxed_field(params, points, self.sigma, self.weights)
+        if self.cfg.field == "distance":
+            pixel = 2.0 / self.cfg.canvas  # field units per pixel
+            return torch.sigmoid(DISTANCE_SLOPE / pixel * implicit.distance_field(params, points, tau))
         return torch.sigmoid(self.cfg.sharpness * implicit.exact_field(params, points))
 
     def aux_loss(self) -> torch.Tensor:
@@ -145,11 +158,44 @@ class ReconModel(nn.Module):
             return implicit.weight_loss(self.weights)
         return torch.zeros(())
 
-    def loss(self, x: torch.Tensor, lambda_w: float) -> tuple[torch.Tensor, torch.Tensor]:
-        """x (B, 1, S, S) -> (total loss, L_rec): L2 of the training field at every pixel centre."""
+    def loss(self, x: torch.Tensor, lambda_w: float, tau: float = 0.0,
+             pixels: torch.Tensor | None = None) -> tuple[torch.Tensor, torch.Tensor]:
+        """x (B, 1, S, S) -> (total loss, L_rec): L2 of the training field at the pixel centres,
+        all of them or the flat indices ``pixels`` (K,) shared by the batch."""
         pts = implicit.pixel_centres(x.shape[-2], x.shape[-1], device=x.device)  # (S*S, 2)
-        rec = ((self.occupancy(self(x), pts) - x.flatten(1)) ** 2).mean()
+        target = x.flatten(1)  # (B, S*S)
+        if pixels is not None:
+            pts, target = pts[pixels], target[:, pixels]  # (K, 2), (B, K)
+        rec = ((self.occupancy(self(x), pts, tau) - target) ** 2).mean()
         return rec + lambda_w * self.aux_loss(), rec
+
+    @torch.no_grad()
+    def primitive_share(self, x: torch.Tensor) -> torch.Tensor:
+        """Share of the inside pixels that each primitive owns (is the min at), over a batch.
+
+        x (B, 1, S, S) -> (v,), summing to 1 (or 0 if nothing is inside)."""
+        pts = implicit.pixel_centres(x.shape[-2], x.shape[-1], device=x.device)
+        prim = implicit.primitive_field(self(x), pts)  # (B, N, v)
+        value, owner = prim.min(dim=-1)  # (B, N)
+        owned = torch.bincount(owner[value <= 0], minlength=self.cfg.v).float()
+        return owned / owned.sum().clamp(min=1.0)
+
+    @torch.no_grad()
+    def reset_primitives(self, indices, radius: float, spread: float) -> None:
+        """Give the primitives ``indices`` a fresh start: small hexagons (``radius``) on a grid
+        of ``spread`` around the centre, only weakly dependent on z (like the initialisation).
+
+        Used to revive primitives that no glyph uses any more."""
+        indices = list(indices)
+        n = math.ceil(math.sqrt(len(indices)))
+        grid = replace(self.cfg, v=n * n, init_radius=radius, init_spread=spread)
+        fresh = init_params(grid)  # (n*n, p, 6)
+        last = self.head[-1]
+        rows = self.cfg.p * implicit.N_FEATURES
+        for k, i in enumerate(indices):
+            sl = slice(i * rows, (i + 1) * rows)
+            last.bias[sl] = fresh[k].reshape(-1)
+            last.weight[sl] = torch.randn_like(last.weight[sl]) * (self.cfg.head_gain / math.sqrt(last.in_features))
 
     @torch.no_grad()
     def reconstruct(self, x: torch.Tensor) -> dict:
@@ -201,7 +247,8 @@ class VAE(nn.Module):
     def forward(self, x):
         return self.decode(self.encode(x)[0])
 
-    def loss(self, x: torch.Tensor, lambda_w: float = 0.0) -> tuple[torch.Tensor, torch.Tensor]:
+    def loss(self, x: torch.Tensor, lambda_w: float = 0.0, tau: float = 0.0,
+             pixels: torch.Tensor | None = None) -> tuple[torch.Tensor, torch.Tensor]:
         mu, logvar = self.encode(x)
         z = mu + torch.randn_like(mu) * (0.5 * logvar).exp()
         rec = ((self.decode(z) - x) ** 2).mean()

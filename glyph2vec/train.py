@@ -33,6 +33,28 @@ class TrainConfig:
     val_glyphs: int = 1024  # validation glyphs (a fixed, seeded subset of val)
     log_every: int = 50  # steps between progress lines
     threads: int = 0  # torch threads on CPU (0: leave torch's default)
+    tau_start: float = 0.0  # smoothing temperature of the "distance" field at step 0 (field units; 0: hard)
+    tau_end: float = 0.0  # temperature reached (geometrically) at tau_until
+    tau_until: float = 0.6  # fraction of the run after which the field is hard (tau = 0)
+    pixels: int = 0  # pixel centres sampled per step for the loss (0: all of them)
+    init: str = ""  # checkpoint whose weights start the run (fine-tuning); "" = fresh initialisation
+    revive_below: float = 0.0  # at the start, reset primitives owning less than this share of inside pixels
+    revive_radius: float = 0.08  # radius of the reset primitives' hexagons (field units)
+    revive_spread: float = 0.3  # spacing of the grid they are placed on (field units)
+
+
+def tau_at(cfg: TrainConfig, step: int) -> float:
+    """Temperature of the smooth max/min at ``step``: geometric from tau_start to tau_end, then 0."""
+    end = cfg.tau_until * cfg.steps
+    if cfg.tau_start <= 0 or step >= end:
+        return 0.0
+    if cfg.tau_end <= 0:
+        return cfg.tau_start
+    return cfg.tau_start * (cfg.tau_end / cfg.tau_start) ** (step / end)
+
+
+#: A primitive is "in use" when it owns at least this share of the inside pixels.
+PRIMITIVE_IN_USE = 0.01
 
 
 def pick_device(name: str = "auto") -> torch.device:
@@ -75,8 +97,23 @@ def evaluate_model(model, glyphs: torch.Tensor, device, batch: int = 256) -> dic
         r = torch.cat(v).numpy()
         metrics[f"ssim_{k}"] = float(ssim_batch(r, t).mean())
         metrics[f"l1_{k}"] = float(np.abs(r - t).mean())
+    if hasattr(model, "primitive_share"):  # primitives that own >= 1% of the inside pixels
+        x = glyphs[:batch].to(device).float() / 255.0
+        metrics["primitives_used"] = int((model.primitive_share(x) >= PRIMITIVE_IN_USE).sum())
     model.train(was_training)
     return metrics
+
+
+def start_from(model, path: Path, kind: str) -> None:
+    """Load the weights of the checkpoint ``path`` into ``model`` (same architecture)."""
+    from .models import CheckpointError
+
+    other, _ = load_checkpoint(path, map_location="cpu", kind=kind)
+    mine, theirs = model.state_dict(), other.state_dict()
+    wrong = [k for k in mine if k not in theirs or theirs[k].shape != mine[k].shape]
+    if wrong or len(theirs) != len(mine):
+        raise CheckpointError(f"{path}: a different architecture ({len(wrong)} tensors do not match this model's)")
+    model.load_state_dict({k: v.float() for k, v in theirs.items()})
 
 
 def train(model_cfg, cfg: TrainConfig, train_ds: GlyphDataset, val_ds: GlyphDataset, out: Path,
@@ -99,6 +136,16 @@ def train(model_cfg, cfg: TrainConfig, train_ds: GlyphDataset, val_ds: GlyphData
     else:
         torch.manual_seed(cfg.seed)
         model = KINDS[kind][1](model_cfg)
+        if cfg.init:
+            start_from(model, Path(cfg.init), kind)
+            log(f"weights from {cfg.init}")
+        if cfg.revive_below > 0:
+            probe = _glyph_tensor(train_ds)[torch.randperm(len(train_ds) * len(train_ds.chars),
+                                                           generator=torch.Generator().manual_seed(cfg.seed))[:512]]
+            share = model.primitive_share(probe.float() / 255.0)
+            dead = [i for i, s in enumerate(share.tolist()) if s < cfg.revive_below]
+            model.reset_primitives(dead, cfg.revive_radius, cfg.revive_spread)
+            log(f"primitive shares {[round(s, 3) for s in share.tolist()]}; reset {dead}")
     if steps is not None:
         cfg = replace(cfg, steps=steps)
     if threads is not None:
@@ -133,7 +180,11 @@ def train(model_cfg, cfg: TrainConfig, train_ds: GlyphDataset, val_ds: GlyphData
             g["lr"] = lr
         idx = torch.randint(0, glyphs.shape[0], (cfg.batch,), generator=gen)
         x = glyphs[idx].to(dev).float() / 255.0  # (B, 1, S, S)
-        loss, rec = model.loss(x, cfg.lambda_w)
+        tau = tau_at(cfg, step)
+        px = None
+        if cfg.pixels:
+            px = torch.randperm(x.shape[-1] * x.shape[-2], generator=gen)[:cfg.pixels].to(dev)
+        loss, rec = model.loss(x, cfg.lambda_w, tau, px)
         opt.zero_grad(set_to_none=True)
         loss.backward()
         opt.step()
@@ -142,7 +193,7 @@ def train(model_cfg, cfg: TrainConfig, train_ds: GlyphDataset, val_ds: GlyphData
         if done % cfg.log_every == 0 or done == cfg.steps:
             el = time.time() - t0
             eta = (cfg.steps - done) * el / (done - start)
-            log(f"step {done}/{cfg.steps} loss {loss.item():.5f} rec {rec.item():.5f} lr {lr:.2e} "
+            log(f"step {done}/{cfg.steps} loss {loss.item():.5f} rec {rec.item():.5f} lr {lr:.2e} tau {tau:.4f} "
                 f"{seen / el:.0f} glyphs/s eta {eta / 60:.1f} min")
         if done % cfg.val_every == 0 or done == cfg.steps:
             m = evaluate_model(model, val_glyphs, dev)

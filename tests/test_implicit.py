@@ -106,3 +106,36 @@ def test_exact_raster_matches_the_bounded_renderer():
     batch = implicit.exact_raster(P, 64)
     for i in range(2):
         np.testing.assert_allclose(batch[i].numpy(), raster.render(P[i].numpy(), 64), atol=1e-6)
+
+
+def test_distance_field_keeps_the_shape_and_measures_distance():
+    torch.manual_seed(1)
+    P = torch.randn(3, 16, 6, 6)
+    pts = torch.rand(2000, 2) * 2 - 1
+    # dividing each curve by its gradient norm changes no sign
+    assert torch.equal(implicit.distance_field(P, pts) <= 0, implicit.exact_field(P, pts) <= 0)
+    # a disc of radius 0.5 written with an arbitrary scale: first-order distance to the circle
+    r, s = 0.5, 7.0
+    disc_p = torch.zeros(1, 1, 1, 6)
+    disc_p[0, 0, 0] = torch.tensor([s, 0, s, 0, 0, -s * r * r])
+    rho = torch.tensor([0.47, 0.49, 0.5, 0.51, 0.53])
+    on_x = torch.stack([rho, torch.zeros_like(rho)], -1)
+    np.testing.assert_allclose(implicit.distance_field(disc_p, on_x)[0], rho - r, atol=1.5e-3)
+    # a half-plane 3 (x - 0.2) <= 0: the exact distance everywhere
+    line = torch.zeros(1, 1, 1, 6)
+    line[0, 0, 0, 3], line[0, 0, 0, 5] = 3.0, -0.6
+    np.testing.assert_allclose(implicit.distance_field(line, pts)[0], pts[:, 0] - 0.2, atol=1e-5)
+
+
+def test_smooth_distance_field_reaches_every_primitive():
+    torch.manual_seed(2)
+    P = torch.randn(1, 4, 3, 6).requires_grad_(True)
+    pts = torch.rand(500, 2) * 2 - 1
+    hard = implicit.distance_field(P, pts)
+    gaps = [float((implicit.distance_field(P, pts, t) - hard).abs().max()) for t in (0.05, 0.005, 0.0005)]
+    assert gaps[0] > gaps[1] > gaps[2] and gaps[2] < 0.005
+    for tau, all_get_gradient in ((0.0, False), (0.5, True)):
+        P.grad = None
+        implicit.distance_field(P, pts, tau).sum().backward()
+        touched = (P.grad.abs().sum(dim=-1) > 0)  # (1, 4, 3): curves that received a gradient
+        assert bool(touched.all()) == all_get_gradient

@@ -10,9 +10,10 @@ from glyph2vec import implicit
 from glyph2vec.cli import main
 from glyph2vec.curves import Curves
 from glyph2vec.dataset import GlyphDataset, build_dataset
-from glyph2vec.models import (CheckpointError, ReconConfig, ReconModel, load_checkpoint, slim_checkpoint)
+from glyph2vec.models import (CheckpointError, ReconConfig, ReconModel, load_checkpoint, save_checkpoint,
+                              slim_checkpoint)
 from glyph2vec.pipeline import default_checkpoint, export, load_glyph_image, refine
-from glyph2vec.train import TrainConfig, train
+from glyph2vec.train import TrainConfig, tau_at, train
 
 from conftest import assert_valid_font
 
@@ -28,7 +29,7 @@ def small_ds(shapes, tmp_path_factory):
     return ds
 
 
-@pytest.mark.parametrize("field", ["exact", "relaxed"])
+@pytest.mark.parametrize("field", ["exact", "distance", "relaxed"])
 def test_initial_field_is_not_saturated(field):
     torch.manual_seed(0)
     m = ReconModel(ReconConfig(field=field, **TINY)).eval()
@@ -39,11 +40,12 @@ def test_initial_field_is_not_saturated(field):
     assert 0.05 < float((occ < 0.5).float().mean()) < 0.95  # neither all ink nor all paper
 
 
-@pytest.mark.parametrize("field", ["exact", "relaxed"])
-def test_loss_falls_in_the_first_steps(small_ds, tmp_path, field):
+@pytest.mark.parametrize("field,tau,pixels", [("exact", 0, 0), ("relaxed", 0, 0), ("distance", 0.02, 1024)])
+def test_loss_falls_in_the_first_steps(small_ds, tmp_path, field, tau, pixels):
     logs = []
     train(ReconConfig(field=field, **TINY), TrainConfig(steps=150, batch=8, lr=1e-3, lr_final=1e-3, val_every=150,
-                                                         val_glyphs=6, log_every=10),
+                                                         val_glyphs=6, log_every=10, tau_start=tau,
+                                                         tau_end=tau / 10, pixels=pixels),
           small_ds, small_ds, tmp_path / "run", log=logs.append)
     losses = [float(l.split(" rec ")[1].split()[0]) for l in logs if l.startswith("step")]
     assert np.mean(losses[-3:]) < 0.6 * np.mean(losses[:2]), losses
@@ -70,6 +72,49 @@ def test_checkpoint_round_trip_and_resume(small_ds, tmp_path):
     x = torch.rand(2, 1, 64, 64)
     with torch.no_grad():
         np.testing.assert_allclose(m3(x), model(x), atol=0.05)
+
+
+def test_tau_schedule():
+    cfg = TrainConfig(steps=100, tau_start=0.04, tau_end=0.004, tau_until=0.5)
+    taus = [tau_at(cfg, s) for s in range(100)]
+    assert taus[0] == pytest.approx(0.04) and taus[49] == pytest.approx(0.004, rel=0.05)
+    assert all(a > b for a, b in zip(taus[:49], taus[1:50])) and set(taus[50:]) == {0.0}
+    assert tau_at(TrainConfig(), 0) == 0.0  # default: the hard field throughout
+
+
+def test_revived_primitives_take_ink_and_fine_tuning_starts_from_weights(small_ds, tmp_path):
+    torch.manual_seed(0)
+    m = ReconModel(ReconConfig(**TINY)).eval()
+    x = torch.from_numpy(small_ds.floats()[0])[:, None]  # (6, 1, 64, 64)
+    share = m.primitive_share(x)
+    assert share.shape == (16,) and float(share.sum()) == pytest.approx(1.0)
+    # kill every primitive but one: it owns everything
+    with torch.no_grad():
+        rows = 6 * implicit.N_FEATURES
+        for i in range(1, 16):
+            m.head[-1].bias[i * rows:(i + 1) * rows] = torch.tensor([0, 0, 0, 0, 0, 10.0] * 6)
+            m.head[-1].weight[i * rows:(i + 1) * rows] = 0
+    assert float(m.primitive_share(x)[0]) == pytest.approx(1.0)
+    m.reset_primitives(range(1, 16), radius=0.08, spread=0.3)
+    with torch.no_grad():
+        P = m(x)
+        # the 15 reset primitives sit on a 4 x 4 grid of spacing 0.3: the first and the last cell
+        centres = torch.tensor([[-0.45, -0.45], [0.15, 0.45]])
+        alone = implicit.primitive_field(P, centres)  # (6, 2, 16)
+    assert bool((alone[:, 0, 1] < 0).all()) and bool((alone[:, 1, 1] > 0).all())
+    assert bool((alone[:, 1, 15] < 0).all()) and bool((alone[:, 0, 15] > 0).all())
+    # fine-tuning: the run starts from the saved weights; another architecture is refused
+    save_checkpoint(tmp_path / "w.pt", m, {})
+    logs = []
+    train(ReconConfig(**TINY), TrainConfig(steps=1, batch=2, lr=0.0, lr_final=0.0, val_every=1, val_glyphs=6,
+                                           init=str(tmp_path / "w.pt"), revive_below=0.01),
+          small_ds, small_ds, tmp_path / "ft", log=logs.append)
+    assert any(l.startswith("weights from") for l in logs) and any("reset []" in l for l in logs)
+    tuned, blob = load_checkpoint(tmp_path / "ft" / "last.pt")
+    assert blob["history"][-1]["primitives_used"] == 16
+    with pytest.raises(CheckpointError, match="different architecture"):
+        train(ReconConfig(**dict(TINY, width=16)), TrainConfig(steps=1, init=str(tmp_path / "w.pt")),
+              small_ds, small_ds, tmp_path / "ft2", log=logs.append)
 
 
 @pytest.mark.filterwarnings("ignore:Detected pickle protocol")
@@ -166,6 +211,27 @@ def test_train_cli_vae_and_recon(small_ds, tmp_path):
     assert isinstance(load_checkpoint(tmp_path / "vae" / "best.pt", kind="vae")[0], VAE)
     with pytest.raises(CheckpointError, match="not a glyph2vec recon checkpoint"):
         load_checkpoint(tmp_path / "vae" / "best.pt")
+
+
+def test_train_cli_fine_tuning_options(small_ds, tmp_path):
+    from glyph2vec.dataset import save_dataset
+
+    save_dataset(small_ds, tmp_path / "d.npz")
+    base = ["train", "recon", "--data", str(tmp_path / "d.npz"), "--val", str(tmp_path / "d.npz"), "--steps", "2",
+            "--batch", "2", "--val-every", "2", "--threads", "1"]
+    r = CliRunner().invoke(main, base + ["--out", str(tmp_path / "a"), "--width", "8", "--tau", "0.02", "0.002"])
+    assert r.exit_code == 1 and "--field distance" in r.output and not (tmp_path / "a").exists()
+    r = CliRunner().invoke(main, base + ["--out", str(tmp_path / "b"), "--width", "8", "--field", "distance",
+                                         "--tau", "0.02", "0.002", "--pixels", "512", "--revive", "0.01"])
+    assert r.exit_code == 0, r.output
+    _, blob = load_checkpoint(tmp_path / "b" / "last.pt")
+    assert blob["config"]["field"] == "distance" and blob["train_config"]["pixels"] == 512
+    assert blob["train_config"]["tau_start"] == 0.02 and blob["train_config"]["revive_below"] == 0.01
+    # fine-tuning a width-8 run with a width-16 model: a one-line error naming the checkpoint
+    r = CliRunner().invoke(main, base + ["--out", str(tmp_path / "c"), "--width", "16",
+                                         "--init", str(tmp_path / "b" / "last.pt")])
+    assert r.exit_code == 1 and "last.pt" in r.output and "different architecture" in r.output
+    assert "Traceback" not in r.output and len(r.output.strip().splitlines()) == 1
 
 
 def test_evaluation_reports_consistent_scores(shapes, tmp_path):
