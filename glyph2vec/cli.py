@@ -278,7 +278,7 @@ def _run_training(obj, model_cfg_fn, data, val, out, steps, batch, lr, lr_final,
 @click.option("--pixels", type=click.IntRange(min=0), default=0, show_default=True,
               help="Pixels sampled per step for the loss (0: all).")
 @click.option("--revive", type=click.FloatRange(min=0.0, max=1.0), default=0.0, show_default=True,
-              help="At the start, reset primitives owning less than this share of the ink.")
+              help="At the start, primitives owning less than this share of the ink become copies of used ones.")
 @click.pass_obj
 def train_recon(obj, field, lines_only, init, tau, pixels, revive, **kw):
     """Train the reconstruction model (image -> curves)."""

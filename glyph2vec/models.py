@@ -181,21 +181,22 @@ class ReconModel(nn.Module):
         return owned / owned.sum().clamp(min=1.0)
 
     @torch.no_grad()
-    def reset_primitives(self, indices, radius: float, spread: float) -> None:
-        """Give the primitives ``indices`` a fresh start: small hexagons (``radius``) on a grid
-        of ``spread`` around the centre, only weakly dependent on z (like the initialisation).
+    def clone_primitives(self, targets, sources, jitter: float) -> None:
+        """Make primitive ``targets[k]`` a copy of ``sources[k]`` (the M_param rows that
+        produce it), its constant terms shifted by independent noise of std ``jitter``.
 
-        Used to revive primitives that no glyph uses any more."""
-        indices = list(indices)
-        n = math.ceil(math.sqrt(len(indices)))
-        grid = replace(self.cfg, v=n * n, init_radius=radius, init_spread=spread)
-        fresh = init_params(grid)  # (n*n, p, 6)
+        The union of a primitive and its near-copies is the same shape, so nothing
+        changes in the output; but each copy owns the part of the boundary where it is
+        the outermost and gets the gradient there, so the copies can specialise (like
+        splitting in densification). Revives primitives that no glyph uses."""
         last = self.head[-1]
         rows = self.cfg.p * implicit.N_FEATURES
-        for k, i in enumerate(indices):
-            sl = slice(i * rows, (i + 1) * rows)
-            last.bias[sl] = fresh[k].reshape(-1)
-            last.weight[sl] = torch.randn_like(last.weight[sl]) * (self.cfg.head_gain / math.sqrt(last.in_features))
+        for t, s in zip(targets, sources):
+            dst, src = slice(t * rows, (t + 1) * rows), slice(s * rows, (s + 1) * rows)
+            last.weight[dst] = last.weight[src]
+            last.bias[dst] = last.bias[src]
+            const = last.bias[dst].view(self.cfg.p, implicit.N_FEATURES)[:, -1]  # the curves' "1" terms
+            const += torch.randn_like(const) * jitter
 
     @torch.no_grad()
     def reconstruct(self, x: torch.Tensor) -> dict:

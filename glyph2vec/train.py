@@ -38,9 +38,9 @@ class TrainConfig:
     tau_until: float = 0.6  # fraction of the run after which the field is hard (tau = 0)
     pixels: int = 0  # pixel centres sampled per step for the loss (0: all of them)
     init: str = ""  # checkpoint whose weights start the run (fine-tuning); "" = fresh initialisation
-    revive_below: float = 0.0  # at the start, reset primitives owning less than this share of inside pixels
-    revive_radius: float = 0.08  # radius of the reset primitives' hexagons (field units)
-    revive_spread: float = 0.3  # spacing of the grid they are placed on (field units)
+    revive_below: float = 0.0  # at the start, primitives owning less than this share of the inside pixels
+    #   become copies of the used ones (round robin, most used first)
+    revive_jitter: float = 0.005  # std of the noise added to the copies' constant terms
 
 
 def tau_at(cfg: TrainConfig, step: int) -> float:
@@ -144,8 +144,11 @@ def train(model_cfg, cfg: TrainConfig, train_ds: GlyphDataset, val_ds: GlyphData
                                                            generator=torch.Generator().manual_seed(cfg.seed))[:512]]
             share = model.primitive_share(probe.float() / 255.0)
             dead = [i for i, s in enumerate(share.tolist()) if s < cfg.revive_below]
-            model.reset_primitives(dead, cfg.revive_radius, cfg.revive_spread)
-            log(f"primitive shares {[round(s, 3) for s in share.tolist()]}; reset {dead}")
+            live = [i for i in share.argsort(descending=True).tolist() if i not in dead]
+            sources = [live[k % len(live)] for k in range(len(dead))] if live else []
+            model.clone_primitives(dead[:len(sources)], sources, cfg.revive_jitter)
+            log(f"primitive shares {[round(s, 3) for s in share.tolist()]}; "
+                f"{dict(zip(dead, sources))} (unused: copy of)")
     if steps is not None:
         cfg = replace(cfg, steps=steps)
     if threads is not None:
