@@ -240,15 +240,18 @@ def _train_options(fn):
 
 
 def _run_training(obj, model_cfg_fn, data, val, out, steps, batch, lr, lr_final, width, blocks, seed, val_every,
-                  device, resume, threads, **extra):
+                  device, resume, threads, target=None, **extra):
     from .dataset import DatasetError, load_dataset
     from .models import CheckpointError
     from .train import TrainConfig, train as run_train
 
     try:
         train_ds, val_ds = load_dataset(data), load_dataset(val)
+        target_ds = load_dataset(target) if target else None
     except DatasetError as exc:
         fail(str(exc))
+    if target_ds is not None and (target_ds.paths != train_ds.paths or target_ds.chars != train_ds.chars):
+        fail(f"{target}: not the same fonts and chars as {data}")
     try:
         blocks_t = tuple(int(b) for b in blocks.split(","))
     except ValueError:
@@ -259,8 +262,8 @@ def _run_training(obj, model_cfg_fn, data, val, out, steps, batch, lr, lr_final,
                        threads=threads, **extra)
     try:
         run_train(model_cfg_fn(width, blocks_t), tcfg, train_ds, val_ds, out, resume=resume, device=device,
-                  log=obj.info, steps=steps if resume else None, threads=threads or None)
-    except CheckpointError as exc:
+                  log=obj.info, steps=steps if resume else None, threads=threads or None, target_ds=target_ds)
+    except (CheckpointError, ValueError) as exc:
         fail(str(exc))
 
 
@@ -279,8 +282,11 @@ def _run_training(obj, model_cfg_fn, data, val, out, steps, batch, lr, lr_final,
               help="Pixels sampled per step for the loss (0: all).")
 @click.option("--revive", type=click.FloatRange(min=0.0, max=1.0), default=0.0, show_default=True,
               help="At the start, primitives owning less than this share of the ink become copies of used ones.")
+@click.option("--target", type=in_path, default=None,
+              help="The training fonts rendered at a higher --size (same fonts and chars as --data): "
+                   "the loss compares the field with its pixels.")
 @click.pass_obj
-def train_recon(obj, field, lines_only, init, tau, pixels, revive, **kw):
+def train_recon(obj, field, lines_only, init, tau, pixels, revive, target, **kw):
     """Train the reconstruction model (image -> curves)."""
     from .models import ReconConfig
 
@@ -288,7 +294,7 @@ def train_recon(obj, field, lines_only, init, tau, pixels, revive, **kw):
         fail("--tau smooths the distance field only: add --field distance")
     _run_training(obj, lambda w, b: ReconConfig(width=w, blocks=b, field=field, lines_only=lines_only),
                   init=str(init) if init else "", tau_start=tau[0], tau_end=tau[1], pixels=pixels,
-                  revive_below=revive, **kw)
+                  revive_below=revive, target=target, **kw)
 
 
 @train.command("vae")

@@ -142,14 +142,17 @@ class ReconModel(nn.Module):
         """img (B, 1, S, S) in [0, 1] -> params (B, v, p, 6)."""
         return self.decode(self.encoder(img))
 
-    def occupancy(self, params: torch.Tensor, points: torch.Tensor, tau: float = 0.0) -> torch.Tensor:
+    def occupancy(self, params: torch.Tensor, points: torch.Tensor, tau: float = 0.0,
+                  pixel: float | None = None) -> torch.Tensor:
         """Training field as a pixel value (0 ink, 1 paper): (B, v, p, 6), (N, 2) -> (B, N).
 
-        ``tau`` (field units) smooths the max/min of the "distance" field; 0 is the hard one."""
+        ``tau`` (field units) smooths the max/min of the "distance" field; 0 is the hard one.
+        ``pixel``: the size of a pixel of the image compared against, in field units
+        (default: a pixel of the input canvas)."""
         if self.cfg.field == "relaxed":
             return implicit.relaxed_field(params, points, self.sigma, self.weights)
         if self.cfg.field == "distance":
-            pixel = 2.0 / self.cfg.canvas  # field units per pixel
+            pixel = pixel or 2.0 / self.cfg.canvas  # field units per pixel
             return torch.sigmoid(DISTANCE_SLOPE / pixel * implicit.distance_field(params, points, tau))
         return torch.sigmoid(self.cfg.sharpness * implicit.exact_field(params, points))
 
@@ -158,15 +161,18 @@ class ReconModel(nn.Module):
             return implicit.weight_loss(self.weights)
         return torch.zeros(())
 
-    def loss(self, x: torch.Tensor, lambda_w: float, tau: float = 0.0,
-             pixels: torch.Tensor | None = None) -> tuple[torch.Tensor, torch.Tensor]:
-        """x (B, 1, S, S) -> (total loss, L_rec): L2 of the training field at the pixel centres,
-        all of them or the flat indices ``pixels`` (K,) shared by the batch."""
-        pts = implicit.pixel_centres(x.shape[-2], x.shape[-1], device=x.device)  # (S*S, 2)
-        target = x.flatten(1)  # (B, S*S)
+    def loss(self, x: torch.Tensor, lambda_w: float, tau: float = 0.0, pixels: torch.Tensor | None = None,
+             target: torch.Tensor | None = None) -> tuple[torch.Tensor, torch.Tensor]:
+        """x (B, 1, S, S) -> (total loss, L_rec): L2 of the training field at the pixel centres
+        of ``target`` (B, 1, T, T), by default x itself (the paper), for example the same glyphs
+        rendered at a higher T; all pixels or the flat indices ``pixels`` (K,) shared by the batch."""
+        target = x if target is None else target
+        side = target.shape[-1]
+        pts = implicit.pixel_centres(side, side, device=x.device)  # (T*T, 2)
+        values = target.flatten(1)  # (B, T*T)
         if pixels is not None:
-            pts, target = pts[pixels], target[:, pixels]  # (K, 2), (B, K)
-        rec = ((self.occupancy(self(x), pts, tau) - target) ** 2).mean()
+            pts, values = pts[pixels], values[:, pixels]  # (K, 2), (B, K)
+        rec = ((self.occupancy(self(x), pts, tau, 2.0 / side) - values) ** 2).mean()
         return rec + lambda_w * self.aux_loss(), rec
 
     @torch.no_grad()
@@ -248,8 +254,10 @@ class VAE(nn.Module):
     def forward(self, x):
         return self.decode(self.encode(x)[0])
 
-    def loss(self, x: torch.Tensor, lambda_w: float = 0.0, tau: float = 0.0,
-             pixels: torch.Tensor | None = None) -> tuple[torch.Tensor, torch.Tensor]:
+    def loss(self, x: torch.Tensor, lambda_w: float = 0.0, tau: float = 0.0, pixels: torch.Tensor | None = None,
+             target: torch.Tensor | None = None) -> tuple[torch.Tensor, torch.Tensor]:
+        if target is not None:
+            raise ValueError("the VAE reconstructs its input only (no separate target)")
         mu, logvar = self.encode(x)
         z = mu + torch.randn_like(mu) * (0.5 * logvar).exp()
         rec = ((self.decode(z) - x) ** 2).mean()

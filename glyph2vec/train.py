@@ -37,6 +37,8 @@ class TrainConfig:
     tau_end: float = 0.0  # temperature reached (geometrically) at tau_until
     tau_until: float = 0.6  # fraction of the run after which the field is hard (tau = 0)
     pixels: int = 0  # pixel centres sampled per step for the loss (0: all of them)
+    target_size: int = 0  # side of the loss targets: 0 = the input images; else a copy of the
+    #   training set rendered at this size (same fonts and chars) is the target
     init: str = ""  # checkpoint whose weights start the run (fine-tuning); "" = fresh initialisation
     revive_below: float = 0.0  # at the start, primitives owning less than this share of the inside pixels
     #   become copies of the used ones (round robin, most used first)
@@ -118,8 +120,12 @@ def start_from(model, path: Path, kind: str) -> None:
 
 def train(model_cfg, cfg: TrainConfig, train_ds: GlyphDataset, val_ds: GlyphDataset, out: Path,
           resume: bool = False, device: str = "auto", log: Callable[[str], None] = print,
-          steps: int | None = None, threads: int | None = None) -> dict:
+          steps: int | None = None, threads: int | None = None, target_ds: GlyphDataset | None = None) -> dict:
     """Train a model of ``model_cfg`` (ReconConfig or VAEConfig); return the last validation metrics.
+
+    ``target_ds``: the training fonts rendered at a higher resolution; the loss then compares
+    the field with those pixels (the input is still ``train_ds``). Its size must match the
+    stored ``target_size`` of a resumed run.
 
     With ``resume`` the configs stored in ``out/last.pt`` win, except ``steps`` when given
     (the cosine schedule then follows the new length) and ``threads``.
@@ -160,7 +166,15 @@ def train(model_cfg, cfg: TrainConfig, train_ds: GlyphDataset, val_ds: GlyphData
     if blob is not None:
         opt.load_state_dict(blob["optimizer"])
         torch.set_rng_state(blob["rng"])
+    if target_ds is not None and (target_ds.paths != train_ds.paths or target_ds.chars != train_ds.chars):
+        raise ValueError("the target dataset must hold the same fonts and chars as the training data")
+    if target_ds is not None and blob is None:
+        cfg = replace(cfg, target_size=target_ds.size)
+    if cfg.target_size != (target_ds.size if target_ds is not None else 0):
+        raise ValueError(f"this run trains against {cfg.target_size or train_ds.size}-pixel targets; "
+                         f"give a target dataset of that size")
     glyphs = _glyph_tensor(train_ds)
+    targets = _glyph_tensor(target_ds) if target_ds is not None else None
     vg = _glyph_tensor(val_ds)
     val_idx = torch.randperm(vg.shape[0], generator=torch.Generator().manual_seed(1234))[:cfg.val_glyphs]
     val_glyphs = vg[val_idx]
@@ -184,10 +198,10 @@ def train(model_cfg, cfg: TrainConfig, train_ds: GlyphDataset, val_ds: GlyphData
         idx = torch.randint(0, glyphs.shape[0], (cfg.batch,), generator=gen)
         x = glyphs[idx].to(dev).float() / 255.0  # (B, 1, S, S)
         tau = tau_at(cfg, step)
-        px = None
-        if cfg.pixels:
-            px = torch.randperm(x.shape[-1] * x.shape[-2], generator=gen)[:cfg.pixels].to(dev)
-        loss, rec = model.loss(x, cfg.lambda_w, tau, px)
+        t = None if targets is None else targets[idx].to(dev).float() / 255.0  # (B, 1, T, T)
+        side = x.shape[-1] if t is None else t.shape[-1]
+        px = torch.randperm(side * side, generator=gen)[:cfg.pixels].to(dev) if cfg.pixels else None
+        loss, rec = model.loss(x, cfg.lambda_w, tau, px, t)
         opt.zero_grad(set_to_none=True)
         loss.backward()
         opt.step()

@@ -21,12 +21,16 @@ TINY = dict(width=8, blocks=(1, 1, 1, 1), latent=32, hidden=32)
 
 
 @pytest.fixture(scope="module")
-def small_ds(shapes, tmp_path_factory):
-    d = tmp_path_factory.mktemp("ds")
-    export(Curves(shapes), d / "s.ttf")
-    assert_valid_font(d / "s.ttf")
-    ds, _ = build_dataset([d / "s.ttf"], "ODHBLJ", 64, jobs=1)
-    return ds
+def small_font(shapes, tmp_path_factory):
+    path = tmp_path_factory.mktemp("ds") / "s.ttf"
+    export(Curves(shapes), path)
+    assert_valid_font(path)
+    return path
+
+
+@pytest.fixture(scope="module")
+def small_ds(small_font):
+    return build_dataset([small_font], "ODHBLJ", 64, jobs=1)[0]
 
 
 @pytest.mark.parametrize("field", ["exact", "distance", "relaxed"])
@@ -141,6 +145,33 @@ def test_train_cli_fine_tuning_options(small_ds, tmp_path):
                                          "--init", str(tmp_path / "b" / "last.pt")])
     assert r.exit_code == 1 and "last.pt" in r.output and "different architecture" in r.output
     assert "Traceback" not in r.output and len(r.output.strip().splitlines()) == 1
+
+
+def test_training_against_high_resolution_targets(small_font, small_ds, tmp_path):
+    hires = build_dataset([small_font], "ODHBLJ", 128, jobs=1)[0]
+    torch.manual_seed(0)
+    m = ReconModel(ReconConfig(field="distance", **TINY)).eval()
+    x = torch.from_numpy(small_ds.floats()[0])[:, None]
+    t = torch.from_numpy(hires.floats()[0])[:, None]
+    # the same glyphs at 64 and 128 pixels give nearly the same loss for the same field
+    with torch.no_grad():
+        low, high = m.loss(x, 0.0)[1], m.loss(x, 0.0, target=t)[1]
+    assert abs(float(low) - float(high)) < 0.25 * float(low)
+    logs = []
+    train(ReconConfig(field="distance", **TINY), TrainConfig(steps=150, batch=8, lr=1e-3, lr_final=1e-3,
+                                                             val_every=150, val_glyphs=6, log_every=10, pixels=2048),
+          small_ds, small_ds, tmp_path / "run", log=logs.append, target_ds=hires)
+    losses = [float(l.split(" rec ")[1].split()[0]) for l in logs if l.startswith("step")]
+    assert np.mean(losses[-3:]) < 0.6 * np.mean(losses[:2]), losses
+    _, blob = load_checkpoint(tmp_path / "run" / "last.pt")
+    assert blob["train_config"]["target_size"] == 128
+    with pytest.raises(ValueError, match="128-pixel targets"):  # resuming without them
+        train(ReconConfig(), TrainConfig(), small_ds, small_ds, tmp_path / "run", resume=True, steps=151,
+              log=logs.append)
+    other = build_dataset([small_font], "ODH", 128, jobs=1)[0]
+    with pytest.raises(ValueError, match="same fonts and chars"):
+        train(ReconConfig(), TrainConfig(steps=1), small_ds, small_ds, tmp_path / "run2", target_ds=other,
+              log=logs.append)
 
 
 def test_evaluation_reports_consistent_scores(shapes, tmp_path):
