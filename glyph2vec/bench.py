@@ -150,7 +150,9 @@ def bench_model(lines: list[str], data: Path, hires: Path, glyphs: int, refine_s
               f"Command: `{cmd}` ({dt:.0f} s). The same {m['glyphs']} glyphs (seeded sample of "
               f"{m['fonts']} fonts × A–Z) for every row.", "",
               "| output | SSIM | L1 [0,1] | L1 [0,255] |", "|---|---|---|---|"]
-    for key, label in (("model_trained", "training field (sigmoid of exact field) at pixel centres"),
+    field = {"exact": "sigmoid of the exact field", "distance": "sigmoid of the distance in pixels",
+             "relaxed": "the paper's relaxed field"}[blob["config"]["field"]]
+    for key, label in (("model_trained", f"training field ({field}) at pixel centres"),
                        ("model_exact", "exact field, supersampled 4×4 (what is exported)"),
                        ("vector", "exported vector outline re-rendered by FreeType")):
         s = m[key]
@@ -180,8 +182,9 @@ def bench_model(lines: list[str], data: Path, hires: Path, glyphs: int, refine_s
         h = vblob["history"][-1] if vblob.get("history") else {}
         wall = h.get("wall_total_s", h.get("wall_s", 0))
         cost = f"{wall / 60:.0f} min wall" + (f", {h['cpu_total_s'] / 3600:.2f} CPU-hours" if "cpu_total_s" in h else "")
+        threads = vblob.get("train_config", {}).get("threads") or "default"
         lines += [f"VAE baseline `{vae}` (β = {vblob['config']['beta']}, step {vblob.get('step')}, "
-                  f"{cost}, 1 thread; `glyph2vec evaluate recon --data {data} "
+                  f"{cost}, {threads} thread(s); `glyph2vec evaluate recon --data {data} "
                   f"--vae {vae}`), same glyphs: SSIM {r['ssim']:.4f}, L1 {r['l1']:.4f} ({r['l1_255']:.2f} on 0–255).",
                   ""]
     if refine_steps:
@@ -191,7 +194,7 @@ def bench_model(lines: list[str], data: Path, hires: Path, glyphs: int, refine_s
                   f" (`glyph2vec evaluate recon --data {data} --glyphs {n} --refine N`):", "",
                   "| N | exact-field SSIM | vector SSIM |" + (f" vector IoU at {hi.size} |" if iou_col else "")
                   + " s/glyph of refinement |", "|---|---|---|" + ("---|" if iou_col else "") + "---|"]
-        base = evaluate_reconstruction(model, ds, hi, n, 0)
+        base = evaluate_reconstruction(model, ds, hi, n, 0, with_potrace=iou_col)
         lines.append(f"| 0 | {base['model_exact']['ssim']:.4f} | {base['vector']['ssim']:.4f} |"
                      + (f" {base['iou_vector']:.4f} |" if iou_col else "") + " 0 |")
         for k in refine_steps:
@@ -200,6 +203,9 @@ def bench_model(lines: list[str], data: Path, hires: Path, glyphs: int, refine_s
                          + (f" {r['iou_refined_vector']:.4f} |" if iou_col else "")
                          + f" {r['refine_s_per_glyph']:.3f} |")
         lines.append("")
+        if "iou_potrace" in base:
+            lines += [f"On these {n} glyphs potrace scores IoU {base['iou_potrace']:.4f} "
+                      f"({base['iou_potrace_bicubic4x']:.4f} after 4× bicubic upsampling).", ""]
 
 
 def write_model_card(path: Path, blob: dict, metrics: dict | None, notes: str = "") -> None:
@@ -220,9 +226,10 @@ def write_model_card(path: Path, blob: dict, metrics: dict | None, notes: str = 
              f"- step of this checkpoint: {blob.get('step')}; format version {blob.get('format_version')}, "
              f"glyph2vec {blob.get('glyph2vec_version')}; weights stored as fp16", "",
              "Validation during training (fixed val sample; SSIM of the training field and of the exact field):", "",
-             "| step | SSIM trained field | SSIM exact field | L1 exact |", "|---|---|---|---|"]
+             "| step | SSIM trained field | SSIM exact field | L1 exact | primitives in use |", "|---|---|---|---|---|"]
     for h in hist:
-        lines.append(f"| {h['step']} | {h['ssim_trained']:.4f} | {h['ssim_exact']:.4f} | {h['l1_exact']:.4f} |")
+        lines.append(f"| {h['step']} | {h['ssim_trained']:.4f} | {h['ssim_exact']:.4f} | {h['l1_exact']:.4f} | "
+                     f"{h.get('primitives_used', 'not logged')} |")
     if metrics:
         lines += ["", "## Measured on val by `make bench`", "",
                   f"- exact field SSIM {metrics['model_exact']['ssim']:.4f}, exported vectors SSIM "

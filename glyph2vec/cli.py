@@ -241,7 +241,7 @@ def _train_options(fn):
 
 def _run_training(obj, model_cfg_fn, data, val, out, steps, batch, lr, lr_final, width, blocks, seed, val_every,
                   device, resume, threads, target=None, **extra):
-    from .dataset import DatasetError, load_dataset
+    from .dataset import DatasetError, load_dataset, same_glyphs
     from .models import CheckpointError
     from .train import TrainConfig, train as run_train
 
@@ -250,7 +250,7 @@ def _run_training(obj, model_cfg_fn, data, val, out, steps, batch, lr, lr_final,
         target_ds = load_dataset(target) if target else None
     except DatasetError as exc:
         fail(str(exc))
-    if target_ds is not None and (target_ds.paths != train_ds.paths or target_ds.chars != train_ds.chars):
+    if target_ds is not None and not same_glyphs(target_ds, train_ds):
         fail(f"{target}: not the same fonts and chars as {data}")
     try:
         blocks_t = tuple(int(b) for b in blocks.split(","))

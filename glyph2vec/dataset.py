@@ -60,6 +60,11 @@ class BuildReport:
         return ", ".join(parts)
 
 
+def same_glyphs(a: GlyphDataset, b: GlyphDataset) -> bool:
+    """Whether two datasets hold the same fonts (by file name, in order) and chars, at any sizes."""
+    return a.chars == b.chars and [Path(p).name for p in a.paths] == [Path(p).name for p in b.paths]
+
+
 def collect_font_paths(inputs: Iterable[Path]) -> list[Path]:
     """Expand font files, folders (recursive) and list files (one path a line)."""
     out: list[Path] = []

@@ -21,7 +21,7 @@ import numpy as np
 import torch
 
 from . import implicit
-from .dataset import GlyphDataset
+from .dataset import GlyphDataset, same_glyphs
 from .fontio import glyph_outline, outline_coverage, recording_coverage
 from .pipeline import refine as refine_params
 from .raster import render
@@ -81,7 +81,7 @@ def potrace_coverage(gray: np.ndarray, out_size: int, upsample: int = 1) -> np.n
 
 def evaluate_reconstruction(model, ds: GlyphDataset, hires: GlyphDataset | None = None, n_glyphs: int = 520,
                             refine_steps: int = 0, with_potrace: bool = False) -> dict:
-    if hires is not None and (hires.paths != ds.paths or hires.chars != ds.chars):
+    if hires is not None and not same_glyphs(hires, ds):
         raise ValueError("the high-resolution dataset must hold the same fonts and chars as --data")
     idx = _sample(ds, n_glyphs)
     flat = ds.images.reshape(-1, ds.size, ds.size)

@@ -17,7 +17,7 @@ from typing import Callable
 import numpy as np
 import torch
 
-from .dataset import GlyphDataset
+from .dataset import GlyphDataset, same_glyphs
 from .models import KINDS, load_checkpoint, save_checkpoint
 
 
@@ -166,7 +166,7 @@ def train(model_cfg, cfg: TrainConfig, train_ds: GlyphDataset, val_ds: GlyphData
     if blob is not None:
         opt.load_state_dict(blob["optimizer"])
         torch.set_rng_state(blob["rng"])
-    if target_ds is not None and (target_ds.paths != train_ds.paths or target_ds.chars != train_ds.chars):
+    if target_ds is not None and not same_glyphs(target_ds, train_ds):
         raise ValueError("the target dataset must hold the same fonts and chars as the training data")
     if target_ds is not None and blob is None:
         cfg = replace(cfg, target_size=target_ds.size)
