@@ -19,8 +19,14 @@ output_any = click.option("-o", "--output", type=click.Path(path_type=Path), req
 force = click.option("--force", is_flag=True, help="Overwrite existing output.")
 checkpoint = click.option("--checkpoint", type=click.Path(dir_okay=False, path_type=Path), default=None,
                           help="Reconstruction checkpoint (default: the one shipped in the package).")
-refine_opt = click.option("--refine", type=click.IntRange(min=0), default=0, show_default=True,
-                          help="Test-time refinement steps on the curve parameters.")
+#: Refinement steps that vectorize, reconstruct and explain run unless told otherwise; what
+#: each number of steps buys and costs is measured in BENCHMARKS.md.
+DEFAULT_REFINE_STEPS = 20
+
+
+def refine_opt(default: int):
+    return click.option("--refine", type=click.IntRange(min=0), default=default, show_default=True,
+                        help="Test-time refinement steps on the curve parameters (0: the encoder's guess).")
 size_opt = click.option("--size", type=click.IntRange(min=1, max=16384), default=2048, show_default=True,
                         help="Image side in pixels.")
 in_path = click.Path(exists=False, path_type=Path)
@@ -324,7 +330,7 @@ def _params_for(model, image, refine_steps):
 @size_opt
 @output_file
 @checkpoint
-@refine_opt
+@refine_opt(DEFAULT_REFINE_STEPS)
 @force
 @click.pass_obj
 def reconstruct(obj, image, size, output, checkpoint, refine, force):
@@ -345,7 +351,7 @@ def reconstruct(obj, image, size, output, checkpoint, refine, force):
 @click.option("--font", type=click.Path(dir_okay=False, path_type=Path), default=None,
               help="Also write a font (.ttf .otf .woff2) from images whose names name characters.")
 @checkpoint
-@refine_opt
+@refine_opt(DEFAULT_REFINE_STEPS)
 @click.option("--jobs", type=click.IntRange(min=1), default=1, show_default=True, help="Torch threads.")
 @force
 @click.pass_obj
@@ -446,7 +452,7 @@ def interpolate(obj, image_a, image_b, steps, size, output, svg_dir, checkpoint,
 @click.option("--size", type=click.IntRange(min=16, max=2048), default=128, show_default=True,
               help="Side of each panel in pixels.")
 @checkpoint
-@refine_opt
+@refine_opt(DEFAULT_REFINE_STEPS)
 @force
 @click.pass_obj
 def explain(obj, image, output, size, checkpoint, refine, force):
@@ -474,7 +480,7 @@ def evaluate():
 @checkpoint
 @click.option("--glyphs", type=click.IntRange(min=1), default=520, show_default=True,
               help="Glyphs to score (a fixed, seeded sample).")
-@refine_opt
+@refine_opt(0)
 @click.option("--potrace", "with_potrace", is_flag=True, help="Also score potrace (needs potracer).")
 @click.option("--vae", type=click.Path(dir_okay=False, path_type=Path), default=None,
               help="Also score a VAE baseline checkpoint on the same glyphs.")

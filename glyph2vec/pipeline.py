@@ -145,12 +145,18 @@ def encode(model, images: np.ndarray) -> torch.Tensor:
     return model(x)
 
 
-def refine(model, params: torch.Tensor, images: np.ndarray, steps: int, lr: float = 5e-3) -> torch.Tensor:
-    """Test-time refinement: optimise params (N, v, p, 6) against the images through the
-    model's differentiable training field for ``steps`` Adam steps.
+#: Adam learning rate of test-time refinement per training field, chosen by measurement on
+#: val glyphs (vector IoU at 256 after 100 steps): for the exact field 5e-3 beat 2e-3 (52 glyphs,
+#: 0.910 vs 0.903); for the distance field, which is invariant to the scale of P, 4e-2 gave 0.958
+#: against 0.935 / 0.945 / 0.951 / 0.955 at 2e-3 / 5e-3 / 1e-2 / 2e-2 (52 glyphs).
+REFINE_LR = {"exact": 5e-3, "distance": 4e-2, "relaxed": 5e-3}
 
-    ``lr`` 5e-3 was chosen by measurement: on 52 val glyphs, 100 steps raised the vector IoU at
-    256 from 0.870 to 0.903 at lr 2e-3 and to 0.910 at 5e-3 (0.919 after 300 steps)."""
+
+def refine(model, params: torch.Tensor, images: np.ndarray, steps: int, lr: float | None = None) -> torch.Tensor:
+    """Test-time refinement: optimise params (N, v, p, 6) against the images through the
+    model's differentiable training field for ``steps`` Adam steps (``lr``: REFINE_LR of
+    the model's field unless given)."""
+    lr = REFINE_LR[model.cfg.field] if lr is None else lr
     if steps <= 0:
         return params
     size = images.shape[-1]

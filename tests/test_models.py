@@ -126,6 +126,103 @@ def test_cloned_primitives_keep_the_shape_and_fine_tuning_starts_from_weights(sm
               small_ds, small_ds, tmp_path / "ft2", log=logs.append)
 
 
+@pytest.mark.filterwarnings("ignore:Detected pickle protocol")
+def test_checkpoint_rejects_code_and_junk(tmp_path):
+    class Evil:
+        def __reduce__(self):
+            return (print, ("pwned",))
+
+    bad = tmp_path / "evil.pt"
+    bad.write_bytes(pickle.dumps({"kind": "recon", "x": Evil()}))
+    with pytest.raises(CheckpointError, match="evil.pt"):
+        load_checkpoint(bad)
+    with pytest.raises(CheckpointError, match="no such checkpoint"):
+        load_checkpoint(tmp_path / "missing.pt")
+    torch.save({"kind": "other"}, tmp_path / "other.pt")
+    with pytest.raises(CheckpointError, match="not a glyph2vec"):
+        load_checkpoint(tmp_path / "other.pt")
+
+
+@pytest.mark.parametrize("field", ["exact", "distance"])
+def test_refinement_lowers_the_loss(small_ds, field):
+    torch.manual_seed(0)
+    m = ReconModel(ReconConfig(field=field, **TINY)).eval()
+    imgs = small_ds.floats()[0, :3]
+    with torch.no_grad():
+        P = m(torch.from_numpy(imgs)[:, None])
+    pts = implicit.pixel_centres(64, 64)
+    target = torch.from_numpy(imgs).reshape(3, -1)
+    before = float(((m.occupancy(P, pts) - target) ** 2).mean())
+    after = float(((m.occupancy(refine(m, P, imgs, 60), pts) - target) ** 2).mean())
+    assert after < 0.7 * before
+
+
+def test_shipped_checkpoint_loads_and_vectorizes(tmp_path):
+    model, blob = load_checkpoint(default_checkpoint())
+    assert blob["format_version"] == 1 and "config" in blob and "optimizer" not in blob
+    src = tmp_path / "in"
+    src.mkdir()
+    Image.open("examples/abeezee/O.png").save(src / "O.png")
+    Image.open("examples/abeezee/H.png").save(src / "U+0048.png")
+    (src / "broken.png").write_bytes(b"not an image")
+    out = tmp_path / "out"
+    r = CliRunner().invoke(main, ["vectorize", str(src), "-o", str(out), "--font", str(tmp_path / "f.ttf")])
+    assert r.exit_code == 1  # one file failed
+    assert "broken.png" in r.output and "not a readable image" in r.output and "Traceback" not in r.output
+    assert sorted(p.name for p in out.iterdir()) == ["O.svg", "U+0048.svg", "curves.json"]
+    from fontTools.ttLib import TTFont
+    assert_valid_font(tmp_path / "f.ttf")
+    cmap = TTFont(str(tmp_path / "f.ttf")).getBestCmap()
+    assert ord("O") in cmap and ord("H") in cmap
+    # the O is reconstructed with a hole: the centre is paper, the ring is ink
+    img = load_glyph_image(src / "O.png")
+    with torch.no_grad():
+        P = model(torch.from_numpy(img)[None, None])[0]
+    from glyph2vec.raster import render
+    rec = render(P, 64)
+    ink_true, ink_rec = img < 0.5, rec < 0.5
+    assert (ink_true & ink_rec).sum() / (ink_true | ink_rec).sum() > 0.7
+    assert rec[30, 32] > 0.5
+
+
+def test_foreign_images_are_normalised(tmp_path):
+    # a big RGBA image of a black square on transparency: ink box scaled to the cap height, on the baseline
+    im = Image.new("RGBA", (300, 200), (0, 0, 0, 0))
+    im.paste((0, 0, 0, 255), (100, 50, 200, 150))
+    im.save(tmp_path / "sq.png")
+    g = load_glyph_image(tmp_path / "sq.png")
+    rows, cols = np.nonzero(g < 0.5)
+    assert g.shape == (64, 64) and rows.max() + 1 == 48 and rows.max() - rows.min() + 1 == 36
+    assert abs((cols.min() + cols.max() + 1) / 2 - 32) <= 0.5
+    Image.new("L", (64, 64), 255).save(tmp_path / "blank.png")
+    from glyph2vec.pipeline import InputError
+    with pytest.raises(InputError, match="no ink"):
+        load_glyph_image(tmp_path / "blank.png")
+
+
+def test_train_cli_vae_and_recon(small_ds, tmp_path):
+    from glyph2vec.dataset import save_dataset
+    from glyph2vec.models import VAE
+
+    save_dataset(small_ds, tmp_path / "d.npz")
+    for kind in ("vae", "recon"):
+        out = tmp_path / kind
+        args = ["-q", "train", kind, "--data", str(tmp_path / "d.npz"), "--val", str(tmp_path / "d.npz"), "--out",
+                str(out), "--steps", "3", "--batch", "4", "--width", "8", "--val-every", "3"]
+        r = CliRunner().invoke(main, args)
+        assert r.exit_code == 0, r.output
+        model, blob = load_checkpoint(out / "best.pt", kind=kind)
+        assert blob["step"] == 3
+        r = CliRunner().invoke(main, args)  # a second run into the same folder needs --resume
+        assert r.exit_code == 1 and "--resume" in r.output
+        r = CliRunner().invoke(main, args[:-6] + ["--steps", "5", "--resume", "--val-every", "3"])
+        assert r.exit_code == 0, r.output
+        assert load_checkpoint(out / "last.pt", kind=kind)[1]["step"] == 5
+    assert isinstance(load_checkpoint(tmp_path / "vae" / "best.pt", kind="vae")[0], VAE)
+    with pytest.raises(CheckpointError, match="not a glyph2vec recon checkpoint"):
+        load_checkpoint(tmp_path / "vae" / "best.pt")
+
+
 def test_train_cli_fine_tuning_options(small_ds, tmp_path):
     from glyph2vec.dataset import save_dataset
 
