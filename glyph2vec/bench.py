@@ -223,9 +223,14 @@ def write_model_card(path: Path, blob: dict, metrics: dict | None, notes: str = 
              "## Model and training", "",
              f"- config: `{json.dumps(cfg)}`",
              f"- training: `{json.dumps({k: v for k, v in tcfg.items()})}`",
+             *([f"- fine-tuned from `{tcfg['init']}` (the earlier stages are in the training notes below)"]
+               if tcfg.get("init") else []),
+             *([f"- loss targets: the training fonts rendered at {tcfg['target_size']}×{tcfg['target_size']} "
+                f"(the input stays {cfg['canvas']}×{cfg['canvas']})"] if tcfg.get("target_size") else []),
              f"- step of this checkpoint: {blob.get('step')}; format version {blob.get('format_version')}, "
              f"glyph2vec {blob.get('glyph2vec_version')}; weights stored as fp16", "",
-             "Validation during training (fixed val sample; SSIM of the training field and of the exact field):", "",
+             "Validation during this checkpoint's run (fixed val sample; SSIM of the training field and of the "
+             "exact field):", "",
              "| step | SSIM trained field | SSIM exact field | L1 exact | primitives in use |", "|---|---|---|---|---|"]
     for h in hist:
         lines.append(f"| {h['step']} | {h['ssim_trained']:.4f} | {h['ssim_exact']:.4f} | {h['l1_exact']:.4f} | "
@@ -246,7 +251,7 @@ def main(argv=None) -> None:
     ap.add_argument("--data", type=Path, default=Path("data/val.npz"))
     ap.add_argument("--hires", type=Path, default=Path("data/val256.npz"))
     ap.add_argument("--glyphs", type=int, default=260)
-    ap.add_argument("--refine", type=int, nargs="*", default=[20, 100, 300])
+    ap.add_argument("--refine", type=int, nargs="*", default=[10, 20, 50, 100])
     ap.add_argument("--vae", type=Path, nargs="*",
                     default=[Path("benchmarks/vae-beta1.pt"), Path("benchmarks/vae-beta0.001.pt")])
     ap.add_argument("--card", type=Path, default=Path("glyph2vec/weights/MODEL_CARD.md"))
