@@ -148,7 +148,8 @@ def encode(model, images: np.ndarray) -> torch.Tensor:
 #: Adam learning rate of test-time refinement per training field, chosen by measurement on
 #: val glyphs (vector IoU at 256 after 100 steps): for the exact field 5e-3 beat 2e-3 (52 glyphs,
 #: 0.910 vs 0.903); for the distance field, which is invariant to the scale of P, 4e-2 gave 0.958
-#: against 0.935 / 0.945 / 0.951 / 0.955 at 2e-3 / 5e-3 / 1e-2 / 2e-2 (52 glyphs).
+#: against 0.935 / 0.945 / 0.951 / 0.955 at 2e-3 / 5e-3 / 1e-2 / 2e-2 (52 glyphs; an intermediate
+#: checkpoint of the shipped run, its step 2500).
 REFINE_LR = {"exact": 5e-3, "distance": 4e-2, "relaxed": 5e-3}
 
 
