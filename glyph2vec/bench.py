@@ -115,11 +115,9 @@ def bench_dataset(lines: list[str], corpus: Path) -> None:
               f"({ds.images.nbytes / 1e6:.0f} MB of uint8 glyphs)", ""]
 
 
-model_card_inputs: dict = {}
-
-
 def bench_model(lines: list[str], data: Path, hires: Path, glyphs: int, refine_steps: list[int],
-                vaes: list[Path], corpus: Path) -> None:
+                vaes: list[Path], corpus: Path) -> tuple[dict, dict] | None:
+    """Append the model section; return the shipped checkpoint and its measurement (None if skipped)."""
     from .dataset import load_dataset
     from .evaluate import evaluate_reconstruction
     from .models import load_checkpoint
@@ -135,15 +133,13 @@ def bench_model(lines: list[str], data: Path, hires: Path, glyphs: int, refine_s
     if not data.exists():
         lines += [f"Skipped: {data} not found (build it with `glyph2vec dataset build ../shared/fonts/val "
                   f"-o {data}`).", ""]
-        return
+        return None
     model, blob = load_checkpoint(default_checkpoint())
-    model_card_inputs["blob"] = blob
     ds = load_dataset(data)
     hi = load_dataset(hires) if hires.exists() else None
     t = time.perf_counter()
     m = evaluate_reconstruction(model, ds, hi, glyphs, 0, with_potrace=hi is not None)
     dt = time.perf_counter() - t
-    model_card_inputs["metrics"] = m
     cmd = (f"glyph2vec evaluate recon --data {data}" + (f" --hires {hires} --potrace" if hi else "")
            + f" --glyphs {glyphs}")
     lines += [f"Shipped checkpoint `glyph2vec/weights/recon.pt` (step {blob.get('step')}). "
@@ -206,6 +202,7 @@ def bench_model(lines: list[str], data: Path, hires: Path, glyphs: int, refine_s
         if "iou_potrace" in base:
             lines += [f"On these {n} glyphs potrace scores IoU {base['iou_potrace']:.4f} "
                       f"({base['iou_potrace_bicubic4x']:.4f} after 4× bicubic upsampling).", ""]
+    return blob, m
 
 
 def write_model_card(path: Path, blob: dict, metrics: dict | None, notes: str = "") -> None:
@@ -268,11 +265,10 @@ def main(argv=None) -> None:
     if "dataset" not in a.skip:
         bench_dataset(lines, a.corpus)
     if "model" not in a.skip:
-        bench_model(lines, a.data, a.hires, a.glyphs, a.refine, a.vae, a.corpus)
-        if "blob" in model_card_inputs:
+        measured = bench_model(lines, a.data, a.hires, a.glyphs, a.refine, a.vae, a.corpus)
+        if measured is not None:
             notes = Path("glyph2vec/weights/TRAINING_NOTES.md")
-            write_model_card(a.card, model_card_inputs["blob"], model_card_inputs.get("metrics"),
-                             notes.read_text(encoding="utf-8") if notes.exists() else "")
+            write_model_card(a.card, *measured, notes.read_text(encoding="utf-8") if notes.exists() else "")
     a.out.write_text("\n".join(lines) + "\n", encoding="utf-8")
     print(f"wrote {a.out}")
 

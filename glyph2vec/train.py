@@ -18,7 +18,7 @@ import numpy as np
 import torch
 
 from .dataset import GlyphDataset, same_glyphs
-from .models import KINDS, load_checkpoint, save_checkpoint
+from .models import KINDS, CheckpointError, load_checkpoint, save_checkpoint
 
 
 @dataclass
@@ -108,14 +108,24 @@ def evaluate_model(model, glyphs: torch.Tensor, device, batch: int = 256) -> dic
 
 def start_from(model, path: Path, kind: str) -> None:
     """Load the weights of the checkpoint ``path`` into ``model`` (same architecture)."""
-    from .models import CheckpointError
-
     other, _ = load_checkpoint(path, map_location="cpu", kind=kind)
     mine, theirs = model.state_dict(), other.state_dict()
     wrong = [k for k in mine if k not in theirs or theirs[k].shape != mine[k].shape]
     if wrong or len(theirs) != len(mine):
         raise CheckpointError(f"{path}: a different architecture ({len(wrong)} tensors do not match this model's)")
     model.load_state_dict({k: v.float() for k, v in theirs.items()})
+
+
+def revive_primitives(model, glyphs: torch.Tensor, cfg: TrainConfig, log: Callable[[str], None]) -> None:
+    """Make the primitives that own less than ``cfg.revive_below`` of the ink of 512 training
+    glyphs copies of the used ones (round robin, most used first). glyphs: (N, 1, S, S) uint8."""
+    probe = glyphs[torch.randperm(glyphs.shape[0], generator=torch.Generator().manual_seed(cfg.seed))[:512]]
+    share = model.primitive_share(probe.float() / 255.0)
+    dead = [i for i, s in enumerate(share.tolist()) if s < cfg.revive_below]
+    live = [i for i in share.argsort(descending=True).tolist() if i not in dead]
+    sources = [live[k % len(live)] for k in range(len(dead))] if live else []
+    model.clone_primitives(dead[:len(sources)], sources, cfg.revive_jitter)
+    log(f"primitive shares {[round(s, 3) for s in share.tolist()]}; {dict(zip(dead, sources))} (unused: copy of)")
 
 
 def train(model_cfg, cfg: TrainConfig, train_ds: GlyphDataset, val_ds: GlyphDataset, out: Path,
@@ -130,6 +140,8 @@ def train(model_cfg, cfg: TrainConfig, train_ds: GlyphDataset, val_ds: GlyphData
     With ``resume`` the configs stored in ``out/last.pt`` win, except ``steps`` when given
     (the cosine schedule then follows the new length) and ``threads``.
     """
+    if target_ds is not None and not same_glyphs(target_ds, train_ds):
+        raise ValueError("the target dataset must hold the same fonts and chars as the training data")
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     dev = pick_device(device)
@@ -146,15 +158,7 @@ def train(model_cfg, cfg: TrainConfig, train_ds: GlyphDataset, val_ds: GlyphData
             start_from(model, Path(cfg.init), kind)
             log(f"weights from {cfg.init}")
         if cfg.revive_below > 0:
-            probe = _glyph_tensor(train_ds)[torch.randperm(len(train_ds) * len(train_ds.chars),
-                                                           generator=torch.Generator().manual_seed(cfg.seed))[:512]]
-            share = model.primitive_share(probe.float() / 255.0)
-            dead = [i for i, s in enumerate(share.tolist()) if s < cfg.revive_below]
-            live = [i for i in share.argsort(descending=True).tolist() if i not in dead]
-            sources = [live[k % len(live)] for k in range(len(dead))] if live else []
-            model.clone_primitives(dead[:len(sources)], sources, cfg.revive_jitter)
-            log(f"primitive shares {[round(s, 3) for s in share.tolist()]}; "
-                f"{dict(zip(dead, sources))} (unused: copy of)")
+            revive_primitives(model, _glyph_tensor(train_ds), cfg, log)
     if steps is not None:
         cfg = replace(cfg, steps=steps)
     if threads is not None:
@@ -166,8 +170,6 @@ def train(model_cfg, cfg: TrainConfig, train_ds: GlyphDataset, val_ds: GlyphData
     if blob is not None:
         opt.load_state_dict(blob["optimizer"])
         torch.set_rng_state(blob["rng"])
-    if target_ds is not None and not same_glyphs(target_ds, train_ds):
-        raise ValueError("the target dataset must hold the same fonts and chars as the training data")
     if target_ds is not None and blob is None:
         cfg = replace(cfg, target_size=target_ds.size)
     if cfg.target_size != (target_ds.size if target_ds is not None else 0):
