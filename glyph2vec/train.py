@@ -39,7 +39,8 @@ class TrainConfig:
     pixels: int = 0  # pixel centres sampled per step for the loss (0: all of them)
     target_size: int = 0  # side of the loss targets: 0 = the input images; else a copy of the
     #   training set rendered at this size (same fonts and chars) is the target
-    init: str = ""  # checkpoint whose weights start the run (fine-tuning); "" = fresh initialisation
+    init: str = ""  # checkpoint whose weights start the run (fine-tuning); "" = fresh initialisation.
+    #   Its recorded wall and CPU seconds count toward this run's wall_total_s / cpu_total_s
     revive_below: float = 0.0  # at the start, primitives owning less than this share of the inside pixels
     #   become copies of the used ones (round robin, most used first)
     revive_jitter: float = 0.005  # std of the noise added to the copies' constant terms
@@ -106,14 +107,18 @@ def evaluate_model(model, glyphs: torch.Tensor, device, batch: int = 256) -> dic
     return metrics
 
 
-def start_from(model, path: Path, kind: str) -> None:
-    """Load the weights of the checkpoint ``path`` into ``model`` (same architecture)."""
-    other, _ = load_checkpoint(path, map_location="cpu", kind=kind)
+def start_from(model, path: Path, kind: str) -> dict:
+    """Load the weights of the checkpoint ``path`` into ``model`` (same architecture).
+
+    Returns the last row of that checkpoint's validation history ({} when it has none): its
+    ``wall_total_s`` / ``cpu_total_s`` are what those weights cost so far."""
+    other, blob = load_checkpoint(path, map_location="cpu", kind=kind)
     mine, theirs = model.state_dict(), other.state_dict()
     wrong = [k for k in mine if k not in theirs or theirs[k].shape != mine[k].shape]
     if wrong or len(theirs) != len(mine):
         raise CheckpointError(f"{path}: a different architecture ({len(wrong)} tensors do not match this model's)")
     model.load_state_dict({k: v.float() for k, v in theirs.items()})
+    return blob.get("history", [{}])[-1] if blob.get("history") else {}
 
 
 def revive_primitives(model, glyphs: torch.Tensor, cfg: TrainConfig, log: Callable[[str], None]) -> None:
@@ -146,7 +151,7 @@ def train(model_cfg, cfg: TrainConfig, train_ds: GlyphDataset, val_ds: GlyphData
     out.mkdir(parents=True, exist_ok=True)
     dev = pick_device(device)
     kind = next(k for k, (c, _) in KINDS.items() if isinstance(model_cfg, c))
-    start, best, history, blob = 0, -1.0, [], None
+    start, best, history, blob, before = 0, -1.0, [], None, {}
     if resume and (out / "last.pt").exists():
         model, blob = load_checkpoint(out / "last.pt", map_location="cpu", kind=kind)
         cfg = TrainConfig(**blob["train_config"])
@@ -155,8 +160,8 @@ def train(model_cfg, cfg: TrainConfig, train_ds: GlyphDataset, val_ds: GlyphData
         torch.manual_seed(cfg.seed)
         model = KINDS[kind][1](model_cfg)
         if cfg.init:
-            start_from(model, Path(cfg.init), kind)
-            log(f"weights from {cfg.init}")
+            before = start_from(model, Path(cfg.init), kind)
+            log(f"weights from {cfg.init} ({before.get('cpu_total_s', 0.0):.0f} CPU-s so far)")
         if cfg.revive_below > 0:
             revive_primitives(model, _glyph_tensor(train_ds), cfg, log)
     if steps is not None:
@@ -183,8 +188,10 @@ def train(model_cfg, cfg: TrainConfig, train_ds: GlyphDataset, val_ds: GlyphData
     gen = torch.Generator().manual_seed(cfg.seed + start)
     t0, c0, seen = time.time(), time.process_time(), 0
     # wall and CPU seconds accumulate over resumed segments
-    wall0 = history[-1].get("wall_total_s", history[-1]["wall_s"]) if history else 0.0
-    cpu0 = history[-1].get("cpu_total_s", 0.0) if history else 0.0
+    # (and, for a fine-tuning run, start from what its initial weights cost)
+    last = history[-1] if history else before
+    wall0 = last.get("wall_total_s", last.get("wall_s", 0.0))
+    cpu0 = last.get("cpu_total_s", 0.0)
     n_params = sum(p.numel() for p in model.parameters())
     log(f"{kind} model: {n_params / 1e6:.2f}M parameters, device {dev}, steps {start}->{cfg.steps}")
 

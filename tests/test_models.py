@@ -110,7 +110,8 @@ def test_cloned_primitives_keep_the_shape_and_fine_tuning_starts_from_weights(sm
     owners = set(prim.argmin(dim=-1)[inside].tolist())
     assert len(owners) > 4  # copies own part of the ink now, so they get gradients
     # fine-tuning: the run starts from the saved weights and revives what is unused
-    save_checkpoint(tmp_path / "w.pt", m, {})
+    # (whose recorded cost the new run's totals continue from)
+    save_checkpoint(tmp_path / "w.pt", m, {"history": [{"step": 9, "wall_total_s": 2000.0, "cpu_total_s": 1000.0}]})
     logs = []
     train(ReconConfig(field="distance", **TINY), TrainConfig(steps=1, batch=2, lr=0.0, lr_final=0.0, val_every=1,
                                                              val_glyphs=6, init=str(tmp_path / "w.pt"),
@@ -118,6 +119,8 @@ def test_cloned_primitives_keep_the_shape_and_fine_tuning_starts_from_weights(sm
           small_ds, small_ds, tmp_path / "ft", log=logs.append)
     assert any(l.startswith("weights from") for l in logs) and any("(unused: copy of)" in l for l in logs)
     _, blob = load_checkpoint(tmp_path / "ft" / "last.pt")
+    row = blob["history"][-1]
+    assert 1000.0 < row["cpu_total_s"] < 1000.0 + 60 and row["wall_total_s"] == pytest.approx(2000.0 + row["wall_s"], abs=0.2)
     # one step at lr 0: the run's model is the cloned one (BatchNorm statistics aside)
     assert blob["history"][-1]["ssim_exact"] == pytest.approx(float(ssim_batch(after.numpy(), x[:, 0].numpy()).mean()),
                                                               abs=0.02)
