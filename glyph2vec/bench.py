@@ -179,7 +179,9 @@ def bench_model(lines: list[str], data: Path, hires: Path, glyphs: int, refine_s
         wall = h.get("wall_total_s", h.get("wall_s", 0))
         cost = f"{wall / 60:.0f} min wall" + (f", {h['cpu_total_s'] / 3600:.2f} CPU-hours" if "cpu_total_s" in h else "")
         threads = vblob.get("train_config", {}).get("threads") or "default"
-        lines += [f"VAE baseline `{vae}` (β = {vblob['config']['beta']}, step {vblob.get('step')}, "
+        init = vblob.get("train_config", {}).get("init")
+        origin = f"fine-tuned from `{init}` (cost included), " if init else ""
+        lines += [f"VAE baseline `{vae}` (β = {vblob['config']['beta']}, step {vblob.get('step')}, {origin}"
                   f"{cost}, {threads} thread(s); `glyph2vec evaluate recon --data {data} "
                   f"--vae {vae}`), same glyphs: SSIM {r['ssim']:.4f}, L1 {r['l1']:.4f} ({r['l1_255']:.2f} on 0–255).",
                   ""]

@@ -239,6 +239,9 @@ def _train_options(fn):
         click.option("--resume", is_flag=True, help="Continue from OUT/last.pt with its stored configs."),
         click.option("--threads", type=click.IntRange(min=0), default=0, show_default=True,
                      help="Torch threads on CPU (0: torch's default)."),
+        click.option("--init", "init", type=click.Path(exists=True, dir_okay=False, path_type=Path), default=None,
+                     help="Start from this checkpoint's weights (fine-tuning; same model options); its "
+                          "recorded wall and CPU time count toward the run's totals."),
     ]
     for opt in reversed(opts):
         fn = opt(fn)
@@ -246,7 +249,7 @@ def _train_options(fn):
 
 
 def _run_training(obj, model_cfg_fn, data, val, out, steps, batch, lr, lr_final, width, blocks, seed, val_every,
-                  device, resume, threads, target=None, **extra):
+                  device, resume, threads, init=None, target=None, **extra):
     from .dataset import DatasetError, load_dataset, same_glyphs
     from .models import CheckpointError
     from .train import TrainConfig, train as run_train
@@ -265,7 +268,7 @@ def _run_training(obj, model_cfg_fn, data, val, out, steps, batch, lr, lr_final,
     if (out / "last.pt").exists() and not resume:
         fail(f"{out}: holds a run already (use --resume to continue it)")
     tcfg = TrainConfig(steps=steps or 18000, batch=batch, lr=lr, lr_final=lr_final, seed=seed, val_every=val_every,
-                       threads=threads, **extra)
+                       threads=threads, init=str(init) if init else "", **extra)
     try:
         run_train(model_cfg_fn(width, blocks_t), tcfg, train_ds, val_ds, out, resume=resume, device=device,
                   log=obj.info, steps=steps if resume else None, threads=threads or None, target_ds=target_ds)
@@ -279,8 +282,6 @@ def _run_training(obj, model_cfg_fn, data, val, out, steps, batch, lr, lr_final,
               help="Training field: exact min/max through a sigmoid, the same as a distance in pixels, "
                    "or the paper's relaxed sum.")
 @click.option("--lines-only", is_flag=True, help="Ablation: straight lines only.")
-@click.option("--init", "init", type=click.Path(exists=True, dir_okay=False, path_type=Path), default=None,
-              help="Start from this checkpoint's weights (fine-tuning; same --width and --blocks).")
 @click.option("--tau", "tau", type=(float, float), default=(0.0, 0.0), show_default=True, metavar="START END",
               help="Smooth max/min temperature of the distance field (field units), annealed from START to "
                    "END over the first 60%% of the steps, hard afterwards.")
@@ -292,14 +293,14 @@ def _run_training(obj, model_cfg_fn, data, val, out, steps, batch, lr, lr_final,
               help="The training fonts rendered at a higher --size (same fonts and chars as --data): "
                    "the loss compares the field with its pixels.")
 @click.pass_obj
-def train_recon(obj, field, lines_only, init, tau, pixels, revive, target, **kw):
+def train_recon(obj, field, lines_only, tau, pixels, revive, target, **kw):
     """Train the reconstruction model (image -> curves)."""
     from .models import ReconConfig
 
     if tau[0] > 0 and field != "distance":
         fail("--tau smooths the distance field only: add --field distance")
     _run_training(obj, lambda w, b: ReconConfig(width=w, blocks=b, field=field, lines_only=lines_only),
-                  init=str(init) if init else "", tau_start=tau[0], tau_end=tau[1], pixels=pixels,
+                  tau_start=tau[0], tau_end=tau[1], pixels=pixels,
                   revive_below=revive, target=target, **kw)
 
 

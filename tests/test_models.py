@@ -222,6 +222,16 @@ def test_train_cli_vae_and_recon(small_ds, tmp_path):
         assert r.exit_code == 0, r.output
         assert load_checkpoint(out / "last.pt", kind=kind)[1]["step"] == 5
     assert isinstance(load_checkpoint(tmp_path / "vae" / "best.pt", kind="vae")[0], VAE)
+    # the VAE fine-tunes like the reconstruction model: its totals continue from the weights' cost
+    ft = ["-q", "train", "vae", "--data", str(tmp_path / "d.npz"), "--val", str(tmp_path / "d.npz"), "--steps", "2",
+          "--batch", "4", "--width", "8", "--val-every", "2"]
+    r = CliRunner().invoke(main, ft + ["--out", str(tmp_path / "vae-ft"), "--init", str(tmp_path / "vae" / "last.pt")])
+    assert r.exit_code == 0, r.output
+    before = load_checkpoint(tmp_path / "vae" / "last.pt", kind="vae")[1]["history"][-1]["cpu_total_s"]
+    after = load_checkpoint(tmp_path / "vae-ft" / "last.pt", kind="vae")[1]
+    assert after["train_config"]["init"].endswith("last.pt") and after["history"][-1]["cpu_total_s"] > before
+    r = CliRunner().invoke(main, ft + ["--out", str(tmp_path / "vae-ft2"), "--init", str(tmp_path / "recon" / "last.pt")])
+    assert r.exit_code == 1 and "not a glyph2vec vae checkpoint" in r.output and "Traceback" not in r.output
     with pytest.raises(CheckpointError, match="not a glyph2vec recon checkpoint"):
         load_checkpoint(tmp_path / "vae" / "best.pt")
 
