@@ -30,6 +30,17 @@ def refine_opt(default: int):
 size_opt = click.option("--size", type=click.IntRange(min=1, max=16384), default=2048, show_default=True,
                         help="Image side in pixels.")
 in_path = click.Path(exists=False, path_type=Path)
+#: Fitting tolerance of exported outlines, font units (fontio's default). BENCHMARKS.md and the
+#: training notes measure what a larger one costs: 4 halves the points for ~0.002 IoU.
+tolerance_opt = click.option("--tolerance", type=click.FloatRange(min=0.0, min_open=True), default=1.0,
+                             show_default=True, help="Max distance of the fitted curves from the traced "
+                                                     "outline, font units (larger: fewer points).")
+
+
+def _outline_settings(tolerance: float):
+    from .fontio import OutlineSettings
+
+    return OutlineSettings(tolerance=tolerance)
 
 
 class Ctx:
@@ -129,9 +140,10 @@ def render(obj, curves_file, size, char, output, force):
 @click.option("--style", default="Regular", show_default=True, help="Font style name.")
 @click.option("--now", "stamp_now", is_flag=True,
               help="Stamp head.created/modified with the current time (default: a fixed date, reproducible bytes).")
+@tolerance_opt
 @force
 @click.pass_obj
-def export(obj, curves_file, output, family, style, stamp_now, force):
+def export(obj, curves_file, output, family, style, stamp_now, tolerance, force):
     """Export a curves file as a font (.ttf .otf .woff2) or SVGs into a directory."""
     from .fontio import FIXED_TIMESTAMP, FontWriteError
     from .pipeline import InputError, export as run_export
@@ -144,7 +156,8 @@ def export(obj, curves_file, output, family, style, stamp_now, force):
     elif output.exists() and any(output.iterdir()) and not force:
         fail(f"{output}: directory is not empty (use --force to overwrite)")
     try:
-        written = run_export(curves, output, family=family, style=style, timestamp=None if stamp_now else FIXED_TIMESTAMP)
+        written = run_export(curves, output, family=family, style=style, settings=_outline_settings(tolerance),
+                             timestamp=None if stamp_now else FIXED_TIMESTAMP)
     except (InputError, FontWriteError) as exc:
         fail(str(exc))
     obj.info(f"wrote {len(written)} file(s) to {output}")
@@ -354,9 +367,10 @@ def reconstruct(obj, image, size, output, checkpoint, refine, force):
 @checkpoint
 @refine_opt(DEFAULT_REFINE_STEPS)
 @click.option("--jobs", type=click.IntRange(min=1), default=1, show_default=True, help="Torch threads.")
+@tolerance_opt
 @force
 @click.pass_obj
-def vectorize(obj, inputs, output, font, checkpoint, refine, jobs, force):
+def vectorize(obj, inputs, output, font, checkpoint, refine, jobs, tolerance, force):
     """Glyph images (files or folders) -> one SVG each, a curves file and optionally a font."""
     import torch
 
@@ -389,7 +403,7 @@ def vectorize(obj, inputs, output, font, checkpoint, refine, jobs, force):
                 failed += 1
                 continue
             P = _params_for(model, image, refine)
-            outline = glyph_outline(P.numpy())
+            outline = glyph_outline(P.numpy(), settings=_outline_settings(tolerance))
             (output / f"{path.stem}.svg").write_text(svg_document(outline), encoding="utf-8")
             ch = char_from_filename(path)
             if ch is not None:

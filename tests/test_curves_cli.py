@@ -9,7 +9,7 @@ from glyph2vec import __version__
 from glyph2vec.cli import main
 from glyph2vec.curves import Curves, CurvesError, load_curves, save_curves
 
-from conftest import assert_valid_font
+from conftest import assert_valid_font, iou
 
 
 @pytest.fixture
@@ -81,6 +81,25 @@ def test_export_formats_and_force(curves_file, tmp_path):
     assert r.exit_code == 0 and TTFont(str(tmp_path / "f.ttf"))["head"].modified > FIXED_TIMESTAMP
     r = run("export", curves_file, "-o", tmp_path / "svgs")
     assert r.exit_code == 0 and sorted(p.name for p in (tmp_path / "svgs").iterdir()) == ["H.svg", "O.svg"]
+
+
+def test_export_tolerance_trades_points_for_accuracy(curves_file, tmp_path):
+    from fontTools.ttLib import TTFont
+    from glyph2vec.fontio import font_coverage
+
+    points, cover = {}, {}
+    for tol in ("1", "6"):
+        out = tmp_path / f"t{tol}.ttf"
+        r = run("-q", "export", curves_file, "-o", out, "--tolerance", tol)
+        assert r.exit_code == 0, r.output
+        assert_valid_font(out)
+        font = TTFont(str(out))
+        points[tol] = len(font["glyf"]["O"].getCoordinates(font["glyf"])[0])
+        cover[tol] = font_coverage(out, "O", 256, (0, -250, 1000, 800)) >= 0.5
+    assert points["6"] < 0.7 * points["1"]  # a looser fit needs fewer points ...
+    assert iou(cover["6"], cover["1"]) > 0.97  # ... for the same shape
+    r = run("export", curves_file, "-o", tmp_path / "t0.ttf", "--tolerance", "0")
+    assert r.exit_code == 2 and "--tolerance" in r.output and not (tmp_path / "t0.ttf").exists()
 
 
 @pytest.mark.parametrize("content,message", [
