@@ -115,6 +115,13 @@ def bench_dataset(lines: list[str], corpus: Path) -> None:
               f"({ds.images.nbytes / 1e6:.0f} MB of uint8 glyphs)", ""]
 
 
+def training_cost_text(cost: dict) -> str:
+    """One line from a checkpoint's ``training_cost`` record (all stages of its training)."""
+    bound = "≤ " if cost.get("cpu_is_bound") else ""
+    return (f"{len(cost['stages'])} training stages, {sum(s['steps'] for s in cost['stages'])} steps, "
+            f"{cost['wall_s'] / 3600:.1f} h wall, {bound}{cost['cpu_s'] / 3600:.2f} CPU-hours in all")
+
+
 def bench_model(lines: list[str], data: Path, hires: Path, glyphs: int, refine_steps: list[int],
                 vaes: list[Path], corpus: Path) -> tuple[dict, dict] | None:
     """Append the model section; return the shipped checkpoint and its measurement (None if skipped)."""
@@ -142,7 +149,9 @@ def bench_model(lines: list[str], data: Path, hires: Path, glyphs: int, refine_s
     dt = time.perf_counter() - t
     cmd = (f"glyph2vec evaluate recon --data {data}" + (f" --hires {hires} --potrace" if hi else "")
            + f" --glyphs {glyphs}")
-    lines += [f"Shipped checkpoint `glyph2vec/weights/recon.pt` (step {blob.get('step')}). "
+    cost = blob.get("training_cost")
+    lines += [f"Shipped checkpoint `glyph2vec/weights/recon.pt` (step {blob.get('step')}"
+              + (f"; {training_cost_text(cost)}" if cost else "") + "). "
               f"Command: `{cmd}` ({dt:.0f} s). The same {m['glyphs']} glyphs (seeded sample of "
               f"{m['fonts']} fonts × A–Z) for every row.", "",
               "| output | SSIM | L1 [0,1] | L1 [0,255] |", "|---|---|---|---|"]
@@ -181,8 +190,10 @@ def bench_model(lines: list[str], data: Path, hires: Path, glyphs: int, refine_s
         threads = vblob.get("train_config", {}).get("threads") or "default"
         init = vblob.get("train_config", {}).get("init")
         origin = f"fine-tuned from `{init}` (cost included), " if init else ""
+        vcost = f"{cost}, {threads} thread(s)" + (f"; the shipped model: {training_cost_text(blob['training_cost'])}"
+                                                  if blob.get("training_cost") else "")
         lines += [f"VAE baseline `{vae}` (β = {vblob['config']['beta']}, step {vblob.get('step')}, {origin}"
-                  f"{cost}, {threads} thread(s); `glyph2vec evaluate recon --data {data} "
+                  f"{vcost}; `glyph2vec evaluate recon --data {data} "
                   f"--vae {vae}`), same glyphs: SSIM {r['ssim']:.4f}, L1 {r['l1']:.4f} ({r['l1_255']:.2f} on 0–255).",
                   ""]
     if refine_steps:
@@ -226,6 +237,8 @@ def write_model_card(path: Path, blob: dict, metrics: dict | None, notes: str = 
                if tcfg.get("init") else []),
              *([f"- loss targets: the training fonts rendered at {tcfg['target_size']}×{tcfg['target_size']} "
                 f"(the input stays {cfg['canvas']}×{cfg['canvas']})"] if tcfg.get("target_size") else []),
+             *([f"- cost: {training_cost_text(blob['training_cost'])} "
+                f"({blob['training_cost'].get('source', 'from the run logs')})"] if blob.get("training_cost") else []),
              f"- step of this checkpoint: {blob.get('step')}; format version {blob.get('format_version')}, "
              f"glyph2vec {blob.get('glyph2vec_version')}; weights stored as fp16", "",
              "Validation during this checkpoint's run (fixed val sample; SSIM of the training field and of the "

@@ -316,8 +316,9 @@ def load_checkpoint(path, map_location="cpu", kind: str = "recon") -> tuple[nn.M
 
 
 def slim_checkpoint(src, dst, kind: str = "recon") -> dict:
-    """Copy a training checkpoint for shipping: fp16 weights, configs, step and history; no optimiser."""
+    """Copy a training checkpoint for shipping: fp16 weights, configs, step and history (and a
+    ``training_cost`` record of all stages, where one was attached); no optimiser."""
     model, blob = load_checkpoint(src, kind=kind)
-    keep = {k: blob[k] for k in ("train_config", "step", "best_ssim", "history") if k in blob}
+    keep = {k: blob[k] for k in ("train_config", "step", "best_ssim", "history", "training_cost") if k in blob}
     save_checkpoint(dst, model, keep, half=True)
     return keep

@@ -163,6 +163,14 @@ def test_refinement_lowers_the_loss(small_ds, field):
 def test_shipped_checkpoint_loads_and_vectorizes(tmp_path):
     model, blob = load_checkpoint(default_checkpoint())
     assert blob["format_version"] == 1 and "config" in blob and "optimizer" not in blob
+    # what all of its training stages cost travels with it, and survives re-slimming
+    from glyph2vec.bench import training_cost_text
+    cost = blob["training_cost"]
+    assert cost["cpu_s"] == pytest.approx(sum(s["cpu_s"] for s in cost["stages"]))
+    assert cost["stages"][-1]["steps"] >= blob["step"] and cost["stages"][-1]["cpu_s"] >= blob["history"][-1]["cpu_total_s"]
+    assert training_cost_text(cost).startswith(f"{len(cost['stages'])} training stages")
+    slim_checkpoint(default_checkpoint(), tmp_path / "again.pt")
+    assert load_checkpoint(tmp_path / "again.pt")[1]["training_cost"] == cost
     src = tmp_path / "in"
     src.mkdir()
     Image.open("examples/abeezee/O.png").save(src / "O.png")
