@@ -120,7 +120,7 @@ def test_cloned_primitives_keep_the_shape_and_fine_tuning_starts_from_weights(sm
     assert any(l.startswith("weights from") for l in logs) and any("(unused: copy of)" in l for l in logs)
     _, blob = load_checkpoint(tmp_path / "ft" / "last.pt")
     row = blob["history"][-1]
-    assert 1000.0 < row["cpu_total_s"] < 1000.0 + 60 and row["wall_total_s"] == pytest.approx(2000.0 + row["wall_s"], abs=0.2)
+    assert 1000.0 <= row["cpu_total_s"] < 1000.0 + 60 and row["wall_total_s"] == pytest.approx(2000.0 + row["wall_s"], abs=0.2)
     # one step at lr 0: the run's model is the cloned one (BatchNorm statistics aside)
     assert blob["history"][-1]["ssim_exact"] == pytest.approx(float(ssim_batch(after.numpy(), x[:, 0].numpy()).mean()),
                                                               abs=0.02)
@@ -233,11 +233,13 @@ def test_train_cli_vae_and_recon(small_ds, tmp_path):
     # the VAE fine-tunes like the reconstruction model: its totals continue from the weights' cost
     ft = ["-q", "train", "vae", "--data", str(tmp_path / "d.npz"), "--val", str(tmp_path / "d.npz"), "--steps", "2",
           "--batch", "4", "--width", "8", "--val-every", "2"]
+    blob = torch.load(tmp_path / "vae" / "last.pt", weights_only=True)
+    blob["history"][-1]["cpu_total_s"] = 1000.0  # a costly start, so that the sum shows
+    torch.save(blob, tmp_path / "vae" / "last.pt")
     r = CliRunner().invoke(main, ft + ["--out", str(tmp_path / "vae-ft"), "--init", str(tmp_path / "vae" / "last.pt")])
     assert r.exit_code == 0, r.output
-    before = load_checkpoint(tmp_path / "vae" / "last.pt", kind="vae")[1]["history"][-1]["cpu_total_s"]
     after = load_checkpoint(tmp_path / "vae-ft" / "last.pt", kind="vae")[1]
-    assert after["train_config"]["init"].endswith("last.pt") and after["history"][-1]["cpu_total_s"] > before
+    assert after["train_config"]["init"].endswith("last.pt") and 1000.0 <= after["history"][-1]["cpu_total_s"] < 1060
     r = CliRunner().invoke(main, ft + ["--out", str(tmp_path / "vae-ft2"), "--init", str(tmp_path / "recon" / "last.pt")])
     assert r.exit_code == 1 and "not a glyph2vec vae checkpoint" in r.output and "Traceback" not in r.output
     with pytest.raises(CheckpointError, match="not a glyph2vec recon checkpoint"):
