@@ -30,17 +30,17 @@ def refine_opt(default: int):
 size_opt = click.option("--size", type=click.IntRange(min=1, max=16384), default=2048, show_default=True,
                         help="Image side in pixels.")
 in_path = click.Path(exists=False, path_type=Path)
-#: Fitting tolerance of exported outlines, font units (fontio's default). BENCHMARKS.md and the
-#: training notes measure what a larger one costs: 4 halves the points for ~0.002 IoU.
-tolerance_opt = click.option("--tolerance", type=click.FloatRange(min=0.0, min_open=True), default=1.0,
-                             show_default=True, help="Max distance of the fitted curves from the traced "
-                                                     "outline, font units (larger: fewer points).")
+#: Fitting tolerance of exported outlines, font units; unset = fontio's OutlineSettings default.
+#: The training notes measure what a larger one costs: 4 halves the points for ~0.002 IoU.
+tolerance_opt = click.option("--tolerance", type=click.FloatRange(min=0.0, min_open=True), default=None,
+                             help="Max distance of the fitted curves from the traced outline, font units "
+                                  "(larger: fewer points) [default: 1].")
 
 
-def _outline_settings(tolerance: float):
+def _outline_settings(tolerance: float | None):
     from .fontio import OutlineSettings
 
-    return OutlineSettings(tolerance=tolerance)
+    return OutlineSettings() if tolerance is None else OutlineSettings(tolerance=tolerance)
 
 
 class Ctx:

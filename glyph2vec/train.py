@@ -118,7 +118,7 @@ def start_from(model, path: Path, kind: str) -> dict:
     if wrong or len(theirs) != len(mine):
         raise CheckpointError(f"{path}: a different architecture ({len(wrong)} tensors do not match this model's)")
     model.load_state_dict({k: v.float() for k, v in theirs.items()})
-    return blob.get("history", [{}])[-1] if blob.get("history") else {}
+    return (blob.get("history") or [{}])[-1]
 
 
 def revive_primitives(model, glyphs: torch.Tensor, cfg: TrainConfig, log: Callable[[str], None]) -> None:

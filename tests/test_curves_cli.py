@@ -98,6 +98,8 @@ def test_export_tolerance_trades_points_for_accuracy(curves_file, tmp_path):
         cover[tol] = font_coverage(out, "O", 256, (0, -250, 1000, 800)) >= 0.5
     assert points["6"] < 0.7 * points["1"]  # a looser fit needs fewer points ...
     assert iou(cover["6"], cover["1"]) > 0.97  # ... for the same shape
+    from glyph2vec.fontio import OutlineSettings
+    assert f"[default: {OutlineSettings().tolerance:g}]" in " ".join(run("export", "--help").output.split())
     r = run("export", curves_file, "-o", tmp_path / "t0.ttf", "--tolerance", "0")
     assert r.exit_code == 2 and "--tolerance" in r.output and not (tmp_path / "t0.ttf").exists()
 
