@@ -127,7 +127,7 @@ def bench_model(lines: list[str], data: Path, hires: Path, glyphs: int, refine_s
     """Append the model section; return the shipped checkpoint and its measurement (None if skipped)."""
     from .dataset import load_dataset
     from .evaluate import evaluate_reconstruction
-    from .models import load_checkpoint
+    from .models import VAE, ReconModel, load_checkpoint
     from .pipeline import default_checkpoint
 
     lines += ["## Reconstruction model on `val`", ""]
@@ -141,7 +141,7 @@ def bench_model(lines: list[str], data: Path, hires: Path, glyphs: int, refine_s
         lines += [f"Skipped: {data} not found (build it with `glyph2vec dataset build ../shared/fonts/val "
                   f"-o {data}`).", ""]
         return None
-    model, blob = load_checkpoint(default_checkpoint())
+    model, blob = load_checkpoint(default_checkpoint(), ReconModel)
     ds = load_dataset(data)
     hi = load_dataset(hires) if hires.exists() else None
     t = time.perf_counter()
@@ -182,7 +182,7 @@ def bench_model(lines: list[str], data: Path, hires: Path, glyphs: int, refine_s
             continue
         from .evaluate import evaluate_vae
 
-        v, vblob = load_checkpoint(vae, kind="vae")
+        v, vblob = load_checkpoint(vae, VAE)
         r = evaluate_vae(v, ds, glyphs)
         h = vblob["history"][-1] if vblob.get("history") else {}
         wall = h.get("wall_total_s", h.get("wall_s", 0))

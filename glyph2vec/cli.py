@@ -68,12 +68,12 @@ def check_output(path: Path, overwrite: bool) -> None:
 
 
 def _load_model(path: Path | None):
-    from .models import CheckpointError, load_checkpoint
+    from .models import CheckpointError, ReconModel, load_checkpoint
     from .pipeline import default_checkpoint
 
     path = path or default_checkpoint()
     try:
-        return load_checkpoint(path)[0]
+        return load_checkpoint(path, ReconModel)[0]
     except CheckpointError as exc:
         fail(str(exc))
 
@@ -174,17 +174,20 @@ def dataset():
 @dataset.command("build")
 @click.argument("inputs", nargs=-1, required=True, type=in_path)
 @output_file
-@click.option("--chars", default="ABCDEFGHIJKLMNOPQRSTUVWXYZ", show_default=True, help="Characters to render.")
+@click.option("--chars", default="upper", show_default=True,
+              help="Characters to render: a set (upper, lower, digits, alnum = A-Z a-z 0-9; join with +) "
+                   "or the characters themselves.")
 @click.option("--size", type=click.IntRange(min=8, max=2048), default=64, show_default=True, help="Image side.")
 @click.option("--jobs", type=click.IntRange(min=1), default=None, help="Worker processes (default: all cores).")
 @force
 @click.pass_obj
 def dataset_build(obj, inputs, output, chars, size, jobs, force):
     """Render glyph images from fonts, folders of fonts or list files."""
-    from .dataset import DatasetError, build_dataset, collect_font_paths, save_dataset
+    from .dataset import DatasetError, build_dataset, collect_font_paths, parse_chars, save_dataset
 
     check_output(output, force)
     try:
+        chars = parse_chars(chars)
         paths = collect_font_paths(inputs)
     except DatasetError as exc:
         fail(str(exc))
@@ -263,6 +266,7 @@ def _train_options(fn):
 
 def _run_training(obj, model_cfg_fn, data, val, out, steps, batch, lr, lr_final, width, blocks, seed, val_every,
                   device, resume, threads, init=None, target=None, **extra):
+    """``model_cfg_fn(width, blocks, train_dataset)`` builds the model config."""
     from .dataset import DatasetError, load_dataset, same_glyphs
     from .models import CheckpointError
     from .train import TrainConfig, train as run_train
@@ -283,7 +287,7 @@ def _run_training(obj, model_cfg_fn, data, val, out, steps, batch, lr, lr_final,
     tcfg = TrainConfig(steps=steps or 18000, batch=batch, lr=lr, lr_final=lr_final, seed=seed, val_every=val_every,
                        threads=threads, init=str(init) if init else "", **extra)
     try:
-        run_train(model_cfg_fn(width, blocks_t), tcfg, train_ds, val_ds, out, resume=resume, device=device,
+        run_train(model_cfg_fn(width, blocks_t, train_ds), tcfg, train_ds, val_ds, out, resume=resume, device=device,
                   log=obj.info, steps=steps if resume else None, threads=threads or None, target_ds=target_ds)
     except (CheckpointError, ValueError) as exc:
         fail(str(exc))
@@ -312,7 +316,7 @@ def train_recon(obj, field, lines_only, tau, pixels, revive, target, **kw):
 
     if tau[0] > 0 and field != "distance":
         fail("--tau smooths the distance field only: add --field distance")
-    _run_training(obj, lambda w, b: ReconConfig(width=w, blocks=b, field=field, lines_only=lines_only),
+    _run_training(obj, lambda w, b, _: ReconConfig(width=w, blocks=b, field=field, lines_only=lines_only),
                   tau_start=tau[0], tau_end=tau[1], pixels=pixels,
                   revive_below=revive, target=target, **kw)
 
@@ -325,7 +329,35 @@ def train_vae(obj, beta, **kw):
     """Train the VAE baseline on the same data."""
     from .models import VAEConfig
 
-    _run_training(obj, lambda w, b: VAEConfig(width=w, blocks=b, beta=beta), **kw)
+    _run_training(obj, lambda w, b, _: VAEConfig(width=w, blocks=b, beta=beta), **kw)
+
+
+@train.command("transfer")
+@_train_options
+@click.option("--recon", "warm", type=click.Path(exists=True, dir_okay=False, path_type=Path), default=None,
+              help="Start E_I and M_param from this reconstruction checkpoint (same --width/--blocks/--field); "
+                   "its recorded cost counts toward the run's totals.")
+@click.option("--field", type=click.Choice(["exact", "distance", "relaxed"]), default="distance", show_default=True,
+              help="Training field (the paper's relaxed field collapsed here; see TRAINING_NOTES.md).")
+@click.option("--lines-only", is_flag=True, help="Ablation: straight lines instead of curves.")
+@click.option("--no-classifier", is_flag=True, help="Ablation: no auxiliary character classifier.")
+@click.option("--no-disentangle", is_flag=True,
+              help="Ablation: style and content images stacked as channels into one encoder.")
+@click.option("--pixels", type=click.IntRange(min=0), default=1024, show_default=True,
+              help="Pixels sampled per step for L_rec (0: all).")
+@click.option("--content-font", default="gf-abeezee-400-normal.ttf", show_default=True,
+              help="File name of the content font in --data (its glyphs are the content references).")
+@click.pass_obj
+def train_transfer(obj, warm, field, lines_only, no_classifier, no_disentangle, pixels, content_font, **kw):
+    """Train the one-shot style-transfer model (disentangled encoder + character classifier)."""
+    from .models import ReconConfig, TransferConfig
+
+    def build(w, b, ds):
+        return TransferConfig(recon=ReconConfig(width=w, blocks=b, field=field, lines_only=lines_only),
+                              chars=ds.chars, classifier=not no_classifier, disentangle=not no_disentangle,
+                              content_font=content_font)
+
+    _run_training(obj, build, pixels=pixels, warm_start=str(warm) if warm else "", **kw)
 
 
 # --------------------------------------------------------------------------- model commands
@@ -516,12 +548,12 @@ def evaluate_recon(obj, data, hires, checkpoint, glyphs, refine, with_potrace, v
         fail(str(exc))
     model = _load_model(checkpoint)
     from .evaluate import evaluate_vae
-    from .models import CheckpointError, load_checkpoint
+    from .models import VAE, CheckpointError, load_checkpoint
 
     try:
         metrics = evaluate_reconstruction(model, ds, hi, glyphs, refine, with_potrace)
         if vae is not None:
-            metrics["vae"] = evaluate_vae(load_checkpoint(vae, kind="vae")[0], ds, glyphs)
+            metrics["vae"] = evaluate_vae(load_checkpoint(vae, VAE)[0], ds, glyphs)
     except (ValueError, CheckpointError) as exc:
         fail(str(exc))
     text = json.dumps(metrics, indent=1)

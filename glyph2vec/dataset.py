@@ -25,7 +25,39 @@ from .convention import CONVENTION_VERSION
 from .fontio import FONT_SUFFIXES, FontReadError, open_fonts, render_font
 
 DATASET_FORMAT_VERSION = 1
-DEFAULT_CHARS = "ABCDEFGHIJKLMNOPQRSTUVWXYZ"
+UPPER = "ABCDEFGHIJKLMNOPQRSTUVWXYZ"
+LOWER = "abcdefghijklmnopqrstuvwxyz"
+DIGITS = "0123456789"
+#: Named character sets for ``--chars`` (names may be joined with ``+``: ``upper+digits``).
+CHAR_SETS = {"upper": UPPER, "lower": LOWER, "digits": DIGITS, "alnum": UPPER + LOWER + DIGITS}
+DEFAULT_CHARS = UPPER
+#: A font counts as "scaled down" when its glyphs had to shrink by more than this factor to fit.
+SCALED_DOWN_BELOW = 0.999
+#: Lowercase letters whose capital has a different shape in ordinary fonts (not c o s v w x z ...);
+#: when these look like their capitals (IoU of the normalised ink), the font is small-caps or unicase.
+CASE_DISTINCT = "abdeghnqr"
+CAPS_LIKE_IOU = 0.75
+
+
+def parse_chars(spec: str) -> str:
+    """``--chars``: a set name (``alnum``, ``upper``, ``lower``, ``digits``), names joined by ``+``,
+    or the characters themselves. Raises :class:`DatasetError` for an empty, repeated or
+    non-printable entry."""
+    names = spec.split("+")
+    if spec and all(n in CHAR_SETS for n in names):
+        chars = "".join(CHAR_SETS[n] for n in names)
+    else:
+        chars = spec
+    if not chars:
+        raise DatasetError("the character set is empty")
+    bad = [c for c in chars if not c.isprintable() or c.isspace()]
+    if bad:
+        raise DatasetError(f"--chars {spec!r}: {bad[0]!r} is not a printable character "
+                           f"(set names: {', '.join(CHAR_SETS)})")
+    repeated = sorted({c for c in chars if chars.count(c) > 1})
+    if repeated:
+        raise DatasetError(f"--chars {spec!r}: {''.join(repeated)!r} given more than once")
+    return chars
 
 
 class DatasetError(Exception):
@@ -53,10 +85,22 @@ class BuildReport:
     kept: int = 0
     skipped: Counter = field(default_factory=Counter)  # reason -> count
     examples: dict = field(default_factory=dict)  # reason -> first "path: detail"
+    fit_scales: list = field(default_factory=list)  # kept fonts' fit factors (1: at the cap height)
+    caps_like: list = field(default_factory=list)  # kept fonts whose lowercase looks like capitals
+
+    @property
+    def scaled_down(self) -> list:
+        return [f for f in self.fit_scales if f < SCALED_DOWN_BELOW]
 
     def summary(self) -> str:
         parts = [f"fonts read: {self.fonts_read}", f"kept: {self.kept}"]
         parts += [f"skipped ({reason}): {n}" for reason, n in sorted(self.skipped.items())]
+        small = self.scaled_down
+        if small:
+            parts.append(f"scaled down to fit: {len(small)} (median x{float(np.median(small)):.3f}, "
+                         f"least x{min(small):.3f})")
+        if self.caps_like:
+            parts.append(f"small-caps or unicase lowercase (kept): {len(self.caps_like)}")
         return ", ".join(parts)
 
 
@@ -105,6 +149,30 @@ def _render_path(args):
     return results
 
 
+def _normalised_ink(img: np.ndarray, side: int = 24) -> np.ndarray | None:
+    """The ink box of a uint8 glyph image (0 = ink) resized to ``side`` x ``side``, as booleans."""
+    from PIL import Image
+
+    rows, cols = np.nonzero(img < 128)
+    if rows.size == 0:
+        return None
+    crop = img[rows.min():rows.max() + 1, cols.min():cols.max() + 1]
+    return np.asarray(Image.fromarray(crop).resize((side, side), Image.BILINEAR)) < 128
+
+
+def caps_like_lowercase(images: np.ndarray, chars: str) -> bool:
+    """Whether a font's lowercase is its capitals (small caps, unicase): the letters of
+    CASE_DISTINCT, cropped to the ink, overlap their capitals by CAPS_LIKE_IOU on average."""
+    scores = []
+    for lc in CASE_DISTINCT:
+        if lc in chars and lc.upper() in chars:
+            a = _normalised_ink(images[chars.index(lc)])
+            b = _normalised_ink(images[chars.index(lc.upper())])
+            if a is not None and b is not None:
+                scores.append((a & b).sum() / max((a | b).sum(), 1))
+    return bool(scores) and float(np.mean(scores)) >= CAPS_LIKE_IOU
+
+
 def build_dataset(
     paths: Sequence[Path],
     chars: str = DEFAULT_CHARS,
@@ -113,8 +181,7 @@ def build_dataset(
     progress: Callable[[int], None] | None = None,
 ) -> tuple[GlyphDataset, BuildReport]:
     """Render every usable face of ``paths``; drop exact duplicates (same outlines)."""
-    if not chars:
-        raise DatasetError("the character set is empty")
+    chars = parse_chars(chars)
     if size < 8:
         raise DatasetError(f"size {size} is too small (at least 8)")
     jobs = jobs or os.cpu_count() or 1
@@ -135,6 +202,9 @@ def build_dataset(
             kept_images.append(glyphs.images)
             kept_paths.append(name)
             report.kept += 1
+            report.fit_scales.append(glyphs.fit_scale)
+            if caps_like_lowercase(glyphs.images, chars):
+                report.caps_like.append(name)
         if progress:
             progress(1)
 

@@ -67,6 +67,7 @@ class FontGlyphs:
     images: np.ndarray  # (C, S, S) uint8, 255 = paper, 0 = ink
     units_per_field: float  # the face's scale (font units per field unit)
     outline_hash: str  # identifies the outlines; equal hashes = duplicate faces
+    fit_scale: float = 1.0  # < 1 when the face was shrunk so that every glyph fits the canvas
 
 
 def render_font(font: TTFont, chars: str, size: int, convention: Convention = DEFAULT) -> FontGlyphs:
@@ -109,7 +110,7 @@ def render_font(font: TTFont, chars: str, size: int, convention: Convention = DE
         raise FontReadError("unreadable", f"{type(exc).__name__}: {exc}") from None
 
     c = convention
-    scale = c.cap_height / cap_units  # field units per font unit
+    scale = cap_scale = c.cap_height / cap_units  # field units per font unit
     room_x = 2.0 - 2 * c.margin
     room_up = c.baseline_y + 1.0 - c.margin
     room_down = 1.0 - c.margin - c.baseline_y
@@ -129,7 +130,7 @@ def render_font(font: TTFont, chars: str, size: int, convention: Convention = DE
         coverage = pen.array(width=size, height=size, transform=to_pixels.transform(to_field))
         images[i] = np.round(255.0 * (1.0 - np.clip(coverage, 0.0, 1.0))).astype(np.uint8)
         digest.update(repr(rec.value).encode())
-    return FontGlyphs(images, 1.0 / scale, digest.hexdigest())
+    return FontGlyphs(images, 1.0 / scale, digest.hexdigest(), scale / cap_scale)
 
 
 def _cap_height_units(font, chars, boxes, glyphset, cmap) -> float:

@@ -1,8 +1,10 @@
-"""Training loop for the reconstruction model (``glyph2vec train recon``).
+"""The one training loop for every model kind (``glyph2vec train recon|vae|transfer``).
 
-Seeded, resumable (``last.pt`` holds the optimiser and the step), validates the
-exact field's SSIM every ``val_every`` steps and keeps the best checkpoint.
-Checkpoints carry both configs, so resuming rebuilds the same model.
+Seeded, resumable (``last.pt`` holds the optimiser and the step), validates every
+``val_every`` steps and keeps the best checkpoint by the model's ``selection_metric``.
+Checkpoints carry both configs, so resuming rebuilds the same model. A model kind plugs
+in through the small interface of :mod:`glyph2vec.models.base` (``sample``, ``loss``,
+``val_batch``, ``predict``); nothing here knows what a model's loss is made of.
 """
 
 from __future__ import annotations
@@ -18,7 +20,7 @@ import numpy as np
 import torch
 
 from .dataset import GlyphDataset, same_glyphs
-from .models import KINDS, CheckpointError, load_checkpoint, save_checkpoint
+from .models import CheckpointError, TrainData, load_checkpoint, save_checkpoint, tau_at
 
 
 @dataclass
@@ -44,20 +46,14 @@ class TrainConfig:
     revive_below: float = 0.0  # at the start, primitives owning less than this share of the inside pixels
     #   become copies of the used ones (round robin, most used first)
     revive_jitter: float = 0.005  # std of the noise added to the copies' constant terms
-
-
-def tau_at(cfg: TrainConfig, step: int) -> float:
-    """Temperature of the smooth max/min at ``step``: geometric from tau_start to tau_end, then 0."""
-    end = cfg.tau_until * cfg.steps
-    if cfg.tau_start <= 0 or step >= end:
-        return 0.0
-    if cfg.tau_end <= 0:
-        return cfg.tau_start
-    return cfg.tau_start * (cfg.tau_end / cfg.tau_start) ** (step / end)
+    warm_start: str = ""  # a reconstruction checkpoint whose encoder and M_param start a transfer model;
+    #   its recorded CPU and wall seconds count toward the run's totals, like ``init``
 
 
 #: A primitive is "in use" when it owns at least this share of the inside pixels.
 PRIMITIVE_IN_USE = 0.01
+#: Seed of the fixed validation sample.
+VAL_SEED = 1234
 
 
 def pick_device(name: str = "auto") -> torch.device:
@@ -80,39 +76,35 @@ def ssim_batch(a: np.ndarray, b: np.ndarray) -> np.ndarray:
 
 
 @torch.no_grad()
-def evaluate_model(model, glyphs: torch.Tensor, device, batch: int = 256) -> dict:
-    """SSIM and L1 (on [0, 1]) of each raster the model reconstructs, against the input.
-
-    glyphs: (N, 1, S, S) uint8. For the reconstruction model the rasters are the
-    training field and the exact (exported) field; for the VAE, its pixels.
-    """
+def evaluate_model(model, val_batch: dict, device, batch: int = 256) -> dict:
+    """SSIM and L1 (on [0, 1]) of each raster the model predicts for a validation batch
+    (``model.val_batch``), against its ``"target"`` (N, S, S) uint8."""
     was_training = model.training
     model.eval()
-    outs, target = {}, []
-    for i in range(0, glyphs.shape[0], batch):
-        x = glyphs[i:i + batch].to(device).float() / 255.0
-        for k, v in model.reconstruct(x).items():
+    outs, n = {}, val_batch["target"].shape[0]
+    for i in range(0, n, batch):
+        part = {k: v[i:i + batch].to(device) for k, v in val_batch.items() if k != "target"}
+        for k, v in model.predict(part).items():
             outs.setdefault(k, []).append(v.cpu())
-        target.append(x[:, 0].cpu())
-    t = torch.cat(target).numpy()
+    t = val_batch["target"].float().numpy() / 255.0
     metrics = {}
     for k, v in outs.items():
         r = torch.cat(v).numpy()
         metrics[f"ssim_{k}"] = float(ssim_batch(r, t).mean())
         metrics[f"l1_{k}"] = float(np.abs(r - t).mean())
-    if hasattr(model, "primitive_share"):  # primitives that own >= 1% of the inside pixels
-        x = glyphs[:batch].to(device).float() / 255.0
+    if hasattr(model, "primitive_share") and "x" in val_batch:  # primitives owning >= 1% of the inside pixels
+        x = val_batch["x"][:batch].to(device).float() / 255.0
         metrics["primitives_used"] = int((model.primitive_share(x) >= PRIMITIVE_IN_USE).sum())
     model.train(was_training)
     return metrics
 
 
-def start_from(model, path: Path, kind: str) -> dict:
-    """Load the weights of the checkpoint ``path`` into ``model`` (same architecture).
+def start_from(model, path: Path) -> dict:
+    """Load the weights of the checkpoint ``path`` into ``model`` (same kind and architecture).
 
     Returns the last row of that checkpoint's validation history ({} when it has none): its
     ``wall_total_s`` / ``cpu_total_s`` are what those weights cost so far."""
-    other, blob = load_checkpoint(path, map_location="cpu", kind=kind)
+    other, blob = load_checkpoint(path, type(model))
     mine, theirs = model.state_dict(), other.state_dict()
     wrong = [k for k in mine if k not in theirs or theirs[k].shape != mine[k].shape]
     if wrong or len(theirs) != len(mine):
@@ -133,10 +125,18 @@ def revive_primitives(model, glyphs: torch.Tensor, cfg: TrainConfig, log: Callab
     log(f"primitive shares {[round(s, 3) for s in share.tolist()]}; {dict(zip(dead, sources))} (unused: copy of)")
 
 
+def _tensor_data(ds: GlyphDataset, target_ds: GlyphDataset | None = None) -> TrainData:
+    """A dataset as (F, C, 1, S, S) uint8 tensors sharing the arrays' memory (no copy)."""
+    def view(d):
+        return torch.from_numpy(d.images).unsqueeze(2)
+    return TrainData(view(ds), ds.chars, ds.paths, view(target_ds) if target_ds is not None else None)
+
+
 def train(model_cfg, cfg: TrainConfig, train_ds: GlyphDataset, val_ds: GlyphDataset, out: Path,
           resume: bool = False, device: str = "auto", log: Callable[[str], None] = print,
           steps: int | None = None, threads: int | None = None, target_ds: GlyphDataset | None = None) -> dict:
-    """Train a model of ``model_cfg`` (ReconConfig or VAEConfig); return the last validation metrics.
+    """Train a model of ``model_cfg`` (ReconConfig, VAEConfig or TransferConfig); return the last
+    validation metrics.
 
     ``target_ds``: the training fonts rendered at a higher resolution; the loss then compares
     the field with those pixels (the input is still ``train_ds``). Its size must match the
@@ -150,17 +150,20 @@ def train(model_cfg, cfg: TrainConfig, train_ds: GlyphDataset, val_ds: GlyphData
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     dev = pick_device(device)
-    kind = next(k for k, (c, _) in KINDS.items() if isinstance(model_cfg, c))
+    cls = model_class(model_cfg)
     start, best, history, blob, before = 0, -1.0, [], None, {}
     if resume and (out / "last.pt").exists():
-        model, blob = load_checkpoint(out / "last.pt", map_location="cpu", kind=kind)
+        model, blob = load_checkpoint(out / "last.pt", cls)
         cfg = TrainConfig(**blob["train_config"])
         start, best, history = blob["step"], blob["best_ssim"], blob["history"]
     else:
         torch.manual_seed(cfg.seed)
-        model = KINDS[kind][1](model_cfg)
+        model = cls(model_cfg)
+        if cfg.warm_start:
+            before = model.warm_start(Path(cfg.warm_start), load_checkpoint)
+            log(f"encoder and M_param from {cfg.warm_start} ({before.get('cpu_total_s', 0.0):.0f} CPU-s so far)")
         if cfg.init:
-            before = start_from(model, Path(cfg.init), kind)
+            before = start_from(model, Path(cfg.init))
             log(f"weights from {cfg.init} ({before.get('cpu_total_s', 0.0):.0f} CPU-s so far)")
         if cfg.revive_below > 0:
             revive_primitives(model, _glyph_tensor(train_ds), cfg, log)
@@ -170,21 +173,20 @@ def train(model_cfg, cfg: TrainConfig, train_ds: GlyphDataset, val_ds: GlyphData
         cfg = replace(cfg, threads=threads)
     if cfg.threads:
         torch.set_num_threads(cfg.threads)
-    model.to(dev).train()
-    opt = torch.optim.Adam(model.parameters(), lr=cfg.lr, betas=(0.9, 0.999))
-    if blob is not None:
-        opt.load_state_dict(blob["optimizer"])
-        torch.set_rng_state(blob["rng"])
     if target_ds is not None and blob is None:
         cfg = replace(cfg, target_size=target_ds.size)
     if cfg.target_size != (target_ds.size if target_ds is not None else 0):
         raise ValueError(f"this run trains against {cfg.target_size or train_ds.size}-pixel targets; "
                          f"give a target dataset of that size")
-    glyphs = _glyph_tensor(train_ds)
-    targets = _glyph_tensor(target_ds) if target_ds is not None else None
-    vg = _glyph_tensor(val_ds)
-    val_idx = torch.randperm(vg.shape[0], generator=torch.Generator().manual_seed(1234))[:cfg.val_glyphs]
-    val_glyphs = vg[val_idx]
+    data = _tensor_data(train_ds, target_ds)
+    if hasattr(model, "prepare"):
+        model.prepare(data, log)
+    model.to(dev).train()
+    opt = torch.optim.Adam(model.parameters(), lr=cfg.lr, betas=(0.9, 0.999))
+    if blob is not None:
+        opt.load_state_dict(blob["optimizer"])
+        torch.set_rng_state(blob["rng"])
+    val_batch = model.val_batch(_tensor_data(val_ds), cfg.val_glyphs, VAL_SEED)
     gen = torch.Generator().manual_seed(cfg.seed + start)
     t0, c0, seen = time.time(), time.process_time(), 0
     # wall and CPU seconds accumulate over resumed segments
@@ -193,7 +195,7 @@ def train(model_cfg, cfg: TrainConfig, train_ds: GlyphDataset, val_ds: GlyphData
     wall0 = last.get("wall_total_s", last.get("wall_s", 0.0))
     cpu0 = last.get("cpu_total_s", 0.0)
     n_params = sum(p.numel() for p in model.parameters())
-    log(f"{kind} model: {n_params / 1e6:.2f}M parameters, device {dev}, steps {start}->{cfg.steps}")
+    log(f"{model.kind} model: {n_params / 1e6:.2f}M parameters, device {dev}, steps {start}->{cfg.steps}")
 
     def ckpt(path, step):
         save_checkpoint(path, model, {"train_config": asdict(cfg), "step": step, "best_ssim": best,
@@ -204,25 +206,20 @@ def train(model_cfg, cfg: TrainConfig, train_ds: GlyphDataset, val_ds: GlyphData
         lr = cfg.lr_final + 0.5 * (cfg.lr - cfg.lr_final) * (1 + math.cos(math.pi * step / cfg.steps))
         for g in opt.param_groups:
             g["lr"] = lr
-        idx = torch.randint(0, glyphs.shape[0], (cfg.batch,), generator=gen)
-        x = glyphs[idx].to(dev).float() / 255.0  # (B, 1, S, S)
-        tau = tau_at(cfg, step)
-        t = None if targets is None else targets[idx].to(dev).float() / 255.0  # (B, 1, T, T)
-        side = x.shape[-1] if t is None else t.shape[-1]
-        px = torch.randperm(side * side, generator=gen)[:cfg.pixels].to(dev) if cfg.pixels else None
-        loss, rec = model.loss(x, cfg.lambda_w, tau, px, t)
+        terms = model.loss(model.sample(data, cfg, step, gen, dev))
         opt.zero_grad(set_to_none=True)
-        loss.backward()
+        terms["loss"].backward()
         opt.step()
         seen += cfg.batch
         done = step + 1
         if done % cfg.log_every == 0 or done == cfg.steps:
             el = time.time() - t0
             eta = (cfg.steps - done) * el / (done - start)
-            log(f"step {done}/{cfg.steps} loss {loss.item():.5f} rec {rec.item():.5f} lr {lr:.2e} tau {tau:.4f} "
+            named = " ".join(f"{k} {float(v.detach()):.5f}" for k, v in terms.items())
+            log(f"step {done}/{cfg.steps} {named} lr {lr:.2e} tau {tau_at(cfg, step):.4f} "
                 f"{seen / el:.0f} glyphs/s eta {eta / 60:.1f} min")
         if done % cfg.val_every == 0 or done == cfg.steps:
-            m = evaluate_model(model, val_glyphs, dev)
+            m = evaluate_model(model, val_batch, dev)
             m.update(step=done, wall_s=round(time.time() - t0, 1),
                      wall_total_s=round(wall0 + time.time() - t0, 1),
                      cpu_total_s=round(cpu0 + time.process_time() - c0, 1))
@@ -233,3 +230,13 @@ def train(model_cfg, cfg: TrainConfig, train_ds: GlyphDataset, val_ds: GlyphData
                 ckpt(out / "best.pt", done)
             ckpt(out / "last.pt", done)
     return history[-1] if history else {}
+
+
+def model_class(model_cfg):
+    """The model class a config builds (each model module defines its ``Config``)."""
+    from .models import VAE, ReconModel, TransferModel
+
+    for cls in (ReconModel, VAE, TransferModel):
+        if isinstance(model_cfg, cls.Config):
+            return cls
+    raise TypeError(f"not a model config: {type(model_cfg).__name__}")

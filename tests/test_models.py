@@ -13,7 +13,8 @@ from glyph2vec.dataset import GlyphDataset, build_dataset
 from glyph2vec.models import (CheckpointError, ReconConfig, ReconModel, load_checkpoint, save_checkpoint,
                               slim_checkpoint)
 from glyph2vec.pipeline import default_checkpoint, export, load_glyph_image, refine
-from glyph2vec.train import TrainConfig, ssim_batch, tau_at, train
+from glyph2vec.models import tau_at
+from glyph2vec.train import TrainConfig, ssim_batch, train
 
 from conftest import assert_valid_font
 
@@ -60,18 +61,18 @@ def test_checkpoint_round_trip_and_resume(small_ds, tmp_path):
     cfg = ReconConfig(**TINY)
     train(cfg, TrainConfig(steps=4, batch=4, val_every=2, val_glyphs=6, log_every=2), small_ds, small_ds, out,
           log=lambda s: None)
-    model, blob = load_checkpoint(out / "last.pt")
+    model, blob = load_checkpoint(out / "last.pt", ReconModel)
     assert blob["step"] == 4 and model.cfg == cfg and len(blob["history"]) == 2
     # weights_only: the file is plain data
     torch.load(out / "last.pt", weights_only=True)
     # resume continues from step 4 with the stored configs
     train(ReconConfig(), TrainConfig(steps=6, batch=4, val_every=2, val_glyphs=6, log_every=2), small_ds, small_ds,
           out, resume=True, log=lambda s: None)
-    model2, blob2 = load_checkpoint(out / "last.pt")
+    model2, blob2 = load_checkpoint(out / "last.pt", ReconModel)
     assert blob2["step"] == 4  # the stored train_config (steps=4) wins: nothing left to do
     slim = tmp_path / "slim.pt"
-    slim_checkpoint(out / "best.pt", slim)
-    m3, b3 = load_checkpoint(slim)
+    slim_checkpoint(out / "best.pt", slim, ReconModel)
+    m3, b3 = load_checkpoint(slim, ReconModel)
     assert "optimizer" not in b3 and b3["state_dict"]["head.3.weight"].dtype == torch.float16
     x = torch.rand(2, 1, 64, 64)
     with torch.no_grad():
@@ -118,7 +119,7 @@ def test_cloned_primitives_keep_the_shape_and_fine_tuning_starts_from_weights(sm
                                                              revive_below=0.01),
           small_ds, small_ds, tmp_path / "ft", log=logs.append)
     assert any(l.startswith("weights from") for l in logs) and any("(unused: copy of)" in l for l in logs)
-    _, blob = load_checkpoint(tmp_path / "ft" / "last.pt")
+    _, blob = load_checkpoint(tmp_path / "ft" / "last.pt", ReconModel)
     row = blob["history"][-1]
     assert 1000.0 <= row["cpu_total_s"] < 1000.0 + 60 and row["wall_total_s"] == pytest.approx(2000.0 + row["wall_s"], abs=0.2)
     # one step at lr 0: the run's model is the cloned one (BatchNorm statistics aside)
@@ -138,12 +139,12 @@ def test_checkpoint_rejects_code_and_junk(tmp_path):
     bad = tmp_path / "evil.pt"
     bad.write_bytes(pickle.dumps({"kind": "recon", "x": Evil()}))
     with pytest.raises(CheckpointError, match="evil.pt"):
-        load_checkpoint(bad)
+        load_checkpoint(bad, ReconModel)
     with pytest.raises(CheckpointError, match="no such checkpoint"):
-        load_checkpoint(tmp_path / "missing.pt")
+        load_checkpoint(tmp_path / "missing.pt", ReconModel)
     torch.save({"kind": "other"}, tmp_path / "other.pt")
     with pytest.raises(CheckpointError, match="not a glyph2vec"):
-        load_checkpoint(tmp_path / "other.pt")
+        load_checkpoint(tmp_path / "other.pt", ReconModel)
 
 
 @pytest.mark.parametrize("field", ["exact", "distance"])
@@ -161,7 +162,7 @@ def test_refinement_lowers_the_loss(small_ds, field):
 
 
 def test_shipped_checkpoint_loads_and_vectorizes(tmp_path):
-    model, blob = load_checkpoint(default_checkpoint())
+    model, blob = load_checkpoint(default_checkpoint(), ReconModel)
     assert blob["format_version"] == 1 and "config" in blob and "optimizer" not in blob
     # what all of its training stages cost travels with it, and survives re-slimming
     from glyph2vec.bench import training_cost_text
@@ -169,8 +170,8 @@ def test_shipped_checkpoint_loads_and_vectorizes(tmp_path):
     assert cost["cpu_s"] == pytest.approx(sum(s["cpu_s"] for s in cost["stages"]))
     assert cost["stages"][-1]["steps"] >= blob["step"] and cost["stages"][-1]["cpu_s"] >= blob["history"][-1]["cpu_total_s"]
     assert training_cost_text(cost).startswith(f"{len(cost['stages'])} training stages")
-    slim_checkpoint(default_checkpoint(), tmp_path / "again.pt")
-    assert load_checkpoint(tmp_path / "again.pt")[1]["training_cost"] == cost
+    slim_checkpoint(default_checkpoint(), tmp_path / "again.pt", ReconModel)
+    assert load_checkpoint(tmp_path / "again.pt", ReconModel)[1]["training_cost"] == cost
     src = tmp_path / "in"
     src.mkdir()
     Image.open("examples/abeezee/O.png").save(src / "O.png")
@@ -216,20 +217,20 @@ def test_train_cli_vae_and_recon(small_ds, tmp_path):
     from glyph2vec.models import VAE
 
     save_dataset(small_ds, tmp_path / "d.npz")
-    for kind in ("vae", "recon"):
+    for kind, cls in (("vae", VAE), ("recon", ReconModel)):
         out = tmp_path / kind
         args = ["-q", "train", kind, "--data", str(tmp_path / "d.npz"), "--val", str(tmp_path / "d.npz"), "--out",
                 str(out), "--steps", "3", "--batch", "4", "--width", "8", "--val-every", "3"]
         r = CliRunner().invoke(main, args)
         assert r.exit_code == 0, r.output
-        model, blob = load_checkpoint(out / "best.pt", kind=kind)
+        model, blob = load_checkpoint(out / "best.pt", cls)
         assert blob["step"] == 3
         r = CliRunner().invoke(main, args)  # a second run into the same folder needs --resume
         assert r.exit_code == 1 and "--resume" in r.output
         r = CliRunner().invoke(main, args[:-6] + ["--steps", "5", "--resume", "--val-every", "3"])
         assert r.exit_code == 0, r.output
-        assert load_checkpoint(out / "last.pt", kind=kind)[1]["step"] == 5
-    assert isinstance(load_checkpoint(tmp_path / "vae" / "best.pt", kind="vae")[0], VAE)
+        assert load_checkpoint(out / "last.pt", cls)[1]["step"] == 5
+    assert isinstance(load_checkpoint(tmp_path / "vae" / "best.pt", VAE)[0], VAE)
     # the VAE fine-tunes like the reconstruction model: its totals continue from the weights' cost
     ft = ["-q", "train", "vae", "--data", str(tmp_path / "d.npz"), "--val", str(tmp_path / "d.npz"), "--steps", "2",
           "--batch", "4", "--width", "8", "--val-every", "2"]
@@ -238,12 +239,12 @@ def test_train_cli_vae_and_recon(small_ds, tmp_path):
     torch.save(blob, tmp_path / "vae" / "last.pt")
     r = CliRunner().invoke(main, ft + ["--out", str(tmp_path / "vae-ft"), "--init", str(tmp_path / "vae" / "last.pt")])
     assert r.exit_code == 0, r.output
-    after = load_checkpoint(tmp_path / "vae-ft" / "last.pt", kind="vae")[1]
+    after = load_checkpoint(tmp_path / "vae-ft" / "last.pt", VAE)[1]
     assert after["train_config"]["init"].endswith("last.pt") and 1000.0 <= after["history"][-1]["cpu_total_s"] < 1060
     r = CliRunner().invoke(main, ft + ["--out", str(tmp_path / "vae-ft2"), "--init", str(tmp_path / "recon" / "last.pt")])
     assert r.exit_code == 1 and "not a glyph2vec vae checkpoint" in r.output and "Traceback" not in r.output
     with pytest.raises(CheckpointError, match="not a glyph2vec recon checkpoint"):
-        load_checkpoint(tmp_path / "vae" / "best.pt")
+        load_checkpoint(tmp_path / "vae" / "best.pt", ReconModel)
 
 
 def test_train_cli_fine_tuning_options(small_ds, tmp_path):
@@ -257,7 +258,7 @@ def test_train_cli_fine_tuning_options(small_ds, tmp_path):
     r = CliRunner().invoke(main, base + ["--out", str(tmp_path / "b"), "--width", "8", "--field", "distance",
                                          "--tau", "0.02", "0.002", "--pixels", "512", "--revive", "0.01"])
     assert r.exit_code == 0, r.output
-    _, blob = load_checkpoint(tmp_path / "b" / "last.pt")
+    _, blob = load_checkpoint(tmp_path / "b" / "last.pt", ReconModel)
     assert blob["config"]["field"] == "distance" and blob["train_config"]["pixels"] == 512
     assert blob["train_config"]["tau_start"] == 0.02 and blob["train_config"]["revive_below"] == 0.01
     # fine-tuning a width-8 run with a width-16 model: a one-line error naming the checkpoint
@@ -275,7 +276,8 @@ def test_training_against_high_resolution_targets(small_font, small_ds, tmp_path
     t = torch.from_numpy(hires.floats()[0])[:, None]
     # the same glyphs at 64 and 128 pixels give nearly the same loss for the same field
     with torch.no_grad():
-        low, high = m.loss(x, 0.0)[1], m.loss(x, 0.0, target=t)[1]
+        P = m(x)
+        low, high = m.rec_loss(P, x), m.rec_loss(P, t)
     assert abs(float(low) - float(high)) < 0.25 * float(low)
     logs = []
     train(ReconConfig(field="distance", **TINY), TrainConfig(steps=150, batch=8, lr=1e-3, lr_final=1e-3,
@@ -283,7 +285,7 @@ def test_training_against_high_resolution_targets(small_font, small_ds, tmp_path
           small_ds, small_ds, tmp_path / "run", log=logs.append, target_ds=hires)
     losses = [float(l.split(" rec ")[1].split()[0]) for l in logs if l.startswith("step")]
     assert np.mean(losses[-3:]) < 0.6 * np.mean(losses[:2]), losses
-    _, blob = load_checkpoint(tmp_path / "run" / "last.pt")
+    _, blob = load_checkpoint(tmp_path / "run" / "last.pt", ReconModel)
     assert blob["train_config"]["target_size"] == 128
     with pytest.raises(ValueError, match="128-pixel targets"):  # resuming without them
         train(ReconConfig(), TrainConfig(), small_ds, small_ds, tmp_path / "run", resume=True, steps=151,
@@ -301,7 +303,7 @@ def test_evaluation_reports_consistent_scores(shapes, tmp_path):
     export(Curves(shapes), tmp_path / "s.ttf")
     ds, _ = build_dataset([tmp_path / "s.ttf"], "ODHBLJ", 64, jobs=1)
     hi, _ = build_dataset([tmp_path / "s.ttf"], "ODHBLJ", 128, jobs=1)
-    model, _ = load_checkpoint(default_checkpoint())
+    model, _ = load_checkpoint(default_checkpoint(), ReconModel)
     m = evaluate_reconstruction(model, ds, hi, 6, refine_steps=5)
     for key in ("model_trained", "model_exact", "vector", "refined_exact", "refined_vector"):
         assert 0.0 < m[key]["ssim"] <= 1.0 and m[key]["l1_255"] == pytest.approx(255 * m[key]["l1"])

@@ -1,0 +1,18 @@
+"""Networks that predict curve parameters ``P`` (and the VAE baseline), one module per model kind.
+
+* :mod:`.blocks` -- the shared encoder blocks; :mod:`.checkpoint` -- checkpoint I/O;
+  :mod:`.base` -- what the one training loop hands a model;
+* :mod:`.recon` -- image -> curves (representation learning);
+* :mod:`.vae` -- the pixel baseline;
+* :mod:`.transfer` -- one-shot style transfer (disentangled encoder + character classifier).
+"""
+
+from .base import TrainData
+from .checkpoint import CHECKPOINT_FORMAT_VERSION, CheckpointError, load_checkpoint, save_checkpoint, slim_checkpoint
+from .recon import DISTANCE_SLOPE, FIELDS, ReconConfig, ReconModel, tau_at
+from .transfer import ALNUM, TransferConfig, TransferModel
+from .vae import VAE, VAEConfig
+
+__all__ = ["TrainData", "CHECKPOINT_FORMAT_VERSION", "CheckpointError", "load_checkpoint", "save_checkpoint",
+           "slim_checkpoint", "DISTANCE_SLOPE", "FIELDS", "ReconConfig", "ReconModel", "tau_at", "ALNUM",
+           "TransferConfig", "TransferModel", "VAE", "VAEConfig"]
