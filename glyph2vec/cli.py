@@ -44,8 +44,9 @@ def _outline_settings(tolerance: float | None):
 
 
 class Ctx:
-    def __init__(self, verbosity: int):
+    def __init__(self, verbosity: int, debug: bool = False):
         self.verbosity = verbosity
+        self.debug = debug
 
     def info(self, msg: str) -> None:
         if self.verbosity >= 1:
@@ -87,14 +88,36 @@ def _load_image(path: Path):
         fail(str(exc))
 
 
-@click.group(context_settings={"help_option_names": ["-h", "--help"]})
+class Shell(click.Group):
+    """The command group; every user error (:class:`Glyph2vecError`) becomes one line and exit status 1
+    here, once for all commands (``--debug`` shows the traceback instead)."""
+
+    def invoke(self, ctx):
+        from .errors import Glyph2vecError
+
+        try:
+            return super().invoke(ctx)
+        except Glyph2vecError as exc:
+            if ctx.obj is not None and ctx.obj.debug:
+                raise
+            raise click.ClickException(str(exc)) from None
+        except KeyboardInterrupt:
+            click.echo("interrupted", err=True)
+            sys.exit(130)
+
+
+@click.group(cls=Shell, context_settings={"help_option_names": ["-h", "--help"]})
 @click.version_option(__version__, prog_name="glyph2vec")
 @click.option("-q", "--quiet", "quiet", is_flag=True, help="Only errors.")
 @click.option("-v", "--verbose", count=True, help="More detail (repeatable).")
+@click.option("--debug", is_flag=True, help="Show the traceback of an error.")
 @click.pass_context
-def main(ctx, quiet, verbose):
-    """glyph2vec: glyph images <-> implicit quadratic curves <-> SVG and fonts."""
-    ctx.obj = Ctx(0 if quiet else 1 + verbose)
+def main(ctx, quiet, verbose, debug):
+    """glyph2vec: glyph images <-> implicit quadratic curves <-> SVG and fonts.
+
+    Exit status: 0 success, 1 an input or output problem (one line on stderr names the file),
+    2 a usage error, 130 interrupted."""
+    ctx.obj = Ctx(0 if quiet else 1 + verbose, debug)
 
 
 # --------------------------------------------------------------------------- core
@@ -390,6 +413,14 @@ def reconstruct(obj, image, size, output, checkpoint, refine, force):
     obj.info(f"wrote {output} ({size}x{size})")
 
 
+fail_fast = click.option("--fail-fast", is_flag=True, help="Stop at the first bad input (default: go on, list them).")
+
+
+def _report_failures(obj, report) -> None:
+    for line in report.failures:
+        click.echo(f"error: {line}", err=True)
+
+
 @main.command()
 @click.argument("inputs", nargs=-1, required=True, type=in_path)
 @click.option("-o", "--output", type=click.Path(file_okay=False, path_type=Path), required=True,
@@ -400,61 +431,78 @@ def reconstruct(obj, image, size, output, checkpoint, refine, force):
 @refine_opt(DEFAULT_REFINE_STEPS)
 @click.option("--jobs", type=click.IntRange(min=1), default=1, show_default=True, help="Torch threads.")
 @tolerance_opt
+@fail_fast
 @force
 @click.pass_obj
-def vectorize(obj, inputs, output, font, checkpoint, refine, jobs, tolerance, force):
-    """Glyph images (files or folders) -> one SVG each, a curves file and optionally a font."""
+def vectorize(obj, inputs, output, font, checkpoint, refine, jobs, tolerance, fail_fast, force):
+    """Glyph images (files or folders) of one font -> one SVG each, a curves file and optionally a font.
+
+    Images are read through the normalisation that `glyph2vec preprocess` shows; images named
+    after characters (A.png, a.png, A_.png, U+0041.png, uni0041.png) share one scale."""
     import torch
 
-    from .curves import Curves, save_curves
-    from .fontio import FontWriteError, glyph_outline, svg_document, write_font
-    from .pipeline import InputError, char_from_filename, collect_images, load_glyph_image
+    from .pipeline import collect_images, vectorize as run_vectorize
 
     torch.set_num_threads(jobs)
     paths = collect_images(inputs)
     if not paths:
         fail("no images found in " + ", ".join(map(str, inputs)))
-    if font is not None:
-        check_output(font, force)
-        if font.suffix.lower() not in (".ttf", ".otf", ".woff2"):
-            fail(f"{font}: unknown font type {font.suffix!r} (use .ttf, .otf or .woff2)")
-    curves_path = output / "curves.json"
-    if not force:
-        for target in [curves_path] + [output / f"{p.stem}.svg" for p in paths]:
-            if target.exists():
-                fail(f"{target}: already exists (use --force to overwrite)")
     model = _load_model(checkpoint)
-    output.mkdir(parents=True, exist_ok=True)
-    failed, glyphs, outlines_by_char = 0, {}, {}
-    with click.progressbar(paths, label="glyphs", file=sys.stderr, hidden=obj.verbosity == 0) as bar:
-        for path in bar:
-            try:
-                image = load_glyph_image(path)
-            except InputError as exc:
-                click.echo(f"error: {exc}", err=True)
-                failed += 1
-                continue
-            P = _params_for(model, image, refine)
-            outline = glyph_outline(P.numpy(), settings=_outline_settings(tolerance))
-            (output / f"{path.stem}.svg").write_text(svg_document(outline), encoding="utf-8")
-            ch = char_from_filename(path)
-            if ch is not None:
-                glyphs[ch] = P.numpy()
-                outlines_by_char[ch] = outline
-    save_curves(Curves(glyphs, model.cfg.v, model.cfg.p), curves_path)
-    if font is not None:
-        if outlines_by_char:
-            try:
-                write_font(outlines_by_char, font)
-            except FontWriteError as exc:
-                fail(str(exc))
-            obj.info(f"wrote {font} ({len(outlines_by_char)} glyphs)")
-        else:
-            click.echo("error: no image is named after a character (A.png, U+0041.png); no font written", err=True)
-            failed += 1
-    obj.info(f"vectorized {len(paths) - failed} of {len(paths)} image(s) into {output}")
-    if failed:
+    report = run_vectorize(model, paths, output, font, refine, _outline_settings(tolerance), force, fail_fast)
+    _report_failures(obj, report)
+    if font is not None and Path(font) in report.written:
+        obj.info(f"wrote {font}")
+    obj.info(f"vectorized {report.glyphs} of {len(paths)} image(s) into {output}")
+    if report.failures:
         sys.exit(1)
+
+
+@main.command("style-transfer")
+@click.argument("refs", nargs=-1, required=True, type=in_path)
+@click.option("-o", "--output", type=click.Path(dir_okay=False, path_type=Path), required=True,
+              help="Font to write (.ttf .otf .woff2).")
+@click.option("--format", "fmt", type=click.Choice(["ttf", "otf", "woff2"]), default=None,
+              help="Font format [default: from the suffix of -o].")
+@click.option("--family", default="Glyph2vec Transfer", show_default=True, help="Font family name.")
+@click.option("--style", default="Regular", show_default=True, help="Font style name.")
+@click.option("--char", "ref_char", default=None,
+              help="The reference's letter (one reference; default: from its file name, else recognised).")
+@click.option("--chars", default=None, help="Characters to generate (a set name or the characters; "
+                                            "default: the model's whole set).")
+@click.option("--refine", type=click.IntRange(min=0), default=None,
+              help="Style refinement steps [default: the measured default, see BENCHMARKS.md].")
+@click.option("--svg-dir", type=click.Path(file_okay=False, path_type=Path), default=None,
+              help="Also write one SVG per glyph here.")
+@click.option("--curves", "curves_out", type=click.Path(dir_okay=False, path_type=Path), default=None,
+              help="Also write the curves file here.")
+@click.option("--preview", type=click.Path(dir_okay=False, path_type=Path), default=None,
+              help="Also write a specimen PNG of the new font (alphabet and a sample line).")
+@click.option("--checkpoint", type=click.Path(dir_okay=False, path_type=Path), default=None,
+              help="Transfer checkpoint (default: the one shipped in the package).")
+@tolerance_opt
+@force
+@click.pass_obj
+def style_transfer(obj, refs, output, fmt, family, style, ref_char, chars, refine, svg_dir, curves_out, preview,
+                   checkpoint, tolerance, force):
+    """One glyph image (or a few of one font) -> a whole font in its style."""
+    import torch
+
+    from .dataset import parse_chars
+    from .pipeline import StyleTransferJob, run_style_transfer
+
+    torch.set_num_threads(2)
+    fmt = fmt or output.suffix.lower().lstrip(".")
+    if fmt not in ("ttf", "otf", "woff2"):
+        fail(f"{output}: unknown font type {output.suffix!r} (use .ttf, .otf or .woff2, or --format)")
+    if ref_char is not None and (len(refs) != 1 or len(ref_char) != 1):
+        fail("--char names the letter of a single reference image (one character)")
+    job = StyleTransferJob(refs=tuple(refs), output=output, fmt=fmt, family=family, style=style,
+                           ref_char=ref_char, chars=parse_chars(chars) if chars else None,
+                           refine_steps=refine, svg_dir=svg_dir, curves=curves_out, preview=preview,
+                           checkpoint=checkpoint, settings=_outline_settings(tolerance), force=force)
+    report = run_style_transfer(job, log=obj.info, warn=lambda m: click.echo(f"warning: {m}", err=True))
+    obj.info(f"wrote {output} ({report.glyphs} glyphs) in " +
+             ", ".join(f"{k} {v:.2f} s" for k, v in report.timings.items()))
 
 
 @main.command()

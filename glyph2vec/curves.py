@@ -25,13 +25,14 @@ from pathlib import Path
 import numpy as np
 
 from .convention import CONVENTION_VERSION, DEFAULT, Convention
+from .errors import Glyph2vecError
 
 FORMAT = "glyph2vec-curves"
 FORMAT_VERSION = 1
 FEATURE_NAMES = ("x^2", "xy", "y^2", "x", "y", "1")
 
 
-class CurvesError(ValueError):
+class CurvesError(Glyph2vecError, ValueError):
     """A curves file is malformed; the message names the file and the problem."""
 
 

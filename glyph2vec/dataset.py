@@ -22,6 +22,7 @@ from typing import Callable, Iterable, Sequence
 import numpy as np
 
 from .convention import CONVENTION_VERSION
+from .errors import Glyph2vecError
 from .fontio import FONT_SUFFIXES, FontReadError, open_fonts, render_font
 
 DATASET_FORMAT_VERSION = 1
@@ -60,7 +61,7 @@ def parse_chars(spec: str) -> str:
     return chars
 
 
-class DatasetError(Exception):
+class DatasetError(Glyph2vecError):
     """A dataset file is missing, malformed or of another version."""
 
 

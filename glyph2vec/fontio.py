@@ -21,11 +21,12 @@ from fontTools.pens.transformPen import TransformPen
 from fontTools.ttLib import TTCollection, TTFont
 
 from .convention import DEFAULT, Convention
+from .errors import Glyph2vecError
 
 FONT_SUFFIXES = (".ttf", ".otf", ".woff", ".woff2", ".ttc", ".otc")
 
 
-class FontReadError(Exception):
+class FontReadError(Glyph2vecError):
     """A font cannot be used; ``reason`` is a short machine-friendly tag."""
 
     def __init__(self, reason: str, detail: str = ""):
@@ -251,7 +252,7 @@ FIXED_TIMESTAMP = 3786912000
 FONT_FORMATS = ("ttf", "otf", "woff2")
 
 
-class FontWriteError(Exception):
+class FontWriteError(Glyph2vecError):
     pass
 
 

@@ -5,25 +5,21 @@ Nothing here prints; the CLI reports. Functions take and return value types.
 
 from __future__ import annotations
 
-import re
+import os
+import time
+from dataclasses import dataclass, field
 from importlib import resources
 from pathlib import Path
 
 import numpy as np
 import torch
 
-from . import implicit
+from . import implicit, normalize
 from .convention import DEFAULT, Convention
-from .curves import Curves
+from .curves import Curves, save_curves
+from .files import char_from_filename, file_stem, write_atomic
 from .fontio import FIXED_TIMESTAMP, GlyphOutline, OutlineSettings, glyph_outline, svg_document, write_font
-
-IMAGE_SUFFIXES = (".png", ".jpg", ".jpeg", ".bmp", ".gif", ".tif", ".tiff", ".webp")
-#: Pixel value below which a pixel counts as ink when finding the ink box of a foreign image.
-INK_THRESHOLD = 0.5
-
-
-class InputError(ValueError):
-    """Bad user input; the message names the file and the problem."""
+from .normalize import IMAGE_SUFFIXES, InputError
 
 
 def default_checkpoint() -> Path:
@@ -53,75 +49,32 @@ def export(curves: Curves, output: Path, family: str = "Glyph2vec", style: str =
     written = []
     for ch, o in outs.items():
         path = output / f"{svg_name(ch)}.svg"
-        path.write_text(svg_document(o), encoding="utf-8")
+        write_atomic(path, svg_document(o))
         written.append(path)
     return written
 
 
 def svg_name(ch: str) -> str:
-    """File stem for a character: the letter itself for A-Z a-z 0-9, else U+XXXX."""
-    return ch if ch.isascii() and ch.isalnum() else f"U+{ord(ch):04X}"
+    """File stem of a character's SVG (the one naming rule, :mod:`glyph2vec.names`)."""
+    return file_stem(ch)
 
 
 # --------------------------------------------------------------------------- images
 
-_NAME_PATTERNS = (re.compile(r"^(?:U\+|u\+|uni|u)([0-9A-Fa-f]{4,6})$"),)
+
+def load_glyph_image(path: Path, convention: Convention = DEFAULT, char: str | None = None) -> np.ndarray:
+    """Read one image as a glyph in the dataset convention: float32 (S, S), paper = 1.
+
+    Its letter (``char``, else the file name's) places it; see :mod:`glyph2vec.normalize`."""
+    return load_glyph_images([path], convention, [char])[0]
 
 
-def char_from_filename(path: Path) -> str | None:
-    """'A.png' -> 'A', 'U+0041.png' / 'uni0041.png' -> 'A'; otherwise None."""
-    stem = Path(path).stem
-    if len(stem) == 1:
-        return stem
-    for pat in _NAME_PATTERNS:
-        m = pat.match(stem)
-        if m:
-            return chr(int(m.group(1), 16))
-    return None
-
-
-def load_glyph_image(path: Path, convention: Convention = DEFAULT) -> np.ndarray:
-    """Read an image as a glyph in the dataset convention: float32 (S, S), paper = 1.
-
-    A grayscale ``S x S`` image is used as it is. Anything else is composited on
-    white, converted to gray, cropped to its ink box (pixels darker than
-    ``INK_THRESHOLD``), scaled so the box is the cap height tall (or narrower
-    than the canvas), centred horizontally and stood on the baseline.
-    """
-    from PIL import Image, UnidentifiedImageError
-
-    size = convention.canvas
-    try:
-        with Image.open(path) as im:
-            im.load()
-            if im.mode in ("RGBA", "LA", "PA") or (im.mode == "P" and "transparency" in im.info):
-                bg = Image.new("RGBA", im.size, (255, 255, 255, 255))
-                im = Image.alpha_composite(bg, im.convert("RGBA"))
-            gray = im.convert("L")
-    except FileNotFoundError:
-        raise InputError(f"{path}: no such file") from None
-    except (UnidentifiedImageError, OSError, ValueError) as exc:
-        raise InputError(f"{path}: not a readable image ({exc})") from None
-    a = np.asarray(gray, dtype=np.float32) / 255.0
-    if a.shape == (size, size):
-        if (a < INK_THRESHOLD).sum() == 0:
-            raise InputError(f"{path}: the image has no ink (black glyph on white expected)")
-        return a
-    ink = a < INK_THRESHOLD
-    if not ink.any():
-        raise InputError(f"{path}: the image has no ink (black glyph on white expected)")
-    rows, cols = np.nonzero(ink)
-    crop = gray.crop((int(cols.min()), int(rows.min()), int(cols.max()) + 1, int(rows.max()) + 1))
-    px_per_field = size / 2.0
-    cap_px = convention.cap_height * px_per_field
-    room_w = size - 2 * convention.margin * px_per_field
-    scale = min(cap_px / crop.height, room_w / crop.width)
-    w, h = max(1, round(crop.width * scale)), max(1, round(crop.height * scale))
-    crop = crop.resize((w, h), Image.LANCZOS)
-    canvas = Image.new("L", (size, size), 255)
-    base_row = round((convention.baseline_y + 1.0) * px_per_field)
-    canvas.paste(crop, ((size - w) // 2, base_row - h))
-    return np.asarray(canvas, dtype=np.float32) / 255.0
+def load_glyph_images(paths: list[Path], convention: Convention = DEFAULT,
+                      chars: list[str | None] | None = None) -> list[np.ndarray]:
+    """Read one font's images, sharing one scale (see :mod:`glyph2vec.normalize`)."""
+    chars = chars or [None] * len(paths)
+    chars = [ch if ch is not None else char_from_filename(p) for p, ch in zip(paths, chars)]
+    return normalize.load_glyph_images(list(paths), chars, convention)
 
 
 def collect_images(inputs) -> list[Path]:
@@ -171,3 +124,301 @@ def refine(model, params: torch.Tensor, images: np.ndarray, steps: int, lr: floa
         loss.backward()
         opt.step()
     return P.detach()
+
+
+# --------------------------------------------------------------------------- jobs
+
+FONT_SUFFIXES = (".ttf", ".otf", ".woff2")
+
+
+@dataclass
+class JobReport:
+    """What a batch job wrote and which inputs failed (each failure: one line naming the file)."""
+
+    written: list = field(default_factory=list)  # paths written
+    failures: list = field(default_factory=list)  # "path: problem"
+    glyphs: int = 0
+    timings: dict = field(default_factory=dict)  # stage -> seconds
+
+
+def check_writable(path: Path, force: bool) -> None:
+    """An output file may be written: its folder exists and it is not there already (unless ``force``)."""
+    path = Path(path)
+    if path.is_dir():
+        raise InputError(f"{path}: a folder; give a file name")
+    if path.exists() and not force:
+        raise InputError(f"{path}: already exists (use --force to overwrite)")
+    if not path.parent.exists():
+        raise InputError(f"{path}: the folder {path.parent} does not exist")
+    if not os.access(path.parent, os.W_OK):
+        raise InputError(f"{path}: the folder {path.parent} is not writable")
+
+
+def make_output_dir(path: Path) -> None:
+    path = Path(path)
+    if path.exists() and not path.is_dir():
+        raise InputError(f"{path}: exists and is not a folder")
+    try:
+        path.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise InputError(f"{path}: cannot create the folder ({exc.strerror or exc})") from None
+    if not os.access(path, os.W_OK):
+        raise InputError(f"{path}: the folder is not writable")
+
+
+def plan_names(paths: list[Path]) -> tuple[list[tuple[Path, str | None, str]], list[str]]:
+    """Each input's (path, character or None, output stem), and the inputs refused because their output
+    name would clash (case-insensitively) with an earlier input's. Stems come from the naming rule,
+    or from the input's own file name with anything unsafe replaced, so they cannot leave the folder."""
+    plan, clashes, taken = [], [], {}
+    for p in paths:
+        ch = char_from_filename(p)
+        stem = file_stem(ch) if ch is not None else _safe_stem(Path(p).stem)
+        key = stem.casefold()
+        if key in taken:
+            clashes.append(f"{p}: would write the same {stem}.svg as {taken[key]} (skipped)")
+            continue
+        taken[key] = p
+        plan.append((Path(p), ch, stem))
+    return plan, clashes
+
+
+def _safe_stem(name: str) -> str:
+    out = "".join(c if (c.isascii() and (c.isalnum() or c in "-_+")) else "_" for c in name)
+    return out[:120] or "_"
+
+
+def vectorize(model, paths: list[Path], output: Path, font: Path | None = None, refine_steps: int = 20,
+              settings: OutlineSettings = OutlineSettings(), force: bool = False, fail_fast: bool = False,
+              family: str = "Glyph2vec", style: str = "Regular") -> JobReport:
+    """Glyph images of one font -> one SVG each, ``curves.json`` and optionally a font.
+
+    The images share one scale (:mod:`glyph2vec.normalize`); bad inputs are listed in the report
+    and skipped (``fail_fast``: the first one raises). Nothing existing is overwritten without
+    ``force``; every file is written atomically."""
+    t0 = time.perf_counter()
+    report = JobReport()
+    plan, clashes = plan_names(paths)
+    report.failures += clashes
+    if fail_fast and clashes:
+        raise InputError(clashes[0])
+    if font is not None:
+        check_writable(font, force)
+        if Path(font).suffix.lower() not in FONT_SUFFIXES:
+            raise InputError(f"{font}: unknown font type {Path(font).suffix!r} (use .ttf, .otf or .woff2)")
+    curves_path = Path(output) / "curves.json"
+    if not force:
+        for target in [curves_path] + [Path(output) / f"{stem}.svg" for _, _, stem in plan]:
+            if target.exists():
+                raise InputError(f"{target}: already exists (use --force to overwrite)")
+    make_output_dir(output)
+    grays = normalize.read_all([p for p, _, _ in plan])
+    images = normalize.normalise_all([(g, ch, str(p)) for g, (p, ch, _) in zip(grays, plan)])
+    good = []
+    for (p, ch, stem), img in zip(plan, images):
+        if isinstance(img, InputError):
+            if fail_fast:
+                raise img
+            report.failures.append(str(img))
+        else:
+            good.append((p, ch, stem, img))
+    report.timings["read"] = time.perf_counter() - t0
+    glyphs, outlines_by_char = {}, {}
+    if good:
+        t = time.perf_counter()
+        batch = np.stack([g[3] for g in good])
+        P = refine(model, encode(model, batch), batch, refine_steps)
+        report.timings["encode+refine"] = time.perf_counter() - t
+        t = time.perf_counter()
+        for (p, ch, stem, _), params in zip(good, P.numpy()):
+            outline = glyph_outline(params, settings=settings)
+            path = Path(output) / f"{stem}.svg"
+            write_atomic(path, svg_document(outline))
+            report.written.append(path)
+            if ch is not None:
+                glyphs[ch] = params
+                outlines_by_char[ch] = outline
+        report.timings["outline+write"] = time.perf_counter() - t
+    report.glyphs = len(good)
+    save_curves(Curves(glyphs, model.cfg.v, model.cfg.p), curves_path)
+    report.written.append(curves_path)
+    if font is not None:
+        if outlines_by_char:
+            write_font(outlines_by_char, font, family=family, style=style)
+            report.written.append(Path(font))
+        else:
+            report.failures.append(f"{font}: no image is named after a character (A.png, U+0041.png); "
+                                   "no font written")
+    return report
+
+
+#: Adam learning rate of test-time style refinement (the style vector f).
+STYLE_REFINE_LR = 5e-2
+#: A recognised reference letter below this classifier probability is reported as uncertain.
+LOW_CONFIDENCE = 0.5
+
+
+def default_transfer_checkpoint() -> Path:
+    """The style-transfer checkpoint shipped inside the package."""
+    return Path(str(resources.files("glyph2vec") / "weights" / "transfer.pt"))
+
+
+@dataclass(frozen=True)
+class Recognised:
+    char: str  # the letter the classifier reads
+    probability: float  # its softmax probability
+
+
+@torch.no_grad()
+def recognise(model, images: np.ndarray) -> list[Recognised]:
+    """The transfer model's classifier on glyphs (N, S, S) in the convention."""
+    if model.classifier is None:
+        raise InputError("this transfer model has no character classifier; name the reference's letter (--char)")
+    probs = torch.softmax(model.classify(torch.as_tensor(images, dtype=torch.float32)[:, None]), dim=1)
+    best = probs.max(dim=1)
+    return [Recognised(model.cfg.chars[i], float(p)) for p, i in zip(best.values, best.indices)]
+
+
+def refine_style(model, f: torch.Tensor, refs: torch.Tensor, ref_idx: torch.Tensor, steps: int,
+                 lr: float = STYLE_REFINE_LR) -> torch.Tensor:
+    """Test-time style refinement: optimise one style vector f (style,) so that every reference letter,
+    decoded from f and its content vector, matches its image (R, 1, S, S) through the training field.
+    Nothing that belongs to other letters changes."""
+    if steps <= 0 or not model.cfg.disentangle:
+        return f
+    with torch.no_grad():
+        h = model.content_codes()[ref_idx]  # (R, content)
+    size = refs.shape[-1]
+    target = refs.reshape(len(refs), -1)
+    pts = implicit.pixel_centres(size, size)
+    f = f.detach().clone().requires_grad_(True)
+    opt = torch.optim.Adam([f], lr=lr)
+    for _ in range(steps):
+        P = model.decode(f.expand(len(refs), -1), h)
+        loss = ((model.recon.occupancy(P, pts) - target) ** 2).mean()
+        opt.zero_grad()
+        loss.backward()
+        opt.step()
+    return f.detach()
+
+
+@torch.no_grad()
+def transfer_params(model, refs: np.ndarray, ref_chars: list[str], chars: str, refine_steps: int,
+                    follow_refs: int = 0, timings: dict | None = None) -> dict[str, np.ndarray]:
+    """References (R, S, S) of the letters ``ref_chars`` -> curve parameters of every char of ``chars``.
+
+    One style vector for all references (their mean), refined for ``refine_steps``; with
+    ``follow_refs`` > 0 the reference letters themselves are then refined against their images
+    for that many steps (the output follows the input where the model's shape cannot)."""
+    timings = timings if timings is not None else {}
+    unknown = [c for c in list(chars) + list(ref_chars) if c not in model.cfg.chars]
+    if unknown:
+        raise InputError(f"the model has no {unknown[0]!r} (it knows {model.cfg.chars})")
+    t = time.perf_counter()
+    x = torch.as_tensor(refs, dtype=torch.float32)[:, None]
+    ref_idx = torch.tensor([model.cfg.chars.index(c) for c in ref_chars])
+    idx = torch.tensor([model.cfg.chars.index(c) for c in chars])
+    if model.cfg.disentangle:
+        f = model.style_of(x).mean(dim=0, keepdim=True)  # (1, style)
+        timings["encode"] = time.perf_counter() - t
+        t = time.perf_counter()
+        with torch.enable_grad():
+            f = refine_style(model, f, x, ref_idx, refine_steps)
+        timings["refine"] = time.perf_counter() - t
+        t = time.perf_counter()
+        P = model.decode(f.expand(len(idx), -1), model.content_codes()[idx])
+    else:
+        P = model.generate(x[:1].expand(len(idx), -1, -1, -1), idx)
+    timings["decode"] = time.perf_counter() - t
+    out = {c: P[i].numpy() for i, c in enumerate(chars)}
+    if follow_refs > 0:
+        t = time.perf_counter()
+        for k, c in enumerate(ref_chars):
+            if c in out:
+                with torch.enable_grad():
+                    out[c] = refine(model.recon, torch.from_numpy(out[c])[None], refs[k:k + 1], follow_refs)[0].numpy()
+        timings["follow"] = time.perf_counter() - t
+    return out
+
+
+#: Style refinement steps of ``style-transfer`` unless told otherwise (measured in BENCHMARKS.md).
+DEFAULT_STYLE_REFINE_STEPS = 20
+#: Refinement steps that make the reference letters themselves follow their images.
+FOLLOW_REF_STEPS = 20
+
+
+@dataclass(frozen=True)
+class StyleTransferJob:
+    refs: tuple  # reference image paths (one font)
+    output: Path  # the font to write
+    fmt: str = "ttf"  # ttf, otf or woff2
+    family: str = "Glyph2vec Transfer"
+    style: str = "Regular"
+    ref_char: str | None = None  # the letter of a single reference (else its file name's, else recognised)
+    chars: str | None = None  # characters to generate (None: the model's set)
+    refine_steps: int | None = None  # style refinement steps (None: DEFAULT_STYLE_REFINE_STEPS)
+    svg_dir: Path | None = None
+    curves: Path | None = None
+    preview: Path | None = None
+    checkpoint: Path | None = None
+    settings: OutlineSettings = OutlineSettings()
+    force: bool = False
+
+
+def run_style_transfer(job: StyleTransferJob, log=lambda m: None, warn=lambda m: None) -> JobReport:
+    """The ``style-transfer`` job: references -> a whole font (and optional SVGs, curves, preview)."""
+    from .models import TransferModel, load_checkpoint
+
+    t0 = time.perf_counter()
+    report = JobReport()
+    for out in [job.output, job.curves, job.preview]:
+        if out is not None:
+            check_writable(out, job.force)
+    model, _ = load_checkpoint(job.checkpoint or default_transfer_checkpoint(), TransferModel)
+    report.timings["load"] = time.perf_counter() - t0
+    chars = job.chars or model.cfg.chars
+    t = time.perf_counter()
+    given = [job.ref_char] if job.ref_char else [char_from_filename(p) for p in job.refs]
+    given = [c if c in model.cfg.chars else None for c in given]
+    grays = [normalize.read_image(p) for p in job.refs]
+    images = normalize.normalise([(g, c, str(p)) for g, c, p in zip(grays, given, job.refs)])
+    if any(c is None for c in given):  # recognise, then place again as that letter
+        guesses = recognise(model, np.stack(images))
+        for k, (c, r) in enumerate(zip(given, guesses)):
+            if c is None:
+                given[k] = r.char
+                msg = f"{job.refs[k]}: read as {r.char!r} (p = {r.probability:.2f})"
+                (warn if r.probability < LOW_CONFIDENCE else log)(
+                    msg + ("; low confidence: name the letter with --char or the file name (A.png)"
+                           if r.probability < LOW_CONFIDENCE else ""))
+        images = normalize.normalise([(g, c, str(p)) for g, c, p in zip(grays, given, job.refs)])
+    report.timings["read"] = time.perf_counter() - t
+    steps = DEFAULT_STYLE_REFINE_STEPS if job.refine_steps is None else job.refine_steps
+    params = transfer_params(model, np.stack(images), given, chars, steps, FOLLOW_REF_STEPS, report.timings)
+    t = time.perf_counter()
+    outs = {c: glyph_outline(P, settings=job.settings) for c, P in params.items()}
+    report.timings["outline"] = time.perf_counter() - t
+    t = time.perf_counter()
+    write_font(outs, job.output, job.fmt, family=job.family, style=job.style)
+    report.written.append(job.output)
+    if job.svg_dir is not None:
+        make_output_dir(job.svg_dir)
+        for c, o in outs.items():
+            path = Path(job.svg_dir) / f"{svg_name(c)}.svg"
+            if path.exists() and not job.force:
+                raise InputError(f"{path}: already exists (use --force to overwrite)")
+            write_atomic(path, svg_document(o))
+            report.written.append(path)
+    if job.curves is not None:
+        save_curves(Curves(params, model.cfg.recon.v, model.cfg.recon.p), job.curves)
+        report.written.append(job.curves)
+    report.timings["write"] = time.perf_counter() - t
+    if job.preview is not None:
+        from .specimen import specimen_png
+
+        t = time.perf_counter()
+        specimen_png(job.output, job.preview)
+        report.written.append(job.preview)
+        report.timings["preview"] = time.perf_counter() - t
+    report.glyphs = len(outs)
+    return report

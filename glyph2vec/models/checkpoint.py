@@ -13,10 +13,12 @@ from dataclasses import asdict, fields
 import torch
 import torch.nn as nn
 
+from ..errors import Glyph2vecError
+
 CHECKPOINT_FORMAT_VERSION = 1
 
 
-class CheckpointError(Exception):
+class CheckpointError(Glyph2vecError):
     """A checkpoint is missing, unreadable, of another kind or version, or does not fit its model."""
 
 

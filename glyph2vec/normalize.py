@@ -1,0 +1,358 @@
+"""Image normalisation: any glyph image -> a 64x64 glyph in the dataset convention.
+
+Images are data, not layout: each step is a small pure function of arrays, and the last
+one places the ink through the one :class:`~glyph2vec.convention.Convention`::
+
+    read_image -> to_gray (alpha flattened on white) -> fix_polarity -> flatten_background
+      -> ink_mask (specks removed) -> ink_box -> place
+
+A set of images of one font (a folder, or several references) shares **one scale**,
+measured from the letters whose size is known (``char_metrics.json``: where each character's
+ink sits in the training fonts, in cap heights) and each image stands on the baseline by its
+own letter -- never scaled glyph by glyph. An image of unknown letter is taken as a capital
+standing on the baseline (cap height tall). An image already in the convention passes through
+unchanged.
+"""
+
+from __future__ import annotations
+
+import json
+import warnings
+from dataclasses import dataclass
+from functools import lru_cache
+from importlib import resources
+from pathlib import Path
+
+import numpy as np
+
+from .convention import DEFAULT, Convention
+from .errors import Glyph2vecError
+
+IMAGE_SUFFIXES = (".png", ".jpg", ".jpeg", ".bmp", ".gif", ".tif", ".tiff", ".webp", ".svg")
+#: Pixel value (0 ink .. 1 paper) below which a pixel counts as ink.
+INK_THRESHOLD = 0.5
+#: Largest image accepted, in pixels (Pillow's own bomb limit is 89 M; 40 M is a 6300 px square).
+MAX_INPUT_PIXELS = 40_000_000
+#: Side at which SVG input is rasterised.
+SVG_RASTER_SIDE = 512
+#: Ink components smaller than this share of the largest one are specks (scan noise) and removed.
+SPECK_SHARE = 0.02
+#: Share of the image that, once inked, makes it "all ink" (nothing to trace).
+ALL_INK_SHARE = 0.9
+#: Components at least this share of the largest, side by side with no horizontal overlap, in an
+#: ink box at least SEVERAL_GLYPHS_ASPECT times as wide as it is tall, mean several glyphs
+#: (a stencil letter's pieces stand side by side too, but in a box of a letter's proportions).
+SEVERAL_GLYPHS_SHARE = 0.25
+SEVERAL_GLYPHS_ASPECT = 1.6
+SEVERAL_GLYPHS_GAP = 0.15  # ... with a gap between them of at least this share of the ink height
+#: Tolerance of "already in the convention": the set's scale within this ratio, placement within a pixel.
+PASS_THROUGH_SCALE = 0.06
+#: Letters of known size needed before a set's scale is trusted over a canvas-sized image's own placement
+#: (one letter's height says little: x-heights run from 0.6 to 0.8 cap heights).
+MIN_LETTERS_FOR_SCALE = 4
+
+
+class InputError(Glyph2vecError, ValueError):
+    """Bad user input; the message names the file and the problem."""
+
+
+@lru_cache(maxsize=1)
+def char_metrics() -> dict:
+    """{char: {"top", "bottom", "width"}} in cap heights above the baseline (medians of the training fonts)."""
+    text = (resources.files("glyph2vec") / "char_metrics.json").read_text(encoding="utf-8")
+    return json.loads(text)["chars"]
+
+
+# --------------------------------------------------------------------------- steps
+
+
+def read_image(path: Path) -> np.ndarray:
+    """Any supported image file -> float32 gray (H, W), paper = 1 (transparency flattened onto white).
+
+    PNG, JPEG, BMP, TIFF, WebP, GIF (first frame), any mode (1-bit, gray, RGB, RGBA, palette,
+    16-bit), and SVG (rasterised). Raises :class:`InputError` naming the file."""
+    from PIL import Image, UnidentifiedImageError
+
+    path = Path(path)
+    if path.is_dir():
+        raise InputError(f"{path}: a folder, not an image file")
+    if not path.exists():
+        raise InputError(f"{path}: no such file")
+    if path.suffix.lower() in (".svg", ".svgz"):
+        return _read_svg(path)
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("error", Image.DecompressionBombWarning)
+            with Image.open(path) as im:
+                w, h = im.size
+                if w * h > MAX_INPUT_PIXELS:
+                    raise InputError(f"{path}: {w}x{h} pixels is too large an image "
+                                     f"(at most {MAX_INPUT_PIXELS // 1_000_000} million pixels)")
+                if w == 0 or h == 0:
+                    raise InputError(f"{path}: the image is empty (0 pixels)")
+                im.seek(0)
+                im.load()
+                return to_gray(im)
+    except InputError:
+        raise
+    except (Image.DecompressionBombError, Image.DecompressionBombWarning):
+        raise InputError(f"{path}: too large an image (decompression bomb limit)") from None
+    except UnidentifiedImageError:
+        raise InputError(f"{path}: not a readable image (unknown format)") from None
+    except (OSError, ValueError, SyntaxError, EOFError) as exc:
+        raise InputError(f"{path}: not a readable image (truncated or corrupt: {exc})") from None
+
+
+def _read_svg(path: Path) -> np.ndarray:
+    import io
+
+    from PIL import Image
+
+    try:
+        import resvg_py
+    except ImportError:
+        raise InputError(f"{path}: SVG input needs resvg-py (pip install resvg-py)") from None
+    try:
+        png = bytes(resvg_py.svg_to_bytes(svg_path=str(path), background="#ffffff", width=SVG_RASTER_SIDE))
+        with Image.open(io.BytesIO(png)) as im:
+            im.load()
+            return to_gray(im)
+    except Exception as exc:  # noqa: BLE001 - resvg raises its own kinds for broken SVG
+        raise InputError(f"{path}: not a readable SVG ({str(exc).splitlines()[0][:100] if str(exc) else type(exc).__name__})") from None
+
+
+def to_gray(im) -> np.ndarray:
+    """A PIL image of any mode -> float32 gray (H, W) in [0, 1], transparency flattened onto white."""
+    from PIL import Image
+
+    if im.mode in ("I;16", "I;16B", "I;16L", "I"):
+        a = np.asarray(im, dtype=np.float64)
+        top = 65535.0 if a.max() > 255 else 255.0
+        return (np.clip(a / top, 0, 1)).astype(np.float32)
+    if im.mode in ("RGBA", "LA", "PA") or (im.mode == "P" and "transparency" in im.info):
+        bg = Image.new("RGBA", im.size, (255, 255, 255, 255))
+        im = Image.alpha_composite(bg, im.convert("RGBA"))
+    return np.asarray(im.convert("L"), dtype=np.float32) / 255.0
+
+
+def _border(a: np.ndarray) -> np.ndarray:
+    return np.concatenate([a[0], a[-1], a[:, 0], a[:, -1]])
+
+
+def fix_polarity(a: np.ndarray) -> tuple[np.ndarray, bool]:
+    """Light glyph on a dark ground -> dark on light. The ground is what the border mostly shows.
+    Returns (image, whether it was inverted)."""
+    if float(np.median(_border(a))) < 0.5:
+        return 1.0 - a, True
+    return a, False
+
+
+def flatten_background(a: np.ndarray) -> np.ndarray:
+    """Stretch the gray levels so the ground (border median) is white and the darkest ink black;
+    an uneven ground (a scan's shading) is divided out by a heavily blurred copy of the image."""
+    from PIL import Image, ImageFilter
+
+    h, w = a.shape
+    radius = max(h, w) / 8.0
+    im = Image.fromarray(np.round(a * 255).astype(np.uint8))
+    # the ground: a max filter removes the strokes, a blur smooths what is left
+    k = max(3, int(radius / 2) | 1)
+    ground = im.filter(ImageFilter.MaxFilter(min(k, 61))).filter(ImageFilter.GaussianBlur(radius))
+    g = np.maximum(np.asarray(ground, dtype=np.float32) / 255.0, 1e-3)
+    b = np.clip(a / g, 0.0, 1.0)
+    lo = float(np.percentile(b, 0.5))
+    hi = float(np.median(_border(b)))
+    if hi - lo < 0.05:
+        return b
+    return np.clip((b - lo) / (hi - lo), 0.0, 1.0).astype(np.float32)
+
+
+def ink_mask(a: np.ndarray, threshold: float = INK_THRESHOLD) -> np.ndarray:
+    """Pixels darker than ``threshold``, without specks (components under SPECK_SHARE of the largest)."""
+    from skimage.measure import label
+
+    ink = a < threshold
+    if not ink.any():
+        return ink
+    lab = label(ink, connectivity=2)
+    sizes = np.bincount(lab.ravel())
+    sizes[0] = 0
+    keep = sizes >= SPECK_SHARE * sizes.max()
+    return keep[lab]
+
+
+def glyph_count_problem(mask: np.ndarray) -> str | None:
+    """'several glyphs' when big components stand side by side without horizontal overlap, else None."""
+    from skimage.measure import label, regionprops
+
+    props = [p for p in regionprops(label(mask, connectivity=2))]
+    if len(props) < 2:
+        return None
+    big = max(p.area for p in props)
+    spans = sorted((p.bbox[1], p.bbox[3]) for p in props if p.area >= SEVERAL_GLYPHS_SHARE * big)
+    r0, r1, c0, c1 = ink_box(mask)
+    groups, end, gap = 0, -1, 0
+    for a, b in spans:
+        if a >= end:
+            groups += 1
+            if end >= 0:
+                gap = max(gap, a - end)
+        end = max(end, b)
+    if groups > 1 and (c1 - c0) >= SEVERAL_GLYPHS_ASPECT * (r1 - r0) and gap >= SEVERAL_GLYPHS_GAP * (r1 - r0):
+        return f"{groups} glyphs side by side; give one glyph per image"
+    return None
+
+
+def ink_box(mask: np.ndarray) -> tuple[int, int, int, int]:
+    """(row0, row1, col0, col1), end-exclusive, of the ink."""
+    rows, cols = np.nonzero(mask)
+    return int(rows.min()), int(rows.max()) + 1, int(cols.min()), int(cols.max()) + 1
+
+
+@dataclass(frozen=True)
+class Measured:
+    """One cleaned image and what placing it needs."""
+
+    gray: np.ndarray  # float32 (H, W), paper = 1, ground flattened
+    box: tuple  # ink box (row0, row1, col0, col1)
+    char: str | None  # its letter when known
+    inverted: bool  # it was light on dark
+
+    def cap_pixels(self, convention: Convention = DEFAULT) -> float | None:
+        """This image's cap height in its own pixels, from its letter's known ink height."""
+        m = char_metrics().get(self.char) if self.char else None
+        if m is None:
+            return None
+        span = m["top"] - m["bottom"]
+        return (self.box[1] - self.box[0]) / span if span > 0 else None
+
+
+def measure(gray: np.ndarray, char: str | None = None, name: str = "image") -> Measured:
+    """gray -> polarity -> background -> ink -> checks -> box. Raises :class:`InputError`."""
+    a, inverted = fix_polarity(gray)
+    a = flatten_background(a)
+    raw = a < INK_THRESHOLD
+    if raw.mean() > ALL_INK_SHARE:
+        raise InputError(f"{name}: the image is all ink (nothing to trace)")
+    mask = ink_mask(a)
+    if not mask.any():
+        raise InputError(f"{name}: the image has no ink (blank)")
+    problem = glyph_count_problem(mask)
+    if problem:
+        raise InputError(f"{name}: {problem}")
+    # paint the removed specks as paper
+    a = np.where(raw & ~mask, 1.0, a).astype(np.float32)
+    return Measured(a, ink_box(mask), char, inverted)
+
+
+def shared_cap_pixels(items: list[Measured], convention: Convention = DEFAULT) -> float | None:
+    """One font's cap height in image pixels: the median over the images of known letter (None: none known)."""
+    caps = [c for c in (m.cap_pixels(convention) for m in items) if c]
+    return float(np.median(caps)) if caps else None
+
+
+def place(m: Measured, cap_pixels: float | None, convention: Convention = DEFAULT) -> np.ndarray:
+    """Scale the ink so that ``cap_pixels`` source pixels are the cap height (None: the ink box is
+    the cap height), centre it horizontally and stand it on the baseline by its letter's known
+    bottom (descenders below it). Shrinks to fit the canvas if it must. -> float32 (S, S), paper = 1."""
+    from PIL import Image
+
+    c = convention
+    size = c.canvas
+    px = size / 2.0  # canvas pixels per field unit
+    r0, r1, c0, c1 = m.box
+    h, w = r1 - r0, c1 - c0
+    metrics = char_metrics().get(m.char) if m.char else None
+    bottom = metrics["bottom"] if metrics else 0.0  # the ink's bottom, cap heights above the baseline
+    src_cap = cap_pixels or h  # source pixels per cap height
+    top = bottom + h / src_cap  # the ink's top, cap heights above the baseline
+    k = c.cap_height * px / src_cap  # canvas pixels per source pixel
+    k = min(k, (size - 2 * c.margin * px) / w)
+    if top > 0:
+        k = min(k, (c.baseline_y + 1.0 - c.margin) * px / (top * src_cap))
+    if bottom < 0:
+        k = min(k, (1.0 - c.margin - c.baseline_y) * px / (-bottom * src_cap))
+    tw, th = max(1, round(w * k)), max(1, round(h * k))
+    crop = Image.fromarray(m.gray[r0:r1, c0:c1].astype(np.float32), mode="F").resize((tw, th), Image.LANCZOS)
+    base_row = (c.baseline_y + 1.0) * px
+    row = round(base_row - bottom * src_cap * k) - th  # top row of the pasted ink box
+    col = round((size - tw) / 2.0)
+    canvas = np.ones((size, size), np.float32)
+    patch = np.asarray(crop, dtype=np.float32)
+    rs, cs = max(row, 0), max(col, 0)
+    re, ce = min(row + th, size), min(col + tw, size)
+    canvas[rs:re, cs:ce] = patch[rs - row:re - row, cs - col:ce - col]
+    return np.clip(canvas, 0.0, 1.0)
+
+
+def on_canvas_placement(gray: np.ndarray, m: Measured, convention: Convention = DEFAULT) -> bool:
+    """Whether a canvas-sized image stands as the convention puts glyphs: centred, dark on light, and
+    (unless its letter descends) on the baseline. Its scale is judged over the whole set."""
+    c = convention
+    if gray.shape != (c.canvas, c.canvas) or m.inverted:
+        return False
+    px = c.canvas / 2.0
+    r0, r1, c0, c1 = m.box
+    metrics = char_metrics().get(m.char) if m.char else None
+    descends = metrics is not None and metrics["bottom"] < -0.05
+    on_base = descends or abs(r1 - (c.baseline_y + 1.0) * px) <= 1.0
+    return abs((c0 + c1) / 2.0 - c.canvas / 2.0) <= 1.0 and on_base
+
+
+def normalise_all(images: list[tuple[np.ndarray | InputError, str | None, str]],
+                  convention: Convention = DEFAULT) -> list[np.ndarray | InputError]:
+    """One font's images [(gray or the error reading it, letter or None, name)] -> canvas glyphs
+    sharing one scale, or each image's :class:`InputError` in its place.
+
+    Canvas-sized images standing as the convention says pass through unchanged when the set's
+    scale (the median over its letters of known size) is the convention's, or cannot be told."""
+    c = convention
+    measured = []
+    for g, ch, name in images:
+        if isinstance(g, InputError):
+            measured.append(g)
+            continue
+        try:
+            measured.append(measure(g, ch, name))
+        except InputError as exc:
+            measured.append(exc)
+    good = [m for m in measured if isinstance(m, Measured)]
+    cap = shared_cap_pixels(good, c)
+    known = len([m for m in good if m.cap_pixels(c)])
+    set_scale_ok = cap is None or known < MIN_LETTERS_FOR_SCALE \
+        or abs(cap / (c.cap_height * c.canvas / 2.0) - 1.0) <= PASS_THROUGH_SCALE
+    out = []
+    for (g, _, _), m in zip(images, measured):
+        if isinstance(m, InputError):
+            out.append(m)
+        elif set_scale_ok and on_canvas_placement(g, m, c):
+            out.append(g.astype(np.float32))
+        else:
+            out.append(place(m, cap, c))
+    return out
+
+
+def normalise(images: list[tuple[np.ndarray, str | None, str]], convention: Convention = DEFAULT) -> list[np.ndarray]:
+    """:func:`normalise_all`, raising the first image's error."""
+    out = normalise_all(images, convention)
+    for o in out:
+        if isinstance(o, InputError):
+            raise o
+    return out
+
+
+def read_all(paths: list[Path]) -> list[np.ndarray | InputError]:
+    out = []
+    for p in paths:
+        try:
+            out.append(read_image(p))
+        except InputError as exc:
+            out.append(exc)
+    return out
+
+
+def load_glyph_images(paths: list[Path], chars: list[str | None] | None = None,
+                      convention: Convention = DEFAULT) -> list[np.ndarray]:
+    """Read and normalise one font's images (one scale for all). Raises :class:`InputError`."""
+    chars = chars or [None] * len(paths)
+    return normalise([(read_image(p), ch, str(p)) for p, ch in zip(paths, chars)], convention)
