@@ -151,3 +151,296 @@ def polygon_area(points: np.ndarray) -> float:
     """Signed area (shoelace): positive when counter-clockwise in a y-up frame."""
     x, y = points[:, 0], points[:, 1]
     return 0.5 * float(np.dot(x, np.roll(y, -1)) - np.dot(y, np.roll(x, -1)))
+
+
+# --------------------------------------------------------------------------- least-squares quadratic splines
+#
+# A TrueType contour between two on-curve points is a quadratic B-spline with uniform knots: its
+# off-curve points are the B-spline's control points and the implied on-curve points the
+# midpoints between them. So each piece of an outline between corners is fitted here as a
+# clamped uniform quadratic B-spline (its ends interpolate the corners), a corner-free contour
+# as a periodic one, by linear least squares with Newton reparameterisation; the number of
+# control points grows until every point of the polyline lies within the tolerance. Then each
+# quadratic is split at its horizontal and vertical extrema, so that on-curve points sit there.
+
+#: Newton reparameterisation rounds per least-squares fit.
+NEWTON_ROUNDS = 2
+#: Extrema closer than this (in the segment's parameter) to an end are not split off.
+EXTREMUM_MARGIN = 0.03
+
+
+def _spans(n_seg: int, u: np.ndarray, periodic: bool):
+    """Segment index s and local parameter t in [0, 1] of each u."""
+    s = np.clip(np.floor(u).astype(int), 0, n_seg - 1)
+    return s, u - s
+
+
+def _basis(n_ctrl: int, u: np.ndarray, periodic: bool) -> np.ndarray:
+    """Design matrix (N, n_ctrl): point(u) = basis @ control points.
+
+    Clamped (periodic False): n_ctrl - 2 segments, u in [0, n_ctrl - 2]; periodic: n_ctrl
+    segments, u in [0, n_ctrl). Segment s is the quadratic Bézier (A, B, E) with B = C[s+1],
+    A = (C[s] + C[s+1]) / 2 and E = (C[s+1] + C[s+2]) / 2, except at the clamped ends where
+    A = C[0] and E = C[-1]."""
+    n_seg = n_ctrl if periodic else n_ctrl - 2
+    s, t = _spans(n_seg, u, periodic)
+    wa, wb, we = (1 - t) ** 2, 2 * t * (1 - t), t * t
+    M = np.zeros((len(u), n_ctrl))
+    rows = np.arange(len(u))
+    i0, i1, i2 = s % n_ctrl, (s + 1) % n_ctrl, (s + 2) % n_ctrl  # distinct: n_ctrl >= 3
+    first = np.zeros_like(s, dtype=bool) if periodic else s == 0
+    last = np.zeros_like(s, dtype=bool) if periodic else s == n_seg - 1
+    M[rows, i0] = np.where(first, wa, wa / 2)
+    M[rows, i1] = np.where(first, 0, wa / 2) + wb + np.where(last, 0, we / 2)
+    M[rows, i2] = np.where(last, we, we / 2)
+    return M
+
+
+def _segments(C: np.ndarray, periodic: bool) -> np.ndarray:
+    """Control points (K, 2) -> Bézier segments (S, 3, 2) as (A, B, E)."""
+    K = len(C)
+    if periodic:  # segment s: C[s], C[s+1], C[s+2] (indices mod K)
+        B = np.roll(C, -1, axis=0)
+        A = (C + B) / 2
+        E = (B + np.roll(C, -2, axis=0)) / 2
+        return np.stack([A, B, E], axis=1)
+    B = C[1:-1]
+    mids = (C[1:-2] + C[2:-1]) / 2
+    A = np.vstack([C[:1], mids])
+    E = np.vstack([mids, C[-1:]])
+    return np.stack([A, B, E], axis=1)
+
+
+def _fit(pts: np.ndarray, n_ctrl: int, periodic: bool, u0: np.ndarray) -> tuple[np.ndarray, float]:
+    """Least-squares control points for a given size, with Newton reparameterisation: (C, max error)."""
+    n_seg = n_ctrl if periodic else n_ctrl - 2
+    u = u0 * n_seg
+    for rnd in range(NEWTON_ROUNDS + 1):
+        M = _basis(n_ctrl, u, periodic)
+        if periodic:
+            C = np.linalg.lstsq(M, pts, rcond=None)[0]
+        else:
+            rhs = pts - np.outer(M[:, 0], pts[0]) - np.outer(M[:, -1], pts[-1])
+            inner = np.linalg.lstsq(M[:, 1:-1], rhs, rcond=None)[0] if n_ctrl > 2 else np.zeros((0, 2))
+            C = np.vstack([pts[:1], inner, pts[-1:]])
+        seg = _segments(C, periodic)
+        s, t = _spans(n_seg, u, periodic)
+        A, B, E = seg[s, 0], seg[s, 1], seg[s, 2]
+        q = (1 - t)[:, None] ** 2 * A + (2 * t * (1 - t))[:, None] * B + (t * t)[:, None] * E
+        if rnd == NEWTON_ROUNDS:
+            break
+        d1 = 2 * ((1 - t)[:, None] * (B - A) + t[:, None] * (E - B))
+        d2 = 2 * (A - 2 * B + E)
+        r = q - pts
+        num = (r * d1).sum(1)
+        den = (d1 * d1).sum(1) + (r * d2).sum(1)
+        step = np.where(np.abs(den) > 1e-12, num / np.where(np.abs(den) > 1e-12, den, 1.0), 0.0)
+        t_new = t - np.clip(step, -0.5, 0.5)
+        u_new = s + t_new
+        u_new = np.mod(u_new, n_seg) if periodic else np.clip(u_new, 0, n_seg)
+        if not periodic:
+            u_new[0], u_new[-1] = 0.0, n_seg
+        u = np.maximum.accumulate(u_new) if not periodic else u_new  # keep the order along the piece
+    err = float(np.sqrt(((q - pts) ** 2).sum(1)).max())
+    return C, err
+
+
+def _chord_params(pts: np.ndarray, closed: bool) -> np.ndarray:
+    seg = np.linalg.norm(np.diff(np.vstack([pts, pts[:1]]) if closed else pts, axis=0), axis=1)
+    arc = np.concatenate([[0.0], np.cumsum(seg)])
+    total = arc[-1] if arc[-1] > 0 else 1.0
+    return arc[:-1] / total if closed else arc / total
+
+
+def fit_piece_spline(pts: np.ndarray, tol: float, periodic: bool = False, max_ctrl: int = 64) -> np.ndarray:
+    """The smallest least-squares quadratic B-spline within ``tol`` of every point:
+    Bézier segments (S, 3, 2). Open pieces keep their ends; periodic ones close on themselves."""
+    if not periodic:
+        a, b = pts[0], pts[-1]
+        chord = b - a
+        length = np.hypot(*chord)
+        if length > 0:
+            dist = np.abs((pts[:, 0] - a[0]) * chord[1] - (pts[:, 1] - a[1]) * chord[0]) / length
+            if dist.max() <= tol:
+                return np.stack([a, (a + b) / 2, b])[None]  # a straight line (its off point on the chord)
+    u0 = _chord_params(pts, periodic)
+    lo = 3 if periodic else 3  # periodic: at least 3 segments; clamped: one quadratic
+    limit = max(lo, min(max_ctrl, len(pts) // 2))
+    best, k = None, lo
+    while True:
+        C, err = _fit(pts, k, periodic, u0)
+        if err <= tol or k >= limit:
+            best = (k, C)
+            break
+        k = min(limit, k * 2)
+    # shrink back while the error allows (binary search between the last failure and k)
+    hi, lo_k = best[0], max(lo, best[0] // 2 + 1)
+    C_best = best[1]
+    while lo_k < hi:
+        mid = (lo_k + hi) // 2
+        C, err = _fit(pts, mid, periodic, u0)
+        if err <= tol:
+            hi, C_best = mid, C
+        else:
+            lo_k = mid + 1
+    return _segments(C_best, periodic)
+
+
+def split_at_extrema(seg: np.ndarray) -> list[np.ndarray]:
+    """A quadratic (3, 2) -> one or more whose interiors have no horizontal or vertical extremum."""
+    A, B, E = seg
+    ts = []
+    for k in (0, 1):
+        den = A[k] - 2 * B[k] + E[k]
+        if abs(den) > 1e-12:
+            t = (A[k] - B[k]) / den
+            if EXTREMUM_MARGIN < t < 1 - EXTREMUM_MARGIN:
+                ts.append(t)
+    out, rest, t0 = [], seg, 0.0
+    for t in sorted(ts):
+        if out and t - t0 < EXTREMUM_MARGIN:
+            continue
+        local = (t - t0) / (1 - t0)
+        a, b, e = rest
+        ab, be = a + (b - a) * local, b + (e - b) * local
+        m = ab + (be - ab) * local
+        out.append(np.stack([a, ab, m]))
+        rest, t0 = np.stack([m, be, e]), t
+    out.append(rest)
+    return out
+
+
+def _is_line(seg: np.ndarray, tol: float) -> bool:
+    A, B, E = seg
+    d = E - A
+    n = np.hypot(*d)
+    return n > 0 and abs((B[0] - A[0]) * d[1] - (B[1] - A[1]) * d[0]) / n <= tol
+
+
+def _merge_lines(segs: list[np.ndarray], tol: float) -> list[tuple]:
+    """Segments -> ops ("line", A, E) / ("quad", A, B, E); runs of nearly straight segments become
+    one line when every joint they drop lies within ``tol / 2`` of it."""
+    ops = []
+    for seg in segs:
+        if _is_line(seg, tol / 4):
+            if ops and ops[-1][0] == "line":
+                a, joints = ops[-1][1], ops[-1][3] + [seg[0]]
+                d = seg[2] - a
+                n = np.hypot(*d)
+                if n > 0 and all(abs((j[0] - a[0]) * d[1] - (j[1] - a[1]) * d[0]) / n <= tol / 2 for j in joints):
+                    ops[-1] = ("line", a, seg[2], joints)
+                    continue
+            ops.append(("line", seg[0], seg[2], []))
+        else:
+            ops.append(("quad", seg[0], seg[1], seg[2]))
+    return ops
+
+
+def draw_segments(segs: list[np.ndarray], pen, tol: float) -> None:
+    """Quadratic segments of one closed contour -> pen: straight runs as lines, implied on-curve
+    points wherever an on-curve point is the midpoint of its two off-curve neighbours."""
+    ops = _merge_lines(segs, tol)
+    def pt(p):
+        return (float(p[0]), float(p[1]))
+
+    pen.moveTo(pt(ops[0][1]))
+    offs = []
+    for k, op in enumerate(ops):
+        if op[0] == "line":
+            pen.lineTo(pt(op[2]))
+            continue
+        offs.append(pt(op[2]))
+        nxt = ops[k + 1] if k + 1 < len(ops) else None
+        implied = nxt is not None and nxt[0] == "quad" and np.allclose(op[3], (op[2] + nxt[2]) / 2, atol=1e-6)
+        if not implied:
+            pen.qCurveTo(*offs, pt(op[3]))
+            offs = []
+    pen.closePath()
+
+
+#: Most polyline points handed to one least-squares fit (denser pieces are subsampled).
+MAX_FIT_POINTS = 240
+
+
+def _tangent_line(pts: np.ndarray) -> tuple[np.ndarray, np.ndarray] | None:
+    """Least-squares line through points (M, 2): (a point on it, unit direction), or None."""
+    if len(pts) < 2:
+        return None
+    c = pts.mean(axis=0)
+    _, sv, vt = np.linalg.svd(pts - c, full_matrices=False)
+    if sv[0] <= 1e-9:
+        return None
+    return c, vt[0]
+
+
+def _intersect(l1, l2) -> np.ndarray | None:
+    (p, d), (q, e) = l1, l2
+    den = d[0] * e[1] - d[1] * e[0]
+    if abs(den) < 0.17:  # lines within ~10 degrees of parallel: no sharp corner to rebuild
+        return None
+    t = ((q[0] - p[0]) * e[1] - (q[1] - p[1]) * e[0]) / den
+    return p + t * d
+
+
+def _arc(pts: np.ndarray) -> np.ndarray:
+    return np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(pts, axis=0), axis=1))])
+
+
+def sharpen_corner(before: np.ndarray, after: np.ndarray, vertex: np.ndarray, trim: float) -> np.ndarray:
+    """The corner point where the piece ``before`` (ending at the corner) and ``after`` (starting
+    there) would meet if the rounding within ``trim`` of the corner were not there: the crossing
+    of their tangent lines fitted over the next 3 trims; ``vertex`` when they do not cross nearby."""
+    ab, aa = _arc(before[::-1]), _arc(after)
+    lb = _tangent_line(before[::-1][(ab >= trim) & (ab <= 4 * trim)])
+    la = _tangent_line(after[(aa >= trim) & (aa <= 4 * trim)])
+    if lb is None or la is None:
+        return vertex
+    x = _intersect(lb, la)
+    if x is None or np.hypot(*(x - vertex)) > 3 * trim:
+        return vertex
+    return x
+
+
+def fit_closed_spline(points, pen, settings: FitSettings = FitSettings(), trim: float = 0.0) -> None:
+    """Fit a closed polyline (N, 2) with least-squares quadratic splines (corners kept, extrema
+    on on-curve points) and draw it on ``pen`` as one closed contour, in the polyline's direction.
+
+    ``trim`` (point units): the polyline is rounded within this distance of its corners (by the
+    contour cleaning); those points are left out of the fits and each corner is rebuilt where the
+    neighbouring pieces' tangents cross, so corners stay sharp."""
+    if settings.tolerance <= 0:
+        raise FitError(f"tolerance must be positive, got {settings.tolerance}")
+    pts = _dedupe(np.asarray(points, dtype=np.float64))
+    if len(pts) < 3:
+        raise FitError(f"a closed contour needs at least 3 distinct points, got {len(pts)}")
+    corners = find_corners(pts, settings.corner_angle, max(settings.corner_span, 2 * trim))
+    tol = settings.tolerance
+    segs = []
+    if not corners:
+        step = max(1, len(pts) // MAX_FIT_POINTS)
+        segs = list(fit_piece_spline(pts[::step], tol, periodic=True))
+    else:
+        n = len(pts)
+        pts = np.roll(pts, -corners[0], axis=0)
+        cuts = [(c - corners[0]) % n for c in corners] + [n]
+        closed = np.vstack([pts, pts[:1]])
+        pieces = [closed[a:b + 1] for a, b in zip(cuts, cuts[1:])]
+        corner_pts = [p[0] for p in pieces]
+        if trim > 0:
+            corner_pts = [sharpen_corner(pieces[k - 1], pieces[k], pieces[k][0], trim) for k in range(len(pieces))]
+        for k, piece in enumerate(pieces):
+            start, end = corner_pts[k], corner_pts[(k + 1) % len(pieces)]
+            inner = piece[1:-1]
+            if trim > 0 and len(inner):
+                arc = _arc(piece)[1:-1]
+                inner = inner[(arc > trim) & (arc < arc[-1] + (arc[-1] - arc[-2] if len(arc) > 1 else 0) - trim)] \
+                    if len(arc) > 1 else inner
+            step = max(1, len(inner) // MAX_FIT_POINTS)
+            data = np.vstack([start, inner[::step], end]) if len(inner) else np.stack([start, end])
+            if np.allclose(start, end) and len(data) <= 2:
+                continue
+            segs += list(fit_piece_spline(data, tol))
+    out = []
+    for seg in segs:
+        out += split_at_extrema(seg)
+    draw_segments(out, pen, tol)

@@ -10,8 +10,10 @@ holes come out opposite to each other.
 from __future__ import annotations
 
 import numpy as np
+import torch
 from skimage.measure import find_contours
 
+from . import implicit
 from .raster import Window, field_image
 
 #: Default marching-squares grid over the window (cells per side).
@@ -36,4 +38,111 @@ def field_contours(params, resolution: int = DEFAULT_RESOLUTION,
             pts = pts[:-1]
         if len(pts) >= 3:
             out.append(pts)
+    return out
+
+
+#: Grid pitch of the clean contours, field units (2/512: ~2.4 font units at the written scale).
+DEFAULT_PITCH = 2.0 / 512
+#: Side of the coarse grid that finds the ink's bounding box before the fine grid is laid.
+BOX_GRID = 64
+
+
+def ink_window(params, pitch: float, margin_px: int = 4) -> Window | None:
+    """The field window that holds the ink (from a coarse grid), padded by ``margin_px`` fine pixels
+    and one coarse cell, snapped to the fine grid. None when the glyph is empty."""
+    f = field_image(params, BOX_GRID, BOX_GRID)
+    inside = f <= 0
+    if not inside.any():
+        return None
+    rows, cols = np.nonzero(inside)
+    cell = 2.0 / BOX_GRID
+    pad = cell + margin_px * pitch
+    x0, x1 = -1.0 + cols.min() * cell - pad, -1.0 + (cols.max() + 1) * cell + pad
+    y0, y1 = -1.0 + rows.min() * cell - pad, -1.0 + (rows.max() + 1) * cell + pad
+    snap = lambda v, up: (np.ceil if up else np.floor)((v + 1.0) / pitch) * pitch - 1.0  # noqa: E731
+    return (max(-1.0 - pad, snap(x0, False)), max(-1.0 - pad, snap(y0, False)),
+            min(1.0 + pad, snap(x1, True)), min(1.0 + pad, snap(y1, True)))
+
+
+def _disk(radius: float) -> np.ndarray:
+    r = int(np.ceil(radius))
+    yy, xx = np.mgrid[-r:r + 1, -r:r + 1]
+    return (xx * xx + yy * yy) <= radius * radius + 1e-9
+
+
+#: Coarse-to-fine: the coarse grid's pitch in fine pixels; fine pixels are evaluated only within
+#: BAND coarse pitches of the boundary (elsewhere the coarse sign decides).
+COARSE = 4
+BAND = 1.5
+
+
+def active_distance(P: torch.Tensor, pts: torch.Tensor) -> torch.Tensor:
+    """Signed distance-like field: the exact field's active curve (the max within the min primitive)
+    divided by that curve's gradient norm -- the exact field's sign and zero set, values in field
+    units near the boundary. One matrix product and one gather, so fast.
+    P (v, p, 6), pts (N, 2) -> (N,)."""
+    v, p, _ = P.shape
+    f = implicit.features(pts)  # (N, 6)
+    vals = (f @ P.reshape(-1, 6).T).view(-1, v, p)  # (N, v, p)
+    prim, j = vals.max(dim=2)  # (N, v)
+    d, i = prim.min(dim=1)  # (N,)
+    c = P[i, j.gather(1, i[:, None])[:, 0]]  # (N, 6): the active curve's coefficients
+    x, y = pts[:, 0], pts[:, 1]
+    gx = 2 * c[:, 0] * x + c[:, 1] * y + c[:, 3]
+    gy = c[:, 1] * x + 2 * c[:, 2] * y + c[:, 4]
+    return d * torch.rsqrt(gx * gx + gy * gy + 1e-6)
+
+
+@torch.no_grad()
+def boundary_ramp(params, pitch: float) -> tuple[np.ndarray, Window] | None:
+    """The glyph as a ramp image over its ink window: 1 inside, 0 outside, linear across one
+    pixel at the boundary (sub-pixel position kept). Evaluated coarse-to-fine: only pixels near
+    the boundary see the fine grid. -> (ramp (H, W) float32, window) or None when empty."""
+    P = torch.as_tensor(params, dtype=torch.float32)
+    window = ink_window(P, pitch)
+    if window is None:
+        return None
+    x0, y0, x1, y1 = window
+    nx, ny = int(round((x1 - x0) / pitch)), int(round((y1 - y0) / pitch))
+    cx, cy = -(-nx // COARSE), -(-ny // COARSE)
+    big = pitch * COARSE
+    coarse = active_distance(P, implicit.pixel_centres(cy, cx, (x0, y0, x0 + cx * big, y0 + cy * big)))
+    coarse = coarse.view(cy, cx).numpy()
+    up = np.repeat(np.repeat(coarse, COARSE, 0), COARSE, 1)[:ny, :nx]  # (ny, nx)
+    ramp = (up <= 0).astype(np.float32)
+    band = np.abs(up) < BAND * big
+    rr, cc = np.nonzero(band)
+    if rr.size:
+        pts = torch.from_numpy(np.stack([x0 + (cc + 0.5) * pitch, y0 + (rr + 0.5) * pitch], 1).astype(np.float32))
+        d = active_distance(P, pts).numpy()
+        ramp[rr, cc] = np.clip(0.5 - d / pitch, 0.0, 1.0)
+    return ramp, window
+
+
+def clean_contours(params, pitch: float = DEFAULT_PITCH, clean_radius: float = 0.0) -> list[np.ndarray]:
+    """Closed outline polylines of a glyph in field coordinates (y down), on a grid of ``pitch``
+    laid over the ink only (:func:`boundary_ramp`: sub-pixel accurate).
+
+    With ``clean_radius`` (field units) > 0 the shape is closed and then opened by a disk of
+    that radius (grey morphology on the ramp): notches narrower than the disk are filled and
+    spurs thinner than it removed, where primitives meet; features wider than it stay.
+    Orientation as :func:`field_contours` (the inside on the same side)."""
+    from scipy.ndimage import grey_closing, grey_opening
+
+    got = boundary_ramp(params, pitch)
+    if got is None:
+        return []
+    ramp, (x0, y0, _, _) = got
+    if clean_radius > 0:
+        disk = _disk(clean_radius / pitch)
+        ramp = grey_opening(grey_closing(ramp, footprint=disk, mode="constant", cval=0.0), footprint=disk)
+    ramp = np.pad(ramp, 1, constant_values=0.0)
+    out = []
+    for c in find_contours(ramp, 0.5, positive_orientation="high"):
+        rows, cols = c[:, 0] - 1, c[:, 1] - 1
+        xy = np.stack([x0 + (cols + 0.5) * pitch, y0 + (rows + 0.5) * pitch], axis=1)
+        if len(xy) > 1 and np.allclose(xy[0], xy[-1]):
+            xy = xy[:-1]
+        if len(xy) >= 3:
+            out.append(xy)
     return out

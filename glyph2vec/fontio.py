@@ -156,12 +156,18 @@ DEFAULT_SPECK_AREA = 100.0
 DEFAULT_TOLERANCE = 1.0
 
 
+#: Notches and spurs narrower than this (font units) are removed where primitives meet.
+DEFAULT_CLEAN_RADIUS = 4.0
+
+
 @dataclass(frozen=True)
 class OutlineSettings:
-    resolution: int = 512  # marching-squares cells per side of the field square
+    resolution: int = 512  # contour grid cells per side of the field square (laid over the ink only)
     tolerance: float = DEFAULT_TOLERANCE  # max curve deviation from the contour, font units
     speck_area: float = DEFAULT_SPECK_AREA  # smaller contours are dropped, square font units
     corner_angle: float = 40.0  # degrees of turning that make a corner
+    corner_span: float = 10.0  # arc length on each side over which the turning is measured, font units
+    clean_radius: float = DEFAULT_CLEAN_RADIUS  # closing + opening radius, font units (0: the exact outline)
 
 
 @dataclass(frozen=True)
@@ -183,20 +189,24 @@ def glyph_outline(params, convention: Convention = DEFAULT, settings: OutlineSet
                   ) -> GlyphOutline:
     """Curve parameters (v, p, 6) -> fitted, overlap-free outline in font units.
 
-    Zero-level contours of the exact field are mapped to font units by
-    :meth:`Convention.field_to_font` (the y-flip), shifted so the ink starts at the
-    left side bearing, fitted with quadratic splines and cleaned by skia-pathops
-    (union, TrueType winding: outer contours clockwise).
+    The zero level of the field, on a grid laid over the ink (sub-pixel accurate, notches and
+    spurs under ``clean_radius`` removed: :func:`glyph2vec.contours.clean_contours`), is mapped
+    to font units by :meth:`Convention.field_to_font` (the y-flip), shifted so the ink starts at
+    the left side bearing, fitted with least-squares quadratic splines (corners kept sharp,
+    on-curve points at the extrema: :func:`glyph2vec.bezier.fit_closed_spline`) and cleaned by
+    skia-pathops (TrueType winding: outer contours clockwise).
     """
     import pathops
 
-    from .bezier import FitSettings, fit_closed, polygon_area
-    from .contours import field_contours
+    from .bezier import FitSettings, fit_closed_spline, polygon_area
+    from .contours import clean_contours
 
-    polys = field_contours(params, settings.resolution)
+    s = convention.units_per_field
+    polys = clean_contours(params, 2.0 / settings.resolution, settings.clean_radius / s)
     a, _, _, d, _, f = convention.field_to_font()
-    fit = FitSettings(tolerance=settings.tolerance, corner_angle=settings.corner_angle,
-                      corner_span=2.0 * convention.units_per_field * 2.0 / settings.resolution)
+    # half the tolerance for the fit, half left for the grid and the rounding to integer units
+    fit = FitSettings(tolerance=settings.tolerance / 2, corner_angle=settings.corner_angle,
+                      corner_span=settings.corner_span)
     font_polys = []
     for poly in polys:
         q = np.stack([a * poly[:, 0], d * poly[:, 1] + f], axis=1)
@@ -207,8 +217,9 @@ def glyph_outline(params, convention: Convention = DEFAULT, settings: OutlineSet
     x_shift = convention.side_bearing_units - min(float(q[:, 0].min()) for q in font_polys)
     path = pathops.Path()
     pen = path.getPen()
+    trim = 1.5 * settings.clean_radius if settings.clean_radius > 0 else 0.0
     for q in font_polys:
-        fit_closed(q + np.array([x_shift, 0.0]), pen, fit)
+        fit_closed_spline(q + np.array([x_shift, 0.0]), pen, fit, trim=trim)
     path = pathops.simplify(path, fix_winding=True, clockwise=True)
     rec = RecordingPen()
     path.draw(rec)
@@ -309,7 +320,7 @@ def build_font(outlines: dict[str, GlyphOutline], fmt: str, family: str = "Glyph
         else:
             pen = TTGlyphPen(None)
             outline.draw(pen)
-            drawn[name] = pen.glyph()
+            drawn[name] = pen.glyph(dropImpliedOnCurves=True)
     ps_family = "".join(ch for ch in family if ch.isalnum() or ch in "-_") or "Glyph2vec"
     ps_style = "".join(ch for ch in style if ch.isalnum()) or "Regular"
     ps_name = f"{ps_family}-{ps_style}"

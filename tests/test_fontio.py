@@ -92,4 +92,4 @@ def test_svg_document(outlines, tmp_path):
 
 def test_export_svg_directory(shapes, tmp_path):
     written = export(Curves(shapes), tmp_path / "svgs")
-    assert sorted(p.name for p in written) == sorted(f"{c}.svg" for c in shapes)
+    assert sorted(p.name for p in written) == sorted(f"{c}_.svg" for c in shapes)  # capitals: the UFO rule

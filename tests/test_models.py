@@ -181,7 +181,7 @@ def test_shipped_checkpoint_loads_and_vectorizes(tmp_path):
     r = CliRunner().invoke(main, ["vectorize", str(src), "-o", str(out), "--font", str(tmp_path / "f.ttf")])
     assert r.exit_code == 1  # one file failed
     assert "broken.png" in r.output and "not a readable image" in r.output and "Traceback" not in r.output
-    assert sorted(p.name for p in out.iterdir()) == ["O.svg", "U+0048.svg", "curves.json"]
+    assert sorted(p.name for p in out.iterdir()) == ["H_.svg", "O_.svg", "curves.json"]  # the naming rule
     from fontTools.ttLib import TTFont
     assert_valid_font(tmp_path / "f.ttf")
     cmap = TTFont(str(tmp_path / "f.ttf")).getBestCmap()
