@@ -218,10 +218,10 @@ def _fit(pts: np.ndarray, n_ctrl: int, periodic: bool, u0: np.ndarray) -> tuple[
     for rnd in range(NEWTON_ROUNDS + 1):
         M = _basis(n_ctrl, u, periodic)
         if periodic:
-            C = np.linalg.lstsq(M, pts, rcond=None)[0]
+            C = _solve(M, pts)
         else:
             rhs = pts - np.outer(M[:, 0], pts[0]) - np.outer(M[:, -1], pts[-1])
-            inner = np.linalg.lstsq(M[:, 1:-1], rhs, rcond=None)[0] if n_ctrl > 2 else np.zeros((0, 2))
+            inner = _solve(M[:, 1:-1], rhs) if n_ctrl > 2 else np.zeros((0, 2))
             C = np.vstack([pts[:1], inner, pts[-1:]])
         seg = _segments(C, periodic)
         s, t = _spans(n_seg, u, periodic)
@@ -245,6 +245,16 @@ def _fit(pts: np.ndarray, n_ctrl: int, periodic: bool, u0: np.ndarray) -> tuple[
     return C, err
 
 
+def _solve(M: np.ndarray, rhs: np.ndarray) -> np.ndarray:
+    """Least squares by the normal equations (a small ridge keeps control points of empty spans put)."""
+    A = M.T @ M
+    A[np.diag_indices_from(A)] += 1e-9 * max(1.0, float(np.trace(A)))
+    try:
+        return np.linalg.solve(A, M.T @ rhs)
+    except np.linalg.LinAlgError:
+        return np.linalg.lstsq(M, rhs, rcond=None)[0]
+
+
 def _chord_params(pts: np.ndarray, closed: bool) -> np.ndarray:
     seg = np.linalg.norm(np.diff(np.vstack([pts, pts[:1]]) if closed else pts, axis=0), axis=1)
     arc = np.concatenate([[0.0], np.cumsum(seg)])
@@ -264,9 +274,17 @@ def fit_piece_spline(pts: np.ndarray, tol: float, periodic: bool = False, max_ct
             if dist.max() <= tol:
                 return np.stack([a, (a + b) / 2, b])[None]  # a straight line (its off point on the chord)
     u0 = _chord_params(pts, periodic)
-    lo = 3 if periodic else 3  # periodic: at least 3 segments; clamped: one quadratic
+    lo = 3  # periodic: at least 3 segments; clamped: one quadratic
     limit = max(lo, min(max_ctrl, len(pts) // 2))
-    best, k = None, lo
+    # a first guess from the piece's turning: a quadratic turns well through up to ~60 degrees
+    d = np.diff(np.vstack([pts, pts[:1]]) if periodic else pts, axis=0)
+    ang = np.unwrap(np.arctan2(d[:, 1], d[:, 0]))
+    guess = int(np.ceil(np.abs(np.diff(ang)).sum() / np.radians(60))) + (0 if periodic else 2)
+    best, k = None, int(np.clip(guess, lo, limit))
+    C, err = _fit(pts, k, periodic, u0)
+    if err <= tol:  # try once to do with fewer
+        C2, err2 = _fit(pts, max(lo, k - 1), periodic, u0) if k > lo else (C, err)
+        return _segments(C2 if err2 <= tol else C, periodic)
     while True:
         C, err = _fit(pts, k, periodic, u0)
         if err <= tol or k >= limit:
@@ -391,23 +409,46 @@ def sharpen_corner(before: np.ndarray, after: np.ndarray, vertex: np.ndarray, tr
     there) would meet if the rounding within ``trim`` of the corner were not there: the crossing
     of their tangent lines fitted over the next 3 trims; ``vertex`` when they do not cross nearby."""
     ab, aa = _arc(before[::-1]), _arc(after)
+    if ab[-1] < 5 * trim or aa[-1] < 5 * trim:  # too short a side to tell its tangent
+        return vertex
     lb = _tangent_line(before[::-1][(ab >= trim) & (ab <= 4 * trim)])
     la = _tangent_line(after[(aa >= trim) & (aa <= 4 * trim)])
     if lb is None or la is None:
         return vertex
     x = _intersect(lb, la)
-    if x is None or np.hypot(*(x - vertex)) > 3 * trim:
+    if x is None or np.hypot(*(x - vertex)) > 1.5 * trim:
         return vertex
     return x
 
 
-def fit_closed_spline(points, pen, settings: FitSettings = FitSettings(), trim: float = 0.0) -> None:
+def smooth_polyline(pts: np.ndarray, sigma: float, closed: bool) -> np.ndarray:
+    """Gaussian smoothing along a polyline (sigma in point units of arc length); an open piece keeps
+    its two ends. Wiggles shorter than about sigma go; corners are not in a piece, so they stay."""
+    from scipy.ndimage import gaussian_filter1d
+
+    if sigma <= 0 or len(pts) < 5:
+        return pts
+    seg = np.linalg.norm(np.diff(np.vstack([pts, pts[:1]]) if closed else pts, axis=0), axis=1)
+    spacing = float(np.mean(seg)) if len(seg) else 1.0
+    s_idx = sigma / max(spacing, 1e-9)
+    out = gaussian_filter1d(pts, s_idx, axis=0, mode="wrap" if closed else "nearest")
+    if not closed:
+        # pin the ends, fading the correction in over the filter's reach
+        n = len(pts)
+        w = np.clip(np.minimum(np.arange(n), np.arange(n)[::-1]) / max(3 * s_idx, 1.0), 0.0, 1.0)[:, None]
+        out = w * out + (1 - w) * pts
+    return out
+
+
+def fit_closed_spline(points, pen, settings: FitSettings = FitSettings(), trim: float = 0.0,
+                      smooth: float = 0.0) -> None:
     """Fit a closed polyline (N, 2) with least-squares quadratic splines (corners kept, extrema
     on on-curve points) and draw it on ``pen`` as one closed contour, in the polyline's direction.
 
     ``trim`` (point units): the polyline is rounded within this distance of its corners (by the
     contour cleaning); those points are left out of the fits and each corner is rebuilt where the
-    neighbouring pieces' tangents cross, so corners stay sharp."""
+    neighbouring pieces' tangents cross, so corners stay sharp. ``smooth``: the sigma (point units)
+    of a Gaussian smoothing of each piece before it is fitted (:func:`smooth_polyline`)."""
     if settings.tolerance <= 0:
         raise FitError(f"tolerance must be positive, got {settings.tolerance}")
     pts = _dedupe(np.asarray(points, dtype=np.float64))
@@ -418,7 +459,7 @@ def fit_closed_spline(points, pen, settings: FitSettings = FitSettings(), trim: 
     segs = []
     if not corners:
         step = max(1, len(pts) // MAX_FIT_POINTS)
-        segs = list(fit_piece_spline(pts[::step], tol, periodic=True))
+        segs = list(fit_piece_spline(smooth_polyline(pts, smooth, True)[::step], tol, periodic=True))
     else:
         n = len(pts)
         pts = np.roll(pts, -corners[0], axis=0)
@@ -435,6 +476,8 @@ def fit_closed_spline(points, pen, settings: FitSettings = FitSettings(), trim: 
                 arc = _arc(piece)[1:-1]
                 inner = inner[(arc > trim) & (arc < arc[-1] + (arc[-1] - arc[-2] if len(arc) > 1 else 0) - trim)] \
                     if len(arc) > 1 else inner
+            if len(inner):
+                inner = smooth_polyline(np.vstack([start, inner, end]), smooth, False)[1:-1]
             step = max(1, len(inner) // MAX_FIT_POINTS)
             data = np.vstack([start, inner[::step], end]) if len(inner) else np.stack([start, end])
             if np.allclose(start, end) and len(data) <= 2:

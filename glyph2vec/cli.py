@@ -370,15 +370,18 @@ def train_vae(obj, beta, **kw):
               help="Pixels sampled per step for L_rec (0: all).")
 @click.option("--content-font", default="gf-abeezee-400-normal.ttf", show_default=True,
               help="File name of the content font in --data (its glyphs are the content references).")
+@click.option("--frozen-base", is_flag=True,
+              help="Keep E_I and M_param as --recon gives them and train in its latent space (codes computed once).")
 @click.pass_obj
-def train_transfer(obj, warm, field, lines_only, no_classifier, no_disentangle, pixels, content_font, **kw):
+def train_transfer(obj, warm, field, lines_only, no_classifier, no_disentangle, pixels, content_font, frozen_base,
+                   **kw):
     """Train the one-shot style-transfer model (disentangled encoder + character classifier)."""
     from .models import ReconConfig, TransferConfig
 
     def build(w, b, ds):
         return TransferConfig(recon=ReconConfig(width=w, blocks=b, field=field, lines_only=lines_only),
                               chars=ds.chars, classifier=not no_classifier, disentangle=not no_disentangle,
-                              content_font=content_font)
+                              content_font=content_font, frozen_base=frozen_base)
 
     _run_training(obj, build, pixels=pixels, warm_start=str(warm) if warm else "", **kw)
 

@@ -64,10 +64,17 @@ def ink_window(params, pitch: float, margin_px: int = 4) -> Window | None:
             min(1.0 + pad, snap(x1, True)), min(1.0 + pad, snap(y1, True)))
 
 
-def _disk(radius: float) -> np.ndarray:
-    r = int(np.ceil(radius))
-    yy, xx = np.mgrid[-r:r + 1, -r:r + 1]
-    return (xx * xx + yy * yy) <= radius * radius + 1e-9
+def close_open(ramp: np.ndarray, radius: float) -> np.ndarray:
+    """Morphological closing, then opening, by a disk of ``radius`` pixels, of the shape of a ramp
+    image (inside > 0.5); exact Euclidean distance transforms, so linear in the pixels. Where the
+    shape is unchanged the ramp (and its sub-pixel boundary) is kept; elsewhere the new shape's
+    pixels are 0 or 1."""
+    from scipy.ndimage import distance_transform_edt as edt
+
+    mask = ramp > 0.5
+    closed = edt(edt(~mask) <= radius) > radius  # dilate, then erode
+    opened = edt(~(edt(closed) > radius)) <= radius  # erode, then dilate
+    return np.where(opened == mask, ramp, opened.astype(ramp.dtype))
 
 
 #: Coarse-to-fine: the coarse grid's pitch in fine pixels; fine pixels are evaluated only within
@@ -124,19 +131,18 @@ def clean_contours(params, pitch: float = DEFAULT_PITCH, clean_radius: float = 0
     laid over the ink only (:func:`boundary_ramp`: sub-pixel accurate).
 
     With ``clean_radius`` (field units) > 0 the shape is closed and then opened by a disk of
-    that radius (grey morphology on the ramp): notches narrower than the disk are filled and
+    that radius (:func:`close_open`): notches narrower than the disk are filled and
     spurs thinner than it removed, where primitives meet; features wider than it stay.
     Orientation as :func:`field_contours` (the inside on the same side)."""
-    from scipy.ndimage import grey_closing, grey_opening
-
     got = boundary_ramp(params, pitch)
     if got is None:
         return []
     ramp, (x0, y0, _, _) = got
+    ramp = np.pad(ramp, 1 + int(np.ceil(clean_radius / pitch)), constant_values=0.0)
     if clean_radius > 0:
-        disk = _disk(clean_radius / pitch)
-        ramp = grey_opening(grey_closing(ramp, footprint=disk, mode="constant", cval=0.0), footprint=disk)
-    ramp = np.pad(ramp, 1, constant_values=0.0)
+        ramp = close_open(ramp, clean_radius / pitch)
+    pad = 1 + int(np.ceil(clean_radius / pitch))
+    x0, y0 = x0 - (pad - 1) * pitch, y0 - (pad - 1) * pitch
     out = []
     for c in find_contours(ramp, 0.5, positive_orientation="high"):
         rows, cols = c[:, 0] - 1, c[:, 1] - 1

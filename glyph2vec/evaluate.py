@@ -16,6 +16,7 @@ Scores on a fixed, seeded sample of glyphs of a dataset:
 from __future__ import annotations
 
 import time
+from pathlib import Path
 
 import numpy as np
 import torch
@@ -160,3 +161,164 @@ def explain_sheet(image: np.ndarray, params: torch.Tensor, size: int) -> np.ndar
     sep = np.full((size, 2), 0.6, np.float32)
     rows = [np.hstack(sum(([p, sep] for p in panels[r * per_row:(r + 1) * per_row]), [])) for r in range(2)]
     return np.vstack([rows[0], np.full((2, rows[0].shape[1]), 0.6, np.float32), rows[1]])
+
+
+# --------------------------------------------------------------------------- outline quality (the turning measure)
+
+#: The turning measure resamples each contour every cap height / TURNING_SAMPLES.
+TURNING_SAMPLES = 150
+#: A resampled vertex turning more than this many degrees is a "sharp turn".
+SHARP_TURN = 45.0
+
+
+def flatten_recording(recording, flatness: float) -> list[np.ndarray]:
+    """A pen recording -> closed polylines (N, 2), curves sampled with chords about ``flatness`` long."""
+    from fontTools.pens.basePen import decomposeQuadraticSegment
+
+    contours, cur, last = [], [], None
+
+    def bez(pts):
+        n = max(2, int(np.ceil(sum(np.hypot(*(np.subtract(b, a))) for a, b in zip(pts, pts[1:])) / flatness)))
+        t = np.linspace(0, 1, n + 1)[1:, None]
+        p = np.asarray(pts, dtype=float)
+        if len(p) == 3:
+            return (1 - t) ** 2 * p[0] + 2 * t * (1 - t) * p[1] + t * t * p[2]
+        return (1 - t) ** 3 * p[0] + 3 * t * (1 - t) ** 2 * p[1] + 3 * t * t * (1 - t) * p[2] + t ** 3 * p[3]
+
+    for op, args in recording:
+        if op == "moveTo":
+            cur, last = [np.asarray(args[0], float)[None]], args[0]
+        elif op == "lineTo":
+            cur.append(np.asarray(args[0], float)[None])
+            last = args[0]
+        elif op == "qCurveTo":
+            if args[-1] is None:  # an all-off-curve contour
+                continue
+            for b, c in decomposeQuadraticSegment(args):
+                cur.append(bez([last, b, c]))
+                last = c
+        elif op == "curveTo":
+            cur.append(bez([last, *args]))
+            last = args[-1]
+        elif op in ("closePath", "endPath"):
+            if cur:
+                pts = np.vstack(cur)
+                if len(pts) > 2:
+                    contours.append(pts)
+            cur = []
+    return contours
+
+
+def turning(recording, cap_height: float) -> tuple[float, int]:
+    """(total turning in degrees, sharp turns) of an outline resampled every cap height / 150."""
+    step = cap_height / TURNING_SAMPLES
+    total, sharp = 0.0, 0
+    for poly in flatten_recording(recording, step / 4):
+        closed = np.vstack([poly, poly[:1]])
+        seg = np.linalg.norm(np.diff(closed, axis=0), axis=1)
+        arc = np.concatenate([[0.0], np.cumsum(seg)])
+        if arc[-1] < 3 * step:
+            continue
+        s = np.arange(0.0, arc[-1], step)
+        res = np.stack([np.interp(s, arc, closed[:, 0]), np.interp(s, arc, closed[:, 1])], axis=1)
+        d = np.diff(np.vstack([res, res[:1]]), axis=0)
+        ang = np.arctan2(d[:, 1], d[:, 0])
+        dt = np.degrees(np.abs((np.diff(np.concatenate([ang, ang[:1]])) + np.pi) % (2 * np.pi) - np.pi))
+        total += float(dt.sum())
+        sharp += int((dt > SHARP_TURN).sum())
+    return total, sharp
+
+
+def true_outline(path: str, char: str):
+    """(recording in font units, cap height) of a character of a font file (``path#index`` for collections)."""
+    from fontTools.pens.boundsPen import BoundsPen
+    from fontTools.pens.recordingPen import DecomposingRecordingPen
+
+    from .fontio import open_fonts
+
+    file, _, index = path.partition("#")
+    font = open_fonts(Path(file))[int(index or 0)]
+    gs, cmap = font.getGlyphSet(), font.getBestCmap()
+    rec = DecomposingRecordingPen(gs)
+    gs[cmap[ord(char)]].draw(rec)
+    bp = BoundsPen(gs)
+    gs[cmap[ord("H")]].draw(bp) if ord("H") in cmap else None
+    cap = bp.bounds[3] if bp.bounds else font["head"].unitsPerEm * 0.7
+    return rec.value, float(cap)
+
+
+def potrace_recording(gray: np.ndarray, upsample: int = 4):
+    """potrace (after ``upsample``x bicubic) on a glyph image: (recording in its pixels, cap height in them)."""
+    import potrace
+    from fontTools.pens.recordingPen import RecordingPen
+    from PIL import Image
+
+    im = Image.fromarray(np.round(gray * 255).astype(np.uint8))
+    src = np.asarray(im.resize((gray.shape[1] * upsample, gray.shape[0] * upsample), Image.BICUBIC))
+    rec = RecordingPen()
+    try:
+        curves = list(potrace.Bitmap(src).trace())
+    except (ValueError, ZeroDivisionError):  # potracer's optimiser fails on a few bitmaps
+        return None, 0.0
+    for curve in curves:
+        rec.moveTo((curve.start_point.x, curve.start_point.y))
+        for seg in curve.segments:
+            if seg.is_corner:
+                rec.lineTo((seg.c.x, seg.c.y))
+                rec.lineTo((seg.end_point.x, seg.end_point.y))
+            else:
+                rec.curveTo((seg.c1.x, seg.c1.y), (seg.c2.x, seg.c2.y), (seg.end_point.x, seg.end_point.y))
+        rec.closePath()
+    from .convention import DEFAULT
+    return rec.value, DEFAULT.cap_height * gray.shape[0] / 2.0 * upsample
+
+
+def outline_quality(model, ds: GlyphDataset, hires: GlyphDataset, n_glyphs: int = 104, refine_steps: int = 20,
+                    settings=None, with_potrace: bool = True) -> dict:
+    """The outline issue's measures on a seeded glyph sample: IoU at the hires size against the true
+    outline (mean, 5th percentile, worst font), turning against the true outline's (mean ratio - 1),
+    sharp turns and points per glyph, and the contour + fit time; for potrace after 4x bicubic too."""
+    from .fontio import OutlineSettings
+
+    settings = settings or OutlineSettings()
+    idx = _sample(ds, n_glyphs)
+    flat = ds.images.reshape(-1, ds.size, ds.size)
+    target = flat[idx].astype(np.float32) / 255.0
+    x = torch.from_numpy(target)[:, None]
+    with torch.no_grad():
+        P = torch.cat([model(x[i:i + 64]) for i in range(0, len(x), 64)])
+    if refine_steps:
+        P = torch.cat([refine_params(model, P[i:i + 64], target[i:i + 64], refine_steps) for i in range(0, len(P), 64)])
+    t0 = time.perf_counter()
+    outlines = [glyph_outline(P[i].numpy(), settings=settings) for i in range(len(P))]
+    fit_s = (time.perf_counter() - t0) / len(P)
+    size = hires.size
+    truth = hires.images.reshape(-1, size, size)[idx] < 128
+    fonts = idx // len(ds.chars)
+    chars = [ds.chars[i % len(ds.chars)] for i in idx]
+    rows = {"glyph2vec": [], "potrace_bicubic4x": [], "true": []}
+    for k, (o, t) in enumerate(zip(outlines, truth)):
+        rec, cap = true_outline(ds.paths[fonts[k]], chars[k])
+        rows["true"].append((1.0, *turning(rec, cap), sum(len(a) for op, a in rec if op != "closePath")))
+        iou = _iou(outline_coverage(o, size) >= IOU_LEVEL, t)
+        rows["glyph2vec"].append((iou, *turning(o.recording, 700.0), sum(len(a) for op, a in o.recording)))
+        if with_potrace:
+            prec, pcap = potrace_recording(target[k])
+            if prec is not None:
+                cov = potrace_coverage(target[k], size, 4) >= IOU_LEVEL
+                rows["potrace_bicubic4x"].append((_iou(cov, t), *turning(prec, pcap),
+                                                  sum(len(a) for op, a in prec)))
+    out = {"glyphs": int(len(idx)), "refine_steps": refine_steps, "fit_s_per_glyph": fit_s}
+    true_turn = np.array([r[1] for r in rows["true"]])
+    for name, r in rows.items():
+        if not r:
+            continue
+        a = np.array(r, dtype=float)
+        per_font = {}
+        for f, v in zip(fonts, a[:, 0]):
+            per_font.setdefault(int(f), []).append(v)
+        out[name] = {"iou_mean": float(a[:, 0].mean()), "iou_p5": float(np.percentile(a[:, 0], 5)),
+                     "iou_worst_font": float(min(np.mean(v) for v in per_font.values())),
+                     "turning_vs_true": float(np.mean(a[:, 1]) / np.mean(true_turn) - 1.0),
+                     "sharp_turns": float(a[:, 2].mean()), "points": float(a[:, 3].mean())}
+    return out

@@ -152,12 +152,15 @@ def _cap_height_units(font, chars, boxes, glyphset, cmap) -> float:
 
 #: Contours enclosing less than this many square font units are specks and dropped.
 DEFAULT_SPECK_AREA = 100.0
-#: Default fitting tolerance in font units (0.1% of a 1000-unit em).
-DEFAULT_TOLERANCE = 1.0
+#: Default fitting tolerance in font units (0.4% of a 1000-unit em; chosen by measurement, see
+#: BENCHMARKS.md: against 1 unit it halves the points for 0.001 IoU).
+DEFAULT_TOLERANCE = 4.0
 
 
 #: Notches and spurs narrower than this (font units) are removed where primitives meet.
-DEFAULT_CLEAN_RADIUS = 4.0
+DEFAULT_CLEAN_RADIUS = 8.0
+#: Wiggles of the traced outline shorter than about this (font units) are smoothed away before fitting.
+DEFAULT_SMOOTH = 8.0
 
 
 @dataclass(frozen=True)
@@ -168,6 +171,7 @@ class OutlineSettings:
     corner_angle: float = 40.0  # degrees of turning that make a corner
     corner_span: float = 10.0  # arc length on each side over which the turning is measured, font units
     clean_radius: float = DEFAULT_CLEAN_RADIUS  # closing + opening radius, font units (0: the exact outline)
+    smooth: float = DEFAULT_SMOOTH  # Gaussian smoothing of the traced outline between corners, font units
 
 
 @dataclass(frozen=True)
@@ -219,7 +223,7 @@ def glyph_outline(params, convention: Convention = DEFAULT, settings: OutlineSet
     pen = path.getPen()
     trim = 1.5 * settings.clean_radius if settings.clean_radius > 0 else 0.0
     for q in font_polys:
-        fit_closed_spline(q + np.array([x_shift, 0.0]), pen, fit, trim=trim)
+        fit_closed_spline(q + np.array([x_shift, 0.0]), pen, fit, trim=trim, smooth=settings.smooth)
     path = pathops.simplify(path, fix_winding=True, clockwise=True)
     rec = RecordingPen()
     path.draw(rec)

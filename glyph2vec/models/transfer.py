@@ -16,6 +16,7 @@ model as a buffer, so a checkpoint alone turns one reference image into a whole 
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+import time
 from pathlib import Path
 
 import torch
@@ -56,6 +57,9 @@ class TransferConfig:
     content_font: str = "gf-abeezee-400-normal.ttf"  # file name of the content font in the training data
     content_share: float = 0.5  # share of training triplets whose content reference is the content font
     #   (the others use a random training font, as the paper does)
+    frozen_base: bool = False  # True: E_I and M_param stay as warm-started (frozen, BatchNorm statistics
+    #   too) and training reads the training glyphs' codes z, computed once, instead of encoding
+    #   three images a step: M_sep, M_merge and C learn in the reconstruction model's latent space
 
     def __post_init__(self):
         if isinstance(self.recon, dict):
@@ -85,6 +89,10 @@ class TransferModel(nn.Module):
         # the content font's glyphs, (C, 1, S, S) in [0, 1]; set from the training data by prepare()
         self.register_buffer("content_glyphs", torch.ones(len(cfg.chars), 1, r.canvas, r.canvas))
         self._content_index = None  # the content font's index in the training data
+        self._codes = None  # frozen base: (F, C, latent) float16 codes of the training glyphs
+        if cfg.frozen_base:
+            for p in list(self.recon.encoder.parameters()) + list(self.recon.head.parameters()):
+                p.requires_grad_(False)
         self._fresh_mlps = False  # set by warm_start: M_sep and M_merge still to be fitted as inverses
 
     # ------------------------------------------------------------------ pieces
@@ -129,6 +137,24 @@ class TransferModel(nn.Module):
 
     # ------------------------------------------------------------------ training
 
+    def train(self, mode: bool = True):
+        super().train(mode)
+        if self.cfg.frozen_base:
+            self.recon.eval()  # frozen BatchNorm statistics
+        return self
+
+    @torch.no_grad()
+    def encode_all(self, glyphs: torch.Tensor, chunk: int = 512) -> torch.Tensor:
+        """Codes z of glyphs (F, C, 1, S, S) uint8 through E_I: (F, C, latent) float16."""
+        was = self.recon.training
+        self.recon.eval()
+        dev = self.content_glyphs.device
+        flat = glyphs.flatten(0, 1)
+        z = torch.cat([self.recon.encoder(as_float(flat[i:i + chunk], dev)).half().cpu()
+                       for i in range(0, flat.shape[0], chunk)])
+        self.recon.train(was)
+        return z.view(glyphs.shape[0], glyphs.shape[1], -1)
+
     def prepare(self, data: TrainData, log=print) -> None:
         """Check the data's characters and take the content font's glyphs from it."""
         if data.chars != self.cfg.chars:
@@ -140,6 +166,10 @@ class TransferModel(nn.Module):
         with torch.no_grad():
             self.content_glyphs.copy_(as_float(data.glyphs[self._content_index], self.content_glyphs.device))
         log(f"content references: {self.cfg.content_font} (font {self._content_index} of the training data)")
+        if self.cfg.frozen_base:
+            t = time.time()
+            self._codes = self.encode_all(data.glyphs)
+            log(f"frozen E_I: codes of {data.fonts * len(data.chars)} training glyphs in {time.time() - t:.0f} s")
         if self._fresh_mlps and self.cfg.disentangle:
             err = self.fit_inverse(data.flat())
             log(f"M_merge(M_sep(z)) fitted to z on the warm-started encoder's codes: L1 {err:.4f}")
@@ -196,10 +226,14 @@ class TransferModel(nn.Module):
         c1 = torch.randint(0, n_chars, (B,), generator=gen)
         c2 = torch.randint(0, n_chars, (B,), generator=gen)
         g = data.glyphs
-        return {"style": as_float(g[s1, c1], device), "content": as_float(g[s2, c2], device),
-                "target": as_float(g[s1, c2], device), "c1": c1.to(device), "c2": c2.to(device),
-                "pixels": sample_pixels(cfg, g.shape[-1], gen, device), "tau": tau_at(cfg, step),
-                "lambda_w": cfg.lambda_w}
+        batch = {"style": as_float(g[s1, c1], device), "content": as_float(g[s2, c2], device),
+                 "target": as_float(g[s1, c2], device), "c1": c1.to(device), "c2": c2.to(device),
+                 "pixels": sample_pixels(cfg, g.shape[-1], gen, device), "tau": tau_at(cfg, step),
+                 "lambda_w": cfg.lambda_w}
+        if self._codes is not None:  # frozen base: the three codes instead of three encodings
+            z = self._codes
+            batch["codes"] = torch.cat([z[s1, c1], z[s2, c2], z[s1, c2]]).float().to(device)  # (3B, latent)
+        return batch
 
     def loss(self, batch: dict) -> dict:
         cfg, r = self.cfg, self.recon
@@ -207,7 +241,7 @@ class TransferModel(nn.Module):
         B = style.shape[0]
         terms = {}
         if cfg.disentangle:
-            z = r.encoder(torch.cat([style, content, target]))  # (3B, latent)
+            z = batch["codes"] if "codes" in batch else r.encoder(torch.cat([style, content, target]))  # (3B, latent)
             z11, z22, z12 = z[:B], z[B:2 * B], z[2 * B:]
             (f11, _), (_, h22), (f12, h12) = self.split(z11), self.split(z22), self.split(z12)
             z_hat = self.join(f11, h22)  # (B, latent)
