@@ -64,16 +64,16 @@ def ink_window(params, pitch: float, margin_px: int = 4) -> Window | None:
             min(1.0 + pad, snap(x1, True)), min(1.0 + pad, snap(y1, True)))
 
 
-def close_open(ramp: np.ndarray, radius: float) -> np.ndarray:
-    """Morphological closing, then opening, by a disk of ``radius`` pixels, of the shape of a ramp
-    image (inside > 0.5); exact Euclidean distance transforms, so linear in the pixels. Where the
-    shape is unchanged the ramp (and its sub-pixel boundary) is kept; elsewhere the new shape's
-    pixels are 0 or 1."""
+def close_open(ramp: np.ndarray, close: float, open_: float) -> np.ndarray:
+    """Morphological closing by a disk of ``close`` pixels, then opening by one of ``open_`` pixels,
+    of the shape of a ramp image (inside > 0.5); exact Euclidean distance transforms, so linear in
+    the pixels. Where the shape is unchanged the ramp (and its sub-pixel boundary) is kept;
+    elsewhere the new shape's pixels are 0 or 1."""
     from scipy.ndimage import distance_transform_edt as edt
 
     mask = ramp > 0.5
-    closed = edt(edt(~mask) <= radius) > radius  # dilate, then erode
-    opened = edt(~(edt(closed) > radius)) <= radius  # erode, then dilate
+    closed = edt(edt(~mask) <= close) > close if close > 0 else mask  # dilate, then erode
+    opened = edt(~(edt(closed) > open_)) <= open_ if open_ > 0 else closed  # erode, then dilate
     return np.where(opened == mask, ramp, opened.astype(ramp.dtype))
 
 
@@ -126,22 +126,25 @@ def boundary_ramp(params, pitch: float) -> tuple[np.ndarray, Window] | None:
     return ramp, window
 
 
-def clean_contours(params, pitch: float = DEFAULT_PITCH, clean_radius: float = 0.0) -> list[np.ndarray]:
+def clean_contours(params, pitch: float = DEFAULT_PITCH, clean_radius: float = 0.0,
+                   spur_radius: float | None = None) -> list[np.ndarray]:
     """Closed outline polylines of a glyph in field coordinates (y down), on a grid of ``pitch``
     laid over the ink only (:func:`boundary_ramp`: sub-pixel accurate).
 
-    With ``clean_radius`` (field units) > 0 the shape is closed and then opened by a disk of
-    that radius (:func:`close_open`): notches narrower than the disk are filled and
-    spurs thinner than it removed, where primitives meet; features wider than it stay.
+    With ``clean_radius`` (field units) > 0 the shape is closed by a disk of that radius and
+    then opened by one of ``spur_radius`` (default: the same) (:func:`close_open`): notches
+    narrower than the first disk are filled and spurs thinner than the second removed, where
+    primitives meet; features wider than them stay.
     Orientation as :func:`field_contours` (the inside on the same side)."""
     got = boundary_ramp(params, pitch)
     if got is None:
         return []
     ramp, (x0, y0, _, _) = got
-    ramp = np.pad(ramp, 1 + int(np.ceil(clean_radius / pitch)), constant_values=0.0)
-    if clean_radius > 0:
-        ramp = close_open(ramp, clean_radius / pitch)
-    pad = 1 + int(np.ceil(clean_radius / pitch))
+    spur_radius = clean_radius if spur_radius is None else spur_radius
+    pad = 1 + int(np.ceil(max(clean_radius, spur_radius) / pitch))
+    ramp = np.pad(ramp, pad, constant_values=0.0)
+    if clean_radius > 0 or spur_radius > 0:
+        ramp = close_open(ramp, clean_radius / pitch, spur_radius / pitch)
     x0, y0 = x0 - (pad - 1) * pitch, y0 - (pad - 1) * pitch
     out = []
     for c in find_contours(ramp, 0.5, positive_orientation="high"):

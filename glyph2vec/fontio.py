@@ -159,6 +159,8 @@ DEFAULT_TOLERANCE = 4.0
 
 #: Notches and spurs narrower than this (font units) are removed where primitives meet.
 DEFAULT_CLEAN_RADIUS = 8.0
+#: Spurs thinner than twice this (font units) are removed; strokes thinner than that would go too.
+DEFAULT_SPUR_RADIUS = 4.0
 #: Wiggles of the traced outline shorter than about this (font units) are smoothed away before fitting.
 DEFAULT_SMOOTH = 8.0
 
@@ -170,7 +172,8 @@ class OutlineSettings:
     speck_area: float = DEFAULT_SPECK_AREA  # smaller contours are dropped, square font units
     corner_angle: float = 40.0  # degrees of turning that make a corner
     corner_span: float = 10.0  # arc length on each side over which the turning is measured, font units
-    clean_radius: float = DEFAULT_CLEAN_RADIUS  # closing + opening radius, font units (0: the exact outline)
+    clean_radius: float = DEFAULT_CLEAN_RADIUS  # closing radius, font units: notches narrower than twice it go
+    spur_radius: float = DEFAULT_SPUR_RADIUS  # opening radius, font units: spurs thinner than twice it go
     smooth: float = DEFAULT_SMOOTH  # Gaussian smoothing of the traced outline between corners, font units
 
 
@@ -206,7 +209,7 @@ def glyph_outline(params, convention: Convention = DEFAULT, settings: OutlineSet
     from .contours import clean_contours
 
     s = convention.units_per_field
-    polys = clean_contours(params, 2.0 / settings.resolution, settings.clean_radius / s)
+    polys = clean_contours(params, 2.0 / settings.resolution, settings.clean_radius / s, settings.spur_radius / s)
     a, _, _, d, _, f = convention.field_to_font()
     # half the tolerance for the fit, half left for the grid and the rounding to integer units
     fit = FitSettings(tolerance=settings.tolerance / 2, corner_angle=settings.corner_angle,
@@ -221,7 +224,7 @@ def glyph_outline(params, convention: Convention = DEFAULT, settings: OutlineSet
     x_shift = convention.side_bearing_units - min(float(q[:, 0].min()) for q in font_polys)
     path = pathops.Path()
     pen = path.getPen()
-    trim = 1.5 * settings.clean_radius if settings.clean_radius > 0 else 0.0
+    trim = 1.5 * max(settings.clean_radius, settings.spur_radius)
     for q in font_polys:
         fit_closed_spline(q + np.array([x_shift, 0.0]), pen, fit, trim=trim, smooth=settings.smooth)
     path = pathops.simplify(path, fix_winding=True, clockwise=True)
