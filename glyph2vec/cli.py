@@ -30,11 +30,17 @@ def refine_opt(default: int):
 size_opt = click.option("--size", type=click.IntRange(min=1, max=16384), default=2048, show_default=True,
                         help="Image side in pixels.")
 in_path = click.Path(exists=False, path_type=Path)
-#: Fitting tolerance of exported outlines, font units; unset = fontio's OutlineSettings default.
-#: The training notes measure what a larger one costs: 4 halves the points for ~0.002 IoU.
-tolerance_opt = click.option("--tolerance", type=click.FloatRange(min=0.0, min_open=True), default=None,
-                             help="Max distance of the fitted curves from the traced outline, font units "
-                                  "(larger: fewer points) [default: 1].")
+def _tolerance_opt():
+    from .fontio import OutlineSettings
+
+    return click.option("--tolerance", type=click.FloatRange(min=0.0, min_open=True), default=None,
+                        help="Max distance of the fitted curves from the traced outline, font units "
+                             f"(larger: fewer points) [default: {OutlineSettings().tolerance:g}].")
+
+
+#: Fitting tolerance of exported outlines, font units; unset = fontio's OutlineSettings default
+#: (measured in BENCHMARKS.md).
+tolerance_opt = _tolerance_opt()
 
 
 def _outline_settings(tolerance: float | None):
@@ -606,6 +612,48 @@ def evaluate_recon(obj, data, hires, checkpoint, glyphs, refine, with_potrace, v
         if vae is not None:
             metrics["vae"] = evaluate_vae(load_checkpoint(vae, VAE)[0], ds, glyphs)
     except (ValueError, CheckpointError) as exc:
+        fail(str(exc))
+    text = json.dumps(metrics, indent=1)
+    click.echo(text)
+    if json_out:
+        json_out.write_text(text + "\n", encoding="utf-8")
+
+
+@evaluate.command("transfer")
+@click.option("--data", type=in_path, required=True, help="Validation dataset with the model's characters.")
+@click.option("--train", "train_data", type=in_path, default=None,
+              help="Training dataset: adds the training-free rows (retrieval, latent kNN + offset, oracle).")
+@click.option("--checkpoint", type=click.Path(dir_okay=False, path_type=Path), default=None,
+              help="Transfer checkpoint (default: the shipped one).")
+@click.option("--recon", "recon_ckpt", type=click.Path(dir_okay=False, path_type=Path), default=None,
+              help="Reconstruction checkpoint of the latent kNN + offset row (default: the shipped one).")
+@click.option("--fonts", type=click.IntRange(min=1), default=60, show_default=True, help="Fonts (a seeded sample).")
+@click.option("--refine", "refine_steps", default="0", show_default=True,
+              help="Style refinement steps, comma-separated (e.g. 0,20,80).")
+@click.option("--vector-fonts", type=click.IntRange(min=0), default=10, show_default=True,
+              help="Fonts whose written outlines are also scored (slower).")
+@click.option("--json", "json_out", type=click.Path(dir_okay=False, path_type=Path), default=None)
+@click.pass_obj
+def evaluate_transfer_cmd(obj, data, train_data, checkpoint, recon_ckpt, fonts, refine_steps, vector_fonts, json_out):
+    """One-shot transfer scores (SSIM, L1) beside the rows a user gets without a trained transfer model."""
+    import json
+
+    from .dataset import load_dataset
+    from .evaluate import evaluate_transfer
+    from .models import ReconModel, TransferModel, load_checkpoint
+    from .pipeline import default_checkpoint, default_transfer_checkpoint
+
+    try:
+        steps = tuple(int(s) for s in refine_steps.split(","))
+    except ValueError:
+        fail(f"--refine {refine_steps!r}: expected comma-separated integers")
+    model = load_checkpoint(checkpoint or default_transfer_checkpoint(), TransferModel)[0]
+    recon = load_checkpoint(recon_ckpt or default_checkpoint(), ReconModel)[0]
+    val = load_dataset(data)
+    train = load_dataset(train_data) if train_data else None
+    try:
+        metrics = evaluate_transfer(model, val, train, recon, fonts, steps, vector_fonts=vector_fonts)
+    except ValueError as exc:
         fail(str(exc))
     text = json.dumps(metrics, indent=1)
     click.echo(text)

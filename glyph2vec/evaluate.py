@@ -322,3 +322,147 @@ def outline_quality(model, ds: GlyphDataset, hires: GlyphDataset, n_glyphs: int 
                      "turning_vs_true": float(np.mean(a[:, 1]) / np.mean(true_turn) - 1.0),
                      "sharp_turns": float(a[:, 2].mean()), "points": float(a[:, 3].mean())}
     return out
+
+
+# --------------------------------------------------------------------------- one-shot style transfer
+
+#: Seed of the reference letters drawn for ``evaluate transfer``.
+TRANSFER_SEED = 4321
+#: Latent kNN baseline: training fonts whose reference letter is nearest the reference, in pixels.
+KNN_K = 4
+#: Blur of the blurred nearest-font retrieval, pixels.
+RETRIEVAL_BLUR = 1.5
+
+
+def _blur(x: np.ndarray, sigma: float) -> np.ndarray:
+    from scipy.ndimage import gaussian_filter
+
+    return gaussian_filter(x, sigma=(0,) * (x.ndim - 2) + (sigma, sigma))
+
+
+def _nearest(train_glyphs: np.ndarray, ref: np.ndarray, k: int = 1) -> np.ndarray:
+    """Indices of the k training glyphs (T, S, S) nearest ``ref`` (S, S), L2 on pixels."""
+    d = ((train_glyphs.reshape(len(train_glyphs), -1) - ref.reshape(1, -1)) ** 2).sum(1)
+    return np.argsort(d)[:k]
+
+
+def _row_scores(pred: np.ndarray, target: np.ndarray, chars: str, subset: str) -> dict:
+    """SSIM / L1 of (F, C, S, S) predictions, over the chars of ``subset`` and over all."""
+    cols = [i for i, c in enumerate(chars) if c in subset]
+    out = {}
+    for name, sel in (("upper", cols), ("all", list(range(len(chars))))):
+        p = pred[:, sel].reshape(-1, *pred.shape[-2:])
+        t = target[:, sel].reshape(-1, *target.shape[-2:])
+        out[name] = _scores(p, t)
+    return out
+
+
+def evaluate_transfer(model, val: GlyphDataset, train: GlyphDataset | None = None, recon=None, n_fonts: int = 60,
+                      refine_steps: tuple = (0,), few_shot: int = 4, vector_fonts: int = 0) -> dict:
+    """The one-shot table: for each of ``n_fonts`` val fonts (seeded), one seeded capital as the only
+    reference, every character generated and scored against the font's true glyphs; with the
+    training data, the training-free rows on the same references (content floor, nearest-font
+    retrieval on pixels and blurred pixels, latent kNN + offset with ``recon``, oracle retrieval)."""
+    from .pipeline import transfer_params
+
+    chars = model.cfg.chars
+    if val.chars != chars:
+        raise ValueError(f"the validation data holds {val.chars!r}; the model generates {chars!r}")
+    rng = np.random.default_rng(TRANSFER_SEED)
+    fonts = np.sort(rng.choice(len(val), size=min(n_fonts, len(val)), replace=False))
+    upper = "".join(c for c in chars if c.isupper()) or chars
+    refs = [upper[i] for i in rng.integers(0, len(upper), size=len(fonts))]
+    few = [list(rng.choice([c for c in upper if c != r], size=few_shot - 1, replace=False)) + [r] for r in refs]
+    truth = val.images[fonts].astype(np.float32) / 255.0  # (F, C, S, S)
+    S = val.size
+    out = {"fonts": int(len(fonts)), "chars": chars, "reference_letters": "".join(refs)}
+
+    def generate(ref_letters, steps, follow=0):
+        preds, t0 = [], time.perf_counter()
+        params = []
+        for k, letters in enumerate(ref_letters):
+            imgs = truth[k][[chars.index(c) for c in letters]]
+            P = transfer_params(model, imgs, list(letters), chars, steps, follow)
+            params.append(P)
+            preds.append(implicit.exact_raster(torch.from_numpy(np.stack([P[c] for c in chars])), S).numpy())
+        return np.stack(preds), params, (time.perf_counter() - t0) / len(ref_letters)
+
+    rows = {}
+    for steps in refine_steps:
+        pred, params, sec = generate([[r] for r in refs], steps)
+        rows[f"model_refine{steps}"] = {**_row_scores(pred, truth, chars, upper), "s_per_font": sec}
+        if steps == refine_steps[0] and vector_fonts:
+            vec = []
+            for P in params[:vector_fonts]:
+                vec.append(np.stack([1.0 - outline_coverage(glyph_outline(P[c]), S) for c in chars]))
+            rows[f"written_refine{steps}"] = _row_scores(np.stack(vec), truth[:vector_fonts], chars, upper)
+            rows[f"written_refine{steps}"]["fonts"] = vector_fonts
+            rows[f"model_refine{steps}_same_fonts"] = _row_scores(pred[:vector_fonts], truth[:vector_fonts], chars, upper)
+    pred, _, sec = generate(few, refine_steps[-1])
+    rows[f"model_{few_shot}shot_refine{refine_steps[-1]}"] = {**_row_scores(pred, truth, chars, upper), "s_per_font": sec}
+    content = model.content_glyphs[:, 0].numpy()
+    rows["content_floor"] = _row_scores(np.broadcast_to(content, truth.shape), truth, chars, upper)
+    if train is not None:
+        if train.chars != chars:
+            raise ValueError("the training data must hold the model's characters")
+        tr = train.images.astype(np.float32) / 255.0  # (T, C, S, S)
+        ref_idx = [chars.index(r) for r in refs]
+        near = np.stack([tr[_nearest(tr[:, ci], truth[k, ci])[0]] for k, ci in enumerate(ref_idx)])
+        rows["nearest_font"] = _row_scores(near, truth, chars, upper)
+        blur_near = []
+        for k, ci in enumerate(ref_idx):
+            cand = _blur(tr[:, ci], RETRIEVAL_BLUR)
+            blur_near.append(tr[_nearest(cand, _blur(truth[k, ci][None], RETRIEVAL_BLUR)[0])[0]])
+        rows["nearest_font_blurred"] = _row_scores(np.stack(blur_near), truth, chars, upper)
+        small = tr.reshape(len(tr), len(chars), S // 2, 2, S // 2, 2).mean(axis=(3, 5)).reshape(len(tr), -1)
+        oracle = []
+        for k in range(len(fonts)):
+            t_small = truth[k].reshape(len(chars), S // 2, 2, S // 2, 2).mean(axis=(2, 4)).reshape(-1)
+            oracle.append(tr[int(np.argmin(((small - t_small) ** 2).sum(1)))])
+        rows["oracle_font"] = _row_scores(np.stack(oracle), truth, chars, upper)
+        if recon is not None:
+            knn = []
+            with torch.no_grad():
+                for k, ci in enumerate(ref_idx):
+                    nn_idx = _nearest(tr[:, ci], truth[k, ci], KNN_K)
+                    z = recon.encoder(torch.from_numpy(tr[nn_idx].reshape(-1, 1, S, S))).view(KNN_K, len(chars), -1)
+                    z_ref = recon.encoder(torch.from_numpy(truth[k, ci][None, None]))[0]
+                    zc = z.mean(0) + (z_ref - z[:, ci].mean(0))  # (C, latent)
+                    knn.append(implicit.exact_raster(recon.decode(zc), S).numpy())
+            rows["latent_knn_offset"] = _row_scores(np.stack(knn), truth, chars, upper)
+    out["rows"] = rows
+    return out
+
+
+def side_bearing_error(font_paths: list[str], chars: str) -> dict:
+    """Mean absolute error (font units at the written cap height) of the side bearings written fonts
+    get (the training fonts' medians per character) against each font's own, scaled to the same
+    cap height; beside the error of one fixed side bearing for all (the convention's)."""
+    from fontTools.pens.boundsPen import BoundsPen
+
+    from .convention import DEFAULT
+    from .fontio import open_fonts, side_bearings
+
+    ours, fixed, n = 0.0, 0.0, 0
+    for path in font_paths:
+        file, _, index = path.partition("#")
+        try:
+            font = open_fonts(Path(file))[int(index or 0)]
+            cmap, gs = font.getBestCmap(), font.getGlyphSet()
+            bp = BoundsPen(gs)
+            gs[cmap[ord("H")]].draw(bp)
+            k = DEFAULT.cap_height_units / bp.bounds[3]
+        except Exception:  # noqa: BLE001 - a font we cannot measure is left out
+            continue
+        for c in chars:
+            g = gs[cmap[ord(c)]]
+            bp = BoundsPen(gs)
+            g.draw(bp)
+            if bp.bounds is None:
+                continue
+            true_l, true_r = bp.bounds[0] * k, (g.width - bp.bounds[2]) * k
+            l, r = side_bearings(c)
+            ours += abs(l - true_l) + abs(r - true_r)
+            fixed += abs(DEFAULT.side_bearing_units - true_l) + abs(DEFAULT.side_bearing_units - true_r)
+            n += 2
+    return {"per_character_medians": ours / max(n, 1), "fixed": fixed / max(n, 1), "bearings": n}

@@ -192,8 +192,20 @@ class GlyphOutline:
         replayRecording(self.recording, pen)
 
 
-def glyph_outline(params, convention: Convention = DEFAULT, settings: OutlineSettings = OutlineSettings()
-                  ) -> GlyphOutline:
+def side_bearings(char: str | None, convention: Convention = DEFAULT) -> tuple[float, float]:
+    """(left, right) side bearings in font units for a character: the training fonts' medians
+    (``char_metrics.json``, in cap heights) at the written cap height; the convention's default
+    for characters it does not list."""
+    from .normalize import char_metrics
+
+    m = char_metrics().get(char) if char else None
+    if m is None or "lsb" not in m:
+        return float(convention.side_bearing_units), float(convention.side_bearing_units)
+    return m["lsb"] * convention.cap_height_units, m["rsb"] * convention.cap_height_units
+
+
+def glyph_outline(params, convention: Convention = DEFAULT, settings: OutlineSettings = OutlineSettings(),
+                  char: str | None = None) -> GlyphOutline:
     """Curve parameters (v, p, 6) -> fitted, overlap-free outline in font units.
 
     The zero level of the field, on a grid laid over the ink (sub-pixel accurate, notches and
@@ -201,7 +213,8 @@ def glyph_outline(params, convention: Convention = DEFAULT, settings: OutlineSet
     to font units by :meth:`Convention.field_to_font` (the y-flip), shifted so the ink starts at
     the left side bearing, fitted with least-squares quadratic splines (corners kept sharp,
     on-curve points at the extrema: :func:`glyph2vec.bezier.fit_closed_spline`) and cleaned by
-    skia-pathops (TrueType winding: outer contours clockwise).
+    skia-pathops (TrueType winding: outer contours clockwise). ``char`` spaces the glyph with
+    that character's side bearings (:func:`side_bearings`).
     """
     import pathops
 
@@ -219,9 +232,10 @@ def glyph_outline(params, convention: Convention = DEFAULT, settings: OutlineSet
         q = np.stack([a * poly[:, 0], d * poly[:, 1] + f], axis=1)
         if abs(polygon_area(q)) >= settings.speck_area:
             font_polys.append(q)
+    left, right = side_bearings(char, convention)
     if not font_polys:
-        return GlyphOutline((), None, 2 * convention.side_bearing_units)
-    x_shift = convention.side_bearing_units - min(float(q[:, 0].min()) for q in font_polys)
+        return GlyphOutline((), None, int(round(left + right)))
+    x_shift = left - min(float(q[:, 0].min()) for q in font_polys)
     path = pathops.Path()
     pen = path.getPen()
     trim = 1.5 * max(settings.clean_radius, settings.spur_radius)
@@ -236,8 +250,8 @@ def glyph_outline(params, convention: Convention = DEFAULT, settings: OutlineSet
         rec.replay(bp)
         bounds = bp.bounds
     if bounds is None:
-        return GlyphOutline((), None, 2 * convention.side_bearing_units)
-    advance = int(round(bounds[2] + convention.side_bearing_units))
+        return GlyphOutline((), None, int(round(left + right)))
+    advance = int(round(bounds[2] + right))
     return GlyphOutline(tuple(rec.value), bounds, advance, x_shift)
 
 
@@ -309,7 +323,7 @@ def build_font(outlines: dict[str, GlyphOutline], fmt: str, family: str = "Glyph
     c = convention
     cff = fmt == "otf"
     glyphs = {".notdef": _notdef(c), "space": GlyphOutline((), None, c.upm // 4)}
-    cmap = {0x20: "space"}
+    cmap = {0x20: "space", 0xA0: "space"}  # no-break space: the space glyph
     for ch, outline in sorted(outlines.items()):
         name = glyph_name(ch)
         glyphs[name] = outline
@@ -335,29 +349,38 @@ def build_font(outlines: dict[str, GlyphOutline], fmt: str, family: str = "Glyph
         fb.setupCFF(ps_name, {"FullName": f"{family} {style}"}, drawn, {})
     else:
         fb.setupGlyf(drawn)
-    # hmtx lsb must equal the xMin of the stored control box, or renderers shift the glyph
+    # hmtx lsb must equal the xMin of the stored control box, or renderers shift the glyph; the
+    # same stored boxes give the vertical metrics, so that nothing is clipped
     if cff:
         top = fb.font["CFF "].cff.topDictIndex[0]
         boxes = {n: top.CharStrings[n].calcBounds(top.CharStrings) for n in order}
-        lsb = {n: (int(math.floor(b[0])) if b else 0) for n, b in boxes.items()}
     else:
         glyf = fb.font["glyf"]
-        lsb = {}
+        boxes = {}
         for n in order:
             g = glyf[n]
             g.recalcBounds(glyf)
-            lsb[n] = int(getattr(g, "xMin", 0)) if g.numberOfContours else 0
+            boxes[n] = (g.xMin, g.yMin, g.xMax, g.yMax) if g.numberOfContours else None
+    lsb = {n: (int(math.floor(b[0])) if b else 0) for n, b in boxes.items()}
     fb.setupHorizontalMetrics({n: (o.advance, lsb[n]) for n, o in glyphs.items()})
-    y_max = max([o.bounds[3] for o in glyphs.values() if o.bounds] + [c.ascender_units])
-    y_min = min([o.bounds[1] for o in glyphs.values() if o.bounds] + [c.descender_units])
-    fb.setupHorizontalHeader(ascent=c.ascender_units, descent=c.descender_units, lineGap=0)
+    y_max = int(math.ceil(max([b[3] for b in boxes.values() if b] + [c.ascender_units])))
+    y_min = int(math.floor(min([b[1] for b in boxes.values() if b] + [c.descender_units])))
+    asc, desc = vertical_metrics(outlines, c)
+    # line spacing of 1.2 em for the typo metrics (USE_TYPO_METRICS is set); hhea = win: no clipping
+    gap = max(0, int(round(1.2 * c.upm)) - (asc - desc))
+    fb.setupHorizontalHeader(ascent=y_max, descent=y_min, lineGap=0)
     fb.setupNameTable({"familyName": family, "styleName": style, "uniqueFontIdentifier": f"{version};{ps_name}",
-                       "fullName": f"{family} {style}", "psName": ps_name, "version": f"Version {version}"})
-    fb.setupOS2(sTypoAscender=c.ascender_units, sTypoDescender=c.descender_units, sTypoLineGap=0,
-                usWinAscent=int(round(y_max)), usWinDescent=int(round(-y_min)),
+                       "fullName": f"{family} {style}", "psName": ps_name, "version": f"Version {version}"},
+                      mac=False)
+    fb.setupOS2(sTypoAscender=asc, sTypoDescender=desc, sTypoLineGap=gap,
+                usWinAscent=y_max, usWinDescent=-y_min,
                 sxHeight=_measured_height(outlines, "x", c.x_height_units),
                 sCapHeight=_measured_height(outlines, "H", c.cap_height_units), achVendID="G2V ", fsType=0,
                 fsSelection=_fs_selection(style), usWeightClass=700 if "bold" in style.lower() else 400, version=4)
+    fb.font["OS/2"].recalcUnicodeRanges(fb.font)
+    fb.font["OS/2"].recalcCodePageRanges(fb.font)
+    if not cff:
+        fb.font["prep"] = _smart_dropout_prep()
     fb.setupPost()
     if timestamp is not None:
         fb.updateHead(created=timestamp, modified=timestamp, fontRevision=float(version))
@@ -365,6 +388,32 @@ def build_font(outlines: dict[str, GlyphOutline], fmt: str, family: str = "Glyph
     if fmt == "woff2":
         fb.font.flavor = "woff2"
     return fb.font
+
+
+#: Letters whose tops make the ascender and whose bottoms make the descender of the typo metrics.
+ASCENDER_LETTERS, DESCENDER_LETTERS = "bdfhklt", "gjpqy"
+
+
+def vertical_metrics(outlines: dict, convention: Convention = DEFAULT) -> tuple[int, int]:
+    """(typo ascender, typo descender) measured from the glyphs: the highest ascender letter (at
+    least the cap height) and the lowest descender letter; the convention's values where none."""
+    tops = [outlines[ch].bounds[3] for ch in ASCENDER_LETTERS if ch in outlines and outlines[ch].bounds]
+    bottoms = [outlines[ch].bounds[1] for ch in DESCENDER_LETTERS if ch in outlines and outlines[ch].bounds]
+    caps = [o.bounds[3] for ch, o in outlines.items() if ch.isupper() and o.bounds]
+    asc = max(tops + caps) if tops or caps else convention.ascender_units
+    desc = min(bottoms) if bottoms else convention.descender_units
+    return int(round(asc)), int(round(min(desc, 0)))
+
+
+def _smart_dropout_prep():
+    """A TrueType 'prep' program turning on dropout control at every size (what fontbakery asks for)."""
+    from fontTools.ttLib import newTable
+    from fontTools.ttLib.tables import ttProgram
+
+    prep = newTable("prep")
+    prep.program = ttProgram.Program()
+    prep.program.fromAssembly(["PUSHW[ ]", "511", "SCANCTRL[ ]", "PUSHB[ ]", "4", "SCANTYPE[ ]"])
+    return prep
 
 
 def _measured_height(outlines: dict, char: str, default: int) -> int:

@@ -31,7 +31,7 @@ def default_checkpoint() -> Path:
 
 
 def outlines(curves: Curves, settings: OutlineSettings = OutlineSettings()) -> dict[str, GlyphOutline]:
-    return {ch: glyph_outline(P, DEFAULT, settings) for ch, P in curves.glyphs.items()}
+    return {ch: glyph_outline(P, DEFAULT, settings, ch) for ch, P in curves.glyphs.items()}
 
 
 def export(curves: Curves, output: Path, family: str = "Glyph2vec", style: str = "Regular",
@@ -231,7 +231,7 @@ def vectorize(model, paths: list[Path], output: Path, font: Path | None = None, 
         report.timings["encode+refine"] = time.perf_counter() - t
         t = time.perf_counter()
         for (p, ch, stem, _), params in zip(good, P.numpy()):
-            outline = glyph_outline(params, settings=settings)
+            outline = glyph_outline(params, settings=settings, char=ch)
             path = Path(output) / f"{stem}.svg"
             write_atomic(path, svg_document(outline))
             report.written.append(path)
@@ -396,7 +396,7 @@ def run_style_transfer(job: StyleTransferJob, log=lambda m: None, warn=lambda m:
     steps = DEFAULT_STYLE_REFINE_STEPS if job.refine_steps is None else job.refine_steps
     params = transfer_params(model, np.stack(images), given, chars, steps, FOLLOW_REF_STEPS, report.timings)
     t = time.perf_counter()
-    outs = {c: glyph_outline(P, settings=job.settings) for c, P in params.items()}
+    outs = {c: glyph_outline(P, settings=job.settings, char=c) for c, P in params.items()}
     report.timings["outline"] = time.perf_counter() - t
     t = time.perf_counter()
     write_font(outs, job.output, job.fmt, family=job.family, style=job.style)

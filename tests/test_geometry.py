@@ -41,7 +41,7 @@ def _field_window(outline):
 @pytest.mark.parametrize("char", ["O", "D", "H", "B", "L", "J"])
 def test_font_matches_exact_field(shapes, exported, char, fmt):
     P = shapes[char]
-    outline = glyph_outline(P)
+    outline = glyph_outline(P, char=char)  # spaced as the font spaces it
     win = _field_window(outline)
     font_cov = font_coverage(exported[fmt], char, RES, win)
     exact_cov = raster.coverage(P, RES)
