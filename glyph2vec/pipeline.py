@@ -378,8 +378,10 @@ def run_style_transfer(job: StyleTransferJob, log=lambda m: None, warn=lambda m:
     report.timings["load"] = time.perf_counter() - t0
     chars = job.chars or model.cfg.chars
     t = time.perf_counter()
+    if job.ref_char is not None and job.ref_char not in model.cfg.chars:
+        raise InputError(f"--char {job.ref_char!r}: the model has no {job.ref_char!r} (it knows {model.cfg.chars})")
     given = [job.ref_char] if job.ref_char else [char_from_filename(p) for p in job.refs]
-    given = [c if c in model.cfg.chars else None for c in given]
+    given = [c if c is not None and c in model.cfg.chars else None for c in given]  # others: recognised
     grays = [normalize.read_image(p) for p in job.refs]
     images = normalize.normalise([(g, c, str(p)) for g, c, p in zip(grays, given, job.refs)])
     if any(c is None for c in given):  # recognise, then place again as that letter

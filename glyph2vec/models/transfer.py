@@ -207,7 +207,11 @@ class TransferModel(nn.Module):
         if not self.cfg.disentangle:
             w = state["encoder.stem.0.weight"]
             state["encoder.stem.0.weight"] = torch.cat([w, w], dim=1) / 2
-        missing = self.recon.load_state_dict(state, strict=False)
+        try:
+            missing = self.recon.load_state_dict(state, strict=False)
+        except RuntimeError as exc:
+            raise ValueError(f"{path}: the reconstruction model does not fit this transfer model "
+                             f"({str(exc).splitlines()[1].strip()[:100]}...)") from None
         if missing.missing_keys or missing.unexpected_keys:
             raise ValueError(f"{path}: the reconstruction model does not fit ({missing})")
         self._fresh_mlps = True
