@@ -37,6 +37,8 @@ MAX_INPUT_PIXELS = 40_000_000
 SVG_RASTER_SIDE = 512
 #: Ink components smaller than this share of the largest one are specks (scan noise) and removed.
 SPECK_SHARE = 0.02
+#: An image whose gray levels vary less than this is one flat tone (blank, or all ink).
+UNIFORM_STD = 0.02
 #: Share of the image that, once inked, makes it "all ink" (nothing to trace).
 ALL_INK_SHARE = 0.9
 #: Components at least this share of the largest, side by side with no horizontal overlap, in an
@@ -229,6 +231,9 @@ class Measured:
 
 def measure(gray: np.ndarray, char: str | None = None, name: str = "image") -> Measured:
     """gray -> polarity -> background -> ink -> checks -> box. Raises :class:`InputError`."""
+    if float(gray.std()) < UNIFORM_STD:  # one flat tone: nothing to trace
+        raise InputError(f"{name}: the image is all ink (nothing to trace)" if gray.mean() < 0.5
+                         else f"{name}: the image has no ink (blank)")
     a, inverted = fix_polarity(gray)
     a = flatten_background(a)
     raw = a < INK_THRESHOLD

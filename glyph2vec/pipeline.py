@@ -374,15 +374,17 @@ def run_style_transfer(job: StyleTransferJob, log=lambda m: None, warn=lambda m:
     for out in [job.output, job.curves, job.preview]:
         if out is not None:
             check_writable(out, job.force)
+    grays = [normalize.read_image(p) for p in job.refs]  # bad input fails before anything is loaded
+    report.timings["read"] = time.perf_counter() - t0
+    t = time.perf_counter()
     model, _ = load_checkpoint(job.checkpoint or default_transfer_checkpoint(), TransferModel)
-    report.timings["load"] = time.perf_counter() - t0
+    report.timings["load"] = time.perf_counter() - t
     chars = job.chars or model.cfg.chars
     t = time.perf_counter()
     if job.ref_char is not None and job.ref_char not in model.cfg.chars:
         raise InputError(f"--char {job.ref_char!r}: the model has no {job.ref_char!r} (it knows {model.cfg.chars})")
     given = [job.ref_char] if job.ref_char else [char_from_filename(p) for p in job.refs]
     given = [c if c is not None and c in model.cfg.chars else None for c in given]  # others: recognised
-    grays = [normalize.read_image(p) for p in job.refs]
     images = normalize.normalise([(g, c, str(p)) for g, c, p in zip(grays, given, job.refs)])
     if any(c is None for c in given):  # recognise, then place again as that letter
         guesses = recognise(model, np.stack(images))
@@ -394,7 +396,7 @@ def run_style_transfer(job: StyleTransferJob, log=lambda m: None, warn=lambda m:
                     msg + ("; low confidence: name the letter with --char or the file name (A.png)"
                            if r.probability < LOW_CONFIDENCE else ""))
         images = normalize.normalise([(g, c, str(p)) for g, c, p in zip(grays, given, job.refs)])
-    report.timings["read"] = time.perf_counter() - t
+    report.timings["normalise"] = time.perf_counter() - t
     steps = DEFAULT_STYLE_REFINE_STEPS if job.refine_steps is None else job.refine_steps
     params = transfer_params(model, np.stack(images), given, chars, steps, FOLLOW_REF_STEPS, report.timings)
     t = time.perf_counter()

@@ -1,0 +1,182 @@
+"""Image normalisation (each step) and the failure behaviour users meet first."""
+import struct
+import zlib
+
+import numpy as np
+import pytest
+from click.testing import CliRunner
+from PIL import Image, ImageDraw, ImageFilter
+
+from glyph2vec import normalize as nz
+from glyph2vec.cli import main
+from glyph2vec.files import char_from_stem, file_stem, write_atomic
+from glyph2vec.normalize import InputError
+
+
+def letter_image(size=1000, box=(300, 200, 700, 800), bg=255, ink=0, mode="L"):
+    im = Image.new(mode, (size, size), bg)
+    ImageDraw.Draw(im).rectangle(box, fill=ink)
+    return im
+
+
+def test_naming_rule_reads_every_form_and_writes_names_that_cannot_clash():
+    assert [char_from_stem(s) for s in ("A", "a", "A_", "U+0041", "uni0061", "u+0030", "7")] == \
+        ["A", "a", "A", "A", "a", "0", "7"]
+    assert char_from_stem("glyph") is None and char_from_stem("U+0020") is None  # a space names nothing
+    stems = [file_stem(c) for c in "Aa0%"]
+    assert stems == ["A_", "a", "0", "U+0025"] and len({s.casefold() for s in stems}) == 4
+
+
+def test_polarity_background_and_specks():
+    a = np.ones((100, 100), np.float32)
+    a[30:70, 40:60] = 0.0
+    inv, flipped = nz.fix_polarity(1.0 - a)
+    assert flipped and np.array_equal(inv, a)
+    assert not nz.fix_polarity(a)[1]
+    # an uneven ground (a scan's shading) is flattened: the ink stays, the ground becomes paper
+    shade = np.linspace(0.55, 1.0, 100, dtype=np.float32)[None, :].repeat(100, 0)
+    flat = nz.flatten_background(a * shade)
+    assert flat[50, 50] < 0.2 and (flat[:, :20] > 0.8).all()
+    # a speck far smaller than the glyph is not ink
+    b = a.copy()
+    b[5, 5] = 0.0
+    assert not nz.ink_mask(b)[5, 5] and nz.ink_mask(b)[50, 50]
+
+
+def test_several_glyphs_blank_and_all_ink_are_refused():
+    word = np.ones((100, 300), np.float32)
+    word[20:80, 20:80] = 0
+    word[20:80, 150:210] = 0
+    with pytest.raises(InputError, match="2 glyphs side by side"):
+        nz.measure(word, None, "w.png")
+    with pytest.raises(InputError, match="no ink"):
+        nz.measure(np.ones((64, 64), np.float32), None, "b.png")
+    with pytest.raises(InputError, match="all ink"):
+        nz.measure(np.zeros((64, 64), np.float32), None, "k.png")
+    stencil = np.ones((100, 100), np.float32)  # a stencil O: two halves side by side, a letter's shape
+    stencil[10:90, 10:47] = 0
+    stencil[10:90, 53:90] = 0
+    nz.measure(stencil, "O", "o.png")
+
+
+def test_placement_one_scale_per_font_and_known_letters_on_the_baseline():
+    # one font drawn at 1000 px: cap height 600 px; x-height 420; a descender letter 180 px below
+    H = letter_image(box=(300, 200, 700, 799))
+    x = letter_image(box=(300, 380, 700, 799))
+    p = letter_image(box=(300, 380, 700, 979))
+    out = nz.normalise([(nz.to_gray(im), ch, ch) for im, ch in ((H, "H"), (x, "x"), (p, "p"))])
+    rows = [np.nonzero((o < 0.5).any(axis=1))[0] for o in out]
+    assert rows[0][-1] + 1 == 48 and rows[1][-1] + 1 == 48  # H and x stand on the baseline
+    assert rows[0][-1] - rows[0][0] + 1 == pytest.approx(36, abs=2)  # H is the cap height
+    assert rows[1][-1] - rows[1][0] + 1 == pytest.approx(36 * 420 / 600, abs=2)  # x keeps its height
+    assert rows[2][-1] + 1 > 52  # p descends below the baseline
+
+
+def test_an_image_in_the_convention_passes_unchanged():
+    from glyph2vec.curves import example_shapes
+    from glyph2vec import raster
+
+    g = raster.render(example_shapes()["D"], 64).astype(np.float32)
+    assert np.array_equal(nz.normalise([(g, None, "D")])[0], g)
+
+
+@pytest.mark.parametrize("kind", ["rgba", "palette", "i16", "one_bit", "jpeg_scan", "white_on_black", "gif", "svg",
+                                  "tiny", "huge_margin"])
+def test_reference_images_made_the_way_users_make_them(tmp_path, kind):
+    path = tmp_path / f"H.{'svg' if kind == 'svg' else 'jpg' if kind == 'jpeg_scan' else 'gif' if kind == 'gif' else 'png'}"
+    if kind == "rgba":
+        im = Image.new("RGBA", (400, 400), (0, 0, 0, 0))
+        ImageDraw.Draw(im).rectangle((100, 50, 300, 350), fill=(20, 20, 200, 255))
+        im.save(path)
+    elif kind == "palette":
+        letter_image(400, (100, 50, 300, 350)).convert("P").save(path)
+    elif kind == "i16":
+        Image.fromarray((np.asarray(letter_image(400, (100, 50, 300, 350)), np.uint16) * 257)).save(path)
+    elif kind == "one_bit":
+        letter_image(400, (100, 50, 300, 350)).convert("1").save(path)
+    elif kind == "jpeg_scan":
+        im = letter_image(800, (200, 100, 600, 700), bg=235, ink=40).filter(ImageFilter.GaussianBlur(3))
+        grad = np.linspace(0.8, 1.0, 800)[None, :]
+        Image.fromarray(np.uint8(np.asarray(im) * grad)).save(path, quality=40)
+    elif kind == "white_on_black":
+        letter_image(400, (100, 50, 300, 350), bg=0, ink=255).save(path)
+    elif kind == "gif":
+        frames = [letter_image(200, (50, 20, 150, 180)), letter_image(200, (0, 0, 10, 10))]
+        frames[0].save(path, save_all=True, append_images=frames[1:])
+    elif kind == "svg":
+        path.write_text('<svg xmlns="http://www.w3.org/2000/svg" width="100" height="100">'
+                        '<rect x="25" y="10" width="50" height="80" fill="black"/></svg>')
+    elif kind == "tiny":
+        letter_image(40, (15, 8, 24, 31)).save(path)
+    elif kind == "huge_margin":
+        letter_image(3000, (1400, 1300, 1600, 1700)).save(path)
+    g = nz.normalise([(nz.read_image(path), "H", str(path))])[0]
+    ink = g < 0.5
+    rows, cols = np.nonzero(ink)
+    assert g.shape == (64, 64) and rows.max() + 1 == pytest.approx(48, abs=1)
+    assert rows.max() - rows.min() + 1 == pytest.approx(36, abs=2)
+    assert abs((cols.min() + cols.max() + 1) / 2 - 32) <= 1
+    assert ink.mean() > 0.05  # a solid block, not a hollow or a speck
+
+
+def _png_header(w, h):
+    def chunk(kind, data):
+        return struct.pack(">I", len(data)) + kind + data + struct.pack(">I", zlib.crc32(kind + data))
+    return b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", struct.pack(">IIBBBBB", w, h, 8, 0, 0, 0, 0)) + \
+        chunk(b"IDAT", zlib.compress(b"\x00" * 10)) + chunk(b"IEND", b"")
+
+
+@pytest.mark.parametrize("content,message", [
+    (None, "no such file"), (b"not an image", "not a readable image"), ("dir", "a folder"),
+    (_png_header(100000, 100000), "too large"), (b"\x89PNG\r\n\x1a\n\x00\x00", "not a readable image"),
+])
+def test_bad_inputs_give_one_line_and_write_nothing(tmp_path, content, message):
+    path = tmp_path / "A.png"
+    if content == "dir":
+        path.mkdir()
+    elif content is not None:
+        path.write_bytes(content)
+    out = tmp_path / "out"
+    for args in (["reconstruct", str(path), "-o", str(tmp_path / "big.png")],
+                 ["style-transfer", str(path), "-o", str(tmp_path / "f.ttf")]):
+        r = CliRunner().invoke(main, args)
+        assert r.exit_code == 1, (args, r.output)
+        assert message in r.output and "Traceback" not in r.output and len(r.output.strip().splitlines()) == 1
+    assert not (tmp_path / "big.png").exists() and not (tmp_path / "f.ttf").exists() and not out.exists()
+
+
+def test_vectorize_goes_on_past_bad_inputs_reports_clashes_and_cannot_escape(tmp_path):
+    src = tmp_path / "in"
+    src.mkdir()
+    letter_image(200, (50, 20, 150, 180)).save(src / "A.png")
+    letter_image(200, (50, 20, 150, 180)).save(src / "U+0041.png")  # the same character twice
+    letter_image(200, (50, 60, 150, 180)).save(src / "a.png")
+    (src / "bad.png").write_bytes(b"junk")
+    letter_image(200, (50, 20, 150, 180)).save(src / "..evil name.png")
+    out = tmp_path / "out"
+    r = CliRunner().invoke(main, ["vectorize", str(src), "-o", str(out), "--refine", "0"])
+    assert r.exit_code == 1
+    assert "bad.png" in r.output and "would write the same A_.svg" in r.output and "Traceback" not in r.output
+    names = sorted(p.name for p in out.iterdir())
+    assert names == ["A_.svg", "__evil_name.svg", "a.svg", "curves.json"]
+    r = CliRunner().invoke(main, ["vectorize", str(src), "-o", str(tmp_path / "o2"), "--refine", "0", "--fail-fast"])
+    assert r.exit_code == 1 and "would write the same" in r.output and not (tmp_path / "o2").exists()
+    r = CliRunner().invoke(main, ["vectorize", str(src), "-o", str(out), "--refine", "0"])
+    assert r.exit_code == 1 and "already exists" in r.output
+    (tmp_path / "file").write_text("x")
+    r = CliRunner().invoke(main, ["vectorize", str(src / "A.png"), "-o", str(tmp_path / "file" / "sub")])
+    assert r.exit_code == 1 and "cannot create the folder" in r.output and "Traceback" not in r.output
+
+
+def test_atomic_write_leaves_old_or_new(tmp_path, monkeypatch):
+    import os
+
+    path = tmp_path / "x.svg"
+    path.write_text("old")
+
+    def boom(*a):
+        raise OSError(28, "No space left on device")
+    monkeypatch.setattr(os, "replace", boom)
+    with pytest.raises(OSError):
+        write_atomic(path, "new")
+    assert path.read_text() == "old" and list(tmp_path.iterdir()) == [path]
