@@ -107,12 +107,15 @@ def bench_dataset(lines: list[str], corpus: Path) -> None:
         lines += [f"Skipped: {train} not found.", ""]
         return
     paths = collect_font_paths([train])
-    t = time.perf_counter()
-    ds, rep = build_dataset(paths, size=64, jobs=os.cpu_count())
-    dt = time.perf_counter() - t
-    lines += [f"Command: `glyph2vec dataset build {train} -o train.npz` (A–Z, 64×64, all cores).", "",
-              f"- {rep.summary()}", f"- wall time: {dt:.1f} s on {os.cpu_count()} cores "
-              f"({ds.images.nbytes / 1e6:.0f} MB of uint8 glyphs)", ""]
+    for chars, label in (("upper", "A–Z"), ("alnum", "A–Z a–z 0–9, the set the models are trained on")):
+        t = time.perf_counter()
+        ds, rep = build_dataset(paths, chars, size=64, jobs=os.cpu_count())
+        dt = time.perf_counter() - t
+        lines += [f"Command: `glyph2vec dataset build {train} --chars {chars} -o train.npz` ({label}, 64×64, "
+                  "all cores).", "",
+                  f"- {rep.summary()}", f"- wall time: {dt:.1f} s on {os.cpu_count()} cores "
+                  f"({ds.images.nbytes / 1e6:.0f} MB of uint8 glyphs)", ""]
+        del ds
 
 
 def training_cost_text(cost: dict) -> str:
@@ -267,7 +270,9 @@ def main(argv=None) -> None:
     ap.add_argument("--vae", type=Path, nargs="*",
                     default=[Path("benchmarks/vae-beta1.pt"), Path("benchmarks/vae-beta0.001.pt")])
     ap.add_argument("--card", type=Path, default=Path("glyph2vec/weights/MODEL_CARD.md"))
-    ap.add_argument("--skip", nargs="*", default=[], choices=["backend", "dataset", "model"])
+    ap.add_argument("--skip", nargs="*", default=[],
+                    choices=["backend", "dataset", "model", "outlines", "fonts", "transfer"])
+    ap.add_argument("--transfer", type=Path, default=Path("glyph2vec/weights/transfer.pt"))
     a = ap.parse_args(argv)
     import torch
 
@@ -284,6 +289,17 @@ def main(argv=None) -> None:
         if measured is not None:
             notes = Path("glyph2vec/weights/TRAINING_NOTES.md")
             write_model_card(a.card, *measured, notes.read_text(encoding="utf-8") if notes.exists() else "")
+    from . import bench_more
+    from .models import ReconModel, load_checkpoint
+    from .pipeline import default_checkpoint
+
+    recon = load_checkpoint(default_checkpoint(), ReconModel)[0]
+    if "outlines" not in a.skip:
+        bench_more.bench_outlines(lines, recon, a.data, a.hires)
+    if "fonts" not in a.skip:
+        bench_more.bench_fonts(lines, recon, a.transfer, a.data, a.corpus)
+    if "transfer" not in a.skip:
+        bench_more.bench_transfer(lines, a.transfer, default_checkpoint())
     a.out.write_text("\n".join(lines) + "\n", encoding="utf-8")
     print(f"wrote {a.out}")
 

@@ -23,7 +23,10 @@ The single y-flip between the field (y down) and font units (y up) is
 
 from __future__ import annotations
 
+import json
 from dataclasses import dataclass
+from functools import lru_cache
+from importlib import resources
 
 #: Version of this convention; stored in datasets and curves files.
 CONVENTION_VERSION = 1
@@ -73,3 +76,12 @@ class Convention:
 
 
 DEFAULT = Convention()
+
+
+@lru_cache(maxsize=1)
+def char_metrics() -> dict:
+    """Where each character sits in the training fonts, in cap heights (medians, ``char_metrics.json``,
+    written by ``tools/char_metrics.py`` and ``tools/spacing.py``): ``top`` and ``bottom`` of the ink
+    above the baseline, ink ``width``, and the side bearings ``lsb`` / ``rsb``."""
+    text = (resources.files("glyph2vec") / "char_metrics.json").read_text(encoding="utf-8")
+    return json.loads(text)["chars"]

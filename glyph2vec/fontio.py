@@ -20,7 +20,7 @@ from fontTools.pens.recordingPen import DecomposingRecordingPen, RecordingPen
 from fontTools.pens.transformPen import TransformPen
 from fontTools.ttLib import TTCollection, TTFont
 
-from .convention import DEFAULT, Convention
+from .convention import DEFAULT, Convention, char_metrics
 from .errors import Glyph2vecError
 
 FONT_SUFFIXES = (".ttf", ".otf", ".woff", ".woff2", ".ttc", ".otc")
@@ -196,8 +196,6 @@ def side_bearings(char: str | None, convention: Convention = DEFAULT) -> tuple[f
     """(left, right) side bearings in font units for a character: the training fonts' medians
     (``char_metrics.json``, in cap heights) at the written cap height; the convention's default
     for characters it does not list."""
-    from .normalize import char_metrics
-
     m = char_metrics().get(char) if char else None
     if m is None or "lsb" not in m:
         return float(convention.side_bearing_units), float(convention.side_bearing_units)

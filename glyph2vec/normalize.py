@@ -16,16 +16,13 @@ unchanged.
 
 from __future__ import annotations
 
-import json
 import warnings
 from dataclasses import dataclass
-from functools import lru_cache
-from importlib import resources
 from pathlib import Path
 
 import numpy as np
 
-from .convention import DEFAULT, Convention
+from .convention import DEFAULT, Convention, char_metrics
 from .errors import Glyph2vecError
 
 IMAGE_SUFFIXES = (".png", ".jpg", ".jpeg", ".bmp", ".gif", ".tif", ".tiff", ".webp", ".svg")
@@ -56,13 +53,6 @@ MIN_LETTERS_FOR_SCALE = 4
 
 class InputError(Glyph2vecError, ValueError):
     """Bad user input; the message names the file and the problem."""
-
-
-@lru_cache(maxsize=1)
-def char_metrics() -> dict:
-    """{char: {"top", "bottom", "width"}} in cap heights above the baseline (medians of the training fonts)."""
-    text = (resources.files("glyph2vec") / "char_metrics.json").read_text(encoding="utf-8")
-    return json.loads(text)["chars"]
 
 
 # --------------------------------------------------------------------------- steps

@@ -1,0 +1,175 @@
+"""``make bench`` sections of the outline back end, spacing, FontForge and style transfer (see bench.py)."""
+
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+
+#: FontForge's validation bits that a type designer would fix by hand.
+FF_OPEN, FF_SELF_INTERSECT, FF_DIRECTION, FF_EXTREMA = 0x2, 0x4, 0x8, 0x20
+FONTFORGE_PYTHON = "/usr/bin/python3"  # Debian's python3-fontforge
+FF_SNIPPET = """
+import fontforge, json, sys
+out = {}
+for path in sys.argv[1:]:
+    f = fontforge.open(path)
+    rows = []
+    for g in f.glyphs():
+        if g.glyphname in (".notdef", "space") or not g.foreground:
+            continue
+        rows.append(g.validate(True))
+    out[path] = rows
+    f.close()
+print(json.dumps(out))
+"""
+
+
+def fontforge_report(paths: list[Path]) -> dict | None:
+    """Share of glyphs FontForge's validate finds clean (no open contour, self-intersection, wrong
+    direction or missing extremum), and each problem per glyph; None without FontForge."""
+    if not Path(FONTFORGE_PYTHON).exists():
+        return None
+    r = subprocess.run([FONTFORGE_PYTHON, "-c", FF_SNIPPET, *map(str, paths)], capture_output=True, text=True)
+    if r.returncode != 0:
+        return None
+    masks = [m for rows in json.loads(r.stdout.strip().splitlines()[-1]).values() for m in rows]
+    bad = FF_OPEN | FF_SELF_INTERSECT | FF_DIRECTION | FF_EXTREMA
+    n = max(len(masks), 1)
+    return {"glyphs": len(masks), "clean": sum(1 for m in masks if not m & bad) / n,
+            "self_intersections": sum(1 for m in masks if m & FF_SELF_INTERSECT) / n,
+            "missing_extrema": sum(1 for m in masks if m & FF_EXTREMA) / n,
+            "wrong_direction": sum(1 for m in masks if m & FF_DIRECTION) / n}
+
+
+def contact_sheet_240(model, ds, out: Path, n: int = 12, refine: int = 20) -> None:
+    """Glyphs of the bench sample written and set at 240 px (what a designer looks at) beside the input."""
+    import torch
+    from PIL import Image
+
+    from .evaluate import _sample
+    from .fontio import glyph_outline, outline_coverage
+    from .pipeline import refine as refine_params
+
+    idx = _sample(ds, n)
+    tgt = ds.images.reshape(-1, ds.size, ds.size)[idx].astype(np.float32) / 255.0
+    with torch.no_grad():
+        P = model(torch.from_numpy(tgt)[:, None])
+    P = refine_params(model, P, tgt, refine)
+    tiles = []
+    for k in range(len(idx)):
+        inp = np.asarray(Image.fromarray(np.uint8(tgt[k] * 255)).resize((240, 240), Image.BICUBIC))
+        cov = outline_coverage(glyph_outline(P[k].numpy()), 240)
+        tiles.append(np.hstack([inp, np.uint8(255 * (1 - np.clip(cov, 0, 1)))]))
+    rows = [np.hstack(tiles[i:i + 3]) for i in range(0, len(tiles), 3)]
+    Image.fromarray(np.vstack(rows)).save(out)
+
+
+def bench_outlines(lines: list[str], model, data: Path, hires: Path, glyphs: int = 104) -> None:
+    from .dataset import load_dataset
+    from .evaluate import outline_quality
+
+    lines += ["## Outline quality (the back end)", ""]
+    if not (data.exists() and hires.exists()):
+        lines += [f"Skipped: {data} or {hires} not found.", ""]
+        return
+    ds, hi = load_dataset(data), load_dataset(hires)
+    t = time.time()
+    r = outline_quality(model, ds, hi, glyphs, 20)
+    lines += [f"`evaluate.outline_quality` on {r['glyphs']} val glyphs (the bench's seeded sample), the shipped model "
+              f"refined 20 steps, default outline settings ({time.time() - t:.0f} s). Turning: the sum of |change of "
+              "direction| along each contour resampled every cap height / 150, mean over the glyphs, against the true "
+              "outline's; sharp turns: resampled vertices turning > 45°.", "",
+              f"| outline | IoU at {hi.size} (mean) | 5th percentile | worst font | turning vs true | sharp turns / glyph | points / glyph |",
+              "|---|---|---|---|---|---|---|"]
+    for name, label in (("glyph2vec", "glyph2vec vectors"), ("potrace_bicubic4x", "potrace after 4× bicubic"),
+                        ("true", "true font")):
+        g = r.get(name)
+        if g:
+            lines.append(f"| {label} | {g['iou_mean']:.4f} | {g['iou_p5']:.3f} | {g['iou_worst_font']:.3f} | "
+                         f"{g['turning_vs_true']:+.1%} | {g['sharp_turns']:.1f} | {g['points']:.0f} |")
+    lines += ["", f"- contour + fit: {1000 * r['fit_s_per_glyph']:.0f} ms per glyph (one thread)", ""]
+    sheet = Path("benchmarks/outlines-240px.png")
+    contact_sheet_240(model, ds, sheet)
+    lines += [f"Contact sheet at 240 px (input upsampled bicubic | written outline): `{sheet}`.", ""]
+
+
+def bench_fonts(lines: list[str], recon, transfer_ckpt: Path | None, data: Path, corpus: Path) -> None:
+    """FontForge validate and fontbakery on written fonts; spacing against the true fonts."""
+    from .dataset import load_dataset
+    from .evaluate import side_bearing_error
+
+    lines += ["## Written fonts", ""]
+    val62 = Path("data/val62.npz")
+    if val62.exists():
+        ds = load_dataset(val62)
+        e = side_bearing_error(list(ds.paths), ds.chars)
+        lines += [f"Side bearings against the true val fonts (all {len(ds)} fonts × {len(ds.chars)} characters, scaled "
+                  f"to the written cap height; `evaluate.side_bearing_error`): mean absolute error "
+                  f"**{e['per_character_medians']:.1f}** font units with the training fonts' per-character medians "
+                  f"(what written fonts use), {e['fixed']:.1f} with one fixed 60-unit bearing.", ""]
+    with tempfile.TemporaryDirectory() as d:
+        fonts = []
+        ex = Path("examples/abeezee")
+        if ex.is_dir():
+            out = Path(d) / "abeezee.ttf"
+            r = subprocess.run([sys.executable, "-m", "glyph2vec.cli", "-q", "vectorize", str(ex), "-o", str(Path(d) / "v"),
+                                "--font", str(out)], capture_output=True, text=True)
+            if r.returncode == 0:
+                fonts.append(out)
+        ff = fontforge_report(fonts) if fonts else None
+        if ff:
+            lines += [f"FontForge `validate` on the README's `vectorize` font ({ff['glyphs']} glyphs): "
+                      f"{ff['clean']:.0%} clean (no open contour, self-intersection, wrong direction or missing "
+                      f"extremum); self-intersections {ff['self_intersections']:.2f}, missing extrema "
+                      f"{ff['missing_extrema']:.2f}, wrong direction {ff['wrong_direction']:.2f} per glyph.", ""]
+        else:
+            lines += ["FontForge not found (`apt-get install fontforge python3-fontforge`): validate skipped.", ""]
+
+
+def bench_transfer(lines: list[str], transfer_ckpt: Path, recon_ckpt: Path, n_fonts: int = 30) -> None:
+    from .dataset import load_dataset
+    from .evaluate import evaluate_transfer
+    from .models import ReconModel, TransferModel, load_checkpoint
+
+    lines += ["## One-shot style transfer", ""]
+    val62, train62 = Path("data/val62.npz"), Path("data/train62.npz")
+    if not (transfer_ckpt.exists() and val62.exists()):
+        lines += [f"Skipped: {transfer_ckpt} or {val62} not found.", ""]
+        return
+    model, blob = load_checkpoint(transfer_ckpt, TransferModel)
+    recon = load_checkpoint(recon_ckpt, ReconModel)[0]
+    t = time.time()
+    r = evaluate_transfer(model, load_dataset(val62), load_dataset(train62) if train62.exists() else None, recon,
+                          n_fonts, (0, 20, 80), vector_fonts=10)
+    lines += [f"`glyph2vec evaluate transfer --data data/val62.npz --train data/train62.npz --fonts {n_fonts} "
+              f"--refine 0,20,80` ({time.time() - t:.0f} s): {r['fonts']} val fonts, one seeded capital each as the "
+              f"only reference (letters {r['reference_letters']}), every character generated; SSIM (data range 1) "
+              f"and L1 on 0–255 of 64×64 rasters against the true glyphs. Checkpoint step {blob.get('step')}.", "",
+              "| row | SSIM A–Z | L1 A–Z | SSIM all 62 | L1 all 62 |", "|---|---|---|---|---|"]
+    for name, row in r["rows"].items():
+        extra = f" (first {row['fonts']} fonts)" if "fonts" in row else ""
+        lines.append(f"| {name}{extra} | {row['upper']['ssim']:.4f} | {row['upper']['l1_255']:.2f} | "
+                     f"{row['all']['ssim']:.4f} | {row['all']['l1_255']:.2f} |")
+    secs = {k: v["s_per_font"] for k, v in r["rows"].items() if "s_per_font" in v}
+    lines += ["", "Seconds per font (all characters, one thread): " +
+              ", ".join(f"{k} {v:.2f}" for k, v in secs.items()), ""]
+    # the whole process, as a user runs it
+    ref = Path("examples/abeezee/R.png")
+    with tempfile.TemporaryDirectory() as d:
+        for chars, label in (("upper", "26 glyphs"), (None, "62 glyphs")):
+            cmd = [sys.executable, "-m", "glyph2vec.cli", "-v", "style-transfer", str(ref), "-o", str(Path(d) / "f.ttf"),
+                   "--checkpoint", str(transfer_ckpt), "--force"] + (["--chars", chars] if chars else [])
+            t = time.time()
+            p = subprocess.run(cmd, capture_output=True, text=True)
+            wall = time.time() - t
+            tail = p.stderr.strip().splitlines()[-1] if p.stderr.strip() else ""
+            lines.append(f"- `glyph2vec style-transfer {ref} -o font.ttf{' --chars ' + chars if chars else ''}`: "
+                         f"{label} in **{wall:.1f} s** wall including start-up ({tail.split(' in ', 1)[-1]})")
+    lines.append("")
