@@ -378,16 +378,19 @@ def train_vae(obj, beta, **kw):
               help="File name of the content font in --data (its glyphs are the content references).")
 @click.option("--frozen-base", is_flag=True,
               help="Keep E_I and M_param as --recon gives them and train in its latent space (codes computed once).")
+@click.option("--latent-pretrain", type=click.IntRange(min=0), default=0, show_default=True,
+              help="With --frozen-base: steps of M_sep/M_merge on the latent terms alone before the full loss.")
 @click.pass_obj
 def train_transfer(obj, warm, field, lines_only, no_classifier, no_disentangle, pixels, content_font, frozen_base,
-                   **kw):
+                   latent_pretrain, **kw):
     """Train the one-shot style-transfer model (disentangled encoder + character classifier)."""
     from .models import ReconConfig, TransferConfig
 
     def build(w, b, ds):
         return TransferConfig(recon=ReconConfig(width=w, blocks=b, field=field, lines_only=lines_only),
                               chars=ds.chars, classifier=not no_classifier, disentangle=not no_disentangle,
-                              content_font=content_font, frozen_base=frozen_base)
+                              content_font=content_font, frozen_base=frozen_base,
+                              latent_pretrain_steps=latent_pretrain)
 
     _run_training(obj, build, pixels=pixels, warm_start=str(warm) if warm else "", **kw)
 

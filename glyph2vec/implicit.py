@@ -110,6 +110,31 @@ def distance_field(params: torch.Tensor, points: torch.Tensor, tau: float = 0.0)
     return -tau * torch.logsumexp(-prim / tau, dim=-1)  # (B, N)  smooth min
 
 
+def active_distance_field(params: torch.Tensor, points: torch.Tensor, eps: float = 1e-3) -> torch.Tensor:
+    """:func:`distance_field` at ``tau == 0``, computed through the active curve only.
+
+    The hard max/min passes the gradient to one curve per point anyway (the active one: the
+    max within the min primitive), so the normalised curve values are compared without building
+    a graph and only the active curve's value is recomputed with gradients: the same values and
+    gradients as :func:`distance_field`, for a fraction of the memory and time of its backward.
+    params: (B, v, p, 6); points: (N, 2)  ->  (B, N)
+    """
+    B, v, p, _ = params.shape
+    with torch.no_grad():
+        vals = curve_distances(params, points, eps)  # (B, N, v, p)
+        prim, j = vals.max(dim=-1)  # (B, N, v)
+        i = prim.argmin(dim=-1)  # (B, N)
+        j = j.gather(-1, i[..., None])[..., 0]  # (B, N)
+    flat = params.reshape(B, v * p, N_FEATURES)
+    c = flat.gather(1, (i * p + j)[..., None].expand(-1, -1, N_FEATURES))  # (B, N, 6) with gradients
+    x, y = points[:, 0], points[:, 1]
+    f = features(points)  # (N, 6)
+    d = (c * f).sum(-1)
+    gx = 2 * c[..., 0] * x + c[..., 1] * y + c[..., 3]
+    gy = c[..., 1] * x + 2 * c[..., 2] * y + c[..., 4]
+    return d * torch.rsqrt(gx * gx + gy * gy + eps * eps)
+
+
 def smooth_field(params: torch.Tensor, points: torch.Tensor, tau: float) -> torch.Tensor:
     """Exact field with max/min replaced by log-sum-exp at temperature ``tau``.
 

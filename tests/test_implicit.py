@@ -139,3 +139,15 @@ def test_smooth_distance_field_reaches_every_primitive():
         implicit.distance_field(P, pts, tau).sum().backward()
         touched = (P.grad.abs().sum(dim=-1) > 0)  # (1, 4, 3): curves that received a gradient
         assert bool(touched.all()) == all_get_gradient
+
+
+def test_active_distance_field_equals_the_distance_field_values_and_gradients():
+    torch.manual_seed(0)
+    P = torch.randn(3, 16, 6, 6) * 0.5
+    pts = implicit.pixel_centres(24, 24)
+    a, b = P.clone().requires_grad_(True), P.clone().requires_grad_(True)
+    fa, fb = implicit.distance_field(a, pts), implicit.active_distance_field(b, pts)
+    assert torch.allclose(fa, fb, atol=1e-5)
+    torch.sigmoid(fa).sum().backward()
+    torch.sigmoid(fb).sum().backward()
+    assert torch.allclose(a.grad, b.grad, atol=1e-5) and float(a.grad.abs().sum()) > 0

@@ -131,7 +131,9 @@ class ReconModel(nn.Module):
             return implicit.relaxed_field(params, points, self.sigma, self.weights)
         if self.cfg.field == "distance":
             pixel = pixel or 2.0 / self.cfg.canvas  # field units per pixel
-            return torch.sigmoid(DISTANCE_SLOPE / pixel * implicit.distance_field(params, points, tau))
+            d = implicit.distance_field(params, points, tau) if tau > 0 else \
+                implicit.active_distance_field(params, points)  # the same values, a cheaper backward
+            return torch.sigmoid(DISTANCE_SLOPE / pixel * d)
         return torch.sigmoid(self.cfg.sharpness * implicit.exact_field(params, points))
 
     def aux_loss(self) -> torch.Tensor:

@@ -16,6 +16,7 @@ model as a buffer, so a checkpoint alone turns one reference image into a whole 
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+import math
 import time
 from pathlib import Path
 
@@ -34,6 +35,8 @@ ALNUM = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789"
 LATENT_FIT_GLYPHS = 4096
 LATENT_FIT_STEPS = 1500
 LATENT_FIT_LR = 1e-3
+#: Triplets per step of the latent pretraining.
+LATENT_PRETRAIN_BATCH = 512
 
 
 @dataclass
@@ -60,6 +63,8 @@ class TransferConfig:
     frozen_base: bool = False  # True: E_I and M_param stay as warm-started (frozen, BatchNorm statistics
     #   too) and training reads the training glyphs' codes z, computed once, instead of encoding
     #   three images a step: M_sep, M_merge and C learn in the reconstruction model's latent space
+    latent_pretrain_steps: int = 0  # with frozen_base, after a warm start: steps of M_sep/M_merge on the
+    #   latent terms alone (L_latent + L_cont + L_style on the codes, no rendering) before the full loss
 
     def __post_init__(self):
         if isinstance(self.recon, dict):
@@ -173,7 +178,38 @@ class TransferModel(nn.Module):
         if self._fresh_mlps and self.cfg.disentangle:
             err = self.fit_inverse(data.flat())
             log(f"M_merge(M_sep(z)) fitted to z on the warm-started encoder's codes: L1 {err:.4f}")
+            if self._codes is not None and self.cfg.latent_pretrain_steps > 0:
+                t = time.time()
+                err = self.pretrain_latent(self.cfg.latent_pretrain_steps)
+                log(f"latent pretraining: {self.cfg.latent_pretrain_steps} steps, L_latent {err:.4f} "
+                    f"({time.time() - t:.0f} s)")
             self._fresh_mlps = False
+
+    def pretrain_latent(self, steps: int, batch: int = LATENT_PRETRAIN_BATCH, lr: float = LATENT_FIT_LR,
+                        seed: int = 0) -> float:
+        """Train M_sep and M_merge on the codes alone: triplets (s1, c1), (s2, c2), (s1, c2) of the
+        training glyphs, L_latent + lambda_cont L_cont + lambda_style L_style. Returns the last L_latent."""
+        z = self._codes
+        F_, C_ = z.shape[:2]
+        gen = torch.Generator().manual_seed(seed)
+        dev = self.content_glyphs.device
+        opt = torch.optim.Adam(list(self.sep.parameters()) + list(self.merge.parameters()), lr=lr)
+        for k in range(steps):
+            for g in opt.param_groups:  # cosine to a tenth
+                g["lr"] = lr * (0.55 + 0.45 * math.cos(math.pi * k / steps))
+            s1, s2 = torch.randint(0, F_, (batch,), generator=gen), torch.randint(0, F_, (batch,), generator=gen)
+            s2 = torch.where(torch.rand(batch, generator=gen) < self.cfg.content_share, self._content_index, s2)
+            c1, c2 = torch.randint(0, C_, (batch,), generator=gen), torch.randint(0, C_, (batch,), generator=gen)
+            z11, z22, z12 = (z[s1, c1].float().to(dev), z[s2, c2].float().to(dev), z[s1, c2].float().to(dev))
+            (f11, _), (_, h22), (f12, h12) = self.split(z11), self.split(z22), self.split(z12)
+            z_hat = self.join(f11, h22)
+            latent = (z12 - z_hat).abs().mean()
+            loss = latent + self.cfg.lambda_cont * (h12 - h22).abs().mean() \
+                + self.cfg.lambda_style * (f11 - f12).abs().mean()
+            opt.zero_grad()
+            loss.backward()
+            opt.step()
+        return float(latent.detach())
 
     def fit_inverse(self, glyphs: torch.Tensor, n: int = LATENT_FIT_GLYPHS, steps: int = LATENT_FIT_STEPS,
                     lr: float = LATENT_FIT_LR, seed: int = 0) -> float:
