@@ -469,6 +469,27 @@ def vectorize(obj, inputs, output, font, checkpoint, refine, jobs, tolerance, fa
         sys.exit(1)
 
 
+@main.command()
+@click.argument("inputs", nargs=-1, required=True, type=in_path)
+@click.option("-o", "--output", type=click.Path(file_okay=False, path_type=Path), required=True,
+              help="Directory for the normalised 64x64 images and contact.png.")
+@fail_fast
+@force
+@click.pass_obj
+def preprocess(obj, inputs, output, fail_fast, force):
+    """Show exactly what the models see: every image normalised as vectorize and style-transfer read it."""
+    from .pipeline import collect_images, preprocess as run_preprocess
+
+    paths = collect_images(inputs)
+    if not paths:
+        fail("no images found in " + ", ".join(map(str, inputs)))
+    report = run_preprocess(paths, output, force, fail_fast)
+    _report_failures(obj, report)
+    obj.info(f"normalised {report.glyphs} of {len(paths)} image(s) into {output}")
+    if report.failures:
+        sys.exit(1)
+
+
 @main.command("style-transfer")
 @click.argument("refs", nargs=-1, required=True, type=in_path)
 @click.option("-o", "--output", type=click.Path(dir_okay=False, path_type=Path), required=True,

@@ -426,3 +426,57 @@ def run_style_transfer(job: StyleTransferJob, log=lambda m: None, warn=lambda m:
         report.timings["preview"] = time.perf_counter() - t
     report.glyphs = len(outs)
     return report
+
+
+def preprocess(paths: list[Path], output: Path, force: bool = False, fail_fast: bool = False) -> JobReport:
+    """What the models see: each image normalised (one font: one scale) and written as a 64x64 PNG
+    under the naming rule, plus ``contact.png`` (inputs' canvases side by side, 4x)."""
+    from PIL import Image
+
+    report = JobReport()
+    plan, clashes = plan_names(paths)
+    report.failures += clashes
+    if fail_fast and clashes:
+        raise InputError(clashes[0])
+    targets = [Path(output) / f"{stem}.png" for _, _, stem in plan] + [Path(output) / "contact.png"]
+    if not force:
+        for t in targets:
+            if t.exists():
+                raise InputError(f"{t}: already exists (use --force to overwrite)")
+    make_output_dir(output)
+    grays = normalize.read_all([p for p, _, _ in plan])
+    images = normalize.normalise_all([(g, ch, str(p)) for g, (p, ch, _) in zip(grays, plan)])
+    tiles = []
+    for (p, ch, stem), img in zip(plan, images):
+        if isinstance(img, InputError):
+            if fail_fast:
+                raise img
+            report.failures.append(str(img))
+            continue
+        u8 = np.round(img * 255).astype(np.uint8)
+        path = Path(output) / f"{stem}.png"
+        write_atomic(path, _png_bytes(u8))
+        report.written.append(path)
+        tiles.append(u8)
+    if tiles:
+        big = [np.asarray(Image.fromarray(t).resize((256, 256), Image.NEAREST)) for t in tiles]
+        per_row = 8
+        rows = []
+        for i in range(0, len(big), per_row):
+            row = big[i:i + per_row]
+            row += [np.full((256, 256), 255, np.uint8)] * (per_row - len(row))
+            rows.append(np.hstack([np.pad(t, 2, constant_values=160) for t in row]))
+        write_atomic(Path(output) / "contact.png", _png_bytes(np.vstack(rows)))
+        report.written.append(Path(output) / "contact.png")
+    report.glyphs = len(tiles)
+    return report
+
+
+def _png_bytes(a: np.ndarray) -> bytes:
+    import io
+
+    from PIL import Image
+
+    buf = io.BytesIO()
+    Image.fromarray(a).save(buf, format="PNG")
+    return buf.getvalue()

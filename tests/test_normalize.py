@@ -180,3 +180,18 @@ def test_atomic_write_leaves_old_or_new(tmp_path, monkeypatch):
     with pytest.raises(OSError):
         write_atomic(path, "new")
     assert path.read_text() == "old" and list(tmp_path.iterdir()) == [path]
+
+
+def test_preprocess_shows_what_the_model_sees(tmp_path):
+    src = tmp_path / "in"
+    src.mkdir()
+    letter_image(500, (100, 50, 300, 450)).save(src / "H.png")
+    letter_image(500, (100, 170, 300, 450)).save(src / "x.png")
+    (src / "junk.png").write_bytes(b"junk")
+    r = CliRunner().invoke(main, ["preprocess", str(src), "-o", str(tmp_path / "out")])
+    assert r.exit_code == 1 and "junk.png" in r.output
+    names = sorted(p.name for p in (tmp_path / "out").iterdir())
+    assert names == ["H_.png", "contact.png", "x.png"]
+    x = np.asarray(Image.open(tmp_path / "out" / "x.png")) < 128
+    rows = np.nonzero(x.any(axis=1))[0]
+    assert rows[-1] + 1 == 48 and rows[-1] - rows[0] + 1 == pytest.approx(36 * 280 / 400, abs=2)  # one scale
