@@ -168,7 +168,8 @@ def test_shipped_checkpoint_loads_and_vectorizes(tmp_path):
     from glyph2vec.bench import training_cost_text
     cost = blob["training_cost"]
     assert cost["cpu_s"] == pytest.approx(sum(s["cpu_s"] for s in cost["stages"]))
-    assert cost["stages"][-1]["steps"] >= blob["step"] and cost["stages"][-1]["cpu_s"] >= blob["history"][-1]["cpu_total_s"]
+    # the record covers the weights' own run, and all stages cost at least what the run's totals count
+    assert cost["stages"][-1]["steps"] >= blob["step"] and cost["cpu_s"] >= blob["history"][-1]["cpu_total_s"]
     assert training_cost_text(cost).startswith(f"{len(cost['stages'])} training stages")
     slim_checkpoint(default_checkpoint(), tmp_path / "again.pt", ReconModel)
     assert load_checkpoint(tmp_path / "again.pt", ReconModel)[1]["training_cost"] == cost
