@@ -297,6 +297,7 @@ def main(argv=None) -> None:
     recon = load_checkpoint(default_checkpoint(), ReconModel)[0]
     if "outlines" not in a.skip:
         bench_more.bench_outlines(lines, recon, a.data, a.hires)
+        bench_more.bench_subsets(lines, recon)
     if "fonts" not in a.skip:
         bench_more.bench_fonts(lines, recon, a.transfer, a.data, a.corpus)
     if "transfer" not in a.skip:

@@ -81,7 +81,7 @@ def bench_outlines(lines: list[str], model, data: Path, hires: Path, glyphs: int
         return
     ds, hi = load_dataset(data), load_dataset(hires)
     t = time.time()
-    r = outline_quality(model, ds, hi, glyphs, 20)
+    r = outline_quality(model, ds, hi, glyphs, 20, keep_outlines=True)
     lines += [f"`evaluate.outline_quality` on {r['glyphs']} val glyphs (the bench's seeded sample), the shipped model "
               f"refined 20 steps, default outline settings ({time.time() - t:.0f} s). Turning: the sum of |change of "
               "direction| along each contour resampled every cap height / 150, mean over the glyphs, against the true "
@@ -95,6 +95,22 @@ def bench_outlines(lines: list[str], model, data: Path, hires: Path, glyphs: int
             lines.append(f"| {label} | {g['iou_mean']:.4f} | {g['iou_p5']:.3f} | {g['iou_worst_font']:.3f} | "
                          f"{g['turning_vs_true']:+.1%} | {g['sharp_turns']:.1f} | {g['points']:.0f} |")
     lines += ["", f"- contour + fit: {1000 * r['fit_s_per_glyph']:.0f} ms per glyph (one thread)", ""]
+    from .fontio import write_font
+
+    with tempfile.TemporaryDirectory() as d:
+        # FontForge judges the sample's outlines, 26 to a font (one font can map a character once)
+        fonts = []
+        outs = r["outlines"]
+        for k in range(0, len(outs), 26):
+            path = Path(d) / f"sample{k}.ttf"
+            write_font({chr(ord("A") + i): o for i, o in enumerate(outs[k:k + 26])}, path)
+            fonts.append(path)
+        ff = fontforge_report(fonts)
+    if ff:
+        lines += [f"- FontForge `validate` on these {ff['glyphs']} written glyphs: **{ff['clean']:.0%} clean** (no open "
+                  f"contour, self-intersection, wrong direction or missing extremum); per glyph: self-intersections "
+                  f"{ff['self_intersections']:.2f}, missing extrema {ff['missing_extrema']:.2f}, wrong direction "
+                  f"{ff['wrong_direction']:.2f}", ""]
     sheet = Path("benchmarks/outlines-240px.png")
     contact_sheet_240(model, ds, sheet)
     lines += [f"Contact sheet at 240 px (input upsampled bicubic | written outline): `{sheet}`.", ""]
@@ -205,3 +221,27 @@ def write_transfer_card(path: Path, ckpt: Path) -> None:
         lines.append(f"| {h['step']} | {h['ssim_exact']:.4f} | {h['l1_exact']:.4f} |")
     lines += ["", "The one-shot table (every row on the same fonts and references) is in BENCHMARKS.md."]
     path.write_text("\n".join(lines) + "\n", encoding="utf-8")
+
+
+def bench_subsets(lines: list[str], model, glyphs: int = 130, refine: int = 20) -> None:
+    """vectorize's scores per character subset of val (A–Z, a–z, 0–9): exact field and written outline."""
+    from .dataset import GlyphDataset, load_dataset
+    from .evaluate import evaluate_reconstruction
+
+    val62 = Path("data/val62.npz")
+    lines += ["## vectorize per character subset", ""]
+    if not val62.exists():
+        lines += [f"Skipped: {val62} not found.", ""]
+        return
+    ds = load_dataset(val62)
+    lines += [f"`glyph2vec evaluate recon --data <val62 subset> --glyphs {glyphs} --refine {refine}` for each subset of "
+              f"`data/val62.npz` ({len(ds)} fonts); the written outline re-rendered at 64×64 through the dataset's "
+              "mapping.", "", "| subset | exact field SSIM | written outline SSIM | L1 (0–255) | points / glyph |",
+              "|---|---|---|---|---|"]
+    for name, sel in (("A–Z", str.isupper), ("a–z", str.islower), ("0–9", str.isdigit)):
+        cols = [i for i, c in enumerate(ds.chars) if sel(c)]
+        sub = GlyphDataset(np.ascontiguousarray(ds.images[:, cols]), ds.paths, "".join(ds.chars[i] for i in cols), ds.size)
+        r = evaluate_reconstruction(model, sub, None, glyphs, refine)
+        lines.append(f"| {name} | {r['refined_exact']['ssim']:.4f} | {r['refined_vector']['ssim']:.4f} | "
+                     f"{r['refined_vector']['l1_255']:.2f} | {r['points_per_glyph']:.0f} |")
+    lines.append("")

@@ -274,7 +274,7 @@ def potrace_recording(gray: np.ndarray, upsample: int = 4):
 
 
 def outline_quality(model, ds: GlyphDataset, hires: GlyphDataset, n_glyphs: int = 104, refine_steps: int = 20,
-                    settings=None, with_potrace: bool = True) -> dict:
+                    settings=None, with_potrace: bool = True, keep_outlines: bool = False) -> dict:
     """The outline issue's measures on a seeded glyph sample: IoU at the hires size against the true
     outline (mean, 5th percentile, worst font), turning against the true outline's (mean ratio - 1),
     sharp turns and points per glyph, and the contour + fit time; for potrace after 4x bicubic too."""
@@ -309,6 +309,8 @@ def outline_quality(model, ds: GlyphDataset, hires: GlyphDataset, n_glyphs: int 
                 rows["potrace_bicubic4x"].append((_iou(cov, t), *turning(prec, pcap),
                                                   sum(len(a) for op, a in prec)))
     out = {"glyphs": int(len(idx)), "refine_steps": refine_steps, "fit_s_per_glyph": fit_s}
+    if keep_outlines:
+        out["outlines"] = outlines
     true_turn = np.array([r[1] for r in rows["true"]])
     for name, r in rows.items():
         if not r:
