@@ -361,12 +361,13 @@ def build_font(outlines: dict[str, GlyphOutline], fmt: str, family: str = "Glyph
             boxes[n] = (g.xMin, g.yMin, g.xMax, g.yMax) if g.numberOfContours else None
     lsb = {n: (int(math.floor(b[0])) if b else 0) for n, b in boxes.items()}
     fb.setupHorizontalMetrics({n: (o.advance, lsb[n]) for n, o in glyphs.items()})
-    y_max = int(math.ceil(max([b[3] for b in boxes.values() if b] + [c.ascender_units])))
-    y_min = int(math.floor(min([b[1] for b in boxes.values() if b] + [c.descender_units])))
+    # win metrics: exactly the glyphs' extent (Windows clips outside it; fontbakery wants no more)
+    y_max = int(math.ceil(max([b[3] for b in boxes.values() if b] + [1])))
+    y_min = int(math.floor(min([b[1] for b in boxes.values() if b] + [0])))
     asc, desc = vertical_metrics(outlines, c)
-    # line spacing of 1.2 em for the typo metrics (USE_TYPO_METRICS is set); hhea = win: no clipping
+    # line spacing of 1.2 em (USE_TYPO_METRICS is set); hhea repeats the typo metrics
     gap = max(0, int(round(1.2 * c.upm)) - (asc - desc))
-    fb.setupHorizontalHeader(ascent=y_max, descent=y_min, lineGap=0)
+    fb.setupHorizontalHeader(ascent=asc, descent=desc, lineGap=gap)
     fb.setupNameTable({"familyName": family, "styleName": style, "uniqueFontIdentifier": f"{version};{ps_name}",
                        "fullName": f"{family} {style}", "psName": ps_name, "version": f"Version {version}"},
                       mac=False)

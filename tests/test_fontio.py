@@ -93,3 +93,36 @@ def test_svg_document(outlines, tmp_path):
 def test_export_svg_directory(shapes, tmp_path):
     written = export(Curves(shapes), tmp_path / "svgs")
     assert sorted(p.name for p in written) == sorted(f"{c}_.svg" for c in shapes)  # capitals: the UFO rule
+
+
+@pytest.mark.parametrize("suffix", ["ttf", "otf"])
+def test_written_fonts_have_what_release_checks_ask_for(shapes, tmp_path, suffix):
+    from fontTools.pens.boundsPen import BoundsPen
+    from fontTools.ttLib import TTFont
+
+    from glyph2vec.curves import Curves
+    from glyph2vec.pipeline import export
+
+    path = tmp_path / f"g.{suffix}"
+    export(Curves(shapes), path)
+    f = TTFont(str(path))
+    os2, hhea = f["OS/2"], f["hhea"]
+    assert os2.ulCodePageRange1 & 1  # Latin 1 code page
+    assert all(n.platformID == 3 for n in f["name"].names)  # no Mac name records
+    cmap = f.getBestCmap()
+    assert cmap[0xA0] == cmap[0x20] == "space"
+    gs = f.getGlyphSet()
+    lows, highs = [], []
+    for name in f.getGlyphOrder():
+        bp = BoundsPen(gs)
+        gs[name].draw(bp)
+        if bp.bounds:
+            lows.append(bp.bounds[1])
+            highs.append(bp.bounds[3])
+    # the win metrics are the glyphs' extent: nothing clipped, nothing to spare
+    assert os2.usWinAscent == pytest.approx(max(highs), abs=1) and os2.usWinDescent == pytest.approx(-min(lows), abs=1)
+    assert (hhea.ascent, hhea.descent, hhea.lineGap) == (os2.sTypoAscender, os2.sTypoDescender, os2.sTypoLineGap)
+    assert os2.fsSelection & 0x80  # USE_TYPO_METRICS
+    if suffix == "ttf":
+        asm = f["prep"].program.getAssembly()
+        assert "SCANCTRL[ ]" in asm and "SCANTYPE[ ]" in asm and "511" in " ".join(asm)
