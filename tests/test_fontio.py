@@ -124,5 +124,5 @@ def test_written_fonts_have_what_release_checks_ask_for(shapes, tmp_path, suffix
     assert (hhea.ascent, hhea.descent, hhea.lineGap) == (os2.sTypoAscender, os2.sTypoDescender, os2.sTypoLineGap)
     assert os2.fsSelection & 0x80  # USE_TYPO_METRICS
     if suffix == "ttf":
-        asm = f["prep"].program.getAssembly()
-        assert "SCANCTRL[ ]" in asm and "SCANTYPE[ ]" in asm and "511" in " ".join(asm)
+        asm = [line.split("\t")[0] for line in f["prep"].program.getAssembly()]
+        assert asm == ["PUSHW[ ]", "511", "SCANCTRL[ ]", "PUSHB[ ]", "4", "SCANTYPE[ ]"]  # smart dropout
