@@ -490,6 +490,27 @@ def preprocess(obj, inputs, output, fail_fast, force):
         sys.exit(1)
 
 
+@main.command()
+@click.argument("font", type=click.Path(dir_okay=False, path_type=Path))
+@click.option("-o", "--output", type=click.Path(dir_okay=False, path_type=Path), required=True,
+              help="specimen.png or specimen.html")
+@click.option("--compare", type=click.Path(dir_okay=False, path_type=Path), default=None,
+              help="A second font set under each line (e.g. the true font).")
+@force
+@click.pass_obj
+def specimen(obj, font, output, compare, force):
+    """Set a font in text: the alphabet, "Hamburgefonstiv 0123456789", a pangram and a waterfall (12-200 px)."""
+    from .pipeline import check_writable
+    from .specimen import SpecimenError, specimen_html, specimen_png
+
+    check_writable(output, force)
+    suffix = output.suffix.lower()
+    if suffix not in (".png", ".html", ".htm"):
+        fail(f"{output}: unknown specimen type {output.suffix!r} (use .png or .html)")
+    (specimen_png if suffix == ".png" else specimen_html)(font, output, compare)
+    obj.info(f"wrote {output}")
+
+
 @main.command("style-transfer")
 @click.argument("refs", nargs=-1, required=True, type=in_path)
 @click.option("-o", "--output", type=click.Path(dir_okay=False, path_type=Path), required=True,

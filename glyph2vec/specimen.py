@@ -11,7 +11,12 @@ from pathlib import Path
 
 import numpy as np
 
+from .errors import Glyph2vecError
 from .files import write_atomic
+
+
+class SpecimenError(Glyph2vecError):
+    """A font to set cannot be read."""
 
 ALPHABET_LINES = ("ABCDEFGHIJKLMNOPQRSTUVWXYZ", "abcdefghijklmnopqrstuvwxyz", "0123456789")
 SAMPLE = "Hamburgefonstiv 0123456789"
@@ -28,7 +33,7 @@ def _truetype(path: Path, px: int):
     from PIL import ImageFont
 
     path = Path(path)
-    font = TTFont(str(path))
+    font = _open(path)
     if font.flavor is not None:
         font.flavor = None
     buf = io.BytesIO()
@@ -37,11 +42,19 @@ def _truetype(path: Path, px: int):
     return ImageFont.truetype(buf, px)
 
 
-def _lines(font_path: Path, waterfall: bool = True) -> list[tuple[str, int]]:
-    cmap = set()
+def _open(path: Path):
     from fontTools.ttLib import TTFont
 
-    cmap = set(TTFont(str(font_path)).getBestCmap() or {})
+    try:
+        return TTFont(str(path))
+    except FileNotFoundError:
+        raise SpecimenError(f"{path}: no such font file") from None
+    except Exception as exc:  # noqa: BLE001 - fontTools raises many kinds for a broken file
+        raise SpecimenError(f"{path}: not a readable font ({type(exc).__name__})") from None
+
+
+def _lines(font_path: Path, waterfall: bool = True) -> list[tuple[str, int]]:
+    cmap = set(_open(font_path).getBestCmap() or {})
     lines = [("".join(c for c in line if ord(c) in cmap), ALPHABET_PX) for line in ALPHABET_LINES]
     lines = [(t, px) for t, px in lines if t]
     lines += [(SAMPLE, SAMPLE_PX), (PANGRAM, 48)]

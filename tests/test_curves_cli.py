@@ -126,3 +126,18 @@ def test_render_unknown_char_and_bad_suffix(curves_file, tmp_path):
     assert r.exit_code == 1 and "no glyph for 'Z'" in r.output
     r = run("export", curves_file, "-o", tmp_path / "f.pdf")
     assert r.exit_code == 1 and "unknown output type" in r.output and not (tmp_path / "f.pdf").exists()
+
+
+def test_specimen_png_and_html(curves_file, tmp_path):
+    r = run("-q", "export", curves_file, "-o", tmp_path / "s.ttf")
+    assert r.exit_code == 0, r.output
+    r = run("-q", "specimen", tmp_path / "s.ttf", "-o", tmp_path / "s.png", "--compare", tmp_path / "s.ttf")
+    assert r.exit_code == 0, r.output
+    from PIL import Image
+    im = np.asarray(Image.open(tmp_path / "s.png"))
+    assert im.shape[1] == 2400 and (im < 128).mean() > 0.01  # text was set
+    r = run("-q", "specimen", tmp_path / "s.ttf", "-o", tmp_path / "s.html")
+    html = (tmp_path / "s.html").read_text()
+    assert r.exit_code == 0 and "@font-face" in html and "Hamburgefonstiv" in html
+    r = run("specimen", tmp_path / "missing.ttf", "-o", tmp_path / "m.png")
+    assert r.exit_code == 1 and "no such font file" in r.output and not (tmp_path / "m.png").exists()

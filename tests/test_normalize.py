@@ -170,7 +170,13 @@ def test_vectorize_goes_on_past_bad_inputs_reports_clashes_and_cannot_escape(tmp
 
 def test_atomic_write_leaves_old_or_new(tmp_path, monkeypatch):
     import os
+    import stat
 
+    write_atomic(tmp_path / "y.svg", "y")
+    umask = os.umask(0)
+    os.umask(umask)
+    assert stat.S_IMODE((tmp_path / "y.svg").stat().st_mode) == 0o666 & ~umask  # not private
+    (tmp_path / "y.svg").unlink()
     path = tmp_path / "x.svg"
     path.write_text("old")
 
