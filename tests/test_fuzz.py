@@ -1,6 +1,7 @@
 """Fuzzing the loaders: random and mutated image bytes and curves files raise only the user error type."""
 import io
 import json
+import os
 
 import numpy as np
 import pytest
@@ -10,6 +11,9 @@ from PIL import Image
 from glyph2vec.curves import CurvesError, load_curves
 from glyph2vec.errors import Glyph2vecError
 from glyph2vec.normalize import measure, read_image
+
+#: Examples per fuzz test: a bounded number in CI; FUZZ_EXAMPLES=10000 for the long run (BENCHMARKS.md).
+EXAMPLES = int(os.environ.get("FUZZ_EXAMPLES", "60"))
 
 _buf = io.BytesIO()
 Image.new("L", (40, 40), 255).save(_buf, format="PNG")
@@ -27,7 +31,7 @@ def _mutate(data: bytes, edits) -> bytes:
     return bytes(b)
 
 
-@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@settings(max_examples=EXAMPLES, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
 @given(st.one_of(st.binary(max_size=300),
                  st.lists(st.tuples(st.integers(0, 10_000), st.integers(0, 255)), max_size=8).map(lambda e: _mutate(PNG, e))))
 def test_image_bytes_raise_only_user_errors(tmp_path, data):
@@ -40,7 +44,7 @@ def test_image_bytes_raise_only_user_errors(tmp_path, data):
         pass
 
 
-@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@settings(max_examples=EXAMPLES, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
 @given(st.lists(st.tuples(st.integers(0, 10_000), st.integers(32, 126)), max_size=6))
 def test_curves_files_raise_only_curves_errors(tmp_path, edits):
     path = tmp_path / "c.json"
