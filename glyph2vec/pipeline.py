@@ -252,8 +252,9 @@ def vectorize(model, paths: list[Path], output: Path, font: Path | None = None, 
     return report
 
 
-#: Adam learning rate of test-time style refinement (the style vector f).
-STYLE_REFINE_LR = 5e-2
+#: Adam learning rate of test-time style refinement (the style vector f): on 8 val fonts, 20 steps
+#: at 1.5e-2 raised SSIM A–Z 0.8302 -> 0.8339 (5e-3: 0.8332; 5e-2 lowered it on 2 fonts, 0.855 -> 0.838).
+STYLE_REFINE_LR = 1.5e-2
 #: A recognised reference letter below this classifier probability is reported as uncertain.
 LOW_CONFIDENCE = 0.5
 

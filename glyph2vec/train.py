@@ -179,6 +179,7 @@ def train(model_cfg, cfg: TrainConfig, train_ds: GlyphDataset, val_ds: GlyphData
         raise ValueError(f"this run trains against {cfg.target_size or train_ds.size}-pixel targets; "
                          f"give a target dataset of that size")
     data = _tensor_data(train_ds, target_ds)
+    t0, c0 = time.time(), time.process_time()  # a model's preparation (e.g. encoding codes) counts too
     if hasattr(model, "prepare"):
         model.prepare(data, log)
     model.to(dev).train()
@@ -188,7 +189,7 @@ def train(model_cfg, cfg: TrainConfig, train_ds: GlyphDataset, val_ds: GlyphData
         torch.set_rng_state(blob["rng"])
     val_batch = model.val_batch(_tensor_data(val_ds), cfg.val_glyphs, VAL_SEED)
     gen = torch.Generator().manual_seed(cfg.seed + start)
-    t0, c0, seen = time.time(), time.process_time(), 0
+    seen, t_steps = 0, time.time()
     # wall and CPU seconds accumulate over resumed segments
     # (and, for a fine-tuning run, start from what its initial weights cost)
     last = history[-1] if history else before
@@ -213,7 +214,7 @@ def train(model_cfg, cfg: TrainConfig, train_ds: GlyphDataset, val_ds: GlyphData
         seen += cfg.batch
         done = step + 1
         if done % cfg.log_every == 0 or done == cfg.steps:
-            el = time.time() - t0
+            el = time.time() - t_steps
             eta = (cfg.steps - done) * el / (done - start)
             named = " ".join(f"{k} {float(v.detach()):.5f}" for k, v in terms.items())
             log(f"step {done}/{cfg.steps} {named} lr {lr:.2e} tau {tau_at(cfg, step):.4f} "
