@@ -304,6 +304,8 @@ def main(argv=None) -> None:
         bench_more.bench_transfer(lines, a.transfer, default_checkpoint())
         if a.transfer.exists():
             bench_more.write_transfer_card(Path("glyph2vec/weights/TRANSFER_MODEL_CARD.md"), a.transfer)
+    if "fonts" not in a.skip:
+        bench_more.bench_fontbakery(lines, a.transfer)
     a.out.write_text("\n".join(lines) + "\n", encoding="utf-8")
     print(f"wrote {a.out}")
 

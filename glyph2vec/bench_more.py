@@ -245,3 +245,49 @@ def bench_subsets(lines: list[str], model, glyphs: int = 130, refine: int = 20) 
         lines.append(f"| {name} | {r['refined_exact']['ssim']:.4f} | {r['refined_vector']['ssim']:.4f} | "
                      f"{r['refined_vector']['l1_255']:.2f} | {r['points_per_glyph']:.0f} |")
     lines.append("")
+
+
+def bench_fontbakery(lines: list[str], transfer_ckpt: Path, exe: str | None = None) -> None:
+    """fontbakery check-universal on the fonts each writer produces (a development-only tool:
+    FONTBAKERY=/path/to/fontbakery, else the one on PATH)."""
+    import shutil
+
+    exe = exe or os.environ.get("FONTBAKERY") or shutil.which("fontbakery")
+    lines += ["## fontbakery", ""]
+    if not exe:
+        lines += ["fontbakery not found (`python -m venv fb && fb/bin/pip install fontbakery`, then "
+                  "`FONTBAKERY=fb/bin/fontbakery make bench`): skipped.", ""]
+        return
+    lines += ["`fontbakery check-universal` on what each writer wrote (WOFF2 is not taken by fontbakery; it holds "
+              "the same tables as the TTF). Counts of FAIL / ERROR / WARN; the ERROR is the name check that needs the "
+              "network.", "", "| font | FAIL | ERROR | WARN | the FAILs |", "|---|---|---|---|---|"]
+    with tempfile.TemporaryDirectory() as d:
+        d = Path(d)
+        jobs = []
+        ref = Path("examples/abeezee/R.png")
+        for fmt in ("ttf", "otf"):
+            jobs.append((f"style-transfer {ref} -o f.{fmt}", ["style-transfer", str(ref), "-o", str(d / f"st.{fmt}"),
+                                                              "--checkpoint", str(transfer_ckpt)], d / f"st.{fmt}"))
+        jobs.append(("vectorize examples/abeezee --font f.ttf (capitals only)",
+                     ["vectorize", "examples/abeezee", "-o", str(d / "v"), "--font", str(d / "v.ttf")], d / "v.ttf"))
+        jobs.append(("export examples/shapes.json -o f.otf", ["export", "examples/shapes.json", "-o", str(d / "e.otf")],
+                     d / "e.otf"))
+        for label, args, font in jobs:
+            subprocess.run([sys.executable, "-m", "glyph2vec.cli", "-q", *args], capture_output=True, text=True)
+            if not font.exists():
+                lines.append(f"| `{label}` | not written | | | |")
+                continue
+            r = subprocess.run([exe, "check-universal", str(font)], capture_output=True, text=True)
+            text = r.stdout + r.stderr
+            counts = {k: 0 for k in ("FAIL", "ERROR", "WARN")}
+            fails = []
+            for line in text.splitlines():
+                s = line.strip()
+                for k in counts:
+                    if s.startswith(f"{k}:"):
+                        counts[k] = int(s.split(":")[1].split()[0])
+                if s.startswith("FAIL ") and "Result" not in s:
+                    fails.append(s[5:60].strip())
+            lines.append(f"| `{label}` | {counts['FAIL']} | {counts['ERROR']} | {counts['WARN']} | "
+                         f"{'; '.join(fails) or '—'} |")
+    lines.append("")

@@ -188,6 +188,30 @@ def _safe_stem(name: str) -> str:
     return out[:120] or "_"
 
 
+def refuse_existing(targets: list[Path], force: bool) -> None:
+    """Nothing is overwritten without ``force``: the first existing target is an error."""
+    if not force:
+        for t in targets:
+            if Path(t).exists():
+                raise InputError(f"{t}: already exists (use --force to overwrite)")
+
+
+def read_font_images(plan: list, report: JobReport, fail_fast: bool) -> list:
+    """Read and normalise one font's planned inputs (one scale): [(path, char, stem, image)] of the good
+    ones; each bad one's error goes to ``report.failures`` (``fail_fast``: raised)."""
+    grays = normalize.read_all([p for p, _, _ in plan])
+    images = normalize.normalise_all([(g, ch, str(p)) for g, (p, ch, _) in zip(grays, plan)])
+    good = []
+    for (p, ch, stem), img in zip(plan, images):
+        if isinstance(img, InputError):
+            if fail_fast:
+                raise img
+            report.failures.append(str(img))
+        else:
+            good.append((p, ch, stem, img))
+    return good
+
+
 def vectorize(model, paths: list[Path], output: Path, font: Path | None = None, refine_steps: int = 20,
               settings: OutlineSettings = OutlineSettings(), force: bool = False, fail_fast: bool = False,
               family: str = "Glyph2vec", style: str = "Regular") -> JobReport:
@@ -207,21 +231,9 @@ def vectorize(model, paths: list[Path], output: Path, font: Path | None = None, 
         if Path(font).suffix.lower() not in FONT_SUFFIXES:
             raise InputError(f"{font}: unknown font type {Path(font).suffix!r} (use .ttf, .otf or .woff2)")
     curves_path = Path(output) / "curves.json"
-    if not force:
-        for target in [curves_path] + [Path(output) / f"{stem}.svg" for _, _, stem in plan]:
-            if target.exists():
-                raise InputError(f"{target}: already exists (use --force to overwrite)")
+    refuse_existing([curves_path] + [Path(output) / f"{stem}.svg" for _, _, stem in plan], force)
     make_output_dir(output)
-    grays = normalize.read_all([p for p, _, _ in plan])
-    images = normalize.normalise_all([(g, ch, str(p)) for g, (p, ch, _) in zip(grays, plan)])
-    good = []
-    for (p, ch, stem), img in zip(plan, images):
-        if isinstance(img, InputError):
-            if fail_fast:
-                raise img
-            report.failures.append(str(img))
-        else:
-            good.append((p, ch, stem, img))
+    good = read_font_images(plan, report, fail_fast)
     report.timings["read"] = time.perf_counter() - t0
     glyphs, outlines_by_char = {}, {}
     if good:
@@ -439,21 +451,10 @@ def preprocess(paths: list[Path], output: Path, force: bool = False, fail_fast: 
     report.failures += clashes
     if fail_fast and clashes:
         raise InputError(clashes[0])
-    targets = [Path(output) / f"{stem}.png" for _, _, stem in plan] + [Path(output) / "contact.png"]
-    if not force:
-        for t in targets:
-            if t.exists():
-                raise InputError(f"{t}: already exists (use --force to overwrite)")
+    refuse_existing([Path(output) / f"{stem}.png" for _, _, stem in plan] + [Path(output) / "contact.png"], force)
     make_output_dir(output)
-    grays = normalize.read_all([p for p, _, _ in plan])
-    images = normalize.normalise_all([(g, ch, str(p)) for g, (p, ch, _) in zip(grays, plan)])
     tiles = []
-    for (p, ch, stem), img in zip(plan, images):
-        if isinstance(img, InputError):
-            if fail_fast:
-                raise img
-            report.failures.append(str(img))
-            continue
+    for p, ch, stem, img in read_font_images(plan, report, fail_fast):
         u8 = np.round(img * 255).astype(np.uint8)
         path = Path(output) / f"{stem}.png"
         write_atomic(path, _png_bytes(u8))
