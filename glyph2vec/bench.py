@@ -70,10 +70,11 @@ def bench_backend(lines: list[str]) -> None:
     lines.append(f"| peak resident memory rendering 4096×4096 | {peak:.0f} MiB for the process, "
                  f"{peak - base:.0f} MiB above it after imports (torch) |")
     times = []
-    for P in shapes.values():
-        times.append(_best_of(lambda: glyph_outline(P), 1))
-    lines.append(f"| contour + fit + overlap removal per glyph (512² contour grid) | "
-                 f"{np.mean(times):.2f} s mean, {max(times):.2f} s max |")
+    glyph_outline(shapes["O"])  # warm-up (first torch and scipy calls)
+    for ch, P in shapes.items():
+        times.append(_best_of(lambda: glyph_outline(P, char=ch), 3))
+    lines.append(f"| contour + fit + overlap removal per glyph (grid of pitch 2/512 over the ink) | "
+                 f"{1000 * np.mean(times):.0f} ms mean, {1000 * max(times):.0f} ms max |")
     with tempfile.TemporaryDirectory() as d:
         path = Path(d) / "s.ttf"
         export(Curves(shapes), path)
@@ -81,7 +82,7 @@ def bench_backend(lines: list[str]) -> None:
         from .convention import DEFAULT as c
         ious, pts = [], []
         for ch, P in shapes.items():
-            o = glyph_outline(P)
+            o = glyph_outline(P, char=ch)  # spaced as the font spaces it
             s = c.units_per_field
             win = (o.x_shift - s, s * (c.baseline_y - 1), o.x_shift + s, s * (c.baseline_y + 1))
             a = font_coverage(path, ch, 512, win) > 0.5

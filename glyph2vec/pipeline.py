@@ -354,8 +354,10 @@ def transfer_params(model, refs: np.ndarray, ref_chars: list[str], chars: str, r
     return out
 
 
-#: Style refinement steps of ``style-transfer`` unless told otherwise (measured in BENCHMARKS.md).
-DEFAULT_STYLE_REFINE_STEPS = 20
+#: Style refinement steps of ``style-transfer`` unless told otherwise: measured in BENCHMARKS.md on 30
+#: val fonts, 20 steps gave SSIM A–Z 0.8535 against 0.8537 without and 80 steps 0.8478, for +0.3 s
+#: and +0.4 s a font, so the default is none (the reference letters still follow their images).
+DEFAULT_STYLE_REFINE_STEPS = 0
 #: Refinement steps that make the reference letters themselves follow their images.
 FOLLOW_REF_STEPS = 20
 

@@ -33,8 +33,10 @@ def test_fonts_are_valid_and_reopen(outlines, tmp_path, fmt):
     os2 = f["OS/2"]
     # capHeight measured from the H (a box up to the cap line), xHeight from the convention (no x)
     assert abs(os2.sCapHeight - 700) <= 1 and os2.sxHeight == 500 and os2.usWeightClass == 700
-    assert os2.usWinDescent >= 250  # the J descends below the descender line
-    assert f["hhea"].ascent == 800 and f["hhea"].descent == -250
+    # win metrics cover the glyphs (the J descends below the baseline); hhea repeats the typo metrics,
+    # measured from the glyphs (no ascender or descender letters here: the caps' top, the default descender)
+    assert os2.usWinDescent > 0 and os2.usWinAscent >= 700
+    assert (f["hhea"].ascent, f["hhea"].descent) == (os2.sTypoAscender, os2.sTypoDescender) == (700, -250)
     cmap = f.getBestCmap()
     assert cmap[ord("A") if "A" in outlines else ord("O")] == "O" and cmap[0x20] == "space"
     order = f.getGlyphOrder()
