@@ -169,7 +169,7 @@ NEWTON_ROUNDS = 2
 EXTREMUM_MARGIN = 0.03
 
 
-def _spans(n_seg: int, u: np.ndarray, periodic: bool):
+def _spans(n_seg: int, u: np.ndarray):
     """Segment index s and local parameter t in [0, 1] of each u."""
     s = np.clip(np.floor(u).astype(int), 0, n_seg - 1)
     return s, u - s
@@ -183,7 +183,7 @@ def _basis(n_ctrl: int, u: np.ndarray, periodic: bool) -> np.ndarray:
     A = (C[s] + C[s+1]) / 2 and E = (C[s+1] + C[s+2]) / 2, except at the clamped ends where
     A = C[0] and E = C[-1]."""
     n_seg = n_ctrl if periodic else n_ctrl - 2
-    s, t = _spans(n_seg, u, periodic)
+    s, t = _spans(n_seg, u)
     wa, wb, we = (1 - t) ** 2, 2 * t * (1 - t), t * t
     M = np.zeros((len(u), n_ctrl))
     rows = np.arange(len(u))
@@ -224,7 +224,7 @@ def _fit(pts: np.ndarray, n_ctrl: int, periodic: bool, u0: np.ndarray) -> tuple[
             inner = _solve(M[:, 1:-1], rhs) if n_ctrl > 2 else np.zeros((0, 2))
             C = np.vstack([pts[:1], inner, pts[-1:]])
         seg = _segments(C, periodic)
-        s, t = _spans(n_seg, u, periodic)
+        s, t = _spans(n_seg, u)
         A, B, E = seg[s, 0], seg[s, 1], seg[s, 2]
         q = (1 - t)[:, None] ** 2 * A + (2 * t * (1 - t))[:, None] * B + (t * t)[:, None] * E
         if rnd == NEWTON_ROUNDS:

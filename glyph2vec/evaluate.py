@@ -22,6 +22,7 @@ import numpy as np
 import torch
 
 from . import implicit
+from .convention import DEFAULT
 from .dataset import GlyphDataset, same_glyphs
 from .fontio import glyph_outline, outline_coverage, recording_coverage
 from .pipeline import refine as refine_params
@@ -50,34 +51,41 @@ def _iou(a: np.ndarray, b: np.ndarray) -> float:
     return float((a & b).sum() / max((a | b).sum(), 1))
 
 
-def potrace_coverage(gray: np.ndarray, out_size: int, upsample: int = 1) -> np.ndarray:
-    """Trace a glyph image (paper = 1) with potrace; coverage at ``out_size`` (1 = ink)."""
+def _potrace(gray: np.ndarray, upsample: int):
+    """potrace (potracer) on a glyph image (paper = 1), after ``upsample``x bicubic: (recording in the
+    traced image's pixels, y down; that image's side). Raises what potracer raises."""
     import potrace
     from fontTools.pens.recordingPen import RecordingPen
     from PIL import Image
 
-    src = gray
+    src = np.round(gray * 255).astype(np.uint8)
     if upsample > 1:
-        im = Image.fromarray(np.round(gray * 255).astype(np.uint8))
-        im = im.resize((gray.shape[1] * upsample, gray.shape[0] * upsample), Image.BICUBIC)
-        src = np.asarray(im, dtype=np.float32) / 255.0
-    def xy(p):
-        return (p.x, p.y)
-
+        src = np.asarray(Image.fromarray(src).resize((gray.shape[1] * upsample, gray.shape[0] * upsample),
+                                                     Image.BICUBIC))
     rec = RecordingPen()
     # potracer thresholds uint8 data at 127 (brighter = paper)
-    for curve in potrace.Bitmap(np.round(src * 255).astype(np.uint8)).trace():
-        rec.moveTo(xy(curve.start_point))
+    for curve in potrace.Bitmap(src).trace():
+        rec.moveTo((curve.start_point.x, curve.start_point.y))
         for seg in curve.segments:
             if seg.is_corner:
-                rec.lineTo(xy(seg.c))
-                rec.lineTo(xy(seg.end_point))
+                rec.lineTo((seg.c.x, seg.c.y))
+                rec.lineTo((seg.end_point.x, seg.end_point.y))
             else:
-                rec.curveTo(xy(seg.c1), xy(seg.c2), xy(seg.end_point))
+                rec.curveTo((seg.c1.x, seg.c1.y), (seg.c2.x, seg.c2.y), (seg.end_point.x, seg.end_point.y))
         rec.closePath()
-    k = out_size / src.shape[0]
+    return rec.value, src.shape[0]
+
+
+def _potrace_cover(recording, side: int, out_size: int) -> np.ndarray:
+    k = out_size / side
     # potrace points are (column, row) in source pixels, y down; FreeType bitmaps are y up
-    return recording_coverage(rec.value, out_size, (k, 0, 0, -k, 0, out_size))
+    return recording_coverage(recording, out_size, (k, 0, 0, -k, 0, out_size))
+
+
+def potrace_coverage(gray: np.ndarray, out_size: int, upsample: int = 1) -> np.ndarray:
+    """Trace a glyph image (paper = 1) with potrace; coverage at ``out_size`` (1 = ink)."""
+    rec, side = _potrace(gray, upsample)
+    return _potrace_cover(rec, side, out_size)
 
 
 def evaluate_reconstruction(model, ds: GlyphDataset, hires: GlyphDataset | None = None, n_glyphs: int = 520,
@@ -247,32 +255,6 @@ def true_outline(path: str, char: str):
     return rec.value, float(cap)
 
 
-def potrace_recording(gray: np.ndarray, upsample: int = 4):
-    """potrace (after ``upsample``x bicubic) on a glyph image: (recording in its pixels, cap height in them)."""
-    import potrace
-    from fontTools.pens.recordingPen import RecordingPen
-    from PIL import Image
-
-    im = Image.fromarray(np.round(gray * 255).astype(np.uint8))
-    src = np.asarray(im.resize((gray.shape[1] * upsample, gray.shape[0] * upsample), Image.BICUBIC))
-    rec = RecordingPen()
-    try:
-        curves = list(potrace.Bitmap(src).trace())
-    except (ValueError, ZeroDivisionError):  # potracer's optimiser fails on a few bitmaps
-        return None, 0.0
-    for curve in curves:
-        rec.moveTo((curve.start_point.x, curve.start_point.y))
-        for seg in curve.segments:
-            if seg.is_corner:
-                rec.lineTo((seg.c.x, seg.c.y))
-                rec.lineTo((seg.end_point.x, seg.end_point.y))
-            else:
-                rec.curveTo((seg.c1.x, seg.c1.y), (seg.c2.x, seg.c2.y), (seg.end_point.x, seg.end_point.y))
-        rec.closePath()
-    from .convention import DEFAULT
-    return rec.value, DEFAULT.cap_height * gray.shape[0] / 2.0 * upsample
-
-
 def outline_quality(model, ds: GlyphDataset, hires: GlyphDataset, n_glyphs: int = 104, refine_steps: int = 20,
                     settings=None, with_potrace: bool = True, keep_outlines: bool = False) -> dict:
     """The outline issue's measures on a seeded glyph sample: IoU at the hires size against the true
@@ -303,11 +285,13 @@ def outline_quality(model, ds: GlyphDataset, hires: GlyphDataset, n_glyphs: int 
         iou = _iou(outline_coverage(o, size) >= IOU_LEVEL, t)
         rows["glyph2vec"].append((iou, *turning(o.recording, 700.0), sum(len(a) for op, a in o.recording)))
         if with_potrace:
-            prec, pcap = potrace_recording(target[k])
-            if prec is not None:
-                cov = potrace_coverage(target[k], size, 4) >= IOU_LEVEL
-                rows["potrace_bicubic4x"].append((_iou(cov, t), *turning(prec, pcap),
-                                                  sum(len(a) for op, a in prec)))
+            try:
+                prec, side = _potrace(target[k], 4)
+            except (ValueError, ZeroDivisionError):  # potracer's optimiser fails on a few bitmaps
+                continue
+            cov = _potrace_cover(prec, side, size) >= IOU_LEVEL
+            pcap = DEFAULT.cap_height * side / 2.0  # the cap height in the traced image's pixels
+            rows["potrace_bicubic4x"].append((_iou(cov, t), *turning(prec, pcap), sum(len(a) for op, a in prec)))
     out = {"glyphs": int(len(idx)), "refine_steps": refine_steps, "fit_s_per_glyph": fit_s}
     if keep_outlines:
         out["outlines"] = outlines
@@ -442,7 +426,6 @@ def side_bearing_error(font_paths: list[str], chars: str) -> dict:
     cap height; beside the error of one fixed side bearing for all (the convention's)."""
     from fontTools.pens.boundsPen import BoundsPen
 
-    from .convention import DEFAULT
     from .fontio import open_fonts, side_bearings
 
     ours, fixed, n = 0.0, 0.0, 0
