@@ -291,3 +291,63 @@ def bench_fontbakery(lines: list[str], transfer_ckpt: Path, exe: str | None = No
             lines.append(f"| `{label}` | {counts['FAIL']} | {counts['ERROR']} | {counts['WARN']} | "
                          f"{'; '.join(fails) or '—'} |")
     lines.append("")
+
+
+def bench_kerning(lines: list[str], recon, n_fonts: int = 30, refine: int = 20) -> None:
+    """Pair kerning from outlines (:mod:`glyph2vec.kerning`) against the val fonts' own kerning."""
+    import torch
+
+    from .dataset import load_dataset
+    from .evaluate import kerning_error, true_kerning, true_profiles
+    from .fontio import glyph_outline
+    from .kerning import CAPITAL_PAIRS, CONTROL_PAIRS, LOWERCASE_PAIRS, MIXED_PAIRS, kern_pairs, outline_profiles
+    from .pipeline import encode, refine as refine_params
+
+    val62 = Path("data/val62.npz")
+    lines += ["## Kerning", ""]
+    if not val62.exists():
+        lines += [f"Skipped: {val62} not found.", ""]
+        return
+    ds = load_dataset(val62)
+    groups = (("capital pairs (AV AW AY AT LT LV LY TA VA WA YA FA PA)", CAPITAL_PAIRS),
+              ("mixed-case pairs (" + " ".join(MIXED_PAIRS) + ")", MIXED_PAIRS),
+              ("lowercase pairs (" + " ".join(LOWERCASE_PAIRS) + ")", LOWERCASE_PAIRS),
+              ("control pairs, rarely kerned (" + " ".join(CONTROL_PAIRS) + ")", CONTROL_PAIRS))
+    every = [p for _, g in groups for p in g]
+    trues, from_true, from_written = [], [], []
+    t_kern, n_glyph_sets = 0.0, 0
+    for i, path in enumerate(ds.paths):
+        t = true_kerning(path, every)
+        if not any(t[p] for p in CAPITAL_PAIRS):
+            continue
+        prof, k = true_profiles(path, ds.chars)
+        trues.append({p: v * k for p, v in t.items()})
+        from_true.append(kern_pairs(prof))
+        images = ds.images[i].astype(np.float32) / 255.0
+        with torch.no_grad():
+            P = encode(recon, images)
+        P = refine_params(recon, P, images, refine).numpy()
+        outs = {c: glyph_outline(P[j], char=c) for j, c in enumerate(ds.chars)}
+        t0 = time.perf_counter()
+        from_written.append(kern_pairs(outline_profiles(outs)))
+        t_kern += time.perf_counter() - t0
+        n_glyph_sets += 1
+        if len(trues) == n_fonts:
+            break
+    lines += [f"{len(trues)} val fonts that kern their capital pairs (in file order of `data/val62.npz`), each font's "
+              "own adjustments read by a shaper (uharfbuzz: the pair's advance with the `kern` feature minus without; "
+              "`evaluate.true_kerning`), scaled to the written cap height (700 units). glyph2vec's kerning "
+              "(`kerning.kern_pairs`, profile method, defaults chosen on 120 training fonts' own outlines with "
+              "`python tools/kern_tune.py data/train62.npz`) from the true outlines and advances, and from the "
+              f"outlines `vectorize` writes (the font's 64×64 images, {refine} refinement steps, the written side "
+              "bearings). Mean absolute error of the pair adjustment in font units; no kerning at all is the mean "
+              "size of the true adjustments.", "",
+              "| pairs | no kerning | glyph2vec, true outlines | glyph2vec, vectorize's outlines |", "|---|---|---|---|"]
+    for name, group in groups:
+        a = kerning_error(trues, from_true, list(group))
+        b = kerning_error(trues, from_written, list(group))
+        lines.append(f"| {name} | {a['none']:.1f} | {a['ours']:.1f} | {b['ours']:.1f} |")
+    n_pairs = np.mean([len(k) for k in from_written]) if from_written else 0
+    lines += ["", f"Kerned pairs per written font: {n_pairs:.0f} of {len(ds.chars) ** 2}; computing them takes "
+              f"{1000 * t_kern / max(n_glyph_sets, 1):.0f} ms per 62-glyph font. `--no-kern` (`export`, `vectorize`, "
+              "`style-transfer`) writes no kern feature.", ""]

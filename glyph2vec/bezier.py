@@ -487,3 +487,41 @@ def fit_closed_spline(points, pen, settings: FitSettings = FitSettings(), trim: 
     for seg in segs:
         out += split_at_extrema(seg)
     draw_segments(out, pen, tol)
+
+
+def flatten_recording(recording, flatness: float) -> list[np.ndarray]:
+    """A pen recording -> closed polylines (N, 2), curves sampled with chords about ``flatness`` long."""
+    from fontTools.pens.basePen import decomposeQuadraticSegment
+
+    contours, cur, last = [], [], None
+
+    def bez(pts):
+        n = max(2, int(np.ceil(sum(np.hypot(*(np.subtract(b, a))) for a, b in zip(pts, pts[1:])) / flatness)))
+        t = np.linspace(0, 1, n + 1)[1:, None]
+        p = np.asarray(pts, dtype=float)
+        if len(p) == 3:
+            return (1 - t) ** 2 * p[0] + 2 * t * (1 - t) * p[1] + t * t * p[2]
+        return (1 - t) ** 3 * p[0] + 3 * t * (1 - t) ** 2 * p[1] + 3 * t * t * (1 - t) * p[2] + t ** 3 * p[3]
+
+    for op, args in recording:
+        if op == "moveTo":
+            cur, last = [np.asarray(args[0], float)[None]], args[0]
+        elif op == "lineTo":
+            cur.append(np.asarray(args[0], float)[None])
+            last = args[0]
+        elif op == "qCurveTo":
+            if args[-1] is None:  # an all-off-curve contour
+                continue
+            for b, c in decomposeQuadraticSegment(args):
+                cur.append(bez([last, b, c]))
+                last = c
+        elif op == "curveTo":
+            cur.append(bez([last, *args]))
+            last = args[-1]
+        elif op in ("closePath", "endPath"):
+            if cur:
+                pts = np.vstack(cur)
+                if len(pts) > 2:
+                    contours.append(pts)
+            cur = []
+    return contours

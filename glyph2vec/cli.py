@@ -17,6 +17,8 @@ output_file = click.option("-o", "--output", type=click.Path(dir_okay=False, pat
 output_any = click.option("-o", "--output", type=click.Path(path_type=Path), required=True,
                           help="File or directory to write.")
 force = click.option("--force", is_flag=True, help="Overwrite existing output.")
+no_kern = click.option("--no-kern", is_flag=True,
+                       help="Write no kern feature (default: pair kerning computed from the outlines).")
 checkpoint = click.option("--checkpoint", type=click.Path(dir_okay=False, path_type=Path), default=None,
                           help="Reconstruction checkpoint (default: the one shipped in the package).")
 #: Refinement steps that vectorize, reconstruct and explain run unless told otherwise; what
@@ -170,9 +172,10 @@ def render(obj, curves_file, size, char, output, force):
 @click.option("--now", "stamp_now", is_flag=True,
               help="Stamp head.created/modified with the current time (default: a fixed date, reproducible bytes).")
 @tolerance_opt
+@no_kern
 @force
 @click.pass_obj
-def export(obj, curves_file, output, family, style, stamp_now, tolerance, force):
+def export(obj, curves_file, output, family, style, stamp_now, tolerance, no_kern, force):
     """Export a curves file as a font (.ttf .otf .woff2) or SVGs into a directory."""
     from .fontio import FIXED_TIMESTAMP, FontWriteError
     from .pipeline import InputError, export as run_export
@@ -186,7 +189,7 @@ def export(obj, curves_file, output, family, style, stamp_now, tolerance, force)
         fail(f"{output}: directory is not empty (use --force to overwrite)")
     try:
         written = run_export(curves, output, family=family, style=style, settings=_outline_settings(tolerance),
-                             timestamp=None if stamp_now else FIXED_TIMESTAMP)
+                             timestamp=None if stamp_now else FIXED_TIMESTAMP, kern=not no_kern)
     except (InputError, FontWriteError) as exc:
         fail(str(exc))
     obj.info(f"wrote {len(written)} file(s) to {output}")
@@ -443,10 +446,11 @@ def _report_failures(obj, report) -> None:
 @refine_opt(DEFAULT_REFINE_STEPS)
 @click.option("--jobs", type=click.IntRange(min=1), default=1, show_default=True, help="Torch threads.")
 @tolerance_opt
+@no_kern
 @fail_fast
 @force
 @click.pass_obj
-def vectorize(obj, inputs, output, font, checkpoint, refine, jobs, tolerance, fail_fast, force):
+def vectorize(obj, inputs, output, font, checkpoint, refine, jobs, tolerance, no_kern, fail_fast, force):
     """Glyph images (files or folders) of one font -> one SVG each, a curves file and optionally a font.
 
     Images are read through the normalisation that `glyph2vec preprocess` shows; images named
@@ -460,7 +464,8 @@ def vectorize(obj, inputs, output, font, checkpoint, refine, jobs, tolerance, fa
     if not paths:
         fail("no images found in " + ", ".join(map(str, inputs)))
     model = _load_model(checkpoint)
-    report = run_vectorize(model, paths, output, font, refine, _outline_settings(tolerance), force, fail_fast)
+    report = run_vectorize(model, paths, output, font, refine, _outline_settings(tolerance), force, fail_fast,
+                           kern=not no_kern)
     _report_failures(obj, report)
     if font is not None and Path(font) in report.written:
         obj.info(f"wrote {font}")
@@ -534,10 +539,11 @@ def specimen(obj, font, output, compare, force):
 @click.option("--checkpoint", type=click.Path(dir_okay=False, path_type=Path), default=None,
               help="Transfer checkpoint (default: the one shipped in the package).")
 @tolerance_opt
+@no_kern
 @force
 @click.pass_obj
 def style_transfer(obj, refs, output, fmt, family, style, ref_char, chars, refine, svg_dir, curves_out, preview,
-                   checkpoint, tolerance, force):
+                   checkpoint, tolerance, no_kern, force):
     """One glyph image (or a few of one font) -> a whole font in its style."""
     import torch
 
@@ -553,7 +559,8 @@ def style_transfer(obj, refs, output, fmt, family, style, ref_char, chars, refin
     job = StyleTransferJob(refs=tuple(refs), output=output, fmt=fmt, family=family, style=style,
                            ref_char=ref_char, chars=parse_chars(chars) if chars else None,
                            refine_steps=refine, svg_dir=svg_dir, curves=curves_out, preview=preview,
-                           checkpoint=checkpoint, settings=_outline_settings(tolerance), force=force)
+                           checkpoint=checkpoint, settings=_outline_settings(tolerance), kern=not no_kern,
+                           force=force)
     report = run_style_transfer(job, log=obj.info, warn=lambda m: click.echo(f"warning: {m}", err=True))
     obj.info(f"wrote {output} ({report.glyphs} glyphs) in " +
              ", ".join(f"{k} {v:.2f} s" for k, v in report.timings.items()))

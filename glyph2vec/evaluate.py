@@ -22,6 +22,7 @@ import numpy as np
 import torch
 
 from . import implicit
+from .bezier import flatten_recording
 from .convention import DEFAULT
 from .dataset import GlyphDataset, same_glyphs
 from .fontio import glyph_outline, outline_coverage, recording_coverage
@@ -177,44 +178,6 @@ def explain_sheet(image: np.ndarray, params: torch.Tensor, size: int) -> np.ndar
 TURNING_SAMPLES = 150
 #: A resampled vertex turning more than this many degrees is a "sharp turn".
 SHARP_TURN = 45.0
-
-
-def flatten_recording(recording, flatness: float) -> list[np.ndarray]:
-    """A pen recording -> closed polylines (N, 2), curves sampled with chords about ``flatness`` long."""
-    from fontTools.pens.basePen import decomposeQuadraticSegment
-
-    contours, cur, last = [], [], None
-
-    def bez(pts):
-        n = max(2, int(np.ceil(sum(np.hypot(*(np.subtract(b, a))) for a, b in zip(pts, pts[1:])) / flatness)))
-        t = np.linspace(0, 1, n + 1)[1:, None]
-        p = np.asarray(pts, dtype=float)
-        if len(p) == 3:
-            return (1 - t) ** 2 * p[0] + 2 * t * (1 - t) * p[1] + t * t * p[2]
-        return (1 - t) ** 3 * p[0] + 3 * t * (1 - t) ** 2 * p[1] + 3 * t * t * (1 - t) * p[2] + t ** 3 * p[3]
-
-    for op, args in recording:
-        if op == "moveTo":
-            cur, last = [np.asarray(args[0], float)[None]], args[0]
-        elif op == "lineTo":
-            cur.append(np.asarray(args[0], float)[None])
-            last = args[0]
-        elif op == "qCurveTo":
-            if args[-1] is None:  # an all-off-curve contour
-                continue
-            for b, c in decomposeQuadraticSegment(args):
-                cur.append(bez([last, b, c]))
-                last = c
-        elif op == "curveTo":
-            cur.append(bez([last, *args]))
-            last = args[-1]
-        elif op in ("closePath", "endPath"):
-            if cur:
-                pts = np.vstack(cur)
-                if len(pts) > 2:
-                    contours.append(pts)
-            cur = []
-    return contours
 
 
 def turning(recording, cap_height: float) -> tuple[float, int]:
@@ -451,3 +414,67 @@ def side_bearing_error(font_paths: list[str], chars: str) -> dict:
             fixed += abs(DEFAULT.side_bearing_units - true_l) + abs(DEFAULT.side_bearing_units - true_r)
             n += 2
     return {"per_character_medians": ours / max(n, 1), "fixed": fixed / max(n, 1), "bearings": n}
+
+
+def true_kerning(path: str, pairs: list[str]) -> dict[str, float]:
+    """A font's own adjustment of each pair (font units of that font), as a shaper applies it:
+    the pair's advance with the ``kern`` feature (GPOS or the legacy table) minus without.
+    Needs uharfbuzz (a development dependency)."""
+    import uharfbuzz as hb
+
+    file, _, index = path.partition("#")
+    face = hb.Face(hb.Blob.from_file_path(file), int(index or 0))
+    font = hb.Font(face)
+    out = {}
+    for pair in pairs:
+        widths = []
+        for on in (True, False):
+            buf = hb.Buffer()
+            buf.add_str(pair)
+            buf.guess_segment_properties()
+            hb.shape(font, buf, {"kern": on})
+            widths.append(sum(p.x_advance for p in buf.glyph_positions))
+        out[pair] = float(widths[0] - widths[1])
+    return out
+
+
+def true_profiles(path: str, chars: str, settings=None):
+    """Profiles (:mod:`glyph2vec.kerning`) of a font's own outlines and advances, scaled to the
+    written cap height; (profiles, scale from that font's units to written units)."""
+    from fontTools.pens.boundsPen import BoundsPen
+    from fontTools.pens.recordingPen import DecomposingRecordingPen
+    from fontTools.pens.transformPen import TransformPen
+
+    from .fontio import open_fonts
+    from .kerning import KernSettings, profile, scan_lines
+
+    settings = settings or KernSettings()
+    file, _, index = path.partition("#")
+    font = open_fonts(Path(file))[int(index or 0)]
+    gs, cmap = font.getGlyphSet(), font.getBestCmap()
+    bp = BoundsPen(gs)
+    gs[cmap[ord("H")]].draw(bp)
+    k = DEFAULT.cap_height_units / bp.bounds[3]
+    ys = scan_lines(-300.0, 1000.0, settings.pitch)
+    out = {}
+    for c in chars:
+        if ord(c) not in cmap:
+            continue
+        g = gs[cmap[ord(c)]]
+        rec = DecomposingRecordingPen(gs)
+        g.draw(TransformPen(rec, (k, 0, 0, k, 0, 0)))
+        out[c] = profile(rec.value, g.width * k, ys)
+    return out, k
+
+
+def kerning_error(pairs_true: list[dict], pairs_ours: list[dict], pairs: list[str]) -> dict:
+    """Mean absolute error of pair adjustments (written font units) over fonts and ``pairs``,
+    beside that of no kerning (the mean size of the true adjustments)."""
+    errs, none = [], []
+    for t, o in zip(pairs_true, pairs_ours):
+        for p in pairs:
+            if p in t:
+                errs.append(abs(o.get((p[0], p[1]), 0) - t[p]))
+                none.append(abs(t[p]))
+    return {"ours": float(np.mean(errs)) if errs else float("nan"),
+            "none": float(np.mean(none)) if none else float("nan"), "n": len(errs)}

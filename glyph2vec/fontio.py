@@ -307,8 +307,13 @@ def _notdef(convention: Convention) -> GlyphOutline:
 
 
 def build_font(outlines: dict[str, GlyphOutline], fmt: str, family: str = "Glyph2vec", style: str = "Regular",
-               version: str = "1.000", convention: Convention = DEFAULT, timestamp: int | None = FIXED_TIMESTAMP):
-    """Build a TTFont from per-character outlines; ``fmt`` is ttf, otf or woff2."""
+               version: str = "1.000", convention: Convention = DEFAULT, timestamp: int | None = FIXED_TIMESTAMP,
+               kern: bool = True):
+    """Build a TTFont from per-character outlines; ``fmt`` is ttf, otf or woff2.
+
+    ``kern``: a GPOS ``kern`` feature with pair adjustments computed from the outlines
+    (:mod:`glyph2vec.kerning`). A letter whose other case is not among the outlines stands for
+    it too (a capitals-only font types capitals for lowercase: a unicase font)."""
     from fontTools.fontBuilder import FontBuilder
     from fontTools.pens.reverseContourPen import ReverseContourPen
     from fontTools.pens.t2CharStringPen import T2CharStringPen
@@ -326,6 +331,10 @@ def build_font(outlines: dict[str, GlyphOutline], fmt: str, family: str = "Glyph
         name = glyph_name(ch)
         glyphs[name] = outline
         cmap[ord(ch)] = name
+    for ch in sorted(outlines):
+        other = ch.swapcase()
+        if ch.isalpha() and len(other) == 1 and other != ch and other not in outlines:
+            cmap.setdefault(ord(other), glyph_name(ch))
     order = list(glyphs)
     fb = FontBuilder(c.upm, isTTF=not cff)
     fb.setupGlyphOrder(order)
@@ -381,12 +390,28 @@ def build_font(outlines: dict[str, GlyphOutline], fmt: str, family: str = "Glyph
     if not cff:
         fb.font["prep"] = _smart_dropout_prep()
     fb.setupPost()
+    if kern:
+        _add_kerning(fb.font, outlines)
     if timestamp is not None:
         fb.updateHead(created=timestamp, modified=timestamp, fontRevision=float(version))
         fb.font.recalcTimestamp = False
     if fmt == "woff2":
         fb.font.flavor = "woff2"
     return fb.font
+
+
+def _add_kerning(font, outlines: dict[str, GlyphOutline]) -> None:
+    """A GPOS ``kern`` feature (DFLT and latn) with the outlines' pair adjustments, if any."""
+    from fontTools.feaLib.builder import addOpenTypeFeaturesFromString
+
+    from .kerning import kern_pairs, outline_profiles
+
+    pairs = kern_pairs(outline_profiles(outlines))
+    if not pairs:
+        return
+    rules = "".join(f"    pos {glyph_name(a)} {glyph_name(b)} {v};\n" for (a, b), v in sorted(pairs.items()))
+    addOpenTypeFeaturesFromString(font, "languagesystem DFLT dflt;\nlanguagesystem latn dflt;\n"
+                                        f"feature kern {{\n{rules}}} kern;\n")
 
 
 #: Letters whose tops make the ascender and whose bottoms make the descender of the typo metrics.

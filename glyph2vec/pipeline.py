@@ -35,13 +35,14 @@ def outlines(curves: Curves, settings: OutlineSettings = OutlineSettings()) -> d
 
 
 def export(curves: Curves, output: Path, family: str = "Glyph2vec", style: str = "Regular",
-           settings: OutlineSettings = OutlineSettings(), timestamp: int | None = FIXED_TIMESTAMP) -> list[Path]:
+           settings: OutlineSettings = OutlineSettings(), timestamp: int | None = FIXED_TIMESTAMP,
+           kern: bool = True) -> list[Path]:
     """Write a font (by suffix: .ttf .otf .woff2) or, for a directory, one SVG per glyph."""
     output = Path(output)
     outs = outlines(curves, settings)
     suffix = output.suffix.lower()
     if suffix in (".ttf", ".otf", ".woff2"):
-        write_font(outs, output, suffix[1:], family=family, style=style, timestamp=timestamp)
+        write_font(outs, output, suffix[1:], family=family, style=style, timestamp=timestamp, kern=kern)
         return [output]
     if suffix:
         raise InputError(f"{output}: unknown output type {suffix!r} (use .ttf, .otf, .woff2 or a directory)")
@@ -214,7 +215,7 @@ def read_font_images(plan: list, report: JobReport, fail_fast: bool) -> list:
 
 def vectorize(model, paths: list[Path], output: Path, font: Path | None = None, refine_steps: int = 20,
               settings: OutlineSettings = OutlineSettings(), force: bool = False, fail_fast: bool = False,
-              family: str = "Glyph2vec", style: str = "Regular") -> JobReport:
+              family: str = "Glyph2vec", style: str = "Regular", kern: bool = True) -> JobReport:
     """Glyph images of one font -> one SVG each, ``curves.json`` and optionally a font.
 
     The images share one scale (:mod:`glyph2vec.normalize`); bad inputs are listed in the report
@@ -256,7 +257,7 @@ def vectorize(model, paths: list[Path], output: Path, font: Path | None = None, 
     report.written.append(curves_path)
     if font is not None:
         if outlines_by_char:
-            write_font(outlines_by_char, font, family=family, style=style)
+            write_font(outlines_by_char, font, family=family, style=style, kern=kern)
             report.written.append(Path(font))
         else:
             report.failures.append(f"{font}: no image is named after a character (A.png, U+0041.png); "
@@ -377,6 +378,7 @@ class StyleTransferJob:
     preview: Path | None = None
     checkpoint: Path | None = None
     settings: OutlineSettings = OutlineSettings()
+    kern: bool = True  # a GPOS kern feature from the outlines
     force: bool = False
 
 
@@ -418,7 +420,7 @@ def run_style_transfer(job: StyleTransferJob, log=lambda m: None, warn=lambda m:
     outs = {c: glyph_outline(P, settings=job.settings, char=c) for c, P in params.items()}
     report.timings["outline"] = time.perf_counter() - t
     t = time.perf_counter()
-    write_font(outs, job.output, job.fmt, family=job.family, style=job.style)
+    write_font(outs, job.output, job.fmt, family=job.family, style=job.style, kern=job.kern)
     report.written.append(job.output)
     if job.svg_dir is not None:
         make_output_dir(job.svg_dir)

@@ -5,12 +5,22 @@ Seeded, resumable (``last.pt`` holds the optimiser and the step), validates ever
 Checkpoints carry both configs, so resuming rebuilds the same model. A model kind plugs
 in through the small interface of :mod:`glyph2vec.models.base` (``sample``, ``loss``,
 ``val_batch``, ``predict``); nothing here knows what a model's loss is made of.
+
+The same loop runs under ``torchrun`` (PyTorch DistributedDataParallel: gloo on the CPU, NCCL
+on GPUs, one GPU per process): ``cfg.batch`` stays the global batch, every process draws the
+same global batch and trains on its own equal share of its rows, gradients are averaged, and
+rank 0 alone validates, logs and writes checkpoints. CPU seconds are summed over the
+processes; GPU seconds are wall seconds times the processes on GPUs. BatchNorm statistics are
+synchronised on GPUs (SyncBatchNorm); on the CPU (where PyTorch has no SyncBatchNorm) each
+process normalises its own share, so a BatchNorm layer in training mode sees a smaller batch
+than a single process would.
 """
 
 from __future__ import annotations
 
 import json
 import math
+import os
 import time
 from dataclasses import asdict, dataclass, replace
 from pathlib import Path
@@ -20,7 +30,7 @@ import numpy as np
 import torch
 
 from .dataset import GlyphDataset, same_glyphs
-from .models import CheckpointError, TrainData, load_checkpoint, save_checkpoint, tau_at
+from .models import CheckpointError, TrainData, load_checkpoint, save_checkpoint, shard_batch, tau_at
 
 
 @dataclass
@@ -52,6 +62,9 @@ class TrainConfig:
 
 #: A primitive is "in use" when it owns at least this share of the inside pixels.
 PRIMITIVE_IN_USE = 0.01
+#: Largest difference allowed between two processes' copies of a weight under torchrun (they
+#: apply the same averaged gradients, so they should not differ at all).
+WEIGHT_SPREAD_LIMIT = 1e-6
 #: Seed of the fixed validation sample.
 VAL_SEED = 1234
 
@@ -60,6 +73,78 @@ def pick_device(name: str = "auto") -> torch.device:
     if name == "auto":
         return torch.device("cuda" if torch.cuda.is_available() else "cpu")
     return torch.device(name)
+
+
+@dataclass(frozen=True)
+class Distributed:
+    """This process's place in a ``torchrun`` job (rank 0 of 1 without one)."""
+
+    rank: int = 0
+    world: int = 1
+    local_rank: int = 0
+
+    @property
+    def main(self) -> bool:
+        return self.rank == 0
+
+    @classmethod
+    def from_env(cls) -> "Distributed":
+        world = int(os.environ.get("WORLD_SIZE", "1"))
+        if world == 1:
+            return cls()
+        return cls(int(os.environ["RANK"]), world, int(os.environ.get("LOCAL_RANK", "0")))
+
+    def start(self, device: torch.device) -> torch.device:
+        """Join the process group; returns this process's device (its own GPU under NCCL)."""
+        if self.world == 1:
+            return device
+        import torch.distributed as dist
+
+        if device.type == "cuda":
+            device = torch.device("cuda", self.local_rank)
+            torch.cuda.set_device(device)
+        if not dist.is_initialized():
+            dist.init_process_group("nccl" if device.type == "cuda" else "gloo")
+        return device
+
+    def total(self, value: float) -> float:
+        """The sum of ``value`` over the processes (a collective: every process must call it)."""
+        if self.world == 1:
+            return value
+        import torch.distributed as dist
+
+        t = torch.tensor([value], dtype=torch.float64)
+        dist.all_reduce(t)
+        return float(t.item())
+
+    def spread(self, model) -> float:
+        """The largest difference between any two processes' copies of a parameter (a collective)."""
+        import torch.distributed as dist
+
+        flat = torch.cat([p.detach().flatten().double().cpu() for p in model.parameters()])
+        hi, lo = flat.clone(), flat.clone()
+        dist.all_reduce(hi, op=dist.ReduceOp.MAX)
+        dist.all_reduce(lo, op=dist.ReduceOp.MIN)
+        return float((hi - lo).max()) if flat.numel() else 0.0
+
+    def stop(self) -> None:
+        if self.world > 1:
+            import torch.distributed as dist
+
+            if dist.is_initialized():
+                dist.destroy_process_group()
+
+
+class _LossOf(torch.nn.Module):
+    """``forward(batch) = model.loss(batch)``: what DistributedDataParallel wraps, so that the
+    loop keeps calling the models' one ``loss`` interface."""
+
+    def __init__(self, model):
+        super().__init__()
+        self.model = model
+
+    def forward(self, batch):
+        return self.model.loss(batch)
 
 
 def _glyph_tensor(ds: GlyphDataset) -> torch.Tensor:
@@ -148,8 +233,23 @@ def train(model_cfg, cfg: TrainConfig, train_ds: GlyphDataset, val_ds: GlyphData
     if target_ds is not None and not same_glyphs(target_ds, train_ds):
         raise ValueError("the target dataset must hold the same fonts and chars as the training data")
     out = Path(out)
-    out.mkdir(parents=True, exist_ok=True)
-    dev = pick_device(device)
+    job = Distributed.from_env()
+    dev = job.start(pick_device(device))
+    if not job.main:
+        log = _quiet
+    if job.main:
+        out.mkdir(parents=True, exist_ok=True)
+    try:
+        return _train(model_cfg, cfg, train_ds, val_ds, out, resume, dev, log, steps, threads, target_ds, job)
+    finally:
+        job.stop()
+
+
+def _quiet(_msg: str) -> None:
+    pass
+
+
+def _train(model_cfg, cfg, train_ds, val_ds, out, resume, dev, log, steps, threads, target_ds, job) -> dict:
     cls = model_class(model_cfg)
     start, best, history, blob, before = 0, -1.0, [], None, {}
     if resume and (out / "last.pt").exists():
@@ -178,11 +278,23 @@ def train(model_cfg, cfg: TrainConfig, train_ds: GlyphDataset, val_ds: GlyphData
     if cfg.target_size != (target_ds.size if target_ds is not None else 0):
         raise ValueError(f"this run trains against {cfg.target_size or train_ds.size}-pixel targets; "
                          f"give a target dataset of that size")
+    if cfg.batch % job.world:
+        raise ValueError(f"the batch ({cfg.batch}) does not split into {job.world} equal parts (one per process)")
     data = _tensor_data(train_ds, target_ds)
     t0, c0 = time.time(), time.process_time()  # a model's preparation (e.g. encoding codes) counts too
     if hasattr(model, "prepare"):
         model.prepare(data, log)
     model.to(dev).train()
+    step_loss = model.loss
+    if job.world > 1:
+        from torch.nn.parallel import DistributedDataParallel
+
+        if dev.type == "cuda":
+            model = torch.nn.SyncBatchNorm.convert_sync_batchnorm(model)
+        # rank 0's weights (and buffers, at every step) reach every process; some parameters serve
+        # one field only (the relaxed field's sigma and weights) or are frozen: unused ones are allowed
+        step_loss = DistributedDataParallel(_LossOf(model), device_ids=[dev.index] if dev.type == "cuda" else None,
+                                            find_unused_parameters=True)
     opt = torch.optim.Adam(model.parameters(), lr=cfg.lr, betas=(0.9, 0.999))
     if blob is not None:
         opt.load_state_dict(blob["optimizer"])
@@ -195,8 +307,10 @@ def train(model_cfg, cfg: TrainConfig, train_ds: GlyphDataset, val_ds: GlyphData
     last = history[-1] if history else before
     wall0 = last.get("wall_total_s", last.get("wall_s", 0.0))
     cpu0 = last.get("cpu_total_s", 0.0)
+    gpu0 = last.get("gpu_total_s", 0.0)
     n_params = sum(p.numel() for p in model.parameters())
-    log(f"{model.kind} model: {n_params / 1e6:.2f}M parameters, device {dev}, steps {start}->{cfg.steps}")
+    log(f"{model.kind} model: {n_params / 1e6:.2f}M parameters, device {dev}"
+        + (f" x {job.world} processes" if job.world > 1 else "") + f", steps {start}->{cfg.steps}")
 
     def ckpt(path, step):
         save_checkpoint(path, model, {"train_config": asdict(cfg), "step": step, "best_ssim": best,
@@ -207,7 +321,8 @@ def train(model_cfg, cfg: TrainConfig, train_ds: GlyphDataset, val_ds: GlyphData
         lr = cfg.lr_final + 0.5 * (cfg.lr - cfg.lr_final) * (1 + math.cos(math.pi * step / cfg.steps))
         for g in opt.param_groups:
             g["lr"] = lr
-        terms = model.loss(model.sample(data, cfg, step, gen, dev))
+        # every process draws the same global batch (same generator) and trains on its share
+        terms = step_loss(shard_batch(model.sample(data, cfg, step, gen, dev), job.rank, job.world))
         opt.zero_grad(set_to_none=True)
         terms["loss"].backward()
         opt.step()
@@ -220,10 +335,20 @@ def train(model_cfg, cfg: TrainConfig, train_ds: GlyphDataset, val_ds: GlyphData
             log(f"step {done}/{cfg.steps} {named} lr {lr:.2e} tau {tau_at(cfg, step):.4f} "
                 f"{seen / el:.0f} glyphs/s eta {eta / 60:.1f} min")
         if done % cfg.val_every == 0 or done == cfg.steps:
+            cpu = job.total(time.process_time() - c0)  # all processes' CPU seconds (a collective)
+            if job.world > 1:
+                spread = job.spread(model)
+                log(f"weights agree across {job.world} processes: max difference {spread:.3g}")
+                if spread > WEIGHT_SPREAD_LIMIT:
+                    raise RuntimeError(f"the processes' weights diverged (max difference {spread:.3g})")
+            if not job.main:
+                continue
             m = evaluate_model(model, val_batch, dev)
             m.update(step=done, wall_s=round(time.time() - t0, 1),
                      wall_total_s=round(wall0 + time.time() - t0, 1),
-                     cpu_total_s=round(cpu0 + time.process_time() - c0, 1))
+                     cpu_total_s=round(cpu0 + cpu, 1))
+            if dev.type == "cuda":
+                m["gpu_total_s"] = round(gpu0 + job.world * (time.time() - t0), 1)
             history.append(m)
             log("val " + json.dumps(m))
             if m[model.selection_metric] > best:

@@ -7,12 +7,12 @@
 * :mod:`.transfer` -- one-shot style transfer (disentangled encoder + character classifier).
 """
 
-from .base import TrainData
+from .base import SHARED_BATCH_KEYS, TrainData, shard_batch
 from .checkpoint import CHECKPOINT_FORMAT_VERSION, CheckpointError, load_checkpoint, save_checkpoint, slim_checkpoint
 from .recon import DISTANCE_SLOPE, FIELDS, ReconConfig, ReconModel, tau_at
 from .transfer import ALNUM, TransferConfig, TransferModel
 from .vae import VAE, VAEConfig
 
-__all__ = ["TrainData", "CHECKPOINT_FORMAT_VERSION", "CheckpointError", "load_checkpoint", "save_checkpoint",
+__all__ = ["TrainData", "SHARED_BATCH_KEYS", "shard_batch", "CHECKPOINT_FORMAT_VERSION", "CheckpointError", "load_checkpoint", "save_checkpoint",
            "slim_checkpoint", "DISTANCE_SLOPE", "FIELDS", "ReconConfig", "ReconModel", "tau_at", "ALNUM",
            "TransferConfig", "TransferModel", "VAE", "VAEConfig"]

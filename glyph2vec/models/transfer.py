@@ -272,7 +272,7 @@ class TransferModel(nn.Module):
                  "lambda_w": cfg.lambda_w}
         if self._codes is not None:  # frozen base: the three codes instead of three encodings
             z = self._codes
-            batch["codes"] = torch.cat([z[s1, c1], z[s2, c2], z[s1, c2]]).float().to(device)  # (3B, latent)
+            batch["codes"] = torch.stack([z[s1, c1], z[s2, c2], z[s1, c2]], dim=1).float().to(device)  # (B, 3, latent)
         return batch
 
     def loss(self, batch: dict) -> dict:
@@ -281,7 +281,10 @@ class TransferModel(nn.Module):
         B = style.shape[0]
         terms = {}
         if cfg.disentangle:
-            z = batch["codes"] if "codes" in batch else r.encoder(torch.cat([style, content, target]))  # (3B, latent)
+            if "codes" in batch:  # (B, 3, latent) -> (3B, latent): style refs, content refs, targets
+                z = batch["codes"].transpose(0, 1).flatten(0, 1)
+            else:
+                z = r.encoder(torch.cat([style, content, target]))  # (3B, latent)
             z11, z22, z12 = z[:B], z[B:2 * B], z[2 * B:]
             (f11, _), (_, h22), (f12, h12) = self.split(z11), self.split(z22), self.split(z12)
             z_hat = self.join(f11, h22)  # (B, latent)
