@@ -301,6 +301,7 @@ def main(argv=None) -> None:
         bench_more.bench_subsets(lines, recon)
     if "fonts" not in a.skip:
         bench_more.bench_fonts(lines, recon, a.transfer, a.data, a.corpus)
+        bench_more.bench_kerning(lines, recon)
     if "transfer" not in a.skip:
         bench_more.bench_transfer(lines, a.transfer, default_checkpoint())
         if a.transfer.exists():

@@ -258,38 +258,50 @@ def bench_fontbakery(lines: list[str], transfer_ckpt: Path, exe: str | None = No
         lines += ["fontbakery not found (`python -m venv fb && fb/bin/pip install fontbakery`, then "
                   "`FONTBAKERY=fb/bin/fontbakery make bench`): skipped.", ""]
         return
-    lines += ["`fontbakery check-universal` on what each writer wrote (WOFF2 is not taken by fontbakery; it holds "
-              "the same tables as the TTF). Counts of FAIL / ERROR / WARN; the ERROR is the name check that needs the "
-              "network.", "", "| font | FAIL | ERROR | WARN | the FAILs |", "|---|---|---|---|---|"]
+    lines += ["`fontbakery check-universal` on what each writer wrote (fontbakery takes no WOFF2: a WOFF2 is checked "
+              "through the tables it holds, decompressed to a TTF by fontTools). Counts of FAIL / ERROR / WARN; an "
+              "ERROR is a check that needs the network.", "", "| font | FAIL | ERROR | WARN | the FAILs | the ERRORs |", "|---|---|---|---|---|---|"]
     with tempfile.TemporaryDirectory() as d:
         d = Path(d)
         jobs = []
         ref = Path("examples/abeezee/R.png")
-        for fmt in ("ttf", "otf"):
+        for fmt in ("ttf", "otf", "woff2"):
             jobs.append((f"style-transfer {ref} -o f.{fmt}", ["style-transfer", str(ref), "-o", str(d / f"st.{fmt}"),
                                                               "--checkpoint", str(transfer_ckpt)], d / f"st.{fmt}"))
-        jobs.append(("vectorize examples/abeezee --font f.ttf (capitals only)",
-                     ["vectorize", "examples/abeezee", "-o", str(d / "v"), "--font", str(d / "v.ttf")], d / "v.ttf"))
-        jobs.append(("export examples/shapes.json -o f.otf", ["export", "examples/shapes.json", "-o", str(d / "e.otf")],
-                     d / "e.otf"))
+        for fmt in ("ttf", "otf"):
+            jobs.append((f"vectorize examples/abeezee --font f.{fmt} (capitals only)",
+                         ["vectorize", "examples/abeezee", "-o", str(d / f"v{fmt}"), "--font", str(d / f"v.{fmt}")],
+                         d / f"v.{fmt}"))
+        for fmt in ("ttf", "otf", "woff2"):
+            jobs.append((f"export examples/shapes.json -o f.{fmt}",
+                         ["export", "examples/shapes.json", "-o", str(d / f"e.{fmt}")], d / f"e.{fmt}"))
         for label, args, font in jobs:
             subprocess.run([sys.executable, "-m", "glyph2vec.cli", "-q", *args], capture_output=True, text=True)
             if not font.exists():
-                lines.append(f"| `{label}` | not written | | | |")
+                lines.append(f"| `{label}` | not written | | | | |")
                 continue
+            if font.suffix == ".woff2":  # fontbakery takes no WOFF2: check the tables it holds
+                from fontTools.ttLib import TTFont
+
+                plain = TTFont(str(font))
+                plain.flavor = None
+                font = font.with_name(font.stem + "-from-woff2.ttf")
+                plain.save(str(font))
             r = subprocess.run([exe, "check-universal", str(font)], capture_output=True, text=True)
             text = r.stdout + r.stderr
             counts = {k: 0 for k in ("FAIL", "ERROR", "WARN")}
-            fails = []
+            named, check = {"FAIL": [], "ERROR": []}, ""
             for line in text.splitlines():
                 s = line.strip()
+                if s.startswith(">> "):
+                    check = s[3:].strip()
                 for k in counts:
                     if s.startswith(f"{k}:"):
                         counts[k] = int(s.split(":")[1].split()[0])
-                if s.startswith("FAIL ") and "Result" not in s:
-                    fails.append(s[5:60].strip())
+                    if s == f"Result: {k}" and k in named:
+                        named[k].append(check)
             lines.append(f"| `{label}` | {counts['FAIL']} | {counts['ERROR']} | {counts['WARN']} | "
-                         f"{'; '.join(fails) or '—'} |")
+                         f"{', '.join(named['FAIL']) or '—'} | {', '.join(named['ERROR']) or '—'} |")
     lines.append("")
 
 

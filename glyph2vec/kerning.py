@@ -13,6 +13,12 @@ come closer than ``clearance`` anywhere.
 Pure functions of outlines in font units (y up); every length in :class:`KernSettings` is in
 font units at the written cap height (700 of 1000). The result is a dict of pairs to integer
 adjustments that :func:`glyph2vec.fontio.build_font` writes as a GPOS ``kern`` feature.
+
+The defaults were chosen on 120 kerned training fonts' own outlines and advances
+(``python tools/kern_tune.py data/train62.npz``, 720 settings): mean absolute error against
+their own adjustments, written units, capital pairs 20.9 (no kerning: 66.7), mixed-case 22.5
+(49.8), lowercase 8.4 (10.2), and 3.6 on control pairs that fonts rarely kern (1.4). Loosening
+pairs (positive adjustments) made every group worse.
 """
 
 from __future__ import annotations
@@ -40,8 +46,8 @@ MIN_GROUP_PAIRS = 16
 class KernSettings:
     pitch: float = 10.0  # font units between scan lines
     depth: float = 70.0  # white deeper than this beyond the closest approach counts as this, font units
-    strength: float = 0.6  # share of the optical-gap difference that is kerned
-    min_kern: float = 10.0  # smaller adjustments are dropped, font units
+    strength: float = 0.5  # share of the optical-gap difference that is kerned
+    min_kern: float = 20.0  # smaller adjustments are dropped, font units
     max_kern: float = 250.0  # no adjustment beyond this in either direction, font units
     clearance: float = 10.0  # the kerned pair's closest approach stays at least this, font units
     loosen: bool = False  # also kern pairs apart (positive adjustments)
