@@ -447,16 +447,21 @@ def _report_failures(obj, report) -> None:
 @click.option("--jobs", type=click.IntRange(min=1), default=1, show_default=True, help="Torch threads.")
 @tolerance_opt
 @no_kern
+@click.option("--no-recognise", is_flag=True,
+              help="Do not read the letter of images whose names name none (default: the shipped transfer "
+                   "model's classifier reads it; confident readings join the font).")
 @fail_fast
 @force
 @click.pass_obj
-def vectorize(obj, inputs, output, font, checkpoint, refine, jobs, tolerance, no_kern, fail_fast, force):
+def vectorize(obj, inputs, output, font, checkpoint, refine, jobs, tolerance, no_kern, no_recognise, fail_fast,
+              force):
     """Glyph images (files or folders) of one font -> one SVG each, a curves file and optionally a font.
 
     Images are read through the normalisation that `glyph2vec preprocess` shows; images named
     after characters (A.png, a.png, A_.png, U+0041.png, uni0041.png) share one scale."""
     import torch
 
+    from .files import char_from_filename
     from .pipeline import collect_images, vectorize as run_vectorize
 
     torch.set_num_threads(jobs)
@@ -464,8 +469,16 @@ def vectorize(obj, inputs, output, font, checkpoint, refine, jobs, tolerance, no
     if not paths:
         fail("no images found in " + ", ".join(map(str, inputs)))
     model = _load_model(checkpoint)
+    recogniser = None
+    if not no_recognise and any(char_from_filename(p) is None for p in paths):
+        from .models import TransferModel, load_checkpoint
+        from .pipeline import default_transfer_checkpoint
+
+        recogniser = load_checkpoint(default_transfer_checkpoint(), TransferModel)[0]
     report = run_vectorize(model, paths, output, font, refine, _outline_settings(tolerance), force, fail_fast,
-                           kern=not no_kern)
+                           kern=not no_kern, recogniser=recogniser)
+    for line in report.notes:
+        obj.info(line)
     _report_failures(obj, report)
     if font is not None and Path(font) in report.written:
         obj.info(f"wrote {font}")

@@ -18,7 +18,6 @@ It is what the models emit and what the back end (render, export) consumes::
 from __future__ import annotations
 
 import json
-import os
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 
@@ -26,6 +25,7 @@ import numpy as np
 
 from .convention import CONVENTION_VERSION, DEFAULT, Convention
 from .errors import Glyph2vecError
+from .files import write_atomic
 
 FORMAT = "glyph2vec-curves"
 FORMAT_VERSION = 1
@@ -63,10 +63,7 @@ class Curves:
 
 
 def save_curves(curves: Curves, path: Path) -> None:
-    path = Path(path)
-    tmp = path.with_name(path.name + ".tmp")
-    tmp.write_text(curves.to_json() + "\n", encoding="utf-8")
-    os.replace(tmp, path)
+    write_atomic(path, curves.to_json() + "\n")
 
 
 def load_curves(path: Path) -> Curves:

@@ -9,6 +9,7 @@ The field -> font-units mapping, with its single y-flip, is
 from __future__ import annotations
 
 import hashlib
+import io
 import math
 from dataclasses import dataclass
 from pathlib import Path
@@ -22,6 +23,7 @@ from fontTools.ttLib import TTCollection, TTFont
 
 from .convention import DEFAULT, Convention, char_metrics
 from .errors import Glyph2vecError
+from .files import write_atomic
 
 FONT_SUFFIXES = (".ttf", ".otf", ".woff", ".woff2", ".ttc", ".otc")
 
@@ -458,13 +460,9 @@ def write_font(outlines: dict[str, GlyphOutline], path: Path, fmt: str | None = 
     path = Path(path)
     fmt = fmt or path.suffix.lower().lstrip(".")
     font = build_font(outlines, fmt, **kwargs)
-    tmp = path.with_name(path.name + ".tmp")
-    try:
-        font.save(str(tmp))
-        tmp.replace(path)
-    finally:
-        if tmp.exists():
-            tmp.unlink()
+    buf = io.BytesIO()
+    font.save(buf)
+    write_atomic(path, buf.getvalue())
 
 
 def font_coverage(path: Path, char: str, size: int, window_units: tuple) -> np.ndarray:

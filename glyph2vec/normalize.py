@@ -139,6 +139,10 @@ def fix_polarity(a: np.ndarray) -> tuple[np.ndarray, bool]:
     return a, False
 
 
+#: The ground of an image is estimated on a copy at most about this many pixels on a side (it is smooth).
+GROUND_SIDE = 128
+
+
 def flatten_background(a: np.ndarray) -> np.ndarray:
     """Stretch the gray levels so the ground (border median) is white and the darkest ink black;
     an uneven ground (a scan's shading) is divided out by a heavily blurred copy of the image."""
@@ -146,11 +150,17 @@ def flatten_background(a: np.ndarray) -> np.ndarray:
 
     h, w = a.shape
     radius = max(h, w) / 8.0
-    im = Image.fromarray(np.round(a * 255).astype(np.uint8))
-    # the ground: a max filter removes the strokes, a blur smooths what is left
-    k = max(3, int(radius / 2) | 1)
-    ground = im.filter(ImageFilter.MaxFilter(min(k, 61))).filter(ImageFilter.GaussianBlur(radius))
-    g = np.maximum(np.asarray(ground, dtype=np.float32) / 255.0, 1e-3)
+    # the ground: a max filter removes the strokes, a blur smooths what is left; both on a copy
+    # reduced by block maxima (strokes cannot come back), then enlarged again
+    f = max(1, max(h, w) // GROUND_SIDE)
+    H, W = -(-h // f) * f, -(-w // f) * f
+    small = np.pad(a, ((0, H - h), (0, W - w)), mode="edge").reshape(H // f, f, W // f, f).max(axis=(1, 3))
+    im = Image.fromarray(np.round(small * 255).astype(np.uint8))
+    k = max(3, int(radius / f / 2) | 1)
+    ground = im.filter(ImageFilter.MaxFilter(min(k, 61))).filter(ImageFilter.GaussianBlur(radius / f))
+    if f > 1:
+        ground = ground.resize((W, H), Image.BILINEAR)
+    g = np.maximum(np.asarray(ground, dtype=np.float32)[:h, :w] / 255.0, 1e-3)
     b = np.clip(a / g, 0.0, 1.0)
     lo = float(np.percentile(b, 0.5))
     hi = float(np.median(_border(b)))

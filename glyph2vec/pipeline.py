@@ -140,6 +140,7 @@ class JobReport:
     failures: list = field(default_factory=list)  # "path: problem"
     glyphs: int = 0
     timings: dict = field(default_factory=dict)  # stage -> seconds
+    notes: list = field(default_factory=list)  # "path: what was decided" (e.g. a recognised letter)
 
 
 def check_writable(path: Path, force: bool) -> None:
@@ -197,13 +198,35 @@ def refuse_existing(targets: list[Path], force: bool) -> None:
                 raise InputError(f"{t}: already exists (use --force to overwrite)")
 
 
-def read_font_images(plan: list, report: JobReport, fail_fast: bool) -> list:
+def read_font_images(plan: list, report: JobReport, fail_fast: bool, recogniser=None) -> list:
     """Read and normalise one font's planned inputs (one scale): [(path, char, stem, image)] of the good
-    ones; each bad one's error goes to ``report.failures`` (``fail_fast``: raised)."""
+    ones; each bad one's error goes to ``report.failures`` (``fail_fast``: raised).
+
+    ``recogniser`` (a transfer model with a classifier): images whose names name no character are
+    read by it; a confident reading (not a letter another input already names) makes the image
+    that letter, placed with the rest of the font; the readings go to ``report.notes``."""
     grays = normalize.read_all([p for p, _, _ in plan])
-    images = normalize.normalise_all([(g, ch, str(p)) for g, (p, ch, _) in zip(grays, plan)])
+    chars = [ch for _, ch, _ in plan]
+    images = normalize.normalise_all([(g, ch, str(p)) for g, ch, (p, _, _) in zip(grays, chars, plan)])
+    unnamed = [k for k, (img, ch) in enumerate(zip(images, chars)) if ch is None and not isinstance(img, InputError)]
+    if recogniser is not None and unnamed:
+        guesses = recognise(recogniser, np.stack([images[k] for k in unnamed]))
+        taken = {c for c in chars if c is not None}
+        for k, r in sorted(zip(unnamed, guesses), key=lambda kr: -kr[1].probability):
+            path = plan[k][0]
+            if r.probability < LOW_CONFIDENCE:
+                report.notes.append(f"{path}: looks like {r.char!r} (p = {r.probability:.2f}), too uncertain: "
+                                    f"left out of the font (name the file, e.g. {file_stem(r.char)}.png)")
+            elif r.char in taken:
+                report.notes.append(f"{path}: read as {r.char!r} (p = {r.probability:.2f}), which another input "
+                                    "already is: left out of the font")
+            else:
+                chars[k] = r.char
+                taken.add(r.char)
+                report.notes.append(f"{path}: read as {r.char!r} (p = {r.probability:.2f})")
+        images = normalize.normalise_all([(g, ch, str(p)) for g, ch, (p, _, _) in zip(grays, chars, plan)])
     good = []
-    for (p, ch, stem), img in zip(plan, images):
+    for (p, _, stem), ch, img in zip(plan, chars, images):
         if isinstance(img, InputError):
             if fail_fast:
                 raise img
@@ -215,12 +238,13 @@ def read_font_images(plan: list, report: JobReport, fail_fast: bool) -> list:
 
 def vectorize(model, paths: list[Path], output: Path, font: Path | None = None, refine_steps: int = 20,
               settings: OutlineSettings = OutlineSettings(), force: bool = False, fail_fast: bool = False,
-              family: str = "Glyph2vec", style: str = "Regular", kern: bool = True) -> JobReport:
+              family: str = "Glyph2vec", style: str = "Regular", kern: bool = True, recogniser=None) -> JobReport:
     """Glyph images of one font -> one SVG each, ``curves.json`` and optionally a font.
 
     The images share one scale (:mod:`glyph2vec.normalize`); bad inputs are listed in the report
-    and skipped (``fail_fast``: the first one raises). Nothing existing is overwritten without
-    ``force``; every file is written atomically."""
+    and skipped (``fail_fast``: the first one raises). Images whose names name no character are
+    read by ``recogniser`` when given (:func:`read_font_images`). Nothing existing is overwritten
+    without ``force``; every file is written atomically."""
     t0 = time.perf_counter()
     report = JobReport()
     plan, clashes = plan_names(paths)
@@ -234,7 +258,7 @@ def vectorize(model, paths: list[Path], output: Path, font: Path | None = None, 
     curves_path = Path(output) / "curves.json"
     refuse_existing([curves_path] + [Path(output) / f"{stem}.svg" for _, _, stem in plan], force)
     make_output_dir(output)
-    good = read_font_images(plan, report, fail_fast)
+    good = read_font_images(plan, report, fail_fast, recogniser)
     report.timings["read"] = time.perf_counter() - t0
     glyphs, outlines_by_char = {}, {}
     if good:

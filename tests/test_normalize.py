@@ -1,5 +1,6 @@
 """Image normalisation (each step) and the failure behaviour users meet first."""
 import struct
+from pathlib import Path
 import zlib
 
 import numpy as np
@@ -201,3 +202,26 @@ def test_preprocess_shows_what_the_model_sees(tmp_path):
     x = np.asarray(Image.open(tmp_path / "out" / "x.png")) < 128
     rows = np.nonzero(x.any(axis=1))[0]
     assert rows[-1] + 1 == 48 and rows[-1] - rows[0] + 1 == pytest.approx(36 * 280 / 400, abs=2)  # one scale
+
+
+def test_vectorize_reads_the_letter_of_unnamed_images(tmp_path):
+    import shutil
+
+    from fontTools.ttLib import TTFont
+
+    src = tmp_path / "in"
+    src.mkdir()
+    examples = Path(__file__).parents[1] / "examples" / "abeezee"
+    shutil.copy(examples / "A.png", src / "A.png")
+    shutil.copy(examples / "R.png", src / "scan1.png")  # no letter in the name
+    shutil.copy(examples / "A.png", src / "scan2.png")  # reads as A, which A.png already is
+    r = CliRunner().invoke(main, ["vectorize", str(src), "-o", str(tmp_path / "o"), "--font", str(tmp_path / "f.ttf"),
+                                  "--refine", "0"])
+    assert r.exit_code == 0, r.output
+    assert "scan1.png: read as 'R'" in r.output and "already is: left out of the font" in r.output
+    cmap = TTFont(str(tmp_path / "f.ttf")).getBestCmap()
+    assert cmap[ord("R")] == "R" and cmap[ord("A")] == "A"
+    assert sorted(p.name for p in (tmp_path / "o").iterdir()) == ["A_.svg", "curves.json", "scan1.svg", "scan2.svg"]
+    r = CliRunner().invoke(main, ["vectorize", str(src), "-o", str(tmp_path / "o2"), "--font", str(tmp_path / "g.ttf"),
+                                  "--refine", "0", "--no-recognise"])
+    assert r.exit_code == 0 and ord("R") not in TTFont(str(tmp_path / "g.ttf")).getBestCmap()
