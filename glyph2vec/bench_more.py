@@ -224,27 +224,56 @@ def write_transfer_card(path: Path, ckpt: Path) -> None:
 
 
 def bench_subsets(lines: list[str], model, glyphs: int = 130, refine: int = 20) -> None:
-    """vectorize's scores per character subset of val (A–Z, a–z, 0–9): exact field and written outline."""
+    """vectorize's scores per character subset of val (A–Z, a–z, 0–9): the written outline's SSIM at
+    64×64, its IoU at 256 against the true outline (potrace beside it), turning, sharp turns, points
+    and FontForge's verdict, each beside the true font's."""
     from .dataset import GlyphDataset, load_dataset
-    from .evaluate import evaluate_reconstruction
+    from .evaluate import evaluate_reconstruction, outline_quality
+    from .fontio import write_font
 
-    val62 = Path("data/val62.npz")
+    val62, hires = Path("data/val62.npz"), Path("data/val62_256.npz")
     lines += ["## vectorize per character subset", ""]
-    if not val62.exists():
-        lines += [f"Skipped: {val62} not found.", ""]
+    if not (val62.exists() and hires.exists()):
+        lines += [f"Skipped: {val62} or {hires} (`dataset build ../shared/fonts/val --chars alnum --size 256`) "
+                  "not found.", ""]
         return
-    ds = load_dataset(val62)
+    ds, hi = load_dataset(val62), load_dataset(hires)
     lines += [f"`glyph2vec evaluate recon --data <val62 subset> --glyphs {glyphs} --refine {refine}` for each subset of "
-              f"`data/val62.npz` ({len(ds)} fonts); the written outline re-rendered at 64×64 through the dataset's "
-              "mapping.", "", "| subset | exact field SSIM | written outline SSIM | L1 (0–255) | points / glyph |",
-              "|---|---|---|---|---|"]
+              f"`data/val62.npz` ({len(ds)} fonts; the same seeded glyphs for every measure); SSIM and L1 of the "
+              "written outline re-rendered at 64×64 through the dataset's mapping; IoU at 256 against "
+              "`data/val62_256.npz` (the true outlines rendered at 256) for glyph2vec and for potrace after 4× "
+              "bicubic; turning, sharp turns (> 45°) and points per glyph beside the true outlines'; FontForge "
+              "`validate` on the written glyphs (clean: no open contour, self-intersection, wrong direction or "
+              "missing extremum).", "",
+              "| subset | exact field SSIM | written SSIM | L1 (0–255) | IoU at 256 (p5, worst font) | potrace 4× IoU "
+              "| turning vs true | sharp turns (true) | points (true) | FontForge clean |",
+              "|---|---|---|---|---|---|---|---|---|---|"]
     for name, sel in (("A–Z", str.isupper), ("a–z", str.islower), ("0–9", str.isdigit)):
         cols = [i for i, c in enumerate(ds.chars) if sel(c)]
-        sub = GlyphDataset(np.ascontiguousarray(ds.images[:, cols]), ds.paths, "".join(ds.chars[i] for i in cols), ds.size)
+        chars = "".join(ds.chars[i] for i in cols)
+        sub = GlyphDataset(np.ascontiguousarray(ds.images[:, cols]), ds.paths, chars, ds.size)
+        sub_hi = GlyphDataset(np.ascontiguousarray(hi.images[:, cols]), hi.paths, chars, hi.size)
         r = evaluate_reconstruction(model, sub, None, glyphs, refine)
+        q = outline_quality(model, sub, sub_hi, glyphs, refine, keep_outlines=True)
+        g, p, t = q["glyph2vec"], q.get("potrace_bicubic4x"), q["true"]
+        with tempfile.TemporaryDirectory() as d:
+            fonts = []
+            outs = q["outlines"]
+            for k in range(0, len(outs), 26):  # FontForge judges outlines, 26 to a font, whatever their letter
+                path = Path(d) / f"s{k}.ttf"
+                write_font({chr(ord("A") + i): o for i, o in enumerate(outs[k:k + 26])}, path, kern=False)
+                fonts.append(path)
+            ff = fontforge_report(fonts)
         lines.append(f"| {name} | {r['refined_exact']['ssim']:.4f} | {r['refined_vector']['ssim']:.4f} | "
-                     f"{r['refined_vector']['l1_255']:.2f} | {r['points_per_glyph']:.0f} |")
+                     f"{r['refined_vector']['l1_255']:.2f} | {g['iou_mean']:.4f} ({g['iou_p5']:.3f}, "
+                     f"{g['iou_worst_font']:.3f}) | {p['iou_mean']:.4f} | {g['turning_vs_true']:+.1%} | "
+                     f"{g['sharp_turns']:.1f} ({t['sharp_turns']:.1f}) | {g['points']:.0f} ({t['points']:.0f}) | "
+                     f"{_share(ff)} |")
     lines.append("")
+
+
+def _share(ff: dict | None) -> str:
+    return f"{ff['clean']:.0%}" if ff else "no FontForge"
 
 
 def bench_fontbakery(lines: list[str], transfer_ckpt: Path, exe: str | None = None) -> None:

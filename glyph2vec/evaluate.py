@@ -311,8 +311,11 @@ def evaluate_transfer(model, val: GlyphDataset, train: GlyphDataset | None = Non
     """The one-shot table: for each of ``n_fonts`` val fonts (seeded), one seeded capital as the only
     reference, every character generated and scored against the font's true glyphs; with the
     training data, the training-free rows on the same references (content floor, nearest-font
-    retrieval on pixels and blurred pixels, latent kNN + offset with ``recon``, oracle retrieval)."""
-    from .pipeline import transfer_params
+    retrieval on pixels and blurred pixels, latent kNN + offset with ``recon``, oracle retrieval).
+
+    The model's rows are what ``style-transfer`` writes: the reference letter itself then follows
+    its image (``FOLLOW_REF_STEPS`` refinement steps); one row without that shows what it adds."""
+    from .pipeline import FOLLOW_REF_STEPS, transfer_params
 
     chars = model.cfg.chars
     if val.chars != chars:
@@ -337,8 +340,11 @@ def evaluate_transfer(model, val: GlyphDataset, train: GlyphDataset | None = Non
         return np.stack(preds), params, (time.perf_counter() - t0) / len(ref_letters)
 
     rows = {}
+    pred, _, sec = generate([[r] for r in refs], refine_steps[0])
+    rows[f"model_refine{refine_steps[0]}_reference_letter_as_generated"] = {**_row_scores(pred, truth, chars, upper),
+                                                                            "s_per_font": sec}
     for steps in refine_steps:
-        pred, params, sec = generate([[r] for r in refs], steps)
+        pred, params, sec = generate([[r] for r in refs], steps, FOLLOW_REF_STEPS)
         rows[f"model_refine{steps}"] = {**_row_scores(pred, truth, chars, upper), "s_per_font": sec}
         if steps == refine_steps[0] and vector_fonts:
             vec = []
@@ -347,7 +353,7 @@ def evaluate_transfer(model, val: GlyphDataset, train: GlyphDataset | None = Non
             rows[f"written_refine{steps}"] = _row_scores(np.stack(vec), truth[:vector_fonts], chars, upper)
             rows[f"written_refine{steps}"]["fonts"] = vector_fonts
             rows[f"model_refine{steps}_same_fonts"] = _row_scores(pred[:vector_fonts], truth[:vector_fonts], chars, upper)
-    pred, _, sec = generate(few, refine_steps[-1])
+    pred, _, sec = generate(few, refine_steps[-1], FOLLOW_REF_STEPS)
     rows[f"model_{few_shot}shot_refine{refine_steps[-1]}"] = {**_row_scores(pred, truth, chars, upper), "s_per_font": sec}
     content = model.content_glyphs[:, 0].numpy()
     rows["content_floor"] = _row_scores(np.broadcast_to(content, truth.shape), truth, chars, upper)

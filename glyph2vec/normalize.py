@@ -8,8 +8,11 @@ one places the ink through the one :class:`~glyph2vec.convention.Convention`::
 
 A set of images of one font (a folder, or several references) shares **one scale**,
 measured from the letters whose size is known (``char_metrics.json``: where each character's
-ink sits in the training fonts, in cap heights) and each image stands on the baseline by its
-own letter -- never scaled glyph by glyph. An image of unknown letter is taken as a capital
+ink sits in the training fonts, in cap heights) -- never scaled glyph by glyph. Images of one
+size whose letters agree on where the baseline runs share that frame (a template, an artboard):
+each glyph keeps its own height above the one baseline (a bouncing or a descending letter stays
+where it was drawn); otherwise each stands on the baseline by its own letter's known bottom.
+An image of unknown letter is taken as a capital
 standing on the baseline (cap height tall). An image already in the convention passes through
 unchanged.
 """
@@ -49,6 +52,10 @@ PASS_THROUGH_SCALE = 0.06
 #: Letters of known size needed before a set's scale is trusted over a canvas-sized image's own placement
 #: (one letter's height says little: x-heights run from 0.6 to 0.8 cap heights).
 MIN_LETTERS_FOR_SCALE = 4
+#: Images of one size share a frame (a template, an artboard) when their letters' baselines, each
+#: estimated from the letter's known bottom, agree within this share of the cap height (median
+#: absolute deviation): then every glyph keeps its own height above that one baseline.
+SHARED_FRAME_SPREAD = 0.08
 
 
 class InputError(Glyph2vecError, ValueError):
@@ -220,6 +227,11 @@ class Measured:
     char: str | None  # its letter when known
     inverted: bool  # it was light on dark
 
+    def baseline_row(self, cap_pixels: float) -> float | None:
+        """Where this image's baseline runs (a source row), from its letter's known bottom."""
+        m = char_metrics().get(self.char) if self.char else None
+        return None if m is None else self.box[1] + m["bottom"] * cap_pixels
+
     def cap_pixels(self, convention: Convention = DEFAULT) -> float | None:
         """This image's cap height in its own pixels, from its letter's known ink height."""
         m = char_metrics().get(self.char) if self.char else None
@@ -256,10 +268,25 @@ def shared_cap_pixels(items: list[Measured], convention: Convention = DEFAULT) -
     return float(np.median(caps)) if caps else None
 
 
-def place(m: Measured, cap_pixels: float | None, convention: Convention = DEFAULT) -> np.ndarray:
+def shared_baseline(items: list[Measured], cap_pixels: float | None) -> float | None:
+    """The one baseline row of images that share a frame (same size, letters whose baselines agree:
+    :data:`SHARED_FRAME_SPREAD`), else None."""
+    if cap_pixels is None or len({m.gray.shape for m in items}) != 1:
+        return None
+    rows = [r for r in (m.baseline_row(cap_pixels) for m in items) if r is not None]
+    if len(rows) < MIN_LETTERS_FOR_SCALE:
+        return None
+    mid = float(np.median(rows))
+    spread = float(np.median(np.abs(np.array(rows) - mid)))
+    return mid if spread <= SHARED_FRAME_SPREAD * cap_pixels else None
+
+
+def place(m: Measured, cap_pixels: float | None, convention: Convention = DEFAULT,
+          baseline_row: float | None = None) -> np.ndarray:
     """Scale the ink so that ``cap_pixels`` source pixels are the cap height (None: the ink box is
-    the cap height), centre it horizontally and stand it on the baseline by its letter's known
-    bottom (descenders below it). Shrinks to fit the canvas if it must. -> float32 (S, S), paper = 1."""
+    the cap height), centre it horizontally and stand it on the baseline: ``baseline_row`` (a
+    source row shared by the font's images) when given, else by its letter's known bottom
+    (descenders below it). Shrinks to fit the canvas if it must. -> float32 (S, S), paper = 1."""
     from PIL import Image
 
     c = convention
@@ -268,8 +295,11 @@ def place(m: Measured, cap_pixels: float | None, convention: Convention = DEFAUL
     r0, r1, c0, c1 = m.box
     h, w = r1 - r0, c1 - c0
     metrics = char_metrics().get(m.char) if m.char else None
-    bottom = metrics["bottom"] if metrics else 0.0  # the ink's bottom, cap heights above the baseline
     src_cap = cap_pixels or h  # source pixels per cap height
+    if baseline_row is not None:  # the ink's bottom, cap heights above the baseline
+        bottom = (baseline_row - r1) / src_cap
+    else:
+        bottom = metrics["bottom"] if metrics else 0.0
     top = bottom + h / src_cap  # the ink's top, cap heights above the baseline
     k = c.cap_height * px / src_cap  # canvas pixels per source pixel
     k = min(k, (size - 2 * c.margin * px) / w)
@@ -326,6 +356,7 @@ def normalise_all(images: list[tuple[np.ndarray | InputError, str | None, str]],
     known = len([m for m in good if m.cap_pixels(c)])
     set_scale_ok = cap is None or known < MIN_LETTERS_FOR_SCALE \
         or abs(cap / (c.cap_height * c.canvas / 2.0) - 1.0) <= PASS_THROUGH_SCALE
+    base = shared_baseline(good, cap)
     out = []
     for (g, _, _), m in zip(images, measured):
         if isinstance(m, InputError):
@@ -333,7 +364,7 @@ def normalise_all(images: list[tuple[np.ndarray | InputError, str | None, str]],
         elif set_scale_ok and on_canvas_placement(g, m, c):
             out.append(g.astype(np.float32))
         else:
-            out.append(place(m, cap, c))
+            out.append(place(m, cap, c, base))
     return out
 
 

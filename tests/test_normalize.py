@@ -225,3 +225,18 @@ def test_vectorize_reads_the_letter_of_unnamed_images(tmp_path):
     r = CliRunner().invoke(main, ["vectorize", str(src), "-o", str(tmp_path / "o2"), "--font", str(tmp_path / "g.ttf"),
                                   "--refine", "0", "--no-recognise"])
     assert r.exit_code == 0 and ord("R") not in TTFont(str(tmp_path / "g.ttf")).getBestCmap()
+
+
+def test_images_of_one_frame_keep_their_own_heights_above_one_baseline():
+    # six capitals drawn on one 400 px template (baseline at row 350, cap height 300 px); E bounces 20 px up
+    boxes = {ch: (100, 50, 300, 350) for ch in "HFLTI"}
+    boxes["E"] = (100, 30, 300, 330)
+    images = [(np.asarray(letter_image(400, b), np.float32) / 255, ch, f"{ch}.png") for ch, b in boxes.items()]
+    out = dict(zip(boxes, nz.normalise(images)))
+    bottom = {ch: int(np.nonzero((g < 0.5).any(axis=1))[0].max()) for ch, g in out.items()}
+    assert bottom["H"] == bottom["T"] == 47  # on the baseline (row 48 is the first below it)
+    assert bottom["E"] == pytest.approx(47 - 20 * 36 / 300, abs=1)  # still 20 px (2.4 canvas px) up
+    # the same glyphs cropped to their ink (no shared frame): each stands on the baseline
+    cropped = [(g[30:360, 90:310] if ch == "E" else g[40:360, 90:310], ch, n) for g, ch, n in images]
+    out = dict(zip(boxes, nz.normalise(cropped)))
+    assert int(np.nonzero((out["E"] < 0.5).any(axis=1))[0].max()) == 47
