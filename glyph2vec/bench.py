@@ -261,6 +261,59 @@ def write_model_card(path: Path, blob: dict, metrics: dict | None, notes: str = 
     path.write_text("\n".join(lines) + "\n", encoding="utf-8")
 
 
+#: Each part of the bench and the headings of the sections it writes (what ``--skip`` keeps).
+PARTS = {
+    "backend": ("## Back end",),
+    "dataset": ("## Dataset build",),
+    "model": ("## Reconstruction model",),
+    "outlines": ("## Outline quality", "## vectorize per character subset"),
+    "fonts": ("## Written fonts", "## Kerning"),
+    "inputs": ("## Inputs made the way users make them",),
+    "transfer": ("## One-shot style transfer",),
+    "fontbakery": ("## fontbakery",),
+    "fuzz": ("## Fuzzing",),
+}
+
+
+def previous_sections(path: Path) -> dict[str, str]:
+    """The ``## `` sections of an earlier BENCHMARKS.md, by heading line."""
+    if not path.exists():
+        return {}
+    out, head = {}, None
+    for line in path.read_text(encoding="utf-8").splitlines():
+        if line.startswith("## "):
+            head = line
+            out[head] = []
+        elif head is not None:
+            out[head].append(line)
+    return {h: "\n".join(body).strip("\n") for h, body in out.items()}
+
+
+def keep_previous(lines: list[str], previous: dict[str, str], part: str) -> None:
+    """A skipped part's sections as the previous run wrote them, marked as kept."""
+    for prefix in PARTS[part]:
+        for head, body in previous.items():
+            if head.startswith(prefix):
+                lines += [head, "", f"*(Kept from the previous `make bench`: this run skipped `{part}`.)*", "",
+                          body.replace("*(Kept from the previous `make bench`: this run skipped "
+                                       f"`{part}`.)*\n\n", ""), ""]
+
+
+def bench_fuzz(lines: list[str], examples: int = 10_000) -> None:
+    """The fuzz tests at length (CI runs a few examples of each)."""
+    t = time.time()
+    env = dict(os.environ, FUZZ_EXAMPLES=str(examples))
+    r = subprocess.run([sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider", "tests/test_fuzz.py"],
+                       capture_output=True, text=True, env=env)
+    tail = (r.stdout.strip().splitlines() or ["(no output)"])[-1]
+    lines += ["## Fuzzing", "",
+              f"`FUZZ_EXAMPLES={examples} python -m pytest tests/test_fuzz.py`: {examples:,} random and mutated image "
+              f"files through `read_image` + `measure`, and {examples:,} mutated curves files through `load_curves` "
+              f"({time.time() - t:.0f} s): **{'no exception other than the user error types, no hang' if r.returncode == 0 else 'FAILED'}** "
+              f"(pytest: `{tail}`). Found and fixed while building the normaliser: a flat all-black image was taken "
+              "for light-on-dark and reported as blank; it is now \"all ink\". CI runs 60 examples of each.", ""]
+
+
 def main(argv=None) -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--out", type=Path, default=Path("BENCHMARKS.md"))
@@ -272,42 +325,55 @@ def main(argv=None) -> None:
     ap.add_argument("--vae", type=Path, nargs="*",
                     default=[Path("benchmarks/vae-beta1.pt"), Path("benchmarks/vae-beta0.001.pt")])
     ap.add_argument("--card", type=Path, default=Path("glyph2vec/weights/MODEL_CARD.md"))
-    ap.add_argument("--skip", nargs="*", default=[],
-                    choices=["backend", "dataset", "model", "outlines", "fonts", "transfer"])
+    ap.add_argument("--skip", nargs="*", default=[], choices=list(PARTS),
+                    help="parts not measured this run: their sections are kept from the previous --out, marked so")
     ap.add_argument("--transfer", type=Path, default=Path("glyph2vec/weights/transfer.pt"))
     a = ap.parse_args(argv)
     import torch
 
+    previous = previous_sections(a.out)
     lines = ["# Benchmarks", "",
              f"Written by `make bench` (`python -m glyph2vec.bench`), glyph2vec {__version__}, "
              f"{time.strftime('%Y-%m-%d')}, on {platform.machine()} with {os.cpu_count()} cores, "
-             f"torch {torch.__version__} ({torch.get_num_threads()} threads), no GPU.", ""]
-    if "backend" not in a.skip:
-        bench_backend(lines)
-    if "dataset" not in a.skip:
-        bench_dataset(lines, a.corpus)
-    if "model" not in a.skip:
-        measured = bench_model(lines, a.data, a.hires, a.glyphs, a.refine, a.vae, a.corpus)
-        if measured is not None:
-            notes = Path("glyph2vec/weights/TRAINING_NOTES.md")
-            write_model_card(a.card, *measured, notes.read_text(encoding="utf-8") if notes.exists() else "")
+             f"torch {torch.__version__} ({torch.get_num_threads()} threads), no GPU."
+             + (f" Skipped this run (sections kept from the previous one): {', '.join(a.skip)}." if a.skip else ""), ""]
     from . import bench_more
     from .models import ReconModel, load_checkpoint
     from .pipeline import default_checkpoint
 
     recon = load_checkpoint(default_checkpoint(), ReconModel)[0]
-    if "outlines" not in a.skip:
-        bench_more.bench_outlines(lines, recon, a.data, a.hires)
-        bench_more.bench_subsets(lines, recon)
-    if "fonts" not in a.skip:
-        bench_more.bench_fonts(lines, recon, a.transfer, a.data, a.corpus)
-        bench_more.bench_kerning(lines, recon)
-    if "transfer" not in a.skip:
+
+    def model_part():
+        measured = bench_model(lines, a.data, a.hires, a.glyphs, a.refine, a.vae, a.corpus)
+        if measured is not None:
+            notes = Path("glyph2vec/weights/TRAINING_NOTES.md")
+            write_model_card(a.card, *measured, notes.read_text(encoding="utf-8") if notes.exists() else "")
+
+    def transfer_part():
         bench_more.bench_transfer(lines, a.transfer, default_checkpoint())
         if a.transfer.exists():
             bench_more.write_transfer_card(Path("glyph2vec/weights/TRANSFER_MODEL_CARD.md"), a.transfer)
-    if "fonts" not in a.skip:
-        bench_more.bench_fontbakery(lines, a.transfer)
+
+    runs = {
+        "backend": lambda: bench_backend(lines),
+        "dataset": lambda: bench_dataset(lines, a.corpus),
+        "model": model_part,
+        "outlines": lambda: (bench_more.bench_outlines(lines, recon, a.data, a.hires),
+                             bench_more.bench_subsets(lines, recon)),
+        "fonts": lambda: (bench_more.bench_fonts(lines, recon, a.transfer, a.data, a.corpus),
+                          bench_more.bench_kerning(lines, recon)),
+        "inputs": lambda: bench_more.bench_inputs(lines, recon, a.transfer),
+        "transfer": transfer_part,
+        "fontbakery": lambda: bench_more.bench_fontbakery(lines, a.transfer),
+        "fuzz": lambda: bench_fuzz(lines),
+    }
+    for part, run in runs.items():
+        t = time.time()
+        if part in a.skip:
+            keep_previous(lines, previous, part)
+            continue
+        run()
+        print(f"{part}: {time.time() - t:.0f} s", flush=True)
     a.out.write_text("\n".join(lines) + "\n", encoding="utf-8")
     print(f"wrote {a.out}")
 
