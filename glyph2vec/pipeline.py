@@ -30,8 +30,42 @@ def default_checkpoint() -> Path:
 # --------------------------------------------------------------------------- export
 
 
+#: Fewer glyphs than this are fitted in this process (starting workers would cost more than it saves).
+PARALLEL_MIN_GLYPHS = 8
+
+
+def _worker_init() -> None:
+    torch.set_num_threads(1)  # a forked worker must not use the parent's thread pool
+
+
+def _outline_job(job: tuple) -> GlyphOutline:
+    params, settings, char = job
+    return glyph_outline(params, DEFAULT, settings, char)
+
+
+def fit_outlines(params: dict, settings: OutlineSettings = OutlineSettings(), jobs: int | None = None) -> dict:
+    """{char: P} -> {char: outline} (:func:`fit_outline_list`)."""
+    chars = list(params)
+    return dict(zip(chars, fit_outline_list([(params[c], c) for c in chars], settings, jobs)))
+
+
+def fit_outline_list(items: list, settings: OutlineSettings = OutlineSettings(), jobs: int | None = None) -> list:
+    """[(P, char or None)] -> outlines, fitted over ``jobs`` forked worker processes (default: the
+    CPUs this process may use; 1: here). The outlines are the same as fitted one by one."""
+    import multiprocessing
+    from concurrent.futures import ProcessPoolExecutor
+
+    jobs = jobs or len(os.sched_getaffinity(0))
+    if jobs <= 1 or len(items) < PARALLEL_MIN_GLYPHS or "fork" not in multiprocessing.get_all_start_methods():
+        return [glyph_outline(P, DEFAULT, settings, c) for P, c in items]
+    with ProcessPoolExecutor(min(jobs, len(items)), mp_context=multiprocessing.get_context("fork"),
+                             initializer=_worker_init) as pool:
+        return list(pool.map(_outline_job, [(np.asarray(P), settings, c) for P, c in items],
+                             chunksize=max(1, len(items) // (4 * jobs))))
+
+
 def outlines(curves: Curves, settings: OutlineSettings = OutlineSettings()) -> dict[str, GlyphOutline]:
-    return {ch: glyph_outline(P, DEFAULT, settings, ch) for ch, P in curves.glyphs.items()}
+    return fit_outlines(curves.glyphs, settings)
 
 
 def export(curves: Curves, output: Path, family: str = "Glyph2vec", style: str = "Regular",
@@ -267,8 +301,8 @@ def vectorize(model, paths: list[Path], output: Path, font: Path | None = None, 
         P = refine(model, encode(model, batch), batch, refine_steps)
         report.timings["encode+refine"] = time.perf_counter() - t
         t = time.perf_counter()
-        for (p, ch, stem, _), params in zip(good, P.numpy()):
-            outline = glyph_outline(params, settings=settings, char=ch)
+        fitted = fit_outline_list([(params, ch) for (_, ch, _, _), params in zip(good, P.numpy())], settings)
+        for (p, ch, stem, _), params, outline in zip(good, P.numpy(), fitted):
             path = Path(output) / f"{stem}.svg"
             write_atomic(path, svg_document(outline))
             report.written.append(path)
@@ -441,7 +475,7 @@ def run_style_transfer(job: StyleTransferJob, log=lambda m: None, warn=lambda m:
     steps = DEFAULT_STYLE_REFINE_STEPS if job.refine_steps is None else job.refine_steps
     params = transfer_params(model, np.stack(images), given, chars, steps, FOLLOW_REF_STEPS, report.timings)
     t = time.perf_counter()
-    outs = {c: glyph_outline(P, settings=job.settings, char=c) for c, P in params.items()}
+    outs = fit_outlines(params, job.settings)
     report.timings["outline"] = time.perf_counter() - t
     t = time.perf_counter()
     write_font(outs, job.output, job.fmt, family=job.family, style=job.style, kern=job.kern)

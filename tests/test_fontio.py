@@ -128,3 +128,12 @@ def test_written_fonts_have_what_release_checks_ask_for(shapes, tmp_path, suffix
     if suffix == "ttf":
         asm = [line.split("\t")[0] for line in f["prep"].program.getAssembly()]
         assert asm == ["PUSHW[ ]", "511", "SCANCTRL[ ]", "PUSHB[ ]", "4", "SCANTYPE[ ]"]  # smart dropout
+
+
+def test_outlines_fitted_in_worker_processes_are_the_same(shapes):
+    from glyph2vec.pipeline import PARALLEL_MIN_GLYPHS, fit_outlines
+
+    params = {ch: shapes["OHDBLJ"[i % 6]] for i, ch in enumerate("ABCDEFGHIJ")}
+    assert len(params) >= PARALLEL_MIN_GLYPHS
+    one, two = fit_outlines(params, jobs=1), fit_outlines(params, jobs=2)
+    assert list(one) == list(two) and all(one[c] == two[c] for c in one)
