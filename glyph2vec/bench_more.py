@@ -135,10 +135,17 @@ def bench_fonts(lines: list[str], recon, transfer_ckpt: Path | None, data: Path,
         ex = Path("examples/abeezee")
         if ex.is_dir():
             out = Path(d) / "abeezee.ttf"
+            t = time.time()
             r = subprocess.run([sys.executable, "-m", "glyph2vec.cli", "-q", "vectorize", str(ex), "-o", str(Path(d) / "v"),
                                 "--font", str(out)], capture_output=True, text=True)
+            wall = time.time() - t
             if r.returncode == 0:
                 fonts.append(out)
+                n = len(list(ex.glob("*.png")))
+                lines += [f"`glyph2vec vectorize examples/abeezee -o v --font f.ttf` (the README's folder, {n} images, "
+                          f"defaults: 20 refinement steps, outlines fitted on all cores): **{wall:.1f} s** wall "
+                          f"including start-up, {1000 * wall / n:.0f} ms per glyph."]
+                lines += _potrace_timing(sorted(ex.glob("*.png"))) + [""]
         ff = fontforge_report(fonts) if fonts else None
         if ff:
             lines += [f"FontForge `validate` on the README's `vectorize` font ({ff['glyphs']} glyphs): "
@@ -147,6 +154,26 @@ def bench_fonts(lines: list[str], recon, transfer_ckpt: Path | None, data: Path,
                       f"{ff['missing_extrema']:.2f}, wrong direction {ff['wrong_direction']:.2f} per glyph.", ""]
         else:
             lines += ["FontForge not found (`apt-get install fontforge python3-fontforge`): validate skipped.", ""]
+
+
+def _potrace_timing(paths: list[Path]) -> list[str]:
+    """potrace's time on the same images (4× bicubic first, as in the outline measures)."""
+    try:
+        from .evaluate import _potrace
+        from .normalize import read_image
+    except ImportError:
+        return []
+    grays = [read_image(p) for p in paths]
+    t = time.perf_counter()
+    for g in grays:
+        try:
+            _potrace(g, 4)
+        except ImportError:
+            return ["potrace (potracer) not installed: its timing skipped."]
+        except (ValueError, ZeroDivisionError):  # potracer's optimiser fails on a few bitmaps
+            pass
+    ms = 1000 * (time.perf_counter() - t) / max(len(grays), 1)
+    return [f"potrace after 4× bicubic on the same images, in-process (no start-up): {ms:.0f} ms per glyph."]
 
 
 def bench_transfer(lines: list[str], transfer_ckpt: Path, recon_ckpt: Path, n_fonts: int = 30) -> None:
