@@ -697,9 +697,14 @@ def evaluate_recon(obj, data, hires, checkpoint, glyphs, refine, with_potrace, v
               help="Style refinement steps, comma-separated (e.g. 0,20,80).")
 @click.option("--vector-fonts", type=click.IntRange(min=0), default=10, show_default=True,
               help="Fonts whose written outlines are also scored (slower).")
+@click.option("--lpips", "lpips_files", type=click.Path(dir_okay=False, path_type=Path), nargs=2, default=None,
+              metavar="ALEXNET LIN",
+              help="Also score LPIPS, given torchvision's AlexNet weights and the LPIPS linear layers (alex.pth); "
+                   "nothing is downloaded.")
 @click.option("--json", "json_out", type=click.Path(dir_okay=False, path_type=Path), default=None)
 @click.pass_obj
-def evaluate_transfer_cmd(obj, data, train_data, checkpoint, recon_ckpt, fonts, refine_steps, vector_fonts, json_out):
+def evaluate_transfer_cmd(obj, data, train_data, checkpoint, recon_ckpt, fonts, refine_steps, vector_fonts,
+                          lpips_files, json_out):
     """One-shot transfer scores (SSIM, L1) beside the rows a user gets without a trained transfer model."""
     import json
 
@@ -712,12 +717,18 @@ def evaluate_transfer_cmd(obj, data, train_data, checkpoint, recon_ckpt, fonts, 
         steps = tuple(int(s) for s in refine_steps.split(","))
     except ValueError:
         fail(f"--refine {refine_steps!r}: expected comma-separated integers")
+    perceptual = None
+    if lpips_files:
+        from .lpips import LPIPS
+
+        perceptual = LPIPS.from_files(*lpips_files)
     model = load_checkpoint(checkpoint or default_transfer_checkpoint(), TransferModel)[0]
     recon = load_checkpoint(recon_ckpt or default_checkpoint(), ReconModel)[0]
     val = load_dataset(data)
     train = load_dataset(train_data) if train_data else None
     try:
-        metrics = evaluate_transfer(model, val, train, recon, fonts, steps, vector_fonts=vector_fonts)
+        metrics = evaluate_transfer(model, val, train, recon, fonts, steps, vector_fonts=vector_fonts,
+                                    perceptual=perceptual)
     except ValueError as exc:
         fail(str(exc))
     text = json.dumps(metrics, indent=1)

@@ -43,9 +43,16 @@ def _sample(ds: GlyphDataset, n: int) -> np.ndarray:
     return np.random.default_rng(SAMPLE_SEED).choice(total, size=min(n, total), replace=False)
 
 
-def _scores(pred: np.ndarray, target: np.ndarray) -> dict:
-    return {"ssim": float(ssim_batch(pred, target).mean()), "l1": float(np.abs(pred - target).mean()),
-            "l1_255": float(np.abs(pred - target).mean() * 255.0)}
+def _scores(pred: np.ndarray, target: np.ndarray, perceptual=None) -> dict:
+    out = {"ssim": float(ssim_batch(pred, target).mean()), "l1": float(np.abs(pred - target).mean()),
+           "l1_255": float(np.abs(pred - target).mean() * 255.0)}
+    if perceptual is not None:  # an LPIPS module (glyph2vec.lpips), when the user has its weights
+        with torch.no_grad():
+            d = [perceptual(torch.from_numpy(np.ascontiguousarray(pred[i:i + 256]))[:, None],
+                            torch.from_numpy(np.ascontiguousarray(target[i:i + 256]))[:, None])
+                 for i in range(0, len(pred), 256)]
+        out["lpips"] = float(torch.cat(d).mean())
+    return out
 
 
 def _iou(a: np.ndarray, b: np.ndarray) -> float:
@@ -295,19 +302,19 @@ def _nearest(train_glyphs: np.ndarray, ref: np.ndarray, k: int = 1) -> np.ndarra
     return np.argsort(d)[:k]
 
 
-def _row_scores(pred: np.ndarray, target: np.ndarray, chars: str, subset: str) -> dict:
+def _row_scores(pred: np.ndarray, target: np.ndarray, chars: str, subset: str, perceptual=None) -> dict:
     """SSIM / L1 of (F, C, S, S) predictions, over the chars of ``subset`` and over all."""
     cols = [i for i, c in enumerate(chars) if c in subset]
     out = {}
     for name, sel in (("upper", cols), ("all", list(range(len(chars))))):
         p = pred[:, sel].reshape(-1, *pred.shape[-2:])
         t = target[:, sel].reshape(-1, *target.shape[-2:])
-        out[name] = _scores(p, t)
+        out[name] = _scores(p, t, perceptual)
     return out
 
 
 def evaluate_transfer(model, val: GlyphDataset, train: GlyphDataset | None = None, recon=None, n_fonts: int = 60,
-                      refine_steps: tuple = (0,), few_shot: int = 4, vector_fonts: int = 0) -> dict:
+                      refine_steps: tuple = (0,), few_shot: int = 4, vector_fonts: int = 0, perceptual=None) -> dict:
     """The one-shot table: for each of ``n_fonts`` val fonts (seeded), one seeded capital as the only
     reference, every character generated and scored against the font's true glyphs; with the
     training data, the training-free rows on the same references (content floor, nearest-font
@@ -329,6 +336,9 @@ def evaluate_transfer(model, val: GlyphDataset, train: GlyphDataset | None = Non
     S = val.size
     out = {"fonts": int(len(fonts)), "chars": chars, "reference_letters": "".join(refs)}
 
+    def score(pred, target):
+        return _row_scores(pred, target, chars, upper, perceptual)
+
     def generate(ref_letters, steps, follow=0):
         preds, t0 = [], time.perf_counter()
         params = []
@@ -341,40 +351,40 @@ def evaluate_transfer(model, val: GlyphDataset, train: GlyphDataset | None = Non
 
     rows = {}
     pred, _, sec = generate([[r] for r in refs], refine_steps[0])
-    rows[f"model_refine{refine_steps[0]}_reference_letter_as_generated"] = {**_row_scores(pred, truth, chars, upper),
+    rows[f"model_refine{refine_steps[0]}_reference_letter_as_generated"] = {**score(pred, truth),
                                                                             "s_per_font": sec}
     for steps in refine_steps:
         pred, params, sec = generate([[r] for r in refs], steps, FOLLOW_REF_STEPS)
-        rows[f"model_refine{steps}"] = {**_row_scores(pred, truth, chars, upper), "s_per_font": sec}
+        rows[f"model_refine{steps}"] = {**score(pred, truth), "s_per_font": sec}
         if steps == refine_steps[0] and vector_fonts:
             vec = []
             for P in params[:vector_fonts]:
                 vec.append(np.stack([1.0 - outline_coverage(glyph_outline(P[c]), S) for c in chars]))
-            rows[f"written_refine{steps}"] = _row_scores(np.stack(vec), truth[:vector_fonts], chars, upper)
+            rows[f"written_refine{steps}"] = score(np.stack(vec), truth[:vector_fonts])
             rows[f"written_refine{steps}"]["fonts"] = vector_fonts
-            rows[f"model_refine{steps}_same_fonts"] = _row_scores(pred[:vector_fonts], truth[:vector_fonts], chars, upper)
+            rows[f"model_refine{steps}_same_fonts"] = score(pred[:vector_fonts], truth[:vector_fonts])
     pred, _, sec = generate(few, refine_steps[-1], FOLLOW_REF_STEPS)
-    rows[f"model_{few_shot}shot_refine{refine_steps[-1]}"] = {**_row_scores(pred, truth, chars, upper), "s_per_font": sec}
+    rows[f"model_{few_shot}shot_refine{refine_steps[-1]}"] = {**score(pred, truth), "s_per_font": sec}
     content = model.content_glyphs[:, 0].numpy()
-    rows["content_floor"] = _row_scores(np.broadcast_to(content, truth.shape), truth, chars, upper)
+    rows["content_floor"] = score(np.broadcast_to(content, truth.shape), truth)
     if train is not None:
         if train.chars != chars:
             raise ValueError("the training data must hold the model's characters")
         tr = train.images.astype(np.float32) / 255.0  # (T, C, S, S)
         ref_idx = [chars.index(r) for r in refs]
         near = np.stack([tr[_nearest(tr[:, ci], truth[k, ci])[0]] for k, ci in enumerate(ref_idx)])
-        rows["nearest_font"] = _row_scores(near, truth, chars, upper)
+        rows["nearest_font"] = score(near, truth)
         blur_near = []
         for k, ci in enumerate(ref_idx):
             cand = _blur(tr[:, ci], RETRIEVAL_BLUR)
             blur_near.append(tr[_nearest(cand, _blur(truth[k, ci][None], RETRIEVAL_BLUR)[0])[0]])
-        rows["nearest_font_blurred"] = _row_scores(np.stack(blur_near), truth, chars, upper)
+        rows["nearest_font_blurred"] = score(np.stack(blur_near), truth)
         small = tr.reshape(len(tr), len(chars), S // 2, 2, S // 2, 2).mean(axis=(3, 5)).reshape(len(tr), -1)
         oracle = []
         for k in range(len(fonts)):
             t_small = truth[k].reshape(len(chars), S // 2, 2, S // 2, 2).mean(axis=(2, 4)).reshape(-1)
             oracle.append(tr[int(np.argmin(((small - t_small) ** 2).sum(1)))])
-        rows["oracle_font"] = _row_scores(np.stack(oracle), truth, chars, upper)
+        rows["oracle_font"] = score(np.stack(oracle), truth)
         if recon is not None:
             knn = []
             with torch.no_grad():
@@ -384,7 +394,7 @@ def evaluate_transfer(model, val: GlyphDataset, train: GlyphDataset | None = Non
                     z_ref = recon.encoder(torch.from_numpy(truth[k, ci][None, None]))[0]
                     zc = z.mean(0) + (z_ref - z[:, ci].mean(0))  # (C, latent)
                     knn.append(implicit.exact_raster(recon.decode(zc), S).numpy())
-            rows["latent_knn_offset"] = _row_scores(np.stack(knn), truth, chars, upper)
+            rows["latent_knn_offset"] = score(np.stack(knn), truth)
     out["rows"] = rows
     return out
 
