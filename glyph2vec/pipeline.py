@@ -141,6 +141,28 @@ def encode(model, images: np.ndarray) -> torch.Tensor:
 REFINE_LR = {"exact": 5e-3, "distance": 4e-2, "relaxed": 5e-3}
 
 
+class Adam:
+    """Adam on one tensor, the same steps as ``torch.optim.Adam`` with its defaults (betas 0.9 and
+    0.999, eps 1e-8): constructing ``torch.optim.Adam`` imports ``torch._dynamo`` (0.85 s here),
+    more than a whole test-time refinement of a few glyphs takes."""
+
+    def __init__(self, param: torch.Tensor, lr: float, betas: tuple = (0.9, 0.999), eps: float = 1e-8):
+        self.param, self.lr, (self.beta1, self.beta2), self.eps = param, lr, betas, eps
+        self.m, self.v, self.t = torch.zeros_like(param), torch.zeros_like(param), 0
+
+    def zero_grad(self) -> None:
+        self.param.grad = None
+
+    @torch.no_grad()
+    def step(self) -> None:
+        g = self.param.grad
+        self.t += 1
+        self.m.mul_(self.beta1).add_(g, alpha=1 - self.beta1)
+        self.v.mul_(self.beta2).addcmul_(g, g, value=1 - self.beta2)
+        denom = (self.v.sqrt() / (1 - self.beta2 ** self.t) ** 0.5).add_(self.eps)
+        self.param.addcdiv_(self.m, denom, value=-self.lr / (1 - self.beta1 ** self.t))
+
+
 def refine(model, params: torch.Tensor, images: np.ndarray, steps: int, lr: float | None = None) -> torch.Tensor:
     """Test-time refinement: optimise params (N, v, p, 6) against the images through the
     model's differentiable training field for ``steps`` Adam steps (``lr``: REFINE_LR of
@@ -152,7 +174,7 @@ def refine(model, params: torch.Tensor, images: np.ndarray, steps: int, lr: floa
     target = torch.as_tensor(images, dtype=torch.float32).reshape(len(images), -1)
     pts = implicit.pixel_centres(size, size)
     P = params.detach().clone().requires_grad_(True)
-    opt = torch.optim.Adam([P], lr=lr)
+    opt = Adam(P, lr=lr)
     for _ in range(steps):
         loss = ((model.occupancy(P, pts) - target) ** 2).mean()
         opt.zero_grad()
@@ -364,7 +386,7 @@ def refine_style(model, f: torch.Tensor, refs: torch.Tensor, ref_idx: torch.Tens
     target = refs.reshape(len(refs), -1)
     pts = implicit.pixel_centres(size, size)
     f = f.detach().clone().requires_grad_(True)
-    opt = torch.optim.Adam([f], lr=lr)
+    opt = Adam(f, lr=lr)
     for _ in range(steps):
         P = model.decode(f.expand(len(refs), -1), h)
         loss = ((model.recon.occupancy(P, pts) - target) ** 2).mean()

@@ -330,3 +330,21 @@ def test_potrace_baseline_traces_the_glyph():
         cov = potrace_coverage(img, 256, up) >= 0.5
         truth = np.asarray(Image.fromarray(np.uint8(img * 255)).resize((256, 256), Image.BICUBIC)) < 128
         assert (cov & truth).sum() / (cov | truth).sum() > 0.85
+
+
+def test_refinement_adam_steps_like_torch_adam():
+    import torch
+
+    from glyph2vec.pipeline import Adam
+
+    torch.manual_seed(0)
+    target = torch.randn(5, 3)
+    a = torch.randn(5, 3, requires_grad=True)
+    b = a.detach().clone().requires_grad_(True)
+    ours, theirs = Adam(a, lr=0.05), torch.optim.Adam([b], lr=0.05)
+    for _ in range(30):
+        for p, opt in ((a, ours), (b, theirs)):
+            opt.zero_grad()
+            ((p - target) ** 3).abs().sum().backward()
+            opt.step()
+    assert torch.allclose(a, b, atol=1e-6) and not torch.allclose(a, target.new_zeros(5, 3))
