@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 import sys
 import time
 from pathlib import Path
@@ -444,7 +445,8 @@ def _report_failures(obj, report) -> None:
               help="Also write a font (.ttf .otf .woff2) from images whose names name characters.")
 @checkpoint
 @refine_opt(DEFAULT_REFINE_STEPS)
-@click.option("--jobs", type=click.IntRange(min=1), default=1, show_default=True, help="Torch threads.")
+@click.option("--jobs", type=click.IntRange(min=1), default=None,
+              help="Torch threads [default: the CPUs this process may use].")
 @tolerance_opt
 @no_kern
 @click.option("--no-recognise", is_flag=True,
@@ -464,7 +466,7 @@ def vectorize(obj, inputs, output, font, checkpoint, refine, jobs, tolerance, no
     from .files import char_from_filename
     from .pipeline import collect_images, vectorize as run_vectorize
 
-    torch.set_num_threads(jobs)
+    torch.set_num_threads(jobs or len(os.sched_getaffinity(0)))
     paths = collect_images(inputs)
     if not paths:
         fail("no images found in " + ", ".join(map(str, inputs)))
