@@ -143,7 +143,7 @@ def bench_fonts(lines: list[str], recon, transfer_ckpt: Path | None, data: Path,
                 fonts.append(out)
                 n = len(list(ex.glob("*.png")))
                 lines += [f"`glyph2vec vectorize examples/abeezee -o v --font f.ttf` (the README's folder, {n} images, "
-                          f"defaults: 20 refinement steps, outlines fitted on all cores): **{wall:.1f} s** wall "
+                          f"defaults: 20 refinement steps and the outlines on all cores): **{wall:.1f} s** wall "
                           f"including start-up, {1000 * wall / n:.0f} ms per glyph."]
                 lines += _potrace_timing(sorted(ex.glob("*.png"))) + [""]
         ff = fontforge_report(fonts) if fonts else None
