@@ -324,7 +324,7 @@ def bench_fontbakery(lines: list[str], transfer_ckpt: Path, exe: str | None = No
         for fmt in ("ttf", "otf", "woff2"):
             jobs.append((f"style-transfer {ref} -o f.{fmt}", ["style-transfer", str(ref), "-o", str(d / f"st.{fmt}"),
                                                               "--checkpoint", str(transfer_ckpt)], d / f"st.{fmt}"))
-        for fmt in ("ttf", "otf"):
+        for fmt in ("ttf", "otf", "woff2"):
             jobs.append((f"vectorize examples/abeezee --font f.{fmt} (capitals only)",
                          ["vectorize", "examples/abeezee", "-o", str(d / f"v{fmt}"), "--font", str(d / f"v.{fmt}")],
                          d / f"v.{fmt}"))
