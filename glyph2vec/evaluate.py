@@ -15,6 +15,7 @@ Scores on a fixed, seeded sample of glyphs of a dataset:
 
 from __future__ import annotations
 
+import functools
 import time
 from pathlib import Path
 
@@ -207,22 +208,33 @@ def turning(recording, cap_height: float) -> tuple[float, int]:
     return total, sharp
 
 
-def true_outline(path: str, char: str):
-    """(recording in font units, cap height) of a character of a font file (``path#index`` for collections)."""
+@functools.lru_cache(maxsize=64)
+def _face(path: str):
+    """(font, glyph set, cmap, cap height or None) of a font file (``path#index`` for collections),
+    opened once however many of its glyphs are measured; the cap height is the top of its H."""
     from fontTools.pens.boundsPen import BoundsPen
-    from fontTools.pens.recordingPen import DecomposingRecordingPen
 
     from .fontio import open_fonts
 
     file, _, index = path.partition("#")
     font = open_fonts(Path(file))[int(index or 0)]
     gs, cmap = font.getGlyphSet(), font.getBestCmap()
+    cap = None
+    if ord("H") in cmap:
+        bp = BoundsPen(gs)
+        gs[cmap[ord("H")]].draw(bp)
+        cap = float(bp.bounds[3]) if bp.bounds else None
+    return font, gs, cmap, cap
+
+
+def true_outline(path: str, char: str):
+    """(recording in font units, cap height) of a character of a font file (``path#index`` for collections)."""
+    from fontTools.pens.recordingPen import DecomposingRecordingPen
+
+    font, gs, cmap, cap = _face(path)
     rec = DecomposingRecordingPen(gs)
     gs[cmap[ord(char)]].draw(rec)
-    bp = BoundsPen(gs)
-    gs[cmap[ord("H")]].draw(bp) if ord("H") in cmap else None
-    cap = bp.bounds[3] if bp.bounds else font["head"].unitsPerEm * 0.7
-    return rec.value, float(cap)
+    return rec.value, float(cap if cap else font["head"].unitsPerEm * 0.7)
 
 
 def outline_quality(model, ds: GlyphDataset, hires: GlyphDataset, n_glyphs: int = 104, refine_steps: int = 20,
@@ -457,21 +469,15 @@ def true_kerning(path: str, pairs: list[str]) -> dict[str, float]:
 def true_profiles(path: str, chars: str, settings=None):
     """Profiles (:mod:`glyph2vec.kerning`) of a font's own outlines and advances, scaled to the
     written cap height; (profiles, scale from that font's units to written units)."""
-    from fontTools.pens.boundsPen import BoundsPen
     from fontTools.pens.recordingPen import DecomposingRecordingPen
     from fontTools.pens.transformPen import TransformPen
 
-    from .fontio import open_fonts
-    from .kerning import KernSettings, profile, scan_lines
+    from .kerning import SCAN_BOTTOM, SCAN_TOP, KernSettings, profile, scan_lines
 
     settings = settings or KernSettings()
-    file, _, index = path.partition("#")
-    font = open_fonts(Path(file))[int(index or 0)]
-    gs, cmap = font.getGlyphSet(), font.getBestCmap()
-    bp = BoundsPen(gs)
-    gs[cmap[ord("H")]].draw(bp)
-    k = DEFAULT.cap_height_units / bp.bounds[3]
-    ys = scan_lines(-300.0, 1000.0, settings.pitch)
+    _, gs, cmap, cap = _face(path)
+    k = DEFAULT.cap_height_units / cap
+    ys = scan_lines(SCAN_BOTTOM, SCAN_TOP, settings.pitch)
     out = {}
     for c in chars:
         if ord(c) not in cmap:

@@ -38,6 +38,8 @@ MIXED_PAIRS = ("Ta", "Te", "To", "Tr", "Ty", "Va", "Ve", "Vo", "Wa", "We", "Wo",
 #: Pairs that fonts rarely kern: the method must leave them (nearly) alone.
 CONTROL_PAIRS = ("HH", "HO", "OH", "OO", "HI", "NN", "DO", "nn", "no", "on", "oo", "nu", "Hn", "Ho",
                  "On", "00", "11", "12", "34", "56", "78", "90")
+#: Scan lines run over this height range, font units at the written cap height (descenders to accents).
+SCAN_BOTTOM, SCAN_TOP = -300.0, 1000.0
 #: Groups least used for a reference gap before falling back to every pair.
 MIN_GROUP_PAIRS = 16
 
@@ -136,8 +138,8 @@ def kern_pairs(profiles: dict[str, Profile], settings: KernSettings = KernSettin
     return out
 
 
-def outline_profiles(outlines: dict, settings: KernSettings = KernSettings(), bottom: float = -300.0,
-                     top: float = 1000.0) -> dict[str, Profile]:
+def outline_profiles(outlines: dict, settings: KernSettings = KernSettings(), bottom: float = SCAN_BOTTOM,
+                     top: float = SCAN_TOP) -> dict[str, Profile]:
     """Profiles of written glyphs (``{char: GlyphOutline}``) on common scan lines."""
     ys = scan_lines(bottom, top, settings.pitch)
     return {c: profile(o.recording, o.advance, ys) for c, o in outlines.items() if o.bounds}
