@@ -48,32 +48,47 @@ def fontforge_report(paths: list[Path]) -> dict | None:
             "wrong_direction": sum(1 for m in masks if m & FF_DIRECTION) / n}
 
 
-def contact_sheet_240(model, ds, out: Path, n: int = 12, refine: int = 20) -> None:
-    """Glyphs of the bench sample written and set at 240 px (what a designer looks at) beside the input."""
+def contact_sheet_240(model, ds, out: Path, n: int = 12) -> None:
+    """Glyphs of the bench sample as vectorize writes them (encoder + the outline that follows the
+    image), set at 240 px (what a designer looks at): input upsampled bicubic | written outline."""
     import torch
     from PIL import Image
 
     from .evaluate import _sample
+    from .follow import follow_fields
     from .fontio import glyph_outline, outline_coverage
-    from .pipeline import refine as refine_params
 
     idx = _sample(ds, n)
     tgt = ds.images.reshape(-1, ds.size, ds.size)[idx].astype(np.float32) / 255.0
     with torch.no_grad():
         P = model(torch.from_numpy(tgt)[:, None])
-    P = refine_params(model, P, tgt, refine)
+    fields = follow_fields(P, tgt)
     tiles = []
     for k in range(len(idx)):
         inp = np.asarray(Image.fromarray(np.uint8(tgt[k] * 255)).resize((240, 240), Image.BICUBIC))
-        cov = outline_coverage(glyph_outline(P[k].numpy()), 240)
+        cov = outline_coverage(glyph_outline(fields[k]), 240)
         tiles.append(np.hstack([inp, np.uint8(255 * (1 - np.clip(cov, 0, 1)))]))
     rows = [np.hstack(tiles[i:i + 3]) for i in range(0, len(tiles), 3)]
     Image.fromarray(np.vstack(rows)).save(out)
 
 
+def _fontforge_of(outlines: list) -> dict | None:
+    """FontForge's verdict on outlines, 26 to a font (one font maps a character once), whatever their letter."""
+    from .fontio import write_font
+
+    with tempfile.TemporaryDirectory() as d:
+        fonts = []
+        for k in range(0, len(outlines), 26):
+            path = Path(d) / f"sample{k}.ttf"
+            write_font({chr(ord("A") + i): o for i, o in enumerate(outlines[k:k + 26])}, path, kern=False)
+            fonts.append(path)
+        return fontforge_report(fonts)
+
+
 def bench_outlines(lines: list[str], model, data: Path, hires: Path, glyphs: int = 104) -> None:
     from .dataset import load_dataset
     from .evaluate import outline_quality
+    from .follow import FollowSettings
 
     lines += ["## Outline quality (the back end)", ""]
     if not (data.exists() and hires.exists()):
@@ -81,39 +96,45 @@ def bench_outlines(lines: list[str], model, data: Path, hires: Path, glyphs: int
         return
     ds, hi = load_dataset(data), load_dataset(hires)
     t = time.time()
-    r = outline_quality(model, ds, hi, glyphs, 20, keep_outlines=True)
-    lines += [f"`evaluate.outline_quality` on {r['glyphs']} val glyphs (the bench's seeded sample), the shipped model "
-              f"refined 20 steps, default outline settings ({time.time() - t:.0f} s). Turning: the sum of |change of "
-              "direction| along each contour resampled every cap height / 150, mean over the glyphs, against the true "
-              "outline's; sharp turns: resampled vertices turning > 45°.", "",
-              f"| outline | IoU at {hi.size} (mean) | 5th percentile | worst font | turning vs true | sharp turns / glyph | points / glyph |",
-              "|---|---|---|---|---|---|---|"]
-    for name, label in (("glyph2vec", "glyph2vec vectors"), ("potrace_bicubic4x", "potrace after 4× bicubic"),
-                        ("true", "true font")):
-        g = r.get(name)
+    follow = FollowSettings()
+    r = outline_quality(model, ds, hi, glyphs, 0, keep_outlines=True, follow=follow)
+    c = outline_quality(model, ds, hi, glyphs, 20, keep_outlines=True, with_potrace=False)
+    lines += [f"`evaluate.outline_quality` on {r['glyphs']} val glyphs (the bench's seeded sample), default outline "
+              f"settings ({time.time() - t:.0f} s): the shipped model as `vectorize` writes (the encoder's curves, "
+              f"the outline following the image: `glyph2vec.follow`, {follow.steps} coverage steps on a "
+              f"{follow.upsample}× grid), and the curves' own outline after 20 refinement steps (`--no-follow "
+              "--refine 20`). Turning: the sum of |change of direction| along each contour resampled every cap "
+              "height / 150, mean over the glyphs, against the true outline's; sharp turns: resampled vertices "
+              "turning > 45°.", "",
+              f"| outline | IoU at {hi.size} (mean) | 5th percentile | worst font | turning vs true | sharp turns / glyph "
+              "| points / glyph | FontForge clean |",
+              "|---|---|---|---|---|---|---|---|"]
+    ff, ff_c = _fontforge_of(r["outlines"]), _fontforge_of(c["outlines"])
+    for q, name, label, judged in ((r, "glyph2vec", "glyph2vec, as vectorize writes (follow)", ff),
+                                   (c, "glyph2vec", "glyph2vec curves alone (refine 20, `--no-follow`)", ff_c),
+                                   (r, "potrace_bicubic4x", "potrace after 4× bicubic", None),
+                                   (r, "true", "true font", None)):
+        g = q.get(name)
         if g:
             lines.append(f"| {label} | {g['iou_mean']:.4f} | {g['iou_p5']:.3f} | {g['iou_worst_font']:.3f} | "
-                         f"{g['turning_vs_true']:+.1%} | {g['sharp_turns']:.1f} | {g['points']:.0f} |")
-    lines += ["", f"- contour + fit: {1000 * r['fit_s_per_glyph']:.0f} ms per glyph (one thread)", ""]
-    from .fontio import write_font
-
-    with tempfile.TemporaryDirectory() as d:
-        # FontForge judges the sample's outlines, 26 to a font (one font can map a character once)
-        fonts = []
-        outs = r["outlines"]
-        for k in range(0, len(outs), 26):
-            path = Path(d) / f"sample{k}.ttf"
-            write_font({chr(ord("A") + i): o for i, o in enumerate(outs[k:k + 26])}, path)
-            fonts.append(path)
-        ff = fontforge_report(fonts)
+                         f"{g['turning_vs_true']:+.1%} | {g['sharp_turns']:.1f} | {g['points']:.0f} | "
+                         f"{_share(judged) if judged or name == 'glyph2vec' else '–'} |")
+    lines += ["", f"- contour + fit: {1000 * r['fit_s_per_glyph']:.0f} ms per glyph (one thread) for the followed "
+              f"outline, {1000 * c['fit_s_per_glyph']:.0f} ms for the curves' own; the follow step "
+              f"{1000 * r['follow_s_per_glyph']:.0f} ms per glyph (batched, all threads)",
+              f"- how far the followed outline departs from the curves' own: {r['departure']:.2%} of the canvas "
+              "area changes side (mean over the glyphs); on an analytic shape whose curves are exact, 0.3% and a "
+              "boundary within 0.13 input pixels (`tests/test_follow.py`)",
+              f"- written SSIM at {ds.size}×{ds.size}: followed {r['written']['ssim']:.4f}, curves alone "
+              f"{c['written']['ssim']:.4f} (their exact field {c['exact']['ssim']:.4f})"]
     if ff:
-        lines += [f"- FontForge `validate` on these {ff['glyphs']} written glyphs: **{ff['clean']:.0%} clean** (no open "
-                  f"contour, self-intersection, wrong direction or missing extremum); per glyph: self-intersections "
-                  f"{ff['self_intersections']:.2f}, missing extrema {ff['missing_extrema']:.2f}, wrong direction "
-                  f"{ff['wrong_direction']:.2f}", ""]
+        lines.append(f"- FontForge `validate` on the followed outlines ({ff['glyphs']} glyphs): per glyph "
+                     f"self-intersections {ff['self_intersections']:.2f}, missing extrema {ff['missing_extrema']:.2f}, "
+                     f"wrong direction {ff['wrong_direction']:.2f}")
     sheet = Path("benchmarks/outlines-240px.png")
     contact_sheet_240(model, ds, sheet)
-    lines += [f"Contact sheet at 240 px (input upsampled bicubic | written outline): `{sheet}`.", ""]
+    lines += ["", f"Contact sheet at 240 px (input upsampled bicubic | written outline, as vectorize writes): `{sheet}`.",
+              ""]
 
 
 def bench_fonts(lines: list[str], recon, transfer_ckpt: Path | None, data: Path, corpus: Path) -> None:
@@ -250,13 +271,13 @@ def write_transfer_card(path: Path, ckpt: Path) -> None:
     path.write_text("\n".join(lines) + "\n", encoding="utf-8")
 
 
-def bench_subsets(lines: list[str], model, glyphs: int = 130, refine: int = 20) -> None:
-    """vectorize's scores per character subset of val (A–Z, a–z, 0–9): the written outline's SSIM at
-    64×64, its IoU at 256 against the true outline (potrace beside it), turning, sharp turns, points
-    and FontForge's verdict, each beside the true font's."""
+def bench_subsets(lines: list[str], model, glyphs: int = 130) -> None:
+    """vectorize's scores per character subset of val (A–Z, a–z, 0–9), as vectorize writes (encoder +
+    follow): the written outline's SSIM at 64×64, its IoU at 256 against the true outline (potrace
+    beside it), turning, sharp turns, points and FontForge's verdict, each beside the true font's."""
     from .dataset import GlyphDataset, load_dataset
-    from .evaluate import evaluate_reconstruction, outline_quality
-    from .fontio import write_font
+    from .evaluate import outline_quality
+    from .follow import FollowSettings
 
     val62, hires = Path("data/val62.npz"), Path("data/val62_256.npz")
     lines += ["## vectorize per character subset", ""]
@@ -265,13 +286,13 @@ def bench_subsets(lines: list[str], model, glyphs: int = 130, refine: int = 20) 
                   "not found.", ""]
         return
     ds, hi = load_dataset(val62), load_dataset(hires)
-    lines += [f"`glyph2vec evaluate recon --data <val62 subset> --glyphs {glyphs} --refine {refine}` for each subset of "
-              f"`data/val62.npz` ({len(ds)} fonts; the same seeded glyphs for every measure); SSIM and L1 of the "
-              "written outline re-rendered at 64×64 through the dataset's mapping; IoU at 256 against "
-              "`data/val62_256.npz` (the true outlines rendered at 256) for glyph2vec and for potrace after 4× "
-              "bicubic; turning, sharp turns (> 45°) and points per glyph beside the true outlines'; FontForge "
-              "`validate` on the written glyphs (clean: no open contour, self-intersection, wrong direction or "
-              "missing extremum).", "",
+    lines += [f"`evaluate.outline_quality` on {glyphs} seeded glyphs of each subset of `data/val62.npz` ({len(ds)} "
+              "fonts), as `vectorize` writes (the encoder's curves, the outline following the image); SSIM and L1 "
+              "of the written outline re-rendered at 64×64 through the dataset's mapping (and of the curves' exact "
+              "field); IoU at 256 against `data/val62_256.npz` (the true outlines rendered at 256) for glyph2vec and "
+              "for potrace after 4× bicubic; turning, sharp turns (> 45°) and points per glyph beside the true "
+              "outlines'; FontForge `validate` on the written glyphs (clean: no open contour, self-intersection, "
+              "wrong direction or missing extremum).", "",
               "| subset | exact field SSIM | written SSIM | L1 (0–255) | IoU at 256 (p5, worst font) | potrace 4× IoU "
               "| turning vs true | sharp turns (true) | points (true) | FontForge clean |",
               "|---|---|---|---|---|---|---|---|---|---|"]
@@ -280,19 +301,11 @@ def bench_subsets(lines: list[str], model, glyphs: int = 130, refine: int = 20) 
         chars = "".join(ds.chars[i] for i in cols)
         sub = GlyphDataset(np.ascontiguousarray(ds.images[:, cols]), ds.paths, chars, ds.size)
         sub_hi = GlyphDataset(np.ascontiguousarray(hi.images[:, cols]), hi.paths, chars, hi.size)
-        r = evaluate_reconstruction(model, sub, None, glyphs, refine)
-        q = outline_quality(model, sub, sub_hi, glyphs, refine, keep_outlines=True)
+        q = outline_quality(model, sub, sub_hi, glyphs, 0, keep_outlines=True, follow=FollowSettings())
         g, p, t = q["glyph2vec"], q.get("potrace_bicubic4x"), q["true"]
-        with tempfile.TemporaryDirectory() as d:
-            fonts = []
-            outs = q["outlines"]
-            for k in range(0, len(outs), 26):  # FontForge judges outlines, 26 to a font, whatever their letter
-                path = Path(d) / f"s{k}.ttf"
-                write_font({chr(ord("A") + i): o for i, o in enumerate(outs[k:k + 26])}, path, kern=False)
-                fonts.append(path)
-            ff = fontforge_report(fonts)
-        lines.append(f"| {name} | {r['refined_exact']['ssim']:.4f} | {r['refined_vector']['ssim']:.4f} | "
-                     f"{r['refined_vector']['l1_255']:.2f} | {g['iou_mean']:.4f} ({g['iou_p5']:.3f}, "
+        ff = _fontforge_of(q["outlines"])
+        lines.append(f"| {name} | {q['exact']['ssim']:.4f} | {q['written']['ssim']:.4f} | "
+                     f"{q['written']['l1_255']:.2f} | {g['iou_mean']:.4f} ({g['iou_p5']:.3f}, "
                      f"{g['iou_worst_font']:.3f}) | {p['iou_mean']:.4f} | {g['turning_vs_true']:+.1%} | "
                      f"{g['sharp_turns']:.1f} ({t['sharp_turns']:.1f}) | {g['points']:.0f} ({t['points']:.0f}) | "
                      f"{_share(ff)} |")
@@ -361,12 +374,13 @@ def bench_fontbakery(lines: list[str], transfer_ckpt: Path, exe: str | None = No
     lines.append("")
 
 
-def bench_kerning(lines: list[str], recon, n_fonts: int = 30, refine: int = 20) -> None:
+def bench_kerning(lines: list[str], recon, n_fonts: int = 30, refine: int = 0) -> None:
     """Pair kerning from outlines (:mod:`glyph2vec.kerning`) against the val fonts' own kerning."""
     import torch
 
     from .dataset import load_dataset
     from .evaluate import kerning_error, true_kerning, true_profiles
+    from .follow import follow_fields
     from .fontio import glyph_outline
     from .kerning import CAPITAL_PAIRS, CONTROL_PAIRS, LOWERCASE_PAIRS, MIXED_PAIRS, kern_pairs, outline_profiles
     from .pipeline import encode, refine as refine_params
@@ -394,8 +408,9 @@ def bench_kerning(lines: list[str], recon, n_fonts: int = 30, refine: int = 20) 
         images = ds.images[i].astype(np.float32) / 255.0
         with torch.no_grad():
             P = encode(recon, images)
-        P = refine_params(recon, P, images, refine).numpy()
-        outs = {c: glyph_outline(P[j], char=c) for j, c in enumerate(ds.chars)}
+        P = refine_params(recon, P, images, refine)
+        fields = follow_fields(P, images)  # the outlines vectorize writes
+        outs = {c: glyph_outline(fields[j], char=c) for j, c in enumerate(ds.chars)}
         t0 = time.perf_counter()
         from_written.append(kern_pairs(outline_profiles(outs)))
         t_kern += time.perf_counter() - t0
@@ -407,7 +422,7 @@ def bench_kerning(lines: list[str], recon, n_fonts: int = 30, refine: int = 20) 
               "`evaluate.true_kerning`), scaled to the written cap height (700 units). glyph2vec's kerning "
               "(`kerning.kern_pairs`, profile method, defaults chosen on 120 training fonts' own outlines with "
               "`python tools/kern_tune.py data/train62.npz`) from the true outlines and advances, and from the "
-              f"outlines `vectorize` writes (the font's 64×64 images, {refine} refinement steps, the written side "
+              f"outlines `vectorize` writes (the font's 64×64 images, {refine} refinement steps, the outline following the image, the written side "
               "bearings). Mean absolute error of the pair adjustment in font units; no kerning at all is the mean "
               "size of the true adjustments.", "",
               "| pairs | no kerning | glyph2vec, true outlines | glyph2vec, vectorize's outlines |", "|---|---|---|---|"]
@@ -475,7 +490,7 @@ DEGRADATIONS = {
 }
 
 
-def bench_inputs(lines: list[str], recon, transfer_ckpt: Path, n_fonts: int = 12, refine: int = 20) -> None:
+def bench_inputs(lines: list[str], recon, transfer_ckpt: Path, n_fonts: int = 12, refine: int = 0) -> None:
     """How much vectorize's IoU and style-transfer's one-shot SSIM drop when the inputs are made
     the way users make them (degraded), against the dataset's clean 64×64 images."""
     import torch
@@ -483,6 +498,7 @@ def bench_inputs(lines: list[str], recon, transfer_ckpt: Path, n_fonts: int = 12
     from . import implicit, normalize
     from .dataset import GlyphDataset, load_dataset
     from .evaluate import TRANSFER_SEED, _row_scores, outline_quality
+    from .follow import FollowSettings
     from .fontio import open_fonts, render_font
     from .models import TransferModel, load_checkpoint
     from .pipeline import transfer_params
@@ -520,7 +536,7 @@ def bench_inputs(lines: list[str], recon, transfer_ckpt: Path, n_fonts: int = 12
     model = load_checkpoint(transfer_ckpt, TransferModel)[0] if transfer_ckpt.exists() else None
     lines += [f"{len(picked)} val fonts (seeded, not shrunk to fit), 26 capitals each, drawn at 512×512 from the font "
               "files and degraded as below, then read through `glyph2vec.normalize` with their letters known (one "
-              f"scale per font). vectorize: {refine} refinement steps, written outline against the true outline at "
+              f"scale per font). vectorize as it writes ({refine} refinement steps, the outline following the image), against the true outline at "
               "256 (`evaluate.outline_quality`). style-transfer (the shipped transfer model, no refinement): one seeded "
               "capital of the font, degraded the same way, is the only reference; 64×64 exact-field SSIM over A–Z against the true glyphs.",
               "", "| input | vectorize IoU at 256 | p5 | one-shot SSIM A–Z | L1 (0–255) |", "|---|---|---|---|---|"]
@@ -530,7 +546,8 @@ def bench_inputs(lines: list[str], recon, transfer_ckpt: Path, n_fonts: int = 12
     truth62 = ds62.images.astype(np.float32) / 255.0
     names62 = list(ds62.paths)
     for name, v in variants.items():
-        q = outline_quality(recon, v, truth_hi, n_glyphs=n, refine_steps=refine, with_potrace=False)["glyph2vec"]
+        q = outline_quality(recon, v, truth_hi, n_glyphs=n, refine_steps=refine, with_potrace=False,
+                            follow=FollowSettings())["glyph2vec"]
         cell = "—", "—"
         if model is not None:
             preds, truths = [], []

@@ -164,7 +164,7 @@ def polygon_area(points: np.ndarray) -> float:
 # quadratic is split at its horizontal and vertical extrema, so that on-curve points sit there.
 
 #: Newton reparameterisation rounds per least-squares fit.
-NEWTON_ROUNDS = 2
+NEWTON_ROUNDS = 1
 #: Extrema closer than this (in the segment's parameter) to an end are not split off.
 EXTREMUM_MARGIN = 0.03
 
@@ -377,7 +377,7 @@ def draw_segments(segs: list[np.ndarray], pen, tol: float) -> None:
 
 
 #: Most polyline points handed to one least-squares fit (denser pieces are subsampled).
-MAX_FIT_POINTS = 240
+MAX_FIT_POINTS = 100
 
 
 def _tangent_line(pts: np.ndarray) -> tuple[np.ndarray, np.ndarray] | None:

@@ -25,6 +25,10 @@ checkpoint = click.option("--checkpoint", type=click.Path(dir_okay=False, path_t
 #: Refinement steps that vectorize, reconstruct and explain run unless told otherwise; what
 #: each number of steps buys and costs is measured in BENCHMARKS.md.
 DEFAULT_REFINE_STEPS = 20
+#: vectorize's: 0 (pipeline.vectorize's default), since its outline follows the image anyway (on the
+#: bench's 104 capitals IoU at 256 0.9801 without refinement, 0.9798 after 20 steps, which cost
+#: 165 ms a glyph); curves.json then holds the encoder's curves (``--refine N`` refines them).
+VECTORIZE_REFINE_STEPS = 0
 
 
 def refine_opt(default: int):
@@ -444,7 +448,7 @@ def _report_failures(obj, report) -> None:
 @click.option("--font", type=click.Path(dir_okay=False, path_type=Path), default=None,
               help="Also write a font (.ttf .otf .woff2) from images whose names name characters.")
 @checkpoint
-@refine_opt(DEFAULT_REFINE_STEPS)
+@refine_opt(VECTORIZE_REFINE_STEPS)
 @click.option("--jobs", type=click.IntRange(min=1), default=None,
               help="Torch threads [default: the CPUs this process may use].")
 @tolerance_opt
@@ -452,11 +456,14 @@ def _report_failures(obj, report) -> None:
 @click.option("--no-recognise", is_flag=True,
               help="Do not read the letter of images whose names name none (default: the shipped transfer "
                    "model's classifier reads it; confident readings join the font).")
+@click.option("--no-follow", is_flag=True,
+              help="Outline the model's curves as they are (default: the outline follows the image where the "
+                   "curves do not, see BENCHMARKS.md).")
 @fail_fast
 @force
 @click.pass_obj
-def vectorize(obj, inputs, output, font, checkpoint, refine, jobs, tolerance, no_kern, no_recognise, fail_fast,
-              force):
+def vectorize(obj, inputs, output, font, checkpoint, refine, jobs, tolerance, no_kern, no_recognise, no_follow,
+              fail_fast, force):
     """Glyph images (files or folders) of one font -> one SVG each, a curves file and optionally a font.
 
     Images are read through the normalisation that `glyph2vec preprocess` shows; images named
@@ -477,8 +484,10 @@ def vectorize(obj, inputs, output, font, checkpoint, refine, jobs, tolerance, no
         from .pipeline import default_transfer_checkpoint
 
         recogniser = load_checkpoint(default_transfer_checkpoint(), TransferModel)[0]
+    from .follow import FollowSettings
+
     report = run_vectorize(model, paths, output, font, refine, _outline_settings(tolerance), force, fail_fast,
-                           kern=not no_kern, recogniser=recogniser)
+                           kern=not no_kern, recogniser=recogniser, follow=None if no_follow else FollowSettings())
     for line in report.notes:
         obj.info(line)
     _report_failures(obj, report)

@@ -9,6 +9,8 @@ holes come out opposite to each other.
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 import torch
 from skimage.measure import find_contours
@@ -100,11 +102,46 @@ def active_distance(P: torch.Tensor, pts: torch.Tensor) -> torch.Tensor:
     return d * torch.rsqrt(gx * gx + gy * gy + 1e-6)
 
 
+@dataclass(frozen=True, eq=False)
+class SampledField:
+    """A glyph's field sampled at the pixel centres of a grid over ``window``: signed distance in
+    field units, <= 0 inside (e.g. :func:`glyph2vec.follow.follow_fields`). Contoured like curve
+    parameters by :func:`clean_contours`."""
+
+    values: np.ndarray  # (H, W) float32, row 0 at the window's y0
+    window: Window  # (x0, y0, x1, y1), field units
+
+    @property
+    def pitch(self) -> float:
+        return (self.window[2] - self.window[0]) / self.values.shape[1]
+
+
+#: Sampled pixels kept around the ink when a sampled field is cropped to it.
+CROP_MARGIN = 4
+
+
+def sampled_ramp(field: SampledField) -> tuple[np.ndarray, Window] | None:
+    """:func:`boundary_ramp` of a sampled field, on its own grid cropped to the ink."""
+    ramp = np.clip(0.5 - field.values / field.pitch, 0.0, 1.0).astype(np.float32)
+    rows, cols = np.nonzero(ramp > 0)
+    if rows.size == 0:
+        return None
+    h, w = ramp.shape
+    r0, r1 = max(0, rows.min() - CROP_MARGIN), min(h, rows.max() + 1 + CROP_MARGIN)
+    c0, c1 = max(0, cols.min() - CROP_MARGIN), min(w, cols.max() + 1 + CROP_MARGIN)
+    x0, y0, _, _ = field.window
+    p = field.pitch
+    return ramp[r0:r1, c0:c1], (x0 + c0 * p, y0 + r0 * p, x0 + c1 * p, y0 + r1 * p)
+
+
 @torch.no_grad()
 def boundary_ramp(params, pitch: float) -> tuple[np.ndarray, Window] | None:
     """The glyph as a ramp image over its ink window: 1 inside, 0 outside, linear across one
     pixel at the boundary (sub-pixel position kept). Evaluated coarse-to-fine: only pixels near
-    the boundary see the fine grid. -> (ramp (H, W) float32, window) or None when empty."""
+    the boundary see the fine grid. -> (ramp (H, W) float32, window) or None when empty.
+    A :class:`SampledField` is read on its own grid instead (``pitch`` unused)."""
+    if isinstance(params, SampledField):
+        return sampled_ramp(params)
     P = torch.as_tensor(params, dtype=torch.float32)
     window = ink_window(P, pitch)
     if window is None:
@@ -140,6 +177,7 @@ def clean_contours(params, pitch: float = DEFAULT_PITCH, clean_radius: float = 0
     if got is None:
         return []
     ramp, (x0, y0, _, _) = got
+    pitch = params.pitch if isinstance(params, SampledField) else pitch
     spur_radius = clean_radius if spur_radius is None else spur_radius
     pad = 1 + int(np.ceil(max(clean_radius, spur_radius) / pitch))
     ramp = np.pad(ramp, pad, constant_values=0.0)

@@ -238,10 +238,13 @@ def true_outline(path: str, char: str):
 
 
 def outline_quality(model, ds: GlyphDataset, hires: GlyphDataset, n_glyphs: int = 104, refine_steps: int = 20,
-                    settings=None, with_potrace: bool = True, keep_outlines: bool = False) -> dict:
+                    settings=None, with_potrace: bool = True, keep_outlines: bool = False, follow=None) -> dict:
     """The outline issue's measures on a seeded glyph sample: IoU at the hires size against the true
     outline (mean, 5th percentile, worst font), turning against the true outline's (mean ratio - 1),
-    sharp turns and points per glyph, and the contour + fit time; for potrace after 4x bicubic too."""
+    sharp turns and points per glyph, and the contour + fit time; for potrace after 4x bicubic too.
+    ``follow`` (FollowSettings): the outlines follow the images as vectorize's do (then also the
+    follow time and the departure from the curves' own outline). SSIM and L1 at the data size of
+    the curves' exact field and of the written outline."""
     from .fontio import OutlineSettings
 
     settings = settings or OutlineSettings()
@@ -253,9 +256,20 @@ def outline_quality(model, ds: GlyphDataset, hires: GlyphDataset, n_glyphs: int 
         P = torch.cat([model(x[i:i + 64]) for i in range(0, len(x), 64)])
     if refine_steps:
         P = torch.cat([refine_params(model, P[i:i + 64], target[i:i + 64], refine_steps) for i in range(0, len(P), 64)])
+    shapes, extra = [P[i].numpy() for i in range(len(P))], {}
+    if follow is not None:
+        from .follow import departure, follow_fields
+
+        t0 = time.perf_counter()
+        shapes = follow_fields(P, target, follow)
+        extra = {"follow_s_per_glyph": (time.perf_counter() - t0) / len(P),
+                 "departure": float(departure(shapes, P, follow.upsample).mean())}
     t0 = time.perf_counter()
-    outlines = [glyph_outline(P[i].numpy(), settings=settings) for i in range(len(P))]
+    outlines = [glyph_outline(x, settings=settings) for x in shapes]
     fit_s = (time.perf_counter() - t0) / len(P)
+    written = np.stack([1.0 - outline_coverage(o, ds.size) for o in outlines])
+    extra.update({"exact": _scores(implicit.exact_raster(P, ds.size).numpy(), target),
+                  "written": _scores(written, target)})
     size = hires.size
     truth = hires.images.reshape(-1, size, size)[idx] < 128
     fonts = idx // len(ds.chars)
@@ -274,7 +288,7 @@ def outline_quality(model, ds: GlyphDataset, hires: GlyphDataset, n_glyphs: int 
             cov = _potrace_cover(prec, side, size) >= IOU_LEVEL
             pcap = DEFAULT.cap_height * side / 2.0  # the cap height in the traced image's pixels
             rows["potrace_bicubic4x"].append((_iou(cov, t), *turning(prec, pcap), sum(len(a) for op, a in prec)))
-    out = {"glyphs": int(len(idx)), "refine_steps": refine_steps, "fit_s_per_glyph": fit_s}
+    out = {"glyphs": int(len(idx)), "refine_steps": refine_steps, "fit_s_per_glyph": fit_s, **extra}
     if keep_outlines:
         out["outlines"] = outlines
     true_turn = np.array([r[1] for r in rows["true"]])

@@ -154,9 +154,14 @@ def _cap_height_units(font, chars, boxes, glyphset, cmap) -> float:
 
 #: Contours enclosing less than this many square font units are specks and dropped.
 DEFAULT_SPECK_AREA = 100.0
-#: Default fitting tolerance in font units (0.4% of a 1000-unit em; chosen by measurement, see
-#: BENCHMARKS.md: against 1 unit it halves the points for 0.001 IoU).
-DEFAULT_TOLERANCE = 4.0
+#: Default fitting tolerance in font units (0.6% of a 1000-unit em; chosen by measurement, see
+#: BENCHMARKS.md: on the bench's 104 followed capitals 4 units gave 1.65x the true font's points,
+#: 6 units 1.47x for 0.002 IoU at 256).
+DEFAULT_TOLERANCE = 6.0
+#: Turning (degrees, over ``corner_span`` each side) that makes a corner: on the bench's followed
+#: capitals 40 gave 1.16x the true outlines' sharp turns, 55 1.05x; 60 misses the 67-degree
+#: junction of the two discs of the analytic B (the test shapes).
+DEFAULT_CORNER_ANGLE = 55.0
 
 
 #: Notches and spurs narrower than this (font units) are removed where primitives meet.
@@ -172,7 +177,7 @@ class OutlineSettings:
     resolution: int = 512  # contour grid cells per side of the field square (laid over the ink only)
     tolerance: float = DEFAULT_TOLERANCE  # max curve deviation from the contour, font units
     speck_area: float = DEFAULT_SPECK_AREA  # smaller contours are dropped, square font units
-    corner_angle: float = 40.0  # degrees of turning that make a corner
+    corner_angle: float = DEFAULT_CORNER_ANGLE  # degrees of turning that make a corner
     corner_span: float = 10.0  # arc length on each side over which the turning is measured, font units
     clean_radius: float = DEFAULT_CLEAN_RADIUS  # closing radius, font units: notches narrower than twice it go
     spur_radius: float = DEFAULT_SPUR_RADIUS  # opening radius, font units: spurs thinner than twice it go

@@ -18,8 +18,11 @@ from . import implicit, normalize
 from .convention import DEFAULT, Convention
 from .curves import Curves, save_curves
 from .files import char_from_filename, file_stem, write_atomic
+from .contours import SampledField
+from .follow import FollowSettings, follow_fields
 from .fontio import FIXED_TIMESTAMP, GlyphOutline, OutlineSettings, glyph_outline, svg_document, write_font
 from .normalize import IMAGE_SUFFIXES, InputError
+from .optim import Adam
 
 
 def default_checkpoint() -> Path:
@@ -50,7 +53,7 @@ def fit_outlines(params: dict, settings: OutlineSettings = OutlineSettings(), jo
 
 
 def fit_outline_list(items: list, settings: OutlineSettings = OutlineSettings(), jobs: int | None = None) -> list:
-    """[(P, char or None)] -> outlines, fitted over ``jobs`` forked worker processes (default: the
+    """[(P or a sampled field, char or None)] -> outlines, fitted over ``jobs`` forked worker processes (default: the
     CPUs this process may use; 1: here). The outlines are the same as fitted one by one."""
     import multiprocessing
     from concurrent.futures import ProcessPoolExecutor
@@ -60,7 +63,7 @@ def fit_outline_list(items: list, settings: OutlineSettings = OutlineSettings(),
         return [glyph_outline(P, DEFAULT, settings, c) for P, c in items]
     with ProcessPoolExecutor(min(jobs, len(items)), mp_context=multiprocessing.get_context("fork"),
                              initializer=_worker_init) as pool:
-        return list(pool.map(_outline_job, [(np.asarray(P), settings, c) for P, c in items],
+        return list(pool.map(_outline_job, [(P if isinstance(P, SampledField) else np.asarray(P), settings, c) for P, c in items],
                              chunksize=max(1, len(items) // (4 * jobs))))
 
 
@@ -139,28 +142,6 @@ def encode(model, images: np.ndarray) -> torch.Tensor:
 #: against 0.935 / 0.945 / 0.951 / 0.955 at 2e-3 / 5e-3 / 1e-2 / 2e-2 (52 glyphs; an intermediate
 #: checkpoint of the shipped run, its step 2500).
 REFINE_LR = {"exact": 5e-3, "distance": 4e-2, "relaxed": 5e-3}
-
-
-class Adam:
-    """Adam on one tensor, the same steps as ``torch.optim.Adam`` with its defaults (betas 0.9 and
-    0.999, eps 1e-8): constructing ``torch.optim.Adam`` imports ``torch._dynamo`` (0.85 s here),
-    more than a whole test-time refinement of a few glyphs takes."""
-
-    def __init__(self, param: torch.Tensor, lr: float, betas: tuple = (0.9, 0.999), eps: float = 1e-8):
-        self.param, self.lr, (self.beta1, self.beta2), self.eps = param, lr, betas, eps
-        self.m, self.v, self.t = torch.zeros_like(param), torch.zeros_like(param), 0
-
-    def zero_grad(self) -> None:
-        self.param.grad = None
-
-    @torch.no_grad()
-    def step(self) -> None:
-        g = self.param.grad
-        self.t += 1
-        self.m.mul_(self.beta1).add_(g, alpha=1 - self.beta1)
-        self.v.mul_(self.beta2).addcmul_(g, g, value=1 - self.beta2)
-        denom = (self.v.sqrt() / (1 - self.beta2 ** self.t) ** 0.5).add_(self.eps)
-        self.param.addcdiv_(self.m, denom, value=-self.lr / (1 - self.beta1 ** self.t))
 
 
 def refine(model, params: torch.Tensor, images: np.ndarray, steps: int, lr: float | None = None) -> torch.Tensor:
@@ -292,11 +273,14 @@ def read_font_images(plan: list, report: JobReport, fail_fast: bool, recogniser=
     return good
 
 
-def vectorize(model, paths: list[Path], output: Path, font: Path | None = None, refine_steps: int = 20,
+def vectorize(model, paths: list[Path], output: Path, font: Path | None = None, refine_steps: int = 0,
               settings: OutlineSettings = OutlineSettings(), force: bool = False, fail_fast: bool = False,
-              family: str = "Glyph2vec", style: str = "Regular", kern: bool = True, recogniser=None) -> JobReport:
+              family: str = "Glyph2vec", style: str = "Regular", kern: bool = True, recogniser=None,
+              follow: FollowSettings | None = FollowSettings()) -> JobReport:
     """Glyph images of one font -> one SVG each, ``curves.json`` and optionally a font.
 
+    The outlines follow the images where the model's curves do not (:mod:`glyph2vec.follow`;
+    ``follow`` None: the curves' own outline); ``curves.json`` holds the curves.
     The images share one scale (:mod:`glyph2vec.normalize`); bad inputs are listed in the report
     and skipped (``fail_fast``: the first one raises). Images whose names name no character are
     read by ``recogniser`` when given (:func:`read_font_images`). Nothing existing is overwritten
@@ -323,7 +307,10 @@ def vectorize(model, paths: list[Path], output: Path, font: Path | None = None, 
         P = refine(model, encode(model, batch), batch, refine_steps)
         report.timings["encode+refine"] = time.perf_counter() - t
         t = time.perf_counter()
-        fitted = fit_outline_list([(params, ch) for (_, ch, _, _), params in zip(good, P.numpy())], settings)
+        shapes = list(P.numpy()) if follow is None else follow_fields(P, batch, follow)
+        report.timings["follow"] = time.perf_counter() - t
+        t = time.perf_counter()
+        fitted = fit_outline_list([(shape, ch) for (_, ch, _, _), shape in zip(good, shapes)], settings)
         for (p, ch, stem, _), params, outline in zip(good, P.numpy(), fitted):
             path = Path(output) / f"{stem}.svg"
             write_atomic(path, svg_document(outline))

@@ -45,9 +45,9 @@ def test_font_matches_exact_field(shapes, exported, char, fmt):
     win = _field_window(outline)
     font_cov = font_coverage(exported[fmt], char, RES, win)
     exact_cov = raster.coverage(P, RES)
-    # the default fit may leave the field by up to its tolerance (4 units): on the thin ring O
-    # that is 0.9915 IoU at this size; the bound that matters is the distance below
-    assert iou(font_cov > 0.5, exact_cov > 0.5) >= 0.99
+    # the default fit may leave the field by up to half its tolerance (6 units): on the thin ring O
+    # that is 0.9855 IoU at this size; the bound that matters is the distance below
+    assert iou(font_cov > 0.5, exact_cov > 0.5) >= 0.98
     # every boundary point of the rendered font lies within 0.5% of the em of the exact boundary
     unit = (win[2] - win[0]) / RES
     truth = np.vstack(field_contours(P, 2048))

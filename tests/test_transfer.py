@@ -42,11 +42,14 @@ def tiny_cfg(**kw):
 def test_transfer_trains_through_the_one_loop(two_fonts, tmp_path, kw):
     logs = []
     cfg = tiny_cfg(**kw)
-    train(cfg, TrainConfig(steps=40, batch=8, lr=2e-3, lr_final=2e-3, val_every=40, val_glyphs=6, log_every=10,
+    train(cfg, TrainConfig(steps=40, batch=8, lr=2e-3, lr_final=2e-3, val_every=40, val_glyphs=6, log_every=1,
                            pixels=512), two_fonts, two_fonts, tmp_path / "run", log=logs.append)
     steps = [l for l in logs if l.startswith("step")]
     rec = [float(l.split(" rec ")[1].split()[0]) for l in steps]
-    assert np.mean(rec[-2:]) < np.mean(rec[:2]), rec  # L_rec falls
+    total = [float(l.split(" loss ")[1].split()[0]) for l in steps]
+    assert np.mean(total[-10:]) < np.mean(total[:10]), total  # the loss falls (means of 10 batches of 8)
+    if not cfg.frozen_base:  # (a frozen random base leaves L_rec where it is within 40 steps)
+        assert np.mean(rec[-10:]) < np.mean(rec[:10]), rec  # L_rec falls
     names = set(steps[-1].split())
     assert ("cate" in names) == cfg.classifier and ("latent" in names) == cfg.disentangle
     model, blob = load_checkpoint(tmp_path / "run" / "best.pt", TransferModel)

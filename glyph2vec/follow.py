@@ -1,0 +1,148 @@
+"""Follow the input image where the model's shape cannot: a sampled field for the outline.
+
+The model's curves are a prior, not the truth: on fonts unlike the training set (chains, dots,
+heavy serifs) even a refined P misses strokes, and where P is close its boundary still sits up to a
+pixel off. The outline of a vectorised glyph is therefore taken from a field sampled on a grid
+``upsample`` times finer than the input image, made in three small pure steps:
+
+1. :func:`image_distance` -- the input image, Lanczos-upsampled, read as a signed distance (an
+   anti-aliased edge pixel's value is ``0.5 + d / pixel``);
+2. :func:`blend` -- the model's distance where its rendering agrees with the image, the image's own
+   where it does not (the residual, dilated and upsampled, above ``agree``);
+3. :func:`fit_coverage` -- a few Adam steps on the sampled field so that its area coverage of each
+   input pixel matches the image (inverse rendering with a pixel-box filter, as the image was made).
+
+The result is a :class:`~glyph2vec.contours.SampledField` (field units, <= 0 inside), which the
+outline back end contours like the model's own field. How far it departs from the model's field
+is measured by :func:`departure` (see BENCHMARKS.md).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import torch
+import torch.nn.functional as F
+
+from . import implicit
+from .contours import SampledField, active_distance
+from .optim import Adam
+
+#: The field's window: the input canvas (images are glyphs in the dataset convention).
+CANVAS = (-1.0, -1.0, 1.0, 1.0)
+
+
+@dataclass(frozen=True)
+class FollowSettings:
+    upsample: int = 4  # sampled-field pixels per input pixel (side)
+    agree: float = 0.2  # rendering-vs-image residual (0-1) at which the image's field fully takes over
+    reach: int = 3  # side of the max filter spreading the residual, input pixels
+    clamp: float = 1.0  # the model's distance is clamped to +-clamp input pixels before blending
+    steps: int = 10  # Adam steps of the coverage fit (0: the blend as it is)
+    lr: float = 0.3  # Adam learning rate, sampled-field pixels per step
+    slope: float = 4.0  # coverage of a sampled pixel = sigmoid(-slope * distance in its pixels)
+
+
+def _upsample(images: np.ndarray, factor: int, lanczos: bool = True) -> np.ndarray:
+    """(B, S, S) float -> (B, S*factor, S*factor), Lanczos (or bilinear) resampling."""
+    from PIL import Image
+
+    side = images.shape[-1] * factor
+    mode = Image.LANCZOS if lanczos else Image.BILINEAR
+    return np.stack([np.asarray(Image.fromarray(np.asarray(a, dtype=np.float32), mode="F").resize((side, side), mode))
+                     for a in images])
+
+
+def image_distance(images: np.ndarray, factor: int) -> np.ndarray:
+    """Images (B, S, S), paper = 1, -> signed distance (B, S*f, S*f) in field units (<= 0 ink),
+    exact for an anti-aliased straight edge within half a pixel of it, saturating beyond."""
+    pixel = 2.0 / images.shape[-1]
+    return (_upsample(images, factor) - 0.5) * pixel
+
+
+@torch.no_grad()
+def model_distance(params: torch.Tensor, side: int, factor: int, limit: float) -> np.ndarray:
+    """The model's signed distance (:func:`~glyph2vec.contours.active_distance`), clamped to
+    +-``limit`` field units, at the pixel centres of a grid ``factor`` times finer than a ``side``
+    grid over the canvas: (B, v, p, 6) -> (B, side*f, side*f). Coarse-to-fine: the fine grid is
+    evaluated only in input pixels whose centre lies within ``limit`` + half a pixel diagonal of
+    the boundary; elsewhere the clamp decides from the centre's sign."""
+    coarse_pts = implicit.pixel_centres(side, side)
+    fine_pts = implicit.pixel_centres(side * factor, side * factor).view(side, factor, side, factor, 2)
+    reach = limit + 0.75 * 2.0 / side
+    out = []
+    for P in params.float():
+        coarse = active_distance(P, coarse_pts).view(side, side)
+        fine = torch.where(coarse <= 0, -limit, limit)[:, None, :, None].expand(side, factor, side, factor).clone()
+        rows, cols = torch.nonzero(coarse.abs() < reach, as_tuple=True)
+        if rows.numel():
+            pts = fine_pts[rows, :, cols].reshape(-1, 2)  # (K*f*f, 2)
+            d = active_distance(P, pts).clamp(-limit, limit).view(-1, factor, factor)
+            fine[rows, :, cols] = d
+        out.append(fine.view(side * factor, side * factor))
+    return torch.stack(out).numpy()
+
+
+def coverage(distance: np.ndarray, factor: int) -> np.ndarray:
+    """Paper coverage (B, S, S) of the input pixels from a sampled distance (B, S*f, S*f): the mean
+    over each pixel's f x f block of a one-pixel ramp across the boundary (1 = paper)."""
+    pitch = 2.0 / distance.shape[-1]
+    ink = np.clip(0.5 - distance / pitch, 0.0, 1.0)
+    b, n = ink.shape[0], ink.shape[-1] // factor
+    return 1.0 - ink.reshape(b, n, factor, n, factor).mean(axis=(2, 4))
+
+
+def blend(model_d: np.ndarray, image_d: np.ndarray, images: np.ndarray, settings: FollowSettings) -> np.ndarray:
+    """The model's distance where its rendering matches ``images`` (B, S, S), the image's where
+    it does not; (B, S*f, S*f) each, field units."""
+    from scipy.ndimage import maximum_filter
+
+    f = settings.upsample
+    residual = np.abs(coverage(model_d, f) - images)
+    if settings.reach > 1:
+        residual = maximum_filter(residual, size=(1, settings.reach, settings.reach))
+    w = np.clip(_upsample(residual, f, lanczos=False) / settings.agree, 0.0, 1.0)
+    return (1.0 - w) * model_d + w * image_d
+
+
+def fit_coverage(distance: np.ndarray, images: np.ndarray, settings: FollowSettings) -> np.ndarray:
+    """Adam on the sampled field (B, S*f, S*f) so that the mean coverage over each input pixel's
+    f x f block matches the image's ink (B, S, S). Returns the field, field units."""
+    if settings.steps <= 0:
+        return distance
+    f = settings.upsample
+    pitch = 2.0 / distance.shape[-1]
+    ink = torch.from_numpy(1.0 - np.asarray(images, dtype=np.float32))
+    phi = torch.from_numpy((distance / pitch).astype(np.float32)).requires_grad_(True)  # sampled pixels
+    opt = Adam(phi, lr=settings.lr)
+    with torch.enable_grad():
+        for _ in range(settings.steps):
+            cover = F.avg_pool2d(torch.sigmoid(-settings.slope * phi)[:, None], f)[:, 0]  # (B, S, S)
+            loss = ((cover - ink) ** 2).sum()
+            opt.zero_grad()
+            loss.backward()
+            opt.step()
+    return phi.detach().numpy() * pitch
+
+
+def follow_fields(params: torch.Tensor, images: np.ndarray,
+                  settings: FollowSettings = FollowSettings()) -> list[SampledField]:
+    """Curve parameters (B, v, p, 6) and their input images (B, S, S), paper = 1, -> one sampled
+    field per glyph over the canvas, following the image (module docstring)."""
+    images = np.asarray(images, dtype=np.float32)
+    if images.ndim != 3 or images.shape[1] != images.shape[2]:
+        raise ValueError(f"images must have shape (B, S, S), got {images.shape}")
+    side, f = images.shape[-1], settings.upsample
+    model_d = model_distance(params, side, f, settings.clamp * 2.0 / side)
+    d = blend(model_d, image_distance(images, f), images, settings)
+    d = fit_coverage(d, images, settings)
+    return [SampledField(v.astype(np.float32), CANVAS) for v in d]
+
+
+def departure(fields: list[SampledField], params: torch.Tensor, factor: int = FollowSettings.upsample) -> np.ndarray:
+    """How far each followed outline departs from the model's: the share of the sampled grid whose
+    inside/outside differs from the model's field (B,), in [0, 1] of the canvas area."""
+    side = fields[0].values.shape[0]
+    model_d = model_distance(params, side // factor, factor, 2.0 / side)
+    return np.array([np.mean((f.values <= 0) != (m <= 0)) for f, m in zip(fields, model_d)])

@@ -1,0 +1,75 @@
+"""The outline follows the input image where the model's curves do not (glyph2vec.follow)."""
+
+import numpy as np
+import pytest
+import torch
+
+from glyph2vec import implicit
+from scipy.spatial import cKDTree
+
+from glyph2vec.contours import SampledField, clean_contours, field_contours
+from glyph2vec.curves import box, disc, glyph
+from glyph2vec.fontio import glyph_outline
+from glyph2vec.follow import FollowSettings, departure, follow_fields
+
+CY = -0.0625
+
+
+def _image(P: np.ndarray) -> np.ndarray:
+    """The 64 x 64 input image of exact curves (area coverage, paper = 1), as the dataset draws glyphs."""
+    return implicit.exact_raster(torch.as_tensor(P)[None].float(), 64, supersample=8)[0].numpy()
+
+
+def _radii(field) -> np.ndarray:
+    polys = clean_contours(field)
+    assert len(polys) == 1
+    return np.hypot(polys[0][:, 0], polys[0][:, 1] - CY)
+
+
+def test_follows_the_image_where_the_model_is_wrong():
+    drawn = glyph([disc(0, CY, 0.5)])
+    guessed = torch.as_tensor(glyph([disc(0, CY, 0.42)]))[None]  # the model's shape: 16% too small
+    field = follow_fields(guessed, _image(drawn)[None])[0]
+    r = _radii(field)
+    # within 0.01 field units (0.3 input pixels) of the drawn circle all round; the model is 0.08 off
+    assert np.abs(r - 0.5).max() < 0.01, (r.min(), r.max())
+    assert departure([field], guessed)[0] > 0.05
+
+
+def test_an_exact_model_is_kept():
+    P = glyph([disc(0, CY, 0.45) + disc(0, CY, 0.25, inside=False), box(-0.8, -0.6, -0.6, 0.4)])
+    field = follow_fields(torch.as_tensor(P)[None], _image(P)[None])[0]
+    # the followed outline departs from the exact field on under 0.4% of the canvas (0.3%
+    # measured: a mean shift of a quarter of a sampled pixel along the 6.8 field units of boundary)...
+    assert departure([field], torch.as_tensor(P)[None])[0] < 0.004
+    # ...and its boundary within a quarter of an input pixel of the exact one (0.13 measured), a
+    # tenth on average (0.05)
+    exact = np.vstack(field_contours(P, 1024))
+    dist, _ = cKDTree(exact).query(np.vstack(clean_contours(field)))
+    assert dist.max() < 0.25 * 2 / 64 and dist.mean() < 0.1 * 2 / 64, (dist.max(), dist.mean())
+
+
+def test_a_missing_stroke_is_drawn_from_the_image():
+    drawn = glyph([box(-0.5, -0.625, -0.3, 0.5), box(0.3, -0.625, 0.5, 0.5)])  # two stems
+    guessed = torch.as_tensor(glyph([box(-0.5, -0.625, -0.3, 0.5)]))[None]  # the model saw one
+    field = follow_fields(guessed, _image(drawn)[None])[0]
+    polys = clean_contours(field)
+    assert len(polys) == 2
+    right = max(polys, key=lambda p: p[:, 0].mean())
+    assert abs(right[:, 0].min() - 0.3) < 0.01 and abs(right[:, 0].max() - 0.5) < 0.01
+
+
+def test_blank_image_and_empty_model_give_no_outline():
+    P = torch.full((1, 16, 6, 6), 0.0)
+    P[..., 5] = 1.0  # every curve positive everywhere: nothing inside
+    field = follow_fields(P, np.ones((1, 64, 64), np.float32))[0]
+    assert isinstance(field, SampledField) and clean_contours(field) == []
+    assert glyph_outline(field).bounds is None
+
+
+def test_settings_and_shapes_are_checked():
+    P = torch.as_tensor(glyph([disc(0, CY, 0.5)]))[None]
+    with pytest.raises(ValueError, match="shape"):
+        follow_fields(P, np.ones((1, 64, 32), np.float32))
+    plain = follow_fields(P, _image(glyph([disc(0, CY, 0.5)]))[None], FollowSettings(steps=0))[0]
+    assert plain.values.shape == (256, 256)
