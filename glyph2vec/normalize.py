@@ -176,14 +176,20 @@ def flatten_background(a: np.ndarray) -> np.ndarray:
     return np.clip((b - lo) / (hi - lo), 0.0, 1.0).astype(np.float32)
 
 
+def _components(mask: np.ndarray) -> np.ndarray:
+    """8-connected components of a mask: labels 1..n, 0 = background (scipy's label: importing
+    scikit-image's costs 0.4 s a run)."""
+    from scipy.ndimage import label
+
+    return label(mask, structure=np.ones((3, 3), dtype=bool))[0]
+
+
 def ink_mask(a: np.ndarray, threshold: float = INK_THRESHOLD) -> np.ndarray:
     """Pixels darker than ``threshold``, without specks (components under SPECK_SHARE of the largest)."""
-    from skimage.measure import label
-
     ink = a < threshold
     if not ink.any():
         return ink
-    lab = label(ink, connectivity=2)
+    lab = _components(ink)
     sizes = np.bincount(lab.ravel())
     sizes[0] = 0
     keep = sizes >= SPECK_SHARE * sizes.max()
@@ -192,13 +198,15 @@ def ink_mask(a: np.ndarray, threshold: float = INK_THRESHOLD) -> np.ndarray:
 
 def glyph_count_problem(mask: np.ndarray) -> str | None:
     """'several glyphs' when big components stand side by side without horizontal overlap, else None."""
-    from skimage.measure import label, regionprops
+    from scipy.ndimage import find_objects
 
-    props = [p for p in regionprops(label(mask, connectivity=2))]
-    if len(props) < 2:
+    lab = _components(mask)
+    areas = np.bincount(lab.ravel())[1:]
+    if len(areas) < 2:
         return None
-    big = max(p.area for p in props)
-    spans = sorted((p.bbox[1], p.bbox[3]) for p in props if p.area >= SEVERAL_GLYPHS_SHARE * big)
+    big = areas.max()
+    spans = sorted((sl[1].start, sl[1].stop) for sl, area in zip(find_objects(lab), areas)
+                   if area >= SEVERAL_GLYPHS_SHARE * big)
     r0, r1, c0, c1 = ink_box(mask)
     groups, end, gap = 0, -1, 0
     for a, b in spans:
