@@ -119,12 +119,12 @@ def bench_outlines(lines: list[str], model, data: Path, hires: Path, glyphs: int
             lines.append(f"| {label} | {g['iou_mean']:.4f} | {g['iou_p5']:.3f} | {g['iou_worst_font']:.3f} | "
                          f"{g['turning_vs_true']:+.1%} | {g['sharp_turns']:.1f} | {g['points']:.0f} | "
                          f"{_share(judged) if judged or name == 'glyph2vec' else '–'} |")
-    lines += ["", f"- contour + fit: {1000 * r['fit_s_per_glyph']:.0f} ms per glyph (one thread) for the followed "
+    lines += ["", f"- contour + fit: {1000 * r['fit_s_per_glyph']:.0f} ms per glyph (one thread, the best of 3 runs) for the followed "
               f"outline, {1000 * c['fit_s_per_glyph']:.0f} ms for the curves' own; the follow step "
               f"{1000 * r['follow_s_per_glyph']:.0f} ms per glyph (batched, all threads)",
               f"- how far the followed outline departs from the curves' own: {r['departure']:.2%} of the canvas "
-              "area changes side (mean over the glyphs); on an analytic shape whose curves are exact, 0.3% and a "
-              "boundary within 0.13 input pixels (`tests/test_follow.py`)",
+              "area changes side (mean over the glyphs); on an analytic shape whose curves are exact, 0.28% and a "
+              "boundary within 0.08 input pixels (`tests/test_follow.py`)",
               f"- written SSIM at {ds.size}×{ds.size}: followed {r['written']['ssim']:.4f}, curves alone "
               f"{c['written']['ssim']:.4f} (their exact field {c['exact']['ssim']:.4f})"]
     if ff:
@@ -156,16 +156,24 @@ def bench_fonts(lines: list[str], recon, transfer_ckpt: Path | None, data: Path,
         ex = Path("examples/abeezee")
         if ex.is_dir():
             out = Path(d) / "abeezee.ttf"
+            walls = []
+            for _ in range(TIMING_RUNS):
+                t = time.time()
+                r = subprocess.run([sys.executable, "-m", "glyph2vec.cli", "-q", "vectorize", str(ex), "-o",
+                                    str(Path(d) / "v"), "--font", str(out), "--force"], capture_output=True, text=True)
+                walls.append(time.time() - t)
             t = time.time()
-            r = subprocess.run([sys.executable, "-m", "glyph2vec.cli", "-q", "vectorize", str(ex), "-o", str(Path(d) / "v"),
-                                "--font", str(out)], capture_output=True, text=True)
-            wall = time.time() - t
+            subprocess.run([sys.executable, "-c", "import torch"])
+            torch_s = time.time() - t
+            wall = float(np.median(walls))
             if r.returncode == 0:
                 fonts.append(out)
                 n = len(list(ex.glob("*.png")))
                 lines += [f"`glyph2vec vectorize examples/abeezee -o v --font f.ttf` (the README's folder, {n} images, "
-                          f"defaults: 20 refinement steps and the outlines on all cores): **{wall:.1f} s** wall "
-                          f"including start-up, {1000 * wall / n:.0f} ms per glyph."]
+                          f"defaults: no refinement, the outline following the image, the outlines on all cores): "
+                          f"**{wall:.1f} s** wall including start-up (median of {TIMING_RUNS} runs: "
+                          f"{', '.join(f'{w:.2f}' for w in walls)}), {1000 * wall / n:.0f} ms per glyph; of that, "
+                          f"`python -c 'import torch'` alone takes {torch_s:.2f} s on this machine."]
                 lines += _potrace_timing(sorted(ex.glob("*.png"))) + [""]
         ff = fontforge_report(fonts) if fonts else None
         if ff:
@@ -175,6 +183,10 @@ def bench_fonts(lines: list[str], recon, transfer_ckpt: Path | None, data: Path,
                       f"{ff['missing_extrema']:.2f}, wrong direction {ff['wrong_direction']:.2f} per glyph.", ""]
         else:
             lines += ["FontForge not found (`apt-get install fontforge python3-fontforge`): validate skipped.", ""]
+
+
+#: Runs of the timed vectorize (the median is reported: this machine's timings vary by 25%).
+TIMING_RUNS = 3
 
 
 def _potrace_timing(paths: list[Path]) -> list[str]:

@@ -237,6 +237,10 @@ def true_outline(path: str, char: str):
     return rec.value, float(cap if cap else font["head"].unitsPerEm * 0.7)
 
 
+#: Runs of the contour + fit timing in :func:`outline_quality` (the fastest is reported).
+FIT_TIMING_RUNS = 3
+
+
 def outline_quality(model, ds: GlyphDataset, hires: GlyphDataset, n_glyphs: int = 104, refine_steps: int = 20,
                     settings=None, with_potrace: bool = True, keep_outlines: bool = False, follow=None) -> dict:
     """The outline issue's measures on a seeded glyph sample: IoU at the hires size against the true
@@ -264,9 +268,12 @@ def outline_quality(model, ds: GlyphDataset, hires: GlyphDataset, n_glyphs: int 
         shapes = follow_fields(P, target, follow)
         extra = {"follow_s_per_glyph": (time.perf_counter() - t0) / len(P),
                  "departure": float(departure(shapes, P, follow.upsample).mean())}
-    t0 = time.perf_counter()
-    outlines = [glyph_outline(x, settings=settings) for x in shapes]
-    fit_s = (time.perf_counter() - t0) / len(P)
+    fit_s = []
+    for _ in range(FIT_TIMING_RUNS):  # the best of a few runs: this machine's timings vary by 25%
+        t0 = time.perf_counter()
+        outlines = [glyph_outline(x, settings=settings) for x in shapes]
+        fit_s.append((time.perf_counter() - t0) / len(P))
+    fit_s = min(fit_s)
     written = np.stack([1.0 - outline_coverage(o, ds.size) for o in outlines])
     extra.update({"exact": _scores(implicit.exact_raster(P, ds.size).numpy(), target),
                   "written": _scores(written, target)})

@@ -9,8 +9,9 @@ pixel off. The outline of a vectorised glyph is therefore taken from a field sam
    anti-aliased edge pixel's value is ``0.5 + d / pixel``);
 2. :func:`blend` -- the model's distance where its rendering agrees with the image, the image's own
    where it does not (the residual, dilated and upsampled, above ``agree``);
-3. :func:`fit_coverage` -- a few Adam steps on the sampled field so that its area coverage of each
-   input pixel matches the image (inverse rendering with a pixel-box filter, as the image was made).
+3. :func:`fit_coverage` -- a few Adam steps on a smooth update of the sampled field so that its
+   area coverage of each input pixel matches the image (inverse rendering with a pixel-box
+   filter, as the image was made).
 
 The result is a :class:`~glyph2vec.contours.SampledField` (field units, <= 0 inside), which the
 outline back end contours like the model's own field. How far it departs from the model's field
@@ -39,8 +40,8 @@ class FollowSettings:
     agree: float = 0.2  # rendering-vs-image residual (0-1) at which the image's field fully takes over
     reach: int = 3  # side of the max filter spreading the residual, input pixels
     clamp: float = 1.0  # the model's distance is clamped to +-clamp input pixels before blending
-    steps: int = 10  # Adam steps of the coverage fit (0: the blend as it is)
-    lr: float = 0.3  # Adam learning rate, sampled-field pixels per step
+    steps: int = 20  # Adam steps of the coverage fit (0: the blend as it is)
+    lr: float = 0.3  # Adam learning rate of the per-input-pixel update, sampled-field pixels per step
     slope: float = 4.0  # coverage of a sampled pixel = sigmoid(-slope * distance in its pixels)
 
 
@@ -108,22 +109,31 @@ def blend(model_d: np.ndarray, image_d: np.ndarray, images: np.ndarray, settings
 
 def fit_coverage(distance: np.ndarray, images: np.ndarray, settings: FollowSettings) -> np.ndarray:
     """Adam on the sampled field (B, S*f, S*f) so that the mean coverage over each input pixel's
-    f x f block matches the image's ink (B, S, S). Returns the field, field units."""
+    f x f block matches the image's ink (B, S, S). The update has one value per input pixel,
+    bilinearly interpolated onto the fine grid: as many unknowns as the image has pixels, so the
+    boundary moves smoothly and cannot wiggle inside a block (a free update per sampled pixel met
+    the same coverage with visible waves along straight stems). Returns the field, field units."""
     if settings.steps <= 0:
         return distance
-    f = settings.upsample
+    f, side = settings.upsample, images.shape[-1]
     pitch = 2.0 / distance.shape[-1]
     ink = torch.from_numpy(1.0 - np.asarray(images, dtype=np.float32))
-    phi = torch.from_numpy((distance / pitch).astype(np.float32)).requires_grad_(True)  # sampled pixels
-    opt = Adam(phi, lr=settings.lr)
+    phi0 = torch.from_numpy((distance / pitch).astype(np.float32))  # sampled pixels
+    delta = torch.zeros(len(phi0), 1, side, side, requires_grad=True)  # one update per input pixel
+
+    def field() -> torch.Tensor:
+        return phi0 + F.interpolate(delta, scale_factor=f, mode="bilinear", align_corners=False)[:, 0]
+
+    opt = Adam(delta, lr=settings.lr)
     with torch.enable_grad():
         for _ in range(settings.steps):
-            cover = F.avg_pool2d(torch.sigmoid(-settings.slope * phi)[:, None], f)[:, 0]  # (B, S, S)
+            cover = F.avg_pool2d(torch.sigmoid(-settings.slope * field())[:, None], f)[:, 0]  # (B, S, S)
             loss = ((cover - ink) ** 2).sum()
             opt.zero_grad()
             loss.backward()
             opt.step()
-    return phi.detach().numpy() * pitch
+    with torch.no_grad():
+        return field().numpy() * pitch
 
 
 def follow_fields(params: torch.Tensor, images: np.ndarray,
