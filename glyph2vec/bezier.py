@@ -433,17 +433,27 @@ def sharpen_corner(before: np.ndarray, after: np.ndarray, vertex: np.ndarray, tr
     return x
 
 
+def gaussian_along(pts: np.ndarray, sigma: float, wrap: bool) -> np.ndarray:
+    """Gaussian filter of points (N, 2) along the first axis, sigma in samples, truncated at 4 sigma,
+    wrapping round (closed) or repeating the end points: scipy's ``gaussian_filter1d`` with
+    mode "wrap" / "nearest", without importing scipy.ndimage (0.3 s a run)."""
+    r = int(4.0 * sigma + 0.5)
+    x = np.arange(-r, r + 1)
+    k = np.exp(-0.5 * (x / sigma) ** 2)
+    k /= k.sum()
+    padded = np.pad(pts, ((r, r), (0, 0)), mode="wrap" if wrap else "edge")
+    return np.stack([np.convolve(padded[:, j], k, mode="valid") for j in range(pts.shape[1])], axis=1)
+
+
 def smooth_polyline(pts: np.ndarray, sigma: float, closed: bool) -> np.ndarray:
     """Gaussian smoothing along a polyline (sigma in point units of arc length); an open piece keeps
     its two ends. Wiggles shorter than about sigma go; corners are not in a piece, so they stay."""
-    from scipy.ndimage import gaussian_filter1d
-
     if sigma <= 0 or len(pts) < 5:
         return pts
     seg = np.linalg.norm(np.diff(np.vstack([pts, pts[:1]]) if closed else pts, axis=0), axis=1)
     spacing = float(np.mean(seg)) if len(seg) else 1.0
     s_idx = sigma / max(spacing, 1e-9)
-    out = gaussian_filter1d(pts, s_idx, axis=0, mode="wrap" if closed else "nearest")
+    out = gaussian_along(pts, s_idx, wrap=closed)
     if not closed:
         # pin the ends, fading the correction in over the filter's reach
         n = len(pts)

@@ -68,15 +68,31 @@ def ink_window(params, pitch: float, margin_px: int = 4) -> Window | None:
 
 def close_open(ramp: np.ndarray, close: float, open_: float) -> np.ndarray:
     """Morphological closing by a disk of ``close`` pixels, then opening by one of ``open_`` pixels,
-    of the shape of a ramp image (inside > 0.5); exact Euclidean distance transforms, so linear in
-    the pixels. Where the shape is unchanged the ramp (and its sub-pixel boundary) is kept;
+    of the shape of a ramp image (inside > 0.5) (:func:`dilate`, :func:`erode`). Where the shape is unchanged the ramp (and its sub-pixel boundary) is kept;
     elsewhere the new shape's pixels are 0 or 1."""
-    from scipy.ndimage import distance_transform_edt as edt
-
     mask = ramp > 0.5
-    closed = edt(edt(~mask) <= close) > close if close > 0 else mask  # dilate, then erode
-    opened = edt(~(edt(closed) > open_)) <= open_ if open_ > 0 else closed  # erode, then dilate
+    closed = erode(dilate(mask, close), close) if close > 0 else mask
+    opened = dilate(erode(closed, open_), open_) if open_ > 0 else closed
     return np.where(opened == mask, ramp, opened.astype(ramp.dtype))
+
+
+def dilate(mask: np.ndarray, radius: float) -> np.ndarray:
+    """Pixels within ``radius`` pixels (centre to centre) of a pixel of ``mask``: the Euclidean
+    distance transform's ``edt(~mask) <= radius``, as a convolution with the disk of that radius
+    (no scipy.ndimage, whose import costs 0.3 s a run)."""
+    r = int(np.floor(radius))
+    if r < 1:
+        return mask.copy()
+    dy, dx = np.mgrid[-r:r + 1, -r:r + 1]
+    disk = torch.from_numpy((dy * dy + dx * dx <= radius * radius).astype(np.float32))[None, None]
+    m = torch.from_numpy(mask.astype(np.float32))[None, None]
+    return (torch.nn.functional.conv2d(m, disk, padding=r)[0, 0] > 0.5).numpy()
+
+
+def erode(mask: np.ndarray, radius: float) -> np.ndarray:
+    """Pixels whose every pixel within ``radius`` lies in ``mask`` (pixels beyond the image count
+    as inside, as for ``edt(mask) > radius``)."""
+    return ~dilate(~mask, radius)
 
 
 #: Coarse-to-fine: the coarse grid's pitch in fine pixels; fine pixels are evaluated only within

@@ -97,12 +97,11 @@ def coverage(distance: np.ndarray, factor: int) -> np.ndarray:
 def blend(model_d: np.ndarray, image_d: np.ndarray, images: np.ndarray, settings: FollowSettings) -> np.ndarray:
     """The model's distance where its rendering matches ``images`` (B, S, S), the image's where
     it does not; (B, S*f, S*f) each, field units."""
-    from scipy.ndimage import maximum_filter
-
     f = settings.upsample
     residual = np.abs(coverage(model_d, f) - images)
-    if settings.reach > 1:
-        residual = maximum_filter(residual, size=(1, settings.reach, settings.reach))
+    if settings.reach > 1:  # a max filter over reach x reach input pixels
+        r = torch.from_numpy(np.ascontiguousarray(residual, dtype=np.float32))[:, None]
+        residual = F.max_pool2d(r, settings.reach, stride=1, padding=settings.reach // 2)[:, 0].numpy()
     w = np.clip(_upsample(residual, f, lanczos=False) / settings.agree, 0.0, 1.0)
     return (1.0 - w) * model_d + w * image_d
 

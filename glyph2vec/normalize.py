@@ -177,11 +177,16 @@ def flatten_background(a: np.ndarray) -> np.ndarray:
 
 
 def _components(mask: np.ndarray) -> np.ndarray:
-    """8-connected components of a mask: labels 1..n, 0 = background (scipy's label: importing
-    scikit-image's costs 0.4 s a run)."""
-    from scipy.ndimage import label
+    """8-connected components of a mask: labels 1..n, 0 = background. scikit-image's Cython
+    labeller itself: importing ``skimage.measure.label`` (0.4 s) or ``scipy.ndimage`` (0.3 s) would
+    cost more than the rest of a vectorize run's reading."""
+    try:
+        from skimage.measure._ccomp import label_cython
+    except ImportError:  # a scikit-image that moved it
+        from scipy.ndimage import label
 
-    return label(mask, structure=np.ones((3, 3), dtype=bool))[0]
+        return label(mask, structure=np.ones((3, 3), dtype=bool))[0]
+    return label_cython(np.ascontiguousarray(mask), background=0, connectivity=2)
 
 
 def ink_mask(a: np.ndarray, threshold: float = INK_THRESHOLD) -> np.ndarray:
@@ -198,15 +203,17 @@ def ink_mask(a: np.ndarray, threshold: float = INK_THRESHOLD) -> np.ndarray:
 
 def glyph_count_problem(mask: np.ndarray) -> str | None:
     """'several glyphs' when big components stand side by side without horizontal overlap, else None."""
-    from scipy.ndimage import find_objects
-
     lab = _components(mask)
     areas = np.bincount(lab.ravel())[1:]
     if len(areas) < 2:
         return None
     big = areas.max()
-    spans = sorted((sl[1].start, sl[1].stop) for sl, area in zip(find_objects(lab), areas)
-                   if area >= SEVERAL_GLYPHS_SHARE * big)
+    cols = np.nonzero(mask)[1]
+    ids = lab[mask] - 1
+    first = np.full(len(areas), mask.shape[1]), np.zeros(len(areas), int)
+    np.minimum.at(first[0], ids, cols)
+    np.maximum.at(first[1], ids, cols + 1)
+    spans = sorted((int(a), int(b)) for a, b, area in zip(*first, areas) if area >= SEVERAL_GLYPHS_SHARE * big)
     r0, r1, c0, c1 = ink_box(mask)
     groups, end, gap = 0, -1, 0
     for a, b in spans:
