@@ -242,13 +242,15 @@ FIT_TIMING_RUNS = 3
 
 
 def outline_quality(model, ds: GlyphDataset, hires: GlyphDataset, n_glyphs: int = 104, refine_steps: int = 20,
-                    settings=None, with_potrace: bool = True, keep_outlines: bool = False, follow=None) -> dict:
+                    settings=None, with_potrace: bool = True, keep_outlines: bool = False, follow=None,
+                    fine: list | None = None) -> dict:
     """The outline issue's measures on a seeded glyph sample: IoU at the hires size against the true
     outline (mean, 5th percentile, worst font), turning against the true outline's (mean ratio - 1),
     sharp turns and points per glyph, and the contour + fit time; for potrace after 4x bicubic too.
     ``follow`` (FollowSettings): the outlines follow the images as vectorize's do (then also the
-    follow time and the departure from the curves' own outline). SSIM and L1 at the data size of
-    the curves' exact field and of the written outline."""
+    follow time and the departure from the curves' own outline); ``fine``: per glyph of ``ds`` in
+    its flat order, the image on a finer canvas to follow (``normalize.normalise_fine``) or None.
+    SSIM and L1 at the data size of the curves' exact field and of the written outline."""
     from .fontio import OutlineSettings
 
     settings = settings or OutlineSettings()
@@ -265,7 +267,7 @@ def outline_quality(model, ds: GlyphDataset, hires: GlyphDataset, n_glyphs: int 
         from .follow import departure, follow_fields
 
         t0 = time.perf_counter()
-        shapes = follow_fields(P, target, follow)
+        shapes = follow_fields(P, target, follow, None if fine is None else [fine[i] for i in idx])
         extra = {"follow_s_per_glyph": (time.perf_counter() - t0) / len(P),
                  "departure": float(departure(shapes, P, follow.upsample).mean())}
     fit_s = []

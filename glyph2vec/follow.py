@@ -5,8 +5,8 @@ heavy serifs) even a refined P misses strokes, and where P is close its boundary
 pixel off. The outline of a vectorised glyph is therefore taken from a field sampled on a grid
 ``upsample`` times finer than the input image, made in three small pure steps:
 
-1. :func:`image_distance` -- the input image, Lanczos-upsampled, read as a signed distance (an
-   anti-aliased edge pixel's value is ``0.5 + d / pixel``);
+1. the input image, Lanczos-upsampled, read as a signed distance (an anti-aliased edge pixel's
+   value is ``0.5 + d / pixel``, exact for a straight edge within half a pixel of it);
 2. :func:`blend` -- the model's distance where its rendering agrees with the image, the image's own
    where it does not (the residual, dilated and upsampled, above ``agree``);
 3. :func:`fit_coverage` -- a few Adam steps on a smooth update of the sampled field so that its
@@ -55,13 +55,6 @@ def _upsample(images: np.ndarray, factor: int, lanczos: bool = True) -> np.ndarr
                      for a in images])
 
 
-def image_distance(images: np.ndarray, factor: int) -> np.ndarray:
-    """Images (B, S, S), paper = 1, -> signed distance (B, S*f, S*f) in field units (<= 0 ink),
-    exact for an anti-aliased straight edge within half a pixel of it, saturating beyond."""
-    pixel = 2.0 / images.shape[-1]
-    return (_upsample(images, factor) - 0.5) * pixel
-
-
 @torch.no_grad()
 def model_distance(params: torch.Tensor, side: int, factor: int, limit: float) -> np.ndarray:
     """The model's signed distance (:func:`~glyph2vec.contours.active_distance`), clamped to
@@ -94,39 +87,53 @@ def coverage(distance: np.ndarray, factor: int) -> np.ndarray:
     return 1.0 - ink.reshape(b, n, factor, n, factor).mean(axis=(2, 4))
 
 
+def _block(distance: np.ndarray, images: np.ndarray) -> int:
+    """Sampled pixels per image pixel (side): the image is the canvas, or the canvas oversampled."""
+    f, rem = divmod(distance.shape[-1], images.shape[-1])
+    if rem or f < 1:
+        raise ValueError(f"images of side {images.shape[-1]} do not tile a sampled grid of {distance.shape[-1]}")
+    return f
+
+
 def blend(model_d: np.ndarray, image_d: np.ndarray, images: np.ndarray, settings: FollowSettings) -> np.ndarray:
     """The model's distance where its rendering matches ``images`` (B, S, S), the image's where
-    it does not; (B, S*f, S*f) each, field units."""
-    f = settings.upsample
+    it does not; (B, S*f, S*f) each, field units. ``reach`` is in canvas pixels whatever the
+    image's resolution."""
+    f = _block(model_d, images)
     residual = np.abs(coverage(model_d, f) - images)
-    if settings.reach > 1:  # a max filter over reach x reach input pixels
+    reach = settings.reach * images.shape[-1] * settings.upsample // model_d.shape[-1]  # in image pixels
+    reach += 1 - reach % 2  # odd: a centred window
+    if reach > 1:  # a max filter over reach x reach image pixels
         r = torch.from_numpy(np.ascontiguousarray(residual, dtype=np.float32))[:, None]
-        residual = F.max_pool2d(r, settings.reach, stride=1, padding=settings.reach // 2)[:, 0].numpy()
-    w = np.clip(_upsample(residual, f, lanczos=False) / settings.agree, 0.0, 1.0)
+        residual = F.max_pool2d(r, reach, stride=1, padding=reach // 2)[:, 0].numpy()
+    w = np.clip((_upsample(residual, f, lanczos=False) if f > 1 else residual) / settings.agree, 0.0, 1.0)
     return (1.0 - w) * model_d + w * image_d
 
 
 def fit_coverage(distance: np.ndarray, images: np.ndarray, settings: FollowSettings) -> np.ndarray:
-    """Adam on the sampled field (B, S*f, S*f) so that the mean coverage over each input pixel's
-    f x f block matches the image's ink (B, S, S). The update has one value per input pixel,
+    """Adam on the sampled field (B, S*f, S*f) so that the mean coverage over each image pixel's
+    f x f block matches the image's ink (B, S, S). The update has one value per image pixel,
     bilinearly interpolated onto the fine grid: as many unknowns as the image has pixels, so the
     boundary moves smoothly and cannot wiggle inside a block (a free update per sampled pixel met
     the same coverage with visible waves along straight stems). Returns the field, field units."""
     if settings.steps <= 0:
         return distance
-    f, side = settings.upsample, images.shape[-1]
+    f, side = _block(distance, images), images.shape[-1]
     pitch = 2.0 / distance.shape[-1]
     ink = torch.from_numpy(1.0 - np.asarray(images, dtype=np.float32))
     phi0 = torch.from_numpy((distance / pitch).astype(np.float32))  # sampled pixels
-    delta = torch.zeros(len(phi0), 1, side, side, requires_grad=True)  # one update per input pixel
+    delta = torch.zeros(len(phi0), 1, side, side, requires_grad=True)  # one update per image pixel
 
     def field() -> torch.Tensor:
+        if f == 1:
+            return phi0 + delta[:, 0]
         return phi0 + F.interpolate(delta, scale_factor=f, mode="bilinear", align_corners=False)[:, 0]
 
     opt = Adam(delta, lr=settings.lr)
     with torch.enable_grad():
         for _ in range(settings.steps):
-            cover = F.avg_pool2d(torch.sigmoid(-settings.slope * field())[:, None], f)[:, 0]  # (B, S, S)
+            cover = torch.sigmoid(-settings.slope * field())[:, None]
+            cover = (F.avg_pool2d(cover, f) if f > 1 else cover)[:, 0]  # (B, S, S)
             loss = ((cover - ink) ** 2).sum()
             opt.zero_grad()
             loss.backward()
@@ -135,18 +142,33 @@ def fit_coverage(distance: np.ndarray, images: np.ndarray, settings: FollowSetti
         return field().numpy() * pitch
 
 
-def follow_fields(params: torch.Tensor, images: np.ndarray,
-                  settings: FollowSettings = FollowSettings()) -> list[SampledField]:
+def _follow(model_d: np.ndarray, images: np.ndarray, settings: FollowSettings) -> np.ndarray:
+    f = _block(model_d, images)
+    image_d = ((_upsample(images, f) if f > 1 else images) - 0.5) * (2.0 / images.shape[-1])
+    return fit_coverage(blend(model_d, image_d, images, settings), images, settings)
+
+
+def follow_fields(params: torch.Tensor, images: np.ndarray, settings: FollowSettings = FollowSettings(),
+                  fine: list | None = None) -> list[SampledField]:
     """Curve parameters (B, v, p, 6) and their input images (B, S, S), paper = 1, -> one sampled
-    field per glyph over the canvas, following the image (module docstring)."""
+    field per glyph over the canvas, following the image (module docstring). ``fine``: for each
+    glyph its image placed on a canvas ``upsample`` times finer (``normalize.normalise_fine``) or
+    None; a glyph with one follows that instead, pixel for sampled pixel."""
     images = np.asarray(images, dtype=np.float32)
     if images.ndim != 3 or images.shape[1] != images.shape[2]:
         raise ValueError(f"images must have shape (B, S, S), got {images.shape}")
     side, f = images.shape[-1], settings.upsample
     model_d = model_distance(params, side, f, settings.clamp * 2.0 / side)
-    d = blend(model_d, image_distance(images, f), images, settings)
-    d = fit_coverage(d, images, settings)
-    return [SampledField(v.astype(np.float32), CANVAS) for v in d]
+    fine = fine if fine is not None else [None] * len(images)
+    out = np.empty_like(model_d)
+    coarse = [b for b, x in enumerate(fine) if x is None]
+    detailed = [b for b, x in enumerate(fine) if x is not None]
+    if coarse:
+        out[coarse] = _follow(model_d[coarse], images[coarse], settings)
+    if detailed:
+        out[detailed] = _follow(model_d[detailed], np.stack([np.asarray(fine[b], np.float32) for b in detailed]),
+                                settings)
+    return [SampledField(v.astype(np.float32), CANVAS) for v in out]
 
 
 def departure(fields: list[SampledField], params: torch.Tensor, factor: int = FollowSettings.upsample) -> np.ndarray:

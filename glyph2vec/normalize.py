@@ -297,11 +297,13 @@ def shared_baseline(items: list[Measured], cap_pixels: float | None) -> float | 
 
 
 def place(m: Measured, cap_pixels: float | None, convention: Convention = DEFAULT,
-          baseline_row: float | None = None) -> np.ndarray:
+          baseline_row: float | None = None, oversample: int = 1) -> np.ndarray:
     """Scale the ink so that ``cap_pixels`` source pixels are the cap height (None: the ink box is
     the cap height), centre it horizontally and stand it on the baseline: ``baseline_row`` (a
     source row shared by the font's images) when given, else by its letter's known bottom
-    (descenders below it). Shrinks to fit the canvas if it must. -> float32 (S, S), paper = 1."""
+    (descenders below it). Shrinks to fit the canvas if it must. -> float32 (S, S), paper = 1.
+    ``oversample`` o: the same placement on a canvas o times finer, (S*o, S*o): each canvas pixel
+    is exactly an o x o block of it."""
     from PIL import Image
 
     c = convention
@@ -323,10 +325,12 @@ def place(m: Measured, cap_pixels: float | None, convention: Convention = DEFAUL
     if bottom < 0:
         k = min(k, (1.0 - c.margin - c.baseline_y) * px / (-bottom * src_cap))
     tw, th = max(1, round(w * k)), max(1, round(h * k))
-    crop = Image.fromarray(m.gray[r0:r1, c0:c1].astype(np.float32), mode="F").resize((tw, th), Image.LANCZOS)
     base_row = (c.baseline_y + 1.0) * px
     row = round(base_row - bottom * src_cap * k) - th  # top row of the pasted ink box
     col = round((size - tw) / 2.0)
+    o = oversample
+    tw, th, row, col, size = tw * o, th * o, row * o, col * o, size * o
+    crop = Image.fromarray(m.gray[r0:r1, c0:c1].astype(np.float32), mode="F").resize((tw, th), Image.LANCZOS)
     canvas = np.ones((size, size), np.float32)
     patch = np.asarray(crop, dtype=np.float32)
     rs, cs = max(row, 0), max(col, 0)
@@ -356,6 +360,15 @@ def normalise_all(images: list[tuple[np.ndarray | InputError, str | None, str]],
 
     Canvas-sized images standing as the convention says pass through unchanged when the set's
     scale (the median over its letters of known size) is the convention's, or cannot be told."""
+    return [x if isinstance(x, InputError) else x[0] for x in normalise_fine(images, convention, 1)]
+
+
+def normalise_fine(images: list[tuple[np.ndarray | InputError, str | None, str]],
+                   convention: Convention = DEFAULT, oversample: int = 4) -> list[tuple | InputError]:
+    """:func:`normalise_all`, each glyph also placed on a canvas ``oversample`` times finer when its
+    source has more pixels than the canvas gives it (None otherwise): [(canvas, fine or None)].
+    The fine canvas is the same placement (:func:`place`), so the outline can follow the detail
+    the canvas loses."""
     c = convention
     measured = []
     for g, ch, name in images:
@@ -377,9 +390,11 @@ def normalise_all(images: list[tuple[np.ndarray | InputError, str | None, str]],
         if isinstance(m, InputError):
             out.append(m)
         elif set_scale_ok and on_canvas_placement(g, m, c):
-            out.append(g.astype(np.float32))
+            out.append((g.astype(np.float32), None))
         else:
-            out.append(place(m, cap, c, base))
+            canvas = place(m, cap, c, base)
+            finer = oversample > 1 and max(g.shape) > c.canvas
+            out.append((canvas, place(m, cap, c, base, oversample) if finer else None))
     return out
 
 

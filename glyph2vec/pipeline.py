@@ -236,18 +236,22 @@ def refuse_existing(targets: list[Path], force: bool) -> None:
 
 
 def read_font_images(plan: list, report: JobReport, fail_fast: bool, recogniser=None) -> list:
-    """Read and normalise one font's planned inputs (one scale): [(path, char, stem, image)] of the good
-    ones; each bad one's error goes to ``report.failures`` (``fail_fast``: raised).
+    """Read and normalise one font's planned inputs (one scale): [(path, char, stem, image, fine)] of
+    the good ones (``fine``: the image on a canvas FollowSettings.upsample times finer, or None:
+    :func:`normalize.normalise_fine`); each bad one's error goes to ``report.failures``
+    (``fail_fast``: raised).
 
     ``recogniser`` (a transfer model with a classifier): images whose names name no character are
     read by it; a confident reading (not a letter another input already names) makes the image
     that letter, placed with the rest of the font; the readings go to ``report.notes``."""
     grays = normalize.read_all([p for p, _, _ in plan])
     chars = [ch for _, ch, _ in plan]
-    images = normalize.normalise_all([(g, ch, str(p)) for g, ch, (p, _, _) in zip(grays, chars, plan)])
+    upsample = FollowSettings.upsample
+    images = normalize.normalise_fine([(g, ch, str(p)) for g, ch, (p, _, _) in zip(grays, chars, plan)],
+                                      oversample=upsample)
     unnamed = [k for k, (img, ch) in enumerate(zip(images, chars)) if ch is None and not isinstance(img, InputError)]
     if recogniser is not None and unnamed:
-        guesses = recognise(recogniser, np.stack([images[k] for k in unnamed]))
+        guesses = recognise(recogniser, np.stack([images[k][0] for k in unnamed]))
         taken = {c for c in chars if c is not None}
         for k, r in sorted(zip(unnamed, guesses), key=lambda kr: -kr[1].probability):
             path = plan[k][0]
@@ -261,7 +265,8 @@ def read_font_images(plan: list, report: JobReport, fail_fast: bool, recogniser=
                 chars[k] = r.char
                 taken.add(r.char)
                 report.notes.append(f"{path}: read as {r.char!r} (p = {r.probability:.2f})")
-        images = normalize.normalise_all([(g, ch, str(p)) for g, ch, (p, _, _) in zip(grays, chars, plan)])
+        images = normalize.normalise_fine([(g, ch, str(p)) for g, ch, (p, _, _) in zip(grays, chars, plan)],
+                                          oversample=upsample)
     good = []
     for (p, _, stem), ch, img in zip(plan, chars, images):
         if isinstance(img, InputError):
@@ -269,7 +274,7 @@ def read_font_images(plan: list, report: JobReport, fail_fast: bool, recogniser=
                 raise img
             report.failures.append(str(img))
         else:
-            good.append((p, ch, stem, img))
+            good.append((p, ch, stem, *img))
     return good
 
 
@@ -307,11 +312,12 @@ def vectorize(model, paths: list[Path], output: Path, font: Path | None = None, 
         P = refine(model, encode(model, batch), batch, refine_steps)
         report.timings["encode+refine"] = time.perf_counter() - t
         t = time.perf_counter()
-        shapes = list(P.numpy()) if follow is None else follow_fields(P, batch, follow)
+        shapes = list(P.numpy()) if follow is None else follow_fields(
+            P, batch, follow, [g[4] if follow.upsample == FollowSettings.upsample else None for g in good])
         report.timings["follow"] = time.perf_counter() - t
         t = time.perf_counter()
-        fitted = fit_outline_list([(shape, ch) for (_, ch, _, _), shape in zip(good, shapes)], settings)
-        for (p, ch, stem, _), params, outline in zip(good, P.numpy(), fitted):
+        fitted = fit_outline_list([(shape, g[1]) for g, shape in zip(good, shapes)], settings)
+        for (p, ch, stem, *_), params, outline in zip(good, P.numpy(), fitted):
             path = Path(output) / f"{stem}.svg"
             write_atomic(path, svg_document(outline))
             report.written.append(path)
@@ -525,7 +531,7 @@ def preprocess(paths: list[Path], output: Path, force: bool = False, fail_fast: 
     refuse_existing([Path(output) / f"{stem}.png" for _, _, stem in plan] + [Path(output) / "contact.png"], force)
     make_output_dir(output)
     tiles = []
-    for p, ch, stem, img in read_font_images(plan, report, fail_fast):
+    for p, ch, stem, img, _ in read_font_images(plan, report, fail_fast):
         u8 = np.round(img * 255).astype(np.uint8)
         path = Path(output) / f"{stem}.png"
         write_atomic(path, _png_bytes(u8))

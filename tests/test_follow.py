@@ -74,3 +74,26 @@ def test_settings_and_shapes_are_checked():
         follow_fields(P, np.ones((1, 64, 32), np.float32))
     plain = follow_fields(P, _image(glyph([disc(0, CY, 0.5)]))[None], FollowSettings(steps=0))[0]
     assert plain.values.shape == (256, 256)
+
+
+def test_a_large_drawing_is_followed_at_its_own_detail():
+    """Chain links thinner than a canvas pixel: the 64 x 64 canvas loses them, the 4x finer
+    placement of the same drawing (normalize.normalise_fine) keeps them."""
+    from PIL import Image, ImageDraw
+
+    from glyph2vec import normalize
+
+    im = Image.new("L", (512, 512), 255)
+    draw = ImageDraw.Draw(im)
+    for k in range(4):  # a column of four touching rings, 5 px strokes at 512 (0.6 canvas pixels)
+        draw.ellipse((200, 60 + 95 * k, 300, 160 + 95 * k), outline=0, width=5)
+    (canvas, fine), = normalize.normalise_fine([(np.asarray(im, np.float32) / 255, "I", "i.png")])
+    assert canvas.shape == (64, 64) and fine.shape == (256, 256)
+    assert np.abs(fine.reshape(64, 4, 64, 4).mean(axis=(1, 3)) - canvas).max() < 0.1  # the same placement
+    guessed = torch.as_tensor(glyph([box(-0.2, -0.6, 0.2, 0.5)]))[None]  # a model that saw a plain stem
+    followed = follow_fields(guessed, canvas[None], fine=[fine])[0]
+    assert len(clean_contours(followed)) == 5  # one outline round the chain, four holes
+    assert len(clean_contours(follow_fields(guessed, canvas[None])[0])) != 5
+    ink = fine < 0.5
+    mine = followed.values <= 0
+    assert (ink & mine).sum() / (ink | mine).sum() > 0.75
