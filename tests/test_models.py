@@ -348,3 +348,29 @@ def test_refinement_adam_steps_like_torch_adam():
             ((p - target) ** 3).abs().sum().backward()
             opt.step()
     assert torch.allclose(a, b, atol=1e-6) and not torch.allclose(a, target.new_zeros(5, 3))
+
+
+def test_vectorize_follows_the_image_unless_told_not_to(tmp_path):
+    """The written outline follows the image (glyph2vec.follow); --no-follow writes the curves' own."""
+    from glyph2vec.fontio import open_fonts, render_font
+
+    src = tmp_path / "in"
+    src.mkdir()
+    for c in "OR":
+        Image.open(f"examples/abeezee/{c}.png").save(src / f"{c}.png")
+    ious = {}
+    for flag in ([], ["--no-follow"]):
+        font = tmp_path / f"f{len(flag)}.ttf"
+        r = CliRunner().invoke(main, ["vectorize", str(src), "-o", str(tmp_path / f"o{len(flag)}"), "--font", str(font),
+                                      *flag])
+        assert r.exit_code == 0, r.output
+        assert_valid_font(font)
+        ious[bool(flag)] = []
+        written = render_font(open_fonts(font)[0], "OR", 64)  # read back as the dataset reads fonts
+        for k, c in enumerate("OR"):
+            img = load_glyph_image(src / f"{c}.png") < 0.5
+            cov = written.images[k] < 128
+            ious[bool(flag)].append((img & cov).sum() / (img | cov).sum())
+    # read back at the input's own 64 x 64 the followed outline is closer than the curves' own
+    # (measured: O 0.991 / 0.977, R 0.985 / 0.925)
+    assert min(ious[False]) > 0.97 and np.mean(ious[False]) > np.mean(ious[True]) + 0.01
