@@ -123,8 +123,8 @@ def bench_outlines(lines: list[str], model, data: Path, hires: Path, glyphs: int
               f"outline, {1000 * c['fit_s_per_glyph']:.0f} ms for the curves' own; the follow step "
               f"{1000 * r['follow_s_per_glyph']:.0f} ms per glyph (batched, all threads)",
               f"- how far the followed outline departs from the curves' own: {r['departure']:.2%} of the canvas "
-              "area changes side (mean over the glyphs); on an analytic shape whose curves are exact, 0.28% and a "
-              "boundary within 0.08 input pixels (`tests/test_follow.py`)",
+              "area changes side (mean over the glyphs); on an analytic shape whose curves are exact, 0.15% and a "
+              "boundary within 0.13 input pixels (`tests/test_follow.py`)",
               f"- written SSIM at {ds.size}×{ds.size}: followed {r['written']['ssim']:.4f}, curves alone "
               f"{c['written']['ssim']:.4f} (their exact field {c['exact']['ssim']:.4f})"]
     if ff:

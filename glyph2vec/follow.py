@@ -40,8 +40,8 @@ class FollowSettings:
     agree: float = 0.2  # rendering-vs-image residual (0-1) at which the image's field fully takes over
     reach: int = 3  # side of the max filter spreading the residual, input pixels
     clamp: float = 1.0  # the model's distance is clamped to +-clamp input pixels before blending
-    steps: int = 20  # Adam steps of the coverage fit (0: the blend as it is)
-    lr: float = 0.3  # Adam learning rate of the per-input-pixel update, sampled-field pixels per step
+    steps: int = 12  # Adam steps of the coverage fit (0: the blend as it is)
+    lr: float = 0.5  # Adam learning rate of the per-input-pixel update, sampled-field pixels per step
     slope: float = 4.0  # coverage of a sampled pixel = sigmoid(-slope * distance in its pixels)
 
 

@@ -31,7 +31,7 @@ def test_follows_the_image_where_the_model_is_wrong():
     guessed = torch.as_tensor(glyph([disc(0, CY, 0.42)]))[None]  # the model's shape: 16% too small
     field = follow_fields(guessed, _image(drawn)[None])[0]
     r = _radii(field)
-    # within 0.005 field units (0.16 input pixels; 0.002 measured) of the drawn circle all round;
+    # within 0.005 field units (0.16 input pixels; 0.004 measured) of the drawn circle all round;
     # the model's is 0.08 off
     assert np.abs(r - 0.5).max() < 0.005, (r.min(), r.max())
     assert departure([field], guessed)[0] > 0.05
@@ -40,10 +40,10 @@ def test_follows_the_image_where_the_model_is_wrong():
 def test_an_exact_model_is_kept():
     P = glyph([disc(0, CY, 0.45) + disc(0, CY, 0.25, inside=False), box(-0.8, -0.6, -0.6, 0.4)])
     field = follow_fields(torch.as_tensor(P)[None], _image(P)[None])[0]
-    # the followed outline departs from the exact field on under 0.4% of the canvas (0.28%
-    # measured: a mean shift of a fifth of a sampled pixel along the 6.8 field units of boundary)...
+    # the followed outline departs from the exact field on under 0.4% of the canvas (0.15%
+    # measured: a mean shift of a tenth of a sampled pixel along the 6.8 field units of boundary)...
     assert departure([field], torch.as_tensor(P)[None])[0] < 0.004
-    # ...and its boundary within a quarter of an input pixel of the exact one (0.08 measured), a
+    # ...and its boundary within a quarter of an input pixel of the exact one (0.13 measured), a
     # tenth on average (0.04)
     exact = np.vstack(field_contours(P, 1024))
     dist, _ = cKDTree(exact).query(np.vstack(clean_contours(field)))
