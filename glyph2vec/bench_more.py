@@ -553,10 +553,10 @@ def bench_inputs(lines: list[str], recon, transfer_ckpt: Path, n_fonts: int = 12
     model = load_checkpoint(transfer_ckpt, TransferModel)[0] if transfer_ckpt.exists() else None
     lines += [f"{len(picked)} val fonts (seeded, not shrunk to fit), 26 capitals each, drawn at 512×512 from the font "
               "files and degraded as below, then read through `glyph2vec.normalize` with their letters known (one "
-              f"scale per font). vectorize as it writes ({refine} refinement steps, the outline following the image: the drawing placed on a canvas 4× finer than the model's where the source has the pixels, `normalize.normalise_fine`; beside it, following the 64×64 canvas alone), against the true outline at "
+              f"scale per font). vectorize as it writes ({refine} refinement steps, the outline following the 64×64 image; beside it `--fine-detail`: the drawing placed on a canvas 4× finer where the source has the pixels, `normalize.normalise_fine`, and followed there), against the true outline at "
               "256 (`evaluate.outline_quality`). style-transfer (the shipped transfer model, no refinement): one seeded "
               "capital of the font, degraded the same way, is the only reference; 64×64 exact-field SSIM over A–Z against the true glyphs.",
-              "", "| input | vectorize IoU at 256 (p5) | from the 64×64 canvas alone (p5) | one-shot SSIM A–Z | L1 (0–255) |",
+              "", "| input | vectorize IoU at 256 (p5) | with `--fine-detail` (p5) | one-shot SSIM A–Z | L1 (0–255) |",
               "|---|---|---|---|---|"]
     upper = ds.chars
     ref_rng = np.random.default_rng(TRANSFER_SEED + 1)
@@ -565,9 +565,9 @@ def bench_inputs(lines: list[str], recon, transfer_ckpt: Path, n_fonts: int = 12
     names62 = list(ds62.paths)
     for name, v in variants.items():
         q = outline_quality(recon, v, truth_hi, n_glyphs=n, refine_steps=refine, with_potrace=False,
-                            follow=FollowSettings(), fine=fines.get(name))["glyph2vec"]
-        q64 = outline_quality(recon, v, truth_hi, n_glyphs=n, refine_steps=refine, with_potrace=False,
-                              follow=FollowSettings())["glyph2vec"] if name in fines else q
+                            follow=FollowSettings())["glyph2vec"]
+        qf = outline_quality(recon, v, truth_hi, n_glyphs=n, refine_steps=refine, with_potrace=False,
+                             follow=FollowSettings(), fine=fines[name])["glyph2vec"] if name in fines else q
         cell = "—", "—"
         if model is not None:
             preds, truths = [], []
@@ -582,6 +582,6 @@ def bench_inputs(lines: list[str], recon, transfer_ckpt: Path, n_fonts: int = 12
             if preds:
                 s = _row_scores(np.stack(preds), np.stack(truths), model.cfg.chars, upper)["upper"]
                 cell = f"{s['ssim']:.4f}", f"{s['l1_255']:.2f}"
-        lines.append(f"| {name} | {q['iou_mean']:.4f} ({q['iou_p5']:.3f}) | {q64['iou_mean']:.4f} ({q64['iou_p5']:.3f}) | "
+        lines.append(f"| {name} | {q['iou_mean']:.4f} ({q['iou_p5']:.3f}) | {qf['iou_mean']:.4f} ({qf['iou_p5']:.3f}) | "
                      f"{cell[0]} | {cell[1]} |")
     lines.append("")

@@ -459,11 +459,14 @@ def _report_failures(obj, report) -> None:
 @click.option("--no-follow", is_flag=True,
               help="Outline the model's curves as they are (default: the outline follows the image where the "
                    "curves do not, see BENCHMARKS.md).")
+@click.option("--fine-detail", is_flag=True,
+              help="Follow a drawing larger than 64x64 on a canvas 4x finer: keeps hairlines and detail below "
+                   "a canvas pixel in clean drawings; on scans it follows the noise (see BENCHMARKS.md).")
 @fail_fast
 @force
 @click.pass_obj
 def vectorize(obj, inputs, output, font, checkpoint, refine, jobs, tolerance, no_kern, no_recognise, no_follow,
-              fail_fast, force):
+              fine_detail, fail_fast, force):
     """Glyph images (files or folders) of one font -> one SVG each, a curves file and optionally a font.
 
     Images are read through the normalisation that `glyph2vec preprocess` shows; images named
@@ -487,7 +490,8 @@ def vectorize(obj, inputs, output, font, checkpoint, refine, jobs, tolerance, no
     from .follow import FollowSettings
 
     report = run_vectorize(model, paths, output, font, refine, _outline_settings(tolerance), force, fail_fast,
-                           kern=not no_kern, recogniser=recogniser, follow=None if no_follow else FollowSettings())
+                           kern=not no_kern, recogniser=recogniser, follow=None if no_follow else FollowSettings(),
+                           fine_detail=fine_detail)
     for line in report.notes:
         obj.info(line)
     _report_failures(obj, report)

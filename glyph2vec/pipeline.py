@@ -281,11 +281,13 @@ def read_font_images(plan: list, report: JobReport, fail_fast: bool, recogniser=
 def vectorize(model, paths: list[Path], output: Path, font: Path | None = None, refine_steps: int = 0,
               settings: OutlineSettings = OutlineSettings(), force: bool = False, fail_fast: bool = False,
               family: str = "Glyph2vec", style: str = "Regular", kern: bool = True, recogniser=None,
-              follow: FollowSettings | None = FollowSettings()) -> JobReport:
+              follow: FollowSettings | None = FollowSettings(), fine_detail: bool = False) -> JobReport:
     """Glyph images of one font -> one SVG each, ``curves.json`` and optionally a font.
 
     The outlines follow the images where the model's curves do not (:mod:`glyph2vec.follow`;
-    ``follow`` None: the curves' own outline); ``curves.json`` holds the curves.
+    ``follow`` None: the curves' own outline; ``fine_detail``: a drawing larger than the canvas is
+    followed on a canvas 4x finer, keeping detail below a canvas pixel -- on scans it follows the
+    noise, so it is off by default, see BENCHMARKS.md); ``curves.json`` holds the curves.
     The images share one scale (:mod:`glyph2vec.normalize`); bad inputs are listed in the report
     and skipped (``fail_fast``: the first one raises). Images whose names name no character are
     read by ``recogniser`` when given (:func:`read_font_images`). Nothing existing is overwritten
@@ -313,7 +315,8 @@ def vectorize(model, paths: list[Path], output: Path, font: Path | None = None, 
         report.timings["encode+refine"] = time.perf_counter() - t
         t = time.perf_counter()
         shapes = list(P.numpy()) if follow is None else follow_fields(
-            P, batch, follow, [g[4] if follow.upsample == FollowSettings.upsample else None for g in good])
+            P, batch, follow, [g[4] if fine_detail and follow.upsample == FollowSettings.upsample else None
+                               for g in good])
         report.timings["follow"] = time.perf_counter() - t
         t = time.perf_counter()
         fitted = fit_outline_list([(shape, g[1]) for g, shape in zip(good, shapes)], settings)

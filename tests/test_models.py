@@ -374,3 +374,27 @@ def test_vectorize_follows_the_image_unless_told_not_to(tmp_path):
     # read back at the input's own 64 x 64 the followed outline is closer than the curves' own
     # (measured: O 0.991 / 0.977, R 0.985 / 0.925)
     assert min(ious[False]) > 0.97 and np.mean(ious[False]) > np.mean(ious[True]) + 0.01
+
+
+def test_vectorize_fine_detail_keeps_what_the_canvas_loses(tmp_path):
+    """--fine-detail follows a large drawing on a canvas 4x finer: chain links thinner than a canvas
+    pixel keep their one outline and four holes; from the 64 x 64 canvas alone they break up."""
+    from fontTools.ttLib import TTFont
+    from PIL import ImageDraw
+
+    src = tmp_path / "in"
+    src.mkdir()
+    im = Image.new("L", (512, 512), 255)
+    draw = ImageDraw.Draw(im)
+    for k in range(4):
+        draw.ellipse((200, 60 + 95 * k, 300, 160 + 95 * k), outline=0, width=5)
+    im.save(src / "I.png")
+    contours = {}
+    for flag in ([], ["--fine-detail"]):
+        font = tmp_path / f"f{len(flag)}.ttf"
+        r = CliRunner().invoke(main, ["vectorize", str(src), "-o", str(tmp_path / f"o{len(flag)}"), "--font",
+                                      str(font), *flag])
+        assert r.exit_code == 0, r.output
+        f = TTFont(str(font))
+        contours[bool(flag)] = f["glyf"][f.getBestCmap()[ord("I")]].numberOfContours
+    assert contours[True] == 5 and contours[False] != 5, contours
