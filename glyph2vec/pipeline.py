@@ -235,10 +235,10 @@ def refuse_existing(targets: list[Path], force: bool) -> None:
                 raise InputError(f"{t}: already exists (use --force to overwrite)")
 
 
-def read_font_images(plan: list, report: JobReport, fail_fast: bool, recogniser=None) -> list:
+def read_font_images(plan: list, report: JobReport, fail_fast: bool, recogniser=None, oversample: int = 1) -> list:
     """Read and normalise one font's planned inputs (one scale): [(path, char, stem, image, fine)] of
-    the good ones (``fine``: the image on a canvas FollowSettings.upsample times finer, or None:
-    :func:`normalize.normalise_fine`); each bad one's error goes to ``report.failures``
+    the good ones (``fine``: the image on a canvas ``oversample`` times finer, or None:
+    :func:`normalize.normalise_fine`; always None at 1); each bad one's error goes to ``report.failures``
     (``fail_fast``: raised).
 
     ``recogniser`` (a transfer model with a classifier): images whose names name no character are
@@ -246,9 +246,8 @@ def read_font_images(plan: list, report: JobReport, fail_fast: bool, recogniser=
     that letter, placed with the rest of the font; the readings go to ``report.notes``."""
     grays = normalize.read_all([p for p, _, _ in plan])
     chars = [ch for _, ch, _ in plan]
-    upsample = FollowSettings.upsample
     images = normalize.normalise_fine([(g, ch, str(p)) for g, ch, (p, _, _) in zip(grays, chars, plan)],
-                                      oversample=upsample)
+                                      oversample=oversample)
     unnamed = [k for k, (img, ch) in enumerate(zip(images, chars)) if ch is None and not isinstance(img, InputError)]
     if recogniser is not None and unnamed:
         guesses = recognise(recogniser, np.stack([images[k][0] for k in unnamed]))
@@ -266,7 +265,7 @@ def read_font_images(plan: list, report: JobReport, fail_fast: bool, recogniser=
                 taken.add(r.char)
                 report.notes.append(f"{path}: read as {r.char!r} (p = {r.probability:.2f})")
         images = normalize.normalise_fine([(g, ch, str(p)) for g, ch, (p, _, _) in zip(grays, chars, plan)],
-                                          oversample=upsample)
+                                          oversample=oversample)
     good = []
     for (p, _, stem), ch, img in zip(plan, chars, images):
         if isinstance(img, InputError):
@@ -305,7 +304,8 @@ def vectorize(model, paths: list[Path], output: Path, font: Path | None = None, 
     curves_path = Path(output) / "curves.json"
     refuse_existing([curves_path] + [Path(output) / f"{stem}.svg" for _, _, stem in plan], force)
     make_output_dir(output)
-    good = read_font_images(plan, report, fail_fast, recogniser)
+    oversample = follow.upsample if fine_detail and follow is not None else 1
+    good = read_font_images(plan, report, fail_fast, recogniser, oversample)
     report.timings["read"] = time.perf_counter() - t0
     glyphs, outlines_by_char = {}, {}
     if good:
@@ -314,9 +314,7 @@ def vectorize(model, paths: list[Path], output: Path, font: Path | None = None, 
         P = refine(model, encode(model, batch), batch, refine_steps)
         report.timings["encode+refine"] = time.perf_counter() - t
         t = time.perf_counter()
-        shapes = list(P.numpy()) if follow is None else follow_fields(
-            P, batch, follow, [g[4] if fine_detail and follow.upsample == FollowSettings.upsample else None
-                               for g in good])
+        shapes = list(P.numpy()) if follow is None else follow_fields(P, batch, follow, [g[4] for g in good])
         report.timings["follow"] = time.perf_counter() - t
         t = time.perf_counter()
         fitted = fit_outline_list([(shape, g[1]) for g, shape in zip(good, shapes)], settings)
