@@ -270,6 +270,7 @@ PARTS = {
     "fonts": ("## Written fonts", "## Kerning"),
     "inputs": ("## Inputs made the way users make them",),
     "transfer": ("## One-shot style transfer",),
+    "generated": ("## Generated outlines",),
     "fontbakery": ("## fontbakery",),
     "fuzz": ("## Fuzzing",),
 }
@@ -364,6 +365,7 @@ def main(argv=None) -> None:
                           bench_more.bench_kerning(lines, recon)),
         "inputs": lambda: bench_more.bench_inputs(lines, recon, a.transfer),
         "transfer": transfer_part,
+        "generated": lambda: bench_more.bench_generated(lines, recon, a.transfer),
         "fontbakery": lambda: bench_more.bench_fontbakery(lines, a.transfer),
         "fuzz": lambda: bench_fuzz(lines),
     }

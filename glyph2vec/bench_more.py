@@ -585,3 +585,53 @@ def bench_inputs(lines: list[str], recon, transfer_ckpt: Path, n_fonts: int = 12
         lines.append(f"| {name} | {q['iou_mean']:.4f} ({q['iou_p5']:.3f}) | {qf['iou_mean']:.4f} ({qf['iou_p5']:.3f}) | "
                      f"{cell[0]} | {cell[1]} |")
     lines.append("")
+
+
+def bench_generated(lines: list[str], recon, transfer_ckpt: Path, n_fonts: int = 12) -> None:
+    """Outlines written from generated curves (style-transfer, vectorize --no-follow) beside the true
+    fonts' and vectorize's: wiggle, sharp turns, points per subset; written SSIM; FontForge."""
+    from .dataset import load_dataset
+    from .evaluate import SUBSETS, generated_outlines
+    from .fontio import FOLLOWED, OutlineSettings
+    from .models import TransferModel, load_checkpoint
+
+    lines += ["## Generated outlines", ""]
+    val62 = Path("data/val62.npz")
+    if not (transfer_ckpt.exists() and val62.exists()):
+        lines += [f"Skipped: {transfer_ckpt} or {val62} not found.", ""]
+        return
+    model = load_checkpoint(transfer_ckpt, TransferModel)[0]
+    t = time.time()
+    r = generated_outlines(model, recon, load_dataset(val62), n_fonts, previous=OutlineSettings(**FOLLOWED))
+    lines += [f"`evaluate.generated_outlines` ({time.time() - t:.0f} s) on the first {r['fonts']} of `evaluate "
+              f"transfer`'s seeded val fonts, one seeded capital each as the only reference (letters "
+              f"{r['reference_letters']}), all 62 characters. **Wiggle** of a glyph = turning(step = cap height / 150) "
+              "/ turning(step = cap height / 25) − 1 (turning: the sum of |direction change| of the outline "
+              "resampled at a uniform arc-length step; cap height: the height of the font's H); mean over "
+              "glyphs. Sharp turns (> 45° at the fine step) and points per glyph; beside each the true fonts' on "
+              "the same glyphs. Rows: the style-transfer font (curves' outline defaults, `fontio.CURVES`); the "
+              "same curves through the previous defaults (`fontio.FOLLOWED`, what style-transfer used before); "
+              "the true glyphs through `vectorize` (following the image) and `vectorize --no-follow` (the "
+              "encoder's curves, `fontio.CURVES`).", "",
+              "| outlines | wiggle A–Z | a–z | 0–9 | sharp turns A–Z / a–z / 0–9 (× true) | points A–Z / a–z / 0–9 "
+              "(× true) | FontForge clean |", "|---|---|---|---|---|---|---|"]
+    true = r["rows"]["true"]
+    names = {"true": "true fonts", "style_transfer": "style-transfer", "style_transfer_previous":
+             "style-transfer, previous back end", "vectorize": "vectorize", "vectorize_no_follow": "vectorize --no-follow"}
+    for key in ("true", "style_transfer", "style_transfer_previous", "vectorize", "vectorize_no_follow"):
+        row = r["rows"][key]
+        subs = [n for n, _ in SUBSETS]
+        ff = _fontforge_of(r["outlines"][key]) if key in r["outlines"] else None
+        sharp = " / ".join(f"{row[s]['sharp_turns']:.1f}" + ("" if key == "true" else
+                           f" ({row[s]['sharp_turns'] / true[s]['sharp_turns']:.2f})") for s in subs)
+        pts = " / ".join(f"{row[s]['points']:.0f}" + ("" if key == "true" else
+                         f" ({row[s]['points'] / true[s]['points']:.2f})") for s in subs)
+        lines.append(f"| {names[key]} | " + " | ".join(f"{row[s]['wiggle']:.4f}" for s in subs) +
+                     f" | {sharp} | {pts} | {'—' if key == 'true' else _share(ff)} |")
+    lines += ["", "Written style-transfer font re-rendered at 64×64 against the true glyphs (SSIM, data range 1; "
+              "L1 on 0–255):", "", "| back end | SSIM A–Z | a–z | 0–9 | L1 A–Z |", "|---|---|---|---|---|"]
+    for key in ("style_transfer", "style_transfer_previous"):
+        w = r["written"][key]
+        lines.append(f"| {names[key]} | " + " | ".join(f"{w[s]['ssim']:.4f}" for s, _ in SUBSETS) +
+                     f" | {w['A–Z']['l1_255']:.2f} |")
+    lines.append("")

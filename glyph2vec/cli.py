@@ -38,15 +38,16 @@ size_opt = click.option("--size", type=click.IntRange(min=1, max=16384), default
                         help="Image side in pixels.")
 in_path = click.Path(exists=False, path_type=Path)
 def _tolerance_opt():
-    from .fontio import OutlineSettings
+    from .fontio import CURVES, FOLLOWED
 
     return click.option("--tolerance", type=click.FloatRange(min=0.0, min_open=True), default=None,
                         help="Max distance of the fitted curves from the traced outline, font units "
-                             f"(larger: fewer points) [default: {OutlineSettings().tolerance:g}].")
+                             f"(larger: fewer points) [default: {CURVES['tolerance']:g} from a model's curves, "
+                             f"{FOLLOWED['tolerance']:g} following an image].")
 
 
-#: Fitting tolerance of exported outlines, font units; unset = fontio's OutlineSettings default
-#: (measured in BENCHMARKS.md).
+#: Fitting tolerance of exported outlines, font units; unset = fontio's default for the outline's
+#: source (``fontio.CURVES`` / ``fontio.FOLLOWED``, measured in BENCHMARKS.md).
 tolerance_opt = _tolerance_opt()
 
 
@@ -423,13 +424,15 @@ def _params_for(model, image, refine_steps):
 @force
 @click.pass_obj
 def reconstruct(obj, image, size, output, checkpoint, refine, force):
-    """Reconstruct a glyph image at any resolution (e.g. 64x64 in, 2048x2048 out)."""
-    from .raster import render as render_field, save_png
+    """Reconstruct a glyph image at any resolution (e.g. 64x64 in, 2048x2048 out), rendered from the
+    outline a font gets from the curves (the decoder's seams smoothed away)."""
+    from .fontio import glyph_outline, outline_coverage
+    from .raster import save_png
 
     check_output(output, force)
     model = _load_model(checkpoint)
     P = _params_for(model, _load_image(image), refine)
-    save_png(render_field(P, size), output)
+    save_png(1.0 - outline_coverage(glyph_outline(P.numpy()), size), output)
     obj.info(f"wrote {output} ({size}x{size})")
 
 

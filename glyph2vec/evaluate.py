@@ -188,24 +188,43 @@ TURNING_SAMPLES = 150
 SHARP_TURN = 45.0
 
 
-def turning(recording, cap_height: float) -> tuple[float, int]:
-    """(total turning in degrees, sharp turns) of an outline resampled every cap height / 150."""
-    step = cap_height / TURNING_SAMPLES
-    total, sharp = 0.0, 0
-    for poly in flatten_recording(recording, step / 4):
+def _resampled_turns(recording, step: float, min_length: float) -> list[np.ndarray]:
+    """Per contour of length >= ``min_length``: the absolute direction changes (degrees) of the
+    outline resampled at a uniform arc-length ``step``."""
+    out = []
+    for poly in flatten_recording(recording, min(step, min_length / 3) / 4):
         closed = np.vstack([poly, poly[:1]])
         seg = np.linalg.norm(np.diff(closed, axis=0), axis=1)
         arc = np.concatenate([[0.0], np.cumsum(seg)])
-        if arc[-1] < 3 * step:
+        if arc[-1] < min_length:
             continue
         s = np.arange(0.0, arc[-1], step)
         res = np.stack([np.interp(s, arc, closed[:, 0]), np.interp(s, arc, closed[:, 1])], axis=1)
         d = np.diff(np.vstack([res, res[:1]]), axis=0)
         ang = np.arctan2(d[:, 1], d[:, 0])
-        dt = np.degrees(np.abs((np.diff(np.concatenate([ang, ang[:1]])) + np.pi) % (2 * np.pi) - np.pi))
-        total += float(dt.sum())
-        sharp += int((dt > SHARP_TURN).sum())
-    return total, sharp
+        out.append(np.degrees(np.abs((np.diff(np.concatenate([ang, ang[:1]])) + np.pi) % (2 * np.pi) - np.pi)))
+    return out
+
+
+def turning(recording, cap_height: float) -> tuple[float, int]:
+    """(total turning in degrees, sharp turns) of an outline resampled every cap height / 150."""
+    step = cap_height / TURNING_SAMPLES
+    turns = _resampled_turns(recording, step, 3 * step)
+    return float(sum(t.sum() for t in turns)), int(sum((t > SHARP_TURN).sum() for t in turns))
+
+
+#: Wiggle compares the turning at a fine step (cap height / 150) with that at a coarse one (/ 25).
+WIGGLE_COARSE_SAMPLES = 25
+
+
+def wiggle(recording, cap_height: float) -> float | None:
+    """turning(step = cap height / 150) / turning(step = cap height / 25) - 1, over the contours at
+    least 3 coarse steps long: notches, spurs and bumps add turning that cancels over a few fine
+    samples; curves and real corners turn the same at both steps. None for an empty outline."""
+    coarse = cap_height / WIGGLE_COARSE_SAMPLES
+    fine = sum(t.sum() for t in _resampled_turns(recording, cap_height / TURNING_SAMPLES, 3 * coarse))
+    rough = sum(t.sum() for t in _resampled_turns(recording, coarse, 3 * coarse))
+    return float(fine / rough - 1.0) if rough > 0 else None
 
 
 @functools.lru_cache(maxsize=64)
@@ -523,3 +542,82 @@ def kerning_error(pairs_true: list[dict], pairs_ours: list[dict], pairs: list[st
                 none.append(abs(t[p]))
     return {"ours": float(np.mean(errs)) if errs else float("nan"),
             "none": float(np.mean(none)) if none else float("nan"), "n": len(errs)}
+
+
+# --------------------------------------------------------------------------- generated outlines
+
+#: Character subsets the generated-outline measures are reported for.
+SUBSETS = (("A–Z", str.isupper), ("a–z", str.islower), ("0–9", str.isdigit))
+
+
+def _outline_measures(recording, cap_height: float) -> tuple[float | None, int, int]:
+    """(wiggle, sharp turns, points) of one outline."""
+    return (wiggle(recording, cap_height), turning(recording, cap_height)[1],
+            sum(len(a) for op, a in recording if op != "closePath"))
+
+
+def generated_outlines(transfer, recon, val: GlyphDataset, n_fonts: int = 12, jobs: int | None = None,
+                       previous=None) -> dict:
+    """Wiggle, sharp turns (> 45°) and points per glyph, per subset, of the outlines written from
+    generated curves beside the true font's and vectorize's, on the first ``n_fonts`` of
+    ``evaluate transfer``'s seeded val fonts and references:
+
+    * ``style_transfer``: the font ``style-transfer`` writes from the one seeded capital;
+    * ``vectorize``: the true glyphs (64×64) as ``vectorize`` writes them (the outline following
+      the image); ``vectorize_no_follow``: the encoder's curves' own outline (``--no-follow``);
+    * ``true``: the true font's outlines (wiggle against its own H's height).
+
+    Also SSIM and L1 (0–255) of the written style-transfer font re-rendered at 64×64 against the true
+    glyphs, per subset, and the outlines themselves (for FontForge). ``previous`` (OutlineSettings):
+    the style-transfer font also written with these, as ``style_transfer_previous``."""
+    from .follow import follow_fields
+    from .pipeline import FOLLOW_REF_STEPS, fit_outline_list, transfer_params
+
+    chars = transfer.cfg.chars
+    rng = np.random.default_rng(TRANSFER_SEED)  # the same draw as evaluate_transfer
+    fonts = np.sort(rng.choice(len(val), size=min(60, len(val)), replace=False))
+    upper = "".join(c for c in chars if c.isupper())
+    refs = [upper[i] for i in rng.integers(0, len(upper), size=len(fonts))]
+    fonts, refs = fonts[:n_fonts], refs[:n_fonts]
+    S = val.size
+    methods = ["style_transfer", "vectorize", "vectorize_no_follow"] + (["style_transfer_previous"] if previous else [])
+    rows = {k: {name: [] for name, _ in SUBSETS} for k in methods + ["true"]}
+    written = {k: {name: ([], []) for name, _ in SUBSETS} for k in ("style_transfer", "style_transfer_previous")}
+    kept = {k: [] for k in methods}
+    for k, f in enumerate(fonts):
+        truth = val.images[f].astype(np.float32) / 255.0  # (C, S, S)
+        P = transfer_params(transfer, truth[[chars.index(refs[k])]], [refs[k]], chars, 0, FOLLOW_REF_STEPS)
+        with torch.no_grad():
+            enc = recon(torch.from_numpy(truth)[:, None])  # (C, v, p, 6)
+        followed = follow_fields(enc, truth)
+        outs = {"style_transfer": fit_outline_list([(P[c], c) for c in chars], jobs=jobs),
+                "vectorize": fit_outline_list([(fl, c) for fl, c in zip(followed, chars)], jobs=jobs),
+                "vectorize_no_follow": fit_outline_list([(enc[i].numpy(), c) for i, c in enumerate(chars)], jobs=jobs)}
+        if previous:
+            outs["style_transfer_previous"] = fit_outline_list([(P[c], c) for c in chars], previous, jobs)
+        for name, o in outs.items():
+            kept[name] += o
+        caps = {name: (o[chars.index("H")].bounds[3] if "H" in chars and o[chars.index("H")].bounds else
+                       DEFAULT.cap_height_units) for name, o in outs.items()}
+        for i, c in enumerate(chars):
+            sub = next(n for n, sel in SUBSETS if sel(c))
+            rec, cap = true_outline(val.paths[f], c)
+            rows["true"][sub].append(_outline_measures(rec, cap))
+            for name, o in outs.items():
+                if o[i].recording:
+                    rows[name][sub].append(_outline_measures(o[i].recording, caps[name]))
+            for name in written:
+                if name in outs:
+                    written[name][sub][0].append(1.0 - outline_coverage(outs[name][i], S))
+                    written[name][sub][1].append(truth[i])
+    out = {"fonts": int(len(fonts)), "reference_letters": "".join(refs), "outlines": kept, "rows": {}, "written": {}}
+    for name, subs in rows.items():
+        out["rows"][name] = {}
+        for sub, r in subs.items():
+            a = np.array([(np.nan if w is None else w, s, p) for w, s, p in r], dtype=float)
+            out["rows"][name][sub] = {"wiggle": float(np.nanmean(a[:, 0])), "sharp_turns": float(a[:, 1].mean()),
+                                      "points": float(a[:, 2].mean()), "glyphs": int(len(a))}
+    for name, subs in written.items():
+        if name in methods:
+            out["written"][name] = {sub: _scores(np.stack(w), np.stack(t)) for sub, (w, t) in subs.items()}
+    return out

@@ -11,7 +11,7 @@ from __future__ import annotations
 import hashlib
 import io
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 import numpy as np
@@ -154,34 +154,42 @@ def _cap_height_units(font, chars, boxes, glyphset, cmap) -> float:
 
 #: Contours enclosing less than this many square font units are specks and dropped.
 DEFAULT_SPECK_AREA = 100.0
-#: Default fitting tolerance in font units (0.6% of a 1000-unit em; chosen by measurement, see
-#: BENCHMARKS.md: on the bench's 104 followed capitals 4 units gave 1.65x the true font's points,
-#: 6 units 1.47x for 0.002 IoU at 256).
-DEFAULT_TOLERANCE = 6.0
-#: Turning (degrees, over ``corner_span`` each side) that makes a corner: on the bench's followed
-#: capitals 40 gave 1.16x the true outlines' sharp turns, 55 1.05x; 60 misses the 67-degree
-#: junction of the two discs of the analytic B (the test shapes).
-DEFAULT_CORNER_ANGLE = 55.0
-
-
-#: Notches and spurs narrower than this (font units) are removed where primitives meet.
-DEFAULT_CLEAN_RADIUS = 8.0
-#: Spurs thinner than twice this (font units) are removed; strokes thinner than that would go too.
-DEFAULT_SPUR_RADIUS = 4.0
-#: Wiggles of the traced outline shorter than about this (font units) are smoothed away before fitting.
-DEFAULT_SMOOTH = 8.0
+#: Outline settings by source, named once. ``FOLLOWED``: a field that follows an input image
+#: (vectorize's default). Chosen by measurement (BENCHMARKS.md): on the bench's 104 followed capitals
+#: tolerance 4 units gave 1.65x the true font's points, 6 units 1.47x for 0.002 IoU at 256; corners
+#: at 40 degrees gave 1.16x the true outlines' sharp turns, 55 1.05x (60 misses the 67-degree junction
+#: of the two discs of the analytic B, the test shapes).
+FOLLOWED = dict(tolerance=6.0, corner_angle=55.0, clean_radius=8.0, spur_radius=4.0, smooth=8.0)
+#: ``CURVES``: a model's own curves (style-transfer, export, reconstruct, interpolate, vectorize
+#: --no-follow). The decoder's seams (steps, notches and spurs where primitives meet) are about one
+#: 64x64 canvas pixel (19 font units) across, a scale below which the model can say nothing of the
+#: shape: notches up to 24 units are closed, spurs up to 16 opened, the outline smoothed over 16 and
+#: fitted within 20, so the fit cannot follow a seam; corners at 40 degrees keep the real ones (the
+#: seams' turning is measured over chords of 36 units and stays below it). Measured in BENCHMARKS.md
+#: ("Generated outlines") and TRAINING_NOTES.md ("Seams of generated glyphs").
+CURVES = dict(tolerance=20.0, corner_angle=40.0, clean_radius=12.0, spur_radius=8.0, smooth=16.0)
+#: Contours enclosing less than this many square font units are specks and dropped.
+DEFAULT_SPECK_AREA = 100.0
 
 
 @dataclass(frozen=True)
 class OutlineSettings:
+    """How a field becomes an outline. Fields left None take the source's defaults (:data:`CURVES`
+    for curve parameters, :data:`FOLLOWED` for a sampled field): :meth:`resolved`."""
+
     resolution: int = 512  # contour grid cells per side of the field square (laid over the ink only)
-    tolerance: float = DEFAULT_TOLERANCE  # max curve deviation from the contour, font units
+    tolerance: float | None = None  # max curve deviation from the contour, font units
     speck_area: float = DEFAULT_SPECK_AREA  # smaller contours are dropped, square font units
-    corner_angle: float = DEFAULT_CORNER_ANGLE  # degrees of turning that make a corner
+    corner_angle: float | None = None  # degrees of turning that make a corner
     corner_span: float = 10.0  # arc length on each side over which the turning is measured, font units
-    clean_radius: float = DEFAULT_CLEAN_RADIUS  # closing radius, font units: notches narrower than twice it go
-    spur_radius: float = DEFAULT_SPUR_RADIUS  # opening radius, font units: spurs thinner than twice it go
-    smooth: float = DEFAULT_SMOOTH  # Gaussian smoothing of the traced outline between corners, font units
+    clean_radius: float | None = None  # closing radius, font units: notches narrower than twice it go
+    spur_radius: float | None = None  # opening radius, font units: spurs thinner than twice it go
+    smooth: float | None = None  # Gaussian smoothing of the traced outline between corners, font units
+
+    def resolved(self, from_curves: bool) -> "OutlineSettings":
+        """These settings with every None taken from the source's defaults."""
+        defaults = CURVES if from_curves else FOLLOWED
+        return replace(self, **{k: v for k, v in defaults.items() if getattr(self, k) is None})
 
 
 @dataclass(frozen=True)
@@ -211,7 +219,8 @@ def side_bearings(char: str | None, convention: Convention = DEFAULT) -> tuple[f
 
 def glyph_outline(params, convention: Convention = DEFAULT, settings: OutlineSettings = OutlineSettings(),
                   char: str | None = None) -> GlyphOutline:
-    """Curve parameters (v, p, 6) -> fitted, overlap-free outline in font units.
+    """Curve parameters (v, p, 6) or a sampled field -> fitted, overlap-free outline in font units.
+    Settings left None take the source's defaults (:meth:`OutlineSettings.resolved`).
 
     The zero level of the field, on a grid laid over the ink (sub-pixel accurate, notches and
     spurs under ``clean_radius`` removed: :func:`glyph2vec.contours.clean_contours`), is mapped
@@ -224,8 +233,9 @@ def glyph_outline(params, convention: Convention = DEFAULT, settings: OutlineSet
     import pathops
 
     from .bezier import FitSettings, fit_closed_spline, polygon_area
-    from .contours import clean_contours
+    from .contours import SampledField, clean_contours
 
+    settings = settings.resolved(from_curves=not isinstance(params, SampledField))
     s = convention.units_per_field
     polys = clean_contours(params, 2.0 / settings.resolution, settings.clean_radius / s, settings.spur_radius / s)
     a, _, _, d, _, f = convention.field_to_font()

@@ -99,8 +99,8 @@ def test_export_tolerance_trades_points_for_accuracy(curves_file, tmp_path):
     # a looser fit needs fewer points ... (the extrema keep theirs: on the ring, 8 of them)
     assert points["6"] < 0.8 * points["1"]
     assert iou(cover["6"], cover["1"]) > 0.97  # ... for the same shape
-    from glyph2vec.fontio import OutlineSettings
-    assert f"[default: {OutlineSettings().tolerance:g}]" in " ".join(run("export", "--help").output.split())
+    from glyph2vec.fontio import CURVES
+    assert f"[default: {CURVES['tolerance']:g} from a model's curves" in " ".join(run("export", "--help").output.split())
     r = run("export", curves_file, "-o", tmp_path / "t0.ttf", "--tolerance", "0")
     assert r.exit_code == 2 and "--tolerance" in r.output and not (tmp_path / "t0.ttf").exists()
 

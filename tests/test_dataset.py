@@ -40,8 +40,10 @@ def test_too_wide_font_is_scaled_down_as_a_whole(box_font_factory):
 
 
 def test_written_font_renders_back_onto_its_field(shapes, tmp_path):
+    from glyph2vec.fontio import FOLLOWED, OutlineSettings
+
     curves = Curves({ch: shapes[ch] for ch in "HODBL"})
-    export(curves, tmp_path / "g.ttf")
+    export(curves, tmp_path / "g.ttf", settings=OutlineSettings(**FOLLOWED))  # the mapping, at the precise fit
     assert_valid_font(tmp_path / "g.ttf")
     g = render_font(open_fonts(tmp_path / "g.ttf")[0], "HODBL", 64)
     for i, ch in enumerate("HODBL"):

@@ -36,7 +36,8 @@ def test_fonts_are_valid_and_reopen(outlines, tmp_path, fmt):
     # win metrics cover the glyphs (the J descends below the baseline); hhea repeats the typo metrics,
     # measured from the glyphs (no ascender or descender letters here: the caps' top, the default descender)
     assert os2.usWinDescent > 0 and os2.usWinAscent >= 700
-    assert (f["hhea"].ascent, f["hhea"].descent) == (os2.sTypoAscender, os2.sTypoDescender) == (700, -250)
+    assert (f["hhea"].ascent, f["hhea"].descent) == (os2.sTypoAscender, os2.sTypoDescender)
+    assert abs(os2.sTypoAscender - 700) <= 3 and os2.sTypoDescender == -250  # measured from the glyphs' tops
     cmap = f.getBestCmap()
     assert cmap[ord("A") if "A" in outlines else ord("O")] == "O" and cmap[0x20] == "space"
     order = f.getGlyphOrder()

@@ -12,7 +12,7 @@ from glyph2vec.bezier import FitError, FitSettings, find_corners, fit_closed, po
 from glyph2vec.contours import field_contours
 from glyph2vec.convention import DEFAULT
 from glyph2vec.curves import Curves
-from glyph2vec.fontio import font_coverage, glyph_outline
+from glyph2vec.fontio import FOLLOWED, OutlineSettings, font_coverage, glyph_outline
 from glyph2vec.pipeline import export
 
 from conftest import assert_valid_font, iou
@@ -21,14 +21,23 @@ RES = 512
 EM = DEFAULT.upm
 
 
+#: The back end at the precision it follows an image with (fontio.FOLLOWED), and at the defaults for
+#: a model's curves (fontio.CURVES: seams below a canvas pixel smoothed away, fitted within 20 units).
+SETTINGS = {"precise": OutlineSettings(**FOLLOWED), "curves": OutlineSettings()}
+#: (IoU at 512, max distance of the rendered boundary from the exact one in font units) per setting:
+#: precise 0.5% of the em; the curves' defaults half their tolerance plus the grid's pitch.
+BOUNDS = {"precise": (0.98, 0.005 * EM), "curves": (0.96, 12.5)}
+
+
 @pytest.fixture(scope="module")
 def exported(shapes, tmp_path_factory):
     d = tmp_path_factory.mktemp("geom")
     paths = {}
-    for fmt in ("ttf", "otf"):
-        paths[fmt] = d / f"shapes.{fmt}"
-        export(Curves(shapes), paths[fmt])
-        assert_valid_font(paths[fmt])
+    for name, settings in SETTINGS.items():
+        for fmt in ("ttf", "otf"):
+            paths[name, fmt] = d / f"shapes-{name}.{fmt}"
+            export(Curves(shapes), paths[name, fmt], settings=settings)
+            assert_valid_font(paths[name, fmt])
     return paths
 
 
@@ -37,18 +46,20 @@ def _field_window(outline):
     return (outline.x_shift - s, s * (DEFAULT.baseline_y - 1), outline.x_shift + s, s * (DEFAULT.baseline_y + 1))
 
 
+@pytest.mark.parametrize("setting", ["precise", "curves"])
 @pytest.mark.parametrize("fmt", ["ttf", "otf"])
 @pytest.mark.parametrize("char", ["O", "D", "H", "B", "L", "J"])
-def test_font_matches_exact_field(shapes, exported, char, fmt):
+def test_font_matches_exact_field(shapes, exported, char, fmt, setting):
     P = shapes[char]
-    outline = glyph_outline(P, char=char)  # spaced as the font spaces it
+    outline = glyph_outline(P, settings=SETTINGS[setting], char=char)  # spaced as the font spaces it
     win = _field_window(outline)
-    font_cov = font_coverage(exported[fmt], char, RES, win)
+    font_cov = font_coverage(exported[setting, fmt], char, RES, win)
     exact_cov = raster.coverage(P, RES)
-    # the default fit may leave the field by up to half its tolerance (6 units): on the thin ring O
-    # that is 0.9855 IoU at this size; the bound that matters is the distance below
-    assert iou(font_cov > 0.5, exact_cov > 0.5) >= 0.98
-    # every boundary point of the rendered font lies within 0.5% of the em of the exact boundary
+    min_iou, max_dist = BOUNDS[setting]
+    # the fit may leave the field by up to half its tolerance: on the thin ring O that is 0.9855 IoU
+    # at this size for the precise 6 units; the bound that matters is the distance below
+    assert iou(font_cov > 0.5, exact_cov > 0.5) >= min_iou
+    # every boundary point of the rendered font lies within the bound of the exact boundary
     unit = (win[2] - win[0]) / RES
     truth = np.vstack(field_contours(P, 2048))
     s = DEFAULT.units_per_field
@@ -58,7 +69,7 @@ def test_font_matches_exact_field(shapes, exported, char, fmt):
         rows, cols = c[:, 0], c[:, 1]
         pts = np.stack([win[0] + (cols + 0.5) * unit, win[3] - (rows + 0.5) * unit], 1)
         dist, _ = tree.query(pts)
-        assert dist.max() <= 0.005 * EM
+        assert dist.max() <= max_dist
 
 
 def test_orientation_ttf_and_cff(shapes, exported):
@@ -78,9 +89,9 @@ def test_orientation_ttf_and_cff(shapes, exported):
                 cur = []
         return sorted(contours, key=abs, reverse=True)
 
-    ttf = areas(exported["ttf"], "O")
+    ttf = areas(exported["curves", "ttf"], "O")
     assert len(ttf) == 2 and ttf[0] < 0 < ttf[1]  # outer clockwise, hole counter-clockwise (y up)
-    cff = areas(exported["otf"], "O")
+    cff = areas(exported["curves", "otf"], "O")
     assert len(cff) == 2 and cff[0] > 0 > cff[1]  # reversed for CFF
 
 
@@ -105,8 +116,9 @@ def test_curves_are_fitted_not_polylines(shapes):
 def test_specks_are_dropped():
     from glyph2vec.curves import disc, glyph
     P = glyph([disc(0, 0, 0.5), disc(0.8, 0.8, 0.012), disc(-0.8, 0.8, 0.008)])
-    # areas: 0.012 -> ~175 square units (kept), 0.008 -> ~78 (a speck)
-    out = glyph_outline(P)
+    # areas: 0.012 -> ~175 square units (kept), 0.008 -> ~78 (a speck); at the precise settings
+    # (the curves' defaults open away a disc this small: 15 units across, below a canvas pixel)
+    out = glyph_outline(P, settings=OutlineSettings(**FOLLOWED))
     assert sum(op == "closePath" for op, _ in out.recording) == 2
 
 

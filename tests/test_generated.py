@@ -1,0 +1,79 @@
+"""Outlines of generated curves: the decoder's seams smoothed away, real corners kept sharp.
+
+``data/generated.json`` holds glyphs decoded by the shipped transfer model (``glyph2vec
+style-transfer examples/abeezee/R.png --curves``), seams and all: notches, steps and spurs where
+primitives meet.
+"""
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from glyph2vec.curves import load_curves
+from glyph2vec.evaluate import wiggle
+from glyph2vec.fontio import FOLLOWED, OutlineSettings, glyph_outline
+
+DATA = Path(__file__).parent / "data" / "generated.json"
+CAP = 700.0  # the written cap height, font units
+
+
+@pytest.fixture(scope="module")
+def generated():
+    return load_curves(DATA).glyphs
+
+
+def test_generated_outlines_are_as_smooth_as_a_font(generated):
+    ours = {c: wiggle(glyph_outline(P, char=c).recording, CAP) for c, P in generated.items()}
+    # real fonts' glyphs score ~0.02 (BENCHMARKS.md, "Generated outlines"); the seams scored 0.28
+    assert np.mean(list(ours.values())) <= 0.05, ours
+    assert max(ours.values()) <= 0.15, ours
+    # the same curves at the precision that follows an image keep their seams: the measure sees them
+    seams = [wiggle(glyph_outline(P, settings=OutlineSettings(**FOLLOWED), char=c).recording, CAP)
+             for c, P in generated.items()]
+    assert np.mean(seams) >= 0.15
+
+
+def _on_curve_turns(recording):
+    """(point, turning in degrees) of every on-curve point, from its neighbours in its contour."""
+    out = []
+    for contour in _contours(recording):
+        n = len(contour)
+        for k, (p, on) in enumerate(contour):
+            if on:
+                a, b = np.subtract(p, contour[k - 1][0]), np.subtract(contour[(k + 1) % n][0], p)
+                cos = a @ b / (np.linalg.norm(a) * np.linalg.norm(b) + 1e-9)
+                out.append((np.asarray(p), np.degrees(np.arccos(np.clip(cos, -1, 1)))))
+    return out
+
+
+def _contours(recording):
+    contours, cur = [], []
+    for op, args in recording:
+        if op in ("moveTo", "lineTo"):
+            cur.append((args[0], True))
+        elif op == "qCurveTo":
+            cur += [(a, False) for a in args[:-1]] + [(args[-1], True)]
+        elif op == "closePath":
+            if cur and np.allclose(cur[0][0], cur[-1][0]):
+                cur.pop()
+            contours.append(cur)
+            cur = []
+    return contours
+
+
+#: Corners of the generated glyphs, read off their curves by hand (font units): H's stem feet and
+#: V's apex, outside and inside.
+CORNERS = {"H": [(47, 0), (142, 0), (473, -2), (570, 0)], "V": [(264, -3), (358, -1), (316, 127)]}
+#: A listed corner must be an on-curve point within this distance (font units) ...
+CORNER_DISTANCE = 8.0
+#: ... turning by at least this much (degrees): sharp, not rounded.
+CORNER_TURN = 45.0
+
+
+@pytest.mark.parametrize("char", sorted(CORNERS))
+def test_real_corners_stay_sharp(generated, char):
+    turns = _on_curve_turns(glyph_outline(generated[char], char=char).recording)
+    for corner in CORNERS[char]:
+        near = [t for p, t in turns if np.hypot(*(p - corner)) <= CORNER_DISTANCE]
+        assert near and max(near) >= CORNER_TURN, (corner, near)
