@@ -55,7 +55,7 @@ def main() -> None:
         fonts = np.sort(rng.choice(len(val), size=min(60, len(val)), replace=False))
         upper = "".join(c for c in chars if c.isupper())
         refs = [upper[i] for i in rng.integers(0, len(upper), size=len(fonts))]
-        for k in (1, 3, 10):  # Andika (V), Comic Neue (P), Anybody (A): three unlike styles
+        for k in (1, 4, 12):  # Andika bold italic, Comic Neue, Linden Hill: three unlike styles
             truth = val.images[fonts[k]].astype(np.float32) / 255.0
             P = transfer_params(model, truth[[chars.index(refs[k])]], [refs[k]], chars, 0, FOLLOW_REF_STEPS)
             path = Path(d) / f"val{k}.ttf"
