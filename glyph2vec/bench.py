@@ -271,6 +271,7 @@ PARTS = {
     "inputs": ("## Inputs made the way users make them",),
     "transfer": ("## One-shot style transfer",),
     "generated": ("## Generated outlines",),
+    "ufo": ("## UFO sources",),
     "fontbakery": ("## fontbakery",),
     "fuzz": ("## Fuzzing",),
 }
@@ -366,6 +367,7 @@ def main(argv=None) -> None:
         "inputs": lambda: bench_more.bench_inputs(lines, recon, a.transfer),
         "transfer": transfer_part,
         "generated": lambda: bench_more.bench_generated(lines, recon, a.transfer),
+        "ufo": lambda: bench_more.bench_ufo(lines, a.transfer),
         "fontbakery": lambda: bench_more.bench_fontbakery(lines, a.transfer),
         "fuzz": lambda: bench_fuzz(lines),
     }

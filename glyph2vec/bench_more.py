@@ -635,3 +635,31 @@ def bench_generated(lines: list[str], recon, transfer_ckpt: Path, n_fonts: int =
         lines.append(f"| {names[key]} | " + " | ".join(f"{w[s]['ssim']:.4f}" for s, _ in SUBSETS) +
                      f" | {w['A–Z']['l1_255']:.2f} |")
     lines.append("")
+
+
+def bench_ufo(lines: list[str], transfer_ckpt: Path) -> None:
+    """FontForge opens the README's style-transfer font written as a UFO (quadratic and cubic) and
+    validates its glyphs beside the TTF's."""
+    lines += ["## UFO sources", ""]
+    ref = Path("examples/abeezee/R.png")
+    with tempfile.TemporaryDirectory() as d:
+        rows = []
+        for name, extra in (("f.ttf", []), ("f.ufo", []), ("cubic.ufo", ["--ufo-curves", "cubic"])):
+            out = Path(d) / name
+            p = subprocess.run([sys.executable, "-m", "glyph2vec.cli", "-q", "style-transfer", str(ref), "-o", str(out),
+                                "--checkpoint", str(transfer_ckpt)] + extra, capture_output=True, text=True)
+            ff = fontforge_report([out]) if p.returncode == 0 else None
+            rows.append((name, extra, p.returncode, ff))
+    lines += [f"`glyph2vec style-transfer {ref} -o f.ttf` beside the same font as a UFO source (`-o f.ufo`, "
+              "`--ufo-curves cubic`), each opened by FontForge (`fontforge.open`) and checked with `validate` "
+              "(clean: no open contour, self-intersection, wrong direction or missing extremum).", "",
+              "| written | FontForge opens it | glyphs | clean | missing extrema / glyph | wrong direction / glyph |",
+              "|---|---|---|---|---|---|"]
+    for name, extra, rc, ff in rows:
+        cmd = f"`-o {name}{' ' + ' '.join(extra) if extra else ''}`"
+        if ff is None:
+            lines.append(f"| {cmd} | {'no FontForge' if rc == 0 else 'write failed'} | | | | |")
+        else:
+            lines.append(f"| {cmd} | yes | {ff['glyphs']} | {ff['clean']:.0%} | {ff['missing_extrema']:.2f} | "
+                         f"{ff['wrong_direction']:.2f} |")
+    lines.append("")

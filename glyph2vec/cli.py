@@ -18,6 +18,9 @@ output_file = click.option("-o", "--output", type=click.Path(dir_okay=False, pat
 output_any = click.option("-o", "--output", type=click.Path(path_type=Path), required=True,
                           help="File or directory to write.")
 force = click.option("--force", is_flag=True, help="Overwrite existing output.")
+ufo_curves = click.option("--ufo-curves", type=click.Choice(["quadratic", "cubic"]), default="quadratic",
+                          show_default=True, help="Outlines of a .ufo output: quadratic (the TTF's points) or "
+                                                  "cubic (the same curves, as many editors prefer).")
 no_kern = click.option("--no-kern", is_flag=True,
                        help="Write no kern feature (default: pair kerning computed from the outlines).")
 checkpoint = click.option("--checkpoint", type=click.Path(dir_okay=False, path_type=Path), default=None,
@@ -58,9 +61,9 @@ def _outline_settings(tolerance: float | None):
 
 
 class Ctx:
-    def __init__(self, verbosity: int, debug: bool = False):
-        self.verbosity = verbosity
-        self.debug = debug
+    def __init__(self, verbosity: int, traceback: bool = False):
+        self.verbosity = verbosity  # 0: errors only (-q), 1: what was written, 2+: detail (-v)
+        self.traceback = traceback  # --debug: an error shows its traceback
 
     def info(self, msg: str) -> None:
         if self.verbosity >= 1:
@@ -112,7 +115,7 @@ class Shell(click.Group):
         try:
             return super().invoke(ctx)
         except Glyph2vecError as exc:
-            if ctx.obj is not None and ctx.obj.debug:
+            if ctx.obj is not None and ctx.obj.traceback:
                 raise
             raise click.ClickException(str(exc)) from None
         except KeyboardInterrupt:
@@ -138,12 +141,9 @@ def main(ctx, quiet, verbose, debug):
 
 
 def _load_curves(path: Path):
-    from .curves import CurvesError, load_curves
+    from .curves import load_curves
 
-    try:
-        return load_curves(path)
-    except CurvesError as exc:
-        fail(str(exc))
+    return load_curves(path)  # a CurvesError is a Glyph2vecError: one line, from the shell
 
 
 @main.command()
@@ -178,24 +178,36 @@ def render(obj, curves_file, size, char, output, force):
 @click.option("--now", "stamp_now", is_flag=True,
               help="Stamp head.created/modified with the current time (default: a fixed date, reproducible bytes).")
 @tolerance_opt
+@ufo_curves
 @no_kern
 @force
 @click.pass_obj
-def export(obj, curves_file, output, family, style, stamp_now, tolerance, no_kern, force):
-    """Export a curves file as a font (.ttf .otf .woff2) or SVGs into a directory."""
+def export(obj, curves_file, output, family, style, stamp_now, tolerance, ufo_curves, no_kern, force):
+    """Export a curves file, or a UFO (a designer's edited source), as a font (.ttf .otf .woff2 .ufo)
+    or SVGs into a directory. A UFO's own kerning is kept (else it is computed from the outlines)."""
     from .fontio import FIXED_TIMESTAMP, FontWriteError
-    from .pipeline import InputError, export as run_export
+    from .pipeline import InputError, export as run_export, export_outlines
 
-    curves = _load_curves(curves_file)
-    if not curves.glyphs:
-        fail(f"{curves_file}: the file has no glyphs")
+    is_ufo = curves_file.suffix.lower() == ".ufo"
+    if not is_ufo:
+        curves = _load_curves(curves_file)
+        if not curves.glyphs:
+            fail(f"{curves_file}: the file has no glyphs")
     if output.suffix:
         check_output(output, force)
     elif output.exists() and any(output.iterdir()) and not force:
         fail(f"{output}: directory is not empty (use --force to overwrite)")
+    stamp = None if stamp_now else FIXED_TIMESTAMP
     try:
-        written = run_export(curves, output, family=family, style=style, settings=_outline_settings(tolerance),
-                             timestamp=None if stamp_now else FIXED_TIMESTAMP, kern=not no_kern)
+        if is_ufo:
+            from .ufo import read_ufo
+
+            outs, pairs = read_ufo(curves_file)
+            written = export_outlines(outs, output, family=family, style=style, timestamp=stamp, kern=not no_kern,
+                                      pairs=pairs, ufo_curves=ufo_curves, source={"ufo": curves_file})
+        else:
+            written = run_export(curves, output, family=family, style=style, settings=_outline_settings(tolerance),
+                                 timestamp=stamp, kern=not no_kern, ufo_curves=ufo_curves)
     except (InputError, FontWriteError) as exc:
         fail(str(exc))
     obj.info(f"wrote {len(written)} file(s) to {output}")
@@ -449,12 +461,13 @@ def _report_failures(obj, report) -> None:
 @click.option("-o", "--output", type=click.Path(file_okay=False, path_type=Path), required=True,
               help="Directory for the SVGs and the curves file.")
 @click.option("--font", type=click.Path(dir_okay=False, path_type=Path), default=None,
-              help="Also write a font (.ttf .otf .woff2) from images whose names name characters.")
+              help="Also write a font (.ttf .otf .woff2, or a .ufo source) from images whose names name characters.")
 @checkpoint
 @refine_opt(VECTORIZE_REFINE_STEPS)
 @click.option("--jobs", type=click.IntRange(min=1), default=None,
               help="Torch threads [default: the CPUs this process may use].")
 @tolerance_opt
+@ufo_curves
 @no_kern
 @click.option("--no-recognise", is_flag=True,
               help="Do not read the letter of images whose names name none (default: the shipped transfer "
@@ -468,8 +481,8 @@ def _report_failures(obj, report) -> None:
 @fail_fast
 @force
 @click.pass_obj
-def vectorize(obj, inputs, output, font, checkpoint, refine, jobs, tolerance, no_kern, no_recognise, no_follow,
-              fine_detail, fail_fast, force):
+def vectorize(obj, inputs, output, font, checkpoint, refine, jobs, tolerance, ufo_curves, no_kern, no_recognise,
+              no_follow, fine_detail, fail_fast, force):
     """Glyph images (files or folders) of one font -> one SVG each, a curves file and optionally a font.
 
     Images are read through the normalisation that `glyph2vec preprocess` shows; images named
@@ -494,13 +507,14 @@ def vectorize(obj, inputs, output, font, checkpoint, refine, jobs, tolerance, no
 
     report = run_vectorize(model, paths, output, font, refine, _outline_settings(tolerance), force, fail_fast,
                            kern=not no_kern, recogniser=recogniser, follow=None if no_follow else FollowSettings(),
-                           fine_detail=fine_detail)
+                           fine_detail=fine_detail, ufo_curves=ufo_curves)
     for line in report.notes:
         obj.info(line)
     _report_failures(obj, report)
     if font is not None and Path(font) in report.written:
         obj.info(f"wrote {font}")
     obj.info(f"vectorized {report.glyphs} of {len(paths)} image(s) into {output}")
+    obj.debug("stages: " + ", ".join(f"{k} {v:.2f} s" for k, v in report.timings.items()))
     if report.failures:
         sys.exit(1)
 
@@ -550,8 +564,8 @@ def specimen(obj, font, output, compare, force):
 @main.command("style-transfer")
 @click.argument("refs", nargs=-1, required=True, type=in_path)
 @click.option("-o", "--output", type=click.Path(dir_okay=False, path_type=Path), required=True,
-              help="Font to write (.ttf .otf .woff2).")
-@click.option("--format", "fmt", type=click.Choice(["ttf", "otf", "woff2"]), default=None,
+              help="Font to write (.ttf .otf .woff2, or .ufo: a source for font editors).")
+@click.option("--format", "fmt", type=click.Choice(["ttf", "otf", "woff2", "ufo"]), default=None,
               help="Font format [default: from the suffix of -o].")
 @click.option("--family", default="Glyph2vec Transfer", show_default=True, help="Font family name.")
 @click.option("--style", default="Regular", show_default=True, help="Font style name.")
@@ -570,31 +584,32 @@ def specimen(obj, font, output, compare, force):
 @click.option("--checkpoint", type=click.Path(dir_okay=False, path_type=Path), default=None,
               help="Transfer checkpoint (default: the one shipped in the package).")
 @tolerance_opt
+@ufo_curves
 @no_kern
 @force
 @click.pass_obj
 def style_transfer(obj, refs, output, fmt, family, style, ref_char, chars, refine, svg_dir, curves_out, preview,
-                   checkpoint, tolerance, no_kern, force):
+                   checkpoint, tolerance, ufo_curves, no_kern, force):
     """One glyph image (or a few of one font) -> a whole font in its style."""
     import torch
 
     from .dataset import parse_chars
     from .pipeline import StyleTransferJob, run_style_transfer
 
-    torch.set_num_threads(2)
+    torch.set_num_threads(len(os.sched_getaffinity(0)))  # the CPUs this process may use, as vectorize
     fmt = fmt or output.suffix.lower().lstrip(".")
-    if fmt not in ("ttf", "otf", "woff2"):
-        fail(f"{output}: unknown font type {output.suffix!r} (use .ttf, .otf or .woff2, or --format)")
+    if fmt not in ("ttf", "otf", "woff2", "ufo"):
+        fail(f"{output}: unknown font type {output.suffix!r} (use .ttf, .otf, .woff2 or .ufo, or --format)")
     if ref_char is not None and (len(refs) != 1 or len(ref_char) != 1):
         fail("--char names the letter of a single reference image (one character)")
     job = StyleTransferJob(refs=tuple(refs), output=output, fmt=fmt, family=family, style=style,
                            ref_char=ref_char, chars=parse_chars(chars) if chars else None,
                            refine_steps=refine, svg_dir=svg_dir, curves=curves_out, preview=preview,
                            checkpoint=checkpoint, settings=_outline_settings(tolerance), kern=not no_kern,
-                           force=force)
+                           force=force, ufo_curves=ufo_curves)
     report = run_style_transfer(job, log=obj.info, warn=lambda m: click.echo(f"warning: {m}", err=True))
-    obj.info(f"wrote {output} ({report.glyphs} glyphs) in " +
-             ", ".join(f"{k} {v:.2f} s" for k, v in report.timings.items()))
+    obj.info(f"wrote {output} ({report.glyphs} glyphs) in {sum(report.timings.values()):.2f} s")
+    obj.debug("stages: " + ", ".join(f"{k} {v:.2f} s" for k, v in report.timings.items()))
 
 
 @main.command()

@@ -325,11 +325,11 @@ def _notdef(convention: Convention) -> GlyphOutline:
 
 def build_font(outlines: dict[str, GlyphOutline], fmt: str, family: str = "Glyph2vec", style: str = "Regular",
                version: str = "1.000", convention: Convention = DEFAULT, timestamp: int | None = FIXED_TIMESTAMP,
-               kern: bool = True):
+               kern: bool = True, pairs: dict | None = None):
     """Build a TTFont from per-character outlines; ``fmt`` is ttf, otf or woff2.
 
     ``kern``: a GPOS ``kern`` feature with pair adjustments computed from the outlines
-    (:mod:`glyph2vec.kerning`). A letter whose other case is not among the outlines stands for
+    (:mod:`glyph2vec.kerning`), or ``pairs`` ({(char, char): units}, e.g. a UFO's). A letter whose other case is not among the outlines stands for
     it too (a capitals-only font types capitals for lowercase: a unicase font)."""
     from fontTools.fontBuilder import FontBuilder
     from fontTools.pens.reverseContourPen import ReverseContourPen
@@ -408,7 +408,7 @@ def build_font(outlines: dict[str, GlyphOutline], fmt: str, family: str = "Glyph
         fb.font["prep"] = _smart_dropout_prep()
     fb.setupPost()
     if kern:
-        _add_kerning(fb.font, outlines)
+        _add_kerning(fb.font, outlines, pairs)
     if timestamp is not None:
         fb.updateHead(created=timestamp, modified=timestamp, fontRevision=float(version))
         fb.font.recalcTimestamp = False
@@ -417,13 +417,20 @@ def build_font(outlines: dict[str, GlyphOutline], fmt: str, family: str = "Glyph
     return fb.font
 
 
-def _add_kerning(font, outlines: dict[str, GlyphOutline]) -> None:
-    """A GPOS ``kern`` feature (DFLT and latn) with the outlines' pair adjustments, if any."""
-    from fontTools.feaLib.builder import addOpenTypeFeaturesFromString
-
+def kerning_pairs(outlines: dict[str, GlyphOutline]) -> dict[tuple[str, str], int]:
+    """{(left char, right char): adjustment in font units} computed from the outlines
+    (:mod:`glyph2vec.kerning`): what a written font's kern feature holds."""
     from .kerning import kern_pairs, outline_profiles
 
-    pairs = kern_pairs(outline_profiles(outlines))
+    return kern_pairs(outline_profiles(outlines))
+
+
+def _add_kerning(font, outlines: dict[str, GlyphOutline], pairs: dict | None = None) -> None:
+    """A GPOS ``kern`` feature (DFLT and latn) with pair adjustments (default: the outlines'
+    :func:`kerning_pairs`), if any."""
+    from fontTools.feaLib.builder import addOpenTypeFeaturesFromString
+
+    pairs = kerning_pairs(outlines) if pairs is None else pairs
     if not pairs:
         return
     rules = "".join(f"    pos {glyph_name(a)} {glyph_name(b)} {v};\n" for (a, b), v in sorted(pairs.items()))

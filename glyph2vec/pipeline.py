@@ -73,16 +73,25 @@ def outlines(curves: Curves, settings: OutlineSettings = OutlineSettings()) -> d
 
 def export(curves: Curves, output: Path, family: str = "Glyph2vec", style: str = "Regular",
            settings: OutlineSettings = OutlineSettings(), timestamp: int | None = FIXED_TIMESTAMP,
-           kern: bool = True) -> list[Path]:
-    """Write a font (by suffix: .ttf .otf .woff2) or, for a directory, one SVG per glyph."""
+           kern: bool = True, ufo_curves: str = "quadratic") -> list[Path]:
+    """Write a font (by suffix: .ttf .otf .woff2 .ufo) or, for a directory, one SVG per glyph."""
+    return export_outlines(outlines(curves, settings), output, family=family, style=style, timestamp=timestamp,
+                           kern=kern, ufo_curves=ufo_curves)
+
+
+def export_outlines(outs: dict[str, GlyphOutline], output: Path, family: str = "Glyph2vec", style: str = "Regular",
+                    timestamp: int | None = FIXED_TIMESTAMP, kern: bool = True, pairs: dict | None = None,
+                    ufo_curves: str = "quadratic", source: dict | None = None) -> list[Path]:
+    """Outlines -> a font (by suffix) or one SVG per glyph into a directory; ``pairs``: the kerning to
+    write instead of the outlines' own (a UFO's)."""
     output = Path(output)
-    outs = outlines(curves, settings)
     suffix = output.suffix.lower()
-    if suffix in (".ttf", ".otf", ".woff2"):
-        write_font(outs, output, suffix[1:], family=family, style=style, timestamp=timestamp, kern=kern)
+    if suffix in FONT_SUFFIXES:
+        write_outlines(outs, output, suffix[1:], family=family, style=style, timestamp=timestamp, kern=kern,
+                       pairs=pairs, ufo_curves=ufo_curves, source=source)
         return [output]
     if suffix:
-        raise InputError(f"{output}: unknown output type {suffix!r} (use .ttf, .otf, .woff2 or a directory)")
+        raise InputError(f"{output}: unknown output type {suffix!r} (use .ttf, .otf, .woff2, .ufo or a directory)")
     output.mkdir(parents=True, exist_ok=True)
     written = []
     for ch, o in outs.items():
@@ -90,6 +99,24 @@ def export(curves: Curves, output: Path, family: str = "Glyph2vec", style: str =
         write_atomic(path, svg_document(o))
         written.append(path)
     return written
+
+
+#: Font formats every writer takes (the suffix of the output names it).
+FONT_FORMATS = ("ttf", "otf", "woff2", "ufo")
+FONT_SUFFIXES = tuple("." + f for f in FONT_FORMATS)
+
+
+def write_outlines(outs: dict[str, GlyphOutline], path: Path, fmt: str, family: str = "Glyph2vec",
+                   style: str = "Regular", timestamp: int | None = FIXED_TIMESTAMP, kern: bool = True,
+                   pairs: dict | None = None, ufo_curves: str = "quadratic", source: dict | None = None) -> None:
+    """The one font writer of the jobs: a binary font (fontio) or a UFO source (ufo), atomically."""
+    if fmt == "ufo":
+        from .ufo import write_ufo
+
+        write_ufo(outs, path, family=family, style=style, kern=kern, curves=ufo_curves, source=source,
+                  pairs=pairs)
+    else:
+        write_font(outs, path, fmt, family=family, style=style, timestamp=timestamp, kern=kern, pairs=pairs)
 
 
 def svg_name(ch: str) -> str:
@@ -166,9 +193,6 @@ def refine(model, params: torch.Tensor, images: np.ndarray, steps: int, lr: floa
 
 # --------------------------------------------------------------------------- jobs
 
-FONT_SUFFIXES = (".ttf", ".otf", ".woff2")
-
-
 @dataclass
 class JobReport:
     """What a batch job wrote and which inputs failed (each failure: one line naming the file)."""
@@ -183,7 +207,7 @@ class JobReport:
 def check_writable(path: Path, force: bool) -> None:
     """An output file may be written: its folder exists and it is not there already (unless ``force``)."""
     path = Path(path)
-    if path.is_dir():
+    if path.is_dir() and path.suffix.lower() != ".ufo":  # a UFO is a folder
         raise InputError(f"{path}: a folder; give a file name")
     if path.exists() and not force:
         raise InputError(f"{path}: already exists (use --force to overwrite)")
@@ -280,7 +304,8 @@ def read_font_images(plan: list, report: JobReport, fail_fast: bool, recogniser=
 def vectorize(model, paths: list[Path], output: Path, font: Path | None = None, refine_steps: int = 0,
               settings: OutlineSettings = OutlineSettings(), force: bool = False, fail_fast: bool = False,
               family: str = "Glyph2vec", style: str = "Regular", kern: bool = True, recogniser=None,
-              follow: FollowSettings | None = FollowSettings(), fine_detail: bool = False) -> JobReport:
+              follow: FollowSettings | None = FollowSettings(), fine_detail: bool = False,
+              ufo_curves: str = "quadratic") -> JobReport:
     """Glyph images of one font -> one SVG each, ``curves.json`` and optionally a font.
 
     The outlines follow the images where the model's curves do not (:mod:`glyph2vec.follow`;
@@ -300,7 +325,7 @@ def vectorize(model, paths: list[Path], output: Path, font: Path | None = None, 
     if font is not None:
         check_writable(font, force)
         if Path(font).suffix.lower() not in FONT_SUFFIXES:
-            raise InputError(f"{font}: unknown font type {Path(font).suffix!r} (use .ttf, .otf or .woff2)")
+            raise InputError(f"{font}: unknown font type {Path(font).suffix!r} (use .ttf, .otf, .woff2 or .ufo)")
     curves_path = Path(output) / "curves.json"
     refuse_existing([curves_path] + [Path(output) / f"{stem}.svg" for _, _, stem in plan], force)
     make_output_dir(output)
@@ -331,7 +356,8 @@ def vectorize(model, paths: list[Path], output: Path, font: Path | None = None, 
     report.written.append(curves_path)
     if font is not None:
         if outlines_by_char:
-            write_font(outlines_by_char, font, family=family, style=style, kern=kern)
+            write_outlines(outlines_by_char, font, Path(font).suffix.lower()[1:], family=family, style=style,
+                           kern=kern, ufo_curves=ufo_curves, source={"images": len(good)})
             report.written.append(Path(font))
         else:
             report.failures.append(f"{font}: no image is named after a character (A.png, U+0041.png); "
@@ -441,7 +467,8 @@ FOLLOW_REF_STEPS = 20
 class StyleTransferJob:
     refs: tuple  # reference image paths (one font)
     output: Path  # the font to write
-    fmt: str = "ttf"  # ttf, otf or woff2
+    fmt: str = "ttf"  # ttf, otf, woff2 or ufo
+    ufo_curves: str = "quadratic"  # a UFO's outlines: quadratic (the TTF's points) or cubic
     family: str = "Glyph2vec Transfer"
     style: str = "Regular"
     ref_char: str | None = None  # the letter of a single reference (else its file name's, else recognised)
@@ -494,7 +521,10 @@ def run_style_transfer(job: StyleTransferJob, log=lambda m: None, warn=lambda m:
     outs = fit_outlines(params, job.settings)
     report.timings["outline"] = time.perf_counter() - t
     t = time.perf_counter()
-    write_font(outs, job.output, job.fmt, family=job.family, style=job.style, kern=job.kern)
+    write_outlines(outs, job.output, job.fmt, family=job.family, style=job.style, kern=job.kern,
+                   ufo_curves=job.ufo_curves,
+                   source={"checkpoint": job.checkpoint or "shipped transfer.pt",
+                           "references": ", ".join(map(str, job.refs))})
     report.written.append(job.output)
     if job.svg_dir is not None:
         make_output_dir(job.svg_dir)
@@ -512,7 +542,14 @@ def run_style_transfer(job: StyleTransferJob, log=lambda m: None, warn=lambda m:
         from .specimen import specimen_png
 
         t = time.perf_counter()
-        specimen_png(job.output, job.preview)
+        if job.fmt == "ufo":  # the specimen is set from the binary font the UFO builds to
+            import tempfile
+
+            with tempfile.TemporaryDirectory() as d:
+                write_font(outs, Path(d) / "preview.ttf", "ttf", family=job.family, style=job.style, kern=job.kern)
+                specimen_png(Path(d) / "preview.ttf", job.preview)
+        else:
+            specimen_png(job.output, job.preview)
         report.written.append(job.preview)
         report.timings["preview"] = time.perf_counter() - t
     report.glyphs = len(outs)

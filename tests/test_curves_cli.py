@@ -1,4 +1,5 @@
 import json
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -141,3 +142,19 @@ def test_specimen_png_and_html(curves_file, tmp_path):
     assert r.exit_code == 0 and "@font-face" in html and "Hamburgefonstiv" in html
     r = run("specimen", tmp_path / "missing.ttf", "-o", tmp_path / "m.png")
     assert r.exit_code == 1 and "no such font file" in r.output and not (tmp_path / "m.png").exists()
+
+
+def test_quiet_verbose_and_debug(tmp_path):
+    """-q: errors only; default: what was written; -v: the stages too; --debug: a traceback."""
+    folder = Path(__file__).parent.parent / "examples" / "abeezee"
+    args = ["vectorize", str(folder / "H.png"), "-o", str(tmp_path / "v"), "--force"]
+    quiet, normal, verbose = (CliRunner().invoke(main, flags + args) for flags in (["-q"], [], ["-v"]))
+    assert quiet.exit_code == normal.exit_code == verbose.exit_code == 0
+    assert quiet.output == "" and "vectorized 1 of 1" in normal.output and "stages:" not in normal.output
+    assert "vectorized 1 of 1" in verbose.output and "stages: read" in verbose.output
+    bad = tmp_path / "missing.json"
+    plain = CliRunner().invoke(main, ["render", str(bad), "-o", str(tmp_path / "x.png")])
+    assert plain.exit_code == 1 and "missing.json" in plain.output and "Traceback" not in plain.output
+    from glyph2vec.curves import CurvesError
+    debug = CliRunner().invoke(main, ["--debug", "export", str(bad), "-o", str(tmp_path / "x.ttf")])
+    assert debug.exit_code == 1 and isinstance(debug.exception, CurvesError)

@@ -1,0 +1,197 @@
+"""UFO sources for font editors (RoboFont, Glyphs, FontLab, FontForge; fontmake and ufo2ft build
+from them), written and read through ufoLib2.
+
+A UFO written here holds what the TTF that :func:`glyph2vec.fontio.build_font` writes holds, in
+the form an editor keeps: the same glyphs (AGL names, the same Unicode mapping, a capitals-only
+font's capitals typed for lowercase too), outlines quadratic as in the TTF or cubic (exact degree
+elevation), fontinfo (family, style, UPM, vertical metrics measured the same way), kerning as
+``kerning.plist`` pairs with groups where glyphs kern alike, ``features.fea`` with the language
+systems the TTF's GPOS declares, and the glyph order and glyph2vec's version and source in lib.
+ufo2ft builds it into the TTF glyph2vec writes directly (tests/test_ufo.py).
+"""
+
+from __future__ import annotations
+
+import os
+import shutil
+import tempfile
+from pathlib import Path
+
+from fontTools.pens.recordingPen import RecordingPen
+from fontTools.pens.reverseContourPen import ReverseContourPen
+
+from . import __version__
+from .convention import DEFAULT, Convention
+from .errors import Glyph2vecError
+from .fontio import (GlyphOutline, _fs_selection, _measured_height, _notdef, glyph_name, kerning_pairs,
+                     vertical_metrics)
+
+#: Curve kinds a UFO's outlines may be written in.
+CURVE_KINDS = ("quadratic", "cubic")
+#: The lib key under which a UFO records what wrote it and from what.
+LIB_KEY = "org.glyph2vec"
+#: The language systems of the kern feature (as the TTF's GPOS).
+FEATURES = "languagesystem DFLT dflt;\nlanguagesystem latn dflt;\n"
+
+
+class UFOError(Glyph2vecError):
+    """A UFO cannot be written or read."""
+
+
+def _cubic(recording) -> list:
+    """A recording's quadratic segments as cubics (exact degree elevation: the same curves)."""
+    from fontTools.pens.basePen import decomposeQuadraticSegment
+
+    out, cur = [], None
+    for op, args in recording:
+        if op == "qCurveTo" and args[-1] is not None:
+            for b, c in decomposeQuadraticSegment(args):
+                c1 = (cur[0] + 2 / 3 * (b[0] - cur[0]), cur[1] + 2 / 3 * (b[1] - cur[1]))
+                c2 = (c[0] + 2 / 3 * (b[0] - c[0]), c[1] + 2 / 3 * (b[1] - c[1]))
+                out.append(("curveTo", (c1, c2, c)))
+                cur = c
+            continue
+        out.append((op, args))
+        if args:
+            cur = args[-1]
+    return out
+
+
+def _groups(pairs: dict[tuple[str, str], int]) -> tuple[dict, dict]:
+    """Kerning groups where glyphs kern alike: left glyphs with the same row of (right, value) share a
+    ``public.kern1`` group, right glyphs with the same column a ``public.kern2`` group (2+ members).
+    -> (groups {name: [glyphs]}, kerning {(left or group, right or group): value}), the same
+    adjustment for every glyph pair as ``pairs``."""
+    def alike(side: int) -> dict[str, str]:
+        rows: dict[str, set] = {}
+        for (a, b), v in pairs.items():
+            rows.setdefault((a, b)[side], set()).add(((b, a)[side], v))
+        by_row: dict[frozenset, list] = {}
+        for g, row in rows.items():
+            by_row.setdefault(frozenset(row), []).append(g)
+        prefix = "public.kern1." if side == 0 else "public.kern2."
+        return {g: prefix + sorted(members)[0] for members in by_row.values() if len(members) > 1 for g in members}
+
+    left, right = alike(0), alike(1)
+    groups: dict[str, list] = {}
+    for g, name in list(left.items()) + list(right.items()):
+        groups.setdefault(name, []).append(g)
+    kerning = {}
+    for (a, b), v in pairs.items():
+        kerning[(left.get(a, a), right.get(b, b))] = v
+    return {k: sorted(v) for k, v in groups.items()}, kerning
+
+
+def build_ufo(outlines: dict[str, GlyphOutline], family: str = "Glyph2vec", style: str = "Regular",
+              version: str = "1.000", convention: Convention = DEFAULT, kern: bool = True,
+              curves: str = "quadratic", source: dict | None = None, pairs: dict | None = None):
+    """A ufoLib2 Font of per-character outlines, holding what :func:`fontio.build_font` puts in a TTF.
+    ``curves``: "quadratic" (the TTF's own points) or "cubic"; ``source``: what the font was made
+    from (checkpoint, references), kept in lib under :data:`LIB_KEY`; ``pairs``: the kerning
+    ({(char, char): units}) instead of the outlines' own."""
+    import ufoLib2
+
+    if curves not in CURVE_KINDS:
+        raise UFOError(f"unknown curve kind {curves!r} (use one of {', '.join(CURVE_KINDS)})")
+    if not family.strip():
+        raise UFOError("the family name is empty")
+    c = convention
+    font = ufoLib2.Font()
+    glyphs = {".notdef": (_notdef(c), []), "space": (GlyphOutline((), None, c.upm // 4), [0x20, 0xA0])}
+    for ch, outline in sorted(outlines.items()):
+        glyphs[glyph_name(ch)] = (outline, [ord(ch)])
+    for ch in sorted(outlines):  # a letter stands for its other case when that is missing (as the TTF)
+        other = ch.swapcase()
+        if ch.isalpha() and len(other) == 1 and other != ch and other not in outlines:
+            glyphs[glyph_name(ch)][1].append(ord(other))
+    for name, (outline, unicodes) in glyphs.items():
+        g = font.newGlyph(name)
+        g.width = outline.advance
+        g.unicodes = unicodes
+        rec = RecordingPen()
+        rec.value = list(outline.recording if curves == "quadratic" else _cubic(outline.recording))
+        rec.replay(ReverseContourPen(g.getPen()))  # a UFO winds PostScript's way: outer contours counter-clockwise
+    asc, desc = vertical_metrics(outlines, c)
+    boxes = [o.bounds for o, _ in glyphs.values() if o.bounds]
+    major, _, minor = version.partition(".")
+    info = font.info
+    info.familyName, info.styleName = family, style
+    info.unitsPerEm = c.upm
+    info.ascender, info.descender = asc, desc
+    info.capHeight = _measured_height(outlines, "H", c.cap_height_units)
+    info.xHeight = _measured_height(outlines, "x", c.x_height_units)
+    info.versionMajor, info.versionMinor = int(major or 1), int(minor or 0)
+    gap = max(0, int(round(1.2 * c.upm)) - (asc - desc))
+    info.openTypeOS2TypoAscender, info.openTypeOS2TypoDescender, info.openTypeOS2TypoLineGap = asc, desc, gap
+    info.openTypeHheaAscender, info.openTypeHheaDescender, info.openTypeHheaLineGap = asc, desc, gap
+    info.openTypeOS2WinAscent = int(-(-max([b[3] for b in boxes] + [1]) // 1))
+    info.openTypeOS2WinDescent = -int(min([b[1] for b in boxes] + [0]) // 1)
+    info.openTypeOS2WeightClass = 700 if "bold" in style.lower() else 400
+    info.openTypeOS2Selection = [b for b in (7,) if _fs_selection(style) & (1 << b)]  # USE_TYPO_METRICS
+    info.openTypeOS2VendorID = "G2V "
+    info.openTypeOS2Type = []  # installable embedding (fsType 0)
+    if kern:
+        pairs = kerning_pairs(outlines) if pairs is None else pairs
+        groups, kerning = _groups({(glyph_name(a), glyph_name(b)): v for (a, b), v in pairs.items()})
+        font.groups.update(groups)
+        font.kerning.update(kerning)
+    font.features.text = FEATURES
+    font.lib["public.glyphOrder"] = list(glyphs)
+    font.lib[LIB_KEY] = {"version": __version__, **{k: str(v) for k, v in (source or {}).items()}}
+    return font
+
+
+def write_ufo(outlines: dict[str, GlyphOutline], path: Path, **kwargs) -> None:
+    """Build and write a UFO atomically: into a temporary folder beside ``path``, then renamed onto
+    it (an existing UFO there is replaced only once the new one is complete)."""
+    path = Path(path)
+    font = build_ufo(outlines, **kwargs)
+    tmp = Path(tempfile.mkdtemp(prefix=f".{path.name}.", dir=path.parent))
+    try:
+        font.save(tmp / path.name)
+        if path.exists():
+            old = tmp / "old"
+            os.rename(path, old)
+        os.rename(tmp / path.name, path)
+    finally:
+        shutil.rmtree(tmp, ignore_errors=True)
+
+
+def read_ufo(path: Path) -> tuple[dict[str, GlyphOutline], dict[tuple[str, str], int] | None]:
+    """A UFO (e.g. one a designer edited) -> ({char: outline in font units}, its kerning flattened to
+    character pairs, or None when it has none). Each glyph's first Unicode names its character;
+    cubic outlines are converted to quadratic (cu2qu, within 1 unit) so every format can be written;
+    contours are wound TrueType's way (outer clockwise), as :func:`fontio.glyph_outline`'s."""
+    import ufoLib2
+    from fontTools.pens.boundsPen import BoundsPen
+    from fontTools.pens.cu2quPen import Cu2QuPen
+
+    path = Path(path)
+    try:
+        font = ufoLib2.Font.open(path)
+    except Exception as exc:  # noqa: BLE001 - ufoLib2 raises many kinds for a broken source
+        raise UFOError(f"{path}: not a readable UFO ({type(exc).__name__}: {exc})") from None
+    outlines, char_of = {}, {}
+    for g in font:
+        if g.name in (".notdef", "space") or not g.unicodes:
+            continue
+        ch = chr(g.unicodes[0])
+        rec = RecordingPen()
+        g.draw(Cu2QuPen(rec, max_err=1.0, reverse_direction=True))  # back to TrueType's winding
+        bp = BoundsPen(None)
+        rec.replay(bp)
+        outlines[ch] = GlyphOutline(tuple(rec.value) if bp.bounds else (), bp.bounds, int(round(g.width)))
+        char_of[g.name] = ch
+    if not outlines:
+        raise UFOError(f"{path}: the UFO has no glyph with a Unicode value")
+    if not font.kerning:
+        return outlines, None
+    members = {name: list(glyphs) for name, glyphs in font.groups.items()}
+    pairs = {}
+    # a glyph's own pair wins over a group's: glyph-glyph pairs first, group-group last
+    for (a, b), v in sorted(font.kerning.items(), key=lambda kv: (kv[0][0] in members) + (kv[0][1] in members)):
+        for ga in members.get(a, [a]):
+            for gb in members.get(b, [b]):
+                if ga in char_of and gb in char_of:
+                    pairs.setdefault((char_of[ga], char_of[gb]), int(round(v)))
+    return outlines, pairs
