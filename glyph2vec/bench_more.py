@@ -43,6 +43,7 @@ def fontforge_report(paths: list[Path]) -> dict | None:
     bad = FF_OPEN | FF_SELF_INTERSECT | FF_DIRECTION | FF_EXTREMA
     n = max(len(masks), 1)
     return {"glyphs": len(masks), "clean": sum(1 for m in masks if not m & bad) / n,
+            "clean_but_direction": sum(1 for m in masks if not m & (bad & ~FF_DIRECTION)) / n,
             "self_intersections": sum(1 for m in masks if m & FF_SELF_INTERSECT) / n,
             "missing_extrema": sum(1 for m in masks if m & FF_EXTREMA) / n,
             "wrong_direction": sum(1 for m in masks if m & FF_DIRECTION) / n}
@@ -653,13 +654,17 @@ def bench_ufo(lines: list[str], transfer_ckpt: Path) -> None:
     lines += [f"`glyph2vec style-transfer {ref} -o f.ttf` beside the same font as a UFO source (`-o f.ufo`, "
               "`--ufo-curves cubic`), each opened by FontForge (`fontforge.open`) and checked with `validate` "
               "(clean: no open contour, self-intersection, wrong direction or missing extremum).", "",
-              "| written | FontForge opens it | glyphs | clean | missing extrema / glyph | wrong direction / glyph |",
-              "|---|---|---|---|---|---|"]
+              "| written | FontForge opens it | glyphs | clean | clean, direction aside | missing extrema / glyph "
+              "| wrong direction / glyph |", "|---|---|---|---|---|---|---|"]
     for name, extra, rc, ff in rows:
         cmd = f"`-o {name}{' ' + ' '.join(extra) if extra else ''}`"
         if ff is None:
-            lines.append(f"| {cmd} | {'no FontForge' if rc == 0 else 'write failed'} | | | | |")
+            lines.append(f"| {cmd} | {'no FontForge' if rc == 0 else 'write failed'} | | | | | |")
         else:
-            lines.append(f"| {cmd} | yes | {ff['glyphs']} | {ff['clean']:.0%} | {ff['missing_extrema']:.2f} | "
-                         f"{ff['wrong_direction']:.2f} |")
-    lines.append("")
+            lines.append(f"| {cmd} | yes | {ff['glyphs']} | {ff['clean']:.0%} | {ff['clean_but_direction']:.0%} | "
+                         f"{ff['missing_extrema']:.2f} | {ff['wrong_direction']:.2f} |")
+    lines += ["", "A UFO's contours wind the PostScript way (outer counter-clockwise: the UFO convention, what "
+              "ufo2ft and fontmake reverse for TrueType, as RoboFont and Glyphs draw); FontForge wants every "
+              "outer contour clockwise whatever the format, so its validate flags each UFO glyph's direction. "
+              "Written the TrueType way instead, FontForge finds the UFO clean but ufo2ft's default build then "
+              "winds the TTF backwards.", ""]

@@ -36,6 +36,15 @@ def _advances(path: Path, text: str) -> list[int]:
     return [p.x_advance for p in buf.glyph_positions]
 
 
+def _area(path: Path, name: str) -> float:
+    from fontTools.pens.areaPen import AreaPen
+
+    gs = TTFont(str(path)).getGlyphSet()
+    pen = AreaPen(gs)
+    gs[name].draw(pen)
+    return pen.value
+
+
 def assert_ufo_builds_the_ttf(ufo_path: Path, ttf_path: Path, tmp_path: Path, cubic: bool = False) -> None:
     ufo = ufoLib2.Font.open(ufo_path)
     built = tmp_path / f"{ufo_path.stem}-built.ttf"
@@ -56,6 +65,8 @@ def assert_ufo_builds_the_ttf(ufo_path: Path, ttf_path: Path, tmp_path: Path, cu
         a = font_coverage(ttf_path, ch, 256, WINDOW) >= 0.5
         b = font_coverage(built, ch, 256, WINDOW) >= 0.5
         assert iou(a, b) >= 0.999, (ch, iou(a, b))
+        if ch in "OHA" and name in theirs.getGlyphSet():  # TrueType winding (outer clockwise) after the build
+            assert _area(ttf_path, name) < 0 and _area(built, name) < 0
     chars = set(map(chr, ours.getBestCmap()))
     text = " ".join(p for p in PAIRS if set(p) <= chars)
     assert _advances(ttf_path, text) == _advances(built, text)  # kerning pairs match
