@@ -8,7 +8,7 @@ from scipy.spatial import cKDTree
 from skimage.measure import find_contours
 
 from glyph2vec import raster
-from glyph2vec.bezier import FitError, FitSettings, find_corners, fit_closed, polygon_area
+from glyph2vec.bezier import FitError, FitSettings, find_corners, fit_closed_spline, polygon_area, split_at_extrema
 from glyph2vec.contours import field_contours
 from glyph2vec.convention import DEFAULT
 from glyph2vec.curves import Curves
@@ -128,35 +128,105 @@ def test_empty_glyph():
     assert out.recording == () and out.bounds is None and out.advance > 0
 
 
-def test_fit_tolerance_is_respected():
+def _samples(recording) -> np.ndarray:
+    """Points along a pen recording's lines (one a unit) and quadratic splines (65 each)."""
+    from fontTools.pens.basePen import decomposeQuadraticSegment
+
+    samples, cur = [], None
+    for op, args in recording:
+        if op == "moveTo":
+            cur = args[0]
+        elif op == "lineTo":
+            n = max(2, int(np.hypot(*np.subtract(args[0], cur))))  # a sample per unit
+            samples += [tuple(np.array(cur) + u * np.subtract(args[0], cur)) for u in np.linspace(0, 1, n)]
+            cur = args[0]
+        elif op == "qCurveTo":
+            for (c, e) in decomposeQuadraticSegment(args):
+                for u in np.linspace(0, 1, 65):
+                    samples.append(tuple((1 - u) ** 2 * np.array(cur) + 2 * u * (1 - u) * np.array(c) + u * u * np.array(e)))
+                cur = e
+    return np.array(samples)
+
+
+def _dense(pts: np.ndarray) -> np.ndarray:
+    return np.concatenate([np.linspace(pts[i], pts[(i + 1) % len(pts)], 10) for i in range(len(pts))])
+
+
+def _circle(r=300.0, n=400):
+    t = np.linspace(0, 2 * np.pi, n, endpoint=False)
+    return np.stack([r * np.cos(t), r * np.sin(t)], 1)
+
+
+def _rectangle(w=400.0, h=200.0, step=2.0):
+    edges = [np.stack([np.arange(0, w, step), np.zeros(int(w / step))], 1),
+             np.stack([np.full(int(h / step), w), np.arange(0, h, step)], 1),
+             np.stack([np.arange(w, 0, -step), np.full(int(w / step), h)], 1),
+             np.stack([np.zeros(int(h / step)), np.arange(h, 0, -step)], 1)]
+    return np.vstack(edges)
+
+
+def _s_curve(n=600):
+    """A closed S: a thick sine band (two sine edges joined by straight ends), sampled densely as the
+    contour grid samples every outline (the fit is checked at the polyline's points)."""
+    x = np.linspace(0, 600, n // 2)
+    wave = 200 * np.sin(x / 600 * 2 * np.pi)
+    end = np.linspace(-60, 60, 60)[1:-1]
+    return np.vstack([np.stack([x, wave - 60], 1), np.stack([np.full_like(end, 600), end], 1),
+                      np.stack([x, wave + 60], 1)[::-1], np.stack([np.zeros_like(end), end[::-1]], 1)])
+
+
+@pytest.mark.parametrize("tol", [0.5, 4.0])
+@pytest.mark.parametrize("shape", ["circle", "rectangle", "S", "wavy"])
+def test_spline_fit_keeps_within_its_tolerance(shape, tol):
     t = np.linspace(0, 2 * np.pi, 400, endpoint=False)
-    pts = np.stack([300 * np.cos(t) + 30 * np.cos(5 * t), 300 * np.sin(t)], 1)
-    for tol in (0.5, 4.0):
-        rec = RecordingPen()
-        fit_closed(pts, rec, FitSettings(tolerance=tol))
-        # sample the quadratic splines and check distance to the polyline
-        from fontTools.pens.basePen import decomposeQuadraticSegment
-        samples, cur = [], None
-        for op, args in rec.value:
-            if op == "moveTo":
-                cur = args[0]
-            elif op == "lineTo":
-                cur = args[0]
-                samples.append(cur)
-            elif op == "qCurveTo":
-                for (c, e) in decomposeQuadraticSegment(args):
-                    for u in np.linspace(0, 1, 9):
-                        samples.append(tuple((1 - u) ** 2 * np.array(cur) + 2 * u * (1 - u) * np.array(c) + u * u * np.array(e)))
-                    cur = e
-        dense = np.concatenate([np.linspace(pts[i], pts[(i + 1) % len(pts)], 10) for i in range(len(pts))])
-        dist, _ = cKDTree(dense).query(np.array(samples))
-        assert dist.max() <= tol * 1.05
+    pts = {"circle": _circle(), "rectangle": _rectangle(), "S": _s_curve(),
+           "wavy": np.stack([300 * np.cos(t) + 30 * np.cos(5 * t), 300 * np.sin(t)], 1)}[shape]
+    rec = RecordingPen()
+    fit_closed_spline(pts, rec, FitSettings(tolerance=tol, corner_angle=55.0, corner_span=10.0))
+    dist, _ = cKDTree(_dense(pts)).query(_samples(rec.value))
+    # the tolerance holds at the points fitted (a piece of over MAX_FIT_POINTS is subsampled), nearly so
+    # between them
+    assert dist.max() <= tol * 1.1 + 0.4
+    back, _ = cKDTree(_samples(rec.value)).query(pts)  # ... and covers the whole polyline
+    assert back.max() <= tol * 1.05 + 2.0
+
+
+def test_spline_fit_of_analytic_shapes():
+    # a circle: few quadratics, on-curve points at its 4 extrema, all within 0.5 units of the radius
+    rec = RecordingPen()
+    fit_closed_spline(_circle(), rec, FitSettings(tolerance=0.5, corner_angle=55.0, corner_span=10.0))
+    r = np.hypot(*_samples(rec.value).T)
+    assert np.abs(r - 300).max() <= 0.5 and sum(len(a) for _, a in rec.value) <= 24
+    from fontTools.pens.basePen import decomposeQuadraticSegment
+    on = [a[-1] for op, a in rec.value if op in ("moveTo", "lineTo")]
+    on += [e for op, a in rec.value if op == "qCurveTo" for _, e in decomposeQuadraticSegment(a)]  # implied too
+    for ext in [(300, 0), (0, 300), (-300, 0), (0, -300)]:
+        assert min(np.hypot(*np.subtract(p, ext)) for p in on) <= 0.5, ext
+    # a rectangle: four lines through its four corners, exactly
+    rec = RecordingPen()
+    fit_closed_spline(_rectangle(), rec, FitSettings(tolerance=0.5, corner_angle=55.0, corner_span=10.0))
+    assert [op for op, _ in rec.value] == ["moveTo", "lineTo", "lineTo", "lineTo", "lineTo", "closePath"]
+    corners = {tuple(np.round(a[-1], 6)) for op, a in rec.value if op in ("moveTo", "lineTo")}
+    assert corners == {(0, 0), (400, 0), (400, 200), (0, 200)}
+
+
+def test_split_at_extrema():
+    # a quadratic bulging right: split once, at its vertical-tangent extremum x = 50
+    parts = split_at_extrema(np.array([[0.0, 0.0], [100.0, 50.0], [0.0, 100.0]]))
+    assert len(parts) == 2 and np.allclose(parts[0][2], [50.0, 50.0]) and np.allclose(parts[1][0], [50.0, 50.0])
+    assert np.isclose(parts[0][1][0], parts[0][2][0]) and np.isclose(parts[1][1][0], parts[1][0][0])  # flat there
+    # no interior extremum: unchanged
+    seg = np.array([[0.0, 0.0], [50.0, 10.0], [100.0, 50.0]])
+    assert len(split_at_extrema(seg)) == 1 and np.allclose(split_at_extrema(seg)[0], seg)
+    # an extremum within the margin of an end moves onto it (the control point takes the end's y)
+    near = split_at_extrema(np.array([[0.0, 0.0], [50.0, -1.0], [100.0, 60.0]]))
+    assert len(near) == 1 and np.isclose(near[0][1][1], 0.0)
 
 
 def test_corner_detection_and_errors():
     square = np.array([[0, 0], [50, 0], [100, 0], [100, 50], [100, 100], [50, 100], [0, 100], [0, 50]], float)
     assert sorted(find_corners(square, 40, 10)) == [0, 2, 4, 6]
     with pytest.raises(FitError):
-        fit_closed(np.array([[0, 0], [1, 1]]), RecordingPen())
+        fit_closed_spline(np.array([[0, 0], [1, 1]]), RecordingPen())
     with pytest.raises(FitError):
-        fit_closed(square, RecordingPen(), FitSettings(tolerance=0))
+        fit_closed_spline(square, RecordingPen(), FitSettings(tolerance=0))
