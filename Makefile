@@ -1,6 +1,6 @@
 PYTHON ?= python
 
-.PHONY: install test bench
+.PHONY: install test test-slow bench
 
 install:
 	$(PYTHON) -m pip install torch==2.13.0
@@ -8,6 +8,9 @@ install:
 
 test:
 	$(PYTHON) -m pytest -q
+
+test-slow:
+	$(PYTHON) -m pytest -q -m slow
 
 bench:
 	$(PYTHON) -m pip install -q potracer

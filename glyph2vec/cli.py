@@ -286,24 +286,30 @@ def train():
 
 
 def _train_options(fn):
-    """Options shared by every ``train`` command (defined once)."""
+    """Options shared by every ``train`` command (defined once; defaults from :class:`TrainConfig`)."""
+    from .train import TrainConfig
+
+    d = TrainConfig()
     opts = [
         click.option("--data", type=in_path, required=True, help="Training dataset (.npz)."),
         click.option("--val", type=in_path, required=True, help="Validation dataset (.npz)."),
         click.option("--out", type=click.Path(file_okay=False, path_type=Path), required=True,
                      help="Run directory (last.pt, best.pt)."),
         click.option("--steps", type=click.IntRange(min=1), default=None,
-                     help="Optimisation steps [default: 18000]; with --resume, a new total length."),
-        click.option("--batch", type=click.IntRange(min=1), default=32, show_default=True),
-        click.option("--lr", type=float, default=5e-4, show_default=True, help="Adam learning rate."),
-        click.option("--lr-final", type=float, default=2e-5, show_default=True, help="Learning rate at the end."),
+                     help=f"Optimisation steps [default: {d.steps}]; with --resume, a new total length."),
+        click.option("--batch", type=click.IntRange(min=1), default=d.batch, show_default=True),
+        click.option("--lr", type=float, default=d.lr, show_default=True, help="Adam learning rate."),
+        click.option("--lr-final", type=float, default=d.lr_final, show_default=True,
+                     help="Learning rate at the end."),
         click.option("--width", type=click.IntRange(min=4), default=32, show_default=True, help="Encoder base width."),
         click.option("--blocks", default="1,1,1,1", show_default=True, help="Residual blocks per stage."),
-        click.option("--seed", type=int, default=0, show_default=True),
-        click.option("--val-every", type=click.IntRange(min=1), default=1000, show_default=True),
+        click.option("--seed", type=int, default=d.seed, show_default=True),
+        click.option("--val-every", type=click.IntRange(min=1), default=d.val_every, show_default=True),
+        click.option("--val-glyphs", type=click.IntRange(min=1), default=d.val_glyphs, show_default=True,
+                     help="Validation glyphs (a fixed, seeded subset of --val)."),
         click.option("--device", default="auto", show_default=True, help="auto, cpu or cuda."),
         click.option("--resume", is_flag=True, help="Continue from OUT/last.pt with its stored configs."),
-        click.option("--threads", type=click.IntRange(min=0), default=0, show_default=True,
+        click.option("--threads", type=click.IntRange(min=0), default=d.threads, show_default=True,
                      help="Torch threads on CPU (0: torch's default)."),
         click.option("--init", "init", type=click.Path(exists=True, dir_okay=False, path_type=Path), default=None,
                      help="Start from this checkpoint's weights (fine-tuning; same model options); its "
@@ -315,7 +321,7 @@ def _train_options(fn):
 
 
 def _run_training(obj, model_cfg_fn, data, val, out, steps, batch, lr, lr_final, width, blocks, seed, val_every,
-                  device, resume, threads, init=None, target=None, **extra):
+                  val_glyphs, device, resume, threads, init=None, target=None, **extra):
     """``model_cfg_fn(width, blocks, train_dataset)`` builds the model config."""
     from .dataset import DatasetError, load_dataset, same_glyphs
     from .models import CheckpointError
@@ -334,8 +340,9 @@ def _run_training(obj, model_cfg_fn, data, val, out, steps, batch, lr, lr_final,
         fail(f"--blocks {blocks!r}: expected comma-separated integers such as 1,1,1,1")
     if (out / "last.pt").exists() and not resume:
         fail(f"{out}: holds a run already (use --resume to continue it)")
-    tcfg = TrainConfig(steps=steps or 18000, batch=batch, lr=lr, lr_final=lr_final, seed=seed, val_every=val_every,
-                       threads=threads, init=str(init) if init else "", **extra)
+    tcfg = TrainConfig(steps=steps or TrainConfig.steps, batch=batch, lr=lr, lr_final=lr_final, seed=seed,
+                       val_every=val_every, val_glyphs=val_glyphs, threads=threads, init=str(init) if init else "",
+                       **extra)
     try:
         run_train(model_cfg_fn(width, blocks_t, train_ds), tcfg, train_ds, val_ds, out, resume=resume, device=device,
                   log=obj.info, steps=steps if resume else None, threads=threads or None, target_ds=target_ds)

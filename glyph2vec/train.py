@@ -35,13 +35,13 @@ from .models import CheckpointError, TrainData, load_checkpoint, save_checkpoint
 
 @dataclass
 class TrainConfig:
-    steps: int = 20000  # optimisation steps
+    steps: int = 18000  # optimisation steps
     batch: int = 32  # glyphs per step
-    lr: float = 1e-4  # Adam learning rate (the paper's)
-    lr_final: float = 1e-4  # learning rate at the last step (cosine from lr)
+    lr: float = 5e-4  # Adam learning rate (the paper's 1e-4 trained slower here: TRAINING_NOTES.md)
+    lr_final: float = 2e-5  # learning rate at the last step (cosine from lr)
     lambda_w: float = 0.1  # weight of L_W (relaxed field only)
     seed: int = 0  # seeds torch and the batch sampler
-    val_every: int = 500  # steps between validations
+    val_every: int = 1000  # steps between validations
     val_glyphs: int = 1024  # validation glyphs (a fixed, seeded subset of val)
     log_every: int = 50  # steps between progress lines
     threads: int = 0  # torch threads on CPU (0: leave torch's default)

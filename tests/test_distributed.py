@@ -26,6 +26,7 @@ def _torchrun(data, out, kind):
     return r.stdout
 
 
+@pytest.mark.slow  # two torchrun processes start torch: run by `make test-slow` (and CI), not `make test`
 @pytest.mark.parametrize("kind,cls,atol", [("transfer", TransferModel, 1e-5), ("recon", ReconModel, None)])
 def test_two_processes_train_like_one(two_fonts, tmp_path, kind, cls, atol):  # noqa: F811
     data = tmp_path / "d.npz"

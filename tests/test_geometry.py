@@ -46,6 +46,17 @@ def _field_window(outline):
     return (outline.x_shift - s, s * (DEFAULT.baseline_y - 1), outline.x_shift + s, s * (DEFAULT.baseline_y + 1))
 
 
+_EXACT = {}
+
+
+def _exact(char, P):
+    """(exact coverage at RES, exact boundary points from a 1024 grid: pitch 1.2 font units, sub-pixel)
+    of a test shape, once per shape."""
+    if char not in _EXACT:
+        _EXACT[char] = raster.coverage(P, RES), np.vstack(field_contours(P, 1024))
+    return _EXACT[char]
+
+
 @pytest.mark.parametrize("setting", ["precise", "curves"])
 @pytest.mark.parametrize("fmt", ["ttf", "otf"])
 @pytest.mark.parametrize("char", ["O", "D", "H", "B", "L", "J"])
@@ -54,14 +65,13 @@ def test_font_matches_exact_field(shapes, exported, char, fmt, setting):
     outline = glyph_outline(P, settings=SETTINGS[setting], char=char)  # spaced as the font spaces it
     win = _field_window(outline)
     font_cov = font_coverage(exported[setting, fmt], char, RES, win)
-    exact_cov = raster.coverage(P, RES)
+    exact_cov, truth = _exact(char, P)
     min_iou, max_dist = BOUNDS[setting]
     # the fit may leave the field by up to half its tolerance: on the thin ring O that is 0.9855 IoU
     # at this size for the precise 6 units; the bound that matters is the distance below
     assert iou(font_cov > 0.5, exact_cov > 0.5) >= min_iou
     # every boundary point of the rendered font lies within the bound of the exact boundary
     unit = (win[2] - win[0]) / RES
-    truth = np.vstack(field_contours(P, 2048))
     s = DEFAULT.units_per_field
     truth_units = np.stack([s * truth[:, 0] + outline.x_shift, s * (DEFAULT.baseline_y - truth[:, 1])], 1)
     tree = cKDTree(truth_units)

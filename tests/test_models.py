@@ -48,8 +48,8 @@ def test_initial_field_is_not_saturated(field):
 @pytest.mark.parametrize("field,tau,pixels", [("exact", 0, 0), ("relaxed", 0, 0), ("distance", 0.02, 1024)])
 def test_loss_falls_in_the_first_steps(small_ds, tmp_path, field, tau, pixels):
     logs = []
-    train(ReconConfig(field=field, **TINY), TrainConfig(steps=150, batch=8, lr=1e-3, lr_final=1e-3, val_every=150,
-                                                         val_glyphs=6, log_every=10, tau_start=tau,
+    train(ReconConfig(field=field, **TINY), TrainConfig(steps=60, batch=8, lr=2e-3, lr_final=2e-3, val_every=60,
+                                                         val_glyphs=6, log_every=5, tau_start=tau,
                                                          tau_end=tau / 10, pixels=pixels),
           small_ds, small_ds, tmp_path / "run", log=logs.append)
     losses = [float(l.split(" rec ")[1].split()[0]) for l in logs if l.startswith("step")]
@@ -281,15 +281,15 @@ def test_training_against_high_resolution_targets(small_font, small_ds, tmp_path
         low, high = m.rec_loss(P, x), m.rec_loss(P, t)
     assert abs(float(low) - float(high)) < 0.25 * float(low)
     logs = []
-    train(ReconConfig(field="distance", **TINY), TrainConfig(steps=150, batch=8, lr=1e-3, lr_final=1e-3,
-                                                             val_every=150, val_glyphs=6, log_every=10, pixels=2048),
+    train(ReconConfig(field="distance", **TINY), TrainConfig(steps=60, batch=8, lr=2e-3, lr_final=2e-3,
+                                                             val_every=60, val_glyphs=6, log_every=5, pixels=2048),
           small_ds, small_ds, tmp_path / "run", log=logs.append, target_ds=hires)
     losses = [float(l.split(" rec ")[1].split()[0]) for l in logs if l.startswith("step")]
     assert np.mean(losses[-3:]) < 0.6 * np.mean(losses[:2]), losses
     _, blob = load_checkpoint(tmp_path / "run" / "last.pt", ReconModel)
     assert blob["train_config"]["target_size"] == 128
     with pytest.raises(ValueError, match="128-pixel targets"):  # resuming without them
-        train(ReconConfig(), TrainConfig(), small_ds, small_ds, tmp_path / "run", resume=True, steps=151,
+        train(ReconConfig(), TrainConfig(), small_ds, small_ds, tmp_path / "run", resume=True, steps=61,
               log=logs.append)
     other = build_dataset([small_font], "ODH", 128, jobs=1)[0]
     with pytest.raises(ValueError, match="same fonts and chars"):

@@ -142,7 +142,7 @@ def test_train_transfer_cli(two_fonts, tmp_path):
     save_checkpoint(tmp_path / "r.pt", ReconModel(ReconConfig(**TINY)), {})
     args = ["-q", "train", "transfer", "--data", str(tmp_path / "d.npz"), "--val", str(tmp_path / "d.npz"),
             "--out", str(tmp_path / "run"), "--steps", "2", "--batch", "4", "--width", "8", "--val-every", "2",
-            "--content-font", "content.ttf"]
+            "--val-glyphs", "8", "--content-font", "content.ttf"]
     r = CliRunner().invoke(main, args + ["--recon", str(tmp_path / "r.pt")])
     # the CLI's model has the reconstruction defaults (latent 256): a tiny recon does not fit
     assert r.exit_code == 1 and "does not fit" in r.output and "Traceback" not in r.output

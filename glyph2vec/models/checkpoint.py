@@ -6,7 +6,7 @@ as a dict; the caller says which model class it expects, so no registry of names
 
 from __future__ import annotations
 
-import os
+import io
 import warnings
 from dataclasses import asdict, fields
 
@@ -14,6 +14,7 @@ import torch
 import torch.nn as nn
 
 from ..errors import Glyph2vecError
+from ..files import write_atomic
 
 CHECKPOINT_FORMAT_VERSION = 1
 
@@ -29,13 +30,9 @@ def save_checkpoint(path, model: nn.Module, extra: dict, half: bool = False) -> 
     state = {k: (v.half() if half and v.is_floating_point() else v).cpu() for k, v in model.state_dict().items()}
     blob = {"format_version": CHECKPOINT_FORMAT_VERSION, "glyph2vec_version": __version__, "kind": model.kind,
             "config": asdict(model.cfg), "state_dict": state, **extra}
-    tmp = f"{path}.tmp"
-    try:
-        torch.save(blob, tmp)
-        os.replace(tmp, path)
-    finally:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
+    buf = io.BytesIO()
+    torch.save(blob, buf)
+    write_atomic(path, buf.getvalue())  # the one atomic write (flushed to disk, then renamed)
 
 
 def read_blob(path, map_location="cpu") -> dict:
