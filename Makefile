@@ -14,4 +14,4 @@ test-slow:
 
 bench:
 	$(PYTHON) -m pip install -q potracer
-	$(PYTHON) -m glyph2vec.bench
+	$(PYTHON) -m benchmarks.run

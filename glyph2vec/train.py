@@ -69,6 +69,13 @@ WEIGHT_SPREAD_LIMIT = 1e-6
 VAL_SEED = 1234
 
 
+def training_cost_text(cost: dict) -> str:
+    """One line from a checkpoint's ``training_cost`` record (all stages of its training)."""
+    bound = "≤ " if cost.get("cpu_is_bound") else ""
+    return (f"{len(cost['stages'])} training stages, {sum(s['steps'] for s in cost['stages'])} steps, "
+            f"{cost['wall_s'] / 3600:.1f} h wall, {bound}{cost['cpu_s'] / 3600:.2f} CPU-hours in all")
+
+
 def pick_device(name: str = "auto") -> torch.device:
     if name == "auto":
         return torch.device("cuda" if torch.cuda.is_available() else "cpu")

@@ -165,7 +165,7 @@ def test_shipped_checkpoint_loads_and_vectorizes(tmp_path):
     model, blob = load_checkpoint(default_checkpoint(), ReconModel)
     assert blob["format_version"] == 1 and "config" in blob and "optimizer" not in blob
     # what all of its training stages cost travels with it, and survives re-slimming
-    from glyph2vec.bench import training_cost_text
+    from glyph2vec.train import training_cost_text
     cost = blob["training_cost"]
     assert cost["cpu_s"] == pytest.approx(sum(s["cpu_s"] for s in cost["stages"]))
     # the record covers the weights' own run, and all stages cost at least what the run's totals count

@@ -1,0 +1,129 @@
+"""``make bench``: measure speed and quality and write BENCHMARKS.md (not part of the installed tool).
+
+    python -m benchmarks.run [--out BENCHMARKS.md] [--corpus ../shared/fonts] [--glyphs 260] [--skip PART ...]
+
+Run from the repository root. Each part lives in the module named by what it measures (backend,
+dataset, model, outlines, fonts, inputs, transfer, fuzz); sections whose inputs are missing (the
+corpus, the datasets) are reported as skipped, and ``--skip`` keeps a part's previous sections.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import platform
+import time
+from pathlib import Path
+
+from glyph2vec import __version__
+
+from benchmarks import backend, dataset, fonts, fuzz, inputs, model, outlines, transfer
+
+
+#: Each part of the bench and the headings of the sections it writes (what ``--skip`` keeps).
+PARTS = {
+    "backend": ("## Back end",),
+    "dataset": ("## Dataset build",),
+    "model": ("## Reconstruction model",),
+    "outlines": ("## Outline quality", "## vectorize per character subset"),
+    "fonts": ("## Written fonts", "## Kerning"),
+    "inputs": ("## Inputs made the way users make them",),
+    "transfer": ("## One-shot style transfer",),
+    "generated": ("## Generated outlines",),
+    "ufo": ("## UFO sources",),
+    "fontbakery": ("## fontbakery",),
+    "fuzz": ("## Fuzzing",),
+}
+
+
+def previous_sections(path: Path) -> dict[str, str]:
+    """The ``## `` sections of an earlier BENCHMARKS.md, by heading line."""
+    if not path.exists():
+        return {}
+    out, head = {}, None
+    for line in path.read_text(encoding="utf-8").splitlines():
+        if line.startswith("## "):
+            head = line
+            out[head] = []
+        elif head is not None:
+            out[head].append(line)
+    return {h: "\n".join(body).strip("\n") for h, body in out.items()}
+
+
+def keep_previous(lines: list[str], previous: dict[str, str], part: str) -> None:
+    """A skipped part's sections as the previous run wrote them, marked as kept."""
+    for prefix in PARTS[part]:
+        for head, body in previous.items():
+            if head.startswith(prefix):
+                lines += [head, "", f"*(Kept from the previous `make bench`: this run skipped `{part}`.)*", "",
+                          body.replace("*(Kept from the previous `make bench`: this run skipped "
+                                       f"`{part}`.)*\n\n", ""), ""]
+
+
+def main(argv=None) -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--out", type=Path, default=Path("BENCHMARKS.md"))
+    ap.add_argument("--corpus", type=Path, default=Path("../shared/fonts"))
+    ap.add_argument("--data", type=Path, default=Path("data/val.npz"))
+    ap.add_argument("--hires", type=Path, default=Path("data/val256.npz"))
+    ap.add_argument("--glyphs", type=int, default=260)
+    ap.add_argument("--refine", type=int, nargs="*", default=[10, 20, 50, 100])
+    ap.add_argument("--vae", type=Path, nargs="*",
+                    default=[Path("benchmarks/vae-beta1.pt"), Path("benchmarks/vae-beta0.001.pt")])
+    ap.add_argument("--card", type=Path, default=Path("glyph2vec/weights/MODEL_CARD.md"))
+    ap.add_argument("--skip", nargs="*", default=[], choices=list(PARTS),
+                    help="parts not measured this run: their sections are kept from the previous --out, marked so")
+    ap.add_argument("--transfer", type=Path, default=Path("glyph2vec/weights/transfer.pt"))
+    a = ap.parse_args(argv)
+    import torch
+
+    previous = previous_sections(a.out)
+    lines = ["# Benchmarks", "",
+             f"Written by `make bench` (`python -m benchmarks.run`), glyph2vec {__version__}, "
+             f"{time.strftime('%Y-%m-%d')}, on {platform.machine()} with {os.cpu_count()} cores, "
+             f"torch {torch.__version__} ({torch.get_num_threads()} threads), no GPU."
+             + (f" Skipped this run (sections kept from the previous one): {', '.join(a.skip)}." if a.skip else ""), ""]
+    from glyph2vec.models import ReconModel, load_checkpoint
+    from glyph2vec.pipeline import default_checkpoint
+
+    recon = load_checkpoint(default_checkpoint(), ReconModel)[0]
+
+    def model_part():
+        measured = model.bench_model(lines, a.data, a.hires, a.glyphs, a.refine, a.vae, a.corpus)
+        if measured is not None:
+            notes = Path("glyph2vec/weights/TRAINING_NOTES.md")
+            model.write_model_card(a.card, *measured, notes.read_text(encoding="utf-8") if notes.exists() else "")
+
+    def transfer_part():
+        transfer.bench_transfer(lines, a.transfer, default_checkpoint())
+        if a.transfer.exists():
+            transfer.write_transfer_card(Path("glyph2vec/weights/TRANSFER_MODEL_CARD.md"), a.transfer)
+
+    runs = {
+        "backend": lambda: backend.bench_backend(lines),
+        "dataset": lambda: dataset.bench_dataset(lines, a.corpus),
+        "model": model_part,
+        "outlines": lambda: (outlines.bench_outlines(lines, recon, a.data, a.hires),
+                             outlines.bench_subsets(lines, recon)),
+        "fonts": lambda: (fonts.bench_fonts(lines, recon, a.transfer, a.data, a.corpus),
+                          fonts.bench_kerning(lines, recon)),
+        "inputs": lambda: inputs.bench_inputs(lines, recon, a.transfer),
+        "transfer": transfer_part,
+        "generated": lambda: outlines.bench_generated(lines, recon, a.transfer),
+        "ufo": lambda: fonts.bench_ufo(lines, a.transfer),
+        "fontbakery": lambda: fonts.bench_fontbakery(lines, a.transfer),
+        "fuzz": lambda: fuzz.bench_fuzz(lines),
+    }
+    for part, run in runs.items():
+        t = time.time()
+        if part in a.skip:
+            keep_previous(lines, previous, part)
+            continue
+        run()
+        print(f"{part}: {time.time() - t:.0f} s", flush=True)
+    a.out.write_text("\n".join(lines) + "\n", encoding="utf-8")
+    print(f"wrote {a.out}")
+
+
+if __name__ == "__main__":
+    main()
