@@ -153,7 +153,7 @@ def bench_kerning(lines: list[str], recon, n_fonts: int = 30, refine: int = 0) -
     from glyph2vec.follow import follow_fields
     from glyph2vec.fontio import glyph_outline
     from glyph2vec.kerning import CAPITAL_PAIRS, CONTROL_PAIRS, LOWERCASE_PAIRS, MIXED_PAIRS, kern_pairs, outline_profiles
-    from glyph2vec.pipeline import encode, refine as refine_params
+    from glyph2vec.inference import encode, refine as refine_params
 
     val62 = Path("data/val62.npz")
     lines += ["## Kerning", ""]

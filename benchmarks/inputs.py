@@ -72,7 +72,7 @@ def bench_inputs(lines: list[str], recon, transfer_ckpt: Path, n_fonts: int = 12
     from glyph2vec.follow import FollowSettings
     from glyph2vec.fontio import open_fonts, render_font
     from glyph2vec.models import TransferModel, load_checkpoint
-    from glyph2vec.pipeline import transfer_params
+    from glyph2vec.inference import transfer_params
 
     val, hires, val62 = Path("data/val.npz"), Path("data/val256.npz"), Path("data/val62.npz")
     lines += ["## Inputs made the way users make them", ""]

@@ -15,7 +15,7 @@ def bench_model(lines: list[str], data: Path, hires: Path, glyphs: int, refine_s
     from glyph2vec.dataset import load_dataset
     from glyph2vec.evaluate import evaluate_reconstruction
     from glyph2vec.models import VAE, ReconModel, load_checkpoint
-    from glyph2vec.pipeline import default_checkpoint
+    from glyph2vec.inference import default_checkpoint
 
     lines += ["## Reconstruction model on `val`", ""]
     for path, size in ((data, 64), (hires, 256)):

@@ -87,7 +87,7 @@ def check_output(path: Path, overwrite: bool) -> None:
 
 def _load_model(path: Path | None):
     from .models import CheckpointError, ReconModel, load_checkpoint
-    from .pipeline import default_checkpoint
+    from .inference import default_checkpoint
 
     path = path or default_checkpoint()
     try:
@@ -427,7 +427,7 @@ def train_transfer(obj, warm, field, lines_only, no_classifier, no_disentangle, 
 
 
 def _params_for(model, image, refine_steps):
-    from .pipeline import encode, refine
+    from .inference import encode, refine
 
 
     P = encode(model, image[None])
@@ -507,7 +507,7 @@ def vectorize(obj, inputs, output, font, checkpoint, refine, jobs, tolerance, uf
     recogniser = None
     if not no_recognise and any(char_from_filename(p) is None for p in paths):
         from .models import TransferModel, load_checkpoint
-        from .pipeline import default_transfer_checkpoint
+        from .inference import default_transfer_checkpoint
 
         recogniser = load_checkpoint(default_transfer_checkpoint(), TransferModel)[0]
     from .follow import FollowSettings
@@ -751,7 +751,7 @@ def evaluate_transfer_cmd(obj, data, train_data, checkpoint, recon_ckpt, fonts, 
     from .dataset import load_dataset
     from .evaluate import evaluate_transfer
     from .models import ReconModel, TransferModel, load_checkpoint
-    from .pipeline import default_checkpoint, default_transfer_checkpoint
+    from .inference import default_checkpoint, default_transfer_checkpoint
 
     try:
         steps = tuple(int(s) for s in refine_steps.split(","))

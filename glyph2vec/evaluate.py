@@ -27,7 +27,7 @@ from .bezier import flatten_recording
 from .convention import DEFAULT
 from .dataset import GlyphDataset, same_glyphs
 from .fontio import glyph_outline, outline_coverage, recording_coverage
-from .pipeline import refine as refine_params
+from .inference import refine as refine_params
 from .raster import render
 from .train import ssim_batch
 
@@ -376,7 +376,7 @@ def evaluate_transfer(model, val: GlyphDataset, train: GlyphDataset | None = Non
 
     The model's rows are what ``style-transfer`` writes: the reference letter itself then follows
     its image (``FOLLOW_REF_STEPS`` refinement steps); one row without that shows what it adds."""
-    from .pipeline import FOLLOW_REF_STEPS, transfer_params
+    from .inference import FOLLOW_REF_STEPS, transfer_params
 
     chars = model.cfg.chars
     if val.chars != chars:
@@ -571,7 +571,8 @@ def generated_outlines(transfer, recon, val: GlyphDataset, n_fonts: int = 12, jo
     glyphs, per subset, and the outlines themselves (for FontForge). ``previous`` (OutlineSettings):
     the style-transfer font also written with these, as ``style_transfer_previous``."""
     from .follow import follow_fields
-    from .pipeline import FOLLOW_REF_STEPS, fit_outline_list, transfer_params
+    from .inference import FOLLOW_REF_STEPS, transfer_params
+    from .pipeline import fit_outline_list
 
     chars = transfer.cfg.chars
     rng = np.random.default_rng(TRANSFER_SEED)  # the same draw as evaluate_transfer

@@ -1,6 +1,8 @@
-"""End-to-end jobs above the geometry and the models: export, vectorize, refine.
+"""The jobs the commands run, above the geometry and the models: export, vectorize, style-transfer,
+preprocess; the output-path rule (exists, ``--force``, folder) and the one font writer.
 
-Nothing here prints; the CLI reports. Functions take and return value types.
+What the models are asked lives in :mod:`glyph2vec.inference`. Nothing here prints; the CLI
+reports. Functions take and return value types.
 """
 
 from __future__ import annotations
@@ -8,13 +10,12 @@ from __future__ import annotations
 import os
 import time
 from dataclasses import dataclass, field
-from importlib import resources
 from pathlib import Path
 
 import numpy as np
 import torch
 
-from . import implicit, normalize
+from . import normalize
 from .convention import DEFAULT, Convention
 from .curves import Curves, save_curves
 from .files import char_from_filename, file_stem, write_atomic
@@ -22,12 +23,8 @@ from .contours import SampledField
 from .follow import FollowSettings, follow_fields
 from .fontio import FIXED_TIMESTAMP, GlyphOutline, OutlineSettings, glyph_outline, svg_document, write_font
 from .normalize import IMAGE_SUFFIXES, InputError
-from .optim import Adam
-
-
-def default_checkpoint() -> Path:
-    """The reconstruction checkpoint shipped inside the package."""
-    return Path(str(resources.files("glyph2vec") / "weights" / "recon.pt"))
+from .inference import (FOLLOW_REF_STEPS, default_transfer_checkpoint, encode, recognise, refine,
+                        transfer_params)
 
 
 # --------------------------------------------------------------------------- export
@@ -153,45 +150,8 @@ def collect_images(inputs) -> list[Path]:
     return out
 
 
-# --------------------------------------------------------------------------- model
-
-
-@torch.no_grad()
-def encode(model, images: np.ndarray) -> torch.Tensor:
-    """images (N, S, S) in [0, 1] -> params (N, v, p, 6)."""
-    x = torch.as_tensor(images, dtype=torch.float32)[:, None]
-    return model(x)
-
-
-#: Adam learning rate of test-time refinement per training field, chosen by measurement on
-#: val glyphs (vector IoU at 256 after 100 steps): for the exact field 5e-3 beat 2e-3 (52 glyphs,
-#: 0.910 vs 0.903); for the distance field, which is invariant to the scale of P, 4e-2 gave 0.958
-#: against 0.935 / 0.945 / 0.951 / 0.955 at 2e-3 / 5e-3 / 1e-2 / 2e-2 (52 glyphs; an intermediate
-#: checkpoint of the shipped run, its step 2500).
-REFINE_LR = {"exact": 5e-3, "distance": 4e-2, "relaxed": 5e-3}
-
-
-def refine(model, params: torch.Tensor, images: np.ndarray, steps: int, lr: float | None = None) -> torch.Tensor:
-    """Test-time refinement: optimise params (N, v, p, 6) against the images through the
-    model's differentiable training field for ``steps`` Adam steps (``lr``: REFINE_LR of
-    the model's field unless given)."""
-    lr = REFINE_LR[model.cfg.field] if lr is None else lr
-    if steps <= 0:
-        return params
-    size = images.shape[-1]
-    target = torch.as_tensor(images, dtype=torch.float32).reshape(len(images), -1)
-    pts = implicit.pixel_centres(size, size)
-    P = params.detach().clone().requires_grad_(True)
-    opt = Adam(P, lr=lr)
-    for _ in range(steps):
-        loss = ((model.occupancy(P, pts) - target) ** 2).mean()
-        opt.zero_grad()
-        loss.backward()
-        opt.step()
-    return P.detach()
-
-
 # --------------------------------------------------------------------------- jobs
+
 
 @dataclass
 class JobReport:
@@ -365,102 +325,14 @@ def vectorize(model, paths: list[Path], output: Path, font: Path | None = None, 
     return report
 
 
-#: Adam learning rate of test-time style refinement (the style vector f): on 8 val fonts, 20 steps
-#: at 1.5e-2 raised SSIM A–Z 0.8302 -> 0.8339 (5e-3: 0.8332; 5e-2 lowered it on 2 fonts, 0.855 -> 0.838).
-STYLE_REFINE_LR = 1.5e-2
 #: A recognised reference letter below this classifier probability is reported as uncertain.
 LOW_CONFIDENCE = 0.5
-
-
-def default_transfer_checkpoint() -> Path:
-    """The style-transfer checkpoint shipped inside the package."""
-    return Path(str(resources.files("glyph2vec") / "weights" / "transfer.pt"))
-
-
-@dataclass(frozen=True)
-class Recognised:
-    char: str  # the letter the classifier reads
-    probability: float  # its softmax probability
-
-
-@torch.no_grad()
-def recognise(model, images: np.ndarray) -> list[Recognised]:
-    """The transfer model's classifier on glyphs (N, S, S) in the convention."""
-    if model.classifier is None:
-        raise InputError("this transfer model has no character classifier; name the reference's letter (--char)")
-    probs = torch.softmax(model.classify(torch.as_tensor(images, dtype=torch.float32)[:, None]), dim=1)
-    best = probs.max(dim=1)
-    return [Recognised(model.cfg.chars[i], float(p)) for p, i in zip(best.values, best.indices)]
-
-
-def refine_style(model, f: torch.Tensor, refs: torch.Tensor, ref_idx: torch.Tensor, steps: int,
-                 lr: float = STYLE_REFINE_LR) -> torch.Tensor:
-    """Test-time style refinement: optimise one style vector f (style,) so that every reference letter,
-    decoded from f and its content vector, matches its image (R, 1, S, S) through the training field.
-    Nothing that belongs to other letters changes."""
-    if steps <= 0 or not model.cfg.disentangle:
-        return f
-    with torch.no_grad():
-        h = model.content_codes()[ref_idx]  # (R, content)
-    size = refs.shape[-1]
-    target = refs.reshape(len(refs), -1)
-    pts = implicit.pixel_centres(size, size)
-    f = f.detach().clone().requires_grad_(True)
-    opt = Adam(f, lr=lr)
-    for _ in range(steps):
-        P = model.decode(f.expand(len(refs), -1), h)
-        loss = ((model.recon.occupancy(P, pts) - target) ** 2).mean()
-        opt.zero_grad()
-        loss.backward()
-        opt.step()
-    return f.detach()
-
-
-@torch.no_grad()
-def transfer_params(model, refs: np.ndarray, ref_chars: list[str], chars: str, refine_steps: int,
-                    follow_refs: int = 0, timings: dict | None = None) -> dict[str, np.ndarray]:
-    """References (R, S, S) of the letters ``ref_chars`` -> curve parameters of every char of ``chars``.
-
-    One style vector for all references (their mean), refined for ``refine_steps``; with
-    ``follow_refs`` > 0 the reference letters themselves are then refined against their images
-    for that many steps (the output follows the input where the model's shape cannot)."""
-    timings = timings if timings is not None else {}
-    unknown = [c for c in list(chars) + list(ref_chars) if c not in model.cfg.chars]
-    if unknown:
-        raise InputError(f"the model has no {unknown[0]!r} (it knows {model.cfg.chars})")
-    t = time.perf_counter()
-    x = torch.as_tensor(refs, dtype=torch.float32)[:, None]
-    ref_idx = torch.tensor([model.cfg.chars.index(c) for c in ref_chars])
-    idx = torch.tensor([model.cfg.chars.index(c) for c in chars])
-    if model.cfg.disentangle:
-        f = model.style_of(x).mean(dim=0, keepdim=True)  # (1, style)
-        timings["encode"] = time.perf_counter() - t
-        t = time.perf_counter()
-        with torch.enable_grad():
-            f = refine_style(model, f, x, ref_idx, refine_steps)
-        timings["refine"] = time.perf_counter() - t
-        t = time.perf_counter()
-        P = model.decode(f.expand(len(idx), -1), model.content_codes()[idx])
-    else:
-        P = model.generate(x[:1].expand(len(idx), -1, -1, -1), idx)
-    timings["decode"] = time.perf_counter() - t
-    out = {c: P[i].numpy() for i, c in enumerate(chars)}
-    if follow_refs > 0:
-        t = time.perf_counter()
-        for k, c in enumerate(ref_chars):
-            if c in out:
-                with torch.enable_grad():
-                    out[c] = refine(model.recon, torch.from_numpy(out[c])[None], refs[k:k + 1], follow_refs)[0].numpy()
-        timings["follow"] = time.perf_counter() - t
-    return out
 
 
 #: Style refinement steps of ``style-transfer`` unless told otherwise: measured in BENCHMARKS.md on 30
 #: val fonts, 20 steps gave SSIM A–Z 0.8535 against 0.8537 without and 80 steps 0.8478, for +0.3 s
 #: and +0.4 s a font, so the default is none (the reference letters still follow their images).
 DEFAULT_STYLE_REFINE_STEPS = 0
-#: Refinement steps that make the reference letters themselves follow their images.
-FOLLOW_REF_STEPS = 20
 
 
 @dataclass(frozen=True)

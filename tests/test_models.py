@@ -12,7 +12,8 @@ from glyph2vec.curves import Curves
 from glyph2vec.dataset import GlyphDataset, build_dataset
 from glyph2vec.models import (CheckpointError, ReconConfig, ReconModel, load_checkpoint, save_checkpoint,
                               slim_checkpoint)
-from glyph2vec.pipeline import default_checkpoint, export, load_glyph_image, refine
+from glyph2vec.inference import default_checkpoint, refine
+from glyph2vec.pipeline import export, load_glyph_image
 from glyph2vec.models import tau_at
 from glyph2vec.train import TrainConfig, ssim_batch, train
 
@@ -335,7 +336,7 @@ def test_potrace_baseline_traces_the_glyph():
 def test_refinement_adam_steps_like_torch_adam():
     import torch
 
-    from glyph2vec.pipeline import Adam
+    from glyph2vec.optim import Adam
 
     torch.manual_seed(0)
     target = torch.randn(5, 3)

@@ -20,8 +20,8 @@ from glyph2vec.dataset import load_dataset
 from glyph2vec.evaluate import TRANSFER_SEED
 from glyph2vec.fontio import write_font
 from glyph2vec.models import TransferModel, load_checkpoint
-from glyph2vec.pipeline import (FOLLOW_REF_STEPS, StyleTransferJob, default_transfer_checkpoint, fit_outlines,
-                                run_style_transfer, transfer_params)
+from glyph2vec.inference import FOLLOW_REF_STEPS, default_transfer_checkpoint, transfer_params
+from glyph2vec.pipeline import StyleTransferJob, fit_outlines, run_style_transfer
 from glyph2vec.specimen import SAMPLE, _truetype
 
 PX = 300
