@@ -79,30 +79,24 @@ def fail(msg: str):
 
 
 def check_output(path: Path, overwrite: bool) -> None:
-    if path.exists() and not overwrite:
-        fail(f"{path}: already exists (use --force to overwrite)")
-    if path.suffix and not path.parent.exists():
-        fail(f"{path}: the folder {path.parent} does not exist")
+    """The jobs' output-path rule (:func:`glyph2vec.pipeline.check_writable`), before any work."""
+    from .pipeline import check_writable
+
+    check_writable(path, overwrite)
 
 
 def _load_model(path: Path | None):
-    from .models import CheckpointError, ReconModel, load_checkpoint
+    from .models import ReconModel, load_checkpoint
     from .inference import default_checkpoint
 
     path = path or default_checkpoint()
-    try:
-        return load_checkpoint(path, ReconModel)[0]
-    except CheckpointError as exc:
-        fail(str(exc))
+    return load_checkpoint(path, ReconModel)[0]
 
 
 def _load_image(path: Path):
-    from .pipeline import InputError, load_glyph_image
+    from .pipeline import load_glyph_image
 
-    try:
-        return load_glyph_image(path)
-    except InputError as exc:
-        fail(str(exc))
+    return load_glyph_image(path)
 
 
 class Shell(click.Group):
@@ -185,8 +179,8 @@ def render(obj, curves_file, size, char, output, force):
 def export(obj, curves_file, output, family, style, stamp_now, tolerance, ufo_curves, no_kern, force):
     """Export a curves file, or a UFO (a designer's edited source), as a font (.ttf .otf .woff2 .ufo)
     or SVGs into a directory. A UFO's own kerning is kept (else it is computed from the outlines)."""
-    from .fontio import FIXED_TIMESTAMP, FontWriteError
-    from .pipeline import InputError, export as run_export, export_outlines
+    from .fontio import FIXED_TIMESTAMP
+    from .pipeline import export as run_export, export_outlines
 
     is_ufo = curves_file.suffix.lower() == ".ufo"
     if not is_ufo:
@@ -198,18 +192,15 @@ def export(obj, curves_file, output, family, style, stamp_now, tolerance, ufo_cu
     elif output.exists() and any(output.iterdir()) and not force:
         fail(f"{output}: directory is not empty (use --force to overwrite)")
     stamp = None if stamp_now else FIXED_TIMESTAMP
-    try:
-        if is_ufo:
-            from .ufo import read_ufo
+    if is_ufo:
+        from .ufo import read_ufo
 
-            outs, pairs = read_ufo(curves_file)
-            written = export_outlines(outs, output, family=family, style=style, timestamp=stamp, kern=not no_kern,
-                                      pairs=pairs, ufo_curves=ufo_curves, source={"ufo": curves_file})
-        else:
-            written = run_export(curves, output, family=family, style=style, settings=_outline_settings(tolerance),
-                                 timestamp=stamp, kern=not no_kern, ufo_curves=ufo_curves)
-    except (InputError, FontWriteError) as exc:
-        fail(str(exc))
+        outs, pairs = read_ufo(curves_file)
+        written = export_outlines(outs, output, family=family, style=style, timestamp=stamp, kern=not no_kern,
+                                  pairs=pairs, ufo_curves=ufo_curves, source={"ufo": curves_file})
+    else:
+        written = run_export(curves, output, family=family, style=style, settings=_outline_settings(tolerance),
+                             timestamp=stamp, kern=not no_kern, ufo_curves=ufo_curves)
     obj.info(f"wrote {len(written)} file(s) to {output}")
 
 
@@ -233,14 +224,11 @@ def dataset():
 @click.pass_obj
 def dataset_build(obj, inputs, output, chars, size, jobs, force):
     """Render glyph images from fonts, folders of fonts or list files."""
-    from .dataset import DatasetError, build_dataset, collect_font_paths, parse_chars, save_dataset
+    from .dataset import build_dataset, collect_font_paths, parse_chars, save_dataset
 
     check_output(output, force)
-    try:
-        chars = parse_chars(chars)
-        paths = collect_font_paths(inputs)
-    except DatasetError as exc:
-        fail(str(exc))
+    chars = parse_chars(chars)
+    paths = collect_font_paths(inputs)
     if not paths:
         fail("no font files found in " + ", ".join(map(str, inputs)))
     t = time.time()
@@ -266,12 +254,9 @@ def dataset_show(obj, data, output, fonts, force):
     """Contact sheet of a dataset: one row per font."""
     from PIL import Image
 
-    from .dataset import DatasetError, contact_sheet, load_dataset
+    from .dataset import contact_sheet, load_dataset
 
-    try:
-        ds = load_dataset(data)
-    except DatasetError as exc:
-        fail(str(exc))
+    ds = load_dataset(data)
     check_output(output, force)
     Image.fromarray(contact_sheet(ds, fonts)).save(output)
     obj.info(f"wrote {output}")
@@ -323,15 +308,11 @@ def _train_options(fn):
 def _run_training(obj, model_cfg_fn, data, val, out, steps, batch, lr, lr_final, width, blocks, seed, val_every,
                   val_glyphs, device, resume, threads, init=None, target=None, **extra):
     """``model_cfg_fn(width, blocks, train_dataset)`` builds the model config."""
-    from .dataset import DatasetError, load_dataset, same_glyphs
-    from .models import CheckpointError
+    from .dataset import load_dataset, same_glyphs
     from .train import TrainConfig, train as run_train
 
-    try:
-        train_ds, val_ds = load_dataset(data), load_dataset(val)
-        target_ds = load_dataset(target) if target else None
-    except DatasetError as exc:
-        fail(str(exc))
+    train_ds, val_ds = load_dataset(data), load_dataset(val)
+    target_ds = load_dataset(target) if target else None
     if target_ds is not None and not same_glyphs(target_ds, train_ds):
         fail(f"{target}: not the same fonts and chars as {data}")
     try:
@@ -343,11 +324,8 @@ def _run_training(obj, model_cfg_fn, data, val, out, steps, batch, lr, lr_final,
     tcfg = TrainConfig(steps=steps or TrainConfig.steps, batch=batch, lr=lr, lr_final=lr_final, seed=seed,
                        val_every=val_every, val_glyphs=val_glyphs, threads=threads, init=str(init) if init else "",
                        **extra)
-    try:
-        run_train(model_cfg_fn(width, blocks_t, train_ds), tcfg, train_ds, val_ds, out, resume=resume, device=device,
-                  log=obj.info, steps=steps if resume else None, threads=threads or None, target_ds=target_ds)
-    except (CheckpointError, ValueError) as exc:
-        fail(str(exc))
+    run_train(model_cfg_fn(width, blocks_t, train_ds), tcfg, train_ds, val_ds, out, resume=resume, device=device,
+              log=obj.info, steps=steps if resume else None, threads=threads or None, target_ds=target_ds)
 
 
 @train.command("recon")
@@ -558,7 +536,7 @@ def preprocess(obj, inputs, output, fail_fast, force):
 def specimen(obj, font, output, compare, force):
     """Set a font in text: the alphabet, "Hamburgefonstiv 0123456789", a pangram and a waterfall (12-200 px)."""
     from .pipeline import check_writable
-    from .specimen import SpecimenError, specimen_html, specimen_png
+    from .specimen import specimen_html, specimen_png
 
     check_writable(output, force)
     suffix = output.suffix.lower()
@@ -633,26 +611,12 @@ def style_transfer(obj, refs, output, fmt, family, style, ref_char, chars, refin
 @click.pass_obj
 def interpolate(obj, image_a, image_b, steps, size, output, svg_dir, checkpoint, force):
     """Linear interpolation between the latents of two glyph images, as a strip."""
-    import numpy as np
-    import torch
-
-    from .fontio import glyph_outline, svg_document
-    from .raster import render as render_field, save_png
+    from .pipeline import interpolate as walk, write_frames
 
     check_output(output, force)
     model = _load_model(checkpoint)
-    a, b = _load_image(image_a), _load_image(image_b)
-    with torch.no_grad():
-        z = model.encoder(torch.from_numpy(np.stack([a, b]))[:, None])  # (2, latent)
-        t = torch.linspace(0, 1, steps)[:, None]
-        P = model.decode((1 - t) * z[0] + t * z[1])  # (steps, v, p, 6)
-    frames = [render_field(P[i], size) for i in range(steps)]
-    save_png(np.hstack(frames), output)
-    if svg_dir is not None:
-        svg_dir.mkdir(parents=True, exist_ok=True)
-        for i in range(steps):
-            (svg_dir / f"frame{i:02d}.svg").write_text(svg_document(glyph_outline(P[i].numpy())), encoding="utf-8")
-    obj.info(f"wrote {output} ({steps} frames)")
+    written = write_frames(walk(model, _load_image(image_a), _load_image(image_b), steps), output, size, svg_dir, force)
+    obj.info(f"wrote {output} ({steps} frames)" + (f" and {len(written) - 1} SVGs into {svg_dir}" if svg_dir else ""))
 
 
 @main.command()
@@ -700,24 +664,18 @@ def evaluate_recon(obj, data, hires, checkpoint, glyphs, refine, with_potrace, v
     """SSIM and L1 of the model raster and of the exported vectors; IoU against potrace."""
     import json
 
-    from .dataset import DatasetError, load_dataset
+    from .dataset import load_dataset
     from .evaluate import evaluate_reconstruction
 
-    try:
-        ds = load_dataset(data)
-        hi = load_dataset(hires) if hires else None
-    except DatasetError as exc:
-        fail(str(exc))
+    ds = load_dataset(data)
+    hi = load_dataset(hires) if hires else None
     model = _load_model(checkpoint)
     from .evaluate import evaluate_vae
-    from .models import VAE, CheckpointError, load_checkpoint
+    from .models import VAE, load_checkpoint
 
-    try:
-        metrics = evaluate_reconstruction(model, ds, hi, glyphs, refine, with_potrace)
-        if vae is not None:
-            metrics["vae"] = evaluate_vae(load_checkpoint(vae, VAE)[0], ds, glyphs)
-    except (ValueError, CheckpointError) as exc:
-        fail(str(exc))
+    metrics = evaluate_reconstruction(model, ds, hi, glyphs, refine, with_potrace)
+    if vae is not None:
+        metrics["vae"] = evaluate_vae(load_checkpoint(vae, VAE)[0], ds, glyphs)
     text = json.dumps(metrics, indent=1)
     click.echo(text)
     if json_out:
@@ -766,11 +724,8 @@ def evaluate_transfer_cmd(obj, data, train_data, checkpoint, recon_ckpt, fonts, 
     recon = load_checkpoint(recon_ckpt or default_checkpoint(), ReconModel)[0]
     val = load_dataset(data)
     train = load_dataset(train_data) if train_data else None
-    try:
-        metrics = evaluate_transfer(model, val, train, recon, fonts, steps, vector_fonts=vector_fonts,
-                                    perceptual=perceptual)
-    except ValueError as exc:
-        fail(str(exc))
+    metrics = evaluate_transfer(model, val, train, recon, fonts, steps, vector_fonts=vector_fonts,
+                                perceptual=perceptual)
     text = json.dumps(metrics, indent=1)
     click.echo(text)
     if json_out:

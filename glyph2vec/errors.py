@@ -3,3 +3,12 @@
 
 class Glyph2vecError(Exception):
     """Bad input, output or configuration; the message names the file and the problem."""
+
+
+class DataMismatchError(Glyph2vecError, ValueError):
+    """Datasets, models and configurations that a command was given do not fit each other (other
+    characters, other fonts, another target size, a batch that does not split)."""
+
+
+class ConfigError(Glyph2vecError, ValueError):
+    """A model or training configuration is impossible (e.g. style + content != latent)."""

@@ -30,6 +30,7 @@ from .fontio import glyph_outline, outline_coverage, recording_coverage
 from .inference import refine as refine_params
 from .raster import render
 from .train import ssim_batch
+from .errors import DataMismatchError
 
 #: Seed of the glyph sample, so every method is scored on the same glyphs.
 SAMPLE_SEED = 1234
@@ -40,7 +41,7 @@ IOU_LEVEL = 0.5
 def _sample(ds: GlyphDataset, n: int) -> np.ndarray:
     total = len(ds) * len(ds.chars)
     if total == 0:
-        raise ValueError("the dataset has no glyphs")
+        raise DataMismatchError("the dataset has no glyphs")
     return np.random.default_rng(SAMPLE_SEED).choice(total, size=min(n, total), replace=False)
 
 
@@ -100,7 +101,7 @@ def potrace_coverage(gray: np.ndarray, out_size: int, upsample: int = 1) -> np.n
 def evaluate_reconstruction(model, ds: GlyphDataset, hires: GlyphDataset | None = None, n_glyphs: int = 520,
                             refine_steps: int = 0, with_potrace: bool = False) -> dict:
     if hires is not None and not same_glyphs(hires, ds):
-        raise ValueError("the high-resolution dataset must hold the same fonts and chars as --data")
+        raise DataMismatchError("the high-resolution dataset must hold the same fonts and chars as --data")
     idx = _sample(ds, n_glyphs)
     flat = ds.images.reshape(-1, ds.size, ds.size)
     target = flat[idx].astype(np.float32) / 255.0  # (N, S, S)
@@ -380,7 +381,7 @@ def evaluate_transfer(model, val: GlyphDataset, train: GlyphDataset | None = Non
 
     chars = model.cfg.chars
     if val.chars != chars:
-        raise ValueError(f"the validation data holds {val.chars!r}; the model generates {chars!r}")
+        raise DataMismatchError(f"the validation data holds {val.chars!r}; the model generates {chars!r}")
     rng = np.random.default_rng(TRANSFER_SEED)
     fonts = np.sort(rng.choice(len(val), size=min(n_fonts, len(val)), replace=False))
     upper = "".join(c for c in chars if c.isupper()) or chars
@@ -423,7 +424,7 @@ def evaluate_transfer(model, val: GlyphDataset, train: GlyphDataset | None = Non
     rows["content_floor"] = score(np.broadcast_to(content, truth.shape), truth)
     if train is not None:
         if train.chars != chars:
-            raise ValueError("the training data must hold the model's characters")
+            raise DataMismatchError("the training data must hold the model's characters")
         tr = train.images.astype(np.float32) / 255.0  # (T, C, S, S)
         ref_idx = [chars.index(r) for r in refs]
         near = np.stack([tr[_nearest(tr[:, ci], truth[k, ci])[0]] for k, ci in enumerate(ref_idx)])

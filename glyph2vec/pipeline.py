@@ -164,13 +164,19 @@ class JobReport:
     notes: list = field(default_factory=list)  # "path: what was decided" (e.g. a recognised letter)
 
 
+def refuse_overwrite(path: Path, force: bool) -> None:
+    """The one overwrite rule: nothing that exists is written over without ``force``."""
+    if Path(path).exists() and not force:
+        raise InputError(f"{path}: already exists (use --force to overwrite)")
+
+
 def check_writable(path: Path, force: bool) -> None:
-    """An output file may be written: its folder exists and it is not there already (unless ``force``)."""
+    """An output file (or a UFO folder) may be written: not a plain folder, not there already
+    (unless ``force``: :func:`refuse_overwrite`), in a folder that exists and is writable."""
     path = Path(path)
     if path.is_dir() and path.suffix.lower() != ".ufo":  # a UFO is a folder
         raise InputError(f"{path}: a folder; give a file name")
-    if path.exists() and not force:
-        raise InputError(f"{path}: already exists (use --force to overwrite)")
+    refuse_overwrite(path, force)
     if not path.parent.exists():
         raise InputError(f"{path}: the folder {path.parent} does not exist")
     if not os.access(path.parent, os.W_OK):
@@ -212,11 +218,10 @@ def _safe_stem(name: str) -> str:
 
 
 def refuse_existing(targets: list[Path], force: bool) -> None:
-    """Nothing is overwritten without ``force``: the first existing target is an error."""
-    if not force:
-        for t in targets:
-            if Path(t).exists():
-                raise InputError(f"{t}: already exists (use --force to overwrite)")
+    """Files about to be written into a folder (which may not exist yet): :func:`refuse_overwrite`
+    for each, before any is written."""
+    for t in targets:
+        refuse_overwrite(t, force)
 
 
 def read_font_images(plan: list, report: JobReport, fail_fast: bool, recogniser=None, oversample: int = 1) -> list:
@@ -364,12 +369,15 @@ def run_style_transfer(job: StyleTransferJob, log=lambda m: None, warn=lambda m:
     for out in [job.output, job.curves, job.preview]:
         if out is not None:
             check_writable(out, job.force)
+
     grays = [normalize.read_image(p) for p in job.refs]  # bad input fails before anything is loaded
     report.timings["read"] = time.perf_counter() - t0
     t = time.perf_counter()
     model, _ = load_checkpoint(job.checkpoint or default_transfer_checkpoint(), TransferModel)
     report.timings["load"] = time.perf_counter() - t
     chars = job.chars or model.cfg.chars
+    if job.svg_dir is not None:  # every SVG's name is checked before anything is written
+        refuse_existing([Path(job.svg_dir) / f"{svg_name(c)}.svg" for c in chars], job.force)
     t = time.perf_counter()
     if job.ref_char is not None and job.ref_char not in model.cfg.chars:
         raise InputError(f"--char {job.ref_char!r}: the model has no {job.ref_char!r} (it knows {model.cfg.chars})")
@@ -400,10 +408,9 @@ def run_style_transfer(job: StyleTransferJob, log=lambda m: None, warn=lambda m:
     report.written.append(job.output)
     if job.svg_dir is not None:
         make_output_dir(job.svg_dir)
+        refuse_existing([Path(job.svg_dir) / f"{svg_name(c)}.svg" for c in outs], job.force)
         for c, o in outs.items():
             path = Path(job.svg_dir) / f"{svg_name(c)}.svg"
-            if path.exists() and not job.force:
-                raise InputError(f"{path}: already exists (use --force to overwrite)")
             write_atomic(path, svg_document(o))
             report.written.append(path)
     if job.curves is not None:
@@ -469,3 +476,31 @@ def _png_bytes(a: np.ndarray) -> bytes:
     buf = io.BytesIO()
     Image.fromarray(a).save(buf, format="PNG")
     return buf.getvalue()
+
+
+def interpolate(model, image_a: np.ndarray, image_b: np.ndarray, steps: int) -> torch.Tensor:
+    """The linear walk between two glyph images' latents: curve parameters (steps, v, p, 6), ends included."""
+    with torch.no_grad():
+        z = model.encoder(torch.from_numpy(np.stack([image_a, image_b]))[:, None])  # (2, latent)
+        t = torch.linspace(0, 1, steps)[:, None]  # (steps, 1)
+        return model.decode((1 - t) * z[0] + t * z[1])  # (steps, v, p, 6)
+
+
+def write_frames(P: torch.Tensor, strip: Path, size: int, svg_dir: Path | None = None, force: bool = False,
+                 settings: OutlineSettings = OutlineSettings()) -> list[Path]:
+    """Frames (steps, v, p, 6) -> a PNG strip of their renderings at ``size`` and, with ``svg_dir``, one
+    SVG per frame (``frame00.svg`` ...) from the curves' outline; every name is checked before
+    anything is written, every file written atomically."""
+    from .raster import render, to_uint8
+
+    frames = [Path(svg_dir) / f"frame{i:02d}.svg" for i in range(len(P))] if svg_dir is not None else []
+    check_writable(strip, force)
+    refuse_existing(frames, force)
+    write_atomic(strip, _png_bytes(to_uint8(np.hstack([render(P[i], size) for i in range(len(P))]))))
+    written = [Path(strip)]
+    if frames:
+        make_output_dir(svg_dir)
+        for path, o in zip(frames, fit_outline_list([(P[i].numpy(), None) for i in range(len(P))], settings)):
+            write_atomic(path, svg_document(o))
+            written.append(path)
+    return written

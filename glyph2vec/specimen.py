@@ -29,7 +29,6 @@ MARGIN = 24
 
 def _truetype(path: Path, px: int):
     """A Pillow font from a TTF, OTF or WOFF2 file (WOFF2 decompressed in memory)."""
-    from fontTools.ttLib import TTFont
     from PIL import ImageFont
 
     path = Path(path)

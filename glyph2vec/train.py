@@ -31,6 +31,7 @@ import torch
 
 from .dataset import GlyphDataset, same_glyphs
 from .models import CheckpointError, TrainData, load_checkpoint, save_checkpoint, shard_batch, tau_at
+from .errors import DataMismatchError
 
 
 @dataclass
@@ -238,7 +239,7 @@ def train(model_cfg, cfg: TrainConfig, train_ds: GlyphDataset, val_ds: GlyphData
     (the cosine schedule then follows the new length) and ``threads``.
     """
     if target_ds is not None and not same_glyphs(target_ds, train_ds):
-        raise ValueError("the target dataset must hold the same fonts and chars as the training data")
+        raise DataMismatchError("the target dataset must hold the same fonts and chars as the training data")
     out = Path(out)
     job = Distributed.from_env()
     dev = job.start(pick_device(device))
@@ -283,10 +284,10 @@ def _train(model_cfg, cfg, train_ds, val_ds, out, resume, dev, log, steps, threa
     if target_ds is not None and blob is None:
         cfg = replace(cfg, target_size=target_ds.size)
     if cfg.target_size != (target_ds.size if target_ds is not None else 0):
-        raise ValueError(f"this run trains against {cfg.target_size or train_ds.size}-pixel targets; "
+        raise DataMismatchError(f"this run trains against {cfg.target_size or train_ds.size}-pixel targets; "
                          f"give a target dataset of that size")
     if cfg.batch % job.world:
-        raise ValueError(f"the batch ({cfg.batch}) does not split into {job.world} equal parts (one per process)")
+        raise DataMismatchError(f"the batch ({cfg.batch}) does not split into {job.world} equal parts (one per process)")
     data = _tensor_data(train_ds, target_ds)
     t0, c0 = time.time(), time.process_time()  # a model's preparation (e.g. encoding codes) counts too
     if hasattr(model, "prepare"):

@@ -158,3 +158,21 @@ def test_quiet_verbose_and_debug(tmp_path):
     from glyph2vec.curves import CurvesError
     debug = CliRunner().invoke(main, ["--debug", "export", str(bad), "-o", str(tmp_path / "x.ttf")])
     assert debug.exit_code == 1 and isinstance(debug.exception, CurvesError)
+
+
+def test_interpolate_writes_a_strip_and_clean_svgs_and_overwrites_nothing(tmp_path):
+    from PIL import Image as PILImage
+
+
+    folder = Path(__file__).parent.parent / "examples" / "abeezee"
+    args = ["interpolate", str(folder / "O.png"), str(folder / "D.png"), "--steps", "3", "--size", "32",
+            "-o", str(tmp_path / "strip.png"), "--svg-dir", str(tmp_path / "svg")]
+    r = run(*args)
+    assert r.exit_code == 0, r.output
+    assert PILImage.open(tmp_path / "strip.png").size == (96, 32)
+    assert sorted(p.name for p in (tmp_path / "svg").iterdir()) == ["frame00.svg", "frame01.svg", "frame02.svg"]
+    # an existing frame is refused before anything is written (the strip keeps its old bytes)
+    (tmp_path / "strip.png").unlink()
+    r = run(*args)
+    assert r.exit_code == 1 and "frame00.svg: already exists" in r.output and not (tmp_path / "strip.png").exists()
+    assert run(*args, "--force").exit_code == 0

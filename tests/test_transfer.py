@@ -71,7 +71,7 @@ def test_warm_start_copies_the_reconstruction_model(two_fonts, tmp_path):
     assert before["cpu_total_s"] == 500.0
     for k, v in recon.state_dict().items():
         assert torch.equal(m.recon.state_dict()[k], v), k
-    with pytest.raises(ValueError, match="does not fit"):
+    with pytest.raises(CheckpointError, match="does not fit"):
         TransferModel(TransferConfig(recon=ReconConfig(**dict(TINY, width=16)), chars=CHARS, style=16, content=16)
                       ).warm_start(tmp_path / "r.pt", load_checkpoint)
 

@@ -17,6 +17,7 @@ import torch.nn as nn
 from .. import implicit
 from .base import TrainData, as_float, glyph_val_batch
 from .blocks import LEAK, Encoder
+from ..errors import ConfigError
 #: Training fields: the exact min/max through a sigmoid, the same as an approximate
 #: distance in pixels through a sigmoid, and the paper's relaxed sum.
 FIELDS = ("exact", "distance", "relaxed")
@@ -50,7 +51,7 @@ class ReconConfig:
     def __post_init__(self):
         self.blocks = tuple(self.blocks)
         if self.field not in FIELDS:
-            raise ValueError(f"field must be one of {', '.join(FIELDS)}, got {self.field!r}")
+            raise ConfigError(f"field must be one of {', '.join(FIELDS)}, got {self.field!r}")
 
 
 def init_params(cfg: ReconConfig) -> torch.Tensor:

@@ -28,7 +28,9 @@ from torch.func import functional_call
 from .. import implicit
 from .base import TrainData, as_float
 from .blocks import Encoder, mlp
+from .checkpoint import CheckpointError
 from .recon import ReconConfig, ReconModel, sample_pixels, tau_at
+from ..errors import ConfigError, DataMismatchError
 
 ALNUM = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789"
 #: Fitting M_merge o M_sep to the identity after a warm start: glyphs encoded, Adam steps, learning rate.
@@ -70,9 +72,9 @@ class TransferConfig:
         if isinstance(self.recon, dict):
             self.recon = ReconConfig(**self.recon)
         if self.style + self.content != self.recon.latent:
-            raise ValueError(f"style {self.style} + content {self.content} must equal the latent {self.recon.latent}")
+            raise ConfigError(f"style {self.style} + content {self.content} must equal the latent {self.recon.latent}")
         if len(set(self.chars)) != len(self.chars) or not self.chars:
-            raise ValueError("chars must be a non-empty string of distinct characters")
+            raise ConfigError("chars must be a non-empty string of distinct characters")
 
 
 class TransferModel(nn.Module):
@@ -163,10 +165,10 @@ class TransferModel(nn.Module):
     def prepare(self, data: TrainData, log=print) -> None:
         """Check the data's characters and take the content font's glyphs from it."""
         if data.chars != self.cfg.chars:
-            raise ValueError(f"the training data holds {data.chars!r}, the model is configured for {self.cfg.chars!r}")
+            raise DataMismatchError(f"the training data holds {data.chars!r}, the model is configured for {self.cfg.chars!r}")
         names = [Path(p.split("#")[0]).name for p in data.paths]
         if self.cfg.content_font not in names:
-            raise ValueError(f"the content font {self.cfg.content_font} is not in the training data")
+            raise DataMismatchError(f"the content font {self.cfg.content_font} is not in the training data")
         self._content_index = names.index(self.cfg.content_font)
         with torch.no_grad():
             self.content_glyphs.copy_(as_float(data.glyphs[self._content_index], self.content_glyphs.device))
@@ -246,10 +248,10 @@ class TransferModel(nn.Module):
         try:
             missing = self.recon.load_state_dict(state, strict=False)
         except RuntimeError as exc:
-            raise ValueError(f"{path}: the reconstruction model does not fit this transfer model "
+            raise CheckpointError(f"{path}: the reconstruction model does not fit this transfer model "
                              f"({str(exc).splitlines()[1].strip()[:100]}...)") from None
         if missing.missing_keys or missing.unexpected_keys:
-            raise ValueError(f"{path}: the reconstruction model does not fit ({missing})")
+            raise CheckpointError(f"{path}: the reconstruction model does not fit ({missing})")
         self._fresh_mlps = True
         return (blob.get("history") or [{}])[-1]
 
@@ -258,7 +260,7 @@ class TransferModel(nn.Module):
         if self._content_index is None:
             raise ValueError("prepare() the model with the training data first")
         if data.targets is not None:
-            raise ValueError("the transfer model trains against its 64x64 targets only")
+            raise DataMismatchError("the transfer model trains against its 64x64 targets only")
         B, n_fonts, n_chars = cfg.batch, data.fonts, len(data.chars)
         s1 = torch.randint(0, n_fonts, (B,), generator=gen)
         s2 = torch.randint(0, n_fonts, (B,), generator=gen)
@@ -318,7 +320,7 @@ class TransferModel(nn.Module):
     def val_batch(self, data: TrainData, n: int, seed: int) -> dict:
         """``n`` seeded (font, reference letter, target letter) triplets; the content font gives the content."""
         if data.chars != self.cfg.chars:
-            raise ValueError(f"the validation data holds {data.chars!r}, the model is configured for "
+            raise DataMismatchError(f"the validation data holds {data.chars!r}, the model is configured for "
                              f"{self.cfg.chars!r}")
         gen = torch.Generator().manual_seed(seed)
         font = torch.randint(0, data.fonts, (n,), generator=gen)

@@ -9,6 +9,7 @@ import torch.nn as nn
 
 from .base import TrainData, as_float, glyph_val_batch
 from .blocks import LEAK, Encoder
+from ..errors import DataMismatchError
 
 #: Clamp of the predicted log-variance (keeps exp() finite early in training).
 LOGVAR_CLAMP = 10.0
@@ -57,7 +58,7 @@ class VAE(nn.Module):
 
     def sample(self, data: TrainData, cfg, step: int, gen: torch.Generator, device) -> dict:
         if data.targets is not None:
-            raise ValueError("the VAE reconstructs its input only (no separate target)")
+            raise DataMismatchError("the VAE reconstructs its input only (no separate target)")
         idx = torch.randint(0, data.fonts * len(data.chars), (cfg.batch,), generator=gen)
         return {"x": as_float(data.flat()[idx], device)}
 
