@@ -69,7 +69,7 @@ TIMING_RUNS = 3
 def _potrace_timing(paths: list[Path]) -> list[str]:
     """potrace's time on the same images (4× bicubic first, as in the outline measures)."""
     try:
-        from glyph2vec.evaluate import _potrace
+        from glyph2vec.evaluate import potrace_trace
         from glyph2vec.normalize import read_image
     except ImportError:
         return []
@@ -77,7 +77,7 @@ def _potrace_timing(paths: list[Path]) -> list[str]:
     t = time.perf_counter()
     for g in grays:
         try:
-            _potrace(g, 4)
+            potrace_trace(g, 4)
         except ImportError:
             return ["potrace (potracer) not installed: its timing skipped."]
         except (ValueError, ZeroDivisionError):  # potracer's optimiser fails on a few bitmaps

@@ -68,9 +68,10 @@ def bench_inputs(lines: list[str], recon, transfer_ckpt: Path, n_fonts: int = 12
 
     from glyph2vec import implicit, normalize
     from glyph2vec.dataset import GlyphDataset, load_dataset
-    from glyph2vec.evaluate import TRANSFER_SEED, _row_scores, outline_quality
+    from glyph2vec.evaluate import TRANSFER_SEED, outline_quality
+    from glyph2vec.metrics import row_scores
     from glyph2vec.follow import FollowSettings
-    from glyph2vec.fontio import open_fonts, render_font
+    from glyph2vec.fontio import open_font_path, render_font
     from glyph2vec.models import TransferModel, load_checkpoint
     from glyph2vec.inference import transfer_params
 
@@ -84,8 +85,7 @@ def bench_inputs(lines: list[str], recon, transfer_ckpt: Path, n_fonts: int = 12
     order = rng.permutation(len(ds))
     picked, renders = [], []
     for i in order:
-        file, _, index = ds.paths[i].partition("#")
-        g = render_font(open_fonts(Path(file))[int(index or 0)], ds.chars, 512)
+        g = render_font(open_font_path(ds.paths[i]), ds.chars, 512)
         if g.fit_scale < 1.0:  # shrunk to fit: its 64×64 images are not at the convention's cap height
             continue
         picked.append(int(i))
@@ -139,7 +139,7 @@ def bench_inputs(lines: list[str], recon, transfer_ckpt: Path, n_fonts: int = 12
                                                    64).numpy())
                 truths.append(truth62[names62.index(v.paths[f])])
             if preds:
-                s = _row_scores(np.stack(preds), np.stack(truths), model.cfg.chars, upper)["upper"]
+                s = row_scores(np.stack(preds), np.stack(truths), model.cfg.chars, upper)["upper"]
                 cell = f"{s['ssim']:.4f}", f"{s['l1_255']:.2f}"
         lines.append(f"| {name} | {q['iou_mean']:.4f} ({q['iou_p5']:.3f}) | {qf['iou_mean']:.4f} ({qf['iou_p5']:.3f}) | "
                      f"{cell[0]} | {cell[1]} |")

@@ -16,11 +16,11 @@ def contact_sheet_240(model, ds, out: Path, n: int = 12) -> None:
     import torch
     from PIL import Image
 
-    from glyph2vec.evaluate import _sample
+    from glyph2vec.evaluate import sample_glyphs
     from glyph2vec.follow import follow_fields
     from glyph2vec.fontio import glyph_outline, outline_coverage
 
-    idx = _sample(ds, n)
+    idx = sample_glyphs(ds, n)
     tgt = ds.images.reshape(-1, ds.size, ds.size)[idx].astype(np.float32) / 255.0
     with torch.no_grad():
         P = model(torch.from_numpy(tgt)[:, None])

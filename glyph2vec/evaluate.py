@@ -17,51 +17,35 @@ from __future__ import annotations
 
 import functools
 import time
-from pathlib import Path
 
 import numpy as np
 import torch
 
 from . import implicit
-from .bezier import flatten_recording
 from .convention import DEFAULT
 from .dataset import GlyphDataset, same_glyphs
 from .fontio import glyph_outline, outline_coverage, recording_coverage
 from .inference import refine as refine_params
 from .raster import render
-from .train import ssim_batch
+from .metrics import (IOU_LEVEL, iou, row_scores, scores, turning, wiggle)
 from .errors import DataMismatchError
 
 #: Seed of the glyph sample, so every method is scored on the same glyphs.
 SAMPLE_SEED = 1234
-#: Ink threshold on coverage for IoU.
-IOU_LEVEL = 0.5
 
 
-def _sample(ds: GlyphDataset, n: int) -> np.ndarray:
+def sample_glyphs(ds: GlyphDataset, n: int) -> np.ndarray:
     total = len(ds) * len(ds.chars)
     if total == 0:
         raise DataMismatchError("the dataset has no glyphs")
     return np.random.default_rng(SAMPLE_SEED).choice(total, size=min(n, total), replace=False)
 
 
-def _scores(pred: np.ndarray, target: np.ndarray, perceptual=None) -> dict:
-    out = {"ssim": float(ssim_batch(pred, target).mean()), "l1": float(np.abs(pred - target).mean()),
-           "l1_255": float(np.abs(pred - target).mean() * 255.0)}
-    if perceptual is not None:  # an LPIPS module (glyph2vec.lpips), when the user has its weights
-        with torch.no_grad():
-            d = [perceptual(torch.from_numpy(np.ascontiguousarray(pred[i:i + 256]))[:, None],
-                            torch.from_numpy(np.ascontiguousarray(target[i:i + 256]))[:, None])
-                 for i in range(0, len(pred), 256)]
-        out["lpips"] = float(torch.cat(d).mean())
-    return out
 
 
-def _iou(a: np.ndarray, b: np.ndarray) -> float:
-    return float((a & b).sum() / max((a | b).sum(), 1))
 
 
-def _potrace(gray: np.ndarray, upsample: int):
+def potrace_trace(gray: np.ndarray, upsample: int):
     """potrace (potracer) on a glyph image (paper = 1), after ``upsample``x bicubic: (recording in the
     traced image's pixels, y down; that image's side). Raises what potracer raises."""
     import potrace
@@ -94,7 +78,7 @@ def _potrace_cover(recording, side: int, out_size: int) -> np.ndarray:
 
 def potrace_coverage(gray: np.ndarray, out_size: int, upsample: int = 1) -> np.ndarray:
     """Trace a glyph image (paper = 1) with potrace; coverage at ``out_size`` (1 = ink)."""
-    rec, side = _potrace(gray, upsample)
+    rec, side = potrace_trace(gray, upsample)
     return _potrace_cover(rec, side, out_size)
 
 
@@ -102,7 +86,7 @@ def evaluate_reconstruction(model, ds: GlyphDataset, hires: GlyphDataset | None 
                             refine_steps: int = 0, with_potrace: bool = False) -> dict:
     if hires is not None and not same_glyphs(hires, ds):
         raise DataMismatchError("the high-resolution dataset must hold the same fonts and chars as --data")
-    idx = _sample(ds, n_glyphs)
+    idx = sample_glyphs(ds, n_glyphs)
     flat = ds.images.reshape(-1, ds.size, ds.size)
     target = flat[idx].astype(np.float32) / 255.0  # (N, S, S)
     x = torch.from_numpy(target)[:, None]
@@ -114,13 +98,13 @@ def evaluate_reconstruction(model, ds: GlyphDataset, hires: GlyphDataset | None 
     encode_s = (time.time() - t0) / len(x)
     trained = trained.view(-1, ds.size, ds.size).numpy()
     exact = implicit.exact_raster(P, ds.size).numpy()
-    out = {"glyphs": int(len(idx)), "fonts": len(ds), "model_trained": _scores(trained, target),
-           "model_exact": _scores(exact, target), "encode_s_per_glyph": encode_s}
+    out = {"glyphs": int(len(idx)), "fonts": len(ds), "model_trained": scores(trained, target),
+           "model_exact": scores(exact, target), "encode_s_per_glyph": encode_s}
     t0 = time.time()
     outlines = [glyph_outline(P[i].numpy()) for i in range(len(P))]
     out["vectorize_s_per_glyph"] = (time.time() - t0) / len(P) + encode_s
     vec = np.stack([1.0 - outline_coverage(o, ds.size) for o in outlines])
-    out["vector"] = _scores(vec, target)
+    out["vector"] = scores(vec, target)
     out["points_per_glyph"] = float(np.mean([sum(len(a) for _, a in o.recording) for o in outlines]))
     if refine_steps:
         t0 = time.time()
@@ -128,37 +112,37 @@ def evaluate_reconstruction(model, ds: GlyphDataset, hires: GlyphDataset | None 
                         for i in range(0, len(P), 64)])
         out["refine_steps"] = refine_steps
         out["refine_s_per_glyph"] = (time.time() - t0) / len(P)
-        out["refined_exact"] = _scores(implicit.exact_raster(Pr, ds.size).numpy(), target)
+        out["refined_exact"] = scores(implicit.exact_raster(Pr, ds.size).numpy(), target)
         refined = [glyph_outline(Pr[i].numpy()) for i in range(len(Pr))]
-        out["refined_vector"] = _scores(np.stack([1.0 - outline_coverage(o, ds.size) for o in refined]), target)
+        out["refined_vector"] = scores(np.stack([1.0 - outline_coverage(o, ds.size) for o in refined]), target)
     if hires is not None:
         size = hires.size
         truth = hires.images.reshape(-1, size, size)[idx] < 128
 
-        def mean_iou(outs):
-            return float(np.mean([_iou(outline_coverage(o, size) >= IOU_LEVEL, t) for o, t in zip(outs, truth)]))
+        def meaniou(outs):
+            return float(np.mean([iou(outline_coverage(o, size) >= IOU_LEVEL, t) for o, t in zip(outs, truth)]))
 
         out["iou_size"] = size
-        out["iou_vector"] = mean_iou(outlines)
+        out["iou_vector"] = meaniou(outlines)
         if refine_steps:
-            out["iou_refined_vector"] = mean_iou(refined)
+            out["iou_refined_vector"] = meaniou(refined)
         if with_potrace:
             for name, up in (("potrace", 1), ("potrace_bicubic4x", 4)):
                 t0 = time.time()
                 covs = [potrace_coverage(g, size, up) for g in target]
                 out[f"{name}_s_per_glyph"] = (time.time() - t0) / len(target)
-                out[f"iou_{name}"] = float(np.mean([_iou(c >= IOU_LEVEL, t) for c, t in zip(covs, truth)]))
+                out[f"iou_{name}"] = float(np.mean([iou(c >= IOU_LEVEL, t) for c, t in zip(covs, truth)]))
     return out
 
 
 @torch.no_grad()
 def evaluate_vae(vae, ds: GlyphDataset, n_glyphs: int = 520) -> dict:
     """SSIM and L1 of the VAE baseline's reconstructions on the same glyph sample."""
-    idx = _sample(ds, n_glyphs)
+    idx = sample_glyphs(ds, n_glyphs)
     target = ds.images.reshape(-1, ds.size, ds.size)[idx].astype(np.float32) / 255.0
     x = torch.from_numpy(target)[:, None]
     pred = torch.cat([vae(x[i:i + 128])[:, 0] for i in range(0, len(x), 128)]).numpy()
-    return _scores(pred, target)
+    return scores(pred, target)
 
 
 def explain_sheet(image: np.ndarray, params: torch.Tensor, size: int) -> np.ndarray:
@@ -183,49 +167,14 @@ def explain_sheet(image: np.ndarray, params: torch.Tensor, size: int) -> np.ndar
 
 # --------------------------------------------------------------------------- outline quality (the turning measure)
 
-#: The turning measure resamples each contour every cap height / TURNING_SAMPLES.
-TURNING_SAMPLES = 150
-#: A resampled vertex turning more than this many degrees is a "sharp turn".
-SHARP_TURN = 45.0
 
 
-def _resampled_turns(recording, step: float, min_length: float) -> list[np.ndarray]:
-    """Per contour of length >= ``min_length``: the absolute direction changes (degrees) of the
-    outline resampled at a uniform arc-length ``step``."""
-    out = []
-    for poly in flatten_recording(recording, min(step, min_length / 3) / 4):
-        closed = np.vstack([poly, poly[:1]])
-        seg = np.linalg.norm(np.diff(closed, axis=0), axis=1)
-        arc = np.concatenate([[0.0], np.cumsum(seg)])
-        if arc[-1] < min_length:
-            continue
-        s = np.arange(0.0, arc[-1], step)
-        res = np.stack([np.interp(s, arc, closed[:, 0]), np.interp(s, arc, closed[:, 1])], axis=1)
-        d = np.diff(np.vstack([res, res[:1]]), axis=0)
-        ang = np.arctan2(d[:, 1], d[:, 0])
-        out.append(np.degrees(np.abs((np.diff(np.concatenate([ang, ang[:1]])) + np.pi) % (2 * np.pi) - np.pi)))
-    return out
 
 
-def turning(recording, cap_height: float) -> tuple[float, int]:
-    """(total turning in degrees, sharp turns) of an outline resampled every cap height / 150."""
-    step = cap_height / TURNING_SAMPLES
-    turns = _resampled_turns(recording, step, 3 * step)
-    return float(sum(t.sum() for t in turns)), int(sum((t > SHARP_TURN).sum() for t in turns))
 
 
-#: Wiggle compares the turning at a fine step (cap height / 150) with that at a coarse one (/ 25).
-WIGGLE_COARSE_SAMPLES = 25
 
 
-def wiggle(recording, cap_height: float) -> float | None:
-    """turning(step = cap height / 150) / turning(step = cap height / 25) - 1, over the contours at
-    least 3 coarse steps long: notches, spurs and bumps add turning that cancels over a few fine
-    samples; curves and real corners turn the same at both steps. None for an empty outline."""
-    coarse = cap_height / WIGGLE_COARSE_SAMPLES
-    fine = sum(t.sum() for t in _resampled_turns(recording, cap_height / TURNING_SAMPLES, 3 * coarse))
-    rough = sum(t.sum() for t in _resampled_turns(recording, coarse, 3 * coarse))
-    return float(fine / rough - 1.0) if rough > 0 else None
 
 
 @functools.lru_cache(maxsize=64)
@@ -234,10 +183,9 @@ def _face(path: str):
     opened once however many of its glyphs are measured; the cap height is the top of its H."""
     from fontTools.pens.boundsPen import BoundsPen
 
-    from .fontio import open_fonts
+    from .fontio import open_font_path
 
-    file, _, index = path.partition("#")
-    font = open_fonts(Path(file))[int(index or 0)]
+    font = open_font_path(path)
     gs, cmap = font.getGlyphSet(), font.getBestCmap()
     cap = None
     if ord("H") in cmap:
@@ -274,7 +222,7 @@ def outline_quality(model, ds: GlyphDataset, hires: GlyphDataset, n_glyphs: int 
     from .fontio import OutlineSettings
 
     settings = settings or OutlineSettings()
-    idx = _sample(ds, n_glyphs)
+    idx = sample_glyphs(ds, n_glyphs)
     flat = ds.images.reshape(-1, ds.size, ds.size)
     target = flat[idx].astype(np.float32) / 255.0
     x = torch.from_numpy(target)[:, None]
@@ -297,8 +245,8 @@ def outline_quality(model, ds: GlyphDataset, hires: GlyphDataset, n_glyphs: int 
         fit_s.append((time.perf_counter() - t0) / len(P))
     fit_s = min(fit_s)
     written = np.stack([1.0 - outline_coverage(o, ds.size) for o in outlines])
-    extra.update({"exact": _scores(implicit.exact_raster(P, ds.size).numpy(), target),
-                  "written": _scores(written, target)})
+    extra.update({"exact": scores(implicit.exact_raster(P, ds.size).numpy(), target),
+                  "written": scores(written, target)})
     size = hires.size
     truth = hires.images.reshape(-1, size, size)[idx] < 128
     fonts = idx // len(ds.chars)
@@ -307,16 +255,16 @@ def outline_quality(model, ds: GlyphDataset, hires: GlyphDataset, n_glyphs: int 
     for k, (o, t) in enumerate(zip(outlines, truth)):
         rec, cap = true_outline(ds.paths[fonts[k]], chars[k])
         rows["true"].append((1.0, *turning(rec, cap), sum(len(a) for op, a in rec if op != "closePath")))
-        iou = _iou(outline_coverage(o, size) >= IOU_LEVEL, t)
-        rows["glyph2vec"].append((iou, *turning(o.recording, 700.0), sum(len(a) for op, a in o.recording)))
+        overlap = iou(outline_coverage(o, size) >= IOU_LEVEL, t)
+        rows["glyph2vec"].append((overlap, *turning(o.recording, 700.0), sum(len(a) for op, a in o.recording)))
         if with_potrace:
             try:
-                prec, side = _potrace(target[k], 4)
+                prec, side = potrace_trace(target[k], 4)
             except (ValueError, ZeroDivisionError):  # potracer's optimiser fails on a few bitmaps
                 continue
             cov = _potrace_cover(prec, side, size) >= IOU_LEVEL
             pcap = DEFAULT.cap_height * side / 2.0  # the cap height in the traced image's pixels
-            rows["potrace_bicubic4x"].append((_iou(cov, t), *turning(prec, pcap), sum(len(a) for op, a in prec)))
+            rows["potrace_bicubic4x"].append((iou(cov, t), *turning(prec, pcap), sum(len(a) for op, a in prec)))
     out = {"glyphs": int(len(idx)), "refine_steps": refine_steps, "fit_s_per_glyph": fit_s, **extra}
     if keep_outlines:
         out["outlines"] = outlines
@@ -357,15 +305,6 @@ def _nearest(train_glyphs: np.ndarray, ref: np.ndarray, k: int = 1) -> np.ndarra
     return np.argsort(d)[:k]
 
 
-def _row_scores(pred: np.ndarray, target: np.ndarray, chars: str, subset: str, perceptual=None) -> dict:
-    """SSIM / L1 of (F, C, S, S) predictions, over the chars of ``subset`` and over all."""
-    cols = [i for i, c in enumerate(chars) if c in subset]
-    out = {}
-    for name, sel in (("upper", cols), ("all", list(range(len(chars))))):
-        p = pred[:, sel].reshape(-1, *pred.shape[-2:])
-        t = target[:, sel].reshape(-1, *target.shape[-2:])
-        out[name] = _scores(p, t, perceptual)
-    return out
 
 
 def evaluate_transfer(model, val: GlyphDataset, train: GlyphDataset | None = None, recon=None, n_fonts: int = 60,
@@ -392,7 +331,7 @@ def evaluate_transfer(model, val: GlyphDataset, train: GlyphDataset | None = Non
     out = {"fonts": int(len(fonts)), "chars": chars, "reference_letters": "".join(refs)}
 
     def score(pred, target):
-        return _row_scores(pred, target, chars, upper, perceptual)
+        return row_scores(pred, target, chars, upper, perceptual)
 
     def generate(ref_letters, steps, follow=0):
         preds, t0 = [], time.perf_counter()
@@ -460,13 +399,12 @@ def side_bearing_error(font_paths: list[str], chars: str) -> dict:
     cap height; beside the error of one fixed side bearing for all (the convention's)."""
     from fontTools.pens.boundsPen import BoundsPen
 
-    from .fontio import open_fonts, side_bearings
+    from .fontio import open_font_path, side_bearings
 
     ours, fixed, n = 0.0, 0.0, 0
     for path in font_paths:
-        file, _, index = path.partition("#")
         try:
-            font = open_fonts(Path(file))[int(index or 0)]
+            font = open_font_path(path)
             cmap, gs = font.getBestCmap(), font.getGlyphSet()
             bp = BoundsPen(gs)
             gs[cmap[ord("H")]].draw(bp)
@@ -493,8 +431,10 @@ def true_kerning(path: str, pairs: list[str]) -> dict[str, float]:
     Needs uharfbuzz (a development dependency)."""
     import uharfbuzz as hb
 
-    file, _, index = path.partition("#")
-    face = hb.Face(hb.Blob.from_file_path(file), int(index or 0))
+    from .fontio import split_font_path
+
+    file, index = split_font_path(path)
+    face = hb.Face(hb.Blob.from_file_path(str(file)), index)
     font = hb.Font(face)
     out = {}
     for pair in pairs:
@@ -621,5 +561,5 @@ def generated_outlines(transfer, recon, val: GlyphDataset, n_fonts: int = 12, jo
                                       "points": float(a[:, 2].mean()), "glyphs": int(len(a))}
     for name, subs in written.items():
         if name in methods:
-            out["written"][name] = {sub: _scores(np.stack(w), np.stack(t)) for sub, (w, t) in subs.items()}
+            out["written"][name] = {sub: scores(np.stack(w), np.stack(t)) for sub, (w, t) in subs.items()}
     return out

@@ -40,6 +40,18 @@ class FontReadError(Glyph2vecError):
 # --------------------------------------------------------------------------- reading
 
 
+def split_font_path(path: str) -> tuple[Path, int]:
+    """A dataset's font path, ``file`` or ``file#index`` (a face of a collection) -> (file, face index)."""
+    file, _, index = str(path).partition("#")
+    return Path(file), int(index or 0)
+
+
+def open_font_path(path: str) -> TTFont:
+    """The face a dataset's font path (``file`` or ``file#index``) names (:func:`split_font_path`)."""
+    file, index = split_font_path(path)
+    return open_fonts(file)[index]
+
+
 def open_fonts(path: Path) -> list[TTFont]:
     """Open a font file; a collection gives one TTFont per face."""
     try:

@@ -27,7 +27,7 @@ ALPHABET_PX, SAMPLE_PX = 64, 110
 MARGIN = 24
 
 
-def _truetype(path: Path, px: int):
+def truetype(path: Path, px: int):
     """A Pillow font from a TTF, OTF or WOFF2 file (WOFF2 decompressed in memory)."""
     from PIL import ImageFont
 
@@ -70,7 +70,7 @@ def specimen_image(font_path: Path, compare: Path | None = None, width: int = 24
     label = ImageFont.load_default()
     for text, px in _lines(font_path):
         for path in [font_path] + ([compare] if compare else []):
-            f = _truetype(path, px)
+            f = truetype(path, px)
             asc, desc = f.getmetrics()
             im = Image.new("L", (width, asc + desc + 8), 255)
             d = ImageDraw.Draw(im)

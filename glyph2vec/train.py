@@ -30,6 +30,7 @@ import numpy as np
 import torch
 
 from .dataset import GlyphDataset, same_glyphs
+from .metrics import ssim_batch
 from .models import CheckpointError, TrainData, load_checkpoint, save_checkpoint, shard_batch, tau_at
 from .errors import DataMismatchError
 
@@ -159,13 +160,6 @@ def _glyph_tensor(ds: GlyphDataset) -> torch.Tensor:
     """(F*C, 1, S, S) uint8 view of the dataset (no copy)."""
     imgs = torch.from_numpy(ds.images)
     return imgs.view(-1, 1, ds.size, ds.size)
-
-
-def ssim_batch(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """Per-image SSIM (scikit-image, data range 1): (N, H, W) x2 -> (N,)."""
-    from skimage.metrics import structural_similarity
-
-    return np.array([structural_similarity(x, y, data_range=1.0) for x, y in zip(a, b)])
 
 
 @torch.no_grad()

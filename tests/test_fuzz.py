@@ -3,8 +3,6 @@ import io
 import json
 import os
 
-import numpy as np
-import pytest
 from hypothesis import HealthCheck, given, settings, strategies as st
 from PIL import Image
 

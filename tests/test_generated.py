@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 from glyph2vec.curves import load_curves
-from glyph2vec.evaluate import wiggle
+from glyph2vec.metrics import wiggle
 from glyph2vec.fontio import FOLLOWED, OutlineSettings, glyph_outline
 
 DATA = Path(__file__).parent / "data" / "generated.json"

@@ -49,11 +49,11 @@ def test_lpips_refuses_other_files(tmp_path):
 def test_scores_carry_lpips_when_given(tmp_path):
     import numpy as np
 
-    from glyph2vec.evaluate import _row_scores
+    from glyph2vec.metrics import row_scores
 
     m = LPIPS.from_files(*_weights(tmp_path))
     rng = np.random.default_rng(0)
     pred, truth = rng.random((2, 3, 64, 64), dtype=np.float32), rng.random((2, 3, 64, 64), dtype=np.float32)
-    with_lpips = _row_scores(pred, truth, "ABc", "AB", m)
-    assert with_lpips["upper"]["lpips"] > 0 and "lpips" not in _row_scores(pred, truth, "ABc", "AB")["upper"]
-    assert _row_scores(truth, truth, "ABc", "AB", m)["all"]["lpips"] == pytest.approx(0.0, abs=1e-6)
+    with_lpips = row_scores(pred, truth, "ABc", "AB", m)
+    assert with_lpips["upper"]["lpips"] > 0 and "lpips" not in row_scores(pred, truth, "ABc", "AB")["upper"]
+    assert row_scores(truth, truth, "ABc", "AB", m)["all"]["lpips"] == pytest.approx(0.0, abs=1e-6)

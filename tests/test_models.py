@@ -15,7 +15,8 @@ from glyph2vec.models import (CheckpointError, ReconConfig, ReconModel, load_che
 from glyph2vec.inference import default_checkpoint, refine
 from glyph2vec.pipeline import export, load_glyph_image
 from glyph2vec.models import tau_at
-from glyph2vec.train import TrainConfig, ssim_batch, train
+from glyph2vec.metrics import ssim_batch
+from glyph2vec.train import TrainConfig, train
 
 from conftest import assert_valid_font
 

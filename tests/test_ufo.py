@@ -3,7 +3,6 @@ writes directly (OTS-valid, the same glyphs, outlines and kerning), and export r
 
 from pathlib import Path
 
-import numpy as np
 import pytest
 from click.testing import CliRunner
 from fontTools.ttLib import TTFont

@@ -18,18 +18,18 @@ from PIL import Image, ImageDraw, ImageFont
 
 from glyph2vec.dataset import load_dataset
 from glyph2vec.evaluate import TRANSFER_SEED
-from glyph2vec.fontio import write_font
+from glyph2vec.fontio import split_font_path, write_font
 from glyph2vec.models import TransferModel, load_checkpoint
 from glyph2vec.inference import FOLLOW_REF_STEPS, default_transfer_checkpoint, transfer_params
 from glyph2vec.pipeline import StyleTransferJob, fit_outlines, run_style_transfer
-from glyph2vec.specimen import SAMPLE, _truetype
+from glyph2vec.specimen import SAMPLE, truetype
 
 PX = 300
 ABEEZEE = Path("../shared/fonts/train/gf-abeezee-400-normal.ttf")
 
 
 def line(font: Path, label: str, px: int = PX) -> Image.Image:
-    f = _truetype(font, px)
+    f = truetype(font, px)
     asc, desc = f.getmetrics()
     im = Image.new("L", (int(f.getlength(SAMPLE)) + 260, asc + desc + 10), 255)
     d = ImageDraw.Draw(im)
@@ -60,8 +60,8 @@ def main() -> None:
             P = transfer_params(model, truth[[chars.index(refs[k])]], [refs[k]], chars, 0, FOLLOW_REF_STEPS)
             path = Path(d) / f"val{k}.ttf"
             write_font(fit_outlines(P), path, "ttf")
-            name = Path(val.paths[fonts[k]].split("#")[0]).stem
-            rows += [line(path, f"from its {refs[k]}"), line(Path(val.paths[fonts[k]].split("#")[0]), f"{name[:18]}\n(true)")]
+            true_file = split_font_path(val.paths[fonts[k]])[0]
+            rows += [line(path, f"from its {refs[k]}"), line(true_file, f"{true_file.stem[:18]}\n(true)")]
     w = max(r.width for r in rows)
     sheet = Image.new("L", (w, sum(r.height for r in rows)), 255)
     y = 0

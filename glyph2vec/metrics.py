@@ -1,0 +1,94 @@
+"""Measures of glyphs and outlines, in one place: SSIM, L1 and IoU of rasters; turning, sharp turns and
+wiggle of outlines (pen recordings). Pure functions of arrays and recordings."""
+
+from __future__ import annotations
+
+import numpy as np
+import torch
+
+from .bezier import flatten_recording
+
+
+def ssim_batch(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Per-image SSIM (scikit-image, data range 1): (N, H, W) x2 -> (N,)."""
+    from skimage.metrics import structural_similarity
+
+    return np.array([structural_similarity(x, y, data_range=1.0) for x, y in zip(a, b)])
+
+
+#: Ink threshold on coverage for IoU.
+IOU_LEVEL = 0.5
+
+
+def scores(pred: np.ndarray, target: np.ndarray, perceptual=None) -> dict:
+    out = {"ssim": float(ssim_batch(pred, target).mean()), "l1": float(np.abs(pred - target).mean()),
+           "l1_255": float(np.abs(pred - target).mean() * 255.0)}
+    if perceptual is not None:  # an LPIPS module (glyph2vec.lpips), when the user has its weights
+        with torch.no_grad():
+            d = [perceptual(torch.from_numpy(np.ascontiguousarray(pred[i:i + 256]))[:, None],
+                            torch.from_numpy(np.ascontiguousarray(target[i:i + 256]))[:, None])
+                 for i in range(0, len(pred), 256)]
+        out["lpips"] = float(torch.cat(d).mean())
+    return out
+
+
+def iou(a: np.ndarray, b: np.ndarray) -> float:
+    return float((a & b).sum() / max((a | b).sum(), 1))
+
+
+#: The turning measure resamples each contour every cap height / TURNING_SAMPLES.
+TURNING_SAMPLES = 150
+
+
+#: A resampled vertex turning more than this many degrees is a "sharp turn".
+SHARP_TURN = 45.0
+
+
+def _resampled_turns(recording, step: float, min_length: float) -> list[np.ndarray]:
+    """Per contour of length >= ``min_length``: the absolute direction changes (degrees) of the
+    outline resampled at a uniform arc-length ``step``."""
+    out = []
+    for poly in flatten_recording(recording, min(step, min_length / 3) / 4):
+        closed = np.vstack([poly, poly[:1]])
+        seg = np.linalg.norm(np.diff(closed, axis=0), axis=1)
+        arc = np.concatenate([[0.0], np.cumsum(seg)])
+        if arc[-1] < min_length:
+            continue
+        s = np.arange(0.0, arc[-1], step)
+        res = np.stack([np.interp(s, arc, closed[:, 0]), np.interp(s, arc, closed[:, 1])], axis=1)
+        d = np.diff(np.vstack([res, res[:1]]), axis=0)
+        ang = np.arctan2(d[:, 1], d[:, 0])
+        out.append(np.degrees(np.abs((np.diff(np.concatenate([ang, ang[:1]])) + np.pi) % (2 * np.pi) - np.pi)))
+    return out
+
+
+def turning(recording, cap_height: float) -> tuple[float, int]:
+    """(total turning in degrees, sharp turns) of an outline resampled every cap height / 150."""
+    step = cap_height / TURNING_SAMPLES
+    turns = _resampled_turns(recording, step, 3 * step)
+    return float(sum(t.sum() for t in turns)), int(sum((t > SHARP_TURN).sum() for t in turns))
+
+
+#: Wiggle compares the turning at a fine step (cap height / 150) with that at a coarse one (/ 25).
+WIGGLE_COARSE_SAMPLES = 25
+
+
+def wiggle(recording, cap_height: float) -> float | None:
+    """turning(step = cap height / 150) / turning(step = cap height / 25) - 1, over the contours at
+    least 3 coarse steps long: notches, spurs and bumps add turning that cancels over a few fine
+    samples; curves and real corners turn the same at both steps. None for an empty outline."""
+    coarse = cap_height / WIGGLE_COARSE_SAMPLES
+    fine = sum(t.sum() for t in _resampled_turns(recording, cap_height / TURNING_SAMPLES, 3 * coarse))
+    rough = sum(t.sum() for t in _resampled_turns(recording, coarse, 3 * coarse))
+    return float(fine / rough - 1.0) if rough > 0 else None
+
+
+def row_scores(pred: np.ndarray, target: np.ndarray, chars: str, subset: str, perceptual=None) -> dict:
+    """SSIM / L1 of (F, C, S, S) predictions, over the chars of ``subset`` and over all."""
+    cols = [i for i, c in enumerate(chars) if c in subset]
+    out = {}
+    for name, sel in (("upper", cols), ("all", list(range(len(chars))))):
+        p = pred[:, sel].reshape(-1, *pred.shape[-2:])
+        t = target[:, sel].reshape(-1, *target.shape[-2:])
+        out[name] = scores(p, t, perceptual)
+    return out
