@@ -180,13 +180,15 @@ def _components(mask: np.ndarray) -> np.ndarray:
     """8-connected components of a mask: labels 1..n, 0 = background. scikit-image's Cython
     labeller itself: importing ``skimage.measure.label`` (0.4 s) or ``scipy.ndimage`` (0.3 s) would
     cost more than the rest of a vectorize run's reading."""
-    try:
+    mask = np.ascontiguousarray(mask)
+    try:  # private: pyproject bounds scikit-image to the releases it is tested with (tests/test_normalize.py)
         from skimage.measure._ccomp import label_cython
-    except ImportError:  # a scikit-image that moved it
+
+        return label_cython(mask, background=0, connectivity=2)
+    except (ImportError, AttributeError, TypeError, ValueError):  # moved, renamed or a changed signature
         from scipy.ndimage import label
 
         return label(mask, structure=np.ones((3, 3), dtype=bool))[0]
-    return label_cython(np.ascontiguousarray(mask), background=0, connectivity=2)
 
 
 def ink_mask(a: np.ndarray, threshold: float = INK_THRESHOLD) -> np.ndarray:

@@ -54,6 +54,11 @@ def test_two_processes_train_like_one(two_fonts, tmp_path, kind, cls, atol):  # 
     if atol is not None:
         # nothing depends on how the global batch is split: the same weights as one process
         assert diff <= atol, diff
-    # (recon: BatchNorm in training mode normalises each process's half batch, there being no
-    # SyncBatchNorm on the CPU, and Adam's first steps follow the gradients' signs: the processes
-    # agree with each other exactly, and with one process only roughly, so no bound is asserted)
+    else:
+        # recon: BatchNorm in training mode normalises each process's half batch (there is no
+        # SyncBatchNorm on the CPU) and Adam's first steps follow the gradients' signs, so the two
+        # processes agree with each other exactly and with one process only roughly (weights 0.017
+        # apart after 6 steps, each 0.009 from the start, when measured): the validation scores of the
+        # two runs agree (L1 0.290 against 0.263 when measured)
+        l1_two, l1_one = blob2["history"][-1]["l1_exact"], blob1["history"][-1]["l1_exact"]
+        assert abs(l1_two - l1_one) < 0.06, (l1_two, l1_one)

@@ -308,15 +308,18 @@ def test_evaluation_reports_consistent_scores(shapes, tmp_path):
     hi, _ = build_dataset([tmp_path / "s.ttf"], "ODHBLJ", 128, jobs=1)
     model, _ = load_checkpoint(default_checkpoint(), ReconModel)
     m = evaluate_reconstruction(model, ds, hi, 6, refine_steps=5)
+    # the shipped model reconstructs the analytic shapes (SSIM 0.95-0.98, L1 under 0.011 when measured)
     for key in ("model_trained", "model_exact", "vector", "refined_exact", "refined_vector"):
-        assert 0.0 < m[key]["ssim"] <= 1.0 and m[key]["l1_255"] == pytest.approx(255 * m[key]["l1"])
+        assert m[key]["ssim"] > 0.93 and m[key]["l1"] < 0.015, (key, m[key])
+    # refinement against the images brings the curves closer to them (0.962 -> 0.982 when measured)
+    assert m["refined_exact"]["ssim"] > m["model_exact"]["ssim"] + 0.01
     # the exported vectors are the exact field's shape: their scores agree closely
     assert abs(m["vector"]["ssim"] - m["model_exact"]["ssim"]) < 0.03
     assert 0.5 < m["iou_vector"] <= 1.0 and m["glyphs"] == 6
     with pytest.raises(ValueError, match="same fonts"):
         evaluate_reconstruction(model, ds, GlyphDataset(hi.images[:, :2], hi.paths, "OD", 128), 6)
     v = evaluate_vae(VAE(VAEConfig(width=8)).eval(), ds, 6)
-    assert 0 <= v["l1"] <= 1
+    assert v["ssim"] < m["model_exact"]["ssim"] - 0.2 and v["l1"] > 10 * m["model_exact"]["l1"]  # untrained: far off
     with torch.no_grad():
         P = model(torch.from_numpy(ds.floats()[0, :1])[:, None])[0]
     sheet = explain_sheet(ds.floats()[0, 0], P, 32)
