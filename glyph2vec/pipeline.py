@@ -117,7 +117,7 @@ def write_outlines(outs: dict[str, GlyphOutline], path: Path, fmt: str, family: 
 
 
 def svg_name(ch: str) -> str:
-    """File stem of a character's SVG (the one naming rule, :mod:`glyph2vec.names`)."""
+    """File stem of a character's SVG (the one naming rule, :func:`glyph2vec.files.file_stem`)."""
     return file_stem(ch)
 
 
