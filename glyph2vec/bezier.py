@@ -130,7 +130,6 @@ def _basis(n_ctrl: int, u: np.ndarray, periodic: bool) -> np.ndarray:
 
 def _segments(C: np.ndarray, periodic: bool) -> np.ndarray:
     """Control points (K, 2) -> Bézier segments (S, 3, 2) as (A, B, E)."""
-    K = len(C)
     if periodic:  # segment s: C[s], C[s+1], C[s+2] (indices mod K)
         B = np.roll(C, -1, axis=0)
         A = (C + B) / 2

@@ -1,4 +1,5 @@
-"""The ``glyph2vec`` command line: a thin shell over the library. Nobody imports it."""
+"""The ``glyph2vec`` command line: a thin shell over the library (options, messages, exit status); the
+jobs live in :mod:`glyph2vec.pipeline`. Only the entry point and the tests import it."""
 
 from __future__ import annotations
 

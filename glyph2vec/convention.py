@@ -39,16 +39,11 @@ class Convention:
     cap_height: float = 1.125  # field units from baseline to cap height (36 px of 64)
     upm: int = 1000  # font units per em of written fonts
     cap_height_units: int = 700  # cap height of written fonts, in font units
-    x_height_units: int = 500  # x height of written fonts (lowercase not modelled yet)
+    x_height_units: int = 500  # x height of written fonts without an x (with one, measured from it)
     ascender_units: int = 800  # hhea/typo ascender of written fonts
     descender_units: int = -250  # hhea/typo descender of written fonts
     side_bearing_units: int = 60  # left and right side bearing added to the ink box
     margin: float = 1.0 / 32  # field units kept free at the canvas edge (one pixel)
-
-    @property
-    def cap_top_y(self) -> float:
-        """Field y of the cap height line."""
-        return self.baseline_y - self.cap_height
 
     @property
     def units_per_field(self) -> float:

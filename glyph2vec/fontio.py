@@ -1,4 +1,5 @@
-"""Font and SVG input/output: the only module that uses fontTools and svgwrite.
+"""Outlines, fonts and SVG: a field becomes an outline here (:func:`glyph_outline`), and outlines
+become TTF/OTF/WOFF2 fonts and SVG documents; fonts are read here for the datasets.
 
 Outlines arrive here drawn onto fontTools pens in *field* coordinates (see
 :mod:`glyph2vec.convention`) and leave as glyph images, SVG documents or fonts.

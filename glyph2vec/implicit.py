@@ -135,19 +135,6 @@ def active_distance_field(params: torch.Tensor, points: torch.Tensor, eps: float
     return d * torch.rsqrt(gx * gx + gy * gy + eps * eps)
 
 
-def smooth_field(params: torch.Tensor, points: torch.Tensor, tau: float) -> torch.Tensor:
-    """Exact field with max/min replaced by log-sum-exp at temperature ``tau``.
-
-    ``tau -> 0`` gives :func:`exact_field`; ``tau == 0`` is computed exactly.
-    params: (B, v, p, 6); points: (N, 2) or (B, N, 2)  ->  (B, N)
-    """
-    if tau <= 0:
-        return exact_field(params, points)
-    d = curve_values(params, points)  # (B, N, v, p)
-    prim = tau * torch.logsumexp(d / tau, dim=-1)  # (B, N, v)  smooth max
-    return -tau * torch.logsumexp(-prim / tau, dim=-1)  # (B, N)  smooth min
-
-
 def relaxed_field(
     params: torch.Tensor, points: torch.Tensor, sigma: torch.Tensor, weights: torch.Tensor
 ) -> torch.Tensor:

@@ -249,7 +249,7 @@ class Measured:
         m = char_metrics().get(self.char) if self.char else None
         return None if m is None else self.box[1] + m["bottom"] * cap_pixels
 
-    def cap_pixels(self, convention: Convention = DEFAULT) -> float | None:
+    def cap_pixels(self) -> float | None:
         """This image's cap height in its own pixels, from its letter's known ink height."""
         m = char_metrics().get(self.char) if self.char else None
         if m is None:
@@ -281,7 +281,7 @@ def measure(gray: np.ndarray, char: str | None = None, name: str = "image") -> M
 
 def shared_cap_pixels(items: list[Measured], convention: Convention = DEFAULT) -> float | None:
     """One font's cap height in image pixels: the median over the images of known letter (None: none known)."""
-    caps = [c for c in (m.cap_pixels(convention) for m in items) if c]
+    caps = [c for c in (m.cap_pixels() for m in items) if c]
     return float(np.median(caps)) if caps else None
 
 
@@ -383,7 +383,7 @@ def normalise_fine(images: list[tuple[np.ndarray | InputError, str | None, str]]
             measured.append(exc)
     good = [m for m in measured if isinstance(m, Measured)]
     cap = shared_cap_pixels(good, c)
-    known = len([m for m in good if m.cap_pixels(c)])
+    known = len([m for m in good if m.cap_pixels()])
     set_scale_ok = cap is None or known < MIN_LETTERS_FOR_SCALE \
         or abs(cap / (c.cap_height * c.canvas / 2.0) - 1.0) <= PASS_THROUGH_SCALE
     base = shared_baseline(good, cap)

@@ -72,15 +72,6 @@ def test_per_batch_points_and_primitive_field():
     assert implicit.primitive_field(P, pts).shape == (3, 7, 4)
 
 
-def test_smooth_field_tends_to_exact():
-    P = torch.randn(2, 16, 6, 6)
-    pts = torch.rand(100, 2) * 2 - 1
-    exact = implicit.exact_field(P, pts)
-    err = [float((implicit.smooth_field(P, pts, t) - exact).abs().max()) for t in (0.1, 0.01, 0.001)]
-    assert err[0] > err[1] > err[2] and err[2] < 0.02
-    assert torch.equal(implicit.smooth_field(P, pts, 0.0), exact)
-
-
 def test_lines_only_zeroes_quadratic_terms():
     P = torch.randn(2, 16, 6, 6)
     L = implicit.lines_only(P)
