@@ -69,7 +69,7 @@ TIMING_RUNS = 3
 def _potrace_timing(paths: list[Path]) -> list[str]:
     """potrace's time on the same images (4× bicubic first, as in the outline measures)."""
     try:
-        from glyph2vec.evaluate import potrace_trace
+        from glyph2vec.baselines import potrace_trace
         from glyph2vec.normalize import read_image
     except ImportError:
         return []

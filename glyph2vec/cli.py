@@ -631,7 +631,7 @@ def interpolate(obj, image_a, image_b, steps, size, output, svg_dir, checkpoint,
 @click.pass_obj
 def explain(obj, image, output, size, checkpoint, refine, force):
     """Show the input, the reconstruction and each primitive on its own."""
-    from .evaluate import explain_sheet
+    from .figures import explain_sheet
     from .raster import save_png
 
     check_output(output, force)

@@ -24,9 +24,9 @@ import torch
 from . import implicit
 from .convention import DEFAULT
 from .dataset import GlyphDataset, same_glyphs
-from .fontio import glyph_outline, outline_coverage, recording_coverage
+from .fontio import glyph_outline, outline_coverage
 from .inference import refine as refine_params
-from .raster import render
+from .baselines import potrace_cover, potrace_coverage, potrace_trace
 from .metrics import (IOU_LEVEL, iou, row_scores, scores, turning, wiggle)
 from .errors import DataMismatchError
 
@@ -45,41 +45,10 @@ def sample_glyphs(ds: GlyphDataset, n: int) -> np.ndarray:
 
 
 
-def potrace_trace(gray: np.ndarray, upsample: int):
-    """potrace (potracer) on a glyph image (paper = 1), after ``upsample``x bicubic: (recording in the
-    traced image's pixels, y down; that image's side). Raises what potracer raises."""
-    import potrace
-    from fontTools.pens.recordingPen import RecordingPen
-    from PIL import Image
-
-    src = np.round(gray * 255).astype(np.uint8)
-    if upsample > 1:
-        src = np.asarray(Image.fromarray(src).resize((gray.shape[1] * upsample, gray.shape[0] * upsample),
-                                                     Image.BICUBIC))
-    rec = RecordingPen()
-    # potracer thresholds uint8 data at 127 (brighter = paper)
-    for curve in potrace.Bitmap(src).trace():
-        rec.moveTo((curve.start_point.x, curve.start_point.y))
-        for seg in curve.segments:
-            if seg.is_corner:
-                rec.lineTo((seg.c.x, seg.c.y))
-                rec.lineTo((seg.end_point.x, seg.end_point.y))
-            else:
-                rec.curveTo((seg.c1.x, seg.c1.y), (seg.c2.x, seg.c2.y), (seg.end_point.x, seg.end_point.y))
-        rec.closePath()
-    return rec.value, src.shape[0]
 
 
-def _potrace_cover(recording, side: int, out_size: int) -> np.ndarray:
-    k = out_size / side
-    # potrace points are (column, row) in source pixels, y down; FreeType bitmaps are y up
-    return recording_coverage(recording, out_size, (k, 0, 0, -k, 0, out_size))
 
 
-def potrace_coverage(gray: np.ndarray, out_size: int, upsample: int = 1) -> np.ndarray:
-    """Trace a glyph image (paper = 1) with potrace; coverage at ``out_size`` (1 = ink)."""
-    rec, side = potrace_trace(gray, upsample)
-    return _potrace_cover(rec, side, out_size)
 
 
 def evaluate_reconstruction(model, ds: GlyphDataset, hires: GlyphDataset | None = None, n_glyphs: int = 520,
@@ -145,24 +114,6 @@ def evaluate_vae(vae, ds: GlyphDataset, n_glyphs: int = 520) -> dict:
     return scores(pred, target)
 
 
-def explain_sheet(image: np.ndarray, params: torch.Tensor, size: int) -> np.ndarray:
-    """Input | reconstruction | each primitive alone: float image (2 rows)."""
-    from PIL import Image
-
-    P = params.detach().numpy() if isinstance(params, torch.Tensor) else np.asarray(params)
-    inp = np.asarray(Image.fromarray(np.round(image * 255).astype(np.uint8)).resize((size, size), Image.NEAREST),
-                     dtype=np.float32) / 255.0
-    panels = [inp, render(P, size)]
-    empty = np.tile(np.asarray([0, 0, 0, 0, 0, 1.0], np.float32), (P.shape[1], 1))
-    for i in range(P.shape[0]):
-        alone = np.tile(empty, (P.shape[0], 1, 1))
-        alone[0] = P[i]
-        panels.append(render(alone, size))
-    per_row = (len(panels) + 1) // 2
-    panels += [np.ones((size, size), np.float32)] * (2 * per_row - len(panels))
-    sep = np.full((size, 2), 0.6, np.float32)
-    rows = [np.hstack(sum(([p, sep] for p in panels[r * per_row:(r + 1) * per_row]), [])) for r in range(2)]
-    return np.vstack([rows[0], np.full((2, rows[0].shape[1]), 0.6, np.float32), rows[1]])
 
 
 # --------------------------------------------------------------------------- outline quality (the turning measure)
@@ -262,7 +213,7 @@ def outline_quality(model, ds: GlyphDataset, hires: GlyphDataset, n_glyphs: int 
                 prec, side = potrace_trace(target[k], 4)
             except (ValueError, ZeroDivisionError):  # potracer's optimiser fails on a few bitmaps
                 continue
-            cov = _potrace_cover(prec, side, size) >= IOU_LEVEL
+            cov = potrace_cover(prec, side, size) >= IOU_LEVEL
             pcap = DEFAULT.cap_height * side / 2.0  # the cap height in the traced image's pixels
             rows["potrace_bicubic4x"].append((iou(cov, t), *turning(prec, pcap), sum(len(a) for op, a in prec)))
     out = {"glyphs": int(len(idx)), "refine_steps": refine_steps, "fit_s_per_glyph": fit_s, **extra}

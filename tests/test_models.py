@@ -300,7 +300,8 @@ def test_training_against_high_resolution_targets(small_font, small_ds, tmp_path
 
 
 def test_evaluation_reports_consistent_scores(shapes, tmp_path):
-    from glyph2vec.evaluate import evaluate_reconstruction, evaluate_vae, explain_sheet
+    from glyph2vec.evaluate import evaluate_reconstruction, evaluate_vae
+    from glyph2vec.figures import explain_sheet
     from glyph2vec.models import VAE, VAEConfig
 
     export(Curves(shapes), tmp_path / "s.ttf")
@@ -328,7 +329,7 @@ def test_evaluation_reports_consistent_scores(shapes, tmp_path):
 
 def test_potrace_baseline_traces_the_glyph():
     pytest.importorskip("potrace")
-    from glyph2vec.evaluate import potrace_coverage
+    from glyph2vec.baselines import potrace_coverage
 
     img = load_glyph_image("examples/abeezee/O.png")
     for up in (1, 4):
