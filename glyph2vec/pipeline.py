@@ -408,8 +408,7 @@ def run_style_transfer(job: StyleTransferJob, log=lambda m: None, warn=lambda m:
     report.written.append(job.output)
     if job.svg_dir is not None:
         make_output_dir(job.svg_dir)
-        refuse_existing([Path(job.svg_dir) / f"{svg_name(c)}.svg" for c in outs], job.force)
-        for c, o in outs.items():
+        for c, o in outs.items():  # (their names were checked before anything was written)
             path = Path(job.svg_dir) / f"{svg_name(c)}.svg"
             write_atomic(path, svg_document(o))
             report.written.append(path)

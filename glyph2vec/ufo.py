@@ -12,18 +12,20 @@ ufo2ft builds it into the TTF glyph2vec writes directly (tests/test_ufo.py).
 
 from __future__ import annotations
 
+import math
 import os
 import shutil
 import tempfile
 from pathlib import Path
 
+from fontTools.pens.basePen import BasePen
 from fontTools.pens.recordingPen import RecordingPen
 from fontTools.pens.reverseContourPen import ReverseContourPen
 
 from . import __version__
 from .convention import DEFAULT, Convention
 from .errors import Glyph2vecError
-from .fontio import (GlyphOutline, _fs_selection, _measured_height, _notdef, glyph_name, kerning_pairs,
+from .fontio import (GlyphOutline, _measured_height, _notdef, glyph_name, kerning_pairs,
                      vertical_metrics)
 
 #: Curve kinds a UFO's outlines may be written in.
@@ -38,23 +40,25 @@ class UFOError(Glyph2vecError):
     """A UFO cannot be written or read."""
 
 
-def _cubic(recording) -> list:
-    """A recording's quadratic segments as cubics (exact degree elevation: the same curves)."""
-    from fontTools.pens.basePen import decomposeQuadraticSegment
+class _CubicPen(BasePen):
+    """Forwards to ``other`` with every quadratic segment as a cubic: BasePen's own exact degree
+    elevation (the same curves)."""
 
-    out, cur = [], None
-    for op, args in recording:
-        if op == "qCurveTo" and args[-1] is not None:
-            for b, c in decomposeQuadraticSegment(args):
-                c1 = (cur[0] + 2 / 3 * (b[0] - cur[0]), cur[1] + 2 / 3 * (b[1] - cur[1]))
-                c2 = (c[0] + 2 / 3 * (b[0] - c[0]), c[1] + 2 / 3 * (b[1] - c[1]))
-                out.append(("curveTo", (c1, c2, c)))
-                cur = c
-            continue
-        out.append((op, args))
-        if args:
-            cur = args[-1]
-    return out
+    def __init__(self, other):
+        super().__init__(None)
+        self.other = other
+
+    def _moveTo(self, pt):
+        self.other.moveTo(pt)
+
+    def _lineTo(self, pt):
+        self.other.lineTo(pt)
+
+    def _curveToOne(self, pt1, pt2, pt3):
+        self.other.curveTo(pt1, pt2, pt3)
+
+    def _closePath(self):
+        self.other.closePath()
 
 
 def _groups(pairs: dict[tuple[str, str], int]) -> tuple[dict, dict]:
@@ -108,9 +112,8 @@ def build_ufo(outlines: dict[str, GlyphOutline], family: str = "Glyph2vec", styl
         g = font.newGlyph(name)
         g.width = outline.advance
         g.unicodes = unicodes
-        rec = RecordingPen()
-        rec.value = list(outline.recording if curves == "quadratic" else _cubic(outline.recording))
-        rec.replay(ReverseContourPen(g.getPen()))  # a UFO winds PostScript's way: outer contours counter-clockwise
+        pen = ReverseContourPen(g.getPen())  # a UFO winds PostScript's way: outer contours counter-clockwise
+        outline.draw(pen if curves == "quadratic" else _CubicPen(pen))
     asc, desc = vertical_metrics(outlines, c)
     boxes = [o.bounds for o, _ in glyphs.values() if o.bounds]
     major, _, minor = version.partition(".")
@@ -124,10 +127,10 @@ def build_ufo(outlines: dict[str, GlyphOutline], family: str = "Glyph2vec", styl
     gap = max(0, int(round(1.2 * c.upm)) - (asc - desc))
     info.openTypeOS2TypoAscender, info.openTypeOS2TypoDescender, info.openTypeOS2TypoLineGap = asc, desc, gap
     info.openTypeHheaAscender, info.openTypeHheaDescender, info.openTypeHheaLineGap = asc, desc, gap
-    info.openTypeOS2WinAscent = int(-(-max([b[3] for b in boxes] + [1]) // 1))
-    info.openTypeOS2WinDescent = -int(min([b[1] for b in boxes] + [0]) // 1)
+    info.openTypeOS2WinAscent = math.ceil(max([b[3] for b in boxes] + [1]))  # the glyphs' extent, as the TTF
+    info.openTypeOS2WinDescent = -math.floor(min([b[1] for b in boxes] + [0]))
     info.openTypeOS2WeightClass = 700 if "bold" in style.lower() else 400
-    info.openTypeOS2Selection = [b for b in (7,) if _fs_selection(style) & (1 << b)]  # USE_TYPO_METRICS
+    info.openTypeOS2Selection = [7]  # USE_TYPO_METRICS, as the TTF (fontio._fs_selection)
     info.openTypeOS2VendorID = "G2V "
     info.openTypeOS2Type = []  # installable embedding (fsType 0)
     if kern:
