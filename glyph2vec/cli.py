@@ -464,15 +464,22 @@ def _report_failures(obj, report) -> None:
 @click.option("--fine-detail", is_flag=True,
               help="Follow a drawing larger than 64x64 on a canvas 4x finer: keeps hairlines and detail below "
                    "a canvas pixel in clean drawings; on scans it follows the noise (see BENCHMARKS.md).")
+@click.option("--chars", "sheet_chars", default=None,
+              help="The letters of a sheet (one image of several glyphs) in reading order: rows top to bottom, "
+                   "left to right; whitespace ignored; a set name (alnum, upper, lower, digits) works too "
+                   "[default: each glyph read by the classifier].")
+@click.option("--preview", type=click.Path(dir_okay=False, path_type=Path), default=None,
+              help="With a sheet: also write a PNG of it with each found glyph boxed and labelled.")
 @fail_fast
 @force
 @click.pass_obj
 def vectorize(obj, inputs, output, font, checkpoint, refine, jobs, tolerance, ufo_curves, no_kern, no_recognise,
-              no_follow, fine_detail, fail_fast, force):
+              no_follow, fine_detail, sheet_chars, preview, fail_fast, force):
     """Glyph images (files or folders) of one font -> one SVG each, a curves file and optionally a font.
 
     Images are read through the normalisation that `glyph2vec preprocess` shows; images named
-    after characters (A.png, a.png, A_.png, U+0041.png, uni0041.png) share one scale."""
+    after characters (A.png, a.png, A_.png, U+0041.png, uni0041.png) share one scale. One image
+    of several glyphs (a sheet of letters) is split into its glyphs, one scale and baseline a row."""
     import torch
 
     from .files import char_from_filename
@@ -484,7 +491,7 @@ def vectorize(obj, inputs, output, font, checkpoint, refine, jobs, tolerance, uf
         fail("no images found in " + ", ".join(map(str, inputs)))
     model = _load_model(checkpoint)
     recogniser = None
-    if not no_recognise and any(char_from_filename(p) is None for p in paths):
+    if not no_recognise and sheet_chars is None and any(char_from_filename(p) is None for p in paths):
         from .models import TransferModel, load_checkpoint
         from .inference import default_transfer_checkpoint
 
@@ -493,12 +500,15 @@ def vectorize(obj, inputs, output, font, checkpoint, refine, jobs, tolerance, uf
 
     report = run_vectorize(model, paths, output, font, refine, _outline_settings(tolerance), force, fail_fast,
                            kern=not no_kern, recogniser=recogniser, follow=None if no_follow else FollowSettings(),
-                           fine_detail=fine_detail, ufo_curves=ufo_curves)
+                           fine_detail=fine_detail, ufo_curves=ufo_curves, sheet_chars=sheet_chars,
+                           preview=preview)
     for line in report.notes:
         obj.info(line)
     _report_failures(obj, report)
     if font is not None and Path(font) in report.written:
         obj.info(f"wrote {font}")
+    if preview is not None and Path(preview) in report.written:
+        obj.info(f"wrote {preview}")
     obj.info(f"vectorized {report.glyphs} of {len(paths)} image(s) into {output}")
     obj.debug("stages: " + ", ".join(f"{k} {v:.2f} s" for k, v in report.timings.items()))
     if report.failures:

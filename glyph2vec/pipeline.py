@@ -266,11 +266,85 @@ def read_font_images(plan: list, report: JobReport, fail_fast: bool, recogniser=
     return good
 
 
+def is_sheet(path: Path) -> bool:
+    """Whether an image holds several glyphs (a sheet to split), not one glyph: glyphs side by side,
+    or rows of them (a stencil letter's pieces stand in one row)."""
+    from .sheet import split_sheet
+
+    gray = normalize.read_image(path)
+    a, _ = normalize.fix_polarity(gray)
+    mask = normalize.ink_mask(normalize.flatten_background(a))
+    if not mask.any():
+        return False
+    if normalize.glyph_count_problem(mask) is not None:
+        return True
+    try:
+        rows = np.bincount([g.row for g in split_sheet(gray, str(path)).glyphs])
+    except InputError:
+        return False
+    return int((rows >= 2).sum()) >= 2
+
+
+def read_sheet(path: Path, chars: str | None, report: JobReport, recogniser=None, oversample: int = 1):
+    """One page of letters -> (the split :class:`~glyph2vec.sheet.Sheet`, its labels, and the good
+    glyphs as :func:`read_font_images` gives them: [(path, char, stem, canvas, fine)]).
+
+    ``chars``: the letters in reading order (whitespace ignored); the count must match. Without it
+    each glyph is read by ``recogniser``; an uncertain or repeated reading is reported and its glyph
+    kept out of the font (its SVG is named by its place, row and column)."""
+    from . import sheet as sh
+
+    name = str(path)
+    page = sh.split_sheet(normalize.read_image(path), name)
+    if chars is not None:
+        from .dataset import parse_chars
+
+        letters = list(parse_chars("".join(chars.split())))  # whitespace ignored; set names allowed
+        sh.check_count(page, letters, name)
+        given = list(letters)
+    else:
+        if recogniser is None:
+            raise InputError(f"{name}: {len(page.glyphs)} glyphs on the page; name them in reading order "
+                             "with --chars (the classifier is off)")
+        unknown = [c for c, _ in sh.place_glyphs(page, [None] * len(page.glyphs))]
+        guesses = recognise(recogniser, np.stack(unknown))
+        given, taken = [None] * len(page.glyphs), set()
+        for k in sorted(range(len(guesses)), key=lambda k: -guesses[k].probability):
+            r, g = guesses[k], page.glyphs[k]
+            where = f"{name}: row {g.row + 1}, glyph {_column(page, k) + 1}"
+            if r.probability < LOW_CONFIDENCE:
+                report.notes.append(f"{where} looks like {r.char!r} (p = {r.probability:.2f}), too uncertain: "
+                                    "left out of the font (name the letters with --chars)")
+            elif r.char in taken:
+                report.notes.append(f"{where} read as {r.char!r} (p = {r.probability:.2f}), which another "
+                                    "glyph already is: left out of the font")
+            else:
+                given[k] = r.char
+                taken.add(r.char)
+        report.notes.append(f"{name}: read {len(taken)} of {len(page.glyphs)} glyphs by the classifier")
+    placed = sh.place_glyphs(page, given, oversample=oversample)
+    stem = _safe_stem(Path(path).stem)
+    good, labels = [], []
+    for k, (c, (canvas, fine)) in enumerate(zip(given, placed)):
+        g = page.glyphs[k]
+        out_stem = file_stem(c) if c is not None else f"{stem}-row{g.row + 1}-{_column(page, k) + 1:02d}"
+        good.append((Path(path), c, out_stem, canvas, fine))
+        labels.append(c if c is not None else "?")
+    return page, labels, good
+
+
+def _column(page, k: int) -> int:
+    """The place of glyph k within its row (0: leftmost)."""
+    row = page.glyphs[k].row
+    return sum(1 for g in page.glyphs[:k] if g.row == row)
+
+
 def vectorize(model, paths: list[Path], output: Path, font: Path | None = None, refine_steps: int = 0,
               settings: OutlineSettings = OutlineSettings(), force: bool = False, fail_fast: bool = False,
               family: str = "Glyph2vec", style: str = "Regular", kern: bool = True, recogniser=None,
               follow: FollowSettings | None = FollowSettings(), fine_detail: bool = False,
-              ufo_curves: str = "quadratic") -> JobReport:
+              ufo_curves: str = "quadratic", sheet_chars: str | None = None,
+              preview: Path | None = None) -> JobReport:
     """Glyph images of one font -> one SVG each, ``curves.json`` and optionally a font.
 
     The outlines follow the images where the model's curves do not (:mod:`glyph2vec.follow`;
@@ -279,24 +353,42 @@ def vectorize(model, paths: list[Path], output: Path, font: Path | None = None, 
     noise, so it is off by default, see BENCHMARKS.md); ``curves.json`` holds the curves.
     The images share one scale (:mod:`glyph2vec.normalize`); bad inputs are listed in the report
     and skipped (``fail_fast``: the first one raises). Images whose names name no character are
-    read by ``recogniser`` when given (:func:`read_font_images`). Nothing existing is overwritten
-    without ``force``; every file is written atomically."""
+    read by ``recogniser`` when given (:func:`read_font_images`). One image holding several glyphs
+    (or any image with ``sheet_chars``, its letters in reading order) is a sheet, split into its
+    glyphs (:func:`read_sheet`); ``preview``: the sheet with each glyph boxed and labelled. Nothing
+    existing is overwritten without ``force``; every file is written atomically."""
     t0 = time.perf_counter()
     report = JobReport()
-    plan, clashes = plan_names(paths)
-    report.failures += clashes
-    if fail_fast and clashes:
-        raise InputError(clashes[0])
-    if font is not None:
-        check_writable(font, force)
-        if Path(font).suffix.lower() not in FONT_SUFFIXES:
-            raise InputError(f"{font}: unknown font type {Path(font).suffix!r} (use .ttf, .otf, .woff2 or .ufo)")
+    sheet_mode = sheet_chars is not None or (len(paths) == 1 and is_sheet(paths[0]))
+    if sheet_mode and len(paths) != 1:
+        raise InputError(f"--chars names the letters of one sheet; {len(paths)} images were given")
+    if preview is not None and not sheet_mode:
+        raise InputError(f"{preview}: --preview shows how a sheet was split; give one image of several glyphs")
+    for out in [font, preview]:
+        if out is not None:
+            check_writable(out, force)
+    if font is not None and Path(font).suffix.lower() not in FONT_SUFFIXES:
+        raise InputError(f"{font}: unknown font type {Path(font).suffix!r} (use .ttf, .otf, .woff2 or .ufo)")
     curves_path = Path(output) / "curves.json"
-    refuse_existing([curves_path] + [Path(output) / f"{stem}.svg" for _, _, stem in plan], force)
-    make_output_dir(output)
     oversample = follow.upsample if fine_detail and follow is not None else 1
-    good = read_font_images(plan, report, fail_fast, recogniser, oversample)
+    if sheet_mode:
+        page, labels, good = read_sheet(paths[0], sheet_chars, report, recogniser, oversample)
+        refuse_existing([curves_path] + [Path(output) / f"{g[2]}.svg" for g in good], force)
+        make_output_dir(output)
+    else:
+        plan, clashes = plan_names(paths)
+        report.failures += clashes
+        if fail_fast and clashes:
+            raise InputError(clashes[0])
+        refuse_existing([curves_path] + [Path(output) / f"{stem}.svg" for _, _, stem in plan], force)
+        make_output_dir(output)
+        good = read_font_images(plan, report, fail_fast, recogniser, oversample)
     report.timings["read"] = time.perf_counter() - t0
+    if preview is not None:
+        from .sheet import preview_png
+
+        preview_png(page, labels, preview)
+        report.written.append(Path(preview))
     glyphs, outlines_by_char = {}, {}
     if good:
         t = time.perf_counter()
