@@ -3,7 +3,7 @@
     python -m benchmarks.run [--out BENCHMARKS.md] [--corpus ../shared/fonts] [--glyphs 260] [--skip PART ...]
 
 Run from the repository root. Each part lives in the module named by what it measures (backend,
-dataset, model, outlines, fonts, inputs, transfer, fuzz); sections whose inputs are missing (the
+dataset, model, outlines, fonts, inputs, sheets, transfer, fuzz); sections whose inputs are missing (the
 corpus, the datasets) are reported as skipped, and ``--skip`` keeps a part's previous sections.
 """
 
@@ -17,7 +17,7 @@ from pathlib import Path
 
 from glyph2vec import __version__
 
-from benchmarks import backend, dataset, fonts, fuzz, inputs, model, outlines, transfer
+from benchmarks import backend, dataset, fonts, fuzz, inputs, model, outlines, sheets, transfer
 
 
 #: Each part of the bench and the headings of the sections it writes (what ``--skip`` keeps).
@@ -28,6 +28,7 @@ PARTS = {
     "outlines": ("## Outline quality", "## vectorize per character subset"),
     "fonts": ("## Written fonts", "## Kerning"),
     "inputs": ("## Inputs made the way users make them",),
+    "sheets": ("## Alphabet sheets",),
     "transfer": ("## One-shot style transfer",),
     "generated": ("## Generated outlines",),
     "ufo": ("## UFO sources",),
@@ -108,6 +109,7 @@ def main(argv=None) -> None:
         "fonts": lambda: (fonts.bench_fonts(lines, recon, a.transfer, a.data, a.corpus),
                           fonts.bench_kerning(lines, recon)),
         "inputs": lambda: inputs.bench_inputs(lines, recon, a.transfer),
+        "sheets": lambda: sheets.bench_sheets(lines, recon, a.corpus),
         "transfer": transfer_part,
         "generated": lambda: outlines.bench_generated(lines, recon, a.transfer),
         "ufo": lambda: fonts.bench_ufo(lines, a.transfer),

@@ -36,6 +36,30 @@ def iou(a: np.ndarray, b: np.ndarray) -> float:
     return float((a & b).sum() / max((a | b).sum(), 1))
 
 
+def fitted(ink: np.ndarray, side: int = 256) -> np.ndarray:
+    """A mask's ink box, scaled (aspect kept) to fit a ``side`` x ``side`` square and centred in it."""
+    from PIL import Image
+
+    rows, cols = np.nonzero(ink)
+    if not len(rows):
+        return np.zeros((side, side), bool)
+    crop = ink[rows.min():rows.max() + 1, cols.min():cols.max() + 1]
+    h, w = crop.shape
+    k = side / max(h, w)
+    th, tw = max(1, round(h * k)), max(1, round(w * k))
+    im = Image.fromarray(crop.astype(np.uint8) * 255).resize((tw, th), Image.BILINEAR)
+    out = np.zeros((side, side), bool)
+    r, c = (side - th) // 2, (side - tw) // 2
+    out[r:r + th, c:c + tw] = np.asarray(im) >= 128
+    return out
+
+
+def shape_iou(a: np.ndarray, b: np.ndarray, side: int = 256) -> float:
+    """IoU of two ink masks' shapes: each cropped to its ink box and fitted into side x side
+    (placement and scale do not count, proportions do)."""
+    return iou(fitted(a, side), fitted(b, side))
+
+
 #: The turning measure resamples each contour every cap height / TURNING_SAMPLES.
 TURNING_SAMPLES = 150
 

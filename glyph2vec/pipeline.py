@@ -224,6 +224,28 @@ def refuse_existing(targets: list[Path], force: bool) -> None:
         refuse_overwrite(t, force)
 
 
+def accept_readings(guesses: list, where: list[str], taken: set, noun: str, hint, notes: list,
+                    confident_notes: bool = True) -> list[str | None]:
+    """The classifier's readings of images, most confident first: an uncertain one (under
+    LOW_CONFIDENCE) or one of a letter already ``taken`` is noted and left out (None); ``where`` names
+    each image in the notes, ``hint(char)`` says how to name it instead."""
+    out = [None] * len(guesses)
+    for k in sorted(range(len(guesses)), key=lambda k: -guesses[k].probability):
+        r = guesses[k]
+        if r.probability < LOW_CONFIDENCE:
+            notes.append(f"{where[k]}: looks like {r.char!r} (p = {r.probability:.2f}), too uncertain: "
+                         f"left out of the font ({hint(r.char)})")
+        elif r.char in taken:
+            notes.append(f"{where[k]}: read as {r.char!r} (p = {r.probability:.2f}), which another {noun} "
+                         "already is: left out of the font")
+        else:
+            out[k] = r.char
+            taken.add(r.char)
+            if confident_notes:
+                notes.append(f"{where[k]}: read as {r.char!r} (p = {r.probability:.2f})")
+    return out
+
+
 def read_font_images(plan: list, report: JobReport, fail_fast: bool, recogniser=None, oversample: int = 1) -> list:
     """Read and normalise one font's planned inputs (one scale): [(path, char, stem, image, fine)] of
     the good ones (``fine``: the image on a canvas ``oversample`` times finer, or None:
@@ -240,19 +262,10 @@ def read_font_images(plan: list, report: JobReport, fail_fast: bool, recogniser=
     unnamed = [k for k, (img, ch) in enumerate(zip(images, chars)) if ch is None and not isinstance(img, InputError)]
     if recogniser is not None and unnamed:
         guesses = recognise(recogniser, np.stack([images[k][0] for k in unnamed]))
-        taken = {c for c in chars if c is not None}
-        for k, r in sorted(zip(unnamed, guesses), key=lambda kr: -kr[1].probability):
-            path = plan[k][0]
-            if r.probability < LOW_CONFIDENCE:
-                report.notes.append(f"{path}: looks like {r.char!r} (p = {r.probability:.2f}), too uncertain: "
-                                    f"left out of the font (name the file, e.g. {file_stem(r.char)}.png)")
-            elif r.char in taken:
-                report.notes.append(f"{path}: read as {r.char!r} (p = {r.probability:.2f}), which another input "
-                                    "already is: left out of the font")
-            else:
-                chars[k] = r.char
-                taken.add(r.char)
-                report.notes.append(f"{path}: read as {r.char!r} (p = {r.probability:.2f})")
+        readings = accept_readings(guesses, [str(plan[k][0]) for k in unnamed], {c for c in chars if c is not None},
+                                   "input", lambda c: f"name the file, e.g. {file_stem(c)}.png", report.notes)
+        for k, c in zip(unnamed, readings):
+            chars[k] = c
         images = normalize.normalise_fine([(g, ch, str(p)) for g, ch, (p, _, _) in zip(grays, chars, plan)],
                                           oversample=oversample)
     good = []
@@ -308,20 +321,11 @@ def read_sheet(path: Path, chars: str | None, report: JobReport, recogniser=None
                              "with --chars (the classifier is off)")
         unknown = [c for c, _ in sh.place_glyphs(page, [None] * len(page.glyphs))]
         guesses = recognise(recogniser, np.stack(unknown))
-        given, taken = [None] * len(page.glyphs), set()
-        for k in sorted(range(len(guesses)), key=lambda k: -guesses[k].probability):
-            r, g = guesses[k], page.glyphs[k]
-            where = f"{name}: row {g.row + 1}, glyph {_column(page, k) + 1}"
-            if r.probability < LOW_CONFIDENCE:
-                report.notes.append(f"{where} looks like {r.char!r} (p = {r.probability:.2f}), too uncertain: "
-                                    "left out of the font (name the letters with --chars)")
-            elif r.char in taken:
-                report.notes.append(f"{where} read as {r.char!r} (p = {r.probability:.2f}), which another "
-                                    "glyph already is: left out of the font")
-            else:
-                given[k] = r.char
-                taken.add(r.char)
-        report.notes.append(f"{name}: read {len(taken)} of {len(page.glyphs)} glyphs by the classifier")
+        where = [f"{name}: row {g.row + 1}, glyph {_column(page, k) + 1}" for k, g in enumerate(page.glyphs)]
+        given = accept_readings(guesses, where, set(), "glyph", lambda c: "name the letters with --chars",
+                                report.notes, confident_notes=False)
+        report.notes.append(f"{name}: read {sum(c is not None for c in given)} of {len(page.glyphs)} glyphs "
+                            "by the classifier")
     placed = sh.place_glyphs(page, given, oversample=oversample)
     stem = _safe_stem(Path(path).stem)
     good, labels = [], []

@@ -24,12 +24,15 @@ from .normalize import INK_THRESHOLD, UNIFORM_STD, InputError, Measured, fix_pol
 #: A straight ink run at least this many median letter heights long is a rule of the template
 #: (a guide line, a box's side), not a stroke.
 RULE_LETTERS = 1.6
+#: Thickest rule whose crossing strokes are kept whole, pixels.
+MAX_RULE_PX = 8
 #: A component whose ink lies mostly (this share) within RECT_BAND of its box's sides is a drawn box.
 RECT_SHARE = 0.85
 RECT_BAND = 0.08  # ... of the box's shorter side
 #: Skew searched for, degrees either way, and the search step.
 MAX_SKEW = 6.0
 SKEW_STEP = 0.1
+SKEW_COARSE = 0.5  # the first pass's step
 #: Components smaller than this share of the squared stroke width are specks (a dot of i is about 0.8).
 SPECK_STROKES = 0.25
 #: A component at least this share of the median component's height is a letter body (rows are made of
@@ -45,8 +48,10 @@ FRINGE_STROKES = 0.5
 ON_BASELINE = 0.03
 #: In a row of unknown letters, this quantile of the glyphs' heights above the baseline is the cap height.
 UNKNOWN_CAP_QUANTILE = 0.9
-#: A page whose largest component covers this share of its ink box is one blob, not letters.
+#: A page whose largest component covers this share of its ink box is one blob, not letters; so is one
+#: of fewer than three components whose largest one's box covers ONE_BLOB_BOX of the ink box.
 ONE_BLOB_SHARE = 0.6
+ONE_BLOB_BOX = 0.8
 
 
 @dataclass(frozen=True)
@@ -80,6 +85,11 @@ def page_ink(gray: np.ndarray, name: str = "sheet") -> tuple[np.ndarray, np.ndar
         raise InputError(f"{name}: the page is {'all ink' if gray.mean() < 0.5 else 'blank'} (no letters to split)")
     a, _ = fix_polarity(gray)
     a = flatten_background(a)
+    # most of a page is paper: its median is the paper's level (a border, where flatten_background
+    # looks, may be a scanner's white margin or a photo's dark edge)
+    paper, lo = float(np.median(a)), float(np.percentile(a, 0.5))
+    if paper - lo > 0.05:
+        a = np.clip((a - lo) / (paper - lo), 0.0, 1.0).astype(np.float32)
     mask = a < INK_THRESHOLD
     if not mask.any():
         raise InputError(f"{name}: the page is blank (no letters to split)")
@@ -88,32 +98,33 @@ def page_ink(gray: np.ndarray, name: str = "sheet") -> tuple[np.ndarray, np.ndar
 
 def _runs(mask: np.ndarray, length: int) -> np.ndarray:
     """Pixels of horizontal runs of ink at least ``length`` long."""
-    out = np.zeros_like(mask)
-    for r in np.nonzero(mask.any(axis=1))[0]:
-        row = np.concatenate([[False], mask[r], [False]]).astype(np.int8)
-        d = np.diff(row)
-        starts, ends = np.nonzero(d == 1)[0], np.nonzero(d == -1)[0]
-        for s, e in zip(starts, ends):
-            if e - s >= length:
-                out[r, s:e] = True
-    return out
+    h, w = mask.shape
+    fwd = np.zeros((h, w), np.int32)  # length of the run up to and including each pixel, from the left
+    bwd = np.zeros((h, w), np.int32)  # ... from the right
+    m = mask.astype(np.int32)
+    fwd[:, 0], bwd[:, -1] = m[:, 0], m[:, -1]
+    for x in range(1, w):
+        fwd[:, x] = (fwd[:, x - 1] + 1) * m[:, x]
+        bwd[:, w - 1 - x] = (bwd[:, w - x] + 1) * m[:, w - 1 - x]
+    return mask & (fwd + bwd - 1 >= length)
 
 
 def _rule_pixels(mask: np.ndarray, length: int) -> np.ndarray:
     """Straight horizontal and vertical lines at least ``length`` long, where no stroke crosses them."""
     from scipy.ndimage import binary_dilation
 
-    lines = _runs(mask, length) | _runs(mask.T, length).T
+    across_lines = ((0, _runs(mask, length)), (1, _runs(mask.T, length).T))
+    lines = across_lines[0][1] | across_lines[1][1]
     if not lines.any():
         return lines
     # keep the ink of strokes that cross a line: a pixel of a horizontal line with ink just above and
     # just below it (beyond the line's thickness) belongs to a stroke too
     keep = np.zeros_like(lines)
-    for axis, lm in ((0, _runs(mask, length)), (1, _runs(mask.T, length).T)):
+    for axis, lm in across_lines:
         if not lm.any():
             continue
         across = lm.sum(axis=axis)
-        thick = min(8, int(np.median(across[across > 0])) + 1)  # the line's thickness, and a pixel
+        thick = min(MAX_RULE_PX, int(np.median(across[across > 0])) + 1)  # the line's thickness, and a pixel
         off = mask & ~binary_dilation(lm, iterations=1)
         keep |= lm & np.roll(off, thick + 1, axis=axis) & np.roll(off, -(thick + 1), axis=axis)
     return lines & ~keep
@@ -178,15 +189,17 @@ def estimate_skew(mask: np.ndarray) -> float:
     if len(rows) > 400_000:  # a sample is enough
         pick = np.random.default_rng(0).choice(len(rows), 400_000, replace=False)
         rows, cols = rows[pick], cols[pick]
-    best, best_score = 0.0, -1.0
-    for deg in np.arange(-MAX_SKEW, MAX_SKEW + 1e-9, SKEW_STEP):
+    def sharpness(deg: float) -> float:
         t = np.deg2rad(deg)
         y = rows * np.cos(t) + cols * np.sin(t)
         hist = np.bincount((y - y.min()).astype(np.int64))
-        score = float((hist.astype(np.float64) ** 2).sum())
-        if score > best_score:
-            best, best_score = float(deg), score
-    return best
+        return float((hist.astype(np.float64) ** 2).sum())
+
+    # coarse, then fine around the best coarse angle
+    coarse = np.arange(-MAX_SKEW, MAX_SKEW + 1e-9, SKEW_COARSE)
+    best = float(coarse[int(np.argmax([sharpness(d) for d in coarse]))])
+    fine = np.arange(best - SKEW_COARSE, best + SKEW_COARSE + 1e-9, SKEW_STEP)
+    return float(fine[int(np.argmax([sharpness(d) for d in fine]))])
 
 
 def deskew(a: np.ndarray, deg: float) -> np.ndarray:
@@ -222,44 +235,29 @@ def _overlap(a, b) -> float:
     return inter / max(1, min(a[3] - a[2], b[3] - b[2]))
 
 
-def split_sheet(gray: np.ndarray, name: str = "sheet") -> Sheet:
-    """A page of letters -> its glyphs in reading order. Raises InputError for a page that holds none,
-    or one blob."""
-    a, mask = page_ink(gray, name)
-    lab, n = _label(mask)
-    boxes = _boxes(lab, n)
-    if not boxes:
-        raise InputError(f"{name}: the page is blank (no letters to split)")
-    r0, r1, c0, c1 = (min(b[0] for b in boxes), max(b[1] for b in boxes), min(b[2] for b in boxes),
-                      max(b[3] for b in boxes))
-    biggest = max(boxes, key=lambda b: b[4])
-    if biggest[4] >= ONE_BLOB_SHARE * (r1 - r0) * (c1 - c0) or \
-            (len(boxes) < 3 and (biggest[1] - biggest[0]) * (biggest[3] - biggest[2]) >= 0.8 * (r1 - r0) * (c1 - c0)):
-        raise InputError(f"{name}: the ink is one shape ({biggest[1] - biggest[0]}x{biggest[3] - biggest[2]} px), "
-                         "not letters apart from one another")
-    stroke = _stroke_width(mask)
+def _refuse_one_blob(boxes, name: str) -> None:
+    """A page whose ink is one shape (a photo, a filled page) holds no letters apart."""
+    r0, r1 = min(b[0] for b in boxes), max(b[1] for b in boxes)
+    c0, c1 = min(b[2] for b in boxes), max(b[3] for b in boxes)
+    big = max(boxes, key=lambda b: b[4])
+    h, w = big[1] - big[0], big[3] - big[2]
+    if big[4] >= ONE_BLOB_SHARE * (r1 - r0) * (c1 - c0) or \
+            (len(boxes) < 3 and h * w >= ONE_BLOB_BOX * (r1 - r0) * (c1 - c0)):
+        raise InputError(f"{name}: the ink is one shape ({h}x{w} px), not letters apart from one another")
+
+
+def _letter_height(boxes, shape, stroke: float) -> float:
+    """The median height of the sizeable parts smaller than half the page (not rules or grids)."""
     sized = [b for b in boxes if b[4] >= SPECK_STROKES * stroke ** 2]
-    # letter height: the median height of the sizeable parts that are neither rules nor boxes
-    page_h, page_w = mask.shape
-    plain = [b for b in sized if (b[1] - b[0]) < 0.5 * page_h and (b[3] - b[2]) < 0.5 * page_w] or sized
-    letter_h = _median_height(plain)
-    a, mask, removed = remove_rules(a, mask, letter_h)
-    skew = estimate_skew(mask)
-    if abs(skew) >= SKEW_STEP:
-        a = deskew(a, skew)
-        mask = a < INK_THRESHOLD
-    lab, n = _label(mask)
-    boxes = _boxes(lab, n)
-    stroke = _stroke_width(mask)
-    keep = [k for k, b in enumerate(boxes) if b[4] >= SPECK_STROKES * stroke ** 2]
-    if not keep:
-        raise InputError(f"{name}: only specks on the page (no letters to split)")
-    med_h = _median_height([boxes[k] for k in keep])
-    bodies = [k for k in keep if boxes[k][1] - boxes[k][0] >= BODY_HEIGHT * med_h]
-    parts = [k for k in keep if k not in set(bodies)]
-    rows = _rows_of(bodies, boxes)
-    # within a row, bodies standing over one another (a script Q's tail, a broken stroke) are one letter
-    letters = []  # (row, [component indices])
+    plain = [b for b in sized if (b[1] - b[0]) < 0.5 * shape[0] and (b[3] - b[2]) < 0.5 * shape[1]]
+    return _median_height(plain or sized)
+
+
+def _letters(rows: list[list[int]], parts: list[int], boxes, med_h: float) -> list[tuple[int, list[int]]]:
+    """Rows of bodies -> letters (row, component indices): bodies over one another in a row (a script
+    Q's tail, a broken stroke) are one letter; dots, accents and loose parts join the letter they
+    stand over or under, within PART_REACH letter heights (else they are dropped)."""
+    letters = []
     for ri, row in enumerate(rows):
         groups = []
         for k in sorted(row, key=lambda k: boxes[k][2]):
@@ -270,37 +268,65 @@ def split_sheet(gray: np.ndarray, name: str = "sheet") -> Sheet:
             else:
                 groups.append([k])
         letters += [(ri, g) for g in groups]
-    # dots, accents and loose parts join the letter they stand over or under
     for k in parts:
-        b = boxes[k]
-        best, best_d = None, None
+        b, best, best_d = boxes[k], None, None
         for li, (_, g) in enumerate(letters):
             gb = _group_box(g, boxes)
-            if _overlap(b, gb) < SAME_LETTER_OVERLAP:
-                continue
             d = max(gb[0] - b[1], b[0] - gb[1], 0)
-            if d <= PART_REACH * med_h and (best_d is None or d < best_d):
+            if _overlap(b, gb) >= SAME_LETTER_OVERLAP and d <= PART_REACH * med_h and (best_d is None or d < best_d):
                 best, best_d = li, d
         if best is not None:
             letters[best][1].append(k)
-    fringe = max(1, int(round(FRINGE_STROKES * stroke)))
+    return letters
+
+
+def _crops(a: np.ndarray, lab: np.ndarray, letters, boxes, n_rows: int, fringe: int) -> list[SheetGlyph]:
+    """Each letter cut out in reading order: its row's band, its own columns, ``fringe`` pixels of paper
+    around its ink kept (antialiasing), everything else -- a neighbour's ink too -- painted as paper."""
+    from scipy.ndimage import binary_dilation
+
     out = []
-    for ri, row in enumerate(rows):
-        mine = [(g, _group_box(g, boxes)) for r, g in letters if r == ri]
-        mine.sort(key=lambda gb: (gb[1][2] + gb[1][3]) / 2)
+    for ri in range(n_rows):
+        mine = sorted(((g, _group_box(g, boxes)) for r, g in letters if r == ri), key=lambda gb: gb[1][2] + gb[1][3])
         band0 = max(0, min(gb[0] for _, gb in mine) - fringe)
         band1 = min(a.shape[0], max(gb[1] for _, gb in mine) + fringe)
         for g, gb in mine:
             c0, c1 = max(0, gb[2] - fringe), min(a.shape[1], gb[3] + fringe)
-            crop = a[band0:band1, c0:c1]
-            own = np.isin(lab[band0:band1, c0:c1], [k + 1 for k in g])
-            others = (lab[band0:band1, c0:c1] > 0) & ~own
-            from scipy.ndimage import binary_dilation
+            labels = lab[band0:band1, c0:c1]
+            own = np.isin(labels, [k + 1 for k in g])
+            near = binary_dilation(own, iterations=fringe) & ~((labels > 0) & ~own)
+            out.append(SheetGlyph(ri, gb, (band0, band1, c0, c1),
+                                  np.where(near, a[band0:band1, c0:c1], 1.0).astype(np.float32)))
+    return out
 
-            near = binary_dilation(own, iterations=fringe)
-            clean = np.where(near & ~others, crop, 1.0).astype(np.float32)
-            out.append(SheetGlyph(ri, gb, (band0, band1, c0, c1), clean))
-    return Sheet(a, skew, tuple(out), removed)
+
+def split_sheet(gray: np.ndarray, name: str = "sheet") -> Sheet:
+    """A page of letters -> its glyphs in reading order. Raises InputError for a page that holds none,
+    or one blob."""
+    a, mask = page_ink(gray, name)
+    lab, n = _label(mask)
+    boxes = _boxes(lab, n)
+    if not boxes:
+        raise InputError(f"{name}: the page is blank (no letters to split)")
+    _refuse_one_blob(boxes, name)
+    stroke = _stroke_width(mask)
+    a, mask, removed = remove_rules(a, mask, _letter_height(boxes, mask.shape, stroke))
+    skew = estimate_skew(mask)
+    if abs(skew) >= SKEW_STEP:
+        a = deskew(a, skew)
+        mask = a < INK_THRESHOLD
+    lab, n = _label(mask)
+    boxes = _boxes(lab, n)
+    keep = [k for k, b in enumerate(boxes) if b[4] >= SPECK_STROKES * stroke ** 2]  # specks dropped
+    if not keep:
+        raise InputError(f"{name}: only specks on the page (no letters to split)")
+    med_h = _median_height([boxes[k] for k in keep])
+    bodies = [k for k in keep if boxes[k][1] - boxes[k][0] >= BODY_HEIGHT * med_h]
+    parts = sorted(set(keep) - set(bodies))
+    rows = _rows_of(bodies, boxes)
+    letters = _letters(rows, parts, boxes, med_h)
+    glyphs = _crops(a, lab, letters, boxes, len(rows), max(1, int(round(FRINGE_STROKES * stroke))))
+    return Sheet(a, skew, tuple(glyphs), removed)
 
 
 def _group_box(g, boxes) -> tuple:
