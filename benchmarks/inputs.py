@@ -72,7 +72,7 @@ def bench_inputs(lines: list[str], recon, transfer_ckpt: Path, n_fonts: int = 12
     from glyph2vec.metrics import row_scores
     from glyph2vec.follow import FollowSettings
     from glyph2vec.fontio import open_font_path, render_font
-    from glyph2vec.models import TransferModel, load_checkpoint
+    from glyph2vec.models import TRANSFER_KINDS, load_checkpoint
     from glyph2vec.inference import transfer_params
 
     val, hires, val62 = Path("data/val.npz"), Path("data/val256.npz"), Path("data/val62.npz")
@@ -109,7 +109,7 @@ def bench_inputs(lines: list[str], recon, transfer_ckpt: Path, n_fonts: int = 12
             fine += [None if x[1] is None else np.clip(x[1], 0, 1) for x in norm]
         variants[name] = GlyphDataset(imgs, clean.paths, clean.chars, clean.size)
         fines[name] = fine
-    model = load_checkpoint(transfer_ckpt, TransferModel)[0] if transfer_ckpt.exists() else None
+    model = load_checkpoint(transfer_ckpt, TRANSFER_KINDS)[0] if transfer_ckpt.exists() else None
     lines += [f"{len(picked)} val fonts (seeded, not shrunk to fit), 26 capitals each, drawn at 512×512 from the font "
               "files and degraded as below, then read through `glyph2vec.normalize` with their letters known (one "
               f"scale per font). vectorize as it writes ({refine} refinement steps, the outline following the 64×64 image; beside it `--fine-detail`: the drawing placed on a canvas 4× finer where the source has the pixels, `normalize.normalise_fine`, and followed there), against the true outline at "

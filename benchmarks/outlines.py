@@ -133,14 +133,14 @@ def bench_generated(lines: list[str], recon, transfer_ckpt: Path, n_fonts: int =
     from glyph2vec.dataset import load_dataset
     from glyph2vec.evaluate import SUBSETS, generated_outlines
     from glyph2vec.fontio import FOLLOWED, OutlineSettings
-    from glyph2vec.models import TransferModel, load_checkpoint
+    from glyph2vec.models import TRANSFER_KINDS, load_checkpoint
 
     lines += ["## Generated outlines", ""]
     val62 = Path("data/val62.npz")
     if not (transfer_ckpt.exists() and val62.exists()):
         lines += [f"Skipped: {transfer_ckpt} or {val62} not found.", ""]
         return
-    model = load_checkpoint(transfer_ckpt, TransferModel)[0]
+    model = load_checkpoint(transfer_ckpt, TRANSFER_KINDS)[0]
     t = time.time()
     r = generated_outlines(model, recon, load_dataset(val62), n_fonts, previous=OutlineSettings(**FOLLOWED))
     lines += [f"`evaluate.generated_outlines` ({time.time() - t:.0f} s) on the first {r['fonts']} of `evaluate "

@@ -177,6 +177,9 @@ def bench_sheets(lines: list[str], recon, corpus: Path = Path("../shared/fonts")
             src = tmp / f"sheet0-{vi}.png"
             cli[name] = _timed([sys.executable, "-m", "glyph2vec", "vectorize", str(src), "--chars", "alnum", "-o",
                                 str(tmp / f"cli{vi}"), "--font", str(tmp / f"cli{vi}.ttf")])
+        cli["the same 62 letters as a folder of single images"] = _timed(
+            [sys.executable, "-m", "glyph2vec", "vectorize", str(tmp / "folder0-0"), "-o", str(tmp / "clifolder"),
+             "--font", str(tmp / "clifolder.ttf")])
     n = len(chars)
     lines += [f"`python -m benchmarks.run` part `sheets` ({len(fonts)} val fonts, seeded): each font set on one page, "
               f"{len(chars)} letters in {len(SHEET_ROWS)} rows ({' / '.join(SHEET_ROWS)}) at a cap height of "
@@ -197,7 +200,7 @@ def bench_sheets(lines: list[str], recon, corpus: Path = Path("../shared/fonts")
         lines.append(f"| {name} | {st['right']}/{total} ({100 * st['right'] / max(total, 1):.1f}%) | "
                      f"{np.mean(st['iou']):.4f} | {np.mean(st['folder_iou']):.4f} | "
                      f"{np.mean(st['s']):.1f} |" if st["iou"] else f"| {name} | {st['found']}/{total} found | — | — | — |")
-    lines += ["", f"Whole process for a 62-letter page (`glyph2vec vectorize SHEET.png --chars alnum -o DIR --font f.ttf`, "
+    lines += ["", "Whole process for a 62-letter page (`glyph2vec vectorize SHEET.png --chars alnum -o DIR --font f.ttf`, "
               "first font): " + ", ".join(f"{k}: **{v:.1f} s**" for k, v in cli.items())
               + f", beside `python -c \"import torch\"` {torch_s:.1f} s in the same run "
               f"({', '.join(f'{v / torch_s:.1f}×' for v in cli.values())}).", ""]

@@ -14,14 +14,14 @@ from pathlib import Path
 def bench_transfer(lines: list[str], transfer_ckpt: Path, recon_ckpt: Path, n_fonts: int = 30) -> None:
     from glyph2vec.dataset import load_dataset
     from glyph2vec.evaluate import evaluate_transfer
-    from glyph2vec.models import ReconModel, TransferModel, load_checkpoint
+    from glyph2vec.models import TRANSFER_KINDS, ReconModel, load_checkpoint
 
     lines += ["## One-shot style transfer", ""]
     val62, train62 = Path("data/val62.npz"), Path("data/train62.npz")
     if not (transfer_ckpt.exists() and val62.exists()):
         lines += [f"Skipped: {transfer_ckpt} or {val62} not found.", ""]
         return
-    model, blob = load_checkpoint(transfer_ckpt, TransferModel)
+    model, blob = load_checkpoint(transfer_ckpt, TRANSFER_KINDS)
     recon = load_checkpoint(recon_ckpt, ReconModel)[0]
     t = time.time()
     r = evaluate_transfer(model, load_dataset(val62), load_dataset(train62) if train62.exists() else None, recon,
@@ -55,9 +55,9 @@ def bench_transfer(lines: list[str], transfer_ckpt: Path, recon_ckpt: Path, n_fo
 
 def write_transfer_card(path: Path, ckpt: Path) -> None:
     """The transfer checkpoint's card, from its own record (config, training config, history, cost)."""
-    from glyph2vec.models import TransferModel, load_checkpoint
+    from glyph2vec.models import TRANSFER_KINDS, load_checkpoint
 
-    _, blob = load_checkpoint(ckpt, TransferModel)
+    _, blob = load_checkpoint(ckpt, TRANSFER_KINDS)
     cfg, tcfg, hist = blob["config"], blob.get("train_config", {}), blob.get("history", [])
     last = hist[-1] if hist else {}
     lines = ["# Model card: `transfer.pt`", "",

@@ -402,6 +402,53 @@ def train_transfer(obj, warm, field, lines_only, no_classifier, no_disentangle, 
     _run_training(obj, build, pixels=pixels, warm_start=str(warm) if warm else "", **kw)
 
 
+def _latent_defaults():
+    from .models import LatentTransferConfig
+
+    return LatentTransferConfig()
+
+
+LATENT_DEFAULTS = _latent_defaults()  # the latent model's option defaults: its config's (one place)
+
+
+@train.command("latent")
+@_train_options
+@click.option("--base", "warm", type=click.Path(exists=True, dir_okay=False, path_type=Path), default=None,
+              help="E_I and M_param (frozen) and the classifier from this checkpoint: a disentangled transfer "
+                   "model's or a reconstruction model's [default: the shipped transfer.pt].")
+@click.option("--neighbours", type=click.IntRange(min=1), default=LATENT_DEFAULTS.neighbours, show_default=True,
+              help="Training fonts retrieved per reference (kNN + offset, the answer the model corrects).")
+@click.option("--mlp-width", type=click.IntRange(min=8), default=LATENT_DEFAULTS.width, show_default=True,
+              help="Hidden width of the correction MLP.")
+@click.option("--mlp-layers", type=click.IntRange(min=1), default=LATENT_DEFAULTS.layers, show_default=True,
+              help="Hidden layers of the correction MLP.")
+@click.option("--bank-dims", type=click.IntRange(min=1), default=LATENT_DEFAULTS.bank_dims, show_default=True,
+              help="Principal components of the training codes kept in the model's bank.")
+@click.option("--lambda-image", type=click.FloatRange(min=0.0), default=LATENT_DEFAULTS.lambda_image,
+              show_default=True, help="Weight of the decoded prediction's L_rec against the target glyph "
+                                      "(a fine-tune after the codes, e.g. with --init).")
+@click.option("--pixels", type=click.IntRange(min=0), default=1024, show_default=True,
+              help="Pixels sampled per step for that L_rec (0: all).")
+@click.pass_obj
+def train_latent(obj, warm, neighbours, mlp_width, mlp_layers, bank_dims, lambda_image, pixels, **kw):
+    """Train the latent transfer model: retrieval of training fonts by the reference's code, then a learned
+    correction, trained on the training glyphs' codes (computed once) -- minutes on a CPU."""
+    from .inference import default_transfer_checkpoint
+    from .models import LatentTransferConfig, ReconConfig
+    from .models.checkpoint import read_blob
+
+    base = warm or default_transfer_checkpoint()
+    cfg = read_blob(base).get("config") or {}
+    recon = ReconConfig(**cfg["recon"]) if "recon" in cfg else ReconConfig(**cfg)
+
+    def build(w, b, ds):
+        refs = "".join(c for c in ds.chars if c.isupper()) or ds.chars  # a reference is a capital where there are
+        return LatentTransferConfig(recon=recon, chars=ds.chars, ref_chars=refs, neighbours=neighbours, width=mlp_width,
+                                    layers=mlp_layers, bank_dims=bank_dims, lambda_image=lambda_image)
+
+    _run_training(obj, build, warm_start=str(base), pixels=pixels, **kw)
+
+
 # --------------------------------------------------------------------------- model commands
 
 
@@ -492,10 +539,10 @@ def vectorize(obj, inputs, output, font, checkpoint, refine, jobs, tolerance, uf
     model = _load_model(checkpoint)
     recogniser = None
     if not no_recognise and sheet_chars is None and any(char_from_filename(p) is None for p in paths):
-        from .models import TransferModel, load_checkpoint
+        from .models import TRANSFER_KINDS, load_checkpoint
         from .inference import default_transfer_checkpoint
 
-        recogniser = load_checkpoint(default_transfer_checkpoint(), TransferModel)[0]
+        recogniser = load_checkpoint(default_transfer_checkpoint(), TRANSFER_KINDS)[0]
     from .follow import FollowSettings
 
     report = run_vectorize(model, paths, output, font, refine, _outline_settings(tolerance), force, fail_fast,
@@ -719,7 +766,7 @@ def evaluate_transfer_cmd(obj, data, train_data, checkpoint, recon_ckpt, fonts, 
 
     from .dataset import load_dataset
     from .evaluate import evaluate_transfer
-    from .models import ReconModel, TransferModel, load_checkpoint
+    from .models import TRANSFER_KINDS, ReconModel, load_checkpoint
     from .inference import default_checkpoint, default_transfer_checkpoint
 
     try:
@@ -731,7 +778,7 @@ def evaluate_transfer_cmd(obj, data, train_data, checkpoint, recon_ckpt, fonts, 
         from .lpips import LPIPS
 
         perceptual = LPIPS.from_files(*lpips_files)
-    model = load_checkpoint(checkpoint or default_transfer_checkpoint(), TransferModel)[0]
+    model = load_checkpoint(checkpoint or default_transfer_checkpoint(), TRANSFER_KINDS)[0]
     recon = load_checkpoint(recon_ckpt or default_checkpoint(), ReconModel)[0]
     val = load_dataset(data)
     train = load_dataset(train_data) if train_data else None

@@ -16,6 +16,7 @@ Scores on a fixed, seeded sample of glyphs of a dataset:
 from __future__ import annotations
 
 import functools
+from pathlib import Path
 import time
 
 import numpy as np
@@ -258,6 +259,51 @@ def _nearest(train_glyphs: np.ndarray, ref: np.ndarray, k: int = 1) -> np.ndarra
 
 
 
+#: The content reference font (the content floor row: every letter as this font draws it).
+CONTENT_FONT = "gf-abeezee-400-normal.ttf"
+#: Soft kNN over codes: the nearest SOFT_KNN_K bank fonts, weights softmax(-d^2 / (SOFT_KNN_TAU d^2_min)).
+SOFT_KNN_K = 32
+SOFT_KNN_TAU = 0.5
+
+
+@torch.no_grad()
+def _code_retrieval_rows(model, truth: np.ndarray, refs: list[str], few: list[list[str]], chars: str, score) -> dict:
+    """Training-free rows in the latent space of the latent transfer model's bank (the training glyphs'
+    codes): kNN + offset with the model's K neighbours by code distance (the model before training,
+    one and ``len(few[0])`` references), and soft kNN + offset over SOFT_KNN_K neighbours."""
+    S = truth.shape[-1]
+    bank = model.bank()
+    idx = torch.arange(len(chars))
+
+    def decoded(codes):
+        return implicit.exact_raster(model.recon.decode(codes), S).numpy()
+
+    def refs_of(k, letters):
+        x = torch.from_numpy(truth[k][[chars.index(c) for c in letters]][:, None])
+        return model.encode(x), torch.tensor([chars.index(c) for c in letters])
+
+    rows = {}
+    for name, sets in (("code_knn_offset", [[r] for r in refs]), (f"code_knn_offset_{len(few[0])}shot", few)):
+        out = []
+        for k, letters in enumerate(sets):
+            z, ri = refs_of(k, letters)
+            nn_idx = model.nearest(z, ri)
+            base = torch.stack([model.baseline(nn_idx.expand(len(idx), -1), z[j].expand(len(idx), -1),
+                                               ri[j].expand(len(idx)), idx) for j in range(len(ri))]).mean(0)
+            out.append(decoded(base))
+        rows[name] = score(np.stack(out), truth)
+    out = []
+    for k, r in enumerate(refs):
+        z, ri = refs_of(k, [r])
+        d = ((bank[:, ri[0]] - z[0]) ** 2).sum(-1)
+        dk, ik = torch.topk(d, min(SOFT_KNN_K, len(d)), largest=False)
+        w = torch.softmax(-dk / (SOFT_KNN_TAU * dk[0].clamp_min(1e-9)), 0)[:, None, None]
+        base = (w * bank[ik]).sum(0)  # (C, latent)
+        out.append(decoded(base + (z[0] - base[ri[0]])))
+    rows["soft_knn_offset"] = score(np.stack(out), truth)
+    return rows
+
+
 def evaluate_transfer(model, val: GlyphDataset, train: GlyphDataset | None = None, recon=None, n_fonts: int = 60,
                       refine_steps: tuple = (0,), few_shot: int = 4, vector_fonts: int = 0, perceptual=None) -> dict:
     """The one-shot table: for each of ``n_fonts`` val fonts (seeded), one seeded capital as the only
@@ -308,14 +354,22 @@ def evaluate_transfer(model, val: GlyphDataset, train: GlyphDataset | None = Non
             rows[f"written_refine{steps}"] = score(np.stack(vec), truth[:vector_fonts])
             rows[f"written_refine{steps}"]["fonts"] = vector_fonts
             rows[f"model_refine{steps}_same_fonts"] = score(pred[:vector_fonts], truth[:vector_fonts])
+    pred, _, sec = generate([[f[0], f[-1]] for f in few], refine_steps[-1], FOLLOW_REF_STEPS)
+    rows[f"model_2shot_refine{refine_steps[-1]}"] = {**score(pred, truth), "s_per_font": sec}
     pred, _, sec = generate(few, refine_steps[-1], FOLLOW_REF_STEPS)
     rows[f"model_{few_shot}shot_refine{refine_steps[-1]}"] = {**score(pred, truth), "s_per_font": sec}
-    content = model.content_glyphs[:, 0].numpy()
-    rows["content_floor"] = score(np.broadcast_to(content, truth.shape), truth)
+    if hasattr(model, "content_glyphs"):
+        content = model.content_glyphs[:, 0].numpy()
+        rows["content_floor"] = score(np.broadcast_to(content, truth.shape), truth)
+    if hasattr(model, "bank"):  # the training-free answers in the latent space, from the model's bank
+        rows.update(_code_retrieval_rows(model, truth, refs, few, chars, score))
     if train is not None:
         if train.chars != chars:
             raise DataMismatchError("the training data must hold the model's characters")
         tr = train.images.astype(np.float32) / 255.0  # (T, C, S, S)
+        if "content_floor" not in rows and CONTENT_FONT in [Path(p.split("#")[0]).name for p in train.paths]:
+            k = [Path(p.split("#")[0]).name for p in train.paths].index(CONTENT_FONT)
+            rows["content_floor"] = score(np.broadcast_to(tr[k], truth.shape), truth)
         ref_idx = [chars.index(r) for r in refs]
         near = np.stack([tr[_nearest(tr[:, ci], truth[k, ci])[0]] for k, ci in enumerate(ref_idx)])
         rows["nearest_font"] = score(near, truth)

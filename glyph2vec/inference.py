@@ -16,6 +16,7 @@ import numpy as np
 import torch
 
 from . import implicit
+from .models import LatentTransferModel
 from .normalize import InputError
 from .optim import Adam
 
@@ -129,7 +130,14 @@ def transfer_params(model, refs: np.ndarray, ref_chars: list[str], chars: str, r
     x = torch.as_tensor(refs, dtype=torch.float32)[:, None]
     ref_idx = torch.tensor([model.cfg.chars.index(c) for c in ref_chars])
     idx = torch.tensor([model.cfg.chars.index(c) for c in chars])
-    if model.cfg.disentangle:
+    if isinstance(model, LatentTransferModel):  # retrieval + correction in the latent space
+        if refine_steps > 0:
+            raise InputError("--refine: the latent transfer model has no style vector to refine (use 0)")
+        z = model.encode(x)
+        timings["encode"] = time.perf_counter() - t
+        t = time.perf_counter()
+        P = model.recon.decode(model.codes_for(z, ref_idx, idx))
+    elif model.cfg.disentangle:
         f = model.style_of(x).mean(dim=0, keepdim=True)  # (1, style)
         timings["encode"] = time.perf_counter() - t
         t = time.perf_counter()

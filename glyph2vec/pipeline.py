@@ -458,7 +458,7 @@ class StyleTransferJob:
 
 def run_style_transfer(job: StyleTransferJob, log=lambda m: None, warn=lambda m: None) -> JobReport:
     """The ``style-transfer`` job: references -> a whole font (and optional SVGs, curves, preview)."""
-    from .models import TransferModel, load_checkpoint
+    from .models import TRANSFER_KINDS, load_checkpoint
 
     t0 = time.perf_counter()
     report = JobReport()
@@ -469,7 +469,7 @@ def run_style_transfer(job: StyleTransferJob, log=lambda m: None, warn=lambda m:
     grays = [normalize.read_image(p) for p in job.refs]  # bad input fails before anything is loaded
     report.timings["read"] = time.perf_counter() - t0
     t = time.perf_counter()
-    model, _ = load_checkpoint(job.checkpoint or default_transfer_checkpoint(), TransferModel)
+    model, _ = load_checkpoint(job.checkpoint or default_transfer_checkpoint(), TRANSFER_KINDS)
     report.timings["load"] = time.perf_counter() - t
     chars = job.chars or model.cfg.chars
     if job.svg_dir is not None:  # every SVG's name is checked before anything is written

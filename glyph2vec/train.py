@@ -362,9 +362,9 @@ def _train(model_cfg, cfg, train_ds, val_ds, out, resume, dev, log, steps, threa
 
 def model_class(model_cfg):
     """The model class a config builds (each model module defines its ``Config``)."""
-    from .models import VAE, ReconModel, TransferModel
+    from .models import VAE, LatentTransferModel, ReconModel, TransferModel
 
-    for cls in (ReconModel, VAE, TransferModel):
+    for cls in (ReconModel, VAE, TransferModel, LatentTransferModel):
         if isinstance(model_cfg, cls.Config):
             return cls
     raise TypeError(f"not a model config: {type(model_cfg).__name__}")

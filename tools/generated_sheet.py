@@ -19,7 +19,7 @@ from PIL import Image, ImageDraw, ImageFont
 from glyph2vec.dataset import load_dataset
 from glyph2vec.evaluate import TRANSFER_SEED
 from glyph2vec.fontio import split_font_path, write_font
-from glyph2vec.models import TransferModel, load_checkpoint
+from glyph2vec.models import TRANSFER_KINDS, load_checkpoint
 from glyph2vec.inference import FOLLOW_REF_STEPS, default_transfer_checkpoint, transfer_params
 from glyph2vec.pipeline import StyleTransferJob, fit_outlines, run_style_transfer
 from glyph2vec.specimen import SAMPLE, truetype
@@ -49,7 +49,7 @@ def main() -> None:
         run_style_transfer(StyleTransferJob(refs=(Path("examples/abeezee/R.png"),), output=ours))
         rows += [line(ours, "style-transfer\nR.png"), line(ABEEZEE, "ABeeZee\n(true)")]
         val = load_dataset(a.val)
-        model, _ = load_checkpoint(default_transfer_checkpoint(), TransferModel)
+        model, _ = load_checkpoint(default_transfer_checkpoint(), TRANSFER_KINDS)
         chars = model.cfg.chars
         rng = np.random.default_rng(TRANSFER_SEED)  # evaluate transfer's draw
         fonts = np.sort(rng.choice(len(val), size=min(60, len(val)), replace=False))

@@ -53,10 +53,13 @@ def read_blob(path, map_location="cpu") -> dict:
 
 
 def load_checkpoint(path, cls, map_location="cpu") -> tuple[nn.Module, dict]:
-    """Load a checkpoint of model class ``cls`` (e.g. ``ReconModel``): (model in eval mode, the blob)."""
+    """Load a checkpoint of model class ``cls`` (e.g. ``ReconModel``), or of any class of a tuple of
+    them (the one whose ``kind`` the checkpoint records): (model in eval mode, the blob)."""
     blob = read_blob(path, map_location)
-    if blob.get("kind") != cls.kind:
-        raise CheckpointError(f"{path}: not a glyph2vec {cls.kind} checkpoint")
+    classes = cls if isinstance(cls, tuple) else (cls,)
+    cls = next((c for c in classes if blob.get("kind") == c.kind), None)
+    if cls is None:
+        raise CheckpointError(f"{path}: not a glyph2vec {' or '.join(c.kind for c in classes)} checkpoint")
     version = blob.get("format_version")
     if version != CHECKPOINT_FORMAT_VERSION:
         newer = isinstance(version, int) and version > CHECKPOINT_FORMAT_VERSION

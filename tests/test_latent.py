@@ -1,0 +1,158 @@
+"""The latent transfer model: its bank, retrieval, the correction that starts at kNN + offset, training
+on codes through the one loop, checkpoints, and style-transfer with it."""
+import numpy as np
+import pytest
+import torch
+from click.testing import CliRunner
+
+from glyph2vec.cli import main
+from glyph2vec.curves import Curves
+from glyph2vec.dataset import build_dataset, save_dataset
+from glyph2vec.models import (TRANSFER_KINDS, LatentTransferConfig, LatentTransferModel, ReconConfig, ReconModel,
+                              load_checkpoint, save_checkpoint)
+from glyph2vec.models.latent import families
+from glyph2vec.pipeline import export
+from glyph2vec.train import TrainConfig, train
+
+from conftest import assert_valid_font
+
+TINY = dict(width=8, blocks=(1, 1, 1, 1), latent=32, hidden=32, field="distance")
+CHARS = "ODHBLJ"
+WEIGHTS = (-0.04, -0.015, 0.0, 0.02, 0.045)  # each font's curves pushed out (bold) or in (light)
+
+
+@pytest.fixture(scope="module")
+def fonts(shapes, tmp_path_factory):
+    """Five 'fonts' of the analytic shapes, from light to bold."""
+    d = tmp_path_factory.mktemp("latentfonts")
+    paths = []
+    for k, w in enumerate(WEIGHTS):
+        out = {}
+        for ch, P in shapes.items():
+            Q = np.array(P, dtype=np.float32)
+            Q[..., 5] -= w * np.linalg.norm(Q[..., 3:5], axis=-1)
+            out[ch] = Q
+        paths.append(d / f"w{k}.ttf")
+        export(Curves(out), paths[-1])
+    ds, _ = build_dataset(paths, CHARS, 64, jobs=1)
+    assert len(ds) == len(WEIGHTS)
+    return ds
+
+
+def tiny(**kw):
+    return LatentTransferConfig(recon=ReconConfig(**TINY), chars=CHARS, ref_chars="ODH", neighbours=2, bank_dims=8,
+                                width=32, layers=2, char_embed=4, classifier_width=4, **kw)
+
+
+def test_bank_keeps_codes_of_low_rank_and_survives_a_checkpoint(tmp_path):
+    torch.manual_seed(0)
+    m = LatentTransferModel(tiny())
+    z = torch.randn(7, len(CHARS), 6) @ torch.randn(6, 32) + 3.0  # codes of rank 6 < 8 components
+    m.fill_bank(z)
+    assert m.bank_q.dtype == torch.int8 and m.bank_q.shape == (7, len(CHARS), 8)
+    err = float((m.bank() - z).abs().max() / z.abs().max())
+    assert err < 0.02  # int8 steps only
+    save_checkpoint(tmp_path / "m.pt", m, {}, half=True)
+    back, _ = load_checkpoint(tmp_path / "m.pt", TRANSFER_KINDS)
+    assert isinstance(back, LatentTransferModel) and back.bank_q.shape == m.bank_q.shape
+    assert torch.allclose(back.bank(), m.bank(), atol=2e-2 * float(z.abs().max()))
+
+
+def test_retrieval_pools_references_and_the_correction_starts_at_knn_offset():
+    torch.manual_seed(0)
+    m = LatentTransferModel(tiny()).eval()
+    z = torch.randn(6, len(CHARS), 32)
+    m.fill_bank(z)
+    bank = m.bank()
+    # a reference equal to font 3's O retrieves font 3 first, and its nearest other font second
+    nn_idx = m.nearest(bank[3, :1], torch.tensor([0]))
+    assert int(nn_idx[0]) == 3
+    d = ((bank[:, 0] - bank[3, 0]) ** 2).sum(-1)
+    d[3] = float("inf")
+    assert int(nn_idx[1]) == int(d.argmin())
+    excluded = m.nearest(bank[3, :1], torch.tensor([0]), exclude=torch.arange(6) == 3)
+    assert 3 not in excluded.tolist()
+    # two references: distances summed over both letters
+    both = m.nearest(bank[2, :2], torch.tensor([0, 1]))
+    assert int(both[0]) == 2
+    # at initialisation the model is kNN + offset exactly; a reference letter keeps its own code
+    idx = torch.arange(len(CHARS))
+    ref = bank[3, 1:2] + 0.5
+    out = m.codes_for(ref, torch.tensor([1]), idx)
+    nn2 = m.nearest(ref, torch.tensor([1]))
+    base = bank[nn2].mean(0) + (ref[0] - bank[nn2, 1].mean(0))
+    keep = idx != 1
+    assert torch.allclose(out[keep], base[keep], atol=1e-5)
+    assert torch.allclose(out[1], ref[0])
+
+
+def test_latent_model_trains_on_codes_through_the_one_loop_and_beats_its_start(fonts, tmp_path):
+    torch.manual_seed(0)
+    save_checkpoint(tmp_path / "r.pt", ReconModel(ReconConfig(**TINY)), {})
+    logs = []
+    cfg = tiny()
+    tcfg = TrainConfig(steps=150, batch=64, lr=3e-3, lr_final=3e-4, val_every=150, val_glyphs=12, log_every=1,
+                       warm_start=str(tmp_path / "r.pt"))
+    train(cfg, tcfg, fonts, fonts, tmp_path / "run", log=logs.append)
+    assert any("none of its own family" in line for line in logs)
+    steps = [line for line in logs if line.startswith("step")]
+    code = [float(line.split(" code ")[1].split()[0]) for line in steps]
+    knn = [float(line.split(" knn ")[1].split()[0]) for line in steps]
+    assert np.isclose(code[0], knn[0], rtol=1e-4)  # it starts as the baseline
+    assert np.mean(code[-20:]) < 0.8 * np.mean(knn[-20:]), (code[-5:], knn[-5:])  # and learns past it
+    model, blob = load_checkpoint(tmp_path / "run" / "last.pt", LatentTransferModel)
+    assert model.bank_q.shape[0] == len(WEIGHTS) and blob["step"] == 150
+    # resuming keeps the bank (no new encoding) and goes on
+    logs2 = []
+    train(cfg, tcfg, fonts, fonts, tmp_path / "run", resume=True, steps=160, log=logs2.append)
+    assert not any(line.startswith("bank:") for line in logs2)
+    assert load_checkpoint(tmp_path / "run" / "last.pt", LatentTransferModel)[1]["step"] == 160
+
+
+def test_families_come_from_the_manifest_beside_the_fonts(tmp_path):
+    (tmp_path / "train").mkdir()
+    (tmp_path / "manifest.tsv").write_text("file\tfamily_key\na.ttf\tsans\nb.ttf\tsans\nc.ttf\tserif\n")
+    paths = [str(tmp_path / "train" / n) for n in ("a.ttf", "b.ttf", "c.ttf", "d.ttf#1")]
+    fam = families(paths)
+    assert fam[0] == fam[1] == "sans" and fam[2] == "serif" and fam[3].endswith("d.ttf")
+
+
+def test_style_transfer_and_evaluate_run_on_a_latent_checkpoint(fonts, tmp_path):
+    from PIL import Image
+
+    from glyph2vec.evaluate import evaluate_transfer
+
+    torch.manual_seed(0)
+    m = LatentTransferModel(tiny()).eval()
+    with torch.no_grad():
+        m.fill_bank(m.recon.encoder(torch.from_numpy(fonts.floats()).flatten(0, 1)[:, None]).view(len(fonts), len(CHARS), -1))
+    save_checkpoint(tmp_path / "t.pt", m, {})
+    Image.fromarray(fonts.images[1, 0]).save(tmp_path / "O.png")
+    base = ["style-transfer", str(tmp_path / "O.png"), "--checkpoint", str(tmp_path / "t.pt")]
+    r = CliRunner().invoke(main, base + ["-o", str(tmp_path / "f.ttf")])
+    assert r.exit_code == 0, r.output
+    assert_valid_font(tmp_path / "f.ttf")
+    r = CliRunner().invoke(main, base + ["--refine", "3", "-o", str(tmp_path / "g.ttf")])
+    assert r.exit_code == 1 and "no style vector to refine" in r.output and not (tmp_path / "g.ttf").exists()
+    out = evaluate_transfer(m, fonts, fonts, None, n_fonts=3, few_shot=2)
+    assert {"model_refine0", "code_knn_offset", "soft_knn_offset", "oracle_font"} <= set(out["rows"])
+    # an untrained model is its kNN + offset row exactly (the reference letter included)
+    rows = out["rows"]
+    assert rows["model_refine0_reference_letter_as_generated"]["all"]["ssim"] == \
+        pytest.approx(rows["code_knn_offset"]["all"]["ssim"], abs=1e-6)
+
+
+def test_train_latent_cli(fonts, tmp_path):
+    save_dataset(fonts, tmp_path / "d.npz")
+    torch.manual_seed(0)
+    save_checkpoint(tmp_path / "r.pt", ReconModel(ReconConfig(**TINY)), {})
+    args = ["-q", "train", "latent", "--data", str(tmp_path / "d.npz"), "--val", str(tmp_path / "d.npz"),
+            "--out", str(tmp_path / "run"), "--steps", "3", "--batch", "8", "--val-every", "3", "--val-glyphs", "6",
+            "--base", str(tmp_path / "r.pt"), "--neighbours", "2", "--bank-dims", "8", "--mlp-width", "16",
+            "--lambda-image", "1", "--pixels", "64"]
+    r = CliRunner().invoke(main, args)
+    assert r.exit_code == 0, r.output
+    model, blob = load_checkpoint(tmp_path / "run" / "last.pt", LatentTransferModel)
+    assert blob["step"] == 3 and model.cfg.neighbours == 2 and model.cfg.lambda_image == 1.0
+    r = CliRunner().invoke(main, args)
+    assert r.exit_code == 1 and "--resume" in r.output
