@@ -193,7 +193,8 @@ def start_from(model, path: Path) -> dict:
     ``wall_total_s`` / ``cpu_total_s`` are what those weights cost so far."""
     other, blob = load_checkpoint(path, type(model))
     mine, theirs = model.state_dict(), other.state_dict()
-    wrong = [k for k in mine if k not in theirs or theirs[k].shape != mine[k].shape]
+    # (an empty buffer, e.g. the latent model's bank, takes the checkpoint's size)
+    wrong = [k for k in mine if k not in theirs or (theirs[k].shape != mine[k].shape and mine[k].numel() > 0)]
     if wrong or len(theirs) != len(mine):
         raise CheckpointError(f"{path}: a different architecture ({len(wrong)} tensors do not match this model's)")
     model.load_state_dict({k: v.float() for k, v in theirs.items()})
@@ -309,6 +310,8 @@ def _train(model_cfg, cfg, train_ds, val_ds, out, resume, dev, log, steps, threa
     last = history[-1] if history else before
     wall0 = last.get("wall_total_s", last.get("wall_s", 0.0))
     cpu0 = last.get("cpu_total_s", 0.0)
+    # the CPU seconds of the weights this run started from (a warm start, --init): the rest is its own
+    inherited = (history[-1] if history else before).get("inherited_cpu_s", before.get("cpu_total_s", 0.0))
     gpu0 = last.get("gpu_total_s", 0.0)
     n_params = sum(p.numel() for p in model.parameters())
     log(f"{model.kind} model: {n_params / 1e6:.2f}M parameters, device {dev}"
@@ -348,7 +351,7 @@ def _train(model_cfg, cfg, train_ds, val_ds, out, resume, dev, log, steps, threa
             m = evaluate_model(model, val_batch, dev)
             m.update(step=done, wall_s=round(time.time() - t0, 1),
                      wall_total_s=round(wall0 + time.time() - t0, 1),
-                     cpu_total_s=round(cpu0 + cpu, 1))
+                     cpu_total_s=round(cpu0 + cpu, 1), inherited_cpu_s=round(inherited, 1))
             if dev.type == "cuda":
                 m["gpu_total_s"] = round(gpu0 + job.world * (time.time() - t0), 1)
             history.append(m)

@@ -117,10 +117,8 @@ def test_families_come_from_the_manifest_beside_the_fonts(tmp_path):
     assert fam[0] == fam[1] == "sans" and fam[2] == "serif" and fam[3].endswith("d.ttf")
 
 
-def test_style_transfer_and_evaluate_run_on_a_latent_checkpoint(fonts, tmp_path):
+def test_style_transfer_runs_on_a_latent_checkpoint(fonts, tmp_path):
     from PIL import Image
-
-    from glyph2vec.evaluate import evaluate_transfer
 
     torch.manual_seed(0)
     m = LatentTransferModel(tiny()).eval()
@@ -134,7 +132,16 @@ def test_style_transfer_and_evaluate_run_on_a_latent_checkpoint(fonts, tmp_path)
     assert_valid_font(tmp_path / "f.ttf")
     r = CliRunner().invoke(main, base + ["--refine", "3", "-o", str(tmp_path / "g.ttf")])
     assert r.exit_code == 1 and "no style vector to refine" in r.output and not (tmp_path / "g.ttf").exists()
-    out = evaluate_transfer(m, fonts, fonts, None, n_fonts=3, few_shot=2)
+
+
+def test_evaluate_transfer_runs_on_a_latent_model_with_its_retrieval_rows(fonts):
+    from glyph2vec.evaluate import evaluate_transfer
+
+    torch.manual_seed(0)
+    m = LatentTransferModel(tiny()).eval()
+    with torch.no_grad():
+        m.fill_bank(m.recon.encoder(torch.from_numpy(fonts.floats()).flatten(0, 1)[:, None]).view(len(fonts), len(CHARS), -1))
+    out = evaluate_transfer(m, fonts, fonts, None, n_fonts=2, few_shot=2)
     assert {"model_refine0", "code_knn_offset", "soft_knn_offset", "oracle_font"} <= set(out["rows"])
     # an untrained model is its kNN + offset row exactly (the reference letter included)
     rows = out["rows"]

@@ -32,7 +32,6 @@ from .. import implicit
 from ..errors import ConfigError, DataMismatchError
 from .base import TrainData, as_float
 from .blocks import Encoder
-from .checkpoint import CheckpointError
 from .recon import ReconConfig, ReconModel, sample_pixels
 from .transfer import ALNUM
 
@@ -195,18 +194,17 @@ class LatentTransferModel(nn.Module):
         return self
 
     def warm_start(self, path, load) -> dict:
-        """E_I, M_param (and C) from a checkpoint: a reconstruction model's, or a disentangled transfer
-        model's (its base and its classifier). Returns the last row of its history."""
+        """E_I, M_param (and C) from a checkpoint: a transfer model's of either kind (its base and its
+        classifier) or a reconstruction model's. Returns the last row of its history."""
         from .transfer import TransferModel
 
-        try:
-            model, blob = load(path, TransferModel)
+        model, blob = load(path, (LatentTransferModel, TransferModel, ReconModel))
+        if isinstance(model, ReconModel):
+            self.recon.load_state_dict(model.state_dict())
+        else:
             self.recon.load_state_dict(model.recon.state_dict())
             if model.classifier is not None:
                 self.classifier.load_state_dict(model.classifier.state_dict())
-        except CheckpointError:
-            model, blob = load(path, ReconModel)
-            self.recon.load_state_dict(model.state_dict())
         return (blob.get("history") or [{}])[-1]
 
     def prepare(self, data: TrainData, log=print) -> None:
