@@ -11,7 +11,7 @@ from pathlib import Path
 
 import numpy as np
 
-from benchmarks.fontforge import fontforge_report
+from benchmarks.fontforge import FONTFORGE_PYTHON, fontforge_report
 
 
 def bench_fonts(lines: list[str], recon, transfer_ckpt: Path | None, data: Path, corpus: Path) -> None:
@@ -206,6 +206,62 @@ def bench_kerning(lines: list[str], recon, n_fonts: int = 30, refine: int = 0) -
               "`style-transfer`) writes no kern feature.", ""]
 
 
+FF_OWN_UFO = """
+import fontforge, sys
+f = fontforge.open(sys.argv[1])
+f.generate(sys.argv[2])
+"""
+
+FF_DIRECTION_FLAGS = """
+import fontforge, json, sys
+f = fontforge.open(sys.argv[1])
+print(json.dumps(sum(1 for g in f.glyphs() if g.foreground and g.glyphname not in (".notdef", "space")
+                     and g.validate(True) & 0x8)))
+"""
+
+
+def _fontforge_own_ufo_winding(corpus_font: Path) -> dict | None:
+    """How FontForge winds a UFO it writes itself, and what its validate says of that UFO and of the
+    same UFO reversed (the UFO convention); None without FontForge or the font."""
+    import ufoLib2
+    from fontTools.pens.areaPen import AreaPen
+    from fontTools.pens.pointPen import ReverseContourPointPen
+
+    if not (Path(FONTFORGE_PYTHON).exists() and corpus_font.exists()):
+        return None
+    with tempfile.TemporaryDirectory() as d:
+        own, ccw = Path(d) / "own.ufo", Path(d) / "ccw.ufo"
+        if subprocess.run([FONTFORGE_PYTHON, "-c", FF_OWN_UFO, str(corpus_font), str(own)],
+                          capture_output=True).returncode != 0:
+            return None
+        font = ufoLib2.Font.open(own)
+        outers = clockwise = glyphs = 0
+        for g in font:
+            if not g.contours:
+                continue
+            glyphs += 1
+            areas = []
+            for c in g.contours:
+                pen = AreaPen()
+                c.draw(pen)
+                areas.append(pen.value)
+            outers += 1
+            clockwise += int(min(areas, key=lambda a: -abs(a)) < 0)  # the largest contour's sign
+            contours = list(g.contours)
+            g.clearContours()
+            for c in contours:
+                rev = ReverseContourPointPen(g.getPointPen())
+                c.drawPoints(rev)
+        font.save(ccw)
+
+        def flags(path):
+            r = subprocess.run([FONTFORGE_PYTHON, "-c", FF_DIRECTION_FLAGS, str(path)], capture_output=True, text=True)
+            return int(r.stdout.strip().splitlines()[-1]) if r.returncode == 0 else None
+
+        return {"outer": "clockwise" if clockwise > outers / 2 else "counter-clockwise", "clockwise": clockwise,
+                "outers": outers, "glyphs": glyphs, "flagged_own": flags(own), "flagged_ccw": flags(ccw)}
+
+
 def bench_ufo(lines: list[str], transfer_ckpt: Path) -> None:
     """FontForge opens the README's style-transfer font written as a UFO (quadratic and cubic) and
     validates its glyphs beside the TTF's."""
@@ -236,3 +292,12 @@ def bench_ufo(lines: list[str], transfer_ckpt: Path) -> None:
               "outer contour clockwise whatever the format, so its validate flags each UFO glyph's direction. "
               "Written the TrueType way instead, FontForge finds the UFO clean but ufo2ft's default build then "
               "winds the TTF backwards.", ""]
+    own = _fontforge_own_ufo_winding(corpus_font=Path("../shared/fonts/train/gf-abeezee-400-normal.ttf"))
+    if own is not None:
+        lines += [f"FontForge's own convention, measured: it opens ABeeZee's TTF, writes it as a UFO "
+                  f"(`font.generate('x.ufo')`), and its outer contours there wind {own['outer']} "
+                  f"(the largest contour clockwise in {own['clockwise']} of {own['outers']} glyphs), the TrueType way, against the "
+                  "UFO convention that ufo2ft, fontmake, RoboFont and Glyphs follow; FontForge's validate flags "
+                  f"{own['flagged_own']} of its own UFO's glyphs and {own['flagged_ccw']} of {own['glyphs']} once "
+                  "the same UFO is reversed to the UFO convention. The two conventions cannot both hold in one "
+                  "file; glyph2vec keeps the UFO one.", ""]

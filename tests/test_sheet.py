@@ -40,7 +40,7 @@ def draw_letter(d: ImageDraw.ImageDraw, ch: str, x: int, base: int) -> None:
 ROWS = ["HIi", "opl"]
 
 
-def page(rows=ROWS, boxes=False, skew=0.0, specks=False) -> np.ndarray:
+def page(rows=ROWS, boxes=False, skew=0.0, specks=False, rules=False) -> np.ndarray:
     """A sheet of ``rows`` (paper = 1), letters 130 px apart, rows 200 px apart."""
     im = Image.new("L", (60 + 130 * max(map(len, rows)), 100 + 200 * len(rows)), 255)
     d = ImageDraw.Draw(im)
@@ -51,6 +51,10 @@ def page(rows=ROWS, boxes=False, skew=0.0, specks=False) -> np.ndarray:
             draw_letter(d, ch, x, base)
             if boxes:  # a template's box around each letter, apart from the ink
                 d.rectangle([x - 25, base - CAP - 35, x + 100, base + 55], outline=0, width=3)
+    if rules:  # a template's guide lines: the baseline and the cap line of every row, through the letters
+        for r in range(len(rows)):
+            for y in (170 + 200 * r, 170 + 200 * r - CAP):
+                d.line([(10, y), (im.width - 10, y)], fill=0, width=2)
     if specks:
         rng = np.random.default_rng(1)
         for _ in range(30):
@@ -74,11 +78,20 @@ def test_a_page_splits_into_its_letters_in_reading_order_with_dots_and_descender
     assert cols == sorted(cols)  # left to right
 
 
-@pytest.mark.parametrize("kind", ["boxes", "skew", "specks"])
+@pytest.mark.parametrize("kind", ["boxes", "rules", "skew", "specks"])
 def test_templates_skew_and_specks_find_the_same_letters(kind):
     plain = sh.split_sheet(page())
-    s = sh.split_sheet(page(boxes=kind == "boxes", skew=2.0 if kind == "skew" else 0.0, specks=kind == "specks"))
+    s = sh.split_sheet(page(boxes=kind == "boxes", skew=2.0 if kind == "skew" else 0.0, specks=kind == "specks",
+                            rules=kind == "rules"))
     assert [g.row for g in s.glyphs] == [g.row for g in plain.glyphs]
+    if kind == "rules":  # the lines are gone; a letter standing on one loses at most the line's width
+        assert s.rules_removed > 0
+        for a, b in zip(s.glyphs, plain.glyphs):
+            assert all(abs(x - y) <= 3 for x, y in zip(a.box, b.box)), (a.box, b.box)
+            assert abs(int((a.gray < 0.5).sum()) - int((b.gray < 0.5).sum())) <= 0.06 * int((b.gray < 0.5).sum())
+        # the p's stem crosses the baseline's rule: it stays whole through it
+        p_ink = s.glyphs[4].gray < 0.5
+        assert p_ink[:, :10].any(axis=1)[p_ink.any(axis=1)].all()
     if kind == "boxes":
         assert s.rules_removed > 0
         # the boxes are gone: each glyph's ink box is the letter's, not the box's

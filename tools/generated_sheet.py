@@ -42,12 +42,13 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--val", type=Path, default=Path("data/val62.npz"))
     ap.add_argument("--out", type=Path, default=Path("benchmarks/generated-300px.png"))
+    ap.add_argument("--px", type=int, default=PX, help="the size the lines are set at")
     a = ap.parse_args()
     rows = []
     with tempfile.TemporaryDirectory() as d:
         ours = Path(d) / "abeezee-transfer.ttf"
         run_style_transfer(StyleTransferJob(refs=(Path("examples/abeezee/R.png"),), output=ours))
-        rows += [line(ours, "style-transfer\nR.png"), line(ABEEZEE, "ABeeZee\n(true)")]
+        rows += [line(ours, "style-transfer\nR.png", a.px), line(ABEEZEE, "ABeeZee\n(true)", a.px)]
         val = load_dataset(a.val)
         model, _ = load_checkpoint(default_transfer_checkpoint(), TRANSFER_KINDS)
         chars = model.cfg.chars
@@ -61,7 +62,7 @@ def main() -> None:
             path = Path(d) / f"val{k}.ttf"
             write_font(fit_outlines(P), path, "ttf")
             true_file = split_font_path(val.paths[fonts[k]])[0]
-            rows += [line(path, f"from its {refs[k]}"), line(true_file, f"{true_file.stem[:18]}\n(true)")]
+            rows += [line(path, f"from its {refs[k]}", a.px), line(true_file, f"{true_file.stem[:18]}\n(true)", a.px)]
     w = max(r.width for r in rows)
     sheet = Image.new("L", (w, sum(r.height for r in rows)), 255)
     y = 0
