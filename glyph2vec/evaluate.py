@@ -164,7 +164,7 @@ FIT_TIMING_RUNS = 3
 def outline_quality(model, ds: GlyphDataset, hires: GlyphDataset, n_glyphs: int = 104, refine_steps: int = 20,
                     settings=None, with_potrace: bool = True, keep_outlines: bool = False, follow=None,
                     fine: list | None = None) -> dict:
-    """The outline issue's measures on a seeded glyph sample: IoU at the hires size against the true
+    """Outline measures on a seeded glyph sample: IoU at the hires size against the true
     outline (mean, 5th percentile, worst font), turning against the true outline's (mean ratio - 1),
     sharp turns and points per glyph, and the contour + fit time; for potrace after 4x bicubic too.
     ``follow`` (FollowSettings): the outlines follow the images as vectorize's do (then also the

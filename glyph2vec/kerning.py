@@ -29,7 +29,7 @@ import numpy as np
 
 from .bezier import flatten_recording
 
-#: The capital pairs that carry most kerning in practice (the release-grade fonts issue).
+#: The capital pairs that carry most kerning in practice.
 CAPITAL_PAIRS = ("AV", "AW", "AY", "AT", "LT", "LV", "LY", "TA", "VA", "WA", "YA", "FA", "PA")
 #: Their lowercase and mixed-case partners.
 LOWERCASE_PAIRS = ("av", "aw", "ay", "va", "wa", "ya", "ty", "yo", "ov", "vo")
