@@ -279,28 +279,32 @@ def read_font_images(plan: list, report: JobReport, fail_fast: bool, recogniser=
     return good
 
 
-def is_sheet(path: Path) -> bool:
-    """Whether an image holds several glyphs (a sheet to split), not one glyph: glyphs side by side,
-    or rows of them (a stencil letter's pieces stand in one row)."""
+def sheet_of(path: Path):
+    """The image split into its glyphs (a :class:`~glyph2vec.sheet.Sheet`) when it holds several:
+    glyphs side by side, or rows of them (a stencil letter's pieces stand in one row); else None."""
     from .sheet import split_sheet
 
     gray = normalize.read_image(path)
     a, _ = normalize.fix_polarity(gray)
     mask = normalize.ink_mask(normalize.flatten_background(a))
     if not mask.any():
-        return False
-    if normalize.glyph_count_problem(mask) is not None:
-        return True
+        return None
+    side_by_side = normalize.glyph_count_problem(mask) is not None
     try:
-        rows = np.bincount([g.row for g in split_sheet(gray, str(path)).glyphs])
+        page = split_sheet(gray, str(path))
     except InputError:
-        return False
-    return int((rows >= 2).sum()) >= 2
+        if side_by_side:
+            raise
+        return None
+    rows = np.bincount([g.row for g in page.glyphs])
+    return page if side_by_side or int((rows >= 2).sum()) >= 2 else None
 
 
-def read_sheet(path: Path, chars: str | None, report: JobReport, recogniser=None, oversample: int = 1):
-    """One page of letters -> (the split :class:`~glyph2vec.sheet.Sheet`, its labels, and the good
-    glyphs as :func:`read_font_images` gives them: [(path, char, stem, canvas, fine)]).
+def read_sheet(path: Path, chars: str | None, report: JobReport, recogniser=None, oversample: int = 1,
+               page=None):
+    """One page of letters (``page``: already split, else split here) -> (the split
+    :class:`~glyph2vec.sheet.Sheet`, its labels, and the good glyphs as :func:`read_font_images`
+    gives them: [(path, char, stem, canvas, fine)]).
 
     ``chars``: the letters in reading order (whitespace ignored); the count must match. Without it
     each glyph is read by ``recogniser``; an uncertain or repeated reading is reported and its glyph
@@ -308,7 +312,7 @@ def read_sheet(path: Path, chars: str | None, report: JobReport, recogniser=None
     from . import sheet as sh
 
     name = str(path)
-    page = sh.split_sheet(normalize.read_image(path), name)
+    page = page if page is not None else sh.split_sheet(normalize.read_image(path), name)
     if chars is not None:
         from .dataset import parse_chars
 
@@ -363,7 +367,8 @@ def vectorize(model, paths: list[Path], output: Path, font: Path | None = None, 
     existing is overwritten without ``force``; every file is written atomically."""
     t0 = time.perf_counter()
     report = JobReport()
-    sheet_mode = sheet_chars is not None or (len(paths) == 1 and is_sheet(paths[0]))
+    page = sheet_of(paths[0]) if sheet_chars is None and len(paths) == 1 else None
+    sheet_mode = sheet_chars is not None or page is not None
     if sheet_mode and len(paths) != 1:
         raise InputError(f"--chars names the letters of one sheet; {len(paths)} images were given")
     if preview is not None and not sheet_mode:
@@ -376,7 +381,7 @@ def vectorize(model, paths: list[Path], output: Path, font: Path | None = None, 
     curves_path = Path(output) / "curves.json"
     oversample = follow.upsample if fine_detail and follow is not None else 1
     if sheet_mode:
-        page, labels, good = read_sheet(paths[0], sheet_chars, report, recogniser, oversample)
+        page, labels, good = read_sheet(paths[0], sheet_chars, report, recogniser, oversample, page)
         refuse_existing([curves_path] + [Path(output) / f"{g[2]}.svg" for g in good], force)
         make_output_dir(output)
     else:

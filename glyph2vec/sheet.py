@@ -97,16 +97,13 @@ def page_ink(gray: np.ndarray, name: str = "sheet") -> tuple[np.ndarray, np.ndar
 
 
 def _runs(mask: np.ndarray, length: int) -> np.ndarray:
-    """Pixels of horizontal runs of ink at least ``length`` long."""
-    h, w = mask.shape
-    fwd = np.zeros((h, w), np.int32)  # length of the run up to and including each pixel, from the left
-    bwd = np.zeros((h, w), np.int32)  # ... from the right
-    m = mask.astype(np.int32)
-    fwd[:, 0], bwd[:, -1] = m[:, 0], m[:, -1]
-    for x in range(1, w):
-        fwd[:, x] = (fwd[:, x - 1] + 1) * m[:, x]
-        bwd[:, w - 1 - x] = (bwd[:, w - x] + 1) * m[:, w - 1 - x]
-    return mask & (fwd + bwd - 1 >= length)
+    """Pixels of horizontal runs of ink at least ``length`` long (each run a component of a row)."""
+    from scipy.ndimage import label
+
+    lab, _ = label(mask, structure=np.array([[0, 0, 0], [1, 1, 1], [0, 0, 0]], dtype=bool))
+    sizes = np.bincount(lab.ravel())
+    sizes[0] = 0
+    return (sizes >= length)[lab]
 
 
 def _rule_pixels(mask: np.ndarray, length: int) -> np.ndarray:
@@ -143,11 +140,9 @@ def _boxes(lab: np.ndarray, n: int):
     """Each component's (row0, row1, col0, col1, area), index k-1 for label k."""
     from scipy.ndimage import find_objects
 
-    out = []
-    for k, sl in enumerate(find_objects(lab), start=1):
-        area = int((lab[sl] == k).sum())
-        out.append((sl[0].start, sl[0].stop, sl[1].start, sl[1].stop, area))
-    return out
+    areas = np.bincount(lab.ravel(), minlength=n + 1)
+    return [(sl[0].start, sl[0].stop, sl[1].start, sl[1].stop, int(areas[k]))
+            for k, sl in enumerate(find_objects(lab), start=1)]
 
 
 def _hollow_boxes(mask: np.ndarray, letter_height: float) -> np.ndarray:
@@ -387,7 +382,7 @@ def place_glyphs(sheet: Sheet, chars: list[str | None], convention: Convention =
     return out
 
 
-def preview_png(sheet: Sheet, labels: list[str], path, write=None) -> None:
+def preview_png(sheet: Sheet, labels: list[str], path) -> None:
     """The page with each found glyph boxed and labelled (its letter, or '?'), written as PNG."""
     import io
 

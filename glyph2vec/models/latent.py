@@ -90,13 +90,14 @@ class LatentTransferModel(nn.Module):
         self.register_buffer("code_std", torch.ones(L))  # to feed the MLP unit-scale inputs
         self.embed_ref = nn.Embedding(C, cfg.char_embed)  # e_r
         self.embed_tgt = nn.Embedding(C, cfg.char_embed)  # e_c
-        sizes = [2 * L + 2 * cfg.char_embed] + [cfg.width] * cfg.layers + [L]
-        layers = []
-        for k, (a, b) in enumerate(zip(sizes[:-1], sizes[1:])):
-            layers += [nn.Linear(a, b), nn.GELU()] + ([nn.Dropout(cfg.dropout)] if 0 < k + 2 < len(sizes) - 1 else [])
-        self.correction = nn.Sequential(*layers[:-1])  # the MLP; its last layer starts at zero
+        layers, width = [], 2 * L + 2 * cfg.char_embed  # input: [z_r, b_c, e_r, e_c]
+        for k in range(cfg.layers):  # hidden layers; dropout after each but the last
+            layers += [nn.Linear(width, cfg.width), nn.GELU()] + ([nn.Dropout(cfg.dropout)] if k < cfg.layers - 1 else [])
+            width = cfg.width
+        self.correction = nn.Sequential(*layers, nn.Linear(width, L))  # the MLP; its last layer starts at zero
         nn.init.zeros_(self.correction[-1].weight)
         nn.init.zeros_(self.correction[-1].bias)
+        self.ref_idx = torch.tensor([cfg.chars.index(c) for c in cfg.ref_chars])  # letters a reference is drawn from
         self._codes = None  # (F, C, latent) float: the bank decoded (a cache)
         self._neighbours = None  # training: (F, R, K) each font's neighbours by each reference letter
 
@@ -227,12 +228,13 @@ class LatentTransferModel(nn.Module):
             log(f"bank: codes of {len(flat)} training glyphs in {time.time() - t:.0f} s, {self.cfg.bank_dims} "
                 f"components, int8 (relative error {float(err):.4f})")
         fam = families(data.paths)
-        same = torch.tensor([[a == b for b in fam] for a in fam])
+        codes = {f: i for i, f in enumerate(dict.fromkeys(fam))}
+        ids = torch.tensor([codes[f] for f in fam])
+        same = ids[:, None] == ids[None, :]  # (F, F): fonts of one family
         bank = self.bank()
-        R = [self.cfg.chars.index(c) for c in self.cfg.ref_chars]
         K = self.cfg.neighbours
-        nn_idx = torch.empty(data.fonts, len(R), K, dtype=torch.long)
-        for j, r in enumerate(R):
+        nn_idx = torch.empty(data.fonts, len(self.ref_idx), K, dtype=torch.long)
+        for j, r in enumerate(self.ref_idx.tolist()):
             d = torch.cdist(bank[:, r], bank[:, r]).masked_fill(same, float("inf"))
             nn_idx[:, j] = torch.topk(d, K, largest=False).indices
         self._neighbours = nn_idx
@@ -245,7 +247,7 @@ class LatentTransferModel(nn.Module):
         font = torch.randint(0, F_, (B,), generator=gen)
         j = torch.randint(0, len(self.cfg.ref_chars), (B,), generator=gen)
         c = torch.randint(0, len(self.cfg.chars), (B,), generator=gen)
-        r = torch.tensor([self.cfg.chars.index(ch) for ch in self.cfg.ref_chars])[j]
+        r = self.ref_idx[j]
         batch = {"font": font, "r": r, "c": c, "nn": self._neighbours[font, j]}
         if self.cfg.ref_noise > 0:
             batch["noise"] = self.cfg.ref_noise * torch.randn(B, self.cfg.recon.latent, generator=gen)
@@ -279,8 +281,7 @@ class LatentTransferModel(nn.Module):
                                     f"{self.cfg.chars!r}")
         gen = torch.Generator().manual_seed(seed)
         font = torch.randint(0, data.fonts, (n,), generator=gen)
-        refs = torch.tensor([self.cfg.chars.index(ch) for ch in self.cfg.ref_chars])
-        ref = refs[torch.randint(0, len(refs), (n,), generator=gen)]
+        ref = self.ref_idx[torch.randint(0, len(self.ref_idx), (n,), generator=gen)]
         tgt = torch.randint(0, len(data.chars), (n,), generator=gen)
         return {"style": data.glyphs[font, ref], "ref": ref, "chars": tgt, "target": data.glyphs[font, tgt][:, 0]}
 
