@@ -235,6 +235,158 @@ def fit_piece_spline(pts: np.ndarray, tol: float, periodic: bool = False, max_ct
     return _segments(C_best, periodic)
 
 
+# --------------------------------------------------------------------------- cubic pieces between extrema
+#
+# A type designer puts on-curve points at a curve's extrema and draws one cubic between two of
+# them. :func:`fit_piece` does the same: a piece is cut at its horizontal and vertical extrema
+# (the tangent there is axis-aligned, shared by both sides, so the join is smooth), each part is
+# fitted by least-squares cubics with fixed end tangents, split where it misses by more than the
+# tolerance (Schneider, "An algorithm for automatically fitting digitized curves", Graphics
+# Gems, 1990), and each cubic becomes TrueType quadratics through fontTools' cu2qu.
+
+#: Newton reparameterisation rounds of a cubic fit before it is split.
+CUBIC_NEWTON_ROUNDS = 4
+#: The cubic-to-quadratic step's share of the tolerance, and at most this many point units: the
+#: cubic fit takes the rest (a loose tolerance is there to smooth, which the cubics do).
+QUADRATIC_SHARE, QUADRATIC_ERROR = 0.7, 1.0
+
+
+def _unit(v: np.ndarray) -> np.ndarray:
+    n = float(np.hypot(*v))
+    return v / n if n > 1e-12 else np.zeros(2)
+
+
+def _cubic_at(c: np.ndarray, u: np.ndarray) -> np.ndarray:
+    m = 1 - u
+    return ((m ** 3)[:, None] * c[0] + (3 * m * m * u)[:, None] * c[1] + (3 * m * u * u)[:, None] * c[2]
+            + (u ** 3)[:, None] * c[3])
+
+
+def _cubic_ls(pts: np.ndarray, u: np.ndarray, t0: np.ndarray, t1: np.ndarray) -> np.ndarray:
+    """The cubic (4, 2) from pts[0] to pts[-1] leaving along ``t0`` and arriving against ``t1`` whose
+    two handle lengths fit the points at parameters ``u`` in least squares."""
+    p0, p3 = pts[0], pts[-1]
+    m = 1 - u
+    b1, b2 = 3 * m * m * u, 3 * m * u * u
+    a1, a2 = b1[:, None] * t0, b2[:, None] * t1
+    rest = pts - ((m ** 3 + b1)[:, None] * p0 + (b2 + u ** 3)[:, None] * p3)
+    c00, c01, c11 = (a1 * a1).sum(), (a1 * a2).sum(), (a2 * a2).sum()
+    x0, x1 = (a1 * rest).sum(), (a2 * rest).sum()
+    det = c00 * c11 - c01 * c01
+    chord = float(np.hypot(*(p3 - p0)))
+    h0 = h1 = chord / 3
+    if abs(det) > 1e-12 * max(1.0, c00 * c11):
+        h0, h1 = (x0 * c11 - x1 * c01) / det, (c00 * x1 - c01 * x0) / det
+    if not (1e-6 * chord < h0 < 2 * chord and 1e-6 * chord < h1 < 2 * chord):  # degenerate: the Gems' rule
+        h0 = h1 = chord / 3
+    return np.stack([p0, p0 + h0 * t0, p3 + h1 * t1, p3])
+
+
+def _newton(c: np.ndarray, pts: np.ndarray, u: np.ndarray) -> np.ndarray:
+    m = 1 - u
+    q = _cubic_at(c, u)
+    d1 = 3 * ((m * m)[:, None] * (c[1] - c[0]) + (2 * m * u)[:, None] * (c[2] - c[1]) + (u * u)[:, None] * (c[3] - c[2]))
+    d2 = 6 * (m[:, None] * (c[2] - 2 * c[1] + c[0]) + u[:, None] * (c[3] - 2 * c[2] + c[1]))
+    r = q - pts
+    den = (d1 * d1).sum(1) + (r * d2).sum(1)
+    step = np.where(np.abs(den) > 1e-12, (r * d1).sum(1) / np.where(np.abs(den) > 1e-12, den, 1.0), 0.0)
+    out = np.clip(u - step, 0.0, 1.0)
+    out[0], out[-1] = 0.0, 1.0
+    return np.maximum.accumulate(out)
+
+
+def fit_cubics(pts: np.ndarray, t0: np.ndarray, t1: np.ndarray, tol: float, depth: int = 0) -> list[np.ndarray]:
+    """Cubics (4, 2) within ``tol`` of a polyline (N, 2) from its first to its last point, leaving
+    along the unit tangent ``t0`` and arriving against ``t1`` (pointing back into the curve); split
+    at the worst point, with a shared tangent there, until they fit."""
+    u = _chord_params(pts, closed=False)
+    c = _cubic_ls(pts, u, t0, t1)
+    for _ in range(CUBIC_NEWTON_ROUNDS + 1):
+        err = np.hypot(*(_cubic_at(c, u) - pts).T)
+        if err.max() <= tol:
+            return [c]
+        u = _newton(c, pts, u)
+        c = _cubic_ls(pts, u, t0, t1)
+    err = np.hypot(*(_cubic_at(c, u) - pts).T)
+    if err.max() <= tol or len(pts) < 4 or depth > 12:
+        return [c]
+    k = int(np.clip(np.argmax(err[1:-1]) + 1, 1, len(pts) - 2))
+    tc = _unit(pts[k - 1] - pts[k + 1])  # the tangent at the split, pointing back
+    if not tc.any():
+        tc = _unit(pts[k - 1] - pts[k])
+    return fit_cubics(pts[:k + 1], t0, tc, tol, depth + 1) + fit_cubics(pts[k:], -tc, t1, tol, depth + 1)
+
+
+def _end_tangent(pts: np.ndarray, reach: float) -> np.ndarray:
+    """The unit direction leaving pts[0] along the polyline: to its first point ``reach`` away."""
+    d = np.hypot(*(pts - pts[0]).T)
+    far = np.nonzero(d >= reach)[0]
+    return _unit(pts[far[0]] - pts[0]) if len(far) else _unit(pts[-1] - pts[0])
+
+
+def extrema(pts: np.ndarray, prominence: float) -> list[tuple[int, int]]:
+    """Horizontal and vertical extrema inside an open polyline (N, 2): [(index, axis)] sorted by
+    index, each standing out from the points between it and its neighbouring extrema (or the ends)
+    by at least ``prominence`` along its axis (axis 0: an x extremum, where the curve is vertical)."""
+    out = []
+    for axis in (0, 1):
+        v = pts[:, axis]
+        cand, direction = 0, 0  # running extreme and the direction we are moving in (+1 up, -1 down)
+        for i in range(1, len(v)):
+            if direction >= 0 and v[i] >= v[cand]:
+                cand, direction = i, direction if direction else 0
+            elif direction <= 0 and v[i] <= v[cand]:
+                cand = i
+            if direction >= 0 and v[cand] - v[i] >= prominence and (direction > 0 or v[cand] - v[0] >= prominence):
+                if direction > 0 or v[cand] - v[0] >= prominence:
+                    out.append((cand, axis))
+                cand, direction = i, -1
+            elif direction <= 0 and v[i] - v[cand] >= prominence and (direction < 0 or v[0] - v[cand] >= prominence):
+                out.append((cand, axis))
+                cand, direction = i, 1
+            elif direction == 0:
+                if v[i] - v[0] >= prominence:
+                    direction, cand = 1, i
+                elif v[0] - v[i] >= prominence:
+                    direction, cand = -1, i
+    return sorted((i, a) for i, a in out if 0 < i < len(pts) - 1)
+
+
+def fit_piece(pts: np.ndarray, tol: float, t0: np.ndarray | None = None, t1: np.ndarray | None = None) -> list[np.ndarray]:
+    """A polyline piece (N, 2) -> quadratic segments (S, 3, 2) within ``tol``: a line when it is
+    straight, else cut at its extrema (axis-aligned tangents) and fitted by cubics
+    (:func:`fit_cubics`, end tangents ``t0``/``t1`` or estimated), each turned into quadratics by
+    cu2qu. The ends are kept."""
+    from fontTools.cu2qu import curve_to_quadratic
+
+    a, b = pts[0], pts[-1]
+    chord = b - a
+    length = np.hypot(*chord)
+    if len(pts) <= 2 or (length > 0 and (np.abs((pts[:, 0] - a[0]) * chord[1] - (pts[:, 1] - a[1]) * chord[0])
+                                         / length).max() <= tol):
+        return [np.stack([a, (a + b) / 2, b])]
+    reach = max(2.0 * tol, 0.02 * float(_arc(pts)[-1]))
+    t0 = _end_tangent(pts, reach) if t0 is None else t0
+    t1 = _end_tangent(pts[::-1], reach) if t1 is None else t1
+    quad_tol = min(QUADRATIC_SHARE * tol, QUADRATIC_ERROR)
+    cuts = [0] + [i for i, _ in extrema(pts, tol)] + [len(pts) - 1]
+    axes = {i: ax for i, ax in extrema(pts, tol)}
+    tangents = [t0]
+    for i in cuts[1:-1]:  # at an x extremum the curve runs vertically, at a y extremum horizontally
+        d = pts[min(i + 1, len(pts) - 1)] - pts[max(i - 1, 0)]
+        tangents.append(np.array([0.0, np.sign(d[1]) or 1.0]) if axes[i] == 0 else np.array([np.sign(d[0]) or 1.0, 0.0]))
+    segs = []
+    for k, (i, j) in enumerate(zip(cuts, cuts[1:])):
+        start = tangents[k]
+        end = -tangents[k + 1] if k + 1 < len(cuts) - 1 else t1
+        for c in fit_cubics(pts[i:j + 1], start, end, tol - quad_tol):
+            q = np.asarray(curve_to_quadratic([tuple(p) for p in c], quad_tol), dtype=float)
+            offs = q[1:-1]
+            ons = [q[0]] + [(offs[m] + offs[m + 1]) / 2 for m in range(len(offs) - 1)] + [q[-1]]
+            segs += [np.stack([ons[m], offs[m], ons[m + 1]]) for m in range(len(offs))]
+    return segs
+
+
 def split_at_extrema(seg: np.ndarray) -> list[np.ndarray]:
     """A quadratic (3, 2) -> one or more whose interiors have no horizontal or vertical extremum.
 
@@ -412,7 +564,12 @@ def fit_closed_spline(points, pen, settings: FitSettings = FitSettings(), trim: 
     segs = []
     if not corners:
         step = max(1, len(pts) // MAX_FIT_POINTS)
-        segs = list(fit_piece_spline(smooth_polyline(pts, smooth, True)[::step], tol, periodic=True))
+        ring = smooth_polyline(pts, smooth, True)[::step]
+        # a contour without corners is cut at its leftmost point, an x extremum (vertical tangent)
+        k = int(np.argmin(ring[:, 0]))
+        ring = np.roll(ring, -k, axis=0)
+        down = np.array([0.0, np.sign(ring[1, 1] - ring[-1, 1]) or 1.0])
+        segs = fit_piece(np.vstack([ring, ring[:1]]), tol, down, -down)
     else:
         n = len(pts)
         pts = np.roll(pts, -corners[0], axis=0)
@@ -435,7 +592,7 @@ def fit_closed_spline(points, pen, settings: FitSettings = FitSettings(), trim: 
             data = np.vstack([start, inner[::step], end]) if len(inner) else np.stack([start, end])
             if np.allclose(start, end) and len(data) <= 2:
                 continue
-            segs += list(fit_piece_spline(data, tol))
+            segs += fit_piece(data, tol)
     out = []
     for seg in segs:
         out += split_at_extrema(seg)

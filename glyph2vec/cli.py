@@ -508,9 +508,6 @@ def _report_failures(obj, report) -> None:
 @click.option("--no-follow", is_flag=True,
               help="Outline the model's curves as they are (default: the outline follows the image where the "
                    "curves do not, see BENCHMARKS.md).")
-@click.option("--fine-detail", is_flag=True,
-              help="Follow a drawing larger than 64x64 on a canvas 4x finer: keeps hairlines and detail below "
-                   "a canvas pixel in clean drawings; on scans it follows the noise (see BENCHMARKS.md).")
 @click.option("--chars", "sheet_chars", default=None,
               help="The letters of a sheet (one image of several glyphs) in reading order: rows top to bottom, "
                    "left to right; whitespace ignored; a set name (alnum, upper, lower, digits) works too "
@@ -521,7 +518,7 @@ def _report_failures(obj, report) -> None:
 @force
 @click.pass_obj
 def vectorize(obj, inputs, output, font, checkpoint, refine, jobs, tolerance, ufo_curves, no_kern, no_recognise,
-              no_follow, fine_detail, sheet_chars, preview, fail_fast, force):
+              no_follow, sheet_chars, preview, fail_fast, force):
     """Glyph images (files or folders) of one font -> one SVG each, a curves file and optionally a font.
 
     Images are read through the normalisation that `glyph2vec preprocess` shows; images named
@@ -547,7 +544,7 @@ def vectorize(obj, inputs, output, font, checkpoint, refine, jobs, tolerance, uf
 
     report = run_vectorize(model, paths, output, font, refine, _outline_settings(tolerance), force, fail_fast,
                            kern=not no_kern, recogniser=recogniser, follow=None if no_follow else FollowSettings(),
-                           fine_detail=fine_detail, ufo_curves=ufo_curves, sheet_chars=sheet_chars,
+                           ufo_curves=ufo_curves, sheet_chars=sheet_chars,
                            preview=preview)
     for line in report.notes:
         obj.info(line)

@@ -43,6 +43,11 @@ class FollowSettings:
     steps: int = 12  # Adam steps of the coverage fit (0: the blend as it is)
     lr: float = 0.5  # Adam learning rate of the per-input-pixel update, sampled-field pixels per step
     slope: float = 4.0  # coverage of a sampled pixel = sigmoid(-slope * distance in its pixels)
+    # a drawing larger than the canvas is followed at its own resolution, up to this bound
+    most_detail: int = 8  # largest working grid of a detailed glyph, sampled pixels per canvas pixel
+    sure_level: float = 0.25  # |gray - 0.5| (0-1) from which a pixel is surely ink or surely paper
+    sure_edge: float = 0.6  # local gray range (0-1) from which an edge is sharp enough to follow as drawn
+    edge_reach: float = 0.5  # radius of the local range's window, canvas pixels
 
 
 def _upsample(images: np.ndarray, factor: int, lanczos: bool = True) -> np.ndarray:
@@ -148,6 +153,29 @@ def _follow(model_d: np.ndarray, images: np.ndarray, settings: FollowSettings) -
     return fit_coverage(blend(model_d, image_d, images, settings), images, settings)
 
 
+def confidence(image: np.ndarray, factor: int, settings: FollowSettings) -> np.ndarray:
+    """How sure a detailed image (B, N, N) is of its own outline, per pixel in [0, 1]: surely ink or
+    paper (|gray - 0.5| >= ``sure_level``), or on a sharp edge (the gray range within ``edge_reach``
+    canvas pixels >= ``sure_edge``). Low on blurred hairlines, faint or broken strokes and smudges."""
+    level = np.clip(np.abs(image - 0.5) / settings.sure_level, 0.0, 1.0)
+    k = 2 * max(1, round(settings.edge_reach * factor)) + 1
+    t = torch.from_numpy(np.ascontiguousarray(image, dtype=np.float32))[:, None]
+    hi = F.max_pool2d(t, k, stride=1, padding=k // 2)
+    lo = -F.max_pool2d(-t, k, stride=1, padding=k // 2)
+    edge = np.clip(((hi - lo)[:, 0].numpy()) / settings.sure_edge, 0.0, 1.0)
+    return np.maximum(level, edge)
+
+
+def _detailed(model_d: np.ndarray, images: np.ndarray, factor: int, settings: FollowSettings) -> np.ndarray:
+    """A detailed image's own zero crossing where it is sure (:func:`confidence`), the model's field
+    where it is not; (B, N, N). The image's gray level is read as a ramp one sampled pixel wide (the
+    contour finds its crossing to a fraction of a pixel), the model's distance compressed ``factor``
+    times to the same scale (its zero crossing unchanged)."""
+    pitch = 2.0 / images.shape[-1]
+    w = confidence(images, factor, settings)
+    return w * (images - 0.5) * pitch + (1.0 - w) * model_d / factor
+
+
 def follow_fields(params: torch.Tensor, images: np.ndarray, settings: FollowSettings = FollowSettings(),
                   fine: list | None = None) -> list[SampledField]:
     """Curve parameters (B, v, p, 6) and their input images (B, S, S), paper = 1, -> one sampled
@@ -158,16 +186,20 @@ def follow_fields(params: torch.Tensor, images: np.ndarray, settings: FollowSett
     if images.ndim != 3 or images.shape[1] != images.shape[2]:
         raise ValueError(f"images must have shape (B, S, S), got {images.shape}")
     side, f = images.shape[-1], settings.upsample
-    model_d = model_distance(params, side, f, settings.clamp * 2.0 / side)
     fine = fine if fine is not None else [None] * len(images)
-    out = np.empty_like(model_d)
+    out: list = [None] * len(images)
     coarse = [b for b, x in enumerate(fine) if x is None]
-    detailed = [b for b, x in enumerate(fine) if x is not None]
     if coarse:
-        out[coarse] = _follow(model_d[coarse], images[coarse], settings)
-    if detailed:
-        out[detailed] = _follow(model_d[detailed], np.stack([np.asarray(fine[b], np.float32) for b in detailed]),
-                                settings)
+        model_d = model_distance(params[coarse], side, f, settings.clamp * 2.0 / side)
+        for b, v in zip(coarse, _follow(model_d, images[coarse], settings)):
+            out[b] = v
+    factors = {b: np.asarray(x).shape[-1] // side for b, x in enumerate(fine) if x is not None}
+    for k in sorted(set(factors.values())):  # detailed glyphs, grouped by their working grid
+        group = [b for b, x in factors.items() if x == k]
+        model_d = model_distance(params[group], side, k, settings.clamp * 2.0 / side)
+        for b, v in zip(group, _detailed(model_d, np.stack([np.asarray(fine[b], np.float32) for b in group]), k,
+                                         settings)):
+            out[b] = v
     return [SampledField(v.astype(np.float32), CANVAS) for v in out]
 
 

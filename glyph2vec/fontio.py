@@ -173,6 +173,8 @@ DEFAULT_SPECK_AREA = 100.0
 #: at 40 degrees gave 1.16x the true outlines' sharp turns, 55 1.05x (60 misses the 67-degree junction
 #: of the two discs of the analytic B, the test shapes).
 FOLLOWED = dict(tolerance=6.0, corner_angle=55.0, clean_radius=8.0, spur_radius=4.0, smooth=8.0)
+#: The pitch (field units) of the field FOLLOWED was chosen on: a 64x64 image followed 4x finer.
+FOLLOWED_PITCH = 2.0 / 256
 #: ``CURVES``: a model's own curves (style-transfer, export, reconstruct, interpolate, vectorize
 #: --no-follow). The decoder's seams (steps, notches and spurs where primitives meet) are about one
 #: 64x64 canvas pixel (19 font units) across, a scale below which the model can say nothing of the
@@ -199,9 +201,14 @@ class OutlineSettings:
     spur_radius: float | None = None  # opening radius, font units: spurs thinner than twice it go
     smooth: float | None = None  # Gaussian smoothing of the traced outline between corners, font units
 
-    def resolved(self, from_curves: bool) -> "OutlineSettings":
-        """These settings with every None taken from the source's defaults."""
+    def resolved(self, from_curves: bool, pitch: float | None = None) -> "OutlineSettings":
+        """These settings with every None taken from the source's defaults; a sampled field finer
+        than vectorize's 64x64 follow (``pitch``, field units) scales FOLLOWED's lengths down with
+        its pitch: a drawing followed at its own resolution keeps detail at that scale."""
         defaults = CURVES if from_curves else FOLLOWED
+        if not from_curves and pitch is not None and pitch < FOLLOWED_PITCH:
+            defaults = {k: v * pitch / FOLLOWED_PITCH for k, v in defaults.items() if k != "corner_angle"} | \
+                {"corner_angle": defaults["corner_angle"]}
         return replace(self, **{k: v for k, v in defaults.items() if getattr(self, k) is None})
 
 
@@ -248,7 +255,8 @@ def glyph_outline(params, convention: Convention = DEFAULT, settings: OutlineSet
     from .bezier import FitSettings, fit_closed_spline, polygon_area
     from .contours import SampledField, clean_contours
 
-    settings = settings.resolved(from_curves=not isinstance(params, SampledField))
+    sampled = isinstance(params, SampledField)
+    settings = settings.resolved(from_curves=not sampled, pitch=params.pitch if sampled else None)
     s = convention.units_per_field
     polys = clean_contours(params, 2.0 / settings.resolution, settings.clean_radius / s, settings.spur_radius / s)
     a, _, _, d, _, f = convention.field_to_font()

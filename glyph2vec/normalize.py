@@ -298,16 +298,10 @@ def shared_baseline(items: list[Measured], cap_pixels: float | None) -> float | 
     return mid if spread <= SHARED_FRAME_SPREAD * cap_pixels else None
 
 
-def place(m: Measured, cap_pixels: float | None, convention: Convention = DEFAULT,
-          baseline_row: float | None = None, oversample: int = 1) -> np.ndarray:
-    """Scale the ink so that ``cap_pixels`` source pixels are the cap height (None: the ink box is
-    the cap height), centre it horizontally and stand it on the baseline: ``baseline_row`` (a
-    source row shared by the font's images) when given, else by its letter's known bottom
-    (descenders below it). Shrinks to fit the canvas if it must. -> float32 (S, S), paper = 1.
-    ``oversample`` o: the same placement on a canvas o times finer, (S*o, S*o): each canvas pixel
-    is exactly an o x o block of it."""
-    from PIL import Image
-
+def _placement(m: Measured, cap_pixels: float | None, convention: Convention,
+               baseline_row: float | None) -> tuple[float, float, float, float]:
+    """Where :func:`place` puts the ink box, before rounding to a grid: (canvas pixels per source
+    pixel, width, height, the row of its bottom edge), canvas pixels; it is centred horizontally."""
     c = convention
     size = c.canvas
     px = size / 2.0  # canvas pixels per field unit
@@ -326,18 +320,84 @@ def place(m: Measured, cap_pixels: float | None, convention: Convention = DEFAUL
         k = min(k, (c.baseline_y + 1.0 - c.margin) * px / (top * src_cap))
     if bottom < 0:
         k = min(k, (1.0 - c.margin - c.baseline_y) * px / (-bottom * src_cap))
-    tw, th = max(1, round(w * k)), max(1, round(h * k))
     base_row = (c.baseline_y + 1.0) * px
-    row = round(base_row - bottom * src_cap * k) - th  # top row of the pasted ink box
-    col = round((size - tw) / 2.0)
-    o = oversample
-    tw, th, row, col, size = tw * o, th * o, row * o, col * o, size * o
-    crop = Image.fromarray(m.gray[r0:r1, c0:c1].astype(np.float32), mode="F").resize((tw, th), Image.LANCZOS)
-    canvas = np.ones((size, size), np.float32)
-    patch = np.asarray(crop, dtype=np.float32)
-    rs, cs = max(row, 0), max(col, 0)
-    re, ce = min(row + th, size), min(col + tw, size)
-    canvas[rs:re, cs:ce] = patch[rs - row:re - row, cs - col:ce - col]
+    return k, w * k, h * k, base_row - bottom * src_cap * k
+
+
+def noise_level(gray: np.ndarray) -> float:
+    """An image's noise in gray levels (0-1): the median absolute diagonal Haar detail over 0.6745
+    (Donoho's estimate) over the 2 x 2 blocks of surely paper or surely ink (no edge in them) that
+    are not clipped flat; 0 when fewer than a hundredth of such blocks are left unclipped, as in a
+    clean drawing (its paper is 1 and its ink 0 but for the anti-aliased edge)."""
+    n, m = gray.shape[0] // 2 * 2, gray.shape[1] // 2 * 2
+    if n == 0 or m == 0:
+        return 0.0
+    b = np.asarray(gray[:n, :m], dtype=np.float32).reshape(n // 2, 2, m // 2, 2)
+    lo, hi = b.min(axis=(1, 3)), b.max(axis=(1, 3))
+    near_lo, near_hi = np.pad(lo, 1, mode="edge"), np.pad(hi, 1, mode="edge")  # and the blocks around it
+    for dr in (0, 1, 2):
+        for dc in (0, 1, 2):
+            near_lo[1:-1, 1:-1] = np.minimum(near_lo[1:-1, 1:-1], np.pad(lo, 1, mode="edge")[dr:dr + lo.shape[0], dc:dc + lo.shape[1]])
+            near_hi[1:-1, 1:-1] = np.maximum(near_hi[1:-1, 1:-1], np.pad(hi, 1, mode="edge")[dr:dr + hi.shape[0], dc:dc + hi.shape[1]])
+    near_lo, near_hi = near_lo[1:-1, 1:-1], near_hi[1:-1, 1:-1]
+    flat = (near_lo > 0.75) | (near_hi < 0.25)
+    live = flat & (lo < 1.0) & (hi > 0.0)
+    if live.sum() < max(8, 0.01 * flat.sum()):
+        return 0.0
+    hh = (b[:, 0, :, 0] - b[:, 0, :, 1] - b[:, 1, :, 0] + b[:, 1, :, 1]) / 2.0
+    return float(np.median(np.abs(hh[live]))) / 0.6745
+
+
+#: A drawing noisier than this (gray levels, :func:`noise_level`) is a scan: followed no finer than
+#: the least detail, where its noise is below the outline's scale (its clean drawing's is ~0.001).
+NOISY = 0.003
+#: A drawing with at least this many of its pixels per canvas pixel (side) is followed at its own
+#: resolution; below it the canvas holds what it has.
+DETAIL_FROM = 1.5
+
+
+def detail_factor(m: Measured, cap_pixels: float | None, convention: Convention = DEFAULT,
+                  baseline_row: float | None = None, least: int = 4, most: int = 8) -> int:
+    """How many times finer than the canvas a drawing is followed where :func:`place` puts it: as
+    many times as it has pixels for, between ``least`` and ``most`` (``least`` for a noisy one,
+    :data:`NOISY`); 1 when it has fewer than DETAIL_FROM of its pixels per canvas pixel."""
+    per_canvas = 1.0 / _placement(m, cap_pixels, convention, baseline_row)[0]
+    if per_canvas < DETAIL_FROM or most <= 1:
+        return 1
+    r0, r1, c0, c1 = m.box
+    if noise_level(m.gray[r0:r1, c0:c1]) > NOISY:
+        most = least
+    return int(min(most, max(least, round(per_canvas))))
+
+
+def place(m: Measured, cap_pixels: float | None, convention: Convention = DEFAULT,
+          baseline_row: float | None = None, oversample: int = 1) -> np.ndarray:
+    """Scale the ink so that ``cap_pixels`` source pixels are the cap height (None: the ink box is
+    the cap height), centre it horizontally and stand it on the baseline: ``baseline_row`` (a
+    source row shared by the font's images) when given, else by its letter's known bottom
+    (descenders below it). Shrinks to fit the canvas if it must. -> float32 (S, S), paper = 1.
+    ``oversample`` o: the same placement on a canvas o times finer, (S*o, S*o), rounded to its own
+    pixels (so the ink keeps its proportions to a fine pixel, not a canvas one)."""
+    from PIL import Image
+
+    k, w, h, bottom_row = _placement(m, cap_pixels, convention, baseline_row)
+    r0, r1, c0, c1 = m.box
+    o, size = oversample, convention.canvas * oversample
+    K = k * o  # grid pixels per source pixel
+    left, bottom = (size - w * o) / 2.0, bottom_row * o  # the ink box's left and bottom edges on the grid
+    # the grid's square in source coordinates; the source padded with paper to cover it
+    box = [c0 - left / K, r1 - bottom / K, c0 + (size - left) / K, r1 + (size - bottom) / K]
+    H, W = m.gray.shape
+    pad = 2 + int(np.ceil(max(0.0, -box[0], -box[1], box[2] - W, box[3] - H)))
+    src = np.pad(m.gray.astype(np.float32), pad, constant_values=1.0)
+    im = Image.fromarray(src, mode="F").resize((size, size), Image.LANCZOS, box=tuple(b + pad for b in box))
+    canvas = np.asarray(im, dtype=np.float32).copy()
+    # paper beyond the ink box and a pixel around it (what the ink box leaves out is the ground)
+    rs, re = max(0, int(np.floor(bottom - h * o)) - 1), min(size, int(np.ceil(bottom)) + 1)
+    cs, ce = max(0, int(np.floor(left)) - 1), min(size, int(np.ceil(left + w * o)) + 1)
+    keep = np.zeros_like(canvas, dtype=bool)
+    keep[rs:re, cs:ce] = True
+    canvas[~keep] = 1.0
     return np.clip(canvas, 0.0, 1.0)
 
 
@@ -366,11 +426,11 @@ def normalise_all(images: list[tuple[np.ndarray | InputError, str | None, str]],
 
 
 def normalise_fine(images: list[tuple[np.ndarray | InputError, str | None, str]],
-                   convention: Convention = DEFAULT, oversample: int = 4) -> list[tuple | InputError]:
-    """:func:`normalise_all`, each glyph also placed on a canvas ``oversample`` times finer when its
-    source has more pixels than the canvas gives it (None otherwise): [(canvas, fine or None)].
-    The fine canvas is the same placement (:func:`place`), so the outline can follow the detail
-    the canvas loses."""
+                   convention: Convention = DEFAULT, most_detail: int = 8) -> list[tuple | InputError]:
+    """:func:`normalise_all`, each glyph also placed on a canvas as many times finer as its source
+    has pixels for (:func:`detail_factor`, at most ``most_detail``; None when the canvas holds
+    them all): [(canvas, fine or None)]. The fine canvas is the same placement (:func:`place`), so
+    the outline can follow the detail the canvas loses."""
     c = convention
     measured = []
     for g, ch, name in images:
@@ -395,8 +455,8 @@ def normalise_fine(images: list[tuple[np.ndarray | InputError, str | None, str]]
             out.append((g.astype(np.float32), None))
         else:
             canvas = place(m, cap, c, base)
-            finer = oversample > 1 and max(g.shape) > c.canvas
-            out.append((canvas, place(m, cap, c, base, oversample) if finer else None))
+            o = detail_factor(m, cap, c, base, most=most_detail)
+            out.append((canvas, place(m, cap, c, base, o) if o > 1 else None))
     return out
 
 

@@ -246,10 +246,10 @@ def accept_readings(guesses: list, where: list[str], taken: set, noun: str, hint
     return out
 
 
-def read_font_images(plan: list, report: JobReport, fail_fast: bool, recogniser=None, oversample: int = 1) -> list:
+def read_font_images(plan: list, report: JobReport, fail_fast: bool, recogniser=None, most_detail: int = 1) -> list:
     """Read and normalise one font's planned inputs (one scale): [(path, char, stem, image, fine)] of
-    the good ones (``fine``: the image on a canvas ``oversample`` times finer, or None:
-    :func:`normalize.normalise_fine`; always None at 1); each bad one's error goes to ``report.failures``
+    the good ones (``fine``: the image on a canvas as much finer as its pixels allow, at most
+    ``most_detail`` times, or None: :func:`normalize.normalise_fine`; always None at 1); each bad one's error goes to ``report.failures``
     (``fail_fast``: raised).
 
     ``recogniser`` (a transfer model with a classifier): images whose names name no character are
@@ -258,7 +258,7 @@ def read_font_images(plan: list, report: JobReport, fail_fast: bool, recogniser=
     grays = normalize.read_all([p for p, _, _ in plan])
     chars = [ch for _, ch, _ in plan]
     images = normalize.normalise_fine([(g, ch, str(p)) for g, ch, (p, _, _) in zip(grays, chars, plan)],
-                                      oversample=oversample)
+                                      most_detail=most_detail)
     unnamed = [k for k, (img, ch) in enumerate(zip(images, chars)) if ch is None and not isinstance(img, InputError)]
     if recogniser is not None and unnamed:
         guesses = recognise(recogniser, np.stack([images[k][0] for k in unnamed]))
@@ -267,7 +267,7 @@ def read_font_images(plan: list, report: JobReport, fail_fast: bool, recogniser=
         for k, c in zip(unnamed, readings):
             chars[k] = c
         images = normalize.normalise_fine([(g, ch, str(p)) for g, ch, (p, _, _) in zip(grays, chars, plan)],
-                                          oversample=oversample)
+                                          most_detail=most_detail)
     good = []
     for (p, _, stem), ch, img in zip(plan, chars, images):
         if isinstance(img, InputError):
@@ -300,7 +300,7 @@ def sheet_of(path: Path):
     return page if side_by_side or int((rows >= 2).sum()) >= 2 else None
 
 
-def read_sheet(path: Path, chars: str | None, report: JobReport, recogniser=None, oversample: int = 1,
+def read_sheet(path: Path, chars: str | None, report: JobReport, recogniser=None, most_detail: int = 1,
                page=None):
     """One page of letters (``page``: already split, else split here) -> (the split
     :class:`~glyph2vec.sheet.Sheet`, its labels, and the good glyphs as :func:`read_font_images`
@@ -330,7 +330,7 @@ def read_sheet(path: Path, chars: str | None, report: JobReport, recogniser=None
                                 report.notes, confident_notes=False)
         report.notes.append(f"{name}: read {sum(c is not None for c in given)} of {len(page.glyphs)} glyphs "
                             "by the classifier")
-    placed = sh.place_glyphs(page, given, oversample=oversample)
+    placed = sh.place_glyphs(page, given, most_detail=most_detail)
     stem = _safe_stem(Path(path).stem)
     good, labels = [], []
     for k, (c, (canvas, fine)) in enumerate(zip(given, placed)):
@@ -350,15 +350,15 @@ def _column(page, k: int) -> int:
 def vectorize(model, paths: list[Path], output: Path, font: Path | None = None, refine_steps: int = 0,
               settings: OutlineSettings = OutlineSettings(), force: bool = False, fail_fast: bool = False,
               family: str = "Glyph2vec", style: str = "Regular", kern: bool = True, recogniser=None,
-              follow: FollowSettings | None = FollowSettings(), fine_detail: bool = False,
+              follow: FollowSettings | None = FollowSettings(),
               ufo_curves: str = "quadratic", sheet_chars: str | None = None,
               preview: Path | None = None) -> JobReport:
     """Glyph images of one font -> one SVG each, ``curves.json`` and optionally a font.
 
     The outlines follow the images where the model's curves do not (:mod:`glyph2vec.follow`;
-    ``follow`` None: the curves' own outline; ``fine_detail``: a drawing larger than the canvas is
-    followed on a canvas 4x finer, keeping detail below a canvas pixel -- on scans it follows the
-    noise, so it is off by default, see BENCHMARKS.md); ``curves.json`` holds the curves.
+    a drawing with more pixels than the canvas is followed at its own resolution, up to
+    ``follow.most_detail`` times finer, where it is sure of its edges; ``follow`` None: the curves'
+    own outline); ``curves.json`` holds the curves.
     The images share one scale (:mod:`glyph2vec.normalize`); bad inputs are listed in the report
     and skipped (``fail_fast``: the first one raises). Images whose names name no character are
     read by ``recogniser`` when given (:func:`read_font_images`). One image holding several glyphs
@@ -379,9 +379,9 @@ def vectorize(model, paths: list[Path], output: Path, font: Path | None = None, 
     if font is not None and Path(font).suffix.lower() not in FONT_SUFFIXES:
         raise InputError(f"{font}: unknown font type {Path(font).suffix!r} (use .ttf, .otf, .woff2 or .ufo)")
     curves_path = Path(output) / "curves.json"
-    oversample = follow.upsample if fine_detail and follow is not None else 1
+    most_detail = follow.most_detail if follow is not None else 1
     if sheet_mode:
-        page, labels, good = read_sheet(paths[0], sheet_chars, report, recogniser, oversample, page)
+        page, labels, good = read_sheet(paths[0], sheet_chars, report, recogniser, most_detail, page)
         refuse_existing([curves_path] + [Path(output) / f"{g[2]}.svg" for g in good], force)
         make_output_dir(output)
     else:
@@ -391,7 +391,7 @@ def vectorize(model, paths: list[Path], output: Path, font: Path | None = None, 
             raise InputError(clashes[0])
         refuse_existing([curves_path] + [Path(output) / f"{stem}.svg" for _, _, stem in plan], force)
         make_output_dir(output)
-        good = read_font_images(plan, report, fail_fast, recogniser, oversample)
+        good = read_font_images(plan, report, fail_fast, recogniser, most_detail)
     report.timings["read"] = time.perf_counter() - t0
     if preview is not None:
         from .sheet import preview_png

@@ -19,7 +19,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from .convention import DEFAULT, Convention, char_metrics
-from .normalize import INK_THRESHOLD, UNIFORM_STD, InputError, Measured, fix_polarity, flatten_background, place
+from .normalize import (INK_THRESHOLD, UNIFORM_STD, InputError, Measured, detail_factor, fix_polarity,
+                        flatten_background, place)
 
 #: A straight ink run at least this many median letter heights long is a rule of the template
 #: (a guide line, a box's side), not a stroke.
@@ -369,16 +370,17 @@ def row_frames(sheet: Sheet, chars: list[str | None]) -> dict[int, tuple[float, 
 
 
 def place_glyphs(sheet: Sheet, chars: list[str | None], convention: Convention = DEFAULT,
-                 oversample: int = 1) -> list[tuple[np.ndarray, np.ndarray | None]]:
-    """Every glyph on the canvas, one scale and one baseline per row: [(canvas, finer canvas or None)]."""
+                 most_detail: int = 1) -> list[tuple[np.ndarray, np.ndarray | None]]:
+    """Every glyph on the canvas, one scale and one baseline per row: [(canvas, finer canvas or None)]
+    (finer as its pixels allow, at most ``most_detail`` times: :func:`normalize.detail_factor`)."""
     frames = row_frames(sheet, chars)
     out = []
     for g, c in zip(sheet.glyphs, chars):
         cap, base = frames[g.row]
         m = _measured(g, c)
         canvas = place(m, cap, convention, base)
-        finer = oversample > 1 and max(m.gray.shape) > convention.canvas
-        out.append((canvas, place(m, cap, convention, base, oversample) if finer else None))
+        o = detail_factor(m, cap, convention, base, most=most_detail)
+        out.append((canvas, place(m, cap, convention, base, o) if o > 1 else None))
     return out
 
 

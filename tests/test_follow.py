@@ -77,8 +77,8 @@ def test_settings_and_shapes_are_checked():
 
 
 def test_a_large_drawing_is_followed_at_its_own_detail():
-    """Chain links thinner than a canvas pixel: the 64 x 64 canvas loses them, the 4x finer
-    placement of the same drawing (normalize.normalise_fine) keeps them."""
+    """Chain links thinner than a canvas pixel: the 64 x 64 canvas loses them, the placement of the
+    same drawing at its own resolution (normalize.normalise_fine: 8x finer, the most) keeps them."""
     from PIL import Image, ImageDraw
 
     from glyph2vec import normalize
@@ -88,8 +88,11 @@ def test_a_large_drawing_is_followed_at_its_own_detail():
     for k in range(4):  # a column of four touching rings, 5 px strokes at 512 (0.6 canvas pixels)
         draw.ellipse((200, 60 + 95 * k, 300, 160 + 95 * k), outline=0, width=5)
     (canvas, fine), = normalize.normalise_fine([(np.asarray(im, np.float32) / 255, "I", "i.png")])
-    assert canvas.shape == (64, 64) and fine.shape == (256, 256)
-    assert np.abs(fine.reshape(64, 4, 64, 4).mean(axis=(1, 3)) - canvas).max() < 0.1  # the same placement
+    assert canvas.shape == (64, 64) and fine.shape == (512, 512)
+    blocks = fine.reshape(64, 8, 64, 8).mean(axis=(1, 3))  # the same placement: a shift of a pixel moves
+    assert np.abs(blocks - canvas).max() < 0.2  # thin rings' edges by 0.5 or more; the filters differ by less
+    centre = [np.average(np.indices(canvas.shape)[i], weights=1 - a) for a in (blocks, canvas) for i in (0, 1)]
+    assert np.allclose(centre[:2], centre[2:], atol=0.05)
     guessed = torch.as_tensor(glyph([box(-0.2, -0.6, 0.2, 0.5)]))[None]  # a model that saw a plain stem
     followed = follow_fields(guessed, canvas[None], fine=[fine])[0]
     assert len(clean_contours(followed)) == 5  # one outline round the chain, four holes

@@ -382,9 +382,13 @@ def test_vectorize_follows_the_image_unless_told_not_to(tmp_path):
     assert min(ious[False]) > 0.97 and np.mean(ious[False]) > np.mean(ious[True]) + 0.01
 
 
-def test_vectorize_fine_detail_keeps_what_the_canvas_loses(tmp_path):
-    """--fine-detail follows a large drawing on a canvas 4x finer: chain links thinner than a canvas
-    pixel keep their one outline and four holes; from the 64 x 64 canvas alone they break up."""
+def test_vectorize_keeps_what_the_canvas_loses(tmp_path):
+    """A large drawing is followed at its own resolution: chain links of 5 px strokes (0.6 of a canvas
+    pixel) keep their one outline and four holes of the drawn size (rings 50 px across the outside,
+    45 inside: measured within 2% at 512 px); handed over at 64 x 64, the strokes blur thicker."""
+    from fontTools.pens.areaPen import AreaPen
+    from fontTools.pens.boundsPen import BoundsPen
+    from fontTools.pens.recordingPen import RecordingPen, replayRecording
     from fontTools.ttLib import TTFont
     from PIL import ImageDraw
 
@@ -395,12 +399,28 @@ def test_vectorize_fine_detail_keeps_what_the_canvas_loses(tmp_path):
     for k in range(4):
         draw.ellipse((200, 60 + 95 * k, 300, 160 + 95 * k), outline=0, width=5)
     im.save(src / "I.png")
-    contours = {}
-    for flag in ([], ["--fine-detail"]):
-        font = tmp_path / f"f{len(flag)}.ttf"
-        r = CliRunner().invoke(main, ["vectorize", str(src), "-o", str(tmp_path / f"o{len(flag)}"), "--font",
-                                      str(font), *flag])
+    small = tmp_path / "small"
+    small.mkdir()
+    im.resize((64, 64), Image.LANCZOS).save(small / "I.png")
+    holes = {}
+    for name, folder in (("large", src), ("small", small)):
+        font = tmp_path / f"{name}.ttf"
+        r = CliRunner().invoke(main, ["vectorize", str(folder), "-o", str(tmp_path / f"o-{name}"), "--font", str(font)])
         assert r.exit_code == 0, r.output
         f = TTFont(str(font))
-        contours[bool(flag)] = f["glyf"][f.getBestCmap()[ord("I")]].numberOfContours
-    assert contours[True] == 5 and contours[False] != 5, contours
+        glyph = f.getGlyphSet()[f.getBestCmap()[ord("I")]]
+        rec, bounds = RecordingPen(), BoundsPen(None)
+        glyph.draw(rec)
+        glyph.draw(bounds)
+        units_per_px = (bounds.bounds[3] - bounds.bounds[1]) / 385  # the chain is 385 px tall
+        areas, contour = [], []
+        for op, args in rec.value:
+            contour.append((op, args))
+            if op == "closePath":
+                pen = AreaPen()
+                replayRecording(contour, pen)
+                areas.append(abs(pen.value) / units_per_px ** 2 / (np.pi * 45 ** 2))
+                contour = []
+        holes[name] = sorted(areas)[:-1]  # all but the outline round the chain
+    assert len(holes["large"]) == 4 and all(abs(h - 1) < 0.04 for h in holes["large"]), holes
+    assert np.mean(holes["small"]) < 0.92, holes

@@ -63,7 +63,8 @@ def assert_ufo_builds_the_ttf(ufo_path: Path, ttf_path: Path, tmp_path: Path, cu
         assert theirs["hmtx"][name][0] == ours["hmtx"][name][0], ch  # the same advances
         a = font_coverage(ttf_path, ch, 256, WINDOW) >= 0.5
         b = font_coverage(built, ch, 256, WINDOW) >= 0.5
-        assert iou(a, b) >= 0.999, (ch, iou(a, b))
+        # cubic: ufo2ft turns the curves back into quadratics within its own 1/1000 em (0.2 px here)
+        assert iou(a, b) >= (0.997 if cubic else 0.999), (ch, iou(a, b))
         if ch in "OHA" and name in theirs.getGlyphSet():  # TrueType winding (outer clockwise) after the build
             assert _area(ttf_path, name) < 0 and _area(built, name) < 0
     chars = set(map(chr, ours.getBestCmap()))
