@@ -12,6 +12,6 @@ test:
 test-slow:
 	$(PYTHON) -m pytest -q -m slow
 
-bench:
+bench:  ## make bench [ONLY="large sheets"]: those parts only, the rest kept
 	$(PYTHON) -m pip install -q potracer
-	$(PYTHON) -m benchmarks.run
+	$(PYTHON) -m benchmarks.run $(if $(ONLY),--only $(ONLY))

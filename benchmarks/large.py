@@ -6,6 +6,7 @@ from __future__ import annotations
 import io
 import shutil
 import subprocess
+import sys
 import tempfile
 import time
 from pathlib import Path
@@ -42,6 +43,10 @@ def draw(recording, cap_units: float, cap_px: int) -> np.ndarray:
     return (1.0 - np.clip(cov, 0, 1)).astype(np.float32)
 
 
+#: The scans' blur (sigma, per px of cap height), noise (sigma, of 255) and JPEG quality.
+SCAN_BLUR, SCAN_NOISE, SCAN_QUALITY = 1 / 160, 8.0, 50
+
+
 def scan(gray: np.ndarray, cap_px: int, seed: int) -> np.ndarray:
     """A photo-like scan of a drawing: blur (sigma cap/160 px), grey ink and uneven grey paper, noise
     (sigma 8 of 255), JPEG at quality 50 -> gray float32, paper = 1."""
@@ -49,12 +54,12 @@ def scan(gray: np.ndarray, cap_px: int, seed: int) -> np.ndarray:
 
     rng = np.random.default_rng(seed)
     h, w = gray.shape
-    im = Image.fromarray(np.uint8(np.round(gray * 255))).filter(ImageFilter.GaussianBlur(cap_px / 160))
+    im = Image.fromarray(np.uint8(np.round(gray * 255))).filter(ImageFilter.GaussianBlur(SCAN_BLUR * cap_px))
     yy, xx = np.mgrid[0:h, 0:w]
     light = 0.82 + 0.1 * np.sin(xx / w * 3.0 + rng.uniform(0, 3)) * np.cos(yy / h * 2.0 + rng.uniform(0, 3))
-    g = (40 + np.asarray(im, np.float32) * (235 - 40) / 255) * light + rng.normal(0, 8, (h, w))
+    g = (40 + np.asarray(im, np.float32) * (235 - 40) / 255) * light + rng.normal(0, SCAN_NOISE, (h, w))
     buf = io.BytesIO()
-    Image.fromarray(np.uint8(np.clip(g, 0, 255))).save(buf, format="JPEG", quality=50)
+    Image.fromarray(np.uint8(np.clip(g, 0, 255))).save(buf, format="JPEG", quality=SCAN_QUALITY)
     buf.seek(0)
     return np.asarray(Image.open(buf).convert("L"), dtype=np.float32) / 255.0
 
@@ -138,11 +143,31 @@ def seeded_fonts(corpus: Path, n: int = N_FONTS) -> list[str]:
     return [fonts[i] for i in sorted(rng.choice(len(fonts), size=min(n, len(fonts)), replace=False))]
 
 
-def run_large(recon, corpus: Path, n_fonts: int = N_FONTS, caps=CAPS, vectorize_kwargs=None,
-              potrace_blur: float = 0.0) -> dict:
-    """Every capital of ``n_fonts`` seeded val fonts at each cap height, clean and scanned: per input
-    kind, vectorize's and potrace's measures beside the true font's, ms a glyph, and vectorize's
-    scale and baseline guess per font."""
+def _bounds(recording):
+    from fontTools.pens.boundsPen import BoundsPen
+    from fontTools.pens.recordingPen import replayRecording
+
+    bp = BoundsPen(None)
+    replayRecording(recording, bp)
+    return bp.bounds
+
+
+def mkbitmap_radius(gray_clean: np.ndarray) -> float:
+    """mkbitmap's highpass radius for a drawing: above its thickest stroke (1.25x, at least mkbitmap's 4)."""
+    return max(4.0, 1.25 * stroke_px(gray_clean))
+
+
+#: mkbitmap's lowpass blur radius on scans, per px of cap height (2 px at 400 px, 0.5 at 100: the best of
+#: 0 / 0.5 / 1 / 2 px tried on the bench's scans at each size).
+MKBITMAP_BLUR = 1 / 200
+
+
+def run_large(recon, corpus: Path, n_fonts: int = N_FONTS, caps=CAPS, vectorize_kwargs=None, keep: Path | None = None) -> dict:
+    """Every capital of ``n_fonts`` seeded val fonts at each cap height, clean and scanned, each font
+    a folder of 26 images cropped to the ink: per input, vectorize's and potrace's measures beside
+    the true font's, seconds per stage, the written fonts (in ``keep``), and vectorize's scale and
+    baseline guess per font (the written H's height over the convention's cap height, - 1; the
+    median over letters of the written bottom's offset from the true one, in cap heights)."""
     from PIL import Image
 
     from glyph2vec.convention import DEFAULT
@@ -150,52 +175,142 @@ def run_large(recon, corpus: Path, n_fonts: int = N_FONTS, caps=CAPS, vectorize_
     from glyph2vec.pipeline import vectorize
 
     rows: dict = {}
+    units = DEFAULT.cap_height_units  # the written fonts' cap height
     for cap in caps:
         for kind in ("clean", "scan"):
-            r = rows.setdefault((cap, kind), {"ours": [], "potrace": [], "true": [], "ours_s": 0.0,
-                                              "potrace_s": 0.0, "glyphs": 0, "scale": [], "baseline": []})
+            r = rows.setdefault((cap, kind), {"ours": [], "potrace": [], "true": [], "timings": {}, "potrace_s": 0.0,
+                                              "glyphs": 0, "scale": [], "baseline": [], "fonts": []})
             for fi, font in enumerate(seeded_fonts(corpus, n_fonts)):
-                chars = [c for c in UPPER]
-                outlines = {c: true_outline(font, c) for c in chars}
+                outlines = {c: true_outline(font, c) for c in UPPER}
+                clean = {c: draw(*outlines[c], cap) for c in UPPER}
+                grays = {c: scan(clean[c], cap, SEED + 1000 * fi + ci) if kind == "scan" else clean[c]
+                         for ci, c in enumerate(UPPER)}
                 with tempfile.TemporaryDirectory() as tmp:
                     tmp = Path(tmp)
                     (tmp / "in").mkdir()
-                    grays, paths = {}, []
-                    for ci, c in enumerate(chars):
-                        rec, cap_units = outlines[c]
-                        g = draw(rec, cap_units, cap)
-                        if kind == "scan":
-                            g = scan(g, cap, SEED + 1000 * fi + ci)
-                        grays[c] = g
-                        p = tmp / "in" / f"{c}.png"
-                        Image.fromarray(np.uint8(np.round(g * 255))).save(p)
-                        paths.append(p)
-                    t = time.perf_counter()
-                    vectorize(recon, paths, tmp / "out", font=tmp / "f.ttf", kern=False, **(vectorize_kwargs or {}))
-                    r["ours_s"] += time.perf_counter() - t
-                    written = {c: true_outline(str(tmp / "f.ttf"), c) for c in chars}
+                    paths = []
+                    for c in UPPER:
+                        paths.append(tmp / "in" / f"{c}.png")
+                        Image.fromarray(np.uint8(np.round(grays[c] * 255))).save(paths[-1])
+                    ttf = (keep or tmp) / f"{Path(font).stem}-{cap}-{kind}.ttf"
+                    report = vectorize(recon, paths, tmp / "out", font=ttf, kern=False, force=True,
+                                       **(vectorize_kwargs or {}))
+                    for stage, sec in report.timings.items():
+                        r["timings"][stage] = r["timings"].get(stage, 0.0) + sec
+                    written = {c: true_outline(str(ttf), c) for c in UPPER}
+                    r["fonts"].append(ttf)
                 t = time.perf_counter()
-                traced = {}
-                for c in chars:
-                    radius = None if kind == "clean" else max(4.0, 1.25 * stroke_px(draw(*outlines[c], cap)))
-                    traced[c] = potrace_outline(grays[c], radius, potrace_blur)
+                traced = {c: potrace_outline(grays[c], None if kind == "clean" else mkbitmap_radius(clean[c]),
+                                             0.0 if kind == "clean" else MKBITMAP_BLUR * cap) for c in UPPER}
                 r["potrace_s"] += time.perf_counter() - t
-                r["glyphs"] += len(chars)
-                units = DEFAULT.cap_height_units  # the written fonts' cap height
-                r["scale"].append(_height(written["H"][0]) / units / (_height(outlines["H"][0]) / outlines["H"][1]) - 1)
+                r["glyphs"] += len(UPPER)
+                r["scale"].append(float(np.subtract(*_bounds(written["H"][0])[3:0:-2]) / units /
+                                        (np.subtract(*_bounds(outlines["H"][0])[3:0:-2]) / outlines["H"][1]) - 1))
                 offs = []
-                for c in chars:
+                for c in UPPER:
                     rec, cap_units = outlines[c]
                     truth = mask_of(rec, flip=False)
                     r["true"].append(measures(rec, cap_units, truth, False)[1:])
                     r["ours"].append(measures(written[c][0], written[c][1], truth, False))
-                    r["potrace"].append(measures(traced[c], POTRACE_UNITS * cap * (2 if kind == "scan" else 1), truth, False))
-                    from fontTools.pens.boundsPen import BoundsPen
-                    from fontTools.pens.recordingPen import replayRecording
-
-                    bt, bw = BoundsPen(None), BoundsPen(None)
-                    replayRecording(rec, bt)
-                    replayRecording(written[c][0], bw)
-                    offs.append(bw.bounds[1] / units - bt.bounds[1] / cap_units)
+                    r["potrace"].append(measures(traced[c], POTRACE_UNITS * cap * (2 if kind == "scan" else 1),
+                                                 truth, False))
+                    offs.append(_bounds(written[c][0])[1] / units - _bounds(rec)[1] / cap_units)
                 r["baseline"].append(float(np.median(offs)))
     return rows
+
+
+def _whole_process(folder: Path, out: Path) -> float:
+    out.mkdir(exist_ok=True)
+    t = time.perf_counter()
+    subprocess.run([sys.executable, "-m", "glyph2vec", "vectorize", str(folder), "-o", str(out / "svg"), "--font",
+                    str(out / "f.ttf"), "--force"], check=True, capture_output=True)
+    return time.perf_counter() - t
+
+
+def speed(corpus: Path) -> dict:
+    """Whole-process seconds of ``glyph2vec vectorize`` on the 26 capitals of the first seeded font as
+    400 px drawings and as a 64x64 folder in the canvas convention (the best of 3 runs each), beside
+    ``python -c "import torch"`` in the same run."""
+    from PIL import Image
+
+    from glyph2vec.evaluate import true_outline
+    from glyph2vec.fontio import open_font_path, render_font
+
+    font = seeded_fonts(corpus)[0]
+    out = {}
+    with tempfile.TemporaryDirectory() as tmp:
+        tmp = Path(tmp)
+        for name in ("400", "64"):
+            (tmp / name).mkdir()
+        canvas = render_font(open_font_path(font), UPPER, 64)
+        for i, c in enumerate(UPPER):
+            Image.fromarray(np.uint8(np.round(draw(*true_outline(font, c), 400) * 255))).save(tmp / "400" / f"{c}.png")
+            Image.fromarray(np.asarray(canvas.images[i], np.uint8)).save(tmp / "64" / f"{c}.png")
+        for name in ("400", "64"):
+            out[name] = min(_whole_process(tmp / name, tmp / f"out{name}") for _ in range(3))
+        t = []
+        for _ in range(3):
+            t0 = time.perf_counter()
+            subprocess.run([sys.executable, "-c", "import torch"], check=True)
+            t.append(time.perf_counter() - t0)
+        out["torch"] = min(t)
+    return out
+
+
+def bench_large(lines: list[str], recon, corpus: Path, n_fonts: int = N_FONTS) -> None:
+    from benchmarks.fontforge import fontforge_report, share
+
+    lines += ["## Large drawings and scans", ""]
+    missing = [t for t in ("potrace", "mkbitmap") if shutil.which(t) is None]
+    if not (corpus / "val").is_dir() or missing:
+        lines += [f"Skipped: {corpus / 'val'} not found" if not (corpus / "val").is_dir() else
+                  f"Skipped: {', '.join(missing)} not installed (Debian's potrace package)", ""]
+        return
+    t0 = time.time()
+    with tempfile.TemporaryDirectory() as keep:
+        rows = run_large(recon, corpus, n_fonts, keep=Path(keep))
+        ff = {key: fontforge_report(r["fonts"]) for key, r in rows.items()}
+    sp = speed(corpus)
+    lines += [f"`benchmarks/large.py` ({time.time() - t0:.0f} s): every capital of {n_fonts} seeded val fonts "
+              f"(seed {SEED}) drawn with FreeType from the font's outline at a cap height of "
+              + " and ".join(f"{c}" for c in CAPS) + " px, each image cropped to the ink with a margin of "
+              f"{MARGIN:.0%} of the cap height (a folder of 26 per font: the scale and baseline are guessed from "
+              "letter statistics); the scans are the same drawings blurred (sigma cap / 160 px), with grey ink and "
+              "unevenly lit grey paper, noise (sigma 8 of 255) and JPEG at quality 50, seeded. vectorize with its "
+              "defaults (`glyph2vec vectorize DIR --font f.ttf`, in process), read back from the written font; potrace "
+              "1.16 (the Debian binary) on the same images: thresholded at half grey on clean drawings, after its "
+              "`mkbitmap` on scans (highpass radius 1.25x the glyph's thickest stroke, lowpass blur cap / 200 px, "
+              "the best of 0 / 0.5 / 1 / 2 px tried). IoU of the shape: each result and the true outline cropped "
+              f"to its ink box and fitted, aspect kept, into {COMPARE_SIDE}×{COMPARE_SIDE}. Wiggle (turning at cap / "
+              "150 over turning at cap / 25, − 1), sharp turns (> 45°) and points per glyph beside the true "
+              "outline's. Targets (issue): clean IoU ≥ potrace's; scans ≥ max(0.96, potrace's + 0.02); wiggle within "
+              "0.01 of the true font's, sharp turns 0.9–1.1×, points ≤ 1.5×, FontForge clean ≥ 95%.", "",
+              "| input | IoU vectorize | IoU potrace | wiggle vectorize / potrace (true) | sharp turns vectorize / "
+              "potrace (true) | points vectorize / potrace (true) | FontForge clean | ms a glyph: read + follow + "
+              "outline (all) / potrace |", "|---|---|---|---|---|---|---|---|"]
+    for (cap, kind), r in rows.items():
+        o, p, t = (np.array(r[k], dtype=float) for k in ("ours", "potrace", "true"))
+        n = r["glyphs"]
+        tm = r["timings"]
+        ms = {k: 1000 * v / n for k, v in tm.items()}
+        lines.append(
+            f"| {kind}, cap {cap} px | **{o[:, 0].mean():.4f}** | {p[:, 0].mean():.4f} | "
+            f"{np.nanmean(o[:, 1]):.3f} / {np.nanmean(p[:, 1]):.3f} ({np.nanmean(t[:, 0]):.3f}) | "
+            f"{o[:, 2].mean():.1f} ({o[:, 2].mean() / t[:, 1].mean():.2f}×) / {p[:, 2].mean():.1f} "
+            f"({t[:, 1].mean():.1f}) | {o[:, 3].mean():.0f} ({o[:, 3].mean() / t[:, 2].mean():.2f}×) / "
+            f"{p[:, 3].mean():.0f} ({t[:, 2].mean():.0f}) | {share(ff[(cap, kind)])} | "
+            f"{ms.get('read', 0):.0f} + {ms.get('follow', 0):.0f} + {ms.get('outline+write', 0):.0f} "
+            f"({sum(ms.values()):.0f}) / {1000 * r['potrace_s'] / n:.0f} |")
+    lines += ["", "The scale and baseline vectorize guessed for each font (no metrics given: each image is cropped "
+              "to its ink): scale error = the written H's height over the written cap height relative to the "
+              "true font's, − 1; baseline offset = the median over the letters of the written bottom minus the "
+              "true bottom, in cap heights.", "",
+              "| input | scale error: mean abs / worst font | baseline offset: mean abs / worst font |", "|---|---|---|"]
+    for (cap, kind), r in rows.items():
+        sc, bo = np.abs(r["scale"]), np.abs(r["baseline"])
+        lines.append(f"| {kind}, cap {cap} px | {sc.mean():.2%} / {sc.max():.2%} | {bo.mean():.3f} / {bo.max():.3f} |")
+    lines += ["", f"Whole process (`python -m glyph2vec vectorize DIR -o OUT --font f.ttf`, the best of 3 runs) on the "
+              f"26 capitals of {Path(seeded_fonts(corpus)[0]).name}: drawn at 400 px **{sp['400']:.2f} s**, the same "
+              f"letters as a 64×64 folder in the canvas convention {sp['64']:.2f} s (**{sp['400'] / sp['64']:.2f}×**; "
+              f"target ≤ 2×); `python -c \"import torch\"` {sp['torch']:.2f} s in the same run "
+              f"({sp['400'] / sp['torch']:.1f}× and {sp['64'] / sp['torch']:.1f}× it).", ""]

@@ -1,9 +1,10 @@
 """``make bench``: measure speed and quality and write BENCHMARKS.md (not part of the installed tool).
 
     python -m benchmarks.run [--out BENCHMARKS.md] [--corpus ../shared/fonts] [--glyphs 260] [--skip PART ...]
+                             [--only PART ...]
 
 Run from the repository root. Each part lives in the module named by what it measures (backend,
-dataset, model, outlines, fonts, inputs, sheets, transfer, fuzz); sections whose inputs are missing (the
+dataset, model, outlines, fonts, inputs, large, sheets, transfer, generated, ufo, fontbakery, fuzz); sections whose inputs are missing (the
 corpus, the datasets) are reported as skipped, and ``--skip`` keeps a part's previous sections.
 """
 
@@ -17,7 +18,7 @@ from pathlib import Path
 
 from glyph2vec import __version__
 
-from benchmarks import backend, dataset, fonts, fuzz, inputs, model, outlines, sheets, transfer
+from benchmarks import backend, dataset, fonts, fuzz, inputs, large, model, outlines, sheets, transfer
 
 
 #: Each part of the bench and the headings of the sections it writes (what ``--skip`` keeps).
@@ -28,6 +29,7 @@ PARTS = {
     "outlines": ("## Outline quality", "## vectorize per character subset"),
     "fonts": ("## Written fonts", "## Kerning"),
     "inputs": ("## Inputs made the way users make them",),
+    "large": ("## Large drawings and scans",),
     "sheets": ("## Alphabet sheets",),
     "transfer": ("## One-shot style transfer",),
     "generated": ("## Generated outlines",),
@@ -74,8 +76,12 @@ def main(argv=None) -> None:
     ap.add_argument("--card", type=Path, default=Path("glyph2vec/weights/MODEL_CARD.md"))
     ap.add_argument("--skip", nargs="*", default=[], choices=list(PARTS),
                     help="parts not measured this run: their sections are kept from the previous --out, marked so")
+    ap.add_argument("--only", nargs="*", default=None, choices=list(PARTS),
+                    help="the parts measured this run (every other part is kept, as with --skip)")
     ap.add_argument("--transfer", type=Path, default=Path("glyph2vec/weights/transfer.pt"))
     a = ap.parse_args(argv)
+    if a.only is not None:
+        a.skip = [p for p in PARTS if p not in a.only]
     import torch
 
     previous = previous_sections(a.out)
@@ -109,6 +115,7 @@ def main(argv=None) -> None:
         "fonts": lambda: (fonts.bench_fonts(lines, recon, a.transfer, a.data, a.corpus),
                           fonts.bench_kerning(lines, recon)),
         "inputs": lambda: inputs.bench_inputs(lines, recon, a.transfer),
+        "large": lambda: large.bench_large(lines, recon, a.corpus),
         "sheets": lambda: sheets.bench_sheets(lines, recon, a.corpus),
         "transfer": transfer_part,
         "generated": lambda: outlines.bench_generated(lines, recon, a.transfer),

@@ -52,6 +52,10 @@ PASS_THROUGH_SCALE = 0.06
 #: Letters of known size needed before a set's scale is trusted over a canvas-sized image's own placement
 #: (one letter's height says little: x-heights run from 0.6 to 0.8 cap heights).
 MIN_LETTERS_FOR_SCALE = 4
+#: A set of canvas-sized images whose shared baseline (:func:`shared_baseline`) lies within this many
+#: canvas pixels of the convention's is taken as in the convention (its letters may hang below the
+#: line by design: a chain's beads 2 px below it were moved up 2 px before this rule).
+CONVENTION_FRAME_SLACK = 3.0
 #: Images of one size share a frame (a template, an artboard) when their letters' baselines, each
 #: estimated from the letter's known bottom, agree within this share of the cap height (median
 #: absolute deviation): then every glyph keeps its own height above that one baseline.
@@ -401,9 +405,11 @@ def place(m: Measured, cap_pixels: float | None, convention: Convention = DEFAUL
     return np.clip(canvas, 0.0, 1.0)
 
 
-def on_canvas_placement(gray: np.ndarray, m: Measured, convention: Convention = DEFAULT) -> bool:
+def on_canvas_placement(gray: np.ndarray, m: Measured, convention: Convention = DEFAULT,
+                        any_height: bool = False) -> bool:
     """Whether a canvas-sized image stands as the convention puts glyphs: centred, dark on light, and
-    (unless its letter descends) on the baseline. Its scale is judged over the whole set."""
+    (unless its letter descends, or ``any_height``: its set's frame is the convention's) on the
+    baseline. Its scale is judged over the whole set."""
     c = convention
     if gray.shape != (c.canvas, c.canvas) or m.inverted:
         return False
@@ -411,7 +417,7 @@ def on_canvas_placement(gray: np.ndarray, m: Measured, convention: Convention = 
     r0, r1, c0, c1 = m.box
     metrics = char_metrics().get(m.char) if m.char else None
     descends = metrics is not None and metrics["bottom"] < -0.05
-    on_base = descends or abs(r1 - (c.baseline_y + 1.0) * px) <= 1.0
+    on_base = any_height or descends or abs(r1 - (c.baseline_y + 1.0) * px) <= 1.0
     return abs((c0 + c1) / 2.0 - c.canvas / 2.0) <= 1.0 and on_base
 
 
@@ -447,11 +453,15 @@ def normalise_fine(images: list[tuple[np.ndarray | InputError, str | None, str]]
     set_scale_ok = cap is None or known < MIN_LETTERS_FOR_SCALE \
         or abs(cap / (c.cap_height * c.canvas / 2.0) - 1.0) <= PASS_THROUGH_SCALE
     base = shared_baseline(good, cap)
+    # canvas-sized images sharing a baseline near the convention's are in the convention: each keeps
+    # its own height (beads that hang below the line, a bouncing script)
+    in_frame = base is not None and all(m.gray.shape == (c.canvas, c.canvas) for m in good) \
+        and abs(base - (c.baseline_y + 1.0) * c.canvas / 2.0) <= CONVENTION_FRAME_SLACK
     out = []
     for (g, _, _), m in zip(images, measured):
         if isinstance(m, InputError):
             out.append(m)
-        elif set_scale_ok and on_canvas_placement(g, m, c):
+        elif set_scale_ok and on_canvas_placement(g, m, c, any_height=in_frame):
             out.append((g.astype(np.float32), None))
         else:
             canvas = place(m, cap, c, base)

@@ -240,3 +240,17 @@ def test_images_of_one_frame_keep_their_own_heights_above_one_baseline():
     cropped = [(g[30:360, 90:310] if ch == "E" else g[40:360, 90:310], ch, n) for g, ch, n in images]
     out = dict(zip(boxes, nz.normalise(cropped)))
     assert int(np.nonzero((out["E"] < 0.5).any(axis=1))[0].max()) == 47
+
+
+def test_a_canvas_folder_in_the_convention_keeps_letters_that_hang_below_the_line():
+    # 64 x 64 capitals in the convention (cap height 36 px, centred) whose design hangs 2 px below the
+    # baseline (a chain's beads): they pass unchanged; moved 5 px down they are another frame, placed
+    def caps(shift):
+        return [(np.asarray(letter_image(64, (20, 12 + shift, 43, 47 + shift)), np.float32) / 255, ch, f"{ch}.png")
+                for ch in "HEFLTI"]
+
+    hanging = caps(2)
+    for (g, _, _), o in zip(hanging, nz.normalise(hanging)):
+        assert np.array_equal(o, g)
+    for o in nz.normalise(caps(5)):
+        assert int(np.nonzero((o < 0.5).any(axis=1))[0].max()) == 47  # stood on the baseline
