@@ -43,23 +43,26 @@ def draw(recording, cap_units: float, cap_px: int) -> np.ndarray:
     return (1.0 - np.clip(cov, 0, 1)).astype(np.float32)
 
 
-#: The scans' blur (sigma, per px of cap height), noise (sigma, of 255) and JPEG quality.
-SCAN_BLUR, SCAN_NOISE, SCAN_QUALITY = 1 / 160, 8.0, 50
+#: Degradations of a drawing: blur (sigma, per px of cap height), noise (sigma, of 255), JPEG quality.
+#: "scan": a flatbed scan; "photo": a phone photo of the page, blurrier, noisier, more compressed.
+DEGRADED = {"scan": (1 / 160, 8.0, 50), "photo": (1 / 100, 12.0, 40)}
+INPUTS = ("clean",) + tuple(DEGRADED)
 
 
-def scan(gray: np.ndarray, cap_px: int, seed: int) -> np.ndarray:
-    """A photo-like scan of a drawing: blur (sigma cap/160 px), grey ink and uneven grey paper, noise
-    (sigma 8 of 255), JPEG at quality 50 -> gray float32, paper = 1."""
+def scan(gray: np.ndarray, cap_px: int, seed: int, kind: str = "scan") -> np.ndarray:
+    """A drawing as a scan or photo (:data:`DEGRADED`): blurred, grey ink and unevenly lit grey paper,
+    noise, JPEG -> gray float32, paper = 1."""
+    blur, noise, quality = DEGRADED[kind]
     from PIL import Image, ImageFilter
 
     rng = np.random.default_rng(seed)
     h, w = gray.shape
-    im = Image.fromarray(np.uint8(np.round(gray * 255))).filter(ImageFilter.GaussianBlur(SCAN_BLUR * cap_px))
+    im = Image.fromarray(np.uint8(np.round(gray * 255))).filter(ImageFilter.GaussianBlur(blur * cap_px))
     yy, xx = np.mgrid[0:h, 0:w]
     light = 0.82 + 0.1 * np.sin(xx / w * 3.0 + rng.uniform(0, 3)) * np.cos(yy / h * 2.0 + rng.uniform(0, 3))
-    g = (40 + np.asarray(im, np.float32) * (235 - 40) / 255) * light + rng.normal(0, SCAN_NOISE, (h, w))
+    g = (40 + np.asarray(im, np.float32) * (235 - 40) / 255) * light + rng.normal(0, noise, (h, w))
     buf = io.BytesIO()
-    Image.fromarray(np.uint8(np.clip(g, 0, 255))).save(buf, format="JPEG", quality=SCAN_QUALITY)
+    Image.fromarray(np.uint8(np.clip(g, 0, 255))).save(buf, format="JPEG", quality=quality)
     buf.seek(0)
     return np.asarray(Image.open(buf).convert("L"), dtype=np.float32) / 255.0
 
@@ -93,10 +96,15 @@ def stroke_px(gray: np.ndarray) -> float:
 POTRACE_UNITS = 10
 
 
-def potrace_outline(gray: np.ndarray, mkbitmap_radius: float | None, blur: float = 0.0):
+#: potrace's speckle filter on scans (``-t``): paths under (the traced cap height / this)^2 px go.
+SPECKLE_PER_CAP = 25
+
+
+def potrace_outline(gray: np.ndarray, mkbitmap_radius: float | None, blur: float = 0.0, cap: float = 0.0):
     """potrace (the Debian binary) on a drawing: thresholded at half grey, or after ``mkbitmap`` with
     that highpass filter radius and lowpass ``blur`` (its defaults otherwise: 2x scale, threshold
-    0.45) -> recording, y up, POTRACE_UNITS a traced pixel."""
+    0.45) and speckles under (2 ``cap`` / SPECKLE_PER_CAP)^2 px suppressed -> recording, y up,
+    POTRACE_UNITS a traced pixel."""
     from fontTools.pens.recordingPen import RecordingPen
     from fontTools.svgLib import SVGPath
     from PIL import Image
@@ -109,7 +117,8 @@ def potrace_outline(gray: np.ndarray, mkbitmap_radius: float | None, blur: float
             Image.fromarray(np.uint8(np.round(gray * 255))).point(lambda v: 255 if v >= 128 else 0).convert("1").save(bmp)
         else:
             subprocess.run(["mkbitmap", "-f", f"{mkbitmap_radius:.0f}", *(["-b", f"{blur:g}"] if blur else []), "-o", str(bmp), str(src)], check=True)
-        svg = subprocess.run(["potrace", "-b", "svg", "--flat", "-o", "-", str(bmp)], check=True,
+        speckle = ["-t", f"{(2 * cap / SPECKLE_PER_CAP) ** 2:.0f}"] if mkbitmap_radius is not None and cap else []
+        svg = subprocess.run(["potrace", "-b", "svg", "--flat", *speckle, "-o", "-", str(bmp)], check=True,
                              capture_output=True).stdout
     rec = RecordingPen()
     SVGPath.fromstring(svg).draw(rec)
@@ -157,12 +166,13 @@ def mkbitmap_radius(gray_clean: np.ndarray) -> float:
     return max(4.0, 1.25 * stroke_px(gray_clean))
 
 
-#: mkbitmap's lowpass blur radius on scans, per px of cap height (2 px at 400 px, 0.5 at 100: the best of
+#: mkbitmap's lowpass blur radius on scans, per px of cap height (1 px at 400 px, 0.25 at 100: within 0.003 of the best of
 #: 0 / 0.5 / 1 / 2 px tried on the bench's scans at each size).
-MKBITMAP_BLUR = 1 / 200
+MKBITMAP_BLUR = 1 / 400
 
 
-def run_large(recon, corpus: Path, n_fonts: int = N_FONTS, caps=CAPS, vectorize_kwargs=None, keep: Path | None = None) -> dict:
+def run_large(recon, corpus: Path, n_fonts: int = N_FONTS, caps=CAPS, vectorize_kwargs=None, keep: Path | None = None,
+              kinds=INPUTS, fonts: list[str] | None = None) -> dict:
     """Every capital of ``n_fonts`` seeded val fonts at each cap height, clean and scanned, each font
     a folder of 26 images cropped to the ink: per input, vectorize's and potrace's measures beside
     the true font's, seconds per stage, the written fonts (in ``keep``), and vectorize's scale and
@@ -177,13 +187,13 @@ def run_large(recon, corpus: Path, n_fonts: int = N_FONTS, caps=CAPS, vectorize_
     rows: dict = {}
     units = DEFAULT.cap_height_units  # the written fonts' cap height
     for cap in caps:
-        for kind in ("clean", "scan"):
+        for kind in kinds:
             r = rows.setdefault((cap, kind), {"ours": [], "potrace": [], "true": [], "timings": {}, "potrace_s": 0.0,
                                               "glyphs": 0, "scale": [], "baseline": [], "fonts": []})
-            for fi, font in enumerate(seeded_fonts(corpus, n_fonts)):
+            for fi, font in enumerate(fonts or seeded_fonts(corpus, n_fonts)):
                 outlines = {c: true_outline(font, c) for c in UPPER}
                 clean = {c: draw(*outlines[c], cap) for c in UPPER}
-                grays = {c: scan(clean[c], cap, SEED + 1000 * fi + ci) if kind == "scan" else clean[c]
+                grays = {c: scan(clean[c], cap, SEED + 1000 * fi + ci, kind) if kind != "clean" else clean[c]
                          for ci, c in enumerate(UPPER)}
                 with tempfile.TemporaryDirectory() as tmp:
                     tmp = Path(tmp)
@@ -201,7 +211,7 @@ def run_large(recon, corpus: Path, n_fonts: int = N_FONTS, caps=CAPS, vectorize_
                     r["fonts"].append(ttf)
                 t = time.perf_counter()
                 traced = {c: potrace_outline(grays[c], None if kind == "clean" else mkbitmap_radius(clean[c]),
-                                             0.0 if kind == "clean" else MKBITMAP_BLUR * cap) for c in UPPER}
+                                             0.0 if kind == "clean" else MKBITMAP_BLUR * cap, cap) for c in UPPER}
                 r["potrace_s"] += time.perf_counter() - t
                 r["glyphs"] += len(UPPER)
                 r["scale"].append(float(np.subtract(*_bounds(written["H"][0])[3:0:-2]) / units /
@@ -212,7 +222,7 @@ def run_large(recon, corpus: Path, n_fonts: int = N_FONTS, caps=CAPS, vectorize_
                     truth = mask_of(rec, flip=False)
                     r["true"].append(measures(rec, cap_units, truth, False)[1:])
                     r["ours"].append(measures(written[c][0], written[c][1], truth, False))
-                    r["potrace"].append(measures(traced[c], POTRACE_UNITS * cap * (2 if kind == "scan" else 1),
+                    r["potrace"].append(measures(traced[c], POTRACE_UNITS * cap * (1 if kind == "clean" else 2),
                                                  truth, False))
                     offs.append(_bounds(written[c][0])[1] / units - _bounds(rec)[1] / cap_units)
                 r["baseline"].append(float(np.median(offs)))
@@ -275,15 +285,16 @@ def bench_large(lines: list[str], recon, corpus: Path, n_fonts: int = N_FONTS) -
               f"(seed {SEED}) drawn with FreeType from the font's outline at a cap height of "
               + " and ".join(f"{c}" for c in CAPS) + " px, each image cropped to the ink with a margin of "
               f"{MARGIN:.0%} of the cap height (a folder of 26 per font: the scale and baseline are guessed from "
-              "letter statistics); the scans are the same drawings blurred (sigma cap / 160 px), with grey ink and "
-              "unevenly lit grey paper, noise (sigma 8 of 255) and JPEG at quality 50, seeded. vectorize with its "
+              "letter statistics). Scans and photos are the same drawings blurred, with grey ink and unevenly lit grey "
+              "paper, noise and JPEG, seeded: a scan blur sigma cap / 160 px, noise sigma 8 of 255, quality 50; a photo "
+              "cap / 100, 12, quality 40. vectorize with its "
               "defaults (`glyph2vec vectorize DIR --font f.ttf`, in process), read back from the written font; potrace "
               "1.16 (the Debian binary) on the same images: thresholded at half grey on clean drawings, after its "
-              "`mkbitmap` on scans (highpass radius 1.25x the glyph's thickest stroke, lowpass blur cap / 200 px, "
+              "`mkbitmap` on scans (highpass radius 1.25x the glyph's thickest stroke, lowpass blur cap / 400 px, "
               "the best of 0 / 0.5 / 1 / 2 px tried). IoU of the shape: each result and the true outline cropped "
               f"to its ink box and fitted, aspect kept, into {COMPARE_SIDE}×{COMPARE_SIDE}. Wiggle (turning at cap / "
               "150 over turning at cap / 25, − 1), sharp turns (> 45°) and points per glyph beside the true "
-              "outline's. Targets (issue): clean IoU ≥ potrace's; scans ≥ max(0.96, potrace's + 0.02); wiggle within "
+              "outline's. Targets (issue): clean IoU ≥ potrace's; scans and photos ≥ max(0.96, potrace's + 0.02); wiggle within "
               "0.01 of the true font's, sharp turns 0.9–1.1×, points ≤ 1.5×, FontForge clean ≥ 95%.", "",
               "| input | IoU vectorize | IoU potrace | wiggle vectorize / potrace (true) | sharp turns vectorize / "
               "potrace (true) | points vectorize / potrace (true) | FontForge clean | ms a glyph: read + follow + "

@@ -499,15 +499,20 @@ def _arc(pts: np.ndarray) -> np.ndarray:
     return np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(pts, axis=0), axis=1))])
 
 
+#: The shortest side (in trims) along which a corner's tangent is fitted to rebuild it sharp.
+CORNER_ARM = 5.0
+
+
 def sharpen_corner(before: np.ndarray, after: np.ndarray, vertex: np.ndarray, trim: float) -> np.ndarray:
     """The corner point where the piece ``before`` (ending at the corner) and ``after`` (starting
     there) would meet if the rounding within ``trim`` of the corner were not there: the crossing
     of their tangent lines fitted over the next 3 trims; ``vertex`` when they do not cross nearby."""
     ab, aa = _arc(before[::-1]), _arc(after)
-    if ab[-1] < 5 * trim or aa[-1] < 5 * trim:  # too short a side to tell its tangent
+    if ab[-1] < CORNER_ARM * trim or aa[-1] < CORNER_ARM * trim:  # too short a side to tell its tangent
         return vertex
-    lb = _tangent_line(before[::-1][(ab >= trim) & (ab <= 4 * trim)])
-    la = _tangent_line(after[(aa >= trim) & (aa <= 4 * trim)])
+    reach = min(4.0, CORNER_ARM - 1.0) * trim
+    lb = _tangent_line(before[::-1][(ab >= trim) & (ab <= reach)])
+    la = _tangent_line(after[(aa >= trim) & (aa <= reach)])
     if lb is None or la is None:
         return vertex
     x = _intersect(lb, la)

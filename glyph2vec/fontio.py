@@ -179,10 +179,11 @@ FOLLOWED_PITCH = 2.0 / 256
 #: --no-follow). The decoder's seams (steps, notches and spurs where primitives meet) are about one
 #: 64x64 canvas pixel (19 font units) across, a scale below which the model can say nothing of the
 #: shape: notches up to 24 units are closed, spurs up to 16 opened, the outline smoothed over 16 and
-#: fitted within 20, so the fit cannot follow a seam; corners at 40 degrees keep the real ones (the
-#: seams' turning is measured over chords of 36 units and stays below it). Measured in BENCHMARKS.md
+#: fitted within 20, so the fit cannot follow a seam; corners at 55 degrees keep the real ones (a V's
+#: apex: tests/test_generated.py) while a seam's kink (40-55 degrees over chords of 36 units) is smoothed
+#: into its curve; at 40 a bowl came out faceted at 300 px. Measured in BENCHMARKS.md
 #: ("Generated outlines") and TRAINING_NOTES.md ("Seams of generated glyphs").
-CURVES = dict(tolerance=20.0, corner_angle=40.0, clean_radius=12.0, spur_radius=8.0, smooth=16.0)
+CURVES = dict(tolerance=20.0, corner_angle=55.0, clean_radius=12.0, spur_radius=8.0, smooth=16.0)
 #: Contours enclosing less than this many square font units are specks and dropped.
 DEFAULT_SPECK_AREA = 100.0
 

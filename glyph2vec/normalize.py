@@ -177,6 +177,9 @@ def flatten_background(a: np.ndarray) -> np.ndarray:
     hi = float(np.median(_border(b)))
     if hi - lo < 0.05:
         return b
+    if noise_level(b) > NOISY:  # a scan: its ink's own level, not its darkest noise, is black
+        ink = b[b < (lo + hi) / 2]
+        lo = float(np.median(ink)) if ink.size else lo
     return np.clip((b - lo) / (hi - lo), 0.0, 1.0).astype(np.float32)
 
 
@@ -352,8 +355,8 @@ def noise_level(gray: np.ndarray) -> float:
     return float(np.median(np.abs(hh[live]))) / 0.6745
 
 
-#: A drawing noisier than this (gray levels, :func:`noise_level`) is a scan: followed no finer than
-#: the least detail, where its noise is below the outline's scale (its clean drawing's is ~0.001).
+#: A drawing noisier than this (gray levels, :func:`noise_level`) is a scan or photo: its ink's own level
+#: is black (:func:`flatten_background`); a clean drawing's noise is 0, a scan's 0.005-0.02.
 NOISY = 0.003
 #: A drawing with at least this many of its pixels per canvas pixel (side) is followed at its own
 #: resolution; below it the canvas holds what it has.
@@ -363,15 +366,20 @@ DETAIL_FROM = 1.5
 def detail_factor(m: Measured, cap_pixels: float | None, convention: Convention = DEFAULT,
                   baseline_row: float | None = None, least: int = 4, most: int = 8) -> int:
     """How many times finer than the canvas a drawing is followed where :func:`place` puts it: as
-    many times as it has pixels for, between ``least`` and ``most`` (``least`` for a noisy one,
-    :data:`NOISY`); 1 when it has fewer than DETAIL_FROM of its pixels per canvas pixel."""
+    many times as it has pixels for, between ``least`` and ``most``; 1 when it has fewer than
+    DETAIL_FROM of its pixels per canvas pixel."""
     per_canvas = 1.0 / _placement(m, cap_pixels, convention, baseline_row)[0]
     if per_canvas < DETAIL_FROM or most <= 1:
         return 1
-    r0, r1, c0, c1 = m.box
-    if noise_level(m.gray[r0:r1, c0:c1]) > NOISY:
-        most = least
     return int(min(most, max(least, round(per_canvas))))
+
+
+def detail(m: Measured, cap_pixels: float | None, convention: Convention = DEFAULT,
+           baseline_row: float | None = None, most: int = 8) -> np.ndarray | None:
+    """The glyph placed as on the canvas on its finer grid (:func:`detail_factor`), or None when the
+    canvas holds all it has."""
+    o = detail_factor(m, cap_pixels, convention, baseline_row, most=most)
+    return place(m, cap_pixels, convention, baseline_row, o) if o > 1 else None
 
 
 def place(m: Measured, cap_pixels: float | None, convention: Convention = DEFAULT,
@@ -464,9 +472,7 @@ def normalise_fine(images: list[tuple[np.ndarray | InputError, str | None, str]]
         elif set_scale_ok and on_canvas_placement(g, m, c, any_height=in_frame):
             out.append((g.astype(np.float32), None))
         else:
-            canvas = place(m, cap, c, base)
-            o = detail_factor(m, cap, c, base, most=most_detail)
-            out.append((canvas, place(m, cap, c, base, o) if o > 1 else None))
+            out.append((place(m, cap, c, base), detail(m, cap, c, base, most_detail)))
     return out
 
 

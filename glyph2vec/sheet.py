@@ -19,8 +19,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from .convention import DEFAULT, Convention, char_metrics
-from .normalize import (INK_THRESHOLD, UNIFORM_STD, InputError, Measured, detail_factor, fix_polarity,
-                        flatten_background, place)
+from .normalize import (INK_THRESHOLD, UNIFORM_STD, InputError, Measured, detail, fix_polarity, flatten_background,
+                        place)
 
 #: A straight ink run at least this many median letter heights long is a rule of the template
 #: (a guide line, a box's side), not a stroke.
@@ -372,15 +372,13 @@ def row_frames(sheet: Sheet, chars: list[str | None]) -> dict[int, tuple[float, 
 def place_glyphs(sheet: Sheet, chars: list[str | None], convention: Convention = DEFAULT,
                  most_detail: int = 1) -> list[tuple[np.ndarray, np.ndarray | None]]:
     """Every glyph on the canvas, one scale and one baseline per row: [(canvas, finer canvas or None)]
-    (finer as its pixels allow, at most ``most_detail`` times: :func:`normalize.detail_factor`)."""
+    (finer as its pixels allow, at most ``most_detail`` times: :func:`normalize.detail`)."""
     frames = row_frames(sheet, chars)
     out = []
     for g, c in zip(sheet.glyphs, chars):
         cap, base = frames[g.row]
         m = _measured(g, c)
-        canvas = place(m, cap, convention, base)
-        o = detail_factor(m, cap, convention, base, most=most_detail)
-        out.append((canvas, place(m, cap, convention, base, o) if o > 1 else None))
+        out.append((place(m, cap, convention, base), detail(m, cap, convention, base, most_detail)))
     return out
 
 

@@ -254,3 +254,17 @@ def test_a_canvas_folder_in_the_convention_keeps_letters_that_hang_below_the_lin
         assert np.array_equal(o, g)
     for o in nz.normalise(caps(5)):
         assert int(np.nonzero((o < 0.5).any(axis=1))[0].max()) == 47  # stood on the baseline
+
+
+def test_a_scans_ink_is_black_at_its_own_level_not_at_its_darkest_noise():
+    # a 400 px bar drawn clean, then as a scan: grey ink (60) and paper (220) with noise (sigma 12)
+    clean = np.asarray(letter_image(400, (100, 50, 300, 350)), np.float32) / 255
+    rng = np.random.default_rng(0)
+    scan = (60 + clean * 160 + rng.normal(0, 12, clean.shape)) / 255
+    assert nz.noise_level(clean) == 0.0 and nz.noise_level(scan) > nz.NOISY
+    flat = nz.flatten_background(scan.astype(np.float32))
+    ink, paper = flat[clean < 0.5], flat[clean > 0.5]
+    # the ink's median is black, so half grey is the edge: the bar keeps its width at the 0.5 threshold
+    assert np.median(ink) < 0.05 and np.median(paper) > 0.95  # (its darkest noise as black left the ink at 0.2)
+    cols = np.nonzero((flat < 0.5)[200])[0]
+    assert abs(cols.max() - cols.min() + 1 - 201) <= 2
