@@ -101,7 +101,7 @@ def bench_inputs(lines: list[str], recon, transfer_ckpt: Path, n_fonts: int = 12
         imgs, fine = np.zeros_like(clean.images), []
         for f, r in enumerate(renders):
             norm = normalize.normalise_fine([(fn(r[c]).astype(np.float32) / 255.0, ch, f"{ch}.png")
-                                             for c, ch in enumerate(ds.chars)], oversample=FollowSettings.upsample)
+                                             for c, ch in enumerate(ds.chars)], most_detail=FollowSettings.most_detail)
             for x in norm:
                 if isinstance(x, normalize.InputError):
                     raise x
@@ -112,10 +112,13 @@ def bench_inputs(lines: list[str], recon, transfer_ckpt: Path, n_fonts: int = 12
     model = load_checkpoint(transfer_ckpt, TRANSFER_KINDS)[0] if transfer_ckpt.exists() else None
     lines += [f"{len(picked)} val fonts (seeded, not shrunk to fit), 26 capitals each, drawn at 512×512 from the font "
               "files and degraded as below, then read through `glyph2vec.normalize` with their letters known (one "
-              f"scale per font). vectorize as it writes ({refine} refinement steps, the outline following the 64×64 image; beside it `--fine-detail`: the drawing placed on a canvas 4× finer where the source has the pixels, `normalize.normalise_fine`, and followed there), against the true outline at "
+              f"scale per font). vectorize as it writes ({refine} refinement steps; the outline follows the drawing at its own "
+              "resolution where it has more pixels than the canvas, up to 8× finer: `normalize.normalise_fine`); beside it "
+              "the outline following the 64×64 canvas alone (vectorize before it followed drawings at their resolution), "
+              "against the true outline at "
               "256 (`evaluate.outline_quality`). style-transfer (the shipped transfer model, no refinement): one seeded "
               "capital of the font, degraded the same way, is the only reference; 64×64 exact-field SSIM over A–Z against the true glyphs.",
-              "", "| input | vectorize IoU at 256 (p5) | with `--fine-detail` (p5) | one-shot SSIM A–Z | L1 (0–255) |",
+              "", "| input | vectorize IoU at 256 (p5) | the 64×64 canvas alone (p5) | one-shot SSIM A–Z | L1 (0–255) |",
               "|---|---|---|---|---|"]
     upper = ds.chars
     ref_rng = np.random.default_rng(TRANSFER_SEED + 1)
@@ -141,6 +144,6 @@ def bench_inputs(lines: list[str], recon, transfer_ckpt: Path, n_fonts: int = 12
             if preds:
                 s = row_scores(np.stack(preds), np.stack(truths), model.cfg.chars, upper)["upper"]
                 cell = f"{s['ssim']:.4f}", f"{s['l1_255']:.2f}"
-        lines.append(f"| {name} | {q['iou_mean']:.4f} ({q['iou_p5']:.3f}) | {qf['iou_mean']:.4f} ({qf['iou_p5']:.3f}) | "
+        lines.append(f"| {name} | {qf['iou_mean']:.4f} ({qf['iou_p5']:.3f}) | {q['iou_mean']:.4f} ({q['iou_p5']:.3f}) | "
                      f"{cell[0]} | {cell[1]} |")
     lines.append("")

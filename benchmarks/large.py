@@ -167,7 +167,7 @@ def mkbitmap_radius(gray_clean: np.ndarray) -> float:
 
 
 #: mkbitmap's lowpass blur radius on scans, per px of cap height (1 px at 400 px, 0.25 at 100: within 0.003 of the best of
-#: 0 / 0.5 / 1 / 2 px tried on the bench's scans at each size).
+#: 0 / 0.5 / 1 / 2 / 4 px tried on the bench's scans and photos at each size).
 MKBITMAP_BLUR = 1 / 400
 
 
@@ -227,6 +227,76 @@ def run_large(recon, corpus: Path, n_fonts: int = N_FONTS, caps=CAPS, vectorize_
                     offs.append(_bounds(written[c][0])[1] / units - _bounds(rec)[1] / cap_units)
                 r["baseline"].append(float(np.median(offs)))
     return rows
+
+
+#: Designs whose letters do not sit where the statistics say: each letter of a template bounces by up to
+#: this share of the cap height; SWASHES letters of a cropped folder carry a swash under the line, SWASH deep.
+BOUNCE, SWASHES, SWASH = 0.08, 3, 0.3
+
+
+def framed(recording, cap_units: float, cap_px: int, shift: float) -> np.ndarray:
+    """A glyph drawn on a template's frame (1.8 x 1.8 cap heights, the baseline 1.4 cap heights down,
+    centred), raised by ``shift`` cap heights: gray float32, paper = 1."""
+    from glyph2vec.fontio import recording_coverage
+
+    x0, _, x1, _ = _bounds(recording)
+    k = cap_px / cap_units
+    side = int(round(1.8 * cap_px))
+    cov = recording_coverage(recording, side, (k, 0, 0, k, side / 2 - (x0 + x1) / 2 * k, (0.4 + shift) * cap_px))
+    return (1.0 - np.clip(cov, 0, 1)).astype(np.float32)
+
+
+def with_swash(gray: np.ndarray, cap_px: int) -> np.ndarray:
+    """A cropped drawing (:func:`draw`) with a swash: a bar from its baseline SWASH cap heights down
+    under the middle 60% of its width (the image extended to hold it)."""
+    h, w = gray.shape
+    pad = int(round(MARGIN * cap_px))
+    out = np.vstack([gray, np.ones((int(round(SWASH * cap_px)), w), np.float32)])
+    base = h - pad  # the ink's bottom row: capitals stand on the baseline
+    out[base - 2:base + int(round(SWASH * cap_px)) - pad, int(0.2 * w):int(0.8 * w)] = 0.0
+    return out
+
+
+def placement_guess(recon, corpus: Path, n_fonts: int = N_FONTS, cap: int = 400) -> dict:
+    """vectorize's scale and baseline guess on designs that do not sit where the letter statistics
+    say, per font: (scale error of the written H, median over letters of |written bottom - drawn
+    bottom| in cap heights) for a template whose letters bounce (BOUNCE) and a cropped folder with
+    SWASHES swashed letters (the swashed ones left out of the offsets)."""
+    from PIL import Image
+
+    from glyph2vec.convention import DEFAULT
+    from glyph2vec.evaluate import true_outline
+    from glyph2vec.pipeline import vectorize
+
+    units = DEFAULT.cap_height_units
+    out = {"template, letters bouncing": [], "cropped, with swashes": []}
+    for fi, font in enumerate(seeded_fonts(corpus, n_fonts)):
+        rng = np.random.default_rng(SEED + fi)
+        outlines = {c: true_outline(font, c) for c in UPPER}
+        shifts = dict(zip(UPPER, rng.uniform(-BOUNCE, BOUNCE, len(UPPER))))
+        swashed = set(rng.choice([c for c in UPPER if c != "H"], SWASHES, replace=False))
+        for name in out:
+            with tempfile.TemporaryDirectory() as tmp:
+                tmp = Path(tmp)
+                (tmp / "in").mkdir()
+                paths = []
+                for c in UPPER:
+                    if name.startswith("template"):
+                        g = framed(*outlines[c], cap, shifts[c])
+                    else:
+                        g = draw(*outlines[c], cap)
+                        g = with_swash(g, cap) if c in swashed else g
+                    paths.append(tmp / "in" / f"{c}.png")
+                    Image.fromarray(np.uint8(np.round(g * 255))).save(paths[-1])
+                vectorize(recon, paths, tmp / "out", font=tmp / "f.ttf", kern=False)
+                written = {c: true_outline(str(tmp / "f.ttf"), c) for c in UPPER}
+            h_true = np.subtract(*_bounds(outlines["H"][0])[3:0:-2]) / outlines["H"][1]
+            scale = float(np.subtract(*_bounds(written["H"][0])[3:0:-2]) / units / h_true - 1)
+            raise_ = shifts if name.startswith("template") else dict.fromkeys(UPPER, 0.0)
+            offs = [abs(_bounds(written[c][0])[1] / units - (_bounds(outlines[c][0])[1] / outlines[c][1] + raise_[c]))
+                    for c in UPPER if not (name.startswith("cropped") and c in swashed)]
+            out[name].append((scale, float(np.median(offs))))
+    return out
 
 
 def _whole_process(folder: Path, out: Path) -> float:
@@ -315,11 +385,18 @@ def bench_large(lines: list[str], recon, corpus: Path, n_fonts: int = N_FONTS) -
     lines += ["", "The scale and baseline vectorize guessed for each font (no metrics given: each image is cropped "
               "to its ink): scale error = the written H's height over the written cap height relative to the "
               "true font's, − 1; baseline offset = the median over the letters of the written bottom minus the "
-              "true bottom, in cap heights.", "",
+              "true bottom, in cap heights. Two designs that do not sit where the letter statistics say, clean at 400 px: "
+              f"a template (every image one frame, the baseline at one row) whose letters bounce by up to ±{BOUNCE:.0%} of "
+              f"the cap height (seeded; the offset is from where each was drawn), and the cropped folder with "
+              f"{SWASHES} seeded letters carrying a swash {SWASH:.0%} of the cap height under the line (offsets of the "
+              "others).", "",
               "| input | scale error: mean abs / worst font | baseline offset: mean abs / worst font |", "|---|---|---|"]
     for (cap, kind), r in rows.items():
         sc, bo = np.abs(r["scale"]), np.abs(r["baseline"])
         lines.append(f"| {kind}, cap {cap} px | {sc.mean():.2%} / {sc.max():.2%} | {bo.mean():.3f} / {bo.max():.3f} |")
+    for name, per_font in placement_guess(recon, corpus, n_fonts).items():
+        sc, bo = np.abs([v[0] for v in per_font]), np.array([v[1] for v in per_font])
+        lines.append(f"| {name}, cap 400 px | {sc.mean():.2%} / {sc.max():.2%} | {bo.mean():.3f} / {bo.max():.3f} |")
     lines += ["", f"Whole process (`python -m glyph2vec vectorize DIR -o OUT --font f.ttf`, the best of 3 runs) on the "
               f"26 capitals of {Path(seeded_fonts(corpus)[0]).name}: drawn at 400 px **{sp['400']:.2f} s**, the same "
               f"letters as a 64×64 folder in the canvas convention {sp['64']:.2f} s (**{sp['400'] / sp['64']:.2f}×**; "
