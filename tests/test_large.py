@@ -42,9 +42,8 @@ def scanned(im: Image.Image, seed: int = 3) -> Image.Image:
     return Image.open(buf).convert("L")
 
 
-def written(tmp_path, im: Image.Image, name: str):
-    """vectorize one image as the letter I -> (recording in font units, units per drawing pixel,
-    the drawing's origin in font units: (x of drawing px 0, y of drawing px 0))."""
+def vectorized(tmp_path, im: Image.Image, name: str):
+    """vectorize one image as the letter I -> (its recording in font units, its bounds)."""
     from fontTools.pens.boundsPen import BoundsPen
     from fontTools.pens.recordingPen import RecordingPen
     from fontTools.ttLib import TTFont
@@ -60,9 +59,15 @@ def written(tmp_path, im: Image.Image, name: str):
     rec, bounds = RecordingPen(), BoundsPen(None)
     glyph.draw(rec)
     glyph.draw(bounds)
-    x0, y0, x1, y1 = bounds.bounds
+    return rec.value, bounds.bounds
+
+
+def written(tmp_path, im: Image.Image, name: str):
+    """vectorize the drawing -> (recording in font units, units per drawing pixel, the drawing's
+    origin in font units: (x of drawing px 0, y of drawing px 0))."""
+    rec, (x0, y0, x1, y1) = vectorized(tmp_path, im, name)
     k = (y1 - y0) / (STEM[3] - STEM[1])  # the ink is as tall as the stem
-    return rec.value, k, (x0 - SERIF_TIP[0] * k, y0 + STEM[3] * k)
+    return rec, k, (x0 - SERIF_TIP[0] * k, y0 + STEM[3] * k)
 
 
 def ink_run(rec, k, origin, x_px: float) -> list[tuple[float, float]]:
@@ -120,3 +125,31 @@ def test_a_scan_keeps_no_speck_and_no_notch(outlines):
     # and the stem's edges stay straight: the ink run down the stem's column is one, 400 px long
     runs = [r for r in ink_run(rec, k, outlines["scan"][2], 290) if r[1] - r[0] > 0.5]
     assert len(runs) == 1 and abs((runs[0][1] - runs[0][0]) - 400) <= 2.0, runs
+
+
+def test_a_chain_of_sub_canvas_links_keeps_its_holes_at_their_drawn_size(tmp_path):
+    """Chain links of 5 px strokes (0.6 of a canvas pixel) drawn at 512 px keep their one outline and
+    four holes of the drawn size (rings 50 px across the outside, 45 inside: measured within 2%);
+    the same drawing handed over at 64 x 64 blurs the strokes thicker."""
+    from fontTools.pens.areaPen import AreaPen
+    from fontTools.pens.recordingPen import replayRecording
+
+    im = Image.new("L", (512, 512), 255)
+    d = ImageDraw.Draw(im)
+    for k in range(4):
+        d.ellipse((200, 60 + 95 * k, 300, 160 + 95 * k), outline=0, width=5)
+    holes = {}
+    for name, image in (("large", im), ("small", im.resize((64, 64), Image.LANCZOS))):
+        rec, bounds = vectorized(tmp_path, image, name)
+        units_per_px = (bounds[3] - bounds[1]) / 385  # the chain is 385 px tall
+        areas, contour = [], []
+        for op, args in rec:
+            contour.append((op, args))
+            if op == "closePath":
+                pen = AreaPen()
+                replayRecording(contour, pen)
+                areas.append(abs(pen.value) / units_per_px ** 2 / (np.pi * 45 ** 2))
+                contour = []
+        holes[name] = sorted(areas)[:-1]  # all but the outline round the chain
+    assert len(holes["large"]) == 4 and all(abs(h - 1) < 0.04 for h in holes["large"]), holes
+    assert np.mean(holes["small"]) < 0.92, holes
