@@ -324,31 +324,28 @@ def _end_tangent(pts: np.ndarray, reach: float) -> np.ndarray:
     return _unit(pts[far[0]] - pts[0]) if len(far) else _unit(pts[-1] - pts[0])
 
 
+def _zigzag(v: np.ndarray, prominence: float) -> list[int]:
+    """Indices of the alternating maxima and minima of a sequence, each confirmed once the sequence
+    has moved ``prominence`` away from it (the start sets the first direction; the last, unconfirmed
+    candidate is left out)."""
+    out, trend, ext = [], 0, 0
+    for i in range(1, len(v)):
+        if trend == 0:
+            if abs(v[i] - v[0]) >= prominence:
+                trend, ext = (1 if v[i] > v[0] else -1), i
+        elif trend * (v[i] - v[ext]) >= 0:  # still rising to a maximum / falling to a minimum
+            ext = i
+        elif trend * (v[ext] - v[i]) >= prominence:
+            out.append(ext)
+            trend, ext = -trend, i
+    return out
+
+
 def extrema(pts: np.ndarray, prominence: float) -> list[tuple[int, int]]:
     """Horizontal and vertical extrema inside an open polyline (N, 2): [(index, axis)] sorted by
-    index, each standing out from the points between it and its neighbouring extrema (or the ends)
-    by at least ``prominence`` along its axis (axis 0: an x extremum, where the curve is vertical)."""
-    out = []
-    for axis in (0, 1):
-        v = pts[:, axis]
-        cand, direction = 0, 0  # running extreme and the direction we are moving in (+1 up, -1 down)
-        for i in range(1, len(v)):
-            if direction >= 0 and v[i] >= v[cand]:
-                cand, direction = i, direction if direction else 0
-            elif direction <= 0 and v[i] <= v[cand]:
-                cand = i
-            if direction >= 0 and v[cand] - v[i] >= prominence and (direction > 0 or v[cand] - v[0] >= prominence):
-                if direction > 0 or v[cand] - v[0] >= prominence:
-                    out.append((cand, axis))
-                cand, direction = i, -1
-            elif direction <= 0 and v[i] - v[cand] >= prominence and (direction < 0 or v[0] - v[cand] >= prominence):
-                out.append((cand, axis))
-                cand, direction = i, 1
-            elif direction == 0:
-                if v[i] - v[0] >= prominence:
-                    direction, cand = 1, i
-                elif v[0] - v[i] >= prominence:
-                    direction, cand = -1, i
+    index, each standing out from the points between it and the next by at least ``prominence``
+    along its axis (axis 0: an x extremum, where the curve runs vertically)."""
+    out = [(i, axis) for axis in (0, 1) for i in _zigzag(pts[:, axis], prominence)]
     return sorted((i, a) for i, a in out if 0 < i < len(pts) - 1)
 
 
