@@ -358,6 +358,10 @@ def noise_level(gray: np.ndarray) -> float:
 #: A drawing noisier than this (gray levels, :func:`noise_level`) is a scan or photo: its ink's own level
 #: is black (:func:`flatten_background`); a clean drawing's noise is 0, a scan's 0.005-0.02.
 NOISY = 0.003
+#: A drawing noisier than this (a photo of a page: 0.014-0.019 on the bench's; a flatbed scan's 0.007-0.012)
+#: is followed no finer than the least detail: at 8x the canvas its noise became the outline (on the 8
+#: val fonts' photos at 400 px: wiggle 0.49 and 3.2x the true points at 8x, 0.06 and 1.3x at 4x).
+TOO_NOISY_FOR_DETAIL = 0.0125
 #: A drawing with at least this many of its pixels per canvas pixel (side) is followed at its own
 #: resolution; below it the canvas holds what it has.
 DETAIL_FROM = 1.5
@@ -366,11 +370,14 @@ DETAIL_FROM = 1.5
 def detail_factor(m: Measured, cap_pixels: float | None, convention: Convention = DEFAULT,
                   baseline_row: float | None = None, least: int = 4, most: int = 8) -> int:
     """How many times finer than the canvas a drawing is followed where :func:`place` puts it: as
-    many times as it has pixels for, between ``least`` and ``most``; 1 when it has fewer than
-    DETAIL_FROM of its pixels per canvas pixel."""
+    many times as it has pixels for, between ``least`` and ``most`` (``least`` when it is noisier than
+    TOO_NOISY_FOR_DETAIL); 1 when it has fewer than DETAIL_FROM of its pixels per canvas pixel."""
     per_canvas = 1.0 / _placement(m, cap_pixels, convention, baseline_row)[0]
     if per_canvas < DETAIL_FROM or most <= 1:
         return 1
+    r0, r1, c0, c1 = m.box
+    if noise_level(m.gray[r0:r1, c0:c1]) > TOO_NOISY_FOR_DETAIL:
+        most = least
     return int(min(most, max(least, round(per_canvas))))
 
 
