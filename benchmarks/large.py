@@ -21,6 +21,7 @@ SEED = 1357
 MARGIN = 0.15
 COMPARE_SIDE = 256
 UPPER = "ABCDEFGHIJKLMNOPQRSTUVWXYZ"
+SPECIMEN_PNG = Path("benchmarks/large-400px.png")
 
 
 def draw(recording, cap_units: float, cap_px: int) -> np.ndarray:
@@ -337,6 +338,47 @@ def speed(corpus: Path) -> dict:
     return out
 
 
+#: The specimen: (seeded font index, input kind, letters) per row group, each glyph at 400 px.
+SPECIMEN = ((7, "scan", "RAG"), (2, "scan", "RAG"), (3, "photo", "RQG"))
+
+
+def specimen(recon, corpus: Path, out: Path, side: int = 400) -> None:
+    """Capitals drawn at a cap height of 400 px and scanned or photographed, at 400 px: the input |
+    vectorize | potrace after mkbitmap | the true outline (each fitted into its square)."""
+    from PIL import Image, ImageDraw
+
+    from glyph2vec.evaluate import true_outline
+    from glyph2vec.pipeline import vectorize
+
+    fonts, rows = seeded_fonts(corpus), []
+    for fi, kind, chars in SPECIMEN:
+        font = fonts[fi]
+        with tempfile.TemporaryDirectory() as tmp:
+            tmp = Path(tmp)
+            (tmp / "in").mkdir()
+            drawn = {}
+            for ci, c in enumerate(UPPER):
+                clean = draw(*true_outline(font, c), 400)
+                drawn[c] = (scan(clean, 400, SEED + 1000 * fi + ci, kind), clean)
+                Image.fromarray(np.uint8(np.round(drawn[c][0] * 255))).save(tmp / "in" / f"{c}.png")
+            vectorize(recon, sorted((tmp / "in").iterdir()), tmp / "out", font=tmp / "f.ttf", kern=False)
+            for c in chars:
+                g, clean = drawn[c]
+                masks = [mask_of(true_outline(str(tmp / "f.ttf"), c)[0], False, side),
+                         mask_of(potrace_outline(g, mkbitmap_radius(clean), MKBITMAP_BLUR * 400, 400), False, side),
+                         mask_of(true_outline(font, c)[0], False, side)]
+                k = side / max(g.shape)
+                small = Image.fromarray(np.uint8(np.round(g * 255))).resize((round(g.shape[1] * k), round(g.shape[0] * k)))
+                tile = np.full((side, side), 255, np.uint8)
+                tile[:small.size[1], :small.size[0]] = np.asarray(small)
+                rows.append(np.hstack([tile] + [np.uint8(255 * (1 - m)) for m in masks]))
+    im = Image.fromarray(np.vstack(rows))
+    d = ImageDraw.Draw(im)
+    for i, label in enumerate(("input (cap 400 px)", "vectorize", "potrace after mkbitmap", "true outline")):
+        d.text((i * side + 8, 4), label, fill=0)
+    im.save(out)
+
+
 def bench_large(lines: list[str], recon, corpus: Path, n_fonts: int = N_FONTS) -> None:
     from benchmarks.fontforge import fontforge_report, share
 
@@ -351,6 +393,7 @@ def bench_large(lines: list[str], recon, corpus: Path, n_fonts: int = N_FONTS) -
         rows = run_large(recon, corpus, n_fonts, keep=Path(keep))
         ff = {key: fontforge_report(r["fonts"]) for key, r in rows.items()}
     sp = speed(corpus)
+    specimen(recon, corpus, SPECIMEN_PNG)
     lines += [f"`benchmarks/large.py` ({time.time() - t0:.0f} s): every capital of {n_fonts} seeded val fonts "
               f"(seed {SEED}) drawn with FreeType from the font's outline at a cap height of "
               + " and ".join(f"{c}" for c in CAPS) + " px, each image cropped to the ink with a margin of "
@@ -402,4 +445,6 @@ def bench_large(lines: list[str], recon, corpus: Path, n_fonts: int = N_FONTS) -
               f"26 capitals of {Path(seeded_fonts(corpus)[0]).name}: drawn at 400 px **{sp['400']:.2f} s**, the same "
               f"letters as a 64×64 folder in the canvas convention {sp['64']:.2f} s (**{sp['400'] / sp['64']:.2f}×**; "
               f"target ≤ 2×); `python -c \"import torch\"` {sp['torch']:.2f} s in the same run "
-              f"({sp['400'] / sp['torch']:.1f}× and {sp['64'] / sp['torch']:.1f}× it).", ""]
+              f"({sp['400'] / sp['torch']:.1f}× and {sp['64'] / sp['torch']:.1f}× it).", "",
+              f"Specimen at 400 px (input | vectorize | potrace after mkbitmap | true outline; two fonts' scans and one's "
+              f"photo): `{SPECIMEN_PNG}`.", ""]
