@@ -1,4 +1,4 @@
-"""Fit closed polylines with quadratic splines, drawn onto a pen.
+"""Fit closed polylines with TrueType quadratic splines, drawn onto a pen.
 
 Pure functions with explicit tolerances, in the style of fontTools' cu2qu
 (:func:`fit_closed_spline`):
@@ -6,11 +6,11 @@ Pure functions with explicit tolerances, in the style of fontTools' cu2qu
 1. corners are found on the polyline (turning angle over a span above
    ``corner_angle``) and the contour is cut there (each corner optionally rebuilt
    where its neighbouring pieces' tangents cross);
-2. each piece is smoothed along its length and fitted by a least-squares
-   quadratic B-spline (TrueType's implied on-curve points) within ``tolerance``,
-   with as few control points as that allows;
-3. each quadratic is split at its horizontal and vertical extrema, and straight
-   runs become lines.
+2. each piece is smoothed along its length and cut at its horizontal and vertical
+   extrema, as a type designer puts on-curve points (:func:`fit_piece`);
+3. each part between cuts is fitted by least-squares cubics with fixed end tangents,
+   split where they miss the tolerance (:func:`fit_cubics`, after Schneider 1990), and
+   each cubic becomes quadratics through fontTools' cu2qu; straight runs become lines.
 
 The result leaves this module only by being drawn onto a pen
 (``moveTo``/``lineTo``/``qCurveTo``/``closePath``).
@@ -85,105 +85,8 @@ def polygon_area(points: np.ndarray) -> float:
     return 0.5 * float(np.dot(x, np.roll(y, -1)) - np.dot(y, np.roll(x, -1)))
 
 
-# --------------------------------------------------------------------------- least-squares quadratic splines
-#
-# A TrueType contour between two on-curve points is a quadratic B-spline with uniform knots: its
-# off-curve points are the B-spline's control points and the implied on-curve points the
-# midpoints between them. So each piece of an outline between corners is fitted here as a
-# clamped uniform quadratic B-spline (its ends interpolate the corners), a corner-free contour
-# as a periodic one, by linear least squares with Newton reparameterisation; the number of
-# control points grows until every point of the polyline lies within the tolerance. Then each
-# quadratic is split at its horizontal and vertical extrema, so that on-curve points sit there.
-
-#: Newton reparameterisation rounds per least-squares fit.
-NEWTON_ROUNDS = 1
 #: Extrema closer than this (in the segment's parameter) to an end are not split off.
 EXTREMUM_MARGIN = 0.03
-
-
-def _spans(n_seg: int, u: np.ndarray):
-    """Segment index s and local parameter t in [0, 1] of each u."""
-    s = np.clip(np.floor(u).astype(int), 0, n_seg - 1)
-    return s, u - s
-
-
-def _basis(n_ctrl: int, u: np.ndarray, periodic: bool) -> np.ndarray:
-    """Design matrix (N, n_ctrl): point(u) = basis @ control points.
-
-    Clamped (periodic False): n_ctrl - 2 segments, u in [0, n_ctrl - 2]; periodic: n_ctrl
-    segments, u in [0, n_ctrl). Segment s is the quadratic Bézier (A, B, E) with B = C[s+1],
-    A = (C[s] + C[s+1]) / 2 and E = (C[s+1] + C[s+2]) / 2, except at the clamped ends where
-    A = C[0] and E = C[-1]."""
-    n_seg = n_ctrl if periodic else n_ctrl - 2
-    s, t = _spans(n_seg, u)
-    wa, wb, we = (1 - t) ** 2, 2 * t * (1 - t), t * t
-    M = np.zeros((len(u), n_ctrl))
-    rows = np.arange(len(u))
-    i0, i1, i2 = s % n_ctrl, (s + 1) % n_ctrl, (s + 2) % n_ctrl  # distinct: n_ctrl >= 3
-    first = np.zeros_like(s, dtype=bool) if periodic else s == 0
-    last = np.zeros_like(s, dtype=bool) if periodic else s == n_seg - 1
-    M[rows, i0] = np.where(first, wa, wa / 2)
-    M[rows, i1] = np.where(first, 0, wa / 2) + wb + np.where(last, 0, we / 2)
-    M[rows, i2] = np.where(last, we, we / 2)
-    return M
-
-
-def _segments(C: np.ndarray, periodic: bool) -> np.ndarray:
-    """Control points (K, 2) -> Bézier segments (S, 3, 2) as (A, B, E)."""
-    if periodic:  # segment s: C[s], C[s+1], C[s+2] (indices mod K)
-        B = np.roll(C, -1, axis=0)
-        A = (C + B) / 2
-        E = (B + np.roll(C, -2, axis=0)) / 2
-        return np.stack([A, B, E], axis=1)
-    B = C[1:-1]
-    mids = (C[1:-2] + C[2:-1]) / 2
-    A = np.vstack([C[:1], mids])
-    E = np.vstack([mids, C[-1:]])
-    return np.stack([A, B, E], axis=1)
-
-
-def _fit(pts: np.ndarray, n_ctrl: int, periodic: bool, u0: np.ndarray) -> tuple[np.ndarray, float]:
-    """Least-squares control points for a given size, with Newton reparameterisation: (C, max error)."""
-    n_seg = n_ctrl if periodic else n_ctrl - 2
-    u = u0 * n_seg
-    for rnd in range(NEWTON_ROUNDS + 1):
-        M = _basis(n_ctrl, u, periodic)
-        if periodic:
-            C = _solve(M, pts)
-        else:
-            rhs = pts - np.outer(M[:, 0], pts[0]) - np.outer(M[:, -1], pts[-1])
-            inner = _solve(M[:, 1:-1], rhs) if n_ctrl > 2 else np.zeros((0, 2))
-            C = np.vstack([pts[:1], inner, pts[-1:]])
-        seg = _segments(C, periodic)
-        s, t = _spans(n_seg, u)
-        A, B, E = seg[s, 0], seg[s, 1], seg[s, 2]
-        q = (1 - t)[:, None] ** 2 * A + (2 * t * (1 - t))[:, None] * B + (t * t)[:, None] * E
-        if rnd == NEWTON_ROUNDS:
-            break
-        d1 = 2 * ((1 - t)[:, None] * (B - A) + t[:, None] * (E - B))
-        d2 = 2 * (A - 2 * B + E)
-        r = q - pts
-        num = (r * d1).sum(1)
-        den = (d1 * d1).sum(1) + (r * d2).sum(1)
-        step = np.where(np.abs(den) > 1e-12, num / np.where(np.abs(den) > 1e-12, den, 1.0), 0.0)
-        t_new = t - np.clip(step, -0.5, 0.5)
-        u_new = s + t_new
-        u_new = np.mod(u_new, n_seg) if periodic else np.clip(u_new, 0, n_seg)
-        if not periodic:
-            u_new[0], u_new[-1] = 0.0, n_seg
-        u = np.maximum.accumulate(u_new) if not periodic else u_new  # keep the order along the piece
-    err = float(np.sqrt(((q - pts) ** 2).sum(1)).max())
-    return C, err
-
-
-def _solve(M: np.ndarray, rhs: np.ndarray) -> np.ndarray:
-    """Least squares by the normal equations (a small ridge keeps control points of empty spans put)."""
-    A = M.T @ M
-    A[np.diag_indices_from(A)] += 1e-9 * max(1.0, float(np.trace(A)))
-    try:
-        return np.linalg.solve(A, M.T @ rhs)
-    except np.linalg.LinAlgError:
-        return np.linalg.lstsq(M, rhs, rcond=None)[0]
 
 
 def _chord_params(pts: np.ndarray, closed: bool) -> np.ndarray:
@@ -191,48 +94,6 @@ def _chord_params(pts: np.ndarray, closed: bool) -> np.ndarray:
     arc = np.concatenate([[0.0], np.cumsum(seg)])
     total = arc[-1] if arc[-1] > 0 else 1.0
     return arc[:-1] / total if closed else arc / total
-
-
-def fit_piece_spline(pts: np.ndarray, tol: float, periodic: bool = False, max_ctrl: int = 64) -> np.ndarray:
-    """The smallest least-squares quadratic B-spline within ``tol`` of every point:
-    Bézier segments (S, 3, 2). Open pieces keep their ends; periodic ones close on themselves."""
-    if not periodic:
-        a, b = pts[0], pts[-1]
-        chord = b - a
-        length = np.hypot(*chord)
-        if length > 0:
-            dist = np.abs((pts[:, 0] - a[0]) * chord[1] - (pts[:, 1] - a[1]) * chord[0]) / length
-            if dist.max() <= tol:
-                return np.stack([a, (a + b) / 2, b])[None]  # a straight line (its off point on the chord)
-    u0 = _chord_params(pts, periodic)
-    lo = 3  # periodic: at least 3 segments; clamped: one quadratic
-    limit = max(lo, min(max_ctrl, len(pts) // 2))
-    # a first guess from the piece's turning: a quadratic turns well through up to ~60 degrees
-    d = np.diff(np.vstack([pts, pts[:1]]) if periodic else pts, axis=0)
-    ang = np.unwrap(np.arctan2(d[:, 1], d[:, 0]))
-    guess = int(np.ceil(np.abs(np.diff(ang)).sum() / np.radians(60))) + (0 if periodic else 2)
-    best, k = None, int(np.clip(guess, lo, limit))
-    C, err = _fit(pts, k, periodic, u0)
-    if err <= tol:  # try once to do with fewer
-        C2, err2 = _fit(pts, max(lo, k - 1), periodic, u0) if k > lo else (C, err)
-        return _segments(C2 if err2 <= tol else C, periodic)
-    while True:
-        C, err = _fit(pts, k, periodic, u0)
-        if err <= tol or k >= limit:
-            best = (k, C)
-            break
-        k = min(limit, k * 2)
-    # shrink back while the error allows (binary search between the last failure and k)
-    hi, lo_k = best[0], max(lo, best[0] // 2 + 1)
-    C_best = best[1]
-    while lo_k < hi:
-        mid = (lo_k + hi) // 2
-        C, err = _fit(pts, mid, periodic, u0)
-        if err <= tol:
-            hi, C_best = mid, C
-        else:
-            lo_k = mid + 1
-    return _segments(C_best, periodic)
 
 
 # --------------------------------------------------------------------------- cubic pieces between extrema

@@ -13,6 +13,11 @@ pixel off. The outline of a vectorised glyph is therefore taken from a field sam
    area coverage of each input pixel matches the image (inverse rendering with a pixel-box
    filter, as the image was made).
 
+A drawing with more pixels than the canvas (a glyph of ``fine``, :func:`normalize.normalise_fine`) is
+followed on its own finer grid instead (:func:`_detailed`): its own zero crossing wherever it is sure
+of it (:func:`confidence`), the model's distance where it is not; the outline back end's lengths scale
+with that grid (``fontio.OutlineSettings.resolved``).
+
 The result is a :class:`~glyph2vec.contours.SampledField` (field units, <= 0 inside), which the
 outline back end contours like the model's own field. How far it departs from the model's field
 is measured by :func:`departure` (see BENCHMARKS.md).
@@ -180,8 +185,8 @@ def follow_fields(params: torch.Tensor, images: np.ndarray, settings: FollowSett
                   fine: list | None = None) -> list[SampledField]:
     """Curve parameters (B, v, p, 6) and their input images (B, S, S), paper = 1, -> one sampled
     field per glyph over the canvas, following the image (module docstring). ``fine``: for each
-    glyph its image placed on a canvas ``upsample`` times finer (``normalize.normalise_fine``) or
-    None; a glyph with one follows that instead, pixel for sampled pixel."""
+    glyph its image placed on a grid as many times finer as its drawing has pixels for
+    (``normalize.normalise_fine``) or None; a glyph with one follows that instead (:func:`_detailed`)."""
     images = np.asarray(images, dtype=np.float32)
     if images.ndim != 3 or images.shape[1] != images.shape[2]:
         raise ValueError(f"images must have shape (B, S, S), got {images.shape}")
