@@ -395,8 +395,9 @@ def place(m: Measured, cap_pixels: float | None, convention: Convention = DEFAUL
     the cap height), centre it horizontally and stand it on the baseline: ``baseline_row`` (a
     source row shared by the font's images) when given, else by its letter's known bottom
     (descenders below it). Shrinks to fit the canvas if it must. -> float32 (S, S), paper = 1.
-    ``oversample`` o: the same placement on a canvas o times finer, (S*o, S*o), rounded to its own
-    pixels (so the ink keeps its proportions to a fine pixel, not a canvas one)."""
+    ``oversample`` o: the same placement on a canvas o times finer, (S*o, S*o). Placed exactly, not
+    rounded to a pixel (Lanczos resampling of the source over the grid's square), so the ink keeps its
+    proportions on every grid; beyond its ink box and a pixel round it the canvas is paper."""
     from PIL import Image
 
     k, w, h, bottom_row = _placement(m, cap_pixels, convention, baseline_row)
