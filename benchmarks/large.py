@@ -24,17 +24,26 @@ UPPER = "ABCDEFGHIJKLMNOPQRSTUVWXYZ"
 SPECIMEN_PNG = Path("benchmarks/large-400px.png")
 
 
-def draw(recording, cap_units: float, cap_px: int) -> np.ndarray:
-    """A glyph's outline (font units, y up) drawn with FreeType at ``cap_px`` px a cap height, cropped to
-    its ink box plus MARGIN cap heights: gray float32, paper = 1."""
+def _bounds(recording):
     from fontTools.pens.boundsPen import BoundsPen
     from fontTools.pens.recordingPen import replayRecording
 
-    from glyph2vec.fontio import recording_coverage
-
     bp = BoundsPen(None)
     replayRecording(recording, bp)
-    x0, y0, x1, y1 = bp.bounds
+    return bp.bounds
+
+
+def _height(recording) -> float:
+    x0, y0, x1, y1 = _bounds(recording)
+    return y1 - y0
+
+
+def draw(recording, cap_units: float, cap_px: int) -> np.ndarray:
+    """A glyph's outline (font units, y up) drawn with FreeType at ``cap_px`` px a cap height, cropped to
+    its ink box plus MARGIN cap heights: gray float32, paper = 1."""
+    from glyph2vec.fontio import recording_coverage
+
+    x0, y0, x1, y1 = _bounds(recording)
     k = cap_px / cap_units
     pad = MARGIN * cap_px
     w, h = int(np.ceil((x1 - x0) * k + 2 * pad)), int(np.ceil((y1 - y0) * k + 2 * pad))
@@ -70,16 +79,12 @@ def scan(gray: np.ndarray, cap_px: int, seed: int, kind: str = "scan") -> np.nda
 
 def mask_of(recording, flip: bool, side: int = 600) -> np.ndarray:
     """An outline rasterised with its ink box fitted into ``side`` (``flip``: its y runs down)."""
-    from fontTools.pens.boundsPen import BoundsPen
-    from fontTools.pens.recordingPen import replayRecording
-
     from glyph2vec.fontio import recording_coverage
 
-    bp = BoundsPen(None)
-    replayRecording(recording, bp)
-    if bp.bounds is None:
+    bounds = _bounds(recording)
+    if bounds is None:
         return np.zeros((side, side), bool)
-    x0, y0, x1, y1 = bp.bounds
+    x0, y0, x1, y1 = bounds
     k = 0.9 * side / max(x1 - x0, y1 - y0)
     t = (k, 0, 0, -k, -x0 * k + 0.05 * side, y1 * k + 0.05 * side) if flip else \
         (k, 0, 0, k, -x0 * k + 0.05 * side, -y0 * k + 0.05 * side)
@@ -113,10 +118,11 @@ def potrace_outline(gray: np.ndarray, mkbitmap_radius: float | None, blur: float
     with tempfile.TemporaryDirectory() as tmp:
         src = Path(tmp) / "in.pgm"
         bmp = Path(tmp) / "in.pbm"
-        Image.fromarray(np.uint8(np.round(gray * 255))).save(src)
+        im = Image.fromarray(np.uint8(np.round(gray * 255)))
         if mkbitmap_radius is None:
-            Image.fromarray(np.uint8(np.round(gray * 255))).point(lambda v: 255 if v >= 128 else 0).convert("1").save(bmp)
+            im.point(lambda v: 255 if v >= 128 else 0).convert("1").save(bmp)
         else:
+            im.save(src)
             subprocess.run(["mkbitmap", "-f", f"{mkbitmap_radius:.0f}", *(["-b", f"{blur:g}"] if blur else []), "-o", str(bmp), str(src)], check=True)
         speckle = ["-t", f"{(2 * cap / SPECKLE_PER_CAP) ** 2:.0f}"] if mkbitmap_radius is not None and cap else []
         svg = subprocess.run(["potrace", "-b", "svg", "--flat", *speckle, "-o", "-", str(bmp)], check=True,
@@ -138,28 +144,10 @@ def measures(recording, cap: float, truth: np.ndarray, flip: bool) -> tuple[floa
             turning(recording, cap)[1], _points(recording))
 
 
-def _height(recording) -> float:
-    from fontTools.pens.boundsPen import BoundsPen
-    from fontTools.pens.recordingPen import replayRecording
-
-    bp = BoundsPen(None)
-    replayRecording(recording, bp)
-    return bp.bounds[3] - bp.bounds[1]
-
-
 def seeded_fonts(corpus: Path, n: int = N_FONTS) -> list[str]:
     fonts = sorted(str(p) for p in (corpus / "val").glob("*.[ot]tf"))
     rng = np.random.default_rng(SEED)
     return [fonts[i] for i in sorted(rng.choice(len(fonts), size=min(n, len(fonts)), replace=False))]
-
-
-def _bounds(recording):
-    from fontTools.pens.boundsPen import BoundsPen
-    from fontTools.pens.recordingPen import replayRecording
-
-    bp = BoundsPen(None)
-    replayRecording(recording, bp)
-    return bp.bounds
 
 
 def mkbitmap_radius(gray_clean: np.ndarray) -> float:
@@ -215,8 +203,7 @@ def run_large(recon, corpus: Path, n_fonts: int = N_FONTS, caps=CAPS, vectorize_
                                              0.0 if kind == "clean" else MKBITMAP_BLUR * cap, cap) for c in UPPER}
                 r["potrace_s"] += time.perf_counter() - t
                 r["glyphs"] += len(UPPER)
-                r["scale"].append(float(np.subtract(*_bounds(written["H"][0])[3:0:-2]) / units /
-                                        (np.subtract(*_bounds(outlines["H"][0])[3:0:-2]) / outlines["H"][1]) - 1))
+                r["scale"].append(_height(written["H"][0]) / units / (_height(outlines["H"][0]) / outlines["H"][1]) - 1)
                 offs = []
                 for c in UPPER:
                     rec, cap_units = outlines[c]
@@ -291,8 +278,7 @@ def placement_guess(recon, corpus: Path, n_fonts: int = N_FONTS, cap: int = 400)
                     Image.fromarray(np.uint8(np.round(g * 255))).save(paths[-1])
                 vectorize(recon, paths, tmp / "out", font=tmp / "f.ttf", kern=False)
                 written = {c: true_outline(str(tmp / "f.ttf"), c) for c in UPPER}
-            h_true = np.subtract(*_bounds(outlines["H"][0])[3:0:-2]) / outlines["H"][1]
-            scale = float(np.subtract(*_bounds(written["H"][0])[3:0:-2]) / units / h_true - 1)
+            scale = _height(written["H"][0]) / units / (_height(outlines["H"][0]) / outlines["H"][1]) - 1
             raise_ = shifts if name.startswith("template") else dict.fromkeys(UPPER, 0.0)
             offs = [abs(_bounds(written[c][0])[1] / units - (_bounds(outlines[c][0])[1] / outlines[c][1] + raise_[c]))
                     for c in UPPER if not (name.startswith("cropped") and c in swashed)]

@@ -227,8 +227,9 @@ def fit_piece(pts: np.ndarray, tol: float, t0: np.ndarray | None = None, t1: np.
     t0 = _end_tangent(pts, reach) if t0 is None else t0
     t1 = _end_tangent(pts[::-1], reach) if t1 is None else t1
     quad_tol = min(QUADRATIC_SHARE * tol, QUADRATIC_ERROR)
-    cuts = [0] + [i for i, _ in extrema(pts, tol)] + [len(pts) - 1]
-    axes = {i: ax for i, ax in extrema(pts, tol)}
+    found = extrema(pts, tol)
+    cuts = [0] + [i for i, _ in found] + [len(pts) - 1]
+    axes = dict(found)
     tangents = [t0]
     for i in cuts[1:-1]:  # at an x extremum the curve runs vertically, at a y extremum horizontally
         d = pts[min(i + 1, len(pts) - 1)] - pts[max(i - 1, 0)]

@@ -33,6 +33,7 @@ import torch.nn.functional as F
 
 from . import implicit
 from .contours import SampledField, active_distance
+from .normalize import LEAST_DETAIL
 from .optim import Adam
 
 #: The field's window: the input canvas (images are glyphs in the dataset convention).
@@ -41,7 +42,7 @@ CANVAS = (-1.0, -1.0, 1.0, 1.0)
 
 @dataclass(frozen=True)
 class FollowSettings:
-    upsample: int = 4  # sampled-field pixels per input pixel (side)
+    upsample: int = LEAST_DETAIL  # sampled-field pixels per input pixel (side)
     agree: float = 0.2  # rendering-vs-image residual (0-1) at which the image's field fully takes over
     reach: int = 3  # side of the max filter spreading the residual, input pixels
     clamp: float = 1.0  # the model's distance is clamped to +-clamp input pixels before blending

@@ -208,8 +208,7 @@ class OutlineSettings:
         its pitch: a drawing followed at its own resolution keeps detail at that scale."""
         defaults = CURVES if from_curves else FOLLOWED
         if not from_curves and pitch is not None and pitch < FOLLOWED_PITCH:
-            defaults = {k: v * pitch / FOLLOWED_PITCH for k, v in defaults.items() if k != "corner_angle"} | \
-                {"corner_angle": defaults["corner_angle"]}
+            defaults = {k: v if k == "corner_angle" else v * pitch / FOLLOWED_PITCH for k, v in defaults.items()}
         return replace(self, **{k: v for k, v in defaults.items() if getattr(self, k) is None})
 
 

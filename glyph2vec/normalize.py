@@ -341,12 +341,9 @@ def noise_level(gray: np.ndarray) -> float:
         return 0.0
     b = np.asarray(gray[:n, :m], dtype=np.float32).reshape(n // 2, 2, m // 2, 2)
     lo, hi = b.min(axis=(1, 3)), b.max(axis=(1, 3))
-    near_lo, near_hi = np.pad(lo, 1, mode="edge"), np.pad(hi, 1, mode="edge")  # and the blocks around it
-    for dr in (0, 1, 2):
-        for dc in (0, 1, 2):
-            near_lo[1:-1, 1:-1] = np.minimum(near_lo[1:-1, 1:-1], np.pad(lo, 1, mode="edge")[dr:dr + lo.shape[0], dc:dc + lo.shape[1]])
-            near_hi[1:-1, 1:-1] = np.maximum(near_hi[1:-1, 1:-1], np.pad(hi, 1, mode="edge")[dr:dr + hi.shape[0], dc:dc + hi.shape[1]])
-    near_lo, near_hi = near_lo[1:-1, 1:-1], near_hi[1:-1, 1:-1]
+    window = np.lib.stride_tricks.sliding_window_view  # each block and the 8 around it
+    near_lo = window(np.pad(lo, 1, mode="edge"), (3, 3)).min(axis=(2, 3))
+    near_hi = window(np.pad(hi, 1, mode="edge"), (3, 3)).max(axis=(2, 3))
     flat = (near_lo > 0.75) | (near_hi < 0.25)
     live = flat & (lo < 1.0) & (hi > 0.0)
     if live.sum() < max(8, 0.01 * flat.sum()):
@@ -362,13 +359,16 @@ NOISY = 0.003
 #: is followed no finer than the least detail: at 8x the canvas its noise became the outline (on the 8
 #: val fonts' photos at 400 px: wiggle 0.49 and 3.2x the true points at 8x, 0.06 and 1.3x at 4x).
 TOO_NOISY_FOR_DETAIL = 0.0125
+#: The least detail a drawing is followed at when it is followed at its own: the canvas follow's own
+#: grid (``follow.FollowSettings.upsample`` takes its default from here).
+LEAST_DETAIL = 4
 #: A drawing with at least this many of its pixels per canvas pixel (side) is followed at its own
 #: resolution; below it the canvas holds what it has.
 DETAIL_FROM = 1.5
 
 
 def detail_factor(m: Measured, cap_pixels: float | None, convention: Convention = DEFAULT,
-                  baseline_row: float | None = None, least: int = 4, most: int = 8) -> int:
+                  baseline_row: float | None = None, least: int = LEAST_DETAIL, most: int = 8) -> int:
     """How many times finer than the canvas a drawing is followed where :func:`place` puts it: as
     many times as it has pixels for, between ``least`` and ``most`` (``least`` when it is noisier than
     TOO_NOISY_FOR_DETAIL); 1 when it has fewer than DETAIL_FROM of its pixels per canvas pixel."""
@@ -411,13 +411,11 @@ def place(m: Measured, cap_pixels: float | None, convention: Convention = DEFAUL
     pad = 2 + int(np.ceil(max(0.0, -box[0], -box[1], box[2] - W, box[3] - H)))
     src = np.pad(m.gray.astype(np.float32), pad, constant_values=1.0)
     im = Image.fromarray(src, mode="F").resize((size, size), Image.LANCZOS, box=tuple(b + pad for b in box))
-    canvas = np.asarray(im, dtype=np.float32).copy()
     # paper beyond the ink box and a pixel around it (what the ink box leaves out is the ground)
     rs, re = max(0, int(np.floor(bottom - h * o)) - 1), min(size, int(np.ceil(bottom)) + 1)
     cs, ce = max(0, int(np.floor(left)) - 1), min(size, int(np.ceil(left + w * o)) + 1)
-    keep = np.zeros_like(canvas, dtype=bool)
-    keep[rs:re, cs:ce] = True
-    canvas[~keep] = 1.0
+    canvas = np.ones((size, size), np.float32)
+    canvas[rs:re, cs:ce] = np.asarray(im, dtype=np.float32)[rs:re, cs:ce]
     return np.clip(canvas, 0.0, 1.0)
 
 
