@@ -331,6 +331,14 @@ def _placement(m: Measured, cap_pixels: float | None, convention: Convention,
     return k, w * k, h * k, base_row - bottom * src_cap * k
 
 
+def _around(a: np.ndarray, pick) -> np.ndarray:
+    """``pick`` (np.minimum or np.maximum) over each element's 3 x 3 neighbourhood, edges repeated:
+    separably, rows then columns."""
+    p = np.pad(a, 1, mode="edge")
+    r = pick(pick(p[:-2], p[1:-1]), p[2:])
+    return pick(pick(r[:, :-2], r[:, 1:-1]), r[:, 2:])
+
+
 def noise_level(gray: np.ndarray) -> float:
     """An image's noise in gray levels (0-1): the median absolute diagonal Haar detail over 0.6745
     (Donoho's estimate) over the 2 x 2 blocks of surely paper or surely ink (no edge in them) that
@@ -341,9 +349,7 @@ def noise_level(gray: np.ndarray) -> float:
         return 0.0
     b = np.asarray(gray[:n, :m], dtype=np.float32).reshape(n // 2, 2, m // 2, 2)
     lo, hi = b.min(axis=(1, 3)), b.max(axis=(1, 3))
-    window = np.lib.stride_tricks.sliding_window_view  # each block and the 8 around it
-    near_lo = window(np.pad(lo, 1, mode="edge"), (3, 3)).min(axis=(2, 3))
-    near_hi = window(np.pad(hi, 1, mode="edge"), (3, 3)).max(axis=(2, 3))
+    near_lo, near_hi = _around(lo, np.minimum), _around(hi, np.maximum)  # each block and the 8 around it
     flat = (near_lo > 0.75) | (near_hi < 0.25)
     live = flat & (lo < 1.0) & (hi > 0.0)
     if live.sum() < max(8, 0.01 * flat.sum()):
