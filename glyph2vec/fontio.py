@@ -182,10 +182,14 @@ FOLLOWED_PITCH = 2.0 / 256
 #: fitted within 20, so the fit cannot follow a seam; corners at 55 degrees keep the real ones (a V's
 #: apex: tests/test_generated.py) while a seam's kink (40-55 degrees over chords of 36 units) is smoothed
 #: into its curve; at 40 a bowl came out faceted at 300 px. Measured in BENCHMARKS.md
-#: ("Generated outlines") and TRAINING_NOTES.md ("Seams of generated glyphs").
-CURVES = dict(tolerance=20.0, corner_angle=55.0, clean_radius=12.0, spur_radius=8.0, smooth=16.0)
-#: Contours enclosing less than this many square font units are specks and dropped.
-DEFAULT_SPECK_AREA = 100.0
+#: ("Generated outlines") and TRAINING_NOTES.md ("Seams of generated glyphs"). A hole under
+#: ``hole_area`` (1000 square units, a square 1.6 canvas pixels across) is a seam where primitives
+#: failed to meet, wider than the closing disk (a 4's stroke pierced beside its counter); a font's
+#: counter is rarely that small (62 characters of the 207 val fonts and every 6th train font, 595 in
+#: all, at cap 700: 40 fonts have a contour under 1000, mostly textured display faces and pieces of
+#: overlapping contours).
+CURVES = dict(tolerance=20.0, corner_angle=55.0, clean_radius=12.0, spur_radius=8.0, smooth=16.0,
+              hole_area=1000.0)
 
 
 @dataclass(frozen=True)
@@ -196,6 +200,7 @@ class OutlineSettings:
     resolution: int = 512  # contour grid cells per side of the field square (laid over the ink only)
     tolerance: float | None = None  # max curve deviation from the contour, font units
     speck_area: float = DEFAULT_SPECK_AREA  # smaller contours are dropped, square font units
+    hole_area: float | None = None  # smaller holes are filled, square font units (None: speck_area)
     corner_angle: float | None = None  # degrees of turning that make a corner
     corner_span: float = 10.0  # arc length on each side over which the turning is measured, font units
     clean_radius: float | None = None  # closing radius, font units: notches narrower than twice it go
@@ -266,7 +271,8 @@ def glyph_outline(params, convention: Convention = DEFAULT, settings: OutlineSet
     font_polys = []
     for poly in polys:
         q = np.stack([a * poly[:, 0], d * poly[:, 1] + f], axis=1)
-        if abs(polygon_area(q)) >= settings.speck_area:
+        area = polygon_area(q)  # counter-clockwise (> 0) outside, clockwise inside a hole
+        if abs(area) >= settings.speck_area and (area > 0 or -area >= (settings.hole_area or 0.0)):
             font_polys.append(q)
     left, right = side_bearings(char, convention)
     if not font_polys:

@@ -1,8 +1,8 @@
 """Outlines of generated curves: the decoder's seams smoothed away, real corners kept sharp.
 
 ``data/generated.json`` holds glyphs decoded by the shipped transfer model (``glyph2vec
-style-transfer examples/abeezee/R.png --curves``), seams and all: notches, steps and spurs where
-primitives meet.
+style-transfer examples/abeezee/R.png --curves``, the characters 2345HRSVaeg), seams and all:
+notches, steps and spurs where primitives meet, and a hole where two strokes of the 4 fail to meet.
 """
 
 from pathlib import Path
@@ -64,7 +64,7 @@ def _contours(recording):
 
 #: Corners of the generated glyphs, read off their curves by hand (font units): H's stem feet and
 #: V's apex, outside and inside.
-CORNERS = {"H": [(47, 0), (142, 0), (473, -2), (570, 0)], "V": [(264, -3), (358, -1), (316, 127)]}
+CORNERS = {"H": [(50, 2), (143, 0), (486, 0), (581, 2)], "V": [(276, -1), (375, 3), (323, 143)]}
 #: A listed corner must be an on-curve point within this distance (font units) ...
 CORNER_DISTANCE = 8.0
 #: ... turning by at least this much (degrees): sharp, not rounded.
@@ -77,3 +77,23 @@ def test_real_corners_stay_sharp(generated, char):
     for corner in CORNERS[char]:
         near = [t for p, t in turns if np.hypot(*(p - corner)) <= CORNER_DISTANCE]
         assert near and max(near) >= CORNER_TURN, (corner, near)
+
+
+def _holes(recording):
+    """Areas (square font units) of the holes of an outline: its counter-clockwise contours
+    (TrueType winding: outer contours run clockwise)."""
+    from glyph2vec.bezier import flatten_recording, polygon_area
+
+    return sorted(a for a in (polygon_area(p) for p in flatten_recording(recording, 2.0)) if a > 0)
+
+
+def test_a_seam_hole_is_filled_and_a_counter_kept(generated):
+    from glyph2vec.fontio import CURVES, DEFAULT_SPECK_AREA
+
+    # closed, the 4's field holds its counter (~39,000 square units) and a hole of ~290 between
+    # the stroke and the stem, wider than the closing disk; kept as a speck is, both are there
+    seams = _holes(glyph_outline(generated["4"], settings=OutlineSettings(hole_area=DEFAULT_SPECK_AREA),
+                                 char="4").recording)
+    assert len(seams) == 2 and seams[0] < CURVES["hole_area"] < seams[1], seams
+    holes = _holes(glyph_outline(generated["4"], char="4").recording)
+    assert len(holes) == 1 and holes[0] > 30000, holes
