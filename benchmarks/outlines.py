@@ -168,6 +168,19 @@ def bench_generated(lines: list[str], recon, transfer_ckpt: Path, n_fonts: int =
                          f" ({row[s]['points'] / true[s]['points']:.2f})") for s in subs)
         lines.append(f"| {names[key]} | " + " | ".join(f"{row[s]['wiggle']:.4f}" for s in subs) +
                      f" | {sharp} | {pts} | {'—' if key == 'true' else share(ff)} |")
+    lines += ["", "Sharp turns per glyph (all 62 characters) font by font, × the true font's (the table above "
+              "pools every glyph, so the faces with many sharp turns weigh most there).", "",
+              "| font (reference) | true | style-transfer | vectorize --no-follow | vectorize |", "|---|---|---|---|---|"]
+    ratios = {key: [] for key in ("style_transfer", "vectorize_no_follow", "vectorize")}
+    for row in r["per_font"]:
+        st = row["sharp_turns"]
+        for key in ratios:
+            ratios[key].append(st[key] / st["true"])
+        lines.append(f"| {row['font']} ({row['reference']}) | {st['true']:.1f} | " + " | ".join(
+            f"{st[key]:.1f} ({st[key] / st['true']:.2f})" for key in ratios) + " |")
+    lines += ["", "Median over fonts of the ratio, and the fonts within 0.9–1.1× of their true font: " + "; ".join(
+        f"{names[key]} {np.median(v):.2f}×, {sum(0.9 <= x <= 1.1 for x in v)} of {len(v)}"
+        for key, v in ratios.items()) + "."]
     lines += ["", "Written style-transfer font re-rendered at 64×64 against the true glyphs (SSIM, data range 1; "
               "L1 on 0–255):", "", "| back end | SSIM A–Z | a–z | 0–9 | L1 A–Z |", "|---|---|---|---|---|"]
     for key in ("style_transfer", "style_transfer_previous"):

@@ -41,6 +41,9 @@ def bench_transfer(lines: list[str], transfer_ckpt: Path, recon_ckpt: Path, n_fo
               ", ".join(f"{k} {v:.2f}" for k, v in secs.items()), ""]
     # the whole process, as a user runs it
     ref = Path("examples/abeezee/R.png")
+    t = time.time()
+    subprocess.run([sys.executable, "-c", "import torch"])
+    torch_s = time.time() - t
     with tempfile.TemporaryDirectory() as d:
         for chars, label in (("upper", "26 glyphs"), (None, "62 glyphs")):
             cmd = [sys.executable, "-m", "glyph2vec.cli", "-v", "style-transfer", str(ref), "-o", str(Path(d) / "f.ttf"),
@@ -50,7 +53,9 @@ def bench_transfer(lines: list[str], transfer_ckpt: Path, recon_ckpt: Path, n_fo
             wall = time.time() - t
             tail = p.stderr.strip().splitlines()[-1] if p.stderr.strip() else ""
             lines.append(f"- `glyph2vec style-transfer {ref} -o font.ttf{' --chars ' + chars if chars else ''}`: "
-                         f"{label} in **{wall:.1f} s** wall including start-up ({tail.split(' in ', 1)[-1]})")
+                         f"{label} in **{wall:.1f} s** wall including start-up, {wall / torch_s:.2f}× "
+                         f"`python -c 'import torch'` ({torch_s:.2f} s in the same run) "
+                         f"({tail.split(' in ', 1)[-1]})")
     lines.append("")
 
 

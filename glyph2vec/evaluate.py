@@ -515,8 +515,10 @@ def generated_outlines(transfer, recon, val: GlyphDataset, n_fonts: int = 12, jo
 
     Also SSIM and L1 (0–255) of the written style-transfer font re-rendered at 64×64 against the true
     glyphs, per subset, and the outlines themselves (for FontForge). ``previous`` (OutlineSettings):
-    the style-transfer font also written with these, as ``style_transfer_previous``."""
+    the style-transfer font also written with these, as ``style_transfer_previous``. ``per_font``:
+    each font's sharp turns per glyph, by method and for the true font."""
     from .follow import follow_fields
+    from .fontio import split_font_path
     from .inference import FOLLOW_REF_STEPS, transfer_params
     from .pipeline import fit_outline_list
 
@@ -531,6 +533,7 @@ def generated_outlines(transfer, recon, val: GlyphDataset, n_fonts: int = 12, jo
     rows = {k: {name: [] for name, _ in SUBSETS} for k in methods + ["true"]}
     written = {k: {name: ([], []) for name, _ in SUBSETS} for k in ("style_transfer", "style_transfer_previous")}
     kept = {k: [] for k in methods}
+    per_font = []
     for k, f in enumerate(fonts):
         truth = val.images[f].astype(np.float32) / 255.0  # (C, S, S)
         P = transfer_params(transfer, truth[[chars.index(refs[k])]], [refs[k]], chars, 0, FOLLOW_REF_STEPS)
@@ -546,18 +549,24 @@ def generated_outlines(transfer, recon, val: GlyphDataset, n_fonts: int = 12, jo
             kept[name] += o
         caps = {name: (o[chars.index("H")].bounds[3] if "H" in chars and o[chars.index("H")].bounds else
                        DEFAULT.cap_height_units) for name, o in outs.items()}
+        sharp = {name: [] for name in ["true"] + list(outs)}
         for i, c in enumerate(chars):
             sub = next(n for n, sel in SUBSETS if sel(c))
             rec, cap = true_outline(val.paths[f], c)
             rows["true"][sub].append(_outline_measures(rec, cap))
+            sharp["true"].append(rows["true"][sub][-1][1])
             for name, o in outs.items():
                 if o[i].recording:
                     rows[name][sub].append(_outline_measures(o[i].recording, caps[name]))
+                    sharp[name].append(rows[name][sub][-1][1])
             for name in written:
                 if name in outs:
                     written[name][sub][0].append(1.0 - outline_coverage(outs[name][i], S))
                     written[name][sub][1].append(truth[i])
-    out = {"fonts": int(len(fonts)), "reference_letters": "".join(refs), "outlines": kept, "rows": {}, "written": {}}
+        per_font.append({"font": Path(split_font_path(val.paths[f])[0]).name, "reference": refs[k],
+                         "sharp_turns": {name: float(np.mean(v)) for name, v in sharp.items()}})
+    out = {"fonts": int(len(fonts)), "reference_letters": "".join(refs), "outlines": kept, "rows": {}, "written": {},
+           "per_font": per_font}
     for name, subs in rows.items():
         out["rows"][name] = {}
         for sub, r in subs.items():
