@@ -138,3 +138,23 @@ def test_outlines_fitted_in_worker_processes_are_the_same(shapes):
     assert len(params) >= PARALLEL_MIN_GLYPHS
     one, two = fit_outlines(params, jobs=1), fit_outlines(params, jobs=2)
     assert list(one) == list(two) and all(one[c] == two[c] for c in one)
+
+
+@pytest.mark.parametrize("radius_units, kept", [(16.0, False), (24.0, True)])
+def test_curves_fill_holes_under_the_seam_area(radius_units, kept):
+    """A disc pierced by a round hole: under fontio.CURVES' hole_area (1000 square units: a hole of
+    radius 16 has 804) the hole is filled, above it (radius 24: 1810) kept; both are wider than the
+    closing disk (radius 12), so only the area rule tells them apart. (The outline's smoothing over
+    16 units shrinks a hole this small: 1518 of its 1810 square units.)"""
+    from glyph2vec.bezier import flatten_recording, polygon_area
+    from glyph2vec.convention import DEFAULT
+    from glyph2vec.curves import disc, glyph
+
+    r = radius_units / DEFAULT.units_per_field
+    P = glyph([disc(0.0, -0.06, 0.5) + disc(0.2, -0.06, r, inside=False)])
+    holes = [a for a in (polygon_area(p) for p in flatten_recording(glyph_outline(P).recording, 1.0)) if a > 0]
+    if kept:
+        drawn = np.pi * radius_units ** 2
+        assert len(holes) == 1 and 0.7 * drawn < holes[0] <= drawn, (holes, drawn)
+    else:
+        assert holes == []
