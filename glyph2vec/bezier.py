@@ -89,11 +89,10 @@ def polygon_area(points: np.ndarray) -> float:
 EXTREMUM_MARGIN = 0.03
 
 
-def _chord_params(pts: np.ndarray, closed: bool) -> np.ndarray:
-    seg = np.linalg.norm(np.diff(np.vstack([pts, pts[:1]]) if closed else pts, axis=0), axis=1)
-    arc = np.concatenate([[0.0], np.cumsum(seg)])
-    total = arc[-1] if arc[-1] > 0 else 1.0
-    return arc[:-1] / total if closed else arc / total
+def _chord_params(pts: np.ndarray) -> np.ndarray:
+    """Chord-length parameters in [0, 1] of an open polyline's points (N, 2): (N,)."""
+    arc = _arc(pts)
+    return arc / (arc[-1] if arc[-1] > 0 else 1.0)
 
 
 # --------------------------------------------------------------------------- cubic pieces between extrema
@@ -160,7 +159,7 @@ def fit_cubics(pts: np.ndarray, t0: np.ndarray, t1: np.ndarray, tol: float, dept
     """Cubics (4, 2) within ``tol`` of a polyline (N, 2) from its first to its last point, leaving
     along the unit tangent ``t0`` and arriving against ``t1`` (pointing back into the curve); split
     at the worst point, with a shared tangent there, until they fit."""
-    u = _chord_params(pts, closed=False)
+    u = _chord_params(pts)
     c = _cubic_ls(pts, u, t0, t1)
     for _ in range(CUBIC_NEWTON_ROUNDS + 1):
         err = np.hypot(*(_cubic_at(c, u) - pts).T)

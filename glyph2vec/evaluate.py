@@ -552,13 +552,12 @@ def generated_outlines(transfer, recon, val: GlyphDataset, n_fonts: int = 12, jo
         sharp = {name: [] for name in ["true"] + list(outs)}
         for i, c in enumerate(chars):
             sub = next(n for n, sel in SUBSETS if sel(c))
-            rec, cap = true_outline(val.paths[f], c)
-            rows["true"][sub].append(_outline_measures(rec, cap))
-            sharp["true"].append(rows["true"][sub][-1][1])
-            for name, o in outs.items():
-                if o[i].recording:
-                    rows[name][sub].append(_outline_measures(o[i].recording, caps[name]))
-                    sharp[name].append(rows[name][sub][-1][1])
+            measured = {"true": _outline_measures(*true_outline(val.paths[f], c))}
+            measured.update({name: _outline_measures(o[i].recording, caps[name])
+                             for name, o in outs.items() if o[i].recording})
+            for name, m in measured.items():
+                rows[name][sub].append(m)
+                sharp[name].append(m[1])
             for name in written:
                 if name in outs:
                     written[name][sub][0].append(1.0 - outline_coverage(outs[name][i], S))
