@@ -13,8 +13,8 @@ import numpy as np
 
 PEAK_MEMORY_SNIPPET = """
 import sys
-from glyph2vec import raster
-from glyph2vec.curves import example_shapes
+from glyph2vec.shapes import raster
+from glyph2vec.shapes.curves import example_shapes
 
 def status(key):
     for line in open("/proc/self/status"):
@@ -42,10 +42,10 @@ def _best_of(fn, n=3):
 def bench_backend(lines: list[str]) -> None:
     from fontTools.ttLib import TTFont
 
-    from glyph2vec import raster
-    from glyph2vec.curves import Curves, example_shapes
-    from glyph2vec.fontio import font_coverage, glyph_outline
-    from glyph2vec.pipeline import export
+    from glyph2vec.shapes import raster
+    from glyph2vec.shapes.curves import Curves, example_shapes
+    from glyph2vec.fonts.fontio import font_coverage, glyph_outline
+    from glyph2vec.jobs.pipeline import export
 
     shapes = example_shapes()
     lines += ["## Back end (analytic shapes of `examples/shapes.json`)", "",
@@ -65,8 +65,8 @@ def bench_backend(lines: list[str]) -> None:
         times.append(_best_of(lambda: glyph_outline(P, char=ch), 3))
     lines.append(f"| contour + fit + overlap removal per glyph (grid of pitch 2/512 over the ink) | "
                  f"{1000 * np.mean(times):.0f} ms mean, {1000 * max(times):.0f} ms max |")
-    from glyph2vec.convention import DEFAULT as c
-    from glyph2vec.fontio import FOLLOWED, OutlineSettings
+    from glyph2vec.shapes.convention import DEFAULT as c
+    from glyph2vec.fonts.fontio import FOLLOWED, OutlineSettings
 
     for label, settings in (("precise settings (`fontio.FOLLOWED`, as an outline that follows an image)",
                              OutlineSettings(**FOLLOWED)),

@@ -9,7 +9,7 @@ from pathlib import Path
 
 
 def bench_dataset(lines: list[str], corpus: Path) -> None:
-    from glyph2vec.dataset import build_dataset, collect_font_paths
+    from glyph2vec.learning.dataset import build_dataset, collect_font_paths
 
     train = corpus / "train"
     lines += ["## Dataset build", ""]

@@ -16,8 +16,8 @@ from benchmarks.fontforge import FONTFORGE_PYTHON, fontforge_report
 
 def bench_fonts(lines: list[str], recon, transfer_ckpt: Path | None, data: Path, corpus: Path) -> None:
     """FontForge validate and fontbakery on written fonts; spacing against the true fonts."""
-    from glyph2vec.dataset import load_dataset
-    from glyph2vec.evaluate import side_bearing_error
+    from glyph2vec.learning.dataset import load_dataset
+    from glyph2vec.learning.evaluate import side_bearing_error
 
     lines += ["## Written fonts", ""]
     val62 = Path("data/val62.npz")
@@ -69,8 +69,8 @@ TIMING_RUNS = 3
 def _potrace_timing(paths: list[Path]) -> list[str]:
     """potrace's time on the same images (4× bicubic first, as in the outline measures)."""
     try:
-        from glyph2vec.baselines import potrace_trace
-        from glyph2vec.normalize import read_image
+        from glyph2vec.learning.baselines import potrace_trace
+        from glyph2vec.images.normalize import read_image
     except ImportError:
         return []
     grays = [read_image(p) for p in paths]
@@ -145,15 +145,15 @@ def bench_fontbakery(lines: list[str], transfer_ckpt: Path, exe: str | None = No
 
 
 def bench_kerning(lines: list[str], recon, n_fonts: int = 30, refine: int = 0) -> None:
-    """Pair kerning from outlines (:mod:`glyph2vec.kerning`) against the val fonts' own kerning."""
+    """Pair kerning from outlines (:mod:`glyph2vec.fonts.kerning`) against the val fonts' own kerning."""
     import torch
 
-    from glyph2vec.dataset import load_dataset
-    from glyph2vec.evaluate import kerning_error, true_kerning, true_profiles
-    from glyph2vec.follow import follow_fields
-    from glyph2vec.fontio import glyph_outline
-    from glyph2vec.kerning import CAPITAL_PAIRS, CONTROL_PAIRS, LOWERCASE_PAIRS, MIXED_PAIRS, kern_pairs, outline_profiles
-    from glyph2vec.inference import encode, refine as refine_params
+    from glyph2vec.learning.dataset import load_dataset
+    from glyph2vec.learning.evaluate import kerning_error, true_kerning, true_profiles
+    from glyph2vec.images.follow import follow_fields
+    from glyph2vec.fonts.fontio import glyph_outline
+    from glyph2vec.fonts.kerning import CAPITAL_PAIRS, CONTROL_PAIRS, LOWERCASE_PAIRS, MIXED_PAIRS, kern_pairs, outline_profiles
+    from glyph2vec.models.inference import encode, refine as refine_params
 
     val62 = Path("data/val62.npz")
     lines += ["## Kerning", ""]

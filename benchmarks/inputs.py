@@ -39,7 +39,7 @@ def _em_placement_64(a: np.ndarray) -> np.ndarray:
     """The glyph drawn 64×64 in another placement: 1 em = the canvas (cap height 0.7 em), baseline at row 52."""
     from PIL import Image
 
-    from glyph2vec.convention import DEFAULT
+    from glyph2vec.shapes.convention import DEFAULT
 
     S = a.shape[0]
     k = (0.7 * S) / (DEFAULT.cap_height * S / 2)  # the em placement's cap height over the convention's
@@ -66,14 +66,15 @@ def bench_inputs(lines: list[str], recon, transfer_ckpt: Path, n_fonts: int = 12
     the way users make them (degraded), against the dataset's clean 64×64 images."""
     import torch
 
-    from glyph2vec import implicit, normalize
-    from glyph2vec.dataset import GlyphDataset, load_dataset
-    from glyph2vec.evaluate import TRANSFER_SEED, outline_quality
-    from glyph2vec.metrics import row_scores
-    from glyph2vec.follow import FollowSettings
-    from glyph2vec.fontio import open_font_path, render_font
+    from glyph2vec.shapes import implicit
+    from glyph2vec.images import normalize
+    from glyph2vec.learning.dataset import GlyphDataset, load_dataset
+    from glyph2vec.learning.evaluate import TRANSFER_SEED, outline_quality
+    from glyph2vec.learning.metrics import row_scores
+    from glyph2vec.images.follow import FollowSettings
+    from glyph2vec.fonts.fontio import open_font_path, render_font
     from glyph2vec.models import TRANSFER_KINDS, load_checkpoint
-    from glyph2vec.inference import transfer_params
+    from glyph2vec.models.inference import transfer_params
 
     val, hires, val62 = Path("data/val.npz"), Path("data/val256.npz"), Path("data/val62.npz")
     lines += ["## Inputs made the way users make them", ""]
@@ -111,7 +112,7 @@ def bench_inputs(lines: list[str], recon, transfer_ckpt: Path, n_fonts: int = 12
         fines[name] = fine
     model = load_checkpoint(transfer_ckpt, TRANSFER_KINDS)[0] if transfer_ckpt.exists() else None
     lines += [f"{len(picked)} val fonts (seeded, not shrunk to fit), 26 capitals each, drawn at 512×512 from the font "
-              "files and degraded as below, then read through `glyph2vec.normalize` with their letters known (one "
+              "files and degraded as below, then read through `glyph2vec.images.normalize` with their letters known (one "
               f"scale per font). vectorize as it writes ({refine} refinement steps; the outline follows the drawing at its own "
               "resolution where it has more pixels than the canvas, up to 8× finer: `normalize.normalise_fine`); beside it "
               "the outline following the 64×64 canvas alone (vectorize before it followed drawings at their resolution), "

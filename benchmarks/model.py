@@ -6,21 +6,21 @@ import json
 import time
 from pathlib import Path
 
-from glyph2vec.train import training_cost_text
+from glyph2vec.learning.train import training_cost_text
 
 
 def bench_model(lines: list[str], data: Path, hires: Path, glyphs: int, refine_steps: list[int],
                 vaes: list[Path], corpus: Path) -> tuple[dict, dict] | None:
     """Append the model section; return the shipped checkpoint and its measurement (None if skipped)."""
-    from glyph2vec.dataset import load_dataset
-    from glyph2vec.evaluate import evaluate_reconstruction
+    from glyph2vec.learning.dataset import load_dataset
+    from glyph2vec.learning.evaluate import evaluate_reconstruction
     from glyph2vec.models import VAE, ReconModel, load_checkpoint
-    from glyph2vec.inference import default_checkpoint
+    from glyph2vec.models.inference import default_checkpoint
 
     lines += ["## Reconstruction model on `val`", ""]
     for path, size in ((data, 64), (hires, 256)):
         if not path.exists() and (corpus / "val").is_dir():  # build what is missing from the corpus
-            from glyph2vec.dataset import build_dataset, collect_font_paths, save_dataset
+            from glyph2vec.learning.dataset import build_dataset, collect_font_paths, save_dataset
 
             path.parent.mkdir(parents=True, exist_ok=True)
             save_dataset(build_dataset(collect_font_paths([corpus / "val"]), size=size)[0], path)
@@ -67,7 +67,7 @@ def bench_model(lines: list[str], data: Path, hires: Path, glyphs: int, refine_s
         if not vae.exists():
             lines += [f"VAE baseline `{vae}`: not found, skipped.", ""]
             continue
-        from glyph2vec.evaluate import evaluate_vae
+        from glyph2vec.learning.evaluate import evaluate_vae
 
         v, vblob = load_checkpoint(vae, VAE)
         r = evaluate_vae(v, ds, glyphs)

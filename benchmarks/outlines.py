@@ -16,9 +16,9 @@ def contact_sheet_240(model, ds, out: Path, n: int = 12) -> None:
     import torch
     from PIL import Image
 
-    from glyph2vec.evaluate import sample_glyphs
-    from glyph2vec.follow import follow_fields
-    from glyph2vec.fontio import glyph_outline, outline_coverage
+    from glyph2vec.learning.evaluate import sample_glyphs
+    from glyph2vec.images.follow import follow_fields
+    from glyph2vec.fonts.fontio import glyph_outline, outline_coverage
 
     idx = sample_glyphs(ds, n)
     tgt = ds.images.reshape(-1, ds.size, ds.size)[idx].astype(np.float32) / 255.0
@@ -35,9 +35,9 @@ def contact_sheet_240(model, ds, out: Path, n: int = 12) -> None:
 
 
 def bench_outlines(lines: list[str], model, data: Path, hires: Path, glyphs: int = 104) -> None:
-    from glyph2vec.dataset import load_dataset
-    from glyph2vec.evaluate import outline_quality
-    from glyph2vec.follow import FollowSettings
+    from glyph2vec.learning.dataset import load_dataset
+    from glyph2vec.learning.evaluate import outline_quality
+    from glyph2vec.images.follow import FollowSettings
 
     lines += ["## Outline quality (the back end)", ""]
     if not (data.exists() and hires.exists()):
@@ -50,7 +50,7 @@ def bench_outlines(lines: list[str], model, data: Path, hires: Path, glyphs: int
     c = outline_quality(model, ds, hi, glyphs, 20, keep_outlines=True, with_potrace=False)
     lines += [f"`evaluate.outline_quality` on {r['glyphs']} val glyphs (the bench's seeded sample), default outline "
               f"settings ({time.time() - t:.0f} s): the shipped model as `vectorize` writes (the encoder's curves, "
-              f"the outline following the image: `glyph2vec.follow`, {follow.steps} coverage steps on a "
+              f"the outline following the image: `glyph2vec.images.follow`, {follow.steps} coverage steps on a "
               f"{follow.upsample}× grid), and the curves' own outline after 20 refinement steps (`--no-follow "
               "--refine 20`). Turning: the sum of |change of direction| along each contour resampled every cap "
               "height / 150, mean over the glyphs, against the true outline's; sharp turns: resampled vertices "
@@ -90,9 +90,9 @@ def bench_subsets(lines: list[str], model, glyphs: int = 130) -> None:
     """vectorize's scores per character subset of val (A–Z, a–z, 0–9), as vectorize writes (encoder +
     follow): the written outline's SSIM at 64×64, its IoU at 256 against the true outline (potrace
     beside it), turning, sharp turns, points and FontForge's verdict, each beside the true font's."""
-    from glyph2vec.dataset import GlyphDataset, load_dataset
-    from glyph2vec.evaluate import outline_quality
-    from glyph2vec.follow import FollowSettings
+    from glyph2vec.learning.dataset import GlyphDataset, load_dataset
+    from glyph2vec.learning.evaluate import outline_quality
+    from glyph2vec.images.follow import FollowSettings
 
     val62, hires = Path("data/val62.npz"), Path("data/val62_256.npz")
     lines += ["## vectorize per character subset", ""]
@@ -130,9 +130,9 @@ def bench_subsets(lines: list[str], model, glyphs: int = 130) -> None:
 def bench_generated(lines: list[str], recon, transfer_ckpt: Path, n_fonts: int = 12) -> None:
     """Outlines written from generated curves (style-transfer, vectorize --no-follow) beside the true
     fonts' and vectorize's: wiggle, sharp turns, points per subset; written SSIM; FontForge."""
-    from glyph2vec.dataset import load_dataset
-    from glyph2vec.evaluate import SUBSETS, generated_outlines
-    from glyph2vec.fontio import FOLLOWED, OutlineSettings
+    from glyph2vec.learning.dataset import load_dataset
+    from glyph2vec.learning.evaluate import SUBSETS, generated_outlines
+    from glyph2vec.fonts.fontio import FOLLOWED, OutlineSettings
     from glyph2vec.models import TRANSFER_KINDS, load_checkpoint
 
     lines += ["## Generated outlines", ""]

@@ -91,7 +91,7 @@ def main(argv=None) -> None:
              f"torch {torch.__version__} ({torch.get_num_threads()} threads), no GPU."
              + (f" Skipped this run (sections kept from the previous one): {', '.join(a.skip)}." if a.skip else ""), ""]
     from glyph2vec.models import ReconModel, load_checkpoint
-    from glyph2vec.inference import default_checkpoint
+    from glyph2vec.models.inference import default_checkpoint
 
     recon = load_checkpoint(default_checkpoint(), ReconModel)[0]
 

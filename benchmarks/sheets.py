@@ -25,7 +25,7 @@ def render_sheet(font_path: str, cap: int = SHEET_CAP, boxed: bool = False):
     ink box centre (x, y) on it, each letter's own image (gray uint8) as a folder would hold it)."""
     from PIL import Image, ImageDraw, ImageFont
 
-    from glyph2vec.fontio import split_font_path
+    from glyph2vec.fonts.fontio import split_font_path
 
     path, index = split_font_path(font_path)
     probe = ImageFont.truetype(str(path), 1000, index=index)
@@ -98,7 +98,7 @@ VARIANTS = {
 
 
 def _written_masks(font_path: Path, chars: str, side: int = 256) -> list[np.ndarray]:
-    from glyph2vec.fontio import open_font_path, render_font
+    from glyph2vec.fonts.fontio import open_font_path, render_font
 
     g = render_font(open_font_path(str(font_path)), chars, side)
     return [im < 128 for im in g.images]
@@ -107,11 +107,12 @@ def _written_masks(font_path: Path, chars: str, side: int = 256) -> list[np.ndar
 def bench_sheets(lines: list[str], recon, corpus: Path = Path("../shared/fonts"), n_fonts: int = SHEET_FONTS) -> None:
     from PIL import Image
 
-    from glyph2vec import normalize, sheet as sh
-    from glyph2vec.dataset import load_dataset
-    from glyph2vec.follow import FollowSettings
-    from glyph2vec.metrics import shape_iou
-    from glyph2vec.pipeline import vectorize
+    from glyph2vec.images import normalize
+    from glyph2vec.images import sheet as sh
+    from glyph2vec.learning.dataset import load_dataset
+    from glyph2vec.images.follow import FollowSettings
+    from glyph2vec.learning.metrics import shape_iou
+    from glyph2vec.jobs.pipeline import vectorize
 
     lines += ["## Alphabet sheets", ""]
     val62 = Path("data/val62.npz")

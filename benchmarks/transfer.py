@@ -12,8 +12,8 @@ from pathlib import Path
 
 
 def bench_transfer(lines: list[str], transfer_ckpt: Path, recon_ckpt: Path, n_fonts: int = 30) -> None:
-    from glyph2vec.dataset import load_dataset
-    from glyph2vec.evaluate import evaluate_transfer
+    from glyph2vec.learning.dataset import load_dataset
+    from glyph2vec.learning.evaluate import evaluate_transfer
     from glyph2vec.models import TRANSFER_KINDS, ReconModel, load_checkpoint
 
     lines += ["## One-shot style transfer", ""]

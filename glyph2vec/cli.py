@@ -1,5 +1,5 @@
 """The ``glyph2vec`` command line: a thin shell over the library (options, messages, exit status); the
-jobs live in :mod:`glyph2vec.pipeline`. Only the entry point and the tests import it."""
+jobs live in :mod:`glyph2vec.jobs.pipeline`. Only the entry point and the tests import it."""
 
 from __future__ import annotations
 
@@ -42,7 +42,7 @@ size_opt = click.option("--size", type=click.IntRange(min=1, max=16384), default
                         help="Image side in pixels.")
 in_path = click.Path(exists=False, path_type=Path)
 def _tolerance_opt():
-    from .fontio import CURVES, FOLLOWED
+    from .fonts.fontio import CURVES, FOLLOWED
 
     return click.option("--tolerance", type=click.FloatRange(min=0.0, min_open=True), default=None,
                         help="Max distance of the fitted curves from the traced outline, font units "
@@ -56,7 +56,7 @@ tolerance_opt = _tolerance_opt()
 
 
 def _outline_settings(tolerance: float | None):
-    from .fontio import OutlineSettings
+    from .fonts.fontio import OutlineSettings
 
     return OutlineSettings() if tolerance is None else OutlineSettings(tolerance=tolerance)
 
@@ -80,22 +80,22 @@ def fail(msg: str):
 
 
 def check_output(path: Path, overwrite: bool) -> None:
-    """The jobs' output-path rule (:func:`glyph2vec.pipeline.check_writable`), before any work."""
-    from .pipeline import check_writable
+    """The jobs' output-path rule (:func:`glyph2vec.jobs.pipeline.check_writable`), before any work."""
+    from .jobs.pipeline import check_writable
 
     check_writable(path, overwrite)
 
 
 def _load_model(path: Path | None):
     from .models import ReconModel, load_checkpoint
-    from .inference import default_checkpoint
+    from .models.inference import default_checkpoint
 
     path = path or default_checkpoint()
     return load_checkpoint(path, ReconModel)[0]
 
 
 def _load_image(path: Path):
-    from .pipeline import load_glyph_image
+    from .jobs.pipeline import load_glyph_image
 
     return load_glyph_image(path)
 
@@ -136,7 +136,7 @@ def main(ctx, quiet, verbose, debug):
 
 
 def _load_curves(path: Path):
-    from .curves import load_curves
+    from .shapes.curves import load_curves
 
     return load_curves(path)  # a CurvesError is a Glyph2vecError: one line, from the shell
 
@@ -150,7 +150,7 @@ def _load_curves(path: Path):
 @click.pass_obj
 def render(obj, curves_file, size, char, output, force):
     """Render one glyph of a curves file to a PNG at any size."""
-    from .raster import render as render_field, save_png
+    from .shapes.raster import render as render_field, save_png
 
     curves = _load_curves(curves_file)
     if not curves.glyphs:
@@ -180,8 +180,8 @@ def render(obj, curves_file, size, char, output, force):
 def export(obj, curves_file, output, family, style, stamp_now, tolerance, ufo_curves, no_kern, force):
     """Export a curves file, or a UFO (a designer's edited source), as a font (.ttf .otf .woff2 .ufo)
     or SVGs into a directory. A UFO's own kerning is kept (else it is computed from the outlines)."""
-    from .fontio import FIXED_TIMESTAMP
-    from .pipeline import export as run_export, export_outlines
+    from .fonts.fontio import FIXED_TIMESTAMP
+    from .jobs.pipeline import export as run_export, export_outlines
 
     is_ufo = curves_file.suffix.lower() == ".ufo"
     if not is_ufo:
@@ -194,7 +194,7 @@ def export(obj, curves_file, output, family, style, stamp_now, tolerance, ufo_cu
         fail(f"{output}: directory is not empty (use --force to overwrite)")
     stamp = None if stamp_now else FIXED_TIMESTAMP
     if is_ufo:
-        from .ufo import read_ufo
+        from .fonts.ufo import read_ufo
 
         outs, pairs = read_ufo(curves_file)
         written = export_outlines(outs, output, family=family, style=style, timestamp=stamp, kern=not no_kern,
@@ -225,7 +225,7 @@ def dataset():
 @click.pass_obj
 def dataset_build(obj, inputs, output, chars, size, jobs, force):
     """Render glyph images from fonts, folders of fonts or list files."""
-    from .dataset import build_dataset, collect_font_paths, parse_chars, save_dataset
+    from .learning.dataset import build_dataset, collect_font_paths, parse_chars, save_dataset
 
     check_output(output, force)
     chars = parse_chars(chars)
@@ -255,7 +255,7 @@ def dataset_show(obj, data, output, fonts, force):
     """Contact sheet of a dataset: one row per font."""
     from PIL import Image
 
-    from .dataset import contact_sheet, load_dataset
+    from .learning.dataset import contact_sheet, load_dataset
 
     ds = load_dataset(data)
     check_output(output, force)
@@ -273,7 +273,7 @@ def train():
 
 def _train_options(fn):
     """Options shared by every ``train`` command (defined once; defaults from :class:`TrainConfig`)."""
-    from .train import TrainConfig
+    from .learning.train import TrainConfig
 
     d = TrainConfig()
     opts = [
@@ -309,8 +309,8 @@ def _train_options(fn):
 def _run_training(obj, model_cfg_fn, data, val, out, steps, batch, lr, lr_final, width, blocks, seed, val_every,
                   val_glyphs, device, resume, threads, init=None, target=None, **extra):
     """``model_cfg_fn(width, blocks, train_dataset)`` builds the model config."""
-    from .dataset import load_dataset, same_glyphs
-    from .train import TrainConfig, train as run_train
+    from .learning.dataset import load_dataset, same_glyphs
+    from .learning.train import TrainConfig, train as run_train
 
     train_ds, val_ds = load_dataset(data), load_dataset(val)
     target_ds = load_dataset(target) if target else None
@@ -433,7 +433,7 @@ LATENT_DEFAULTS = _latent_defaults()  # the latent model's option defaults: its 
 def train_latent(obj, warm, neighbours, mlp_width, mlp_layers, bank_dims, lambda_image, pixels, **kw):
     """Train the latent transfer model: retrieval of training fonts by the reference's code, then a learned
     correction, trained on the training glyphs' codes (computed once) -- minutes on a CPU."""
-    from .inference import default_transfer_checkpoint
+    from .models.inference import default_transfer_checkpoint
     from .models import LatentTransferConfig, ReconConfig
     from .models.checkpoint import read_blob
 
@@ -453,7 +453,7 @@ def train_latent(obj, warm, neighbours, mlp_width, mlp_layers, bank_dims, lambda
 
 
 def _params_for(model, image, refine_steps):
-    from .inference import encode, refine
+    from .models.inference import encode, refine
 
 
     P = encode(model, image[None])
@@ -471,8 +471,8 @@ def _params_for(model, image, refine_steps):
 def reconstruct(obj, image, size, output, checkpoint, refine, force):
     """Reconstruct a glyph image at any resolution (e.g. 64x64 in, 2048x2048 out), rendered from the
     outline a font gets from the curves (the decoder's seams smoothed away)."""
-    from .fontio import glyph_outline, outline_coverage
-    from .raster import save_png
+    from .fonts.fontio import glyph_outline, outline_coverage
+    from .shapes.raster import save_png
 
     check_output(output, force)
     model = _load_model(checkpoint)
@@ -527,7 +527,7 @@ def vectorize(obj, inputs, output, font, checkpoint, refine, jobs, tolerance, uf
     import torch
 
     from .files import char_from_filename
-    from .pipeline import collect_images, vectorize as run_vectorize
+    from .jobs.pipeline import collect_images, vectorize as run_vectorize
 
     torch.set_num_threads(jobs or len(os.sched_getaffinity(0)))
     paths = collect_images(inputs)
@@ -537,10 +537,10 @@ def vectorize(obj, inputs, output, font, checkpoint, refine, jobs, tolerance, uf
     recogniser = None
     if not no_recognise and sheet_chars is None and any(char_from_filename(p) is None for p in paths):
         from .models import TRANSFER_KINDS, load_checkpoint
-        from .inference import default_transfer_checkpoint
+        from .models.inference import default_transfer_checkpoint
 
         recogniser = load_checkpoint(default_transfer_checkpoint(), TRANSFER_KINDS)[0]
-    from .follow import FollowSettings
+    from .images.follow import FollowSettings
 
     report = run_vectorize(model, paths, output, font, refine, _outline_settings(tolerance), force, fail_fast,
                            kern=not no_kern, recogniser=recogniser, follow=None if no_follow else FollowSettings(),
@@ -568,7 +568,7 @@ def vectorize(obj, inputs, output, font, checkpoint, refine, jobs, tolerance, uf
 @click.pass_obj
 def preprocess(obj, inputs, output, fail_fast, force):
     """Show exactly what the models see: every image normalised as vectorize and style-transfer read it."""
-    from .pipeline import collect_images, preprocess as run_preprocess
+    from .jobs.pipeline import collect_images, preprocess as run_preprocess
 
     paths = collect_images(inputs)
     if not paths:
@@ -590,8 +590,8 @@ def preprocess(obj, inputs, output, fail_fast, force):
 @click.pass_obj
 def specimen(obj, font, output, compare, force):
     """Set a font in text: the alphabet, "Hamburgefonstiv 0123456789", a pangram and a waterfall (12-200 px)."""
-    from .pipeline import check_writable
-    from .specimen import specimen_html, specimen_png
+    from .jobs.pipeline import check_writable
+    from .fonts.specimen import specimen_html, specimen_png
 
     check_writable(output, force)
     suffix = output.suffix.lower()
@@ -633,8 +633,8 @@ def style_transfer(obj, refs, output, fmt, family, style, ref_char, chars, refin
     """One glyph image (or a few of one font) -> a whole font in its style."""
     import torch
 
-    from .dataset import parse_chars
-    from .pipeline import StyleTransferJob, run_style_transfer
+    from .learning.dataset import parse_chars
+    from .jobs.pipeline import StyleTransferJob, run_style_transfer
 
     torch.set_num_threads(len(os.sched_getaffinity(0)))  # the CPUs this process may use, as vectorize
     fmt = fmt or output.suffix.lower().lstrip(".")
@@ -666,7 +666,7 @@ def style_transfer(obj, refs, output, fmt, family, style, ref_char, chars, refin
 @click.pass_obj
 def interpolate(obj, image_a, image_b, steps, size, output, svg_dir, checkpoint, force):
     """Linear interpolation between the latents of two glyph images, as a strip."""
-    from .pipeline import interpolate as walk, write_frames
+    from .jobs.pipeline import interpolate as walk, write_frames
 
     check_output(output, force)
     model = _load_model(checkpoint)
@@ -685,8 +685,8 @@ def interpolate(obj, image_a, image_b, steps, size, output, svg_dir, checkpoint,
 @click.pass_obj
 def explain(obj, image, output, size, checkpoint, refine, force):
     """Show the input, the reconstruction and each primitive on its own."""
-    from .figures import explain_sheet
-    from .raster import save_png
+    from .jobs.figures import explain_sheet
+    from .shapes.raster import save_png
 
     check_output(output, force)
     model = _load_model(checkpoint)
@@ -719,13 +719,13 @@ def evaluate_recon(obj, data, hires, checkpoint, glyphs, refine, with_potrace, v
     """SSIM and L1 of the model raster and of the exported vectors; IoU against potrace."""
     import json
 
-    from .dataset import load_dataset
-    from .evaluate import evaluate_reconstruction
+    from .learning.dataset import load_dataset
+    from .learning.evaluate import evaluate_reconstruction
 
     ds = load_dataset(data)
     hi = load_dataset(hires) if hires else None
     model = _load_model(checkpoint)
-    from .evaluate import evaluate_vae
+    from .learning.evaluate import evaluate_vae
     from .models import VAE, load_checkpoint
 
     metrics = evaluate_reconstruction(model, ds, hi, glyphs, refine, with_potrace)
@@ -761,10 +761,10 @@ def evaluate_transfer_cmd(obj, data, train_data, checkpoint, recon_ckpt, fonts, 
     """One-shot transfer scores (SSIM, L1) beside the rows a user gets without a trained transfer model."""
     import json
 
-    from .dataset import load_dataset
-    from .evaluate import evaluate_transfer
+    from .learning.dataset import load_dataset
+    from .learning.evaluate import evaluate_transfer
     from .models import TRANSFER_KINDS, ReconModel, load_checkpoint
-    from .inference import default_checkpoint, default_transfer_checkpoint
+    from .models.inference import default_checkpoint, default_transfer_checkpoint
 
     try:
         steps = tuple(int(s) for s in refine_steps.split(","))
@@ -772,7 +772,7 @@ def evaluate_transfer_cmd(obj, data, train_data, checkpoint, recon_ckpt, fonts, 
         fail(f"--refine {refine_steps!r}: expected comma-separated integers")
     perceptual = None
     if lpips_files:
-        from .lpips import LPIPS
+        from .learning.lpips import LPIPS
 
         perceptual = LPIPS.from_files(*lpips_files)
     model = load_checkpoint(checkpoint or default_transfer_checkpoint(), TRANSFER_KINDS)[0]

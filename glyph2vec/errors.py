@@ -12,3 +12,8 @@ class DataMismatchError(Glyph2vecError, ValueError):
 
 class ConfigError(Glyph2vecError, ValueError):
     """A model or training configuration is impossible (e.g. style + content != latent)."""
+
+
+class InputError(Glyph2vecError, ValueError):
+    """Bad user input (an image, a curves file, a font, an option's value); the message names the file
+    and the problem."""

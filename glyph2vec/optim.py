@@ -1,4 +1,4 @@
-"""A one-tensor Adam for test-time fitting (refinement, the coverage fit of :mod:`glyph2vec.follow`)."""
+"""A one-tensor Adam for test-time fitting (refinement, the coverage fit of :mod:`glyph2vec.images.follow`)."""
 
 from __future__ import annotations
 

@@ -5,7 +5,7 @@ import pytest
 from fontTools.fontBuilder import FontBuilder
 from fontTools.pens.ttGlyphPen import TTGlyphPen
 
-from glyph2vec.curves import example_shapes
+from glyph2vec.shapes.curves import example_shapes
 
 
 @pytest.fixture(scope="session")

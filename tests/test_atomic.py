@@ -10,8 +10,8 @@ import pytest
 from fontTools.ttLib import TTFont
 
 import glyph2vec.files as files
-from glyph2vec.curves import Curves, example_shapes, load_curves, save_curves
-from glyph2vec.fontio import glyph_outline, write_font
+from glyph2vec.shapes.curves import Curves, example_shapes, load_curves, save_curves
+from glyph2vec.fonts.fontio import glyph_outline, write_font
 
 #: The child writes the new font's bytes through write_atomic and says when it is inside fsync (the
 #: temporary file written, not yet renamed), where it waits to be killed.

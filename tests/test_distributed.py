@@ -8,9 +8,9 @@ from pathlib import Path
 import pytest
 import torch
 
-from glyph2vec.dataset import save_dataset
+from glyph2vec.learning.dataset import save_dataset
 from glyph2vec.models import ReconModel, TransferModel, load_checkpoint
-from glyph2vec.train import train
+from glyph2vec.learning.train import train
 
 import ddp_worker
 from test_transfer import two_fonts  # noqa: F401 - the fixture

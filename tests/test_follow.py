@@ -1,16 +1,16 @@
-"""The outline follows the input image where the model's curves do not (glyph2vec.follow)."""
+"""The outline follows the input image where the model's curves do not (glyph2vec.images.follow)."""
 
 import numpy as np
 import pytest
 import torch
 
-from glyph2vec import implicit
+from glyph2vec.shapes import implicit
 from scipy.spatial import cKDTree
 
-from glyph2vec.contours import SampledField, clean_contours, field_contours
-from glyph2vec.curves import box, disc, glyph
-from glyph2vec.fontio import glyph_outline
-from glyph2vec.follow import FollowSettings, departure, follow_fields
+from glyph2vec.shapes.contours import SampledField, clean_contours, field_contours
+from glyph2vec.shapes.curves import box, disc, glyph
+from glyph2vec.fonts.fontio import glyph_outline
+from glyph2vec.images.follow import FollowSettings, departure, follow_fields
 
 CY = -0.0625
 
@@ -81,7 +81,7 @@ def test_a_large_drawing_is_followed_at_its_own_detail():
     same drawing at its own resolution (normalize.normalise_fine: 8x finer, the most) keeps them."""
     from PIL import Image, ImageDraw
 
-    from glyph2vec import normalize
+    from glyph2vec.images import normalize
 
     im = Image.new("L", (512, 512), 255)
     draw = ImageDraw.Draw(im)

@@ -6,9 +6,9 @@ import pytest
 from fontTools.ttLib import TTFont
 from PIL import ImageFont
 
-from glyph2vec.curves import Curves
-from glyph2vec.fontio import FontWriteError, build_font, glyph_name, glyph_outline, svg_document, write_font
-from glyph2vec.pipeline import export
+from glyph2vec.shapes.curves import Curves
+from glyph2vec.fonts.fontio import FontWriteError, build_font, glyph_name, glyph_outline, svg_document, write_font
+from glyph2vec.jobs.pipeline import export
 
 from conftest import assert_valid_font
 
@@ -103,8 +103,8 @@ def test_written_fonts_have_what_release_checks_ask_for(shapes, tmp_path, suffix
     from fontTools.pens.boundsPen import BoundsPen
     from fontTools.ttLib import TTFont
 
-    from glyph2vec.curves import Curves
-    from glyph2vec.pipeline import export
+    from glyph2vec.shapes.curves import Curves
+    from glyph2vec.jobs.pipeline import export
 
     path = tmp_path / f"g.{suffix}"
     export(Curves(shapes), path)
@@ -132,7 +132,7 @@ def test_written_fonts_have_what_release_checks_ask_for(shapes, tmp_path, suffix
 
 
 def test_outlines_fitted_in_worker_processes_are_the_same(shapes):
-    from glyph2vec.pipeline import PARALLEL_MIN_GLYPHS, fit_outlines
+    from glyph2vec.jobs.pipeline import PARALLEL_MIN_GLYPHS, fit_outlines
 
     params = {ch: shapes["OHDBLJ"[i % 6]] for i, ch in enumerate("ABCDEFGHIJ")}
     assert len(params) >= PARALLEL_MIN_GLYPHS
@@ -146,9 +146,9 @@ def test_curves_fill_holes_under_the_seam_area(radius_units, kept):
     radius 16 has 804) the hole is filled, above it (radius 24: 1810) kept; both are wider than the
     closing disk (radius 12), so only the area rule tells them apart. (The outline's smoothing over
     16 units shrinks a hole this small: 1518 of its 1810 square units.)"""
-    from glyph2vec.bezier import flatten_recording, polygon_area
-    from glyph2vec.convention import DEFAULT
-    from glyph2vec.curves import disc, glyph
+    from glyph2vec.shapes.bezier import flatten_recording, polygon_area
+    from glyph2vec.shapes.convention import DEFAULT
+    from glyph2vec.shapes.curves import disc, glyph
 
     r = radius_units / DEFAULT.units_per_field
     P = glyph([disc(0.0, -0.06, 0.5) + disc(0.2, -0.06, r, inside=False)])

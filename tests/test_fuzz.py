@@ -6,9 +6,9 @@ import os
 from hypothesis import HealthCheck, given, settings, strategies as st
 from PIL import Image
 
-from glyph2vec.curves import CurvesError, load_curves
+from glyph2vec.shapes.curves import CurvesError, load_curves
 from glyph2vec.errors import Glyph2vecError
-from glyph2vec.normalize import measure, read_image
+from glyph2vec.images.normalize import measure, read_image
 
 #: Examples per fuzz test: a bounded number in CI; FUZZ_EXAMPLES=10000 for the long run (BENCHMARKS.md).
 EXAMPLES = int(os.environ.get("FUZZ_EXAMPLES", "60"))

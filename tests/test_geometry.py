@@ -7,13 +7,13 @@ from fontTools.ttLib import TTFont
 from scipy.spatial import cKDTree
 from skimage.measure import find_contours
 
-from glyph2vec import raster
-from glyph2vec.bezier import FitError, FitSettings, find_corners, fit_closed_spline, polygon_area, split_at_extrema
-from glyph2vec.contours import field_contours
-from glyph2vec.convention import DEFAULT
-from glyph2vec.curves import Curves
-from glyph2vec.fontio import FOLLOWED, OutlineSettings, font_coverage, glyph_outline
-from glyph2vec.pipeline import export
+from glyph2vec.shapes import raster
+from glyph2vec.shapes.bezier import FitError, FitSettings, find_corners, fit_closed_spline, polygon_area, split_at_extrema
+from glyph2vec.shapes.contours import field_contours
+from glyph2vec.shapes.convention import DEFAULT
+from glyph2vec.shapes.curves import Curves
+from glyph2vec.fonts.fontio import FOLLOWED, OutlineSettings, font_coverage, glyph_outline
+from glyph2vec.jobs.pipeline import export
 
 from conftest import assert_valid_font, iou
 
@@ -124,7 +124,7 @@ def test_curves_are_fitted_not_polylines(shapes):
 
 
 def test_specks_are_dropped():
-    from glyph2vec.curves import disc, glyph
+    from glyph2vec.shapes.curves import disc, glyph
     P = glyph([disc(0, 0, 0.5), disc(0.8, 0.8, 0.012), disc(-0.8, 0.8, 0.008)])
     # areas: 0.012 -> ~175 square units (kept), 0.008 -> ~78 (a speck); at the precise settings
     # (the curves' defaults open away a disc this small: 15 units across, below a canvas pixel)
@@ -133,7 +133,7 @@ def test_specks_are_dropped():
 
 
 def test_empty_glyph():
-    from glyph2vec.curves import glyph
+    from glyph2vec.shapes.curves import glyph
     out = glyph_outline(glyph([]))
     assert out.recording == () and out.bounds is None and out.advance > 0
 

@@ -3,8 +3,8 @@ import numpy as np
 import pytest
 import torch
 
-from glyph2vec import implicit
-from glyph2vec.curves import box, disc, glyph
+from glyph2vec.shapes import implicit
+from glyph2vec.shapes.curves import box, disc, glyph
 
 
 def slow_exact(P, pts):
@@ -92,7 +92,7 @@ def test_field_is_differentiable():
 
 
 def test_exact_raster_matches_the_bounded_renderer():
-    from glyph2vec import raster
+    from glyph2vec.shapes import raster
     P = torch.from_numpy(np.stack([glyph([disc(0.1, -0.2, 0.5)]), glyph([box(-0.5, -0.5, 0.3, 0.5)])]))
     batch = implicit.exact_raster(P, 64)
     for i in range(2):

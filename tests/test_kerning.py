@@ -6,8 +6,8 @@ import uharfbuzz as hb
 from fontTools.pens.recordingPen import RecordingPen
 from fontTools.ttLib import TTFont
 
-from glyph2vec.fontio import GlyphOutline, write_font
-from glyph2vec.kerning import KernSettings, kern_pairs, outline_profiles, pair_gaps, profile, scan_lines
+from glyph2vec.fonts.fontio import GlyphOutline, write_font
+from glyph2vec.fonts.kerning import KernSettings, kern_pairs, outline_profiles, pair_gaps, profile, scan_lines
 
 
 def _poly(points, advance):
@@ -93,8 +93,8 @@ def test_export_no_kern_flag(tmp_path, flag, has_gpos):
     from click.testing import CliRunner
 
     from glyph2vec.cli import main
-    from glyph2vec.curves import Curves, save_curves
-    from glyph2vec.curves import example_shapes
+    from glyph2vec.shapes.curves import Curves, save_curves
+    from glyph2vec.shapes.curves import example_shapes
 
     curves = tmp_path / "c.json"
     save_curves(Curves(example_shapes()), curves)

@@ -6,13 +6,13 @@ import torch
 from click.testing import CliRunner
 
 from glyph2vec.cli import main
-from glyph2vec.curves import Curves
-from glyph2vec.dataset import build_dataset, save_dataset
+from glyph2vec.shapes.curves import Curves
+from glyph2vec.learning.dataset import build_dataset, save_dataset
 from glyph2vec.models import (TRANSFER_KINDS, LatentTransferConfig, LatentTransferModel, ReconConfig, ReconModel,
                               load_checkpoint, save_checkpoint)
 from glyph2vec.models.latent import families
-from glyph2vec.pipeline import export
-from glyph2vec.train import TrainConfig, train
+from glyph2vec.jobs.pipeline import export
+from glyph2vec.learning.train import TrainConfig, train
 
 from conftest import assert_valid_font
 
@@ -135,7 +135,7 @@ def test_style_transfer_runs_on_a_latent_checkpoint(fonts, tmp_path):
 
 
 def test_evaluate_transfer_runs_on_a_latent_model_with_its_retrieval_rows(fonts):
-    from glyph2vec.evaluate import evaluate_transfer
+    from glyph2vec.learning.evaluate import evaluate_transfer
 
     torch.manual_seed(0)
     m = LatentTransferModel(tiny()).eval()

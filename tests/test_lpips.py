@@ -5,7 +5,7 @@ import torch
 from click.testing import CliRunner
 
 from glyph2vec.cli import main
-from glyph2vec.lpips import LPIPS, STAGES, TORCHVISION_CONVS, LPIPSWeightsError
+from glyph2vec.learning.lpips import LPIPS, STAGES, TORCHVISION_CONVS, LPIPSWeightsError
 
 
 def _weights(tmp_path):
@@ -49,7 +49,7 @@ def test_lpips_refuses_other_files(tmp_path):
 def test_scores_carry_lpips_when_given(tmp_path):
     import numpy as np
 
-    from glyph2vec.metrics import row_scores
+    from glyph2vec.learning.metrics import row_scores
 
     m = LPIPS.from_files(*_weights(tmp_path))
     rng = np.random.default_rng(0)

@@ -6,17 +6,17 @@ import torch
 from click.testing import CliRunner
 from PIL import Image
 
-from glyph2vec import implicit
+from glyph2vec.shapes import implicit
 from glyph2vec.cli import main
-from glyph2vec.curves import Curves
-from glyph2vec.dataset import GlyphDataset, build_dataset
+from glyph2vec.shapes.curves import Curves
+from glyph2vec.learning.dataset import GlyphDataset, build_dataset
 from glyph2vec.models import (CheckpointError, ReconConfig, ReconModel, load_checkpoint, save_checkpoint,
                               slim_checkpoint)
-from glyph2vec.inference import default_checkpoint, refine
-from glyph2vec.pipeline import export, load_glyph_image
+from glyph2vec.models.inference import default_checkpoint, refine
+from glyph2vec.jobs.pipeline import export, load_glyph_image
 from glyph2vec.models import tau_at
-from glyph2vec.metrics import ssim_batch
-from glyph2vec.train import TrainConfig, train
+from glyph2vec.learning.metrics import ssim_batch
+from glyph2vec.learning.train import TrainConfig, train
 
 from conftest import assert_valid_font
 
@@ -167,7 +167,7 @@ def test_shipped_checkpoint_loads_and_vectorizes(tmp_path):
     model, blob = load_checkpoint(default_checkpoint(), ReconModel)
     assert blob["format_version"] == 1 and "config" in blob and "optimizer" not in blob
     # what all of its training stages cost travels with it, and survives re-slimming
-    from glyph2vec.train import training_cost_text
+    from glyph2vec.learning.train import training_cost_text
     cost = blob["training_cost"]
     assert cost["cpu_s"] == pytest.approx(sum(s["cpu_s"] for s in cost["stages"]))
     # the record covers the weights' own run, and all stages cost at least what the run's totals count
@@ -193,7 +193,7 @@ def test_shipped_checkpoint_loads_and_vectorizes(tmp_path):
     img = load_glyph_image(src / "O.png")
     with torch.no_grad():
         P = model(torch.from_numpy(img)[None, None])[0]
-    from glyph2vec.raster import render
+    from glyph2vec.shapes.raster import render
     rec = render(P, 64)
     ink_true, ink_rec = img < 0.5, rec < 0.5
     assert (ink_true & ink_rec).sum() / (ink_true | ink_rec).sum() > 0.7
@@ -210,13 +210,13 @@ def test_foreign_images_are_normalised(tmp_path):
     assert g.shape == (64, 64) and rows.max() + 1 == 48 and rows.max() - rows.min() + 1 == 36
     assert abs((cols.min() + cols.max() + 1) / 2 - 32) <= 0.5
     Image.new("L", (64, 64), 255).save(tmp_path / "blank.png")
-    from glyph2vec.pipeline import InputError
+    from glyph2vec.jobs.pipeline import InputError
     with pytest.raises(InputError, match="no ink"):
         load_glyph_image(tmp_path / "blank.png")
 
 
 def test_train_cli_vae_and_recon(small_ds, tmp_path):
-    from glyph2vec.dataset import save_dataset
+    from glyph2vec.learning.dataset import save_dataset
     from glyph2vec.models import VAE
 
     save_dataset(small_ds, tmp_path / "d.npz")
@@ -251,7 +251,7 @@ def test_train_cli_vae_and_recon(small_ds, tmp_path):
 
 
 def test_train_cli_fine_tuning_options(small_ds, tmp_path):
-    from glyph2vec.dataset import save_dataset
+    from glyph2vec.learning.dataset import save_dataset
 
     save_dataset(small_ds, tmp_path / "d.npz")
     base = ["train", "recon", "--data", str(tmp_path / "d.npz"), "--val", str(tmp_path / "d.npz"), "--steps", "2",
@@ -300,8 +300,8 @@ def test_training_against_high_resolution_targets(small_font, small_ds, tmp_path
 
 
 def test_evaluation_reports_consistent_scores(shapes, tmp_path):
-    from glyph2vec.evaluate import evaluate_reconstruction, evaluate_vae
-    from glyph2vec.figures import explain_sheet
+    from glyph2vec.learning.evaluate import evaluate_reconstruction, evaluate_vae
+    from glyph2vec.jobs.figures import explain_sheet
     from glyph2vec.models import VAE, VAEConfig
 
     export(Curves(shapes), tmp_path / "s.ttf")
@@ -329,7 +329,7 @@ def test_evaluation_reports_consistent_scores(shapes, tmp_path):
 
 def test_potrace_baseline_traces_the_glyph():
     pytest.importorskip("potrace")
-    from glyph2vec.baselines import potrace_coverage
+    from glyph2vec.learning.baselines import potrace_coverage
 
     img = load_glyph_image("examples/abeezee/O.png")
     for up in (1, 4):
@@ -357,8 +357,8 @@ def test_refinement_adam_steps_like_torch_adam():
 
 
 def test_vectorize_follows_the_image_unless_told_not_to(tmp_path):
-    """The written outline follows the image (glyph2vec.follow); --no-follow writes the curves' own."""
-    from glyph2vec.fontio import open_fonts, render_font
+    """The written outline follows the image (glyph2vec.images.follow); --no-follow writes the curves' own."""
+    from glyph2vec.fonts.fontio import open_fonts, render_font
 
     src = tmp_path / "in"
     src.mkdir()

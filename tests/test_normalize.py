@@ -8,10 +8,10 @@ import pytest
 from click.testing import CliRunner
 from PIL import Image, ImageDraw, ImageFilter
 
-from glyph2vec import normalize as nz
+from glyph2vec.images import normalize as nz
 from glyph2vec.cli import main
 from glyph2vec.files import char_from_stem, file_stem, write_atomic
-from glyph2vec.normalize import InputError
+from glyph2vec.errors import InputError
 
 
 def letter_image(size=1000, box=(300, 200, 700, 800), bg=255, ink=0, mode="L"):
@@ -74,8 +74,8 @@ def test_placement_one_scale_per_font_and_known_letters_on_the_baseline():
 
 
 def test_an_image_in_the_convention_passes_unchanged():
-    from glyph2vec.curves import example_shapes
-    from glyph2vec import raster
+    from glyph2vec.shapes.curves import example_shapes
+    from glyph2vec.shapes import raster
 
     g = raster.render(example_shapes()["D"], 64).astype(np.float32)
     assert np.array_equal(nz.normalise([(g, None, "D")])[0], g)

@@ -3,8 +3,8 @@ import math
 import numpy as np
 import pytest
 
-from glyph2vec import raster
-from glyph2vec.curves import disc, glyph
+from glyph2vec.shapes import raster
+from glyph2vec.shapes.curves import disc, glyph
 
 
 @pytest.fixture

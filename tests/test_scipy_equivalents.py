@@ -6,9 +6,9 @@ import numpy as np
 import pytest
 from scipy import ndimage
 
-from glyph2vec import normalize
-from glyph2vec.bezier import gaussian_along
-from glyph2vec.contours import dilate, erode
+from glyph2vec.images import normalize
+from glyph2vec.shapes.bezier import gaussian_along
+from glyph2vec.shapes.contours import dilate, erode
 
 RNG = np.random.default_rng(7)
 MASKS = [RNG.random((40, 50)) < p for p in (0.2, 0.45, 0.6)] + [np.zeros((8, 8), bool), np.ones((8, 9), bool)]

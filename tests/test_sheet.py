@@ -1,12 +1,12 @@
-"""Alphabet sheets: one page of letters split into its glyphs (glyph2vec.sheet, vectorize on a sheet)."""
+"""Alphabet sheets: one page of letters split into its glyphs (glyph2vec.images.sheet, vectorize on a sheet)."""
 import numpy as np
 import pytest
 from click.testing import CliRunner
 from PIL import Image, ImageDraw
 
-from glyph2vec import sheet as sh
+from glyph2vec.images import sheet as sh
 from glyph2vec.cli import main
-from glyph2vec.normalize import InputError
+from glyph2vec.errors import InputError
 
 CAP = 100  # cap height of the drawn letters, pixels
 STROKE = 16

@@ -7,9 +7,9 @@ import numpy as np
 import pytest
 from PIL import Image
 
-from glyph2vec.curves import Curves, example_shapes
-from glyph2vec.pipeline import export
-from glyph2vec.specimen import ALPHABET_PX, specimen_html, specimen_image
+from glyph2vec.shapes.curves import Curves, example_shapes
+from glyph2vec.jobs.pipeline import export
+from glyph2vec.fonts.specimen import ALPHABET_PX, specimen_html, specimen_image
 
 CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")
 pytestmark = pytest.mark.skipif(CHROMIUM is None, reason="Debian's chromium is not installed (.ci/run installs it)")

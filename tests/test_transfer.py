@@ -4,13 +4,13 @@ import torch
 from click.testing import CliRunner
 
 from glyph2vec.cli import main
-from glyph2vec.curves import Curves
-from glyph2vec.dataset import build_dataset, save_dataset
+from glyph2vec.shapes.curves import Curves
+from glyph2vec.learning.dataset import build_dataset, save_dataset
 from glyph2vec.models import (CheckpointError, ReconConfig, ReconModel, TransferConfig, TransferModel,
                               load_checkpoint, save_checkpoint)
-from glyph2vec.inference import transfer_params
-from glyph2vec.pipeline import export
-from glyph2vec.train import TrainConfig, train
+from glyph2vec.models.inference import transfer_params
+from glyph2vec.jobs.pipeline import export
+from glyph2vec.learning.train import TrainConfig, train
 
 from conftest import assert_valid_font
 
@@ -77,8 +77,8 @@ def test_warm_start_copies_the_reconstruction_model(two_fonts, tmp_path):
 
 
 def test_style_refinement_only_moves_the_style_and_lowers_the_loss(two_fonts):
-    from glyph2vec import implicit
-    from glyph2vec.inference import refine_style
+    from glyph2vec.shapes import implicit
+    from glyph2vec.models.inference import refine_style
 
     torch.manual_seed(0)
     m = TransferModel(tiny_cfg()).eval()

@@ -8,8 +8,8 @@ from click.testing import CliRunner
 from fontTools.ttLib import TTFont
 
 from glyph2vec.cli import main
-from glyph2vec.curves import Curves, save_curves
-from glyph2vec.fontio import font_coverage
+from glyph2vec.shapes.curves import Curves, save_curves
+from glyph2vec.fonts.fontio import font_coverage
 
 from conftest import assert_valid_font, iou
 

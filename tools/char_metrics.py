@@ -4,7 +4,7 @@
 
 For every character, the median over the training fonts of the ink's top and bottom and of its
 width, in cap heights above the baseline (bottom < 0 for descenders), and the median side
-bearings of the true fonts are not here (see glyph2vec.fontio). Used to place a reference image
+bearings of the true fonts are not here (see glyph2vec.fonts.fontio). Used to place a reference image
 of a known letter (image normalisation) the way fonts place that letter.
 """
 
@@ -15,8 +15,8 @@ from pathlib import Path
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
-from glyph2vec.convention import DEFAULT  # noqa: E402
-from glyph2vec.dataset import load_dataset  # noqa: E402
+from glyph2vec.shapes.convention import DEFAULT  # noqa: E402
+from glyph2vec.learning.dataset import load_dataset  # noqa: E402
 
 ds = load_dataset(Path(sys.argv[1]))
 c = DEFAULT

@@ -16,13 +16,13 @@ from pathlib import Path
 import numpy as np
 from PIL import Image, ImageDraw, ImageFont
 
-from glyph2vec.dataset import load_dataset
-from glyph2vec.evaluate import TRANSFER_SEED
-from glyph2vec.fontio import split_font_path, write_font
+from glyph2vec.learning.dataset import load_dataset
+from glyph2vec.learning.evaluate import TRANSFER_SEED
+from glyph2vec.fonts.fontio import split_font_path, write_font
 from glyph2vec.models import TRANSFER_KINDS, load_checkpoint
-from glyph2vec.inference import FOLLOW_REF_STEPS, default_transfer_checkpoint, transfer_params
-from glyph2vec.pipeline import StyleTransferJob, fit_outlines, run_style_transfer
-from glyph2vec.specimen import SAMPLE, truetype
+from glyph2vec.models.inference import FOLLOW_REF_STEPS, default_transfer_checkpoint, transfer_params
+from glyph2vec.jobs.pipeline import StyleTransferJob, fit_outlines, run_style_transfer
+from glyph2vec.fonts.specimen import SAMPLE, truetype
 
 PX = 300
 ABEEZEE = Path("../shared/fonts/train/gf-abeezee-400-normal.ttf")

@@ -1,7 +1,7 @@
 """Choose the kerning defaults on training fonts' own outlines (development only).
 
 For a seeded sample of training fonts that kern: their adjustments of the kerning pairs
-(uharfbuzz) against what :func:`glyph2vec.kerning.kern_pairs` gives from their outlines and
+(uharfbuzz) against what :func:`glyph2vec.fonts.kerning.kern_pairs` gives from their outlines and
 advances, over a grid of settings; prints the mean absolute errors (written font units).
 
     python tools/kern_tune.py data/train62.npz --fonts 120
@@ -12,9 +12,9 @@ import itertools
 import random
 from dataclasses import replace
 
-from glyph2vec.dataset import load_dataset
-from glyph2vec.evaluate import kerning_error, true_kerning, true_profiles
-from glyph2vec.kerning import CAPITAL_PAIRS, CONTROL_PAIRS, LOWERCASE_PAIRS, MIXED_PAIRS, KernSettings, kern_pairs
+from glyph2vec.learning.dataset import load_dataset
+from glyph2vec.learning.evaluate import kerning_error, true_kerning, true_profiles
+from glyph2vec.fonts.kerning import CAPITAL_PAIRS, CONTROL_PAIRS, LOWERCASE_PAIRS, MIXED_PAIRS, KernSettings, kern_pairs
 
 ap = argparse.ArgumentParser()
 ap.add_argument("data")

@@ -1,4 +1,4 @@
-"""What the one training loop (:mod:`glyph2vec.train`) hands every model kind.
+"""What the one training loop (:mod:`glyph2vec.learning.train`) hands every model kind.
 
 A model kind is an ``nn.Module`` with
 
@@ -10,7 +10,7 @@ A model kind is an ``nn.Module`` with
 * ``val_batch(data, n, seed) -> batch``: a fixed validation batch holding ``"target"`` (N, S, S);
 * ``predict(batch) -> {name: raster (N, S, S)}``: rasters scored against ``batch["target"]``.
 
-``cfg`` is the loop's :class:`glyph2vec.train.TrainConfig`; a model reads the fields it uses.
+``cfg`` is the loop's :class:`glyph2vec.learning.train.TrainConfig`; a model reads the fields it uses.
 """
 
 from __future__ import annotations

@@ -28,7 +28,7 @@ import torch
 import torch.nn as nn
 import torch.nn.functional as F
 
-from .. import implicit
+from ..shapes import implicit
 from ..errors import ConfigError, DataMismatchError
 from .base import TrainData, as_float
 from .blocks import Encoder

@@ -1,6 +1,6 @@
 """The reconstruction model: glyph image -> curve parameters ``P`` (the paper's representation learning).
 
-The model only *predicts parameters*; fields come from :mod:`glyph2vec.implicit` and
+The model only *predicts parameters*; fields come from :mod:`glyph2vec.shapes.implicit` and
 rendering, contouring and fitting live outside the ``nn.Module``.
 
 Shapes: images (B, 1, 64, 64) with paper = 1, ink = 0; params (B, v, p, 6).
@@ -14,7 +14,7 @@ from dataclasses import dataclass
 import torch
 import torch.nn as nn
 
-from .. import implicit
+from ..shapes import implicit
 from .base import TrainData, as_float, glyph_val_batch
 from .blocks import LEAK, Encoder
 from ..errors import ConfigError

@@ -25,7 +25,7 @@ import torch.nn as nn
 import torch.nn.functional as F
 from torch.func import functional_call
 
-from .. import implicit
+from ..shapes import implicit
 from .base import TrainData, as_float
 from .blocks import Encoder, mlp
 from .checkpoint import CheckpointError

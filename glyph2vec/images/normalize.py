@@ -1,7 +1,7 @@
 """Image normalisation: any glyph image -> a 64x64 glyph in the dataset convention.
 
 Images are data, not layout: each step is a small pure function of arrays, and the last
-one places the ink through the one :class:`~glyph2vec.convention.Convention`::
+one places the ink through the one :class:`~glyph2vec.shapes.convention.Convention`::
 
     read_image -> to_gray (alpha flattened on white) -> fix_polarity -> flatten_background
       -> ink_mask (specks removed) -> ink_box -> place
@@ -25,8 +25,8 @@ from pathlib import Path
 
 import numpy as np
 
-from .convention import DEFAULT, Convention, char_metrics
-from .errors import Glyph2vecError
+from ..shapes.convention import DEFAULT, Convention, char_metrics
+from ..errors import Glyph2vecError, InputError
 
 IMAGE_SUFFIXES = (".png", ".jpg", ".jpeg", ".bmp", ".gif", ".tif", ".tiff", ".webp", ".svg")
 #: Pixel value (0 ink .. 1 paper) below which a pixel counts as ink.
@@ -60,10 +60,6 @@ CONVENTION_FRAME_SLACK = 3.0
 #: estimated from the letter's known bottom, agree within this share of the cap height (median
 #: absolute deviation): then every glyph keeps its own height above that one baseline.
 SHARED_FRAME_SPREAD = 0.08
-
-
-class InputError(Glyph2vecError, ValueError):
-    """Bad user input; the message names the file and the problem."""
 
 
 # --------------------------------------------------------------------------- steps

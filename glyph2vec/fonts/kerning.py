@@ -12,7 +12,7 @@ come closer than ``clearance`` anywhere.
 
 Pure functions of outlines in font units (y up); every length in :class:`KernSettings` is in
 font units at the written cap height (700 of 1000). The result is a dict of pairs to integer
-adjustments that :func:`glyph2vec.fontio.build_font` writes as a GPOS ``kern`` feature.
+adjustments that :func:`glyph2vec.fonts.fontio.build_font` writes as a GPOS ``kern`` feature.
 
 The defaults were chosen on 120 kerned training fonts' own outlines and advances
 (``python tools/kern_tune.py data/train62.npz``, 720 settings): mean absolute error against
@@ -27,7 +27,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .bezier import flatten_recording
+from ..shapes.bezier import flatten_recording
 
 #: The capital pairs that carry most kerning in practice.
 CAPITAL_PAIRS = ("AV", "AW", "AY", "AT", "LT", "LV", "LY", "TA", "VA", "WA", "YA", "FA", "PA")

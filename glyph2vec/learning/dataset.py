@@ -6,7 +6,7 @@ A dataset is an ``.npz`` file holding
 * ``paths``: the source file of each font (``path#index`` inside collections),
 * ``chars``, ``size``, ``convention_version`` and ``format_version``.
 
-Glyphs are rendered by :func:`glyph2vec.fontio.render_font`, i.e. with the same
+Glyphs are rendered by :func:`glyph2vec.fonts.fontio.render_font`, i.e. with the same
 coordinate convention the font writer uses.
 """
 
@@ -21,9 +21,9 @@ from typing import Callable, Iterable, Sequence
 
 import numpy as np
 
-from .convention import CONVENTION_VERSION
-from .errors import Glyph2vecError
-from .fontio import FONT_SUFFIXES, FontReadError, open_fonts, render_font
+from ..shapes.convention import CONVENTION_VERSION
+from ..errors import Glyph2vecError
+from ..fonts.fontio import FONT_SUFFIXES, FontReadError, open_fonts, render_font
 
 DATASET_FORMAT_VERSION = 1
 UPPER = "ABCDEFGHIJKLMNOPQRSTUVWXYZ"

@@ -18,7 +18,7 @@ followed on its own finer grid instead (:func:`_detailed`): its own zero crossin
 of it (:func:`confidence`), the model's distance where it is not; the outline back end's lengths scale
 with that grid (``fontio.OutlineSettings.resolved``).
 
-The result is a :class:`~glyph2vec.contours.SampledField` (field units, <= 0 inside), which the
+The result is a :class:`~glyph2vec.shapes.contours.SampledField` (field units, <= 0 inside), which the
 outline back end contours like the model's own field. How far it departs from the model's field
 is measured by :func:`departure` (see BENCHMARKS.md).
 """
@@ -31,10 +31,10 @@ import numpy as np
 import torch
 import torch.nn.functional as F
 
-from . import implicit
-from .contours import SampledField, active_distance
+from ..shapes import implicit
+from ..shapes.contours import SampledField, active_distance
 from .normalize import LEAST_DETAIL
-from .optim import Adam
+from ..optim import Adam
 
 #: The field's window: the input canvas (images are glyphs in the dataset convention).
 CANVAS = (-1.0, -1.0, 1.0, 1.0)
@@ -68,7 +68,7 @@ def _upsample(images: np.ndarray, factor: int, lanczos: bool = True) -> np.ndarr
 
 @torch.no_grad()
 def model_distance(params: torch.Tensor, side: int, factor: int, limit: float) -> np.ndarray:
-    """The model's signed distance (:func:`~glyph2vec.contours.active_distance`), clamped to
+    """The model's signed distance (:func:`~glyph2vec.shapes.contours.active_distance`), clamped to
     +-``limit`` field units, at the pixel centres of a grid ``factor`` times finer than a ``side``
     grid over the canvas: (B, v, p, 6) -> (B, side*f, side*f). Coarse-to-fine: the fine grid is
     evaluated only in input pixels whose centre lies within ``limit`` + half a pixel diagonal of

@@ -31,8 +31,8 @@ import torch
 
 from .dataset import GlyphDataset, same_glyphs
 from .metrics import ssim_batch
-from .models import CheckpointError, TrainData, load_checkpoint, save_checkpoint, shard_batch, tau_at
-from .errors import DataMismatchError
+from ..models import CheckpointError, TrainData, load_checkpoint, save_checkpoint, shard_batch, tau_at
+from ..errors import DataMismatchError
 
 
 @dataclass
@@ -365,7 +365,7 @@ def _train(model_cfg, cfg, train_ds, val_ds, out, resume, dev, log, steps, threa
 
 def model_class(model_cfg):
     """The model class a config builds (each model module defines its ``Config``)."""
-    from .models import VAE, LatentTransferModel, ReconModel, TransferModel
+    from ..models import VAE, LatentTransferModel, ReconModel, TransferModel
 
     for cls in (ReconModel, VAE, TransferModel, LatentTransferModel):
         if isinstance(model_cfg, cls.Config):

@@ -22,14 +22,14 @@ import time
 import numpy as np
 import torch
 
-from . import implicit
-from .convention import DEFAULT
+from ..shapes import implicit
+from ..shapes.convention import DEFAULT
 from .dataset import GlyphDataset, same_glyphs
-from .fontio import glyph_outline, outline_coverage
-from .inference import refine as refine_params
+from ..fonts.fontio import glyph_outline, outline_coverage
+from ..models.inference import refine as refine_params
 from .baselines import potrace_cover, potrace_coverage, potrace_trace
 from .metrics import (IOU_LEVEL, iou, row_scores, scores, turning, wiggle)
-from .errors import DataMismatchError
+from ..errors import DataMismatchError
 
 #: Seed of the glyph sample, so every method is scored on the same glyphs.
 SAMPLE_SEED = 1234
@@ -135,7 +135,7 @@ def _face(path: str):
     opened once however many of its glyphs are measured; the cap height is the top of its H."""
     from fontTools.pens.boundsPen import BoundsPen
 
-    from .fontio import open_font_path
+    from ..fonts.fontio import open_font_path
 
     font = open_font_path(path)
     gs, cmap = font.getGlyphSet(), font.getBestCmap()
@@ -171,7 +171,7 @@ def outline_quality(model, ds: GlyphDataset, hires: GlyphDataset, n_glyphs: int 
     follow time and the departure from the curves' own outline); ``fine``: per glyph of ``ds`` in
     its flat order, the image on a finer canvas to follow (``normalize.normalise_fine``) or None.
     SSIM and L1 at the data size of the curves' exact field and of the written outline."""
-    from .fontio import OutlineSettings
+    from ..fonts.fontio import OutlineSettings
 
     settings = settings or OutlineSettings()
     idx = sample_glyphs(ds, n_glyphs)
@@ -184,7 +184,7 @@ def outline_quality(model, ds: GlyphDataset, hires: GlyphDataset, n_glyphs: int 
         P = torch.cat([refine_params(model, P[i:i + 64], target[i:i + 64], refine_steps) for i in range(0, len(P), 64)])
     shapes, extra = [P[i].numpy() for i in range(len(P))], {}
     if follow is not None:
-        from .follow import departure, follow_fields
+        from ..images.follow import departure, follow_fields
 
         t0 = time.perf_counter()
         shapes = follow_fields(P, target, follow, None if fine is None else [fine[i] for i in idx])
@@ -313,7 +313,7 @@ def evaluate_transfer(model, val: GlyphDataset, train: GlyphDataset | None = Non
 
     The model's rows are what ``style-transfer`` writes: the reference letter itself then follows
     its image (``FOLLOW_REF_STEPS`` refinement steps); one row without that shows what it adds."""
-    from .inference import FOLLOW_REF_STEPS, transfer_params
+    from ..models.inference import FOLLOW_REF_STEPS, transfer_params
 
     chars = model.cfg.chars
     if val.chars != chars:
@@ -404,7 +404,7 @@ def side_bearing_error(font_paths: list[str], chars: str) -> dict:
     cap height; beside the error of one fixed side bearing for all (the convention's)."""
     from fontTools.pens.boundsPen import BoundsPen
 
-    from .fontio import open_font_path, side_bearings
+    from ..fonts.fontio import open_font_path, side_bearings
 
     ours, fixed, n = 0.0, 0.0, 0
     for path in font_paths:
@@ -436,7 +436,7 @@ def true_kerning(path: str, pairs: list[str]) -> dict[str, float]:
     Needs uharfbuzz (a development dependency)."""
     import uharfbuzz as hb
 
-    from .fontio import split_font_path
+    from ..fonts.fontio import split_font_path
 
     file, index = split_font_path(path)
     face = hb.Face(hb.Blob.from_file_path(str(file)), index)
@@ -455,12 +455,12 @@ def true_kerning(path: str, pairs: list[str]) -> dict[str, float]:
 
 
 def true_profiles(path: str, chars: str, settings=None):
-    """Profiles (:mod:`glyph2vec.kerning`) of a font's own outlines and advances, scaled to the
+    """Profiles (:mod:`glyph2vec.fonts.kerning`) of a font's own outlines and advances, scaled to the
     written cap height; (profiles, scale from that font's units to written units)."""
     from fontTools.pens.recordingPen import DecomposingRecordingPen
     from fontTools.pens.transformPen import TransformPen
 
-    from .kerning import SCAN_BOTTOM, SCAN_TOP, KernSettings, profile, scan_lines
+    from ..fonts.kerning import SCAN_BOTTOM, SCAN_TOP, KernSettings, profile, scan_lines
 
     settings = settings or KernSettings()
     _, gs, cmap, cap = _face(path)
@@ -517,10 +517,10 @@ def generated_outlines(transfer, recon, val: GlyphDataset, n_fonts: int = 12, jo
     glyphs, per subset, and the outlines themselves (for FontForge). ``previous`` (OutlineSettings):
     the style-transfer font also written with these, as ``style_transfer_previous``. ``per_font``:
     each font's sharp turns per glyph, by method and for the true font."""
-    from .follow import follow_fields
-    from .fontio import split_font_path
-    from .inference import FOLLOW_REF_STEPS, transfer_params
-    from .pipeline import fit_outline_list
+    from ..images.follow import follow_fields
+    from ..fonts.fontio import split_font_path
+    from ..models.inference import FOLLOW_REF_STEPS, transfer_params
+    from ..jobs.pipeline import fit_outline_list
 
     chars = transfer.cfg.chars
     rng = np.random.default_rng(TRANSFER_SEED)  # the same draw as evaluate_transfer

@@ -18,7 +18,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .convention import DEFAULT, Convention, char_metrics
+from ..shapes.convention import DEFAULT, Convention, char_metrics
 from .normalize import (INK_THRESHOLD, UNIFORM_STD, InputError, Measured, detail, fix_polarity, flatten_background,
                         place)
 
@@ -388,7 +388,7 @@ def preview_png(sheet: Sheet, labels: list[str], path) -> None:
 
     from PIL import Image, ImageDraw
 
-    from .files import write_atomic
+    from ..files import write_atomic
 
     im = Image.fromarray(np.round(sheet.page * 255).astype(np.uint8)).convert("RGB")
     draw = ImageDraw.Draw(im)

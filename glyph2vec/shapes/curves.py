@@ -12,7 +12,7 @@ It is what the models emit and what the back end (render, export) consumes::
     }
 
 ``d_ij(x, y) = a x^2 + b xy + c y^2 + d x + e y + f`` in field coordinates
-(see :mod:`glyph2vec.convention`); a glyph is ``min_i max_j d_ij <= 0``.
+(see :mod:`glyph2vec.shapes.convention`); a glyph is ``min_i max_j d_ij <= 0``.
 """
 
 from __future__ import annotations
@@ -24,8 +24,8 @@ from pathlib import Path
 import numpy as np
 
 from .convention import CONVENTION_VERSION, DEFAULT, Convention
-from .errors import Glyph2vecError
-from .files import write_atomic
+from ..errors import Glyph2vecError
+from ..files import write_atomic
 
 FORMAT = "glyph2vec-curves"
 FORMAT_VERSION = 1

@@ -1,7 +1,7 @@
 """UFO sources for font editors (RoboFont, Glyphs, FontLab, FontForge; fontmake and ufo2ft build
 from them), written and read through ufoLib2.
 
-A UFO written here holds what the TTF that :func:`glyph2vec.fontio.build_font` writes holds, in
+A UFO written here holds what the TTF that :func:`glyph2vec.fonts.fontio.build_font` writes holds, in
 the form an editor keeps: the same glyphs (AGL names, the same Unicode mapping, a capitals-only
 font's capitals typed for lowercase too), outlines quadratic as in the TTF or cubic (exact degree
 elevation), fontinfo (family, style, UPM, vertical metrics measured the same way), kerning as
@@ -22,9 +22,9 @@ from fontTools.pens.basePen import BasePen
 from fontTools.pens.recordingPen import RecordingPen
 from fontTools.pens.reverseContourPen import ReverseContourPen
 
-from . import __version__
-from .convention import DEFAULT, Convention
-from .errors import Glyph2vecError
+from .. import __version__
+from ..shapes.convention import DEFAULT, Convention
+from ..errors import Glyph2vecError
 from .fontio import (GlyphOutline, _measured_height, _notdef, glyph_name, kerning_pairs,
                      vertical_metrics)
 

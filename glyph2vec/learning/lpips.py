@@ -17,7 +17,7 @@ from pathlib import Path
 import torch
 from torch import nn
 
-from .errors import Glyph2vecError
+from ..errors import Glyph2vecError
 
 #: The LPIPS input scaling (images in [-1, 1]).
 SHIFT = (-0.030, -0.088, -0.188)

@@ -1,7 +1,7 @@
 """The jobs the commands run, above the geometry and the models: export, vectorize, style-transfer,
 preprocess; the output-path rule (exists, ``--force``, folder) and the one font writer.
 
-What the models are asked lives in :mod:`glyph2vec.inference`. Nothing here prints; the CLI
+What the models are asked lives in :mod:`glyph2vec.models.inference`. Nothing here prints; the CLI
 reports. Functions take and return value types.
 """
 
@@ -15,15 +15,16 @@ from pathlib import Path
 import numpy as np
 import torch
 
-from . import normalize
-from .convention import DEFAULT, Convention
-from .curves import Curves, save_curves
-from .files import char_from_filename, file_stem, write_atomic
-from .contours import SampledField
-from .follow import FollowSettings, follow_fields
-from .fontio import FIXED_TIMESTAMP, GlyphOutline, OutlineSettings, glyph_outline, svg_document, write_font
-from .normalize import IMAGE_SUFFIXES, InputError
-from .inference import (FOLLOW_REF_STEPS, default_transfer_checkpoint, encode, recognise, refine,
+from ..images import normalize
+from ..shapes.convention import DEFAULT, Convention
+from ..shapes.curves import Curves, save_curves
+from ..files import char_from_filename, file_stem, write_atomic
+from ..shapes.contours import SampledField
+from ..images.follow import FollowSettings, follow_fields
+from ..fonts.fontio import FIXED_TIMESTAMP, GlyphOutline, OutlineSettings, glyph_outline, svg_document, write_font
+from ..errors import InputError
+from ..images.normalize import IMAGE_SUFFIXES
+from ..models.inference import (FOLLOW_REF_STEPS, default_transfer_checkpoint, encode, recognise, refine,
                         transfer_params)
 
 
@@ -108,7 +109,7 @@ def write_outlines(outs: dict[str, GlyphOutline], path: Path, fmt: str, family: 
                    pairs: dict | None = None, ufo_curves: str = "quadratic", source: dict | None = None) -> None:
     """The one font writer of the jobs: a binary font (fontio) or a UFO source (ufo), atomically."""
     if fmt == "ufo":
-        from .ufo import write_ufo
+        from ..fonts.ufo import write_ufo
 
         write_ufo(outs, path, family=family, style=style, kern=kern, curves=ufo_curves, source=source,
                   pairs=pairs)
@@ -127,13 +128,13 @@ def svg_name(ch: str) -> str:
 def load_glyph_image(path: Path, convention: Convention = DEFAULT, char: str | None = None) -> np.ndarray:
     """Read one image as a glyph in the dataset convention: float32 (S, S), paper = 1.
 
-    Its letter (``char``, else the file name's) places it; see :mod:`glyph2vec.normalize`."""
+    Its letter (``char``, else the file name's) places it; see :mod:`glyph2vec.images.normalize`."""
     return load_glyph_images([path], convention, [char])[0]
 
 
 def load_glyph_images(paths: list[Path], convention: Convention = DEFAULT,
                       chars: list[str | None] | None = None) -> list[np.ndarray]:
-    """Read one font's images, sharing one scale (see :mod:`glyph2vec.normalize`)."""
+    """Read one font's images, sharing one scale (see :mod:`glyph2vec.images.normalize`)."""
     chars = chars or [None] * len(paths)
     chars = [ch if ch is not None else char_from_filename(p) for p, ch in zip(paths, chars)]
     return normalize.load_glyph_images(list(paths), chars, convention)
@@ -280,9 +281,9 @@ def read_font_images(plan: list, report: JobReport, fail_fast: bool, recogniser=
 
 
 def sheet_of(path: Path):
-    """The image split into its glyphs (a :class:`~glyph2vec.sheet.Sheet`) when it holds several:
+    """The image split into its glyphs (a :class:`~glyph2vec.images.sheet.Sheet`) when it holds several:
     glyphs side by side, or rows of them (a stencil letter's pieces stand in one row); else None."""
-    from .sheet import split_sheet
+    from ..images.sheet import split_sheet
 
     gray = normalize.read_image(path)
     a, _ = normalize.fix_polarity(gray)
@@ -303,18 +304,18 @@ def sheet_of(path: Path):
 def read_sheet(path: Path, chars: str | None, report: JobReport, recogniser=None, most_detail: int = 1,
                page=None):
     """One page of letters (``page``: already split, else split here) -> (the split
-    :class:`~glyph2vec.sheet.Sheet`, its labels, and the good glyphs as :func:`read_font_images`
+    :class:`~glyph2vec.images.sheet.Sheet`, its labels, and the good glyphs as :func:`read_font_images`
     gives them: [(path, char, stem, canvas, fine)]).
 
     ``chars``: the letters in reading order (whitespace ignored); the count must match. Without it
     each glyph is read by ``recogniser``; an uncertain or repeated reading is reported and its glyph
     kept out of the font (its SVG is named by its place, row and column)."""
-    from . import sheet as sh
+    from ..images import sheet as sh
 
     name = str(path)
     page = page if page is not None else sh.split_sheet(normalize.read_image(path), name)
     if chars is not None:
-        from .dataset import parse_chars
+        from ..learning.dataset import parse_chars
 
         letters = list(parse_chars("".join(chars.split())))  # whitespace ignored; set names allowed
         sh.check_count(page, letters, name)
@@ -355,11 +356,11 @@ def vectorize(model, paths: list[Path], output: Path, font: Path | None = None, 
               preview: Path | None = None) -> JobReport:
     """Glyph images of one font -> one SVG each, ``curves.json`` and optionally a font.
 
-    The outlines follow the images where the model's curves do not (:mod:`glyph2vec.follow`;
+    The outlines follow the images where the model's curves do not (:mod:`glyph2vec.images.follow`;
     a drawing with more pixels than the canvas is followed at its own resolution, up to
     ``follow.most_detail`` times finer, where it is sure of its edges; ``follow`` None: the curves'
     own outline); ``curves.json`` holds the curves.
-    The images share one scale (:mod:`glyph2vec.normalize`); bad inputs are listed in the report
+    The images share one scale (:mod:`glyph2vec.images.normalize`); bad inputs are listed in the report
     and skipped (``fail_fast``: the first one raises). Images whose names name no character are
     read by ``recogniser`` when given (:func:`read_font_images`). One image holding several glyphs
     (or any image with ``sheet_chars``, its letters in reading order) is a sheet, split into its
@@ -394,7 +395,7 @@ def vectorize(model, paths: list[Path], output: Path, font: Path | None = None, 
         good = read_font_images(plan, report, fail_fast, recogniser, most_detail)
     report.timings["read"] = time.perf_counter() - t0
     if preview is not None:
-        from .sheet import preview_png
+        from ..images.sheet import preview_png
 
         preview_png(page, labels, preview)
         report.written.append(Path(preview))
@@ -463,7 +464,7 @@ class StyleTransferJob:
 
 def run_style_transfer(job: StyleTransferJob, log=lambda m: None, warn=lambda m: None) -> JobReport:
     """The ``style-transfer`` job: references -> a whole font (and optional SVGs, curves, preview)."""
-    from .models import TRANSFER_KINDS, load_checkpoint
+    from ..models import TRANSFER_KINDS, load_checkpoint
 
     t0 = time.perf_counter()
     report = JobReport()
@@ -518,7 +519,7 @@ def run_style_transfer(job: StyleTransferJob, log=lambda m: None, warn=lambda m:
         report.written.append(job.curves)
     report.timings["write"] = time.perf_counter() - t
     if job.preview is not None:
-        from .specimen import specimen_png
+        from ..fonts.specimen import specimen_png
 
         t = time.perf_counter()
         if job.fmt == "ufo":  # the specimen is set from the binary font the UFO builds to
@@ -591,7 +592,7 @@ def write_frames(P: torch.Tensor, strip: Path, size: int, svg_dir: Path | None =
     """Frames (steps, v, p, 6) -> a PNG strip of their renderings at ``size`` and, with ``svg_dir``, one
     SVG per frame (``frame00.svg`` ...) from the curves' outline; every name is checked before
     anything is written, every file written atomically."""
-    from .raster import render, to_uint8
+    from ..shapes.raster import render, to_uint8
 
     frames = [Path(svg_dir) / f"frame{i:02d}.svg" for i in range(len(P))] if svg_dir is not None else []
     check_writable(strip, force)

@@ -11,8 +11,8 @@ from pathlib import Path
 
 import numpy as np
 
-from .errors import Glyph2vecError
-from .files import write_atomic
+from ..errors import Glyph2vecError
+from ..files import write_atomic
 
 
 class SpecimenError(Glyph2vecError):

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import torch
 
-from .raster import render
+from ..shapes.raster import render
 
 
 def explain_sheet(image: np.ndarray, params: torch.Tensor, size: int) -> np.ndarray:

@@ -1,5 +1,5 @@
 """What the models are asked: encode images, refine curves against them, read letters, transfer a
-style. Shared by the jobs (:mod:`glyph2vec.pipeline`) and the measurements (:mod:`glyph2vec.evaluate`).
+style. Shared by the jobs (:mod:`glyph2vec.jobs.pipeline`) and the measurements (:mod:`glyph2vec.learning.evaluate`).
 
 Functions take and return arrays and tensors; nothing here reads or writes files except the
 shipped checkpoints' paths.
@@ -15,10 +15,10 @@ from pathlib import Path
 import numpy as np
 import torch
 
-from . import implicit
-from .models import LatentTransferModel
-from .normalize import InputError
-from .optim import Adam
+from ..shapes import implicit
+from . import LatentTransferModel
+from ..errors import InputError
+from ..optim import Adam
 
 
 def default_checkpoint() -> Path:

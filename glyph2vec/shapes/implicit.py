@@ -2,7 +2,7 @@
 
 Pure torch, no I/O. A glyph is ``v`` primitives of ``p`` quadratic curves each.
 For a point ``(x, y)`` in the field square ``[-1, 1]^2`` (y pointing *down*, like
-image rows; see :mod:`glyph2vec.convention`)::
+image rows; see :mod:`glyph2vec.shapes.convention`)::
 
     d_ij(x, y) = [x^2, xy, y^2, x, y, 1] . P_ij       # one curve
     D_i        = max_j d_ij                            # primitive: intersection
@@ -174,7 +174,7 @@ def exact_raster(params: torch.Tensor, size: int, supersample: int = 4, chunk: i
 
     Supersampled ``supersample x supersample`` per pixel; ``chunk`` glyphs at a time.
     params: (B, v, p, 6) -> (B, size, size) in [0, 1], 0 = ink, 1 = paper.
-    For large single images use :mod:`glyph2vec.raster`, which bounds memory.
+    For large single images use :mod:`glyph2vec.shapes.raster`, which bounds memory.
     """
     s = supersample
     pts = pixel_centres(size * s, size * s, device=params.device)  # (size^2 s^2, 2)

@@ -121,7 +121,7 @@ def active_distance(P: torch.Tensor, pts: torch.Tensor) -> torch.Tensor:
 @dataclass(frozen=True, eq=False)
 class SampledField:
     """A glyph's field sampled at the pixel centres of a grid over ``window``: signed distance in
-    field units, <= 0 inside (e.g. :func:`glyph2vec.follow.follow_fields`). Contoured like curve
+    field units, <= 0 inside (e.g. :func:`glyph2vec.images.follow.follow_fields`). Contoured like curve
     parameters by :func:`clean_contours`."""
 
     values: np.ndarray  # (H, W) float32, row 0 at the window's y0

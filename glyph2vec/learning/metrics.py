@@ -6,7 +6,7 @@ from __future__ import annotations
 import numpy as np
 import torch
 
-from .bezier import flatten_recording
+from ..shapes.bezier import flatten_recording
 
 
 def ssim_batch(a: np.ndarray, b: np.ndarray) -> np.ndarray:
@@ -23,7 +23,7 @@ IOU_LEVEL = 0.5
 def scores(pred: np.ndarray, target: np.ndarray, perceptual=None) -> dict:
     out = {"ssim": float(ssim_batch(pred, target).mean()), "l1": float(np.abs(pred - target).mean()),
            "l1_255": float(np.abs(pred - target).mean() * 255.0)}
-    if perceptual is not None:  # an LPIPS module (glyph2vec.lpips), when the user has its weights
+    if perceptual is not None:  # an LPIPS module (glyph2vec.learning.lpips), when the user has its weights
         with torch.no_grad():
             d = [perceptual(torch.from_numpy(np.ascontiguousarray(pred[i:i + 256]))[:, None],
                             torch.from_numpy(np.ascontiguousarray(target[i:i + 256]))[:, None])

@@ -2,7 +2,7 @@
 become TTF/OTF/WOFF2 fonts and SVG documents; fonts are read here for the datasets.
 
 Outlines arrive here drawn onto fontTools pens in *field* coordinates (see
-:mod:`glyph2vec.convention`) and leave as glyph images, SVG documents or fonts.
+:mod:`glyph2vec.shapes.convention`) and leave as glyph images, SVG documents or fonts.
 The field -> font-units mapping, with its single y-flip, is
 :meth:`Convention.field_to_font`; this module only composes with it.
 """
@@ -22,9 +22,9 @@ from fontTools.pens.recordingPen import DecomposingRecordingPen, RecordingPen
 from fontTools.pens.transformPen import TransformPen
 from fontTools.ttLib import TTCollection, TTFont
 
-from .convention import DEFAULT, Convention, char_metrics
-from .errors import Glyph2vecError
-from .files import write_atomic
+from ..shapes.convention import DEFAULT, Convention, char_metrics
+from ..errors import Glyph2vecError
+from ..files import write_atomic
 
 FONT_SUFFIXES = (".ttf", ".otf", ".woff", ".woff2", ".ttc", ".otc")
 
@@ -248,17 +248,17 @@ def glyph_outline(params, convention: Convention = DEFAULT, settings: OutlineSet
     Settings left None take the source's defaults (:meth:`OutlineSettings.resolved`).
 
     The zero level of the field, on a grid laid over the ink (sub-pixel accurate, notches and
-    spurs under ``clean_radius`` removed: :func:`glyph2vec.contours.clean_contours`), is mapped
+    spurs under ``clean_radius`` removed: :func:`glyph2vec.shapes.contours.clean_contours`), is mapped
     to font units by :meth:`Convention.field_to_font` (the y-flip), shifted so the ink starts at
     the left side bearing, fitted with least-squares quadratic splines (corners kept sharp,
-    on-curve points at the extrema: :func:`glyph2vec.bezier.fit_closed_spline`) and cleaned by
+    on-curve points at the extrema: :func:`glyph2vec.shapes.bezier.fit_closed_spline`) and cleaned by
     skia-pathops (TrueType winding: outer contours clockwise). ``char`` spaces the glyph with
     that character's side bearings (:func:`side_bearings`).
     """
     import pathops
 
-    from .bezier import FitSettings, fit_closed_spline, polygon_area
-    from .contours import SampledField, clean_contours
+    from ..shapes.bezier import FitSettings, fit_closed_spline, polygon_area
+    from ..shapes.contours import SampledField, clean_contours
 
     sampled = isinstance(params, SampledField)
     settings = settings.resolved(from_curves=not sampled, pitch=params.pitch if sampled else None)
@@ -356,7 +356,7 @@ def build_font(outlines: dict[str, GlyphOutline], fmt: str, family: str = "Glyph
     """Build a TTFont from per-character outlines; ``fmt`` is ttf, otf or woff2.
 
     ``kern``: a GPOS ``kern`` feature with pair adjustments computed from the outlines
-    (:mod:`glyph2vec.kerning`), or ``pairs`` ({(char, char): units}, e.g. a UFO's). A letter whose other case is not among the outlines stands for
+    (:mod:`glyph2vec.fonts.kerning`), or ``pairs`` ({(char, char): units}, e.g. a UFO's). A letter whose other case is not among the outlines stands for
     it too (a capitals-only font types capitals for lowercase: a unicase font)."""
     from fontTools.fontBuilder import FontBuilder
     from fontTools.pens.reverseContourPen import ReverseContourPen
@@ -446,7 +446,7 @@ def build_font(outlines: dict[str, GlyphOutline], fmt: str, family: str = "Glyph
 
 def kerning_pairs(outlines: dict[str, GlyphOutline]) -> dict[tuple[str, str], int]:
     """{(left char, right char): adjustment in font units} computed from the outlines
-    (:mod:`glyph2vec.kerning`): what a written font's kern feature holds."""
+    (:mod:`glyph2vec.fonts.kerning`): what a written font's kern feature holds."""
     from .kerning import kern_pairs, outline_profiles
 
     return kern_pairs(outline_profiles(outlines))
