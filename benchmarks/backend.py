@@ -44,8 +44,9 @@ def bench_backend(lines: list[str]) -> None:
 
     from glyph2vec.shapes import raster
     from glyph2vec.shapes.curves import Curves, example_shapes
-    from glyph2vec.fonts.fontio import font_coverage, glyph_outline
-    from glyph2vec.jobs.pipeline import export
+    from glyph2vec.fonts.coverage import font_coverage
+    from glyph2vec.fonts.outline import glyph_outline
+    from glyph2vec.jobs.export import export
 
     shapes = example_shapes()
     lines += ["## Back end (analytic shapes of `examples/shapes.json`)", "",
@@ -66,11 +67,11 @@ def bench_backend(lines: list[str]) -> None:
     lines.append(f"| contour + fit + overlap removal per glyph (grid of pitch 2/512 over the ink) | "
                  f"{1000 * np.mean(times):.0f} ms mean, {1000 * max(times):.0f} ms max |")
     from glyph2vec.shapes.convention import DEFAULT as c
-    from glyph2vec.fonts.fontio import FOLLOWED, OutlineSettings
+    from glyph2vec.fonts.policy import FOLLOWED, OutlineSettings
 
-    for label, settings in (("precise settings (`fontio.FOLLOWED`, as an outline that follows an image)",
+    for label, settings in (("precise settings (`outline.FOLLOWED`, as an outline that follows an image)",
                              OutlineSettings(**FOLLOWED)),
-                            ("a model's curves' defaults (`fontio.CURVES`: seams below a canvas pixel smoothed "
+                            ("a model's curves' defaults (`outline.CURVES`: seams below a canvas pixel smoothed "
                              "away, fitted within 20 units)", OutlineSettings())):
         with tempfile.TemporaryDirectory() as d:
             path = Path(d) / "s.ttf"

@@ -52,7 +52,7 @@ def fontforge_report(paths: list[Path]) -> dict | None:
 
 def fontforge_of(outlines: list) -> dict | None:
     """FontForge's verdict on outlines, 26 to a font (one font maps a character once), whatever their letter."""
-    from glyph2vec.fonts.fontio import write_font
+    from glyph2vec.fonts.build import write_font
 
     with tempfile.TemporaryDirectory() as d:
         fonts = []

@@ -72,8 +72,9 @@ def bench_inputs(lines: list[str], recon, transfer_ckpt: Path, n_fonts: int = 12
     from glyph2vec.learning.evaluate import TRANSFER_SEED, outline_quality
     from glyph2vec.learning.metrics import row_scores
     from glyph2vec.images.follow import FollowSettings
-    from glyph2vec.fonts.fontio import open_font_path, render_font
-    from glyph2vec.models import TRANSFER_KINDS, load_checkpoint
+    from glyph2vec.fonts.read import open_font_path, render_font
+    from glyph2vec.models.inference import TRANSFER_KINDS
+    from glyph2vec.models.checkpoint import load_checkpoint
     from glyph2vec.models.inference import transfer_params
 
     val, hires, val62 = Path("data/val.npz"), Path("data/val256.npz"), Path("data/val62.npz")

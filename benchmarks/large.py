@@ -41,7 +41,7 @@ def _height(recording) -> float:
 def draw(recording, cap_units: float, cap_px: int) -> np.ndarray:
     """A glyph's outline (font units, y up) drawn with FreeType at ``cap_px`` px a cap height, cropped to
     its ink box plus MARGIN cap heights: gray float32, paper = 1."""
-    from glyph2vec.fonts.fontio import recording_coverage
+    from glyph2vec.fonts.coverage import recording_coverage
 
     x0, y0, x1, y1 = _bounds(recording)
     k = cap_px / cap_units
@@ -79,7 +79,7 @@ def scan(gray: np.ndarray, cap_px: int, seed: int, kind: str = "scan") -> np.nda
 
 def mask_of(recording, flip: bool, side: int = 600) -> np.ndarray:
     """An outline rasterised with its ink box fitted into ``side`` (``flip``: its y runs down)."""
-    from glyph2vec.fonts.fontio import recording_coverage
+    from glyph2vec.fonts.coverage import recording_coverage
 
     bounds = _bounds(recording)
     if bounds is None:
@@ -171,7 +171,7 @@ def run_large(recon, corpus: Path, n_fonts: int = N_FONTS, caps=CAPS, vectorize_
 
     from glyph2vec.shapes.convention import DEFAULT
     from glyph2vec.learning.evaluate import true_outline
-    from glyph2vec.jobs.pipeline import vectorize
+    from glyph2vec.jobs.vectorize import vectorize
 
     rows: dict = {}
     units = DEFAULT.cap_height_units  # the written fonts' cap height
@@ -225,7 +225,7 @@ BOUNCE, SWASHES, SWASH = 0.08, 3, 0.3
 def framed(recording, cap_units: float, cap_px: int, shift: float) -> np.ndarray:
     """A glyph drawn on a template's frame (1.8 x 1.8 cap heights, the baseline 1.4 cap heights down,
     centred), raised by ``shift`` cap heights: gray float32, paper = 1."""
-    from glyph2vec.fonts.fontio import recording_coverage
+    from glyph2vec.fonts.coverage import recording_coverage
 
     x0, _, x1, _ = _bounds(recording)
     k = cap_px / cap_units
@@ -254,7 +254,7 @@ def placement_guess(recon, corpus: Path, n_fonts: int = N_FONTS, cap: int = 400)
 
     from glyph2vec.shapes.convention import DEFAULT
     from glyph2vec.learning.evaluate import true_outline
-    from glyph2vec.jobs.pipeline import vectorize
+    from glyph2vec.jobs.vectorize import vectorize
 
     units = DEFAULT.cap_height_units
     out = {"template, letters bouncing": [], "cropped, with swashes": []}
@@ -301,7 +301,7 @@ def speed(corpus: Path) -> dict:
     from PIL import Image
 
     from glyph2vec.learning.evaluate import true_outline
-    from glyph2vec.fonts.fontio import open_font_path, render_font
+    from glyph2vec.fonts.read import open_font_path, render_font
 
     font = seeded_fonts(corpus)[0]
     out = {}
@@ -334,7 +334,7 @@ def specimen(recon, corpus: Path, out: Path, side: int = 400) -> None:
     from PIL import Image, ImageDraw
 
     from glyph2vec.learning.evaluate import true_outline
-    from glyph2vec.jobs.pipeline import vectorize
+    from glyph2vec.jobs.vectorize import vectorize
 
     fonts, rows = seeded_fonts(corpus), []
     for fi, kind, chars in SPECIMEN:

@@ -14,7 +14,9 @@ def bench_model(lines: list[str], data: Path, hires: Path, glyphs: int, refine_s
     """Append the model section; return the shipped checkpoint and its measurement (None if skipped)."""
     from glyph2vec.learning.dataset import load_dataset
     from glyph2vec.learning.evaluate import evaluate_reconstruction
-    from glyph2vec.models import VAE, ReconModel, load_checkpoint
+    from glyph2vec.models.vae import VAE
+    from glyph2vec.models.recon import ReconModel
+    from glyph2vec.models.checkpoint import load_checkpoint
     from glyph2vec.models.inference import default_checkpoint
 
     lines += ["## Reconstruction model on `val`", ""]

@@ -18,7 +18,8 @@ def contact_sheet_240(model, ds, out: Path, n: int = 12) -> None:
 
     from glyph2vec.learning.evaluate import sample_glyphs
     from glyph2vec.images.follow import follow_fields
-    from glyph2vec.fonts.fontio import glyph_outline, outline_coverage
+    from glyph2vec.fonts.outline import glyph_outline
+    from glyph2vec.fonts.coverage import outline_coverage
 
     idx = sample_glyphs(ds, n)
     tgt = ds.images.reshape(-1, ds.size, ds.size)[idx].astype(np.float32) / 255.0
@@ -132,8 +133,9 @@ def bench_generated(lines: list[str], recon, transfer_ckpt: Path, n_fonts: int =
     fonts' and vectorize's: wiggle, sharp turns, points per subset; written SSIM; FontForge."""
     from glyph2vec.learning.dataset import load_dataset
     from glyph2vec.learning.evaluate import SUBSETS, generated_outlines
-    from glyph2vec.fonts.fontio import FOLLOWED, OutlineSettings
-    from glyph2vec.models import TRANSFER_KINDS, load_checkpoint
+    from glyph2vec.fonts.policy import FOLLOWED, OutlineSettings
+    from glyph2vec.models.inference import TRANSFER_KINDS
+    from glyph2vec.models.checkpoint import load_checkpoint
 
     lines += ["## Generated outlines", ""]
     val62 = Path("data/val62.npz")
@@ -149,10 +151,10 @@ def bench_generated(lines: list[str], recon, transfer_ckpt: Path, n_fonts: int =
               "/ turning(step = cap height / 25) − 1 (turning: the sum of |direction change| of the outline "
               "resampled at a uniform arc-length step; cap height: the height of the font's H); mean over "
               "glyphs. Sharp turns (> 45° at the fine step) and points per glyph; beside each the true fonts' on "
-              "the same glyphs. Rows: the style-transfer font (curves' outline defaults, `fontio.CURVES`); the "
-              "same curves through the previous defaults (`fontio.FOLLOWED`, what style-transfer used before); "
+              "the same glyphs. Rows: the style-transfer font (curves' outline defaults, `outline.CURVES`); the "
+              "same curves through the previous defaults (`outline.FOLLOWED`, what style-transfer used before); "
               "the true glyphs through `vectorize` (following the image) and `vectorize --no-follow` (the "
-              "encoder's curves, `fontio.CURVES`).", "",
+              "encoder's curves, `outline.CURVES`).", "",
               "| outlines | wiggle A–Z | a–z | 0–9 | sharp turns A–Z / a–z / 0–9 (× true) | points A–Z / a–z / 0–9 "
               "(× true) | FontForge clean |", "|---|---|---|---|---|---|---|"]
     true = r["rows"]["true"]

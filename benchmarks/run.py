@@ -90,7 +90,8 @@ def main(argv=None) -> None:
              f"{time.strftime('%Y-%m-%d')}, on {platform.machine()} with {os.cpu_count()} cores, "
              f"torch {torch.__version__} ({torch.get_num_threads()} threads), no GPU."
              + (f" Skipped this run (sections kept from the previous one): {', '.join(a.skip)}." if a.skip else ""), ""]
-    from glyph2vec.models import ReconModel, load_checkpoint
+    from glyph2vec.models.recon import ReconModel
+    from glyph2vec.models.checkpoint import load_checkpoint
     from glyph2vec.models.inference import default_checkpoint
 
     recon = load_checkpoint(default_checkpoint(), ReconModel)[0]

@@ -25,7 +25,7 @@ def render_sheet(font_path: str, cap: int = SHEET_CAP, boxed: bool = False):
     ink box centre (x, y) on it, each letter's own image (gray uint8) as a folder would hold it)."""
     from PIL import Image, ImageDraw, ImageFont
 
-    from glyph2vec.fonts.fontio import split_font_path
+    from glyph2vec.fonts.read import split_font_path
 
     path, index = split_font_path(font_path)
     probe = ImageFont.truetype(str(path), 1000, index=index)
@@ -98,7 +98,7 @@ VARIANTS = {
 
 
 def _written_masks(font_path: Path, chars: str, side: int = 256) -> list[np.ndarray]:
-    from glyph2vec.fonts.fontio import open_font_path, render_font
+    from glyph2vec.fonts.read import open_font_path, render_font
 
     g = render_font(open_font_path(str(font_path)), chars, side)
     return [im < 128 for im in g.images]
@@ -112,7 +112,7 @@ def bench_sheets(lines: list[str], recon, corpus: Path = Path("../shared/fonts")
     from glyph2vec.learning.dataset import load_dataset
     from glyph2vec.images.follow import FollowSettings
     from glyph2vec.learning.metrics import shape_iou
-    from glyph2vec.jobs.pipeline import vectorize
+    from glyph2vec.jobs.vectorize import vectorize
 
     lines += ["## Alphabet sheets", ""]
     val62 = Path("data/val62.npz")
@@ -185,7 +185,7 @@ def bench_sheets(lines: list[str], recon, corpus: Path = Path("../shared/fonts")
     lines += [f"`python -m benchmarks.run` part `sheets` ({len(fonts)} val fonts, seeded): each font set on one page, "
               f"{len(chars)} letters in {len(SHEET_ROWS)} rows ({' / '.join(SHEET_ROWS)}) at a cap height of "
               f"{SHEET_CAP} px (PIL, FreeType), then split and vectorized as `glyph2vec vectorize SHEET.png --chars "
-              "alnum -o DIR --font f.ttf` does (`pipeline.vectorize` with `sheet_chars`). Variants: the clean page; a "
+              "alnum -o DIR --font f.ttf` does (`jobs.vectorize.vectorize` with `sheet_chars`). Variants: the clean page; a "
               "photo-like scan of it (blur 1.2 px, grey ink on unevenly lit grey paper, noise σ 6, JPEG q50, seeded); "
               f"the page turned {SKEW_DEG:g}°; the page drawn with a box around every letter's cell. **Found and "
               "right**: the page split into exactly its letters, and each glyph's box holding its letter's drawn "

@@ -14,7 +14,9 @@ from pathlib import Path
 def bench_transfer(lines: list[str], transfer_ckpt: Path, recon_ckpt: Path, n_fonts: int = 30) -> None:
     from glyph2vec.learning.dataset import load_dataset
     from glyph2vec.learning.evaluate import evaluate_transfer
-    from glyph2vec.models import TRANSFER_KINDS, ReconModel, load_checkpoint
+    from glyph2vec.models.inference import TRANSFER_KINDS
+    from glyph2vec.models.recon import ReconModel
+    from glyph2vec.models.checkpoint import load_checkpoint
 
     lines += ["## One-shot style transfer", ""]
     val62, train62 = Path("data/val62.npz"), Path("data/train62.npz")
@@ -61,7 +63,8 @@ def bench_transfer(lines: list[str], transfer_ckpt: Path, recon_ckpt: Path, n_fo
 
 def write_transfer_card(path: Path, ckpt: Path) -> None:
     """The transfer checkpoint's card, from its own record (config, training config, history, cost)."""
-    from glyph2vec.models import TRANSFER_KINDS, load_checkpoint
+    from glyph2vec.models.inference import TRANSFER_KINDS
+    from glyph2vec.models.checkpoint import load_checkpoint
 
     _, blob = load_checkpoint(ckpt, TRANSFER_KINDS)
     cfg, tcfg, hist = blob["config"], blob.get("train_config", {}), blob.get("history", [])

@@ -9,7 +9,7 @@ from PIL import Image
 
 from glyph2vec.shapes.curves import Curves, example_shapes, save_curves
 from glyph2vec.learning.dataset import DEFAULT_CHARS
-from glyph2vec.fonts.fontio import open_fonts, render_font
+from glyph2vec.fonts.read import open_fonts, render_font
 
 HERE = Path(__file__).parent
 ABEEZEE = HERE.parent.parent / "shared" / "fonts" / "train" / "gf-abeezee-400-normal.ttf"

@@ -1,9 +1,13 @@
 """The ``glyph2vec`` command line: a thin shell over the library (options, messages, exit status); the
-jobs live in :mod:`glyph2vec.jobs.pipeline`. Only the entry point and the tests import it."""
+jobs live in :mod:`glyph2vec.jobs`. Only the entry point and the tests import it.
+
+It starts fast: importing this module imports click and the torch-free configuration modules only
+(option defaults come from :mod:`glyph2vec.learning.config`, :mod:`glyph2vec.models.config` and
+:mod:`glyph2vec.fonts.policy`), so ``--version`` and every ``--help`` answer without torch; each
+command imports what it runs."""
 
 from __future__ import annotations
 
-import os
 import sys
 import time
 from pathlib import Path
@@ -14,10 +18,14 @@ from . import __version__
 
 # --------------------------------------------------------------------------- options, defined once
 
-output_file = click.option("-o", "--output", type=click.Path(dir_okay=False, path_type=Path), required=True,
-                           help="File to write.")
-output_any = click.option("-o", "--output", type=click.Path(path_type=Path), required=True,
-                          help="File or directory to write.")
+def output_opt(help: str = "File to write.", kind: str = "file"):
+    """``-o/--output``, defined once: ``kind`` "file", "dir" (a folder) or "any"."""
+    path = click.Path(dir_okay=kind != "file", file_okay=kind != "dir", path_type=Path)
+    return click.option("-o", "--output", type=path, required=True, help=help)
+
+
+output_file = output_opt()
+output_any = output_opt("File or directory to write.", "any")
 force = click.option("--force", is_flag=True, help="Overwrite existing output.")
 ufo_curves = click.option("--ufo-curves", type=click.Choice(["quadratic", "cubic"]), default="quadratic",
                           show_default=True, help="Outlines of a .ufo output: quadratic (the TTF's points) or "
@@ -29,7 +37,7 @@ checkpoint = click.option("--checkpoint", type=click.Path(dir_okay=False, path_t
 #: Refinement steps that vectorize, reconstruct and explain run unless told otherwise; what
 #: each number of steps buys and costs is measured in BENCHMARKS.md.
 DEFAULT_REFINE_STEPS = 20
-#: vectorize's: 0 (pipeline.vectorize's default), since its outline follows the image anyway (on the
+#: vectorize's: 0 (jobs.vectorize's default), since its outline follows the image anyway (on the
 #: bench's 104 capitals IoU at 256 0.9801 without refinement, 0.9798 after 20 steps, which cost
 #: 165 ms a glyph); curves.json then holds the encoder's curves (``--refine N`` refines them).
 VECTORIZE_REFINE_STEPS = 0
@@ -42,7 +50,7 @@ size_opt = click.option("--size", type=click.IntRange(min=1, max=16384), default
                         help="Image side in pixels.")
 in_path = click.Path(exists=False, path_type=Path)
 def _tolerance_opt():
-    from .fonts.fontio import CURVES, FOLLOWED
+    from .fonts.policy import CURVES, FOLLOWED  # plain Python: no numpy, no torch
 
     return click.option("--tolerance", type=click.FloatRange(min=0.0, min_open=True), default=None,
                         help="Max distance of the fitted curves from the traced outline, font units "
@@ -50,13 +58,13 @@ def _tolerance_opt():
                              f"{FOLLOWED['tolerance']:g} following an image].")
 
 
-#: Fitting tolerance of exported outlines, font units; unset = fontio's default for the outline's
-#: source (``fontio.CURVES`` / ``fontio.FOLLOWED``, measured in BENCHMARKS.md).
+#: Fitting tolerance of exported outlines, font units; unset = fonts.outline's default for the outline's
+#: source (``outline.CURVES`` / ``outline.FOLLOWED``, measured in BENCHMARKS.md).
 tolerance_opt = _tolerance_opt()
 
 
 def _outline_settings(tolerance: float | None):
-    from .fonts.fontio import OutlineSettings
+    from .fonts.policy import OutlineSettings
 
     return OutlineSettings() if tolerance is None else OutlineSettings(tolerance=tolerance)
 
@@ -79,15 +87,65 @@ def fail(msg: str):
     raise click.ClickException(msg)
 
 
+class IntList(click.ParamType):
+    """Comma-separated integers (``--blocks 1,1,1,1``, ``--refine 0,20,80``); a bad list is a usage error."""
+
+    name = "N,N,..."
+
+    def convert(self, value, param, ctx):
+        if isinstance(value, tuple):
+            return value
+        try:
+            return tuple(int(v) for v in str(value).split(","))
+        except ValueError:
+            self.fail(f"{value!r}: expected comma-separated integers such as 1,1,1,1", param, ctx)
+
+
+class CharSet(click.ParamType):
+    """``--chars``: a set name (alnum, upper, lower, digits; joined by +) or the characters; an empty or
+    malformed one is a usage error (:func:`glyph2vec.charsets.parse_chars`'s rule)."""
+
+    name = "CHARS"
+
+    def __init__(self, spaced: bool = False):
+        self.spaced = spaced  # a sheet's letters: whitespace between rows is ignored, the text passed on as given
+
+    def convert(self, value, param, ctx):
+        from .charsets import parse_chars
+        from .errors import Glyph2vecError
+
+        try:
+            chars = parse_chars("".join(value.split()) if self.spaced else value)
+        except Glyph2vecError as exc:
+            self.fail(str(exc), param, ctx)
+        return value if self.spaced else chars
+
+
+def emit_json(metrics: dict, path: Path | None) -> None:
+    """Print the metrics as JSON, and write them to ``path`` too when given."""
+    import json
+
+    text = json.dumps(metrics, indent=1)
+    click.echo(text)
+    if path:
+        path.write_text(text + "\n", encoding="utf-8")
+
+
+def count(n: int, noun: str) -> str:
+    """``1 image``, ``2 images``: a plain count."""
+    return f"{n} {noun}" if n == 1 else f"{n} {noun}s"
+
+
 def check_output(path: Path, overwrite: bool) -> None:
-    """The jobs' output-path rule (:func:`glyph2vec.jobs.pipeline.check_writable`), before any work."""
-    from .jobs.pipeline import check_writable
+    """The jobs' output-path rule (:func:`glyph2vec.files.check_writable`), before any work."""
+    from .files import check_writable
 
     check_writable(path, overwrite)
 
 
 def _load_model(path: Path | None):
-    from .models import ReconModel, load_checkpoint
+    from .models.recon import ReconModel
+    from .models.checkpoint import load_checkpoint
     from .models.inference import default_checkpoint
 
     path = path or default_checkpoint()
@@ -95,9 +153,15 @@ def _load_model(path: Path | None):
 
 
 def _load_image(path: Path):
-    from .jobs.pipeline import load_glyph_image
+    from .images.normalize import load_glyph_image
 
     return load_glyph_image(path)
+
+
+def _curves_of(model, image, refine_steps: int):
+    from .models.inference import curves_of
+
+    return curves_of(model, image, refine_steps)
 
 
 class Shell(click.Group):
@@ -180,8 +244,8 @@ def render(obj, curves_file, size, char, output, force):
 def export(obj, curves_file, output, family, style, stamp_now, tolerance, ufo_curves, no_kern, force):
     """Export a curves file, or a UFO (a designer's edited source), as a font (.ttf .otf .woff2 .ufo)
     or SVGs into a directory. A UFO's own kerning is kept (else it is computed from the outlines)."""
-    from .fonts.fontio import FIXED_TIMESTAMP
-    from .jobs.pipeline import export as run_export, export_outlines
+    from .fonts.build import FIXED_TIMESTAMP
+    from .jobs.export import export as run_export, export_outlines
 
     is_ufo = curves_file.suffix.lower() == ".ufo"
     if not is_ufo:
@@ -202,7 +266,7 @@ def export(obj, curves_file, output, family, style, stamp_now, tolerance, ufo_cu
     else:
         written = run_export(curves, output, family=family, style=style, settings=_outline_settings(tolerance),
                              timestamp=stamp, kern=not no_kern, ufo_curves=ufo_curves)
-    obj.info(f"wrote {len(written)} file(s) to {output}")
+    obj.info(f"wrote {count(len(written), 'file')} to {output}")
 
 
 # --------------------------------------------------------------------------- dataset
@@ -216,7 +280,7 @@ def dataset():
 @dataset.command("build")
 @click.argument("inputs", nargs=-1, required=True, type=in_path)
 @output_file
-@click.option("--chars", default="upper", show_default=True,
+@click.option("--chars", type=CharSet(), default="upper", show_default=True,
               help="Characters to render: a set (upper, lower, digits, alnum = A-Z a-z 0-9; join with +) "
                    "or the characters themselves.")
 @click.option("--size", type=click.IntRange(min=8, max=2048), default=64, show_default=True, help="Image side.")
@@ -225,10 +289,9 @@ def dataset():
 @click.pass_obj
 def dataset_build(obj, inputs, output, chars, size, jobs, force):
     """Render glyph images from fonts, folders of fonts or list files."""
-    from .learning.dataset import build_dataset, collect_font_paths, parse_chars, save_dataset
+    from .learning.dataset import build_dataset, collect_font_paths, save_dataset
 
     check_output(output, force)
-    chars = parse_chars(chars)
     paths = collect_font_paths(inputs)
     if not paths:
         fail("no font files found in " + ", ".join(map(str, inputs)))
@@ -273,7 +336,7 @@ def train():
 
 def _train_options(fn):
     """Options shared by every ``train`` command (defined once; defaults from :class:`TrainConfig`)."""
-    from .learning.train import TrainConfig
+    from .learning.config import TrainConfig
 
     d = TrainConfig()
     opts = [
@@ -288,7 +351,8 @@ def _train_options(fn):
         click.option("--lr-final", type=float, default=d.lr_final, show_default=True,
                      help="Learning rate at the end."),
         click.option("--width", type=click.IntRange(min=4), default=32, show_default=True, help="Encoder base width."),
-        click.option("--blocks", default="1,1,1,1", show_default=True, help="Residual blocks per stage."),
+        click.option("--blocks", type=IntList(), default="1,1,1,1", show_default=True,
+                     help="Residual blocks per stage."),
         click.option("--seed", type=int, default=d.seed, show_default=True),
         click.option("--val-every", type=click.IntRange(min=1), default=d.val_every, show_default=True),
         click.option("--val-glyphs", type=click.IntRange(min=1), default=d.val_glyphs, show_default=True,
@@ -310,16 +374,14 @@ def _run_training(obj, model_cfg_fn, data, val, out, steps, batch, lr, lr_final,
                   val_glyphs, device, resume, threads, init=None, target=None, **extra):
     """``model_cfg_fn(width, blocks, train_dataset)`` builds the model config."""
     from .learning.dataset import load_dataset, same_glyphs
-    from .learning.train import TrainConfig, train as run_train
+    from .learning.config import TrainConfig
+    from .learning.train import train as run_train
 
     train_ds, val_ds = load_dataset(data), load_dataset(val)
     target_ds = load_dataset(target) if target else None
     if target_ds is not None and not same_glyphs(target_ds, train_ds):
         fail(f"{target}: not the same fonts and chars as {data}")
-    try:
-        blocks_t = tuple(int(b) for b in blocks.split(","))
-    except ValueError:
-        fail(f"--blocks {blocks!r}: expected comma-separated integers such as 1,1,1,1")
+    blocks_t = tuple(blocks)
     if (out / "last.pt").exists() and not resume:
         fail(f"{out}: holds a run already (use --resume to continue it)")
     tcfg = TrainConfig(steps=steps or TrainConfig.steps, batch=batch, lr=lr, lr_final=lr_final, seed=seed,
@@ -348,7 +410,7 @@ def _run_training(obj, model_cfg_fn, data, val, out, steps, batch, lr, lr_final,
 @click.pass_obj
 def train_recon(obj, field, lines_only, tau, pixels, revive, target, **kw):
     """Train the reconstruction model (image -> curves)."""
-    from .models import ReconConfig
+    from .models.config import ReconConfig
 
     if tau[0] > 0 and field != "distance":
         fail("--tau smooths the distance field only: add --field distance")
@@ -363,7 +425,7 @@ def train_recon(obj, field, lines_only, tau, pixels, revive, target, **kw):
 @click.pass_obj
 def train_vae(obj, beta, **kw):
     """Train the VAE baseline on the same data."""
-    from .models import VAEConfig
+    from .models.config import VAEConfig
 
     _run_training(obj, lambda w, b, _: VAEConfig(width=w, blocks=b, beta=beta), **kw)
 
@@ -391,7 +453,7 @@ def train_vae(obj, beta, **kw):
 def train_transfer(obj, warm, field, lines_only, no_classifier, no_disentangle, pixels, content_font, frozen_base,
                    latent_pretrain, **kw):
     """Train the one-shot style-transfer model (disentangled encoder + character classifier)."""
-    from .models import ReconConfig, TransferConfig
+    from .models.config import ReconConfig, TransferConfig
 
     def build(w, b, ds):
         return TransferConfig(recon=ReconConfig(width=w, blocks=b, field=field, lines_only=lines_only),
@@ -403,7 +465,7 @@ def train_transfer(obj, warm, field, lines_only, no_classifier, no_disentangle, 
 
 
 def _latent_defaults():
-    from .models import LatentTransferConfig
+    from .models.config import LatentTransferConfig  # torch-free
 
     return LatentTransferConfig()
 
@@ -433,31 +495,17 @@ LATENT_DEFAULTS = _latent_defaults()  # the latent model's option defaults: its 
 def train_latent(obj, warm, neighbours, mlp_width, mlp_layers, bank_dims, lambda_image, pixels, **kw):
     """Train the latent transfer model: retrieval of training fonts by the reference's code, then a learned
     correction, trained on the training glyphs' codes (computed once) -- minutes on a CPU."""
+    from .learning.train import latent_config
     from .models.inference import default_transfer_checkpoint
-    from .models import LatentTransferConfig, ReconConfig
-    from .models.checkpoint import read_blob
 
     base = warm or default_transfer_checkpoint()
-    cfg = read_blob(base).get("config") or {}
-    recon = ReconConfig(**cfg["recon"]) if "recon" in cfg else ReconConfig(**cfg)
-
-    def build(w, b, ds):
-        refs = "".join(c for c in ds.chars if c.isupper()) or ds.chars  # a reference is a capital where there are
-        return LatentTransferConfig(recon=recon, chars=ds.chars, ref_chars=refs, neighbours=neighbours, width=mlp_width,
-                                    layers=mlp_layers, bank_dims=bank_dims, lambda_image=lambda_image)
-
-    _run_training(obj, build, warm_start=str(base), pixels=pixels, **kw)
+    _run_training(obj, lambda w, b, ds: latent_config(base, ds.chars, neighbours=neighbours, width=mlp_width,
+                                                      layers=mlp_layers, bank_dims=bank_dims,
+                                                      lambda_image=lambda_image),
+                  warm_start=str(base), pixels=pixels, **kw)
 
 
 # --------------------------------------------------------------------------- model commands
-
-
-def _params_for(model, image, refine_steps):
-    from .models.inference import encode, refine
-
-
-    P = encode(model, image[None])
-    return refine(model, P, image[None], refine_steps)[0]
 
 
 @main.command()
@@ -471,12 +519,13 @@ def _params_for(model, image, refine_steps):
 def reconstruct(obj, image, size, output, checkpoint, refine, force):
     """Reconstruct a glyph image at any resolution (e.g. 64x64 in, 2048x2048 out), rendered from the
     outline a font gets from the curves (the decoder's seams smoothed away)."""
-    from .fonts.fontio import glyph_outline, outline_coverage
+    from .fonts.outline import glyph_outline
+    from .fonts.coverage import outline_coverage
     from .shapes.raster import save_png
 
     check_output(output, force)
     model = _load_model(checkpoint)
-    P = _params_for(model, _load_image(image), refine)
+    P = _curves_of(model, _load_image(image), refine)
     save_png(1.0 - outline_coverage(glyph_outline(P.numpy()), size), output)
     obj.info(f"wrote {output} ({size}x{size})")
 
@@ -485,14 +534,14 @@ fail_fast = click.option("--fail-fast", is_flag=True, help="Stop at the first ba
 
 
 def _report_failures(obj, report) -> None:
+    """Each input that failed: one line in the one error form (``Error: <file>: <problem>``)."""
     for line in report.failures:
-        click.echo(f"error: {line}", err=True)
+        click.echo(f"Error: {line}", err=True)
 
 
 @main.command()
 @click.argument("inputs", nargs=-1, required=True, type=in_path)
-@click.option("-o", "--output", type=click.Path(file_okay=False, path_type=Path), required=True,
-              help="Directory for the SVGs and the curves file.")
+@output_opt("Directory for the SVGs and the curves file.", "dir")
 @click.option("--font", type=click.Path(dir_okay=False, path_type=Path), default=None,
               help="Also write a font (.ttf .otf .woff2, or a .ufo source) from images whose names name characters.")
 @checkpoint
@@ -508,7 +557,7 @@ def _report_failures(obj, report) -> None:
 @click.option("--no-follow", is_flag=True,
               help="Outline the model's curves as they are (default: the outline follows the image where the "
                    "curves do not, see BENCHMARKS.md).")
-@click.option("--chars", "sheet_chars", default=None,
+@click.option("--chars", "sheet_chars", type=CharSet(spaced=True), default=None,
               help="The letters of a sheet (one image of several glyphs) in reading order: rows top to bottom, "
                    "left to right; whitespace ignored; a set name (alnum, upper, lower, digits) works too "
                    "[default: each glyph read by the classifier].")
@@ -524,23 +573,16 @@ def vectorize(obj, inputs, output, font, checkpoint, refine, jobs, tolerance, uf
     Images are read through the normalisation that `glyph2vec preprocess` shows; images named
     after characters (A.png, a.png, A_.png, U+0041.png, uni0041.png) share one scale. One image
     of several glyphs (a sheet of letters) is split into its glyphs, one scale and baseline a row."""
-    import torch
+    from .images.follow import FollowSettings
+    from .jobs.vectorize import classifier_for, collect_images, vectorize as run_vectorize
+    from .models.inference import use_threads
 
-    from .files import char_from_filename
-    from .jobs.pipeline import collect_images, vectorize as run_vectorize
-
-    torch.set_num_threads(jobs or len(os.sched_getaffinity(0)))
+    use_threads(jobs)
     paths = collect_images(inputs)
     if not paths:
         fail("no images found in " + ", ".join(map(str, inputs)))
     model = _load_model(checkpoint)
-    recogniser = None
-    if not no_recognise and sheet_chars is None and any(char_from_filename(p) is None for p in paths):
-        from .models import TRANSFER_KINDS, load_checkpoint
-        from .models.inference import default_transfer_checkpoint
-
-        recogniser = load_checkpoint(default_transfer_checkpoint(), TRANSFER_KINDS)[0]
-    from .images.follow import FollowSettings
+    recogniser = None if no_recognise else classifier_for(paths, sheet_chars)
 
     report = run_vectorize(model, paths, output, font, refine, _outline_settings(tolerance), force, fail_fast,
                            kern=not no_kern, recogniser=recogniser, follow=None if no_follow else FollowSettings(),
@@ -553,7 +595,8 @@ def vectorize(obj, inputs, output, font, checkpoint, refine, jobs, tolerance, uf
         obj.info(f"wrote {font}")
     if preview is not None and Path(preview) in report.written:
         obj.info(f"wrote {preview}")
-    obj.info(f"vectorized {report.glyphs} of {len(paths)} image(s) into {output}")
+    if report.glyphs:
+        obj.info(f"vectorized {report.glyphs} of {count(len(paths), 'image')} into {output}")
     obj.debug("stages: " + ", ".join(f"{k} {v:.2f} s" for k, v in report.timings.items()))
     if report.failures:
         sys.exit(1)
@@ -561,36 +604,35 @@ def vectorize(obj, inputs, output, font, checkpoint, refine, jobs, tolerance, uf
 
 @main.command()
 @click.argument("inputs", nargs=-1, required=True, type=in_path)
-@click.option("-o", "--output", type=click.Path(file_okay=False, path_type=Path), required=True,
-              help="Directory for the normalised 64x64 images and contact.png.")
+@output_opt("Directory for the normalised 64x64 images and contact.png.", "dir")
 @fail_fast
 @force
 @click.pass_obj
 def preprocess(obj, inputs, output, fail_fast, force):
     """Show exactly what the models see: every image normalised as vectorize and style-transfer read it."""
-    from .jobs.pipeline import collect_images, preprocess as run_preprocess
+    from .jobs.vectorize import collect_images, preprocess as run_preprocess
 
     paths = collect_images(inputs)
     if not paths:
         fail("no images found in " + ", ".join(map(str, inputs)))
     report = run_preprocess(paths, output, force, fail_fast)
     _report_failures(obj, report)
-    obj.info(f"normalised {report.glyphs} of {len(paths)} image(s) into {output}")
+    if report.glyphs:
+        obj.info(f"normalised {report.glyphs} of {count(len(paths), 'image')} into {output}")
     if report.failures:
         sys.exit(1)
 
 
 @main.command()
 @click.argument("font", type=click.Path(dir_okay=False, path_type=Path))
-@click.option("-o", "--output", type=click.Path(dir_okay=False, path_type=Path), required=True,
-              help="specimen.png or specimen.html")
+@output_opt("specimen.png or specimen.html")
 @click.option("--compare", type=click.Path(dir_okay=False, path_type=Path), default=None,
               help="A second font set under each line (e.g. the true font).")
 @force
 @click.pass_obj
 def specimen(obj, font, output, compare, force):
     """Set a font in text: the alphabet, "Hamburgefonstiv 0123456789", a pangram and a waterfall (12-200 px)."""
-    from .jobs.pipeline import check_writable
+    from .files import check_writable
     from .fonts.specimen import specimen_html, specimen_png
 
     check_writable(output, force)
@@ -603,16 +645,15 @@ def specimen(obj, font, output, compare, force):
 
 @main.command("style-transfer")
 @click.argument("refs", nargs=-1, required=True, type=in_path)
-@click.option("-o", "--output", type=click.Path(dir_okay=False, path_type=Path), required=True,
-              help="Font to write (.ttf .otf .woff2, or .ufo: a source for font editors).")
+@output_opt("Font to write (.ttf .otf .woff2, or .ufo: a source for font editors).", "any")
 @click.option("--format", "fmt", type=click.Choice(["ttf", "otf", "woff2", "ufo"]), default=None,
               help="Font format [default: from the suffix of -o].")
 @click.option("--family", default="Glyph2vec Transfer", show_default=True, help="Font family name.")
 @click.option("--style", default="Regular", show_default=True, help="Font style name.")
 @click.option("--char", "ref_char", default=None,
               help="The reference's letter (one reference; default: from its file name, else recognised).")
-@click.option("--chars", default=None, help="Characters to generate (a set name or the characters; "
-                                            "default: the model's whole set).")
+@click.option("--chars", type=CharSet(), default=None,
+              help="Characters to generate (a set name or the characters; default: the model's whole set).")
 @click.option("--refine", type=click.IntRange(min=0), default=None,
               help="Style refinement steps [default: the measured default, see BENCHMARKS.md].")
 @click.option("--svg-dir", type=click.Path(file_okay=False, path_type=Path), default=None,
@@ -631,19 +672,17 @@ def specimen(obj, font, output, compare, force):
 def style_transfer(obj, refs, output, fmt, family, style, ref_char, chars, refine, svg_dir, curves_out, preview,
                    checkpoint, tolerance, ufo_curves, no_kern, force):
     """One glyph image (or a few of one font) -> a whole font in its style."""
-    import torch
+    from .jobs.transfer import StyleTransferJob, run_style_transfer
+    from .models.inference import use_threads
 
-    from .learning.dataset import parse_chars
-    from .jobs.pipeline import StyleTransferJob, run_style_transfer
-
-    torch.set_num_threads(len(os.sched_getaffinity(0)))  # the CPUs this process may use, as vectorize
+    use_threads()  # the CPUs this process may use, as vectorize
     fmt = fmt or output.suffix.lower().lstrip(".")
     if fmt not in ("ttf", "otf", "woff2", "ufo"):
         fail(f"{output}: unknown font type {output.suffix!r} (use .ttf, .otf, .woff2 or .ufo, or --format)")
     if ref_char is not None and (len(refs) != 1 or len(ref_char) != 1):
         fail("--char names the letter of a single reference image (one character)")
     job = StyleTransferJob(refs=tuple(refs), output=output, fmt=fmt, family=family, style=style,
-                           ref_char=ref_char, chars=parse_chars(chars) if chars else None,
+                           ref_char=ref_char, chars=chars,
                            refine_steps=refine, svg_dir=svg_dir, curves=curves_out, preview=preview,
                            checkpoint=checkpoint, settings=_outline_settings(tolerance), kern=not no_kern,
                            force=force, ufo_curves=ufo_curves)
@@ -666,7 +705,8 @@ def style_transfer(obj, refs, output, fmt, family, style, ref_char, chars, refin
 @click.pass_obj
 def interpolate(obj, image_a, image_b, steps, size, output, svg_dir, checkpoint, force):
     """Linear interpolation between the latents of two glyph images, as a strip."""
-    from .jobs.pipeline import interpolate as walk, write_frames
+    from .models.inference import interpolate as walk
+    from .jobs.frames import write_frames
 
     check_output(output, force)
     model = _load_model(checkpoint)
@@ -691,7 +731,7 @@ def explain(obj, image, output, size, checkpoint, refine, force):
     check_output(output, force)
     model = _load_model(checkpoint)
     img = _load_image(image)
-    P = _params_for(model, img, refine)
+    P = _curves_of(model, img, refine)
     save_png(explain_sheet(img, P, size), output)
     obj.info(f"wrote {output}")
 
@@ -717,8 +757,6 @@ def evaluate():
 @click.pass_obj
 def evaluate_recon(obj, data, hires, checkpoint, glyphs, refine, with_potrace, vae, json_out):
     """SSIM and L1 of the model raster and of the exported vectors; IoU against potrace."""
-    import json
-
     from .learning.dataset import load_dataset
     from .learning.evaluate import evaluate_reconstruction
 
@@ -726,15 +764,13 @@ def evaluate_recon(obj, data, hires, checkpoint, glyphs, refine, with_potrace, v
     hi = load_dataset(hires) if hires else None
     model = _load_model(checkpoint)
     from .learning.evaluate import evaluate_vae
-    from .models import VAE, load_checkpoint
+    from .models.vae import VAE
+    from .models.checkpoint import load_checkpoint
 
     metrics = evaluate_reconstruction(model, ds, hi, glyphs, refine, with_potrace)
     if vae is not None:
         metrics["vae"] = evaluate_vae(load_checkpoint(vae, VAE)[0], ds, glyphs)
-    text = json.dumps(metrics, indent=1)
-    click.echo(text)
-    if json_out:
-        json_out.write_text(text + "\n", encoding="utf-8")
+    emit_json(metrics, json_out)
 
 
 @evaluate.command("transfer")
@@ -746,7 +782,7 @@ def evaluate_recon(obj, data, hires, checkpoint, glyphs, refine, with_potrace, v
 @click.option("--recon", "recon_ckpt", type=click.Path(dir_okay=False, path_type=Path), default=None,
               help="Reconstruction checkpoint of the latent kNN + offset row (default: the shipped one).")
 @click.option("--fonts", type=click.IntRange(min=1), default=60, show_default=True, help="Fonts (a seeded sample).")
-@click.option("--refine", "refine_steps", default="0", show_default=True,
+@click.option("--refine", "refine_steps", type=IntList(), default="0", show_default=True,
               help="Style refinement steps, comma-separated (e.g. 0,20,80).")
 @click.option("--vector-fonts", type=click.IntRange(min=0), default=10, show_default=True,
               help="Fonts whose written outlines are also scored (slower).")
@@ -759,17 +795,14 @@ def evaluate_recon(obj, data, hires, checkpoint, glyphs, refine, with_potrace, v
 def evaluate_transfer_cmd(obj, data, train_data, checkpoint, recon_ckpt, fonts, refine_steps, vector_fonts,
                           lpips_files, json_out):
     """One-shot transfer scores (SSIM, L1) beside the rows a user gets without a trained transfer model."""
-    import json
-
     from .learning.dataset import load_dataset
     from .learning.evaluate import evaluate_transfer
-    from .models import TRANSFER_KINDS, ReconModel, load_checkpoint
+    from .models.inference import TRANSFER_KINDS
+    from .models.recon import ReconModel
+    from .models.checkpoint import load_checkpoint
     from .models.inference import default_checkpoint, default_transfer_checkpoint
 
-    try:
-        steps = tuple(int(s) for s in refine_steps.split(","))
-    except ValueError:
-        fail(f"--refine {refine_steps!r}: expected comma-separated integers")
+    steps = tuple(refine_steps)
     perceptual = None
     if lpips_files:
         from .learning.lpips import LPIPS
@@ -781,10 +814,7 @@ def evaluate_transfer_cmd(obj, data, train_data, checkpoint, recon_ckpt, fonts, 
     train = load_dataset(train_data) if train_data else None
     metrics = evaluate_transfer(model, val, train, recon, fonts, steps, vector_fonts=vector_fonts,
                                 perceptual=perceptual)
-    text = json.dumps(metrics, indent=1)
-    click.echo(text)
-    if json_out:
-        json_out.write_text(text + "\n", encoding="utf-8")
+    emit_json(metrics, json_out)
 
 
 if __name__ == "__main__":  # pragma: no cover

@@ -1,5 +1,6 @@
-"""Glyph files: the one naming rule (read by vectorize and style-transfer, written by every writer)
-and atomic writes.
+"""Files: the one naming rule of glyph files (read by vectorize and style-transfer, written by every
+writer), the output-path rule (nothing overwritten without ``--force``, folders checked before any
+work), and atomic writes of a file and of a folder of files.
 
 Reading, a file stem names a character as ``A``, ``a``, ``U+0041``, ``uni0041`` or, in the UFO
 convention for case-insensitive disks, ``A_`` (a capital followed by an underscore).
@@ -12,7 +13,11 @@ from __future__ import annotations
 import os
 import re
 import tempfile
+import shutil
+from contextlib import contextmanager
 from pathlib import Path
+
+from .errors import InputError
 
 _CODE_POINT = re.compile(r"^(?:U\+|u\+|uni|u)([0-9A-Fa-f]{4,6})$")
 _UFO_CAPITAL = re.compile(r"^([A-Z])_$")
@@ -54,10 +59,7 @@ def write_atomic(path, data: bytes | str) -> None:
     raw = data.encode("utf-8") if isinstance(data, str) else data
     fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
     try:
-        # mkstemp makes the file private (0600); give it what a plain open() would (0666 less the umask)
-        umask = os.umask(0)
-        os.umask(umask)
-        os.chmod(tmp, 0o666 & ~umask)
+        os.chmod(tmp, 0o666 & ~_umask())  # mkstemp makes it private (0600); give it what open() would
         with os.fdopen(fd, "wb") as f:
             f.write(raw)
             f.flush()
@@ -67,3 +69,131 @@ def write_atomic(path, data: bytes | str) -> None:
         if os.path.exists(tmp):
             os.unlink(tmp)
         raise
+
+
+# --------------------------------------------------------------------------- output paths
+
+
+def refuse_overwrite(path: Path, force: bool) -> None:
+    """The one overwrite rule: nothing that exists is written over without ``force``."""
+    if Path(path).exists() and not force:
+        raise InputError(f"{path}: already exists (use --force to overwrite)")
+
+
+def check_writable(path: Path, force: bool) -> None:
+    """An output file (or a UFO folder) may be written: not a plain folder, not there already
+    (unless ``force``: :func:`refuse_overwrite`), in a folder that exists and is writable."""
+    path = Path(path)
+    if path.is_dir() and path.suffix.lower() != ".ufo":  # a UFO is a folder
+        raise InputError(f"{path}: a folder; give a file name")
+    refuse_overwrite(path, force)
+    if not path.parent.exists():
+        raise InputError(f"{path}: the folder {path.parent} does not exist")
+    if not os.access(path.parent, os.W_OK):
+        raise InputError(f"{path}: the folder {path.parent} is not writable")
+
+
+def make_output_dir(path: Path) -> None:
+    """A folder to write into: made (with its parents) unless there, refused when it is a file or
+    not writable."""
+    path = Path(path)
+    if path.exists() and not path.is_dir():
+        raise InputError(f"{path}: exists and is not a folder")
+    try:
+        path.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise InputError(f"{path}: cannot create the folder ({exc.strerror or exc})") from None
+    if not os.access(path, os.W_OK):
+        raise InputError(f"{path}: the folder is not writable")
+
+
+def plan_names(paths: list[Path]) -> tuple[list[tuple[Path, str | None, str]], list[str]]:
+    """Each input's (path, character or None, output stem), and the inputs refused because their output
+    name would clash (case-insensitively) with an earlier input's. Stems come from the naming rule,
+    or from the input's own file name with anything unsafe replaced, so they cannot leave the folder."""
+    plan, clashes, taken = [], [], {}
+    for p in paths:
+        ch = char_from_filename(p)
+        stem = file_stem(ch) if ch is not None else safe_stem(Path(p).stem)
+        key = stem.casefold()
+        if key in taken:
+            clashes.append(f"{p}: would write the same {stem}.svg as {taken[key]} (skipped)")
+            continue
+        taken[key] = p
+        plan.append((Path(p), ch, stem))
+    return plan, clashes
+
+
+def safe_stem(name: str) -> str:
+    """A file name's stem with anything that is not ASCII letters, digits, ``-``, ``_`` or ``+``
+    replaced, so that it cannot leave its folder or clash by case-folding of other scripts."""
+    out = "".join(c if (c.isascii() and (c.isalnum() or c in "-_+")) else "_" for c in name)
+    return out[:120] or "_"
+
+
+def refuse_existing(targets: list[Path], force: bool) -> None:
+    """Files about to be written into a folder (which may not exist yet): :func:`refuse_overwrite`
+    for each, before any is written."""
+    for t in targets:
+        refuse_overwrite(t, force)
+
+
+def png_bytes(a) -> bytes:
+    """An 8-bit array (H, W) as PNG bytes, for :func:`write_atomic`."""
+    import io
+
+    from PIL import Image
+
+    buf = io.BytesIO()
+    Image.fromarray(a).save(buf, format="PNG")
+    return buf.getvalue()
+
+
+def check_output_dir(path: Path) -> None:
+    """A folder that a job will write into (at the end, :func:`staged_folder`) can be: not a file,
+    in a folder that exists or can be made, writable; checked before any work, creating nothing."""
+    path = Path(path)
+    if path.exists() and not path.is_dir():
+        raise InputError(f"{path}: exists and is not a folder")
+    existing = path
+    while not existing.exists():
+        existing = existing.parent
+    if not existing.is_dir():
+        raise InputError(f"{path}: cannot create the folder ({existing} is a file)")
+    if not os.access(existing, os.W_OK):
+        raise InputError(f"{path}: the folder {existing} is not writable")
+
+
+@contextmanager
+def staged_folder(path):
+    """Write a folder of files atomically: yields a staging folder beside ``path`` (on the same disk)
+    to write every file into; when the block ends, a new folder is renamed into place, or, where
+    ``path`` already holds files, each staged file replaces its namesake there (each one a rename,
+    so the folder holds the old file or the complete new one; other files in it are kept). An error
+    or an interruption inside the block removes the staging folder and leaves ``path`` as it was."""
+    path = Path(path)
+    if path.exists() and not path.is_dir():
+        raise InputError(f"{path}: exists and is not a folder")
+    parent = path.parent
+    make_output_dir(parent)
+    stage = Path(tempfile.mkdtemp(prefix=f".{path.name}.", suffix=".partial", dir=parent))
+    try:
+        yield stage
+        if not path.exists():
+            os.chmod(stage, 0o777 & ~_umask())
+            os.rename(stage, path)
+            return
+        for item in sorted(stage.rglob("*")):
+            target = path / item.relative_to(stage)
+            if item.is_dir():
+                target.mkdir(exist_ok=True)
+            else:
+                os.replace(item, target)
+    finally:
+        shutil.rmtree(stage, ignore_errors=True)
+
+
+def _umask() -> int:
+    umask = os.umask(0)
+    os.umask(umask)
+    return umask

@@ -8,7 +8,7 @@ import sys
 import torch
 
 from glyph2vec.learning.dataset import load_dataset
-from glyph2vec.models import ReconConfig, TransferConfig
+from glyph2vec.models.config import ReconConfig, TransferConfig
 from glyph2vec.learning.train import TrainConfig, train
 
 TINY = dict(width=8, blocks=(1, 1, 1, 1), latent=32, hidden=32, field="distance")

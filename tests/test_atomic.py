@@ -11,7 +11,8 @@ from fontTools.ttLib import TTFont
 
 import glyph2vec.files as files
 from glyph2vec.shapes.curves import Curves, example_shapes, load_curves, save_curves
-from glyph2vec.fonts.fontio import glyph_outline, write_font
+from glyph2vec.fonts.outline import glyph_outline
+from glyph2vec.fonts.build import write_font
 
 #: The child writes the new font's bytes through write_atomic and says when it is inside fsync (the
 #: temporary file written, not yet renamed), where it waits to be killed.

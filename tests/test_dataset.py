@@ -5,8 +5,8 @@ from glyph2vec.shapes import raster
 from glyph2vec.shapes.curves import Curves
 from glyph2vec.learning.dataset import (DatasetError, build_dataset, collect_font_paths, contact_sheet, load_dataset,
                                save_dataset)
-from glyph2vec.fonts.fontio import open_fonts, render_font
-from glyph2vec.jobs.pipeline import export
+from glyph2vec.fonts.read import open_fonts, render_font
+from glyph2vec.jobs.export import export
 
 from conftest import assert_valid_font, iou
 
@@ -40,7 +40,7 @@ def test_too_wide_font_is_scaled_down_as_a_whole(box_font_factory):
 
 
 def test_written_font_renders_back_onto_its_field(shapes, tmp_path):
-    from glyph2vec.fonts.fontio import FOLLOWED, OutlineSettings
+    from glyph2vec.fonts.policy import FOLLOWED, OutlineSettings
 
     curves = Curves({ch: shapes[ch] for ch in "HODBL"})
     export(curves, tmp_path / "g.ttf", settings=OutlineSettings(**FOLLOWED))  # the mapping, at the precise fit

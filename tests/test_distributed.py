@@ -9,7 +9,9 @@ import pytest
 import torch
 
 from glyph2vec.learning.dataset import save_dataset
-from glyph2vec.models import ReconModel, TransferModel, load_checkpoint
+from glyph2vec.models.recon import ReconModel
+from glyph2vec.models.transfer import TransferModel
+from glyph2vec.models.checkpoint import load_checkpoint
 from glyph2vec.learning.train import train
 
 import ddp_worker

@@ -12,7 +12,8 @@ import pytest
 
 from glyph2vec.shapes.curves import load_curves
 from glyph2vec.learning.metrics import wiggle
-from glyph2vec.fonts.fontio import FOLLOWED, OutlineSettings, glyph_outline
+from glyph2vec.fonts.outline import glyph_outline
+from glyph2vec.fonts.policy import FOLLOWED, OutlineSettings
 
 DATA = Path(__file__).parent / "data" / "generated.json"
 CAP = 700.0  # the written cap height, font units
@@ -88,7 +89,7 @@ def _holes(recording):
 
 
 def test_a_seam_hole_is_filled_and_a_counter_kept(generated):
-    from glyph2vec.fonts.fontio import CURVES, DEFAULT_SPECK_AREA
+    from glyph2vec.fonts.policy import CURVES, DEFAULT_SPECK_AREA
 
     # closed, the 4's field holds its counter (~39,000 square units) and a hole of ~290 between
     # the stroke and the stem, wider than the closing disk; kept as a speck is, both are there

@@ -12,8 +12,10 @@ from glyph2vec.shapes.bezier import FitError, FitSettings, find_corners, fit_clo
 from glyph2vec.shapes.contours import field_contours
 from glyph2vec.shapes.convention import DEFAULT
 from glyph2vec.shapes.curves import Curves
-from glyph2vec.fonts.fontio import FOLLOWED, OutlineSettings, font_coverage, glyph_outline
-from glyph2vec.jobs.pipeline import export
+from glyph2vec.fonts.outline import glyph_outline
+from glyph2vec.fonts.policy import FOLLOWED, OutlineSettings
+from glyph2vec.fonts.coverage import font_coverage
+from glyph2vec.jobs.export import export
 
 from conftest import assert_valid_font, iou
 
@@ -21,8 +23,8 @@ RES = 512
 EM = DEFAULT.upm
 
 
-#: The back end at the precision it follows an image with (fontio.FOLLOWED), and at the defaults for
-#: a model's curves (fontio.CURVES: seams below a canvas pixel smoothed away, fitted within 20 units).
+#: The back end at the precision it follows an image with (outline.FOLLOWED), and at the defaults for
+#: a model's curves (outline.CURVES: seams below a canvas pixel smoothed away, fitted within 20 units).
 SETTINGS = {"precise": OutlineSettings(**FOLLOWED), "curves": OutlineSettings()}
 #: (IoU at 512, max distance of the rendered boundary from the exact one in font units) per setting:
 #: precise 0.5% of the em; the curves' defaults half their tolerance plus the grid's pitch.

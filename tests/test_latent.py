@@ -8,10 +8,13 @@ from click.testing import CliRunner
 from glyph2vec.cli import main
 from glyph2vec.shapes.curves import Curves
 from glyph2vec.learning.dataset import build_dataset, save_dataset
-from glyph2vec.models import (TRANSFER_KINDS, LatentTransferConfig, LatentTransferModel, ReconConfig, ReconModel,
-                              load_checkpoint, save_checkpoint)
+from glyph2vec.models.inference import TRANSFER_KINDS
+from glyph2vec.models.config import LatentTransferConfig, ReconConfig
+from glyph2vec.models.latent import LatentTransferModel
+from glyph2vec.models.recon import ReconModel
+from glyph2vec.models.checkpoint import load_checkpoint, save_checkpoint
 from glyph2vec.models.latent import families
-from glyph2vec.jobs.pipeline import export
+from glyph2vec.jobs.export import export
 from glyph2vec.learning.train import TrainConfig, train
 
 from conftest import assert_valid_font

@@ -10,11 +10,13 @@ from glyph2vec.shapes import implicit
 from glyph2vec.cli import main
 from glyph2vec.shapes.curves import Curves
 from glyph2vec.learning.dataset import GlyphDataset, build_dataset
-from glyph2vec.models import (CheckpointError, ReconConfig, ReconModel, load_checkpoint, save_checkpoint,
-                              slim_checkpoint)
+from glyph2vec.models.checkpoint import CheckpointError, load_checkpoint, save_checkpoint, slim_checkpoint
+from glyph2vec.models.config import ReconConfig
+from glyph2vec.models.recon import ReconModel
 from glyph2vec.models.inference import default_checkpoint, refine
-from glyph2vec.jobs.pipeline import export, load_glyph_image
-from glyph2vec.models import tau_at
+from glyph2vec.jobs.export import export
+from glyph2vec.images.normalize import load_glyph_image
+from glyph2vec.models.recon import tau_at
 from glyph2vec.learning.metrics import ssim_batch
 from glyph2vec.learning.train import TrainConfig, train
 
@@ -210,14 +212,14 @@ def test_foreign_images_are_normalised(tmp_path):
     assert g.shape == (64, 64) and rows.max() + 1 == 48 and rows.max() - rows.min() + 1 == 36
     assert abs((cols.min() + cols.max() + 1) / 2 - 32) <= 0.5
     Image.new("L", (64, 64), 255).save(tmp_path / "blank.png")
-    from glyph2vec.jobs.pipeline import InputError
+    from glyph2vec.errors import InputError
     with pytest.raises(InputError, match="no ink"):
         load_glyph_image(tmp_path / "blank.png")
 
 
 def test_train_cli_vae_and_recon(small_ds, tmp_path):
     from glyph2vec.learning.dataset import save_dataset
-    from glyph2vec.models import VAE
+    from glyph2vec.models.vae import VAE
 
     save_dataset(small_ds, tmp_path / "d.npz")
     for kind, cls in (("vae", VAE), ("recon", ReconModel)):
@@ -302,7 +304,8 @@ def test_training_against_high_resolution_targets(small_font, small_ds, tmp_path
 def test_evaluation_reports_consistent_scores(shapes, tmp_path):
     from glyph2vec.learning.evaluate import evaluate_reconstruction, evaluate_vae
     from glyph2vec.jobs.figures import explain_sheet
-    from glyph2vec.models import VAE, VAEConfig
+    from glyph2vec.models.vae import VAE
+    from glyph2vec.models.config import VAEConfig
 
     export(Curves(shapes), tmp_path / "s.ttf")
     ds, _ = build_dataset([tmp_path / "s.ttf"], "ODHBLJ", 64, jobs=1)
@@ -358,7 +361,7 @@ def test_refinement_adam_steps_like_torch_adam():
 
 def test_vectorize_follows_the_image_unless_told_not_to(tmp_path):
     """The written outline follows the image (glyph2vec.images.follow); --no-follow writes the curves' own."""
-    from glyph2vec.fonts.fontio import open_fonts, render_font
+    from glyph2vec.fonts.read import open_fonts, render_font
 
     src = tmp_path / "in"
     src.mkdir()

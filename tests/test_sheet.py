@@ -141,10 +141,10 @@ def test_vectorize_splits_a_sheet_writes_its_font_and_preview_and_refuses_a_wron
     with Image.open(prev) as im:
         assert im.size == (page().shape[1], page().shape[0])
         assert np.asarray(im.convert("RGB"))[..., 2].max() > 200  # the boxes are drawn in colour
-    for args, message in ((["--chars", "HIiop"], "but --chars names 5"),
-                          (["--chars", "HIiopp"], "given more than once")):
+    for args, message, status in ((["--chars", "HIiop"], "but --chars names 5", 1),  # the page disagrees
+                                  (["--chars", "HIiopp"], "given more than once", 2)):  # a malformed option
         r = CliRunner().invoke(main, ["vectorize", str(src), *args, "-o", str(tmp_path / "bad")])
-        assert r.exit_code == 1 and message in r.output and "Traceback" not in r.output
+        assert r.exit_code == status and message in r.output and "Traceback" not in r.output
         assert not (tmp_path / "bad").exists()  # nothing written
     blank = tmp_path / "blank.png"
     Image.new("L", (300, 200), 255).save(blank)

@@ -8,7 +8,7 @@ import pytest
 from PIL import Image
 
 from glyph2vec.shapes.curves import Curves, example_shapes
-from glyph2vec.jobs.pipeline import export
+from glyph2vec.jobs.export import export
 from glyph2vec.fonts.specimen import ALPHABET_PX, specimen_html, specimen_image
 
 CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")

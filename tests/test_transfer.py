@@ -6,10 +6,12 @@ from click.testing import CliRunner
 from glyph2vec.cli import main
 from glyph2vec.shapes.curves import Curves
 from glyph2vec.learning.dataset import build_dataset, save_dataset
-from glyph2vec.models import (CheckpointError, ReconConfig, ReconModel, TransferConfig, TransferModel,
-                              load_checkpoint, save_checkpoint)
+from glyph2vec.models.checkpoint import CheckpointError, load_checkpoint, save_checkpoint
+from glyph2vec.models.config import ReconConfig, TransferConfig
+from glyph2vec.models.recon import ReconModel
+from glyph2vec.models.transfer import TransferModel
 from glyph2vec.models.inference import transfer_params
-from glyph2vec.jobs.pipeline import export
+from glyph2vec.jobs.export import export
 from glyph2vec.learning.train import TrainConfig, train
 
 from conftest import assert_valid_font

@@ -9,7 +9,7 @@ from fontTools.ttLib import TTFont
 
 from glyph2vec.cli import main
 from glyph2vec.shapes.curves import Curves, save_curves
-from glyph2vec.fonts.fontio import font_coverage
+from glyph2vec.fonts.coverage import font_coverage
 
 from conftest import assert_valid_font, iou
 

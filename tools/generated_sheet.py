@@ -18,10 +18,13 @@ from PIL import Image, ImageDraw, ImageFont
 
 from glyph2vec.learning.dataset import load_dataset
 from glyph2vec.learning.evaluate import TRANSFER_SEED
-from glyph2vec.fonts.fontio import split_font_path, write_font
-from glyph2vec.models import TRANSFER_KINDS, load_checkpoint
+from glyph2vec.fonts.read import split_font_path
+from glyph2vec.fonts.build import write_font
+from glyph2vec.models.inference import TRANSFER_KINDS
+from glyph2vec.models.checkpoint import load_checkpoint
 from glyph2vec.models.inference import FOLLOW_REF_STEPS, default_transfer_checkpoint, transfer_params
-from glyph2vec.jobs.pipeline import StyleTransferJob, fit_outlines, run_style_transfer
+from glyph2vec.jobs.transfer import StyleTransferJob, run_style_transfer
+from glyph2vec.fonts.outline import fit_outlines
 from glyph2vec.fonts.specimen import SAMPLE, truetype
 
 PX = 300

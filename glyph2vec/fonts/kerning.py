@@ -12,7 +12,7 @@ come closer than ``clearance`` anywhere.
 
 Pure functions of outlines in font units (y up); every length in :class:`KernSettings` is in
 font units at the written cap height (700 of 1000). The result is a dict of pairs to integer
-adjustments that :func:`glyph2vec.fonts.fontio.build_font` writes as a GPOS ``kern`` feature.
+adjustments that :func:`glyph2vec.fonts.build.build_font` writes as a GPOS ``kern`` feature.
 
 The defaults were chosen on 120 kerned training fonts' own outlines and advances
 (``python tools/kern_tune.py data/train62.npz``, 720 settings): mean absolute error against

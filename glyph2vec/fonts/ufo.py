@@ -1,7 +1,7 @@
 """UFO sources for font editors (RoboFont, Glyphs, FontLab, FontForge; fontmake and ufo2ft build
 from them), written and read through ufoLib2.
 
-A UFO written here holds what the TTF that :func:`glyph2vec.fonts.fontio.build_font` writes holds, in
+A UFO written here holds what the TTF that :func:`glyph2vec.fonts.build.build_font` writes holds, in
 the form an editor keeps: the same glyphs (AGL names, the same Unicode mapping, a capitals-only
 font's capitals typed for lowercase too), outlines quadratic as in the TTF or cubic (exact degree
 elevation), fontinfo (family, style, UPM, vertical metrics measured the same way), kerning as
@@ -12,7 +12,6 @@ ufo2ft builds it into the TTF glyph2vec writes directly (tests/test_ufo.py).
 
 from __future__ import annotations
 
-import math
 import os
 import shutil
 import tempfile
@@ -24,19 +23,17 @@ from fontTools.pens.reverseContourPen import ReverseContourPen
 
 from .. import __version__
 from ..shapes.convention import DEFAULT, Convention
-from ..errors import Glyph2vecError
-from .fontio import (GlyphOutline, _measured_height, _notdef, glyph_name, kerning_pairs,
-                     vertical_metrics)
+from .build import kerning_pairs
+from .metadata import LANGUAGE_SYSTEMS, VENDOR_ID, FontWriteError, font_metadata, glyph_name, win_metrics
+from .outline import GlyphOutline
 
 #: Curve kinds a UFO's outlines may be written in.
 CURVE_KINDS = ("quadratic", "cubic")
 #: The lib key under which a UFO records what wrote it and from what.
 LIB_KEY = "org.glyph2vec"
-#: The language systems of the kern feature (as the TTF's GPOS).
-FEATURES = "languagesystem DFLT dflt;\nlanguagesystem latn dflt;\n"
 
 
-class UFOError(Glyph2vecError):
+class UFOError(FontWriteError):
     """A UFO cannot be written or read."""
 
 
@@ -89,7 +86,7 @@ def _groups(pairs: dict[tuple[str, str], int]) -> tuple[dict, dict]:
 def build_ufo(outlines: dict[str, GlyphOutline], family: str = "Glyph2vec", style: str = "Regular",
               version: str = "1.000", convention: Convention = DEFAULT, kern: bool = True,
               curves: str = "quadratic", source: dict | None = None, pairs: dict | None = None):
-    """A ufoLib2 Font of per-character outlines, holding what :func:`fontio.build_font` puts in a TTF.
+    """A ufoLib2 Font of per-character outlines, holding what :func:`glyph2vec.fonts.build.build_font` puts in a TTF.
     ``curves``: "quadratic" (the TTF's own points) or "cubic"; ``source``: what the font was made
     from (checkpoint, references), kept in lib under :data:`LIB_KEY`; ``pairs``: the kerning
     ({(char, char): units}) instead of the outlines' own."""
@@ -97,49 +94,38 @@ def build_ufo(outlines: dict[str, GlyphOutline], family: str = "Glyph2vec", styl
 
     if curves not in CURVE_KINDS:
         raise UFOError(f"unknown curve kind {curves!r} (use one of {', '.join(CURVE_KINDS)})")
-    if not family.strip():
-        raise UFOError("the family name is empty")
     c = convention
+    meta = font_metadata(outlines, family, style, version, c)
     font = ufoLib2.Font()
-    glyphs = {".notdef": (_notdef(c), []), "space": (GlyphOutline((), None, c.upm // 4), [0x20, 0xA0])}
-    for ch, outline in sorted(outlines.items()):
-        glyphs[glyph_name(ch)] = (outline, [ord(ch)])
-    for ch in sorted(outlines):  # a letter stands for its other case when that is missing (as the TTF)
-        other = ch.swapcase()
-        if ch.isalpha() and len(other) == 1 and other != ch and other not in outlines:
-            glyphs[glyph_name(ch)][1].append(ord(other))
-    for name, (outline, unicodes) in glyphs.items():
+    for name, (outline, unicodes) in meta.glyphs.items():
         g = font.newGlyph(name)
         g.width = outline.advance
-        g.unicodes = unicodes
+        g.unicodes = list(unicodes)
         pen = ReverseContourPen(g.getPen())  # a UFO winds PostScript's way: outer contours counter-clockwise
         outline.draw(pen if curves == "quadratic" else _CubicPen(pen))
-    asc, desc = vertical_metrics(outlines, c)
-    boxes = [o.bounds for o, _ in glyphs.values() if o.bounds]
     major, _, minor = version.partition(".")
     info = font.info
     info.familyName, info.styleName = family, style
     info.unitsPerEm = c.upm
+    asc, desc, gap = meta.ascender, meta.descender, meta.line_gap
     info.ascender, info.descender = asc, desc
-    info.capHeight = _measured_height(outlines, "H", c.cap_height_units)
-    info.xHeight = _measured_height(outlines, "x", c.x_height_units)
+    info.capHeight, info.xHeight = meta.cap_height, meta.x_height
     info.versionMajor, info.versionMinor = int(major or 1), int(minor or 0)
-    gap = max(0, int(round(1.2 * c.upm)) - (asc - desc))
     info.openTypeOS2TypoAscender, info.openTypeOS2TypoDescender, info.openTypeOS2TypoLineGap = asc, desc, gap
     info.openTypeHheaAscender, info.openTypeHheaDescender, info.openTypeHheaLineGap = asc, desc, gap
-    info.openTypeOS2WinAscent = math.ceil(max([b[3] for b in boxes] + [1]))  # the glyphs' extent, as the TTF
-    info.openTypeOS2WinDescent = -math.floor(min([b[1] for b in boxes] + [0]))
-    info.openTypeOS2WeightClass = 700 if "bold" in style.lower() else 400
-    info.openTypeOS2Selection = [7]  # USE_TYPO_METRICS, as the TTF (fontio._fs_selection)
-    info.openTypeOS2VendorID = "G2V "
+    # the glyphs' extent, as the TTF
+    info.openTypeOS2WinAscent, info.openTypeOS2WinDescent = win_metrics(o.bounds for o, _ in meta.glyphs.values())
+    info.openTypeOS2WeightClass = meta.weight_class
+    info.openTypeOS2Selection = [7]  # USE_TYPO_METRICS, as the TTF (metadata.fs_selection); ufo2ft sets the rest
+    info.openTypeOS2VendorID = VENDOR_ID
     info.openTypeOS2Type = []  # installable embedding (fsType 0)
     if kern:
         pairs = kerning_pairs(outlines) if pairs is None else pairs
         groups, kerning = _groups({(glyph_name(a), glyph_name(b)): v for (a, b), v in pairs.items()})
         font.groups.update(groups)
         font.kerning.update(kerning)
-    font.features.text = FEATURES
-    font.lib["public.glyphOrder"] = list(glyphs)
+    font.features.text = LANGUAGE_SYSTEMS
+    font.lib["public.glyphOrder"] = list(meta.glyphs)
     font.lib[LIB_KEY] = {"version": __version__, **{k: str(v) for k, v in (source or {}).items()}}
     return font
 
@@ -164,7 +150,7 @@ def read_ufo(path: Path) -> tuple[dict[str, GlyphOutline], dict[tuple[str, str],
     """A UFO (e.g. one a designer edited) -> ({char: outline in font units}, its kerning flattened to
     character pairs, or None when it has none). Each glyph's first Unicode names its character;
     cubic outlines are converted to quadratic (cu2qu, within 1 unit) so every format can be written;
-    contours are wound TrueType's way (outer clockwise), as :func:`fontio.glyph_outline`'s."""
+    contours are wound TrueType's way (outer clockwise), as :func:`glyph2vec.fonts.outline.glyph_outline`'s."""
     import ufoLib2
     from fontTools.pens.boundsPen import BoundsPen
     from fontTools.pens.cu2quPen import Cu2QuPen

@@ -16,7 +16,7 @@ pixel off. The outline of a vectorised glyph is therefore taken from a field sam
 A drawing with more pixels than the canvas (a glyph of ``fine``, :func:`normalize.normalise_fine`) is
 followed on its own finer grid instead (:func:`_detailed`): its own zero crossing wherever it is sure
 of it (:func:`confidence`), the model's distance where it is not; the outline back end's lengths scale
-with that grid (``fontio.OutlineSettings.resolved``).
+with that grid (``fonts.outline.OutlineSettings.resolved``).
 
 The result is a :class:`~glyph2vec.shapes.contours.SampledField` (field units, <= 0 inside), which the
 outline back end contours like the model's own field. How far it departs from the model's field
@@ -32,7 +32,8 @@ import torch
 import torch.nn.functional as F
 
 from ..shapes import implicit
-from ..shapes.contours import SampledField, active_distance
+from ..shapes.contours import SampledField
+from ..shapes.raster import active_distance
 from .normalize import LEAST_DETAIL
 from ..optim import Adam
 
@@ -68,7 +69,7 @@ def _upsample(images: np.ndarray, factor: int, lanczos: bool = True) -> np.ndarr
 
 @torch.no_grad()
 def model_distance(params: torch.Tensor, side: int, factor: int, limit: float) -> np.ndarray:
-    """The model's signed distance (:func:`~glyph2vec.shapes.contours.active_distance`), clamped to
+    """The model's signed distance (:func:`~glyph2vec.shapes.raster.active_distance`), clamped to
     +-``limit`` field units, at the pixel centres of a grid ``factor`` times finer than a ``side``
     grid over the canvas: (B, v, p, 6) -> (B, side*f, side*f). Coarse-to-fine: the fine grid is
     evaluated only in input pixels whose centre lies within ``limit`` + half a pixel diagonal of

@@ -26,7 +26,8 @@ from pathlib import Path
 import numpy as np
 
 from ..shapes.convention import DEFAULT, Convention, char_metrics
-from ..errors import Glyph2vecError, InputError
+from ..errors import InputError
+from ..files import char_from_filename
 
 IMAGE_SUFFIXES = (".png", ".jpg", ".jpeg", ".bmp", ".gif", ".tif", ".tiff", ".webp", ".svg")
 #: Pixel value (0 ink .. 1 paper) below which a pixel counts as ink.
@@ -505,6 +506,14 @@ def read_all(paths: list[Path]) -> list[np.ndarray | InputError]:
 
 def load_glyph_images(paths: list[Path], chars: list[str | None] | None = None,
                       convention: Convention = DEFAULT) -> list[np.ndarray]:
-    """Read and normalise one font's images (one scale for all). Raises :class:`InputError`."""
+    """Read and normalise one font's images (one scale for all): float32 (S, S) each, paper = 1.
+    Each image's letter (``chars``, else its file name's: :func:`glyph2vec.files.char_from_filename`)
+    places it. Raises :class:`InputError`."""
     chars = chars or [None] * len(paths)
+    chars = [ch if ch is not None else char_from_filename(p) for p, ch in zip(paths, chars)]
     return normalise([(read_image(p), ch, str(p)) for p, ch in zip(paths, chars)], convention)
+
+
+def load_glyph_image(path: Path, char: str | None = None, convention: Convention = DEFAULT) -> np.ndarray:
+    """One image as a glyph in the convention (:func:`load_glyph_images`)."""
+    return load_glyph_images([path], [char], convention)[0]

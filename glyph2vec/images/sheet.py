@@ -15,12 +15,14 @@ height over its row's baseline, which comes from the letters known to sit on it.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
 
 from ..shapes.convention import DEFAULT, Convention, char_metrics
-from .normalize import (INK_THRESHOLD, UNIFORM_STD, InputError, Measured, detail, fix_polarity, flatten_background,
-                        place)
+from ..errors import InputError
+from .normalize import (INK_THRESHOLD, UNIFORM_STD, Measured, detail, fix_polarity, flatten_background,
+                        glyph_count_problem, ink_mask, place, read_image)
 
 #: A straight ink run at least this many median letter heights long is a rule of the template
 #: (a guide line, a box's side), not a stroke.
@@ -407,3 +409,22 @@ def preview_png(sheet: Sheet, labels: list[str], path) -> None:
     buf = io.BytesIO()
     im.save(buf, format="PNG")
     write_atomic(path, buf.getvalue())
+
+
+def sheet_of(path: Path):
+    """The image split into its glyphs (a :class:`~glyph2vec.images.sheet.Sheet`) when it holds several:
+    glyphs side by side, or rows of them (a stencil letter's pieces stand in one row); else None."""
+    gray = read_image(path)
+    a, _ = fix_polarity(gray)
+    mask = ink_mask(flatten_background(a))
+    if not mask.any():
+        return None
+    side_by_side = glyph_count_problem(mask) is not None
+    try:
+        page = split_sheet(gray, str(path))
+    except InputError:
+        if side_by_side:
+            raise
+        return None
+    rows = np.bincount([g.row for g in page.glyphs])
+    return page if side_by_side or int((rows >= 2).sum()) >= 2 else None

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..fonts.fontio import recording_coverage
+from ..fonts.coverage import recording_coverage
 
 
 def potrace_trace(gray: np.ndarray, upsample: int):

@@ -6,31 +6,28 @@ A dataset is an ``.npz`` file holding
 * ``paths``: the source file of each font (``path#index`` inside collections),
 * ``chars``, ``size``, ``convention_version`` and ``format_version``.
 
-Glyphs are rendered by :func:`glyph2vec.fonts.fontio.render_font`, i.e. with the same
+Glyphs are rendered by :func:`glyph2vec.fonts.read.render_font`, i.e. with the same
 coordinate convention the font writer uses.
 """
 
 from __future__ import annotations
 
-import os
 from collections import Counter
-from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Callable, Iterable, Sequence
 
+import os
+
 import numpy as np
 
 from ..shapes.convention import CONVENTION_VERSION
+from ..charsets import UPPER, parse_chars
+from ..parallel import process_pool, usable_cpus
 from ..errors import Glyph2vecError
-from ..fonts.fontio import FONT_SUFFIXES, FontReadError, open_fonts, render_font
+from ..fonts.read import READ_SUFFIXES, FontReadError, open_fonts, render_font
 
 DATASET_FORMAT_VERSION = 1
-UPPER = "ABCDEFGHIJKLMNOPQRSTUVWXYZ"
-LOWER = "abcdefghijklmnopqrstuvwxyz"
-DIGITS = "0123456789"
-#: Named character sets for ``--chars`` (names may be joined with ``+``: ``upper+digits``).
-CHAR_SETS = {"upper": UPPER, "lower": LOWER, "digits": DIGITS, "alnum": UPPER + LOWER + DIGITS}
 DEFAULT_CHARS = UPPER
 #: A font counts as "scaled down" when its glyphs had to shrink by more than this factor to fit.
 SCALED_DOWN_BELOW = 0.999
@@ -40,25 +37,6 @@ CASE_DISTINCT = "abdeghnqr"
 CAPS_LIKE_IOU = 0.75
 
 
-def parse_chars(spec: str) -> str:
-    """``--chars``: a set name (``alnum``, ``upper``, ``lower``, ``digits``), names joined by ``+``,
-    or the characters themselves. Raises :class:`DatasetError` for an empty, repeated or
-    non-printable entry."""
-    names = spec.split("+")
-    if spec and all(n in CHAR_SETS for n in names):
-        chars = "".join(CHAR_SETS[n] for n in names)
-    else:
-        chars = spec
-    if not chars:
-        raise DatasetError("the character set is empty")
-    bad = [c for c in chars if not c.isprintable() or c.isspace()]
-    if bad:
-        raise DatasetError(f"--chars {spec!r}: {bad[0]!r} is not a printable character "
-                           f"(set names: {', '.join(CHAR_SETS)})")
-    repeated = sorted({c for c in chars if chars.count(c) > 1})
-    if repeated:
-        raise DatasetError(f"--chars {spec!r}: {''.join(repeated)!r} given more than once")
-    return chars
 
 
 class DatasetError(Glyph2vecError):
@@ -116,8 +94,8 @@ def collect_font_paths(inputs: Iterable[Path]) -> list[Path]:
     for item in inputs:
         item = Path(item)
         if item.is_dir():
-            out += sorted(p for p in item.rglob("*") if p.suffix.lower() in FONT_SUFFIXES and p.is_file())
-        elif item.suffix.lower() in FONT_SUFFIXES:
+            out += sorted(p for p in item.rglob("*") if p.suffix.lower() in READ_SUFFIXES and p.is_file())
+        elif item.suffix.lower() in READ_SUFFIXES:
             if not item.is_file():
                 raise DatasetError(f"{item}: no such font file")
             out.append(item)
@@ -185,7 +163,7 @@ def build_dataset(
     chars = parse_chars(chars)
     if size < 8:
         raise DatasetError(f"size {size} is too small (at least 8)")
-    jobs = jobs or os.cpu_count() or 1
+    jobs = jobs or usable_cpus()
     report = BuildReport()
     kept_images, kept_paths, seen = [], [], set()
     tasks = [(str(p), chars, size) for p in paths]
@@ -213,7 +191,7 @@ def build_dataset(
         for t in tasks:
             consume(_render_path(t))
     else:
-        with ProcessPoolExecutor(jobs) as pool:
+        with process_pool(jobs) as pool:
             for results in pool.map(_render_path, tasks, chunksize=8):
                 consume(results)
     images = np.stack(kept_images) if kept_images else np.zeros((0, len(chars), size, size), np.uint8)

@@ -25,7 +25,8 @@ import torch
 from ..shapes import implicit
 from ..shapes.convention import DEFAULT
 from .dataset import GlyphDataset, same_glyphs
-from ..fonts.fontio import glyph_outline, outline_coverage
+from ..fonts.outline import glyph_outline
+from ..fonts.coverage import outline_coverage
 from ..models.inference import refine as refine_params
 from .baselines import potrace_cover, potrace_coverage, potrace_trace
 from .metrics import (IOU_LEVEL, iou, row_scores, scores, turning, wiggle)
@@ -135,7 +136,7 @@ def _face(path: str):
     opened once however many of its glyphs are measured; the cap height is the top of its H."""
     from fontTools.pens.boundsPen import BoundsPen
 
-    from ..fonts.fontio import open_font_path
+    from ..fonts.read import open_font_path
 
     font = open_font_path(path)
     gs, cmap = font.getGlyphSet(), font.getBestCmap()
@@ -171,7 +172,7 @@ def outline_quality(model, ds: GlyphDataset, hires: GlyphDataset, n_glyphs: int 
     follow time and the departure from the curves' own outline); ``fine``: per glyph of ``ds`` in
     its flat order, the image on a finer canvas to follow (``normalize.normalise_fine``) or None.
     SSIM and L1 at the data size of the curves' exact field and of the written outline."""
-    from ..fonts.fontio import OutlineSettings
+    from ..fonts.policy import OutlineSettings
 
     settings = settings or OutlineSettings()
     idx = sample_glyphs(ds, n_glyphs)
@@ -404,7 +405,8 @@ def side_bearing_error(font_paths: list[str], chars: str) -> dict:
     cap height; beside the error of one fixed side bearing for all (the convention's)."""
     from fontTools.pens.boundsPen import BoundsPen
 
-    from ..fonts.fontio import open_font_path, side_bearings
+    from ..fonts.read import open_font_path
+    from ..fonts.outline import side_bearings
 
     ours, fixed, n = 0.0, 0.0, 0
     for path in font_paths:
@@ -436,7 +438,7 @@ def true_kerning(path: str, pairs: list[str]) -> dict[str, float]:
     Needs uharfbuzz (a development dependency)."""
     import uharfbuzz as hb
 
-    from ..fonts.fontio import split_font_path
+    from ..fonts.read import split_font_path
 
     file, index = split_font_path(path)
     face = hb.Face(hb.Blob.from_file_path(str(file)), index)
@@ -518,9 +520,9 @@ def generated_outlines(transfer, recon, val: GlyphDataset, n_fonts: int = 12, jo
     the style-transfer font also written with these, as ``style_transfer_previous``. ``per_font``:
     each font's sharp turns per glyph, by method and for the true font."""
     from ..images.follow import follow_fields
-    from ..fonts.fontio import split_font_path
+    from ..fonts.read import split_font_path
     from ..models.inference import FOLLOW_REF_STEPS, transfer_params
-    from ..jobs.pipeline import fit_outline_list
+    from ..fonts.outline import fit_outline_list
 
     chars = transfer.cfg.chars
     rng = np.random.default_rng(TRANSFER_SEED)  # the same draw as evaluate_transfer

@@ -31,34 +31,13 @@ import torch
 
 from .dataset import GlyphDataset, same_glyphs
 from .metrics import ssim_batch
-from ..models import CheckpointError, TrainData, load_checkpoint, save_checkpoint, shard_batch, tau_at
+from ..models.checkpoint import CheckpointError, load_checkpoint, save_checkpoint
+from ..models.base import TrainData, shard_batch
+from ..models.recon import tau_at
 from ..errors import DataMismatchError
+from .config import TrainConfig
 
 
-@dataclass
-class TrainConfig:
-    steps: int = 18000  # optimisation steps
-    batch: int = 32  # glyphs per step
-    lr: float = 5e-4  # Adam learning rate (the paper's 1e-4 trained slower here: TRAINING_NOTES.md)
-    lr_final: float = 2e-5  # learning rate at the last step (cosine from lr)
-    lambda_w: float = 0.1  # weight of L_W (relaxed field only)
-    seed: int = 0  # seeds torch and the batch sampler
-    val_every: int = 1000  # steps between validations
-    val_glyphs: int = 1024  # validation glyphs (a fixed, seeded subset of val)
-    log_every: int = 50  # steps between progress lines
-    threads: int = 0  # torch threads on CPU (0: leave torch's default)
-    tau_start: float = 0.0  # smoothing temperature of the "distance" field at step 0 (field units; 0: hard)
-    tau_end: float = 0.0  # temperature reached (geometrically) at tau_until
-    tau_until: float = 0.6  # fraction of the run after which the field is hard (tau = 0)
-    pixels: int = 0  # pixel centres sampled per step for the loss (0: all of them)
-    target_size: int = 0  # side of the loss targets: 0 = the input images; else a copy of the
-    #   training set rendered at this size (same fonts and chars) is the target
-    init: str = ""  # checkpoint whose weights start the run (fine-tuning); "" = fresh initialisation.
-    #   Its recorded wall and CPU seconds count toward this run's wall_total_s / cpu_total_s
-    revive_below: float = 0.0  # at the start, primitives owning less than this share of the inside pixels
-    #   become copies of the used ones (round robin, most used first)
-    revive_jitter: float = 0.005  # std of the noise added to the copies' constant terms
-    warm_start: str = ""  # a reconstruction checkpoint whose encoder and M_param start a transfer model;
     #   its recorded CPU and wall seconds count toward the run's totals, like ``init``
 
 
@@ -365,9 +344,25 @@ def _train(model_cfg, cfg, train_ds, val_ds, out, resume, dev, log, steps, threa
 
 def model_class(model_cfg):
     """The model class a config builds (each model module defines its ``Config``)."""
-    from ..models import VAE, LatentTransferModel, ReconModel, TransferModel
+    from ..models.vae import VAE
+    from ..models.latent import LatentTransferModel
+    from ..models.recon import ReconModel
+    from ..models.transfer import TransferModel
 
     for cls in (ReconModel, VAE, TransferModel, LatentTransferModel):
         if isinstance(model_cfg, cls.Config):
             return cls
     raise TypeError(f"not a model config: {type(model_cfg).__name__}")
+
+
+def latent_config(base: Path, chars: str, **fields):
+    """The latent transfer model's config on a base checkpoint (its E_I and M_param, frozen): the base's
+    reconstruction config, the data's characters, references drawn from its capitals (where it has
+    any), and ``fields`` (neighbours, width, ...)."""
+    from ..models.checkpoint import read_blob
+    from ..models.config import LatentTransferConfig, ReconConfig
+
+    cfg = read_blob(base).get("config") or {}
+    recon = ReconConfig(**cfg["recon"]) if "recon" in cfg else ReconConfig(**cfg)
+    refs = "".join(c for c in chars if c.isupper()) or chars
+    return LatentTransferConfig(recon=recon, chars=chars, ref_chars=refs, **fields)

@@ -1,5 +1,5 @@
 """What the models are asked: encode images, refine curves against them, read letters, transfer a
-style. Shared by the jobs (:mod:`glyph2vec.jobs.pipeline`) and the measurements (:mod:`glyph2vec.learning.evaluate`).
+style. Shared by the jobs (:mod:`glyph2vec.jobs`) and the measurements (:mod:`glyph2vec.learning.evaluate`).
 
 Functions take and return arrays and tensors; nothing here reads or writes files except the
 shipped checkpoints' paths.
@@ -16,9 +16,13 @@ import numpy as np
 import torch
 
 from ..shapes import implicit
-from . import LatentTransferModel
+from .latent import LatentTransferModel
+from .transfer import TransferModel
 from ..errors import InputError
 from ..optim import Adam
+
+#: The model kinds a transfer checkpoint may hold (the shipped one is the latent model).
+TRANSFER_KINDS = (LatentTransferModel, TransferModel)
 
 
 def default_checkpoint() -> Path:
@@ -32,10 +36,31 @@ def default_transfer_checkpoint() -> Path:
 
 
 @torch.no_grad()
+def use_threads(n: int | None = None) -> None:
+    """Let torch use ``n`` threads (default: the CPUs this process may use, on every platform)."""
+    from ..parallel import usable_cpus
+
+    torch.set_num_threads(n or usable_cpus())
+
+
+def load_transfer_model(checkpoint: Path | None = None):
+    """The transfer model of a checkpoint (default: the shipped one), whichever kind it holds."""
+    from .checkpoint import load_checkpoint
+
+    return load_checkpoint(checkpoint or default_transfer_checkpoint(), TRANSFER_KINDS)[0]
+
+
+def curves_of(model, image: np.ndarray, refine_steps: int = 0) -> torch.Tensor:
+    """One glyph image (S, S) -> its curve parameters (v, p, 6): encoded, then refined ``refine_steps``."""
+    P = encode(model, image[None])
+    return refine(model, P, image[None], refine_steps)[0]
+
+
 def encode(model, images: np.ndarray) -> torch.Tensor:
     """images (N, S, S) in [0, 1] -> params (N, v, p, 6)."""
     x = torch.as_tensor(images, dtype=torch.float32)[:, None]
-    return model(x)
+    with torch.no_grad():
+        return model(x)
 
 
 #: Adam learning rate of test-time refinement per training field, chosen by measurement on
@@ -158,3 +183,37 @@ def transfer_params(model, refs: np.ndarray, ref_chars: list[str], chars: str, r
                     out[c] = refine(model.recon, torch.from_numpy(out[c])[None], refs[k:k + 1], follow_refs)[0].numpy()
         timings["follow"] = time.perf_counter() - t
     return out
+
+
+def accept_readings(guesses: list, where: list[str], taken: set, noun: str, hint, notes: list,
+                    confident_notes: bool = True) -> list[str | None]:
+    """The classifier's readings of images, most confident first: an uncertain one (under
+    LOW_CONFIDENCE) or one of a letter already ``taken`` is noted and left out (None); ``where`` names
+    each image in the notes, ``hint(char)`` says how to name it instead."""
+    out = [None] * len(guesses)
+    for k in sorted(range(len(guesses)), key=lambda k: -guesses[k].probability):
+        r = guesses[k]
+        if r.probability < LOW_CONFIDENCE:
+            notes.append(f"{where[k]}: looks like {r.char!r} (p = {r.probability:.2f}), too uncertain: "
+                         f"left out of the font ({hint(r.char)})")
+        elif r.char in taken:
+            notes.append(f"{where[k]}: read as {r.char!r} (p = {r.probability:.2f}), which another {noun} "
+                         "already is: left out of the font")
+        else:
+            out[k] = r.char
+            taken.add(r.char)
+            if confident_notes:
+                notes.append(f"{where[k]}: read as {r.char!r} (p = {r.probability:.2f})")
+    return out
+
+
+def interpolate(model, image_a: np.ndarray, image_b: np.ndarray, steps: int) -> torch.Tensor:
+    """The linear walk between two glyph images' latents: curve parameters (steps, v, p, 6), ends included."""
+    with torch.no_grad():
+        z = model.encoder(torch.from_numpy(np.stack([image_a, image_b]))[:, None])  # (2, latent)
+        t = torch.linspace(0, 1, steps)[:, None]  # (steps, 1)
+        return model.decode((1 - t) * z[0] + t * z[1])  # (steps, v, p, 6)
+
+
+#: A recognised reference letter below this classifier probability is reported as uncertain.
+LOW_CONFIDENCE = 0.5

@@ -21,7 +21,6 @@ carried over from the disentangled transfer model.
 from __future__ import annotations
 
 import csv
-from dataclasses import dataclass, field
 from pathlib import Path
 
 import torch
@@ -29,11 +28,11 @@ import torch.nn as nn
 import torch.nn.functional as F
 
 from ..shapes import implicit
-from ..errors import ConfigError, DataMismatchError
+from ..errors import DataMismatchError
 from .base import TrainData, as_float
 from .blocks import Encoder
-from .recon import ReconConfig, ReconModel, sample_pixels
-from .transfer import ALNUM
+from .config import LatentTransferConfig
+from .recon import ReconModel, sample_pixels
 
 #: Glyphs encoded at a time while the bank is built.
 ENCODE_CHUNK = 1024
@@ -41,29 +40,6 @@ ENCODE_CHUNK = 1024
 BANK_LEVELS = 127
 
 
-@dataclass
-class LatentTransferConfig:
-    recon: ReconConfig = field(default_factory=lambda: ReconConfig(field="distance"))  # E_I, M_param (frozen)
-    chars: str = ALNUM  # the character set, in order (the bank holds every font's code of each)
-    ref_chars: str = ALNUM[:26]  # letters a training reference is drawn from (the judged use: a capital)
-    neighbours: int = 4  # K: bank fonts retrieved per reference
-    bank_dims: int = 64  # principal components of the codes kept in the bank (99% of their variance at 64)
-    width: int = 512  # hidden width of the correction MLP
-    layers: int = 3  # hidden layers of the correction MLP
-    char_embed: int = 64  # size of the reference-letter and target-letter embeddings
-    ref_noise: float = 0.3  # training: Gaussian noise on the reference's code, in each dimension's spread
-    #   (a training font's own code would otherwise let the MLP recall the font instead of generalising)
-    dropout: float = 0.1  # training: dropout after each hidden layer but the last
-    classifier_width: int = 16  # channels of C's first stage (as the disentangled model's C)
-    classifier_size: int = 32  # C reads glyphs average-pooled to this side
-    lambda_image: float = 0.0  # weight of L_rec: the decoded prediction against the target glyph's pixels,
-    #   through the frozen M_param and the training field (a short fine-tune; 0: codes alone)
-
-    def __post_init__(self):
-        if isinstance(self.recon, dict):
-            self.recon = ReconConfig(**self.recon)
-        if not self.ref_chars or any(c not in self.chars for c in self.ref_chars):
-            raise ConfigError(f"ref_chars {self.ref_chars!r} must be characters of chars {self.chars!r}")
 
 
 class LatentTransferModel(nn.Module):

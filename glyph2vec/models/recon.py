@@ -9,7 +9,6 @@ Shapes: images (B, 1, 64, 64) with paper = 1, ink = 0; params (B, v, p, 6).
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
 
 import torch
 import torch.nn as nn
@@ -17,41 +16,13 @@ import torch.nn as nn
 from ..shapes import implicit
 from .base import TrainData, as_float, glyph_val_batch
 from .blocks import LEAK, Encoder
-from ..errors import ConfigError
-#: Training fields: the exact min/max through a sigmoid, the same as an approximate
-#: distance in pixels through a sigmoid, and the paper's relaxed sum.
-FIELDS = ("exact", "distance", "relaxed")
 #: Slope at the edge of the "distance" occupancy, per pixel of distance: a pixel's
 #: coverage by a straight edge at distance r (pixels) from its centre has slope 1 at
 #: r = 0, and sigmoid(4 r) has the same slope there.
 DISTANCE_SLOPE = 4.0
+from .config import ReconConfig
 
 
-@dataclass
-class ReconConfig:
-    v: int = 16  # primitives per glyph
-    p: int = 6  # curves per primitive
-    canvas: int = 64  # input image side in pixels
-    width: int = 32  # channels of the first ResNet stage (the paper's ResNet-18: 64)
-    blocks: tuple = (2, 2, 2, 2)  # residual blocks per stage (ResNet-18: 2, 2, 2, 2)
-    latent: int = 256  # size of z
-    hidden: int = 256  # width of the two M_param layers
-    field: str = "exact"  # training field, one of FIELDS: "exact" = sigmoid(sharpness * min/max),
-    #   "distance" = sigmoid(DISTANCE_SLOPE * distance in pixels), "relaxed" = the paper's SDF+
-    sharpness: float = 20.0  # occupancy = sigmoid(sharpness * SDF) in the exact field
-    lines_only: bool = False  # zero quadratic coefficients ("w/o curves" ablation)
-    init_radius: float = 0.22  # initial primitives: hexagons of this radius on a grid
-    init_spread: float = 0.5  # spacing of that grid, in field units
-    head_gain: float = 0.05  # scale of the last layer's initial weights around the init bias
-    # Relaxed field start: with the paper's sigma ~ 10 and W = 1 the clamp saturates everywhere
-    # (measured: 0% of the canvas in (0.02, 0.98)); these values put ~40% in the linear range.
-    sigma_init: float = 0.7  # initial sigma_ij of the relaxed field
-    weight_init: float = 0.2  # initial W_i of the relaxed field (L_W pulls it towards 1)
-
-    def __post_init__(self):
-        self.blocks = tuple(self.blocks)
-        if self.field not in FIELDS:
-            raise ConfigError(f"field must be one of {', '.join(FIELDS)}, got {self.field!r}")
 
 
 def init_params(cfg: ReconConfig) -> torch.Tensor:

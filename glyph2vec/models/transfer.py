@@ -15,7 +15,6 @@ model as a buffer, so a checkpoint alone turns one reference image into a whole 
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
 import math
 import time
 from pathlib import Path
@@ -29,10 +28,10 @@ from ..shapes import implicit
 from .base import TrainData, as_float
 from .blocks import Encoder, mlp
 from .checkpoint import CheckpointError
-from .recon import ReconConfig, ReconModel, sample_pixels, tau_at
-from ..errors import ConfigError, DataMismatchError
+from .recon import ReconModel, sample_pixels, tau_at
+from ..errors import DataMismatchError
+from .config import TransferConfig
 
-ALNUM = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789"
 #: Fitting M_merge o M_sep to the identity after a warm start: glyphs encoded, Adam steps, learning rate.
 LATENT_FIT_GLYPHS = 4096
 LATENT_FIT_STEPS = 1500
@@ -41,40 +40,6 @@ LATENT_FIT_LR = 1e-3
 LATENT_PRETRAIN_BATCH = 512
 
 
-@dataclass
-class TransferConfig:
-    recon: ReconConfig = field(default_factory=lambda: ReconConfig(field="distance"))  # E_I, M_param, the field
-    chars: str = ALNUM  # the character set, in order: C has one class per character
-    style: int = 128  # size of the style vector f
-    content: int = 128  # size of the content vector h (style + content = recon.latent)
-    mlp_width: int = 256  # width of the M_sep and M_merge layers
-    sep_layers: int = 2  # fully connected layers of M_sep (the paper: 2)
-    merge_layers: int = 3  # fully connected layers of M_merge (the paper: 3)
-    disentangle: bool = True  # False: the "w/o disentanglement" ablation (style and content images
-    #   stacked as two channels into one encoder, z -> M_param directly)
-    classifier: bool = True  # False: the "w/o auxiliary classifier" ablation (no C, no L_cate)
-    classifier_width: int = 16  # channels of C's first stage
-    classifier_size: int = 32  # C reads glyphs average-pooled to this side; L_cate renders the output at it
-    lambda_cont: float = 0.1  # weight of L_cont (the paper's)
-    lambda_style: float = 0.1  # weight of L_style
-    lambda_latent: float = 0.1  # weight of L_latent
-    lambda_cate: float = 0.05  # weight of L_cate
-    content_font: str = "gf-abeezee-400-normal.ttf"  # file name of the content font in the training data
-    content_share: float = 0.5  # share of training triplets whose content reference is the content font
-    #   (the others use a random training font, as the paper does)
-    frozen_base: bool = False  # True: E_I and M_param stay as warm-started (frozen, BatchNorm statistics
-    #   too) and training reads the training glyphs' codes z, computed once, instead of encoding
-    #   three images a step: M_sep, M_merge and C learn in the reconstruction model's latent space
-    latent_pretrain_steps: int = 0  # with frozen_base, after a warm start: steps of M_sep/M_merge on the
-    #   latent terms alone (L_latent + L_cont + L_style on the codes, no rendering) before the full loss
-
-    def __post_init__(self):
-        if isinstance(self.recon, dict):
-            self.recon = ReconConfig(**self.recon)
-        if self.style + self.content != self.recon.latent:
-            raise ConfigError(f"style {self.style} + content {self.content} must equal the latent {self.recon.latent}")
-        if len(set(self.chars)) != len(self.chars) or not self.chars:
-            raise ConfigError("chars must be a non-empty string of distinct characters")
 
 
 class TransferModel(nn.Module):

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
 
 import torch
 import torch.nn as nn
@@ -10,21 +9,12 @@ import torch.nn as nn
 from .base import TrainData, as_float, glyph_val_batch
 from .blocks import LEAK, Encoder
 from ..errors import DataMismatchError
+from .config import VAEConfig
 
 #: Clamp of the predicted log-variance (keeps exp() finite early in training).
 LOGVAR_CLAMP = 10.0
 
 
-@dataclass
-class VAEConfig:
-    canvas: int = 64  # image side in pixels
-    width: int = 32  # channels of the first encoder stage; the decoder mirrors it
-    blocks: tuple = (1, 1, 1, 1)  # residual blocks per encoder stage
-    latent: int = 256  # size of z
-    beta: float = 1e-3  # weight of the KL term against the per-pixel L2
-
-    def __post_init__(self):
-        self.blocks = tuple(self.blocks)
 
 
 class VAE(nn.Module):

@@ -161,3 +161,77 @@ def save_png(image: np.ndarray, path: Path) -> None:
     from PIL import Image
 
     Image.fromarray(to_uint8(image), mode="L").save(path)
+
+
+# --------------------------------------------------------------------------- the ramp of the outline
+
+
+#: Side of the coarse grid that finds the ink's bounding box before the fine grid is laid.
+BOX_GRID = 64
+#: Coarse-to-fine: the coarse grid's pitch in fine pixels; fine pixels are evaluated only within
+#: BAND coarse pitches of the boundary (elsewhere the coarse sign decides).
+COARSE = 4
+BAND = 1.5
+
+
+def ink_window(params, pitch: float, margin_px: int = 4) -> Window | None:
+    """The field window that holds the ink (from a coarse grid), padded by ``margin_px`` fine pixels
+    and one coarse cell, snapped to the fine grid. None when the glyph is empty."""
+    f = field_image(params, BOX_GRID, BOX_GRID)
+    inside = f <= 0
+    if not inside.any():
+        return None
+    rows, cols = np.nonzero(inside)
+    cell = 2.0 / BOX_GRID
+    pad = cell + margin_px * pitch
+    x0, x1 = -1.0 + cols.min() * cell - pad, -1.0 + (cols.max() + 1) * cell + pad
+    y0, y1 = -1.0 + rows.min() * cell - pad, -1.0 + (rows.max() + 1) * cell + pad
+    snap = lambda v, up: (np.ceil if up else np.floor)((v + 1.0) / pitch) * pitch - 1.0  # noqa: E731
+    return (max(-1.0 - pad, snap(x0, False)), max(-1.0 - pad, snap(y0, False)),
+            min(1.0 + pad, snap(x1, True)), min(1.0 + pad, snap(y1, True)))
+
+
+def active_distance(P: torch.Tensor, pts: torch.Tensor) -> torch.Tensor:
+    """Signed distance-like field: the exact field's active curve (the max within the min primitive)
+    divided by that curve's gradient norm -- the exact field's sign and zero set, values in field
+    units near the boundary. One matrix product and one gather, so fast.
+    P (v, p, 6), pts (N, 2) -> (N,)."""
+    v, p, _ = P.shape
+    f = implicit.features(pts)  # (N, 6)
+    vals = (f @ P.reshape(-1, 6).T).view(-1, v, p)  # (N, v, p)
+    prim, j = vals.max(dim=2)  # (N, v)
+    d, i = prim.min(dim=1)  # (N,)
+    c = P[i, j.gather(1, i[:, None])[:, 0]]  # (N, 6): the active curve's coefficients
+    x, y = pts[:, 0], pts[:, 1]
+    gx = 2 * c[:, 0] * x + c[:, 1] * y + c[:, 3]
+    gy = c[:, 1] * x + 2 * c[:, 2] * y + c[:, 4]
+    return d * torch.rsqrt(gx * gx + gy * gy + 1e-6)
+
+
+@torch.no_grad()
+def curve_ramp(params, pitch: float):
+    """Curve parameters (v, p, 6) as a :class:`~glyph2vec.shapes.contours.Ramp` over their ink
+    window: 1 inside, 0 outside, linear across one pixel at the boundary (:func:`active_distance`,
+    sub-pixel position kept). Evaluated coarse-to-fine: only pixels near the boundary see the fine
+    grid. None when the glyph is empty."""
+    from .contours import Ramp
+
+    P = torch.as_tensor(params, dtype=torch.float32)
+    window = ink_window(P, pitch)
+    if window is None:
+        return None
+    x0, y0, x1, y1 = window
+    nx, ny = int(round((x1 - x0) / pitch)), int(round((y1 - y0) / pitch))
+    cx, cy = -(-nx // COARSE), -(-ny // COARSE)
+    big = pitch * COARSE
+    coarse = active_distance(P, implicit.pixel_centres(cy, cx, (x0, y0, x0 + cx * big, y0 + cy * big)))
+    coarse = coarse.view(cy, cx).numpy()
+    up = np.repeat(np.repeat(coarse, COARSE, 0), COARSE, 1)[:ny, :nx]  # (ny, nx)
+    ramp = (up <= 0).astype(np.float32)
+    band = np.abs(up) < BAND * big
+    rr, cc = np.nonzero(band)
+    if rr.size:
+        pts = torch.from_numpy(np.stack([x0 + (cc + 0.5) * pitch, y0 + (rr + 0.5) * pitch], 1).astype(np.float32))
+        d = active_distance(P, pts).numpy()
+        ramp[rr, cc] = np.clip(0.5 - d / pitch, 0.0, 1.0)
+    return Ramp(ramp, window, pitch, from_curves=True)

@@ -7,8 +7,11 @@ from fontTools.ttLib import TTFont
 from PIL import ImageFont
 
 from glyph2vec.shapes.curves import Curves
-from glyph2vec.fonts.fontio import FontWriteError, build_font, glyph_name, glyph_outline, svg_document, write_font
-from glyph2vec.jobs.pipeline import export
+from glyph2vec.fonts.metadata import FontWriteError, glyph_name
+from glyph2vec.fonts.build import build_font, write_font
+from glyph2vec.fonts.outline import glyph_outline
+from glyph2vec.fonts.svg import svg_document
+from glyph2vec.jobs.export import export
 
 from conftest import assert_valid_font
 
@@ -104,7 +107,7 @@ def test_written_fonts_have_what_release_checks_ask_for(shapes, tmp_path, suffix
     from fontTools.ttLib import TTFont
 
     from glyph2vec.shapes.curves import Curves
-    from glyph2vec.jobs.pipeline import export
+    from glyph2vec.jobs.export import export
 
     path = tmp_path / f"g.{suffix}"
     export(Curves(shapes), path)
@@ -132,7 +135,7 @@ def test_written_fonts_have_what_release_checks_ask_for(shapes, tmp_path, suffix
 
 
 def test_outlines_fitted_in_worker_processes_are_the_same(shapes):
-    from glyph2vec.jobs.pipeline import PARALLEL_MIN_GLYPHS, fit_outlines
+    from glyph2vec.fonts.outline import PARALLEL_MIN_GLYPHS, fit_outlines
 
     params = {ch: shapes["OHDBLJ"[i % 6]] for i, ch in enumerate("ABCDEFGHIJ")}
     assert len(params) >= PARALLEL_MIN_GLYPHS
@@ -142,7 +145,7 @@ def test_outlines_fitted_in_worker_processes_are_the_same(shapes):
 
 @pytest.mark.parametrize("radius_units, kept", [(16.0, False), (24.0, True)])
 def test_curves_fill_holes_under_the_seam_area(radius_units, kept):
-    """A disc pierced by a round hole: under fontio.CURVES' hole_area (1000 square units: a hole of
+    """A disc pierced by a round hole: under outline.CURVES' hole_area (1000 square units: a hole of
     radius 16 has 804) the hole is filled, above it (radius 24: 1810) kept; both are wider than the
     closing disk (radius 12), so only the area rule tells them apart. (The outline's smoothing over
     16 units shrinks a hole this small: 1518 of its 1810 square units.)"""

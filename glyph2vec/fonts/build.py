@@ -1,0 +1,137 @@
+"""Outlines to binary fonts through FontBuilder: TrueType (glyf), OpenType (CFF) and WOFF2, with the
+metadata of :mod:`glyph2vec.fonts.metadata` and a GPOS kern feature from the outlines; written
+atomically."""
+
+from __future__ import annotations
+
+import io
+import math
+from pathlib import Path
+
+from ..files import write_atomic
+from ..shapes.convention import DEFAULT, Convention
+from .metadata import LANGUAGE_SYSTEMS, VENDOR_ID, FontWriteError, font_metadata, glyph_name, win_metrics
+from .outline import GlyphOutline
+
+
+#: head.created / head.modified of reproducible fonts (seconds since 1904-01-01: 2024-01-01).
+FIXED_TIMESTAMP = 3786912000
+#: Binary font formats (the UFO source is :mod:`glyph2vec.fonts.ufo`'s).
+BINARY_FORMATS = ("ttf", "otf", "woff2")
+
+
+def build_font(outlines: dict[str, GlyphOutline], fmt: str, family: str = "Glyph2vec", style: str = "Regular",
+               version: str = "1.000", convention: Convention = DEFAULT, timestamp: int | None = FIXED_TIMESTAMP,
+               kern: bool = True, pairs: dict | None = None):
+    """Build a TTFont from per-character outlines; ``fmt`` is ttf, otf or woff2.
+
+    ``kern``: a GPOS ``kern`` feature with pair adjustments computed from the outlines
+    (:mod:`glyph2vec.fonts.kerning`), or ``pairs`` ({(char, char): units}, e.g. a UFO's). A letter whose other case is not among the outlines stands for
+    it too (a capitals-only font types capitals for lowercase: a unicase font)."""
+    from fontTools.fontBuilder import FontBuilder
+    from fontTools.pens.reverseContourPen import ReverseContourPen
+    from fontTools.pens.t2CharStringPen import T2CharStringPen
+    from fontTools.pens.ttGlyphPen import TTGlyphPen
+
+    if fmt not in BINARY_FORMATS:
+        raise FontWriteError(f"unknown font format {fmt!r} (use one of {', '.join(BINARY_FORMATS)})")
+    c = convention
+    meta = font_metadata(outlines, family, style, version, c)
+    cff = fmt == "otf"
+    glyphs = {name: outline for name, (outline, _) in meta.glyphs.items()}
+    order = list(glyphs)
+    fb = FontBuilder(c.upm, isTTF=not cff)
+    fb.setupGlyphOrder(order)
+    fb.setupCharacterMap(meta.cmap)
+    drawn = {}
+    for name, outline in glyphs.items():
+        if cff:
+            pen = T2CharStringPen(outline.advance, None)
+            outline.draw(ReverseContourPen(pen))  # CFF: outer contours counter-clockwise
+            drawn[name] = pen.getCharString()
+        else:
+            pen = TTGlyphPen(None)
+            outline.draw(pen)
+            drawn[name] = pen.glyph(dropImpliedOnCurves=True)
+    if cff:
+        fb.setupCFF(meta.ps_name, {"FullName": f"{family} {style}"}, drawn, {})
+    else:
+        fb.setupGlyf(drawn)
+    # hmtx lsb must equal the xMin of the stored control box, or renderers shift the glyph; the
+    # same stored boxes give the win metrics, so that nothing is clipped
+    if cff:
+        top = fb.font["CFF "].cff.topDictIndex[0]
+        boxes = {n: top.CharStrings[n].calcBounds(top.CharStrings) for n in order}
+    else:
+        glyf = fb.font["glyf"]
+        boxes = {}
+        for n in order:
+            g = glyf[n]
+            g.recalcBounds(glyf)
+            boxes[n] = (g.xMin, g.yMin, g.xMax, g.yMax) if g.numberOfContours else None
+    lsb = {n: (int(math.floor(b[0])) if b else 0) for n, b in boxes.items()}
+    fb.setupHorizontalMetrics({n: (o.advance, lsb[n]) for n, o in glyphs.items()})
+    win_ascent, win_descent = win_metrics(boxes.values())
+    asc, desc, gap = meta.ascender, meta.descender, meta.line_gap
+    fb.setupHorizontalHeader(ascent=asc, descent=desc, lineGap=gap)
+    fb.setupNameTable({"familyName": family, "styleName": style, "uniqueFontIdentifier": f"{version};{meta.ps_name}",
+                       "fullName": f"{family} {style}", "psName": meta.ps_name, "version": f"Version {version}"},
+                      mac=False)
+    fb.setupOS2(sTypoAscender=asc, sTypoDescender=desc, sTypoLineGap=gap,
+                usWinAscent=win_ascent, usWinDescent=win_descent, sxHeight=meta.x_height,
+                sCapHeight=meta.cap_height, achVendID=VENDOR_ID, fsType=0,
+                fsSelection=meta.fs_selection, usWeightClass=meta.weight_class, version=4)
+    fb.font["OS/2"].recalcUnicodeRanges(fb.font)
+    fb.font["OS/2"].recalcCodePageRanges(fb.font)
+    if not cff:
+        fb.font["prep"] = _smart_dropout_prep()
+    fb.setupPost()
+    if kern:
+        _add_kerning(fb.font, outlines, pairs)
+    if timestamp is not None:
+        fb.updateHead(created=timestamp, modified=timestamp, fontRevision=float(version))
+        fb.font.recalcTimestamp = False
+    if fmt == "woff2":
+        fb.font.flavor = "woff2"
+    return fb.font
+
+
+def kerning_pairs(outlines: dict[str, GlyphOutline]) -> dict[tuple[str, str], int]:
+    """{(left char, right char): adjustment in font units} computed from the outlines
+    (:mod:`glyph2vec.fonts.kerning`): what a written font's kern feature holds."""
+    from .kerning import kern_pairs, outline_profiles
+
+    return kern_pairs(outline_profiles(outlines))
+
+
+def _add_kerning(font, outlines: dict[str, GlyphOutline], pairs: dict | None = None) -> None:
+    """A GPOS ``kern`` feature (DFLT and latn) with pair adjustments (default: the outlines'
+    :func:`kerning_pairs`), if any."""
+    from fontTools.feaLib.builder import addOpenTypeFeaturesFromString
+
+    pairs = kerning_pairs(outlines) if pairs is None else pairs
+    if not pairs:
+        return
+    rules = "".join(f"    pos {glyph_name(a)} {glyph_name(b)} {v};\n" for (a, b), v in sorted(pairs.items()))
+    addOpenTypeFeaturesFromString(font, LANGUAGE_SYSTEMS + f"feature kern {{\n{rules}}} kern;\n")
+
+
+def _smart_dropout_prep():
+    """A TrueType 'prep' program turning on dropout control at every size (what fontbakery asks for)."""
+    from fontTools.ttLib import newTable
+    from fontTools.ttLib.tables import ttProgram
+
+    prep = newTable("prep")
+    prep.program = ttProgram.Program()
+    prep.program.fromAssembly(["PUSHW[ ]", "511", "SCANCTRL[ ]", "PUSHB[ ]", "4", "SCANTYPE[ ]"])
+    return prep
+
+
+def write_font(outlines: dict[str, GlyphOutline], path: Path, fmt: str | None = None, **kwargs) -> None:
+    """Build and save a font atomically; ``fmt`` defaults to the file's suffix."""
+    path = Path(path)
+    fmt = fmt or path.suffix.lower().lstrip(".")
+    font = build_font(outlines, fmt, **kwargs)
+    buf = io.BytesIO()
+    font.save(buf)
+    write_atomic(path, buf.getvalue())

@@ -1,0 +1,139 @@
+"""What every written font says of itself, computed once for the TTF/OTF/WOFF2 builder and the UFO
+builder alike: the glyph set and its Unicode mapping (a letter stands for its missing other case),
+the vertical metrics measured from the glyphs, the line gap, the cap and x heights, the weight
+class and style bits, and the names."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from fontTools.pens.recordingPen import RecordingPen
+
+from ..errors import Glyph2vecError
+from ..shapes.convention import DEFAULT, Convention
+from .outline import GlyphOutline
+
+
+class FontWriteError(Glyph2vecError):
+    """A font (binary or UFO) cannot be written as asked."""
+
+
+def glyph_name(char: str) -> str:
+    from fontTools.agl import UV2AGL
+
+    cp = ord(char)
+    return UV2AGL.get(cp, f"uni{cp:04X}" if cp <= 0xFFFF else f"u{cp:05X}")
+
+
+def notdef(convention: Convention = DEFAULT) -> GlyphOutline:
+    """The .notdef glyph: a box of the cap height."""
+    rec = RecordingPen()
+    w, h, t = 500, convention.cap_height_units, 50
+    for box, cw in (((50, 0, 50 + w, h), True), ((50 + t, t, 50 + w - t, h - t), False)):
+        x0, y0, x1, y1 = box
+        pts = [(x0, y0), (x0, y1), (x1, y1), (x1, y0)] if cw else [(x0, y0), (x1, y0), (x1, y1), (x0, y1)]
+        rec.moveTo(pts[0])
+        for p in pts[1:]:
+            rec.lineTo(p)
+        rec.closePath()
+    return GlyphOutline(tuple(rec.value), (50, 0, 50 + w, h), w + 100)
+
+
+#: Letters whose tops make the ascender and whose bottoms make the descender of the typo metrics.
+ASCENDER_LETTERS, DESCENDER_LETTERS = "bdfhklt", "gjpqy"
+
+
+def vertical_metrics(outlines: dict, convention: Convention = DEFAULT) -> tuple[int, int]:
+    """(typo ascender, typo descender) measured from the glyphs: the highest ascender letter (at
+    least the cap height) and the lowest descender letter; the convention's values where none."""
+    tops = [outlines[ch].bounds[3] for ch in ASCENDER_LETTERS if ch in outlines and outlines[ch].bounds]
+    bottoms = [outlines[ch].bounds[1] for ch in DESCENDER_LETTERS if ch in outlines and outlines[ch].bounds]
+    caps = [o.bounds[3] for ch, o in outlines.items() if ch.isupper() and o.bounds]
+    asc = max(tops + caps) if tops or caps else convention.ascender_units
+    desc = min(bottoms) if bottoms else convention.descender_units
+    return int(round(asc)), int(round(min(desc, 0)))
+
+
+def measured_height(outlines: dict, char: str, default: int) -> int:
+    """Top of ``char``'s ink when the font has it (OS/2 capHeight from H, xHeight from x), else ``default``."""
+    o = outlines.get(char)
+    return int(round(o.bounds[3])) if o is not None and o.bounds else default
+
+
+def fs_selection(style: str) -> int:
+    """OS/2 fsSelection: ITALIC 0x01, BOLD 0x20, REGULAR 0x40, USE_TYPO_METRICS 0x80."""
+    s = style.lower()
+    bits = (0x01 if "italic" in s or "oblique" in s else 0) | (0x20 if "bold" in s else 0)
+    return (bits or 0x40) | 0x80
+
+
+#: Line spacing of every written font, in ems (USE_TYPO_METRICS is set; hhea repeats the typo metrics).
+LINE_SPACING = 1.2
+#: The language systems every written font's GPOS (and a UFO's features.fea) declares.
+LANGUAGE_SYSTEMS = "languagesystem DFLT dflt;\nlanguagesystem latn dflt;\n"
+#: OS/2 vendor ID of written fonts.
+VENDOR_ID = "G2V "
+
+
+def weight_class(style: str) -> int:
+    """OS/2 usWeightClass from the style name: 700 for a bold style, else 400."""
+    return 700 if "bold" in style.lower() else 400
+
+
+def postscript_name(family: str, style: str) -> str:
+    ps_family = "".join(ch for ch in family if ch.isalnum() or ch in "-_") or "Glyph2vec"
+    ps_style = "".join(ch for ch in style if ch.isalnum()) or "Regular"
+    return f"{ps_family}-{ps_style}"
+
+
+def win_metrics(boxes) -> tuple[int, int]:
+    """(usWinAscent, usWinDescent): exactly the glyphs' extent (Windows clips outside it; fontbakery
+    wants no more), of their boxes (xMin, yMin, xMax, yMax), None for an empty glyph."""
+    boxes = [b for b in boxes if b]
+    y_max = int(math.ceil(max([b[3] for b in boxes] + [1])))
+    y_min = int(math.floor(min([b[1] for b in boxes] + [0])))
+    return y_max, -y_min
+
+
+@dataclass(frozen=True)
+class FontMetadata:
+    """What a written font says of itself, whatever its format."""
+
+    family: str
+    style: str
+    version: str  # "major.minor"
+    ps_name: str
+    glyphs: dict  # {glyph name: (GlyphOutline, [code points])}, .notdef and space first
+    ascender: int  # typo (and hhea) ascender, measured
+    descender: int  # typo descender (<= 0), measured
+    line_gap: int  # so that a line is LINE_SPACING ems
+    cap_height: int  # the H's top, else the convention's
+    x_height: int  # the x's top, else the convention's
+    weight_class: int
+    fs_selection: int
+
+    @property
+    def cmap(self) -> dict[int, str]:
+        return {cp: name for name, (_, cps) in self.glyphs.items() for cp in cps}
+
+
+def font_metadata(outlines: dict[str, GlyphOutline], family: str = "Glyph2vec", style: str = "Regular",
+                  version: str = "1.000", convention: Convention = DEFAULT) -> FontMetadata:
+    """The metadata of a font of per-character outlines. A letter whose other case is not among the
+    outlines stands for it too (a capitals-only font types capitals for lowercase: a unicase font)."""
+    if not family.strip():
+        raise FontWriteError("the family name is empty")
+    c = convention
+    glyphs = {".notdef": (notdef(c), []), "space": (GlyphOutline((), None, c.upm // 4), [0x20, 0xA0])}
+    for ch, outline in sorted(outlines.items()):
+        glyphs[glyph_name(ch)] = (outline, [ord(ch)])
+    for ch in sorted(outlines):
+        other = ch.swapcase()
+        if ch.isalpha() and len(other) == 1 and other != ch and other not in outlines:
+            glyphs[glyph_name(ch)][1].append(ord(other))
+    asc, desc = vertical_metrics(outlines, c)
+    gap = max(0, int(round(LINE_SPACING * c.upm)) - (asc - desc))
+    return FontMetadata(family, style, version, postscript_name(family, style), glyphs, asc, desc, gap,
+                        measured_height(outlines, "H", c.cap_height_units),
+                        measured_height(outlines, "x", c.x_height_units), weight_class(style), fs_selection(style))

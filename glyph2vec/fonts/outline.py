@@ -1,0 +1,147 @@
+"""A glyph's field becomes a font outline here (:func:`glyph_outline`, under the policy of
+:mod:`glyph2vec.fonts.policy`): the fitted outline's value type, and the pool that fits many
+glyphs in worker processes started safely on every platform (torch never enters a worker).
+
+The field -> font-units mapping, with its single y-flip, is :meth:`Convention.field_to_font`; this
+module only composes with it.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from fontTools.pens.boundsPen import BoundsPen
+from fontTools.pens.recordingPen import RecordingPen
+
+from ..shapes.convention import DEFAULT, Convention, char_metrics
+from .policy import OutlineSettings
+
+
+
+
+
+
+
+
+
+
+
+
+@dataclass(frozen=True)
+class GlyphOutline:
+    """A fitted outline in font units (y up), TrueType orientation, no overlaps."""
+
+    recording: tuple  # RecordingPen value
+    bounds: tuple | None  # (xMin, yMin, xMax, yMax) or None when empty
+    advance: int
+    x_shift: float = 0.0  # X = units_per_field * x + x_shift maps the field onto this outline
+
+    def draw(self, pen) -> None:
+        from fontTools.pens.recordingPen import replayRecording
+
+        replayRecording(self.recording, pen)
+
+
+def side_bearings(char: str | None, convention: Convention = DEFAULT) -> tuple[float, float]:
+    """(left, right) side bearings in font units for a character: the training fonts' medians
+    (``char_metrics.json``, in cap heights) at the written cap height; the convention's default
+    for characters it does not list."""
+    m = char_metrics().get(char) if char else None
+    if m is None or "lsb" not in m:
+        return float(convention.side_bearing_units), float(convention.side_bearing_units)
+    return m["lsb"] * convention.cap_height_units, m["rsb"] * convention.cap_height_units
+
+
+def glyph_outline(params, convention: Convention = DEFAULT, settings: OutlineSettings = OutlineSettings(),
+                  char: str | None = None) -> GlyphOutline:
+    """Curve parameters (v, p, 6), a sampled field or their ramp (:class:`~glyph2vec.shapes.contours.Ramp`)
+    -> fitted, overlap-free outline in font units.
+    Settings left None take the source's defaults (:meth:`OutlineSettings.resolved`).
+
+    The zero level of the field, on a grid laid over the ink (sub-pixel accurate, notches and
+    spurs under ``clean_radius`` removed: :func:`glyph2vec.shapes.contours.clean_contours`), is mapped
+    to font units by :meth:`Convention.field_to_font` (the y-flip), shifted so the ink starts at
+    the left side bearing, fitted with least-squares quadratic splines (corners kept sharp,
+    on-curve points at the extrema: :func:`glyph2vec.shapes.bezier.fit_closed_spline`) and cleaned by
+    skia-pathops (TrueType winding: outer contours clockwise). ``char`` spaces the glyph with
+    that character's side bearings (:func:`side_bearings`).
+    """
+    import pathops
+
+    from ..shapes.bezier import FitSettings, fit_closed_spline, polygon_area
+    from ..shapes.contours import Ramp, SampledField, clean_contours
+
+    sampled = isinstance(params, SampledField) or (isinstance(params, Ramp) and not params.from_curves)
+    settings = settings.resolved(from_curves=not sampled, pitch=params.pitch if sampled else None)
+    s = convention.units_per_field
+    polys = clean_contours(params, 2.0 / settings.resolution, settings.clean_radius / s, settings.spur_radius / s)
+    a, _, _, d, _, f = convention.field_to_font()
+    # half the tolerance for the fit, half left for the grid and the rounding to integer units
+    fit = FitSettings(tolerance=settings.tolerance / 2, corner_angle=settings.corner_angle,
+                      corner_span=settings.corner_span)
+    font_polys = []
+    for poly in polys:
+        q = np.stack([a * poly[:, 0], d * poly[:, 1] + f], axis=1)
+        area = polygon_area(q)  # counter-clockwise (> 0) outside, clockwise inside a hole
+        if abs(area) >= settings.speck_area and (area > 0 or -area >= (settings.hole_area or 0.0)):
+            font_polys.append(q)
+    left, right = side_bearings(char, convention)
+    if not font_polys:
+        return GlyphOutline((), None, int(round(left + right)))
+    x_shift = left - min(float(q[:, 0].min()) for q in font_polys)
+    path = pathops.Path()
+    pen = path.getPen()
+    trim = 1.5 * max(settings.clean_radius, settings.spur_radius)
+    for q in font_polys:
+        fit_closed_spline(q + np.array([x_shift, 0.0]), pen, fit, trim=trim, smooth=settings.smooth)
+    path = pathops.simplify(path, fix_winding=True, clockwise=True)
+    rec = RecordingPen()
+    path.draw(rec)
+    bounds = None
+    if rec.value:
+        bp = BoundsPen(None)
+        rec.replay(bp)
+        bounds = bp.bounds
+    if bounds is None:
+        return GlyphOutline((), None, int(round(left + right)))
+    advance = int(round(bounds[2] + right))
+    return GlyphOutline(tuple(rec.value), bounds, advance, x_shift)
+
+
+# --------------------------------------------------------------------------- many glyphs
+
+
+#: Fewer glyphs than this are fitted in this process (starting workers would cost more than it saves).
+PARALLEL_MIN_GLYPHS = 8
+
+
+def _outline_job(job: tuple) -> GlyphOutline:
+    shape, settings, char = job
+    return glyph_outline(shape, DEFAULT, settings, char)
+
+
+def fit_outlines(params: dict, settings: OutlineSettings = OutlineSettings(), jobs: int | None = None) -> dict:
+    """{char: P} -> {char: outline} (:func:`fit_outline_list`)."""
+    chars = list(params)
+    return dict(zip(chars, fit_outline_list([(params[c], c) for c in chars], settings, jobs)))
+
+
+def fit_outline_list(items: list, settings: OutlineSettings = OutlineSettings(), jobs: int | None = None) -> list:
+    """[(P, a sampled field or a ramp, char or None)] -> outlines, fitted over ``jobs`` worker processes
+    (default: the CPUs this process may use; 1: here). The outlines are the same as fitted one by one.
+
+    Curve parameters become their ramps here (:func:`glyph2vec.shapes.contours.glyph_ramp`, the only
+    step that needs torch), so the workers, started by :func:`glyph2vec.parallel.process_pool` (spawn,
+    safe on every platform), import numpy, scipy and fontTools only."""
+    from ..parallel import process_pool, usable_cpus
+    from ..shapes.contours import SampledField, glyph_ramp
+
+    jobs = jobs or usable_cpus()
+    if jobs <= 1 or len(items) < PARALLEL_MIN_GLYPHS:
+        return [glyph_outline(P, DEFAULT, settings, c) for P, c in items]
+    pitch = 2.0 / settings.resolution
+    shapes = [P if isinstance(P, SampledField) else glyph_ramp(np.asarray(P), pitch) for P, _ in items]
+    with process_pool(min(jobs, len(items))) as pool:
+        return list(pool.map(_outline_job, [(shape, settings, c) for shape, (_, c) in zip(shapes, items)],
+                             chunksize=max(1, len(items) // (4 * jobs))))

@@ -1,0 +1,60 @@
+"""The outline policy by source, named once: how a field becomes an outline (:class:`OutlineSettings`),
+and the measured defaults for a model's own curves (:data:`CURVES`) and for a field that follows an
+image (:data:`FOLLOWED`). Plain Python: the command line reads these defaults without numpy or torch."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+
+#: Contours enclosing less than this many square font units are specks and dropped.
+DEFAULT_SPECK_AREA = 100.0
+
+#: Outline settings by source, named once. ``FOLLOWED``: a field that follows an input image
+#: (vectorize's default). Chosen by measurement (BENCHMARKS.md): on the bench's 104 followed capitals
+#: tolerance 4 units gave 1.65x the true font's points, 6 units 1.47x for 0.002 IoU at 256; corners
+#: at 40 degrees gave 1.16x the true outlines' sharp turns, 55 1.05x (60 misses the 67-degree junction
+#: of the two discs of the analytic B, the test shapes).
+FOLLOWED = dict(tolerance=6.0, corner_angle=55.0, clean_radius=8.0, spur_radius=4.0, smooth=8.0)
+
+#: The pitch (field units) of the field FOLLOWED was chosen on: a 64x64 image followed 4x finer.
+FOLLOWED_PITCH = 2.0 / 256
+
+#: ``CURVES``: a model's own curves (style-transfer, export, reconstruct, interpolate, vectorize
+#: --no-follow). The decoder's seams (steps, notches and spurs where primitives meet) are about one
+#: 64x64 canvas pixel (19 font units) across, a scale below which the model can say nothing of the
+#: shape: notches up to 24 units are closed, spurs up to 16 opened, the outline smoothed over 16 and
+#: fitted within 20, so the fit cannot follow a seam; corners at 55 degrees keep the real ones (a V's
+#: apex: tests/test_generated.py) while a seam's kink (40-55 degrees over chords of 36 units) is smoothed
+#: into its curve; at 40 a bowl came out faceted at 300 px. Measured in BENCHMARKS.md
+#: ("Generated outlines") and TRAINING_NOTES.md ("Seams of generated glyphs"). A hole under
+#: ``hole_area`` (1000 square units, a square 1.6 canvas pixels across) is a seam where primitives
+#: failed to meet, wider than the closing disk (a 4's stroke pierced beside its counter); a font's
+#: counter is rarely that small (62 characters of the 207 val fonts and every 6th train font, 595 in
+#: all, at cap 700: 40 fonts have a contour under 1000, mostly textured display faces and pieces of
+#: overlapping contours).
+CURVES = dict(tolerance=20.0, corner_angle=55.0, clean_radius=12.0, spur_radius=8.0, smooth=16.0,
+              hole_area=1000.0)
+
+@dataclass(frozen=True)
+class OutlineSettings:
+    """How a field becomes an outline. Fields left None take the source's defaults (:data:`CURVES`
+    for curve parameters, :data:`FOLLOWED` for a sampled field): :meth:`resolved`."""
+
+    resolution: int = 512  # contour grid cells per side of the field square (laid over the ink only)
+    tolerance: float | None = None  # max curve deviation from the contour, font units
+    speck_area: float = DEFAULT_SPECK_AREA  # smaller contours are dropped, square font units
+    hole_area: float | None = None  # smaller holes are filled, square font units (None: speck_area)
+    corner_angle: float | None = None  # degrees of turning that make a corner
+    corner_span: float = 10.0  # arc length on each side over which the turning is measured, font units
+    clean_radius: float | None = None  # closing radius, font units: notches narrower than twice it go
+    spur_radius: float | None = None  # opening radius, font units: spurs thinner than twice it go
+    smooth: float | None = None  # Gaussian smoothing of the traced outline between corners, font units
+
+    def resolved(self, from_curves: bool, pitch: float | None = None) -> "OutlineSettings":
+        """These settings with every None taken from the source's defaults; a sampled field finer
+        than vectorize's 64x64 follow (``pitch``, field units) scales FOLLOWED's lengths down with
+        its pitch: a drawing followed at its own resolution keeps detail at that scale."""
+        defaults = CURVES if from_curves else FOLLOWED
+        if not from_curves and pitch is not None and pitch < FOLLOWED_PITCH:
+            defaults = {k: v if k == "corner_angle" else v * pitch / FOLLOWED_PITCH for k, v in defaults.items()}
+        return replace(self, **{k: v for k, v in defaults.items() if getattr(self, k) is None})

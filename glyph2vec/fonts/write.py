@@ -1,0 +1,26 @@
+"""The one font writer of the jobs: outlines -> a binary font (:mod:`glyph2vec.fonts.build`) or a UFO
+source (:mod:`glyph2vec.fonts.ufo`), by format, atomically."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from .build import BINARY_FORMATS, FIXED_TIMESTAMP, write_font
+from .outline import GlyphOutline
+
+#: Font formats every writer takes (the suffix of the output names it).
+WRITE_FORMATS = BINARY_FORMATS + ("ufo",)
+WRITE_SUFFIXES = tuple("." + f for f in WRITE_FORMATS)
+
+
+def write_outlines(outs: dict[str, GlyphOutline], path: Path, fmt: str, family: str = "Glyph2vec",
+                   style: str = "Regular", timestamp: int | None = FIXED_TIMESTAMP, kern: bool = True,
+                   pairs: dict | None = None, ufo_curves: str = "quadratic", source: dict | None = None) -> None:
+    """Write ``outs`` as a font of format ``fmt`` (:data:`WRITE_FORMATS`) at ``path``."""
+    if fmt == "ufo":
+        from .ufo import write_ufo
+
+        write_ufo(outs, path, family=family, style=style, kern=kern, curves=ufo_curves, source=source,
+                  pairs=pairs)
+    else:
+        write_font(outs, path, fmt, family=family, style=style, timestamp=timestamp, kern=kern, pairs=pairs)

@@ -1,0 +1,41 @@
+"""The ``export`` job: a curves file or outlines -> a font (by the output's suffix) or one SVG per glyph."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from ..errors import InputError
+from ..files import file_stem, staged_folder, write_atomic
+from ..fonts.build import FIXED_TIMESTAMP
+from ..fonts.outline import GlyphOutline, fit_outlines
+from ..fonts.policy import OutlineSettings
+from ..fonts.svg import svg_document
+from ..fonts.write import WRITE_SUFFIXES, write_outlines
+from ..shapes.curves import Curves
+
+
+def export(curves: Curves, output: Path, family: str = "Glyph2vec", style: str = "Regular",
+           settings: OutlineSettings = OutlineSettings(), timestamp: int | None = FIXED_TIMESTAMP,
+           kern: bool = True, ufo_curves: str = "quadratic") -> list[Path]:
+    """Write a font (by suffix: .ttf .otf .woff2 .ufo) or, for a directory, one SVG per glyph."""
+    return export_outlines(fit_outlines(curves.glyphs, settings), output, family=family, style=style, timestamp=timestamp,
+                           kern=kern, ufo_curves=ufo_curves)
+
+
+def export_outlines(outs: dict[str, GlyphOutline], output: Path, family: str = "Glyph2vec", style: str = "Regular",
+                    timestamp: int | None = FIXED_TIMESTAMP, kern: bool = True, pairs: dict | None = None,
+                    ufo_curves: str = "quadratic", source: dict | None = None) -> list[Path]:
+    """Outlines -> a font (by suffix) or one SVG per glyph into a directory; ``pairs``: the kerning to
+    write instead of the outlines' own (a UFO's)."""
+    output = Path(output)
+    suffix = output.suffix.lower()
+    if suffix in WRITE_SUFFIXES:
+        write_outlines(outs, output, suffix[1:], family=family, style=style, timestamp=timestamp, kern=kern,
+                       pairs=pairs, ufo_curves=ufo_curves, source=source)
+        return [output]
+    if suffix:
+        raise InputError(f"{output}: unknown output type {suffix!r} (use .ttf, .otf, .woff2, .ufo or a directory)")
+    with staged_folder(output) as stage:
+        for ch, o in outs.items():
+            write_atomic(stage / f"{file_stem(ch)}.svg", svg_document(o))
+    return [output / f"{file_stem(ch)}.svg" for ch in outs]

@@ -1,0 +1,124 @@
+"""The ``style-transfer`` job: one reference glyph (or a few of one font) -> a whole font in its style."""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from ..errors import InputError
+from ..files import (char_from_filename, check_output_dir, check_writable, file_stem, refuse_existing, staged_folder,
+                     write_atomic)
+from ..fonts.build import write_font
+from ..fonts.outline import fit_outlines
+from ..fonts.policy import OutlineSettings
+from ..fonts.svg import svg_document
+from ..fonts.write import write_outlines
+from ..images import normalize
+from ..models.inference import (FOLLOW_REF_STEPS, LOW_CONFIDENCE, default_transfer_checkpoint, recognise,
+                                transfer_params)
+from ..shapes.curves import Curves, save_curves
+from .report import JobReport
+
+
+#: Style refinement steps of ``style-transfer`` unless told otherwise: measured in BENCHMARKS.md on 30
+#: val fonts, 20 steps gave SSIM A–Z 0.8535 against 0.8537 without and 80 steps 0.8478, for +0.3 s
+#: and +0.4 s a font, so the default is none (the reference letters still follow their images).
+DEFAULT_STYLE_REFINE_STEPS = 0
+
+
+@dataclass(frozen=True)
+class StyleTransferJob:
+    refs: tuple  # reference image paths (one font)
+    output: Path  # the font to write
+    fmt: str = "ttf"  # ttf, otf, woff2 or ufo
+    ufo_curves: str = "quadratic"  # a UFO's outlines: quadratic (the TTF's points) or cubic
+    family: str = "Glyph2vec Transfer"
+    style: str = "Regular"
+    ref_char: str | None = None  # the letter of a single reference (else its file name's, else recognised)
+    chars: str | None = None  # characters to generate (None: the model's set)
+    refine_steps: int | None = None  # style refinement steps (None: DEFAULT_STYLE_REFINE_STEPS)
+    svg_dir: Path | None = None
+    curves: Path | None = None
+    preview: Path | None = None
+    checkpoint: Path | None = None
+    settings: OutlineSettings = OutlineSettings()
+    kern: bool = True  # a GPOS kern feature from the outlines
+    force: bool = False
+
+
+def run_style_transfer(job: StyleTransferJob, log=lambda m: None, warn=lambda m: None) -> JobReport:
+    """The ``style-transfer`` job: references -> a whole font (and optional SVGs, curves, preview)."""
+    from ..models.inference import TRANSFER_KINDS
+    from ..models.checkpoint import load_checkpoint
+
+    t0 = time.perf_counter()
+    report = JobReport()
+    for out in [job.output, job.curves, job.preview]:
+        if out is not None:
+            check_writable(out, job.force)
+
+    grays = [normalize.read_image(p) for p in job.refs]  # bad input fails before anything is loaded
+    report.timings["read"] = time.perf_counter() - t0
+    t = time.perf_counter()
+    model, _ = load_checkpoint(job.checkpoint or default_transfer_checkpoint(), TRANSFER_KINDS)
+    report.timings["load"] = time.perf_counter() - t
+    chars = job.chars or model.cfg.chars
+    if job.svg_dir is not None:  # every SVG's name is checked before anything is written
+        check_output_dir(job.svg_dir)
+        refuse_existing([Path(job.svg_dir) / f"{file_stem(c)}.svg" for c in chars], job.force)
+    t = time.perf_counter()
+    if job.ref_char is not None and job.ref_char not in model.cfg.chars:
+        raise InputError(f"--char {job.ref_char!r}: the model has no {job.ref_char!r} (it knows {model.cfg.chars})")
+    given = [job.ref_char] if job.ref_char else [char_from_filename(p) for p in job.refs]
+    given = [c if c is not None and c in model.cfg.chars else None for c in given]  # others: recognised
+    images = normalize.normalise([(g, c, str(p)) for g, c, p in zip(grays, given, job.refs)])
+    if any(c is None for c in given):  # recognise, then place again as that letter
+        guesses = recognise(model, np.stack(images))
+        for k, (c, r) in enumerate(zip(given, guesses)):
+            if c is None:
+                given[k] = r.char
+                msg = f"{job.refs[k]}: read as {r.char!r} (p = {r.probability:.2f})"
+                (warn if r.probability < LOW_CONFIDENCE else log)(
+                    msg + ("; low confidence: name the letter with --char or the file name (A.png)"
+                           if r.probability < LOW_CONFIDENCE else ""))
+        images = normalize.normalise([(g, c, str(p)) for g, c, p in zip(grays, given, job.refs)])
+    report.timings["normalise"] = time.perf_counter() - t
+    steps = DEFAULT_STYLE_REFINE_STEPS if job.refine_steps is None else job.refine_steps
+    params = transfer_params(model, np.stack(images), given, chars, steps, FOLLOW_REF_STEPS, report.timings)
+    t = time.perf_counter()
+    outs = fit_outlines(params, job.settings)
+    report.timings["outline"] = time.perf_counter() - t
+    t = time.perf_counter()
+    write_outlines(outs, job.output, job.fmt, family=job.family, style=job.style, kern=job.kern,
+                   ufo_curves=job.ufo_curves,
+                   source={"checkpoint": job.checkpoint or "shipped transfer.pt",
+                           "references": ", ".join(map(str, job.refs))})
+    report.written.append(job.output)
+    if job.svg_dir is not None:
+        with staged_folder(job.svg_dir) as stage:  # (their names were checked before anything was written)
+            for c, o in outs.items():
+                write_atomic(stage / f"{file_stem(c)}.svg", svg_document(o))
+        report.written += [Path(job.svg_dir) / f"{file_stem(c)}.svg" for c in outs]
+    if job.curves is not None:
+        save_curves(Curves(params, model.cfg.recon.v, model.cfg.recon.p), job.curves)
+        report.written.append(job.curves)
+    report.timings["write"] = time.perf_counter() - t
+    if job.preview is not None:
+        from ..fonts.specimen import specimen_png
+
+        t = time.perf_counter()
+        if job.fmt == "ufo":  # the specimen is set from the binary font the UFO builds to
+            import tempfile
+
+            with tempfile.TemporaryDirectory() as d:
+                write_font(outs, Path(d) / "preview.ttf", "ttf", family=job.family, style=job.style, kern=job.kern)
+                specimen_png(Path(d) / "preview.ttf", job.preview)
+        else:
+            specimen_png(job.output, job.preview)
+        report.written.append(job.preview)
+        report.timings["preview"] = time.perf_counter() - t
+    report.glyphs = len(outs)
+    return report
