@@ -25,6 +25,8 @@ def output_opt(help: str = "File to write.", kind: str = "file"):
 
 
 output_file = output_opt()
+#: Names of a font written from a curves file (a UFO keeps its own).
+DEFAULT_FAMILY, DEFAULT_STYLE = "Glyph2vec", "Regular"
 output_any = output_opt("File or directory to write.", "any")
 force = click.option("--force", is_flag=True, help="Overwrite existing output.")
 ufo_curves = click.option("--ufo-curves", type=click.Choice(["quadratic", "cubic"]), default="quadratic",
@@ -232,8 +234,8 @@ def render(obj, curves_file, size, char, output, force):
 @main.command()
 @click.argument("curves_file", type=in_path)
 @output_any
-@click.option("--family", default="Glyph2vec", show_default=True, help="Font family name.")
-@click.option("--style", default="Regular", show_default=True, help="Font style name.")
+@click.option("--family", default=None, help="Font family name [default: a UFO's own, else Glyph2vec].")
+@click.option("--style", default=None, help="Font style name [default: a UFO's own, else Regular].")
 @click.option("--now", "stamp_now", is_flag=True,
               help="Stamp head.created/modified with the current time (default: a fixed date, reproducible bytes).")
 @tolerance_opt
@@ -260,11 +262,13 @@ def export(obj, curves_file, output, family, style, stamp_now, tolerance, ufo_cu
     if is_ufo:
         from .fonts.ufo import read_ufo
 
-        outs, pairs = read_ufo(curves_file)
-        written = export_outlines(outs, output, family=family, style=style, timestamp=stamp, kern=not no_kern,
-                                  pairs=pairs, ufo_curves=ufo_curves, source={"ufo": curves_file})
+        ufo = read_ufo(curves_file)  # its own names are kept unless --family/--style are given
+        written = export_outlines(ufo.outlines, output, family=family or ufo.family or DEFAULT_FAMILY,
+                                  style=style or ufo.style or DEFAULT_STYLE, timestamp=stamp, kern=not no_kern,
+                                  pairs=ufo.pairs, ufo_curves=ufo_curves, source={"ufo": curves_file})
     else:
-        written = run_export(curves, output, family=family, style=style, settings=_outline_settings(tolerance),
+        written = run_export(curves, output, family=family or DEFAULT_FAMILY, style=style or DEFAULT_STYLE,
+                             settings=_outline_settings(tolerance),
                              timestamp=stamp, kern=not no_kern, ufo_curves=ufo_curves)
     obj.info(f"wrote {count(len(written), 'file')} to {output}")
 

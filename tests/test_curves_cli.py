@@ -139,7 +139,8 @@ def test_specimen_png_and_html(curves_file, tmp_path):
     assert im.shape[1] == 2400 and (im < 128).mean() > 0.01  # text was set
     r = run("-q", "specimen", tmp_path / "s.ttf", "-o", tmp_path / "s.html")
     html = (tmp_path / "s.html").read_text()
-    assert r.exit_code == 0 and "@font-face" in html and "Hamburgefonstiv" in html
+    # set in the font's own characters: of "Hamburgefonstiv 0123456789" an H-and-O font has "Ho"
+    assert r.exit_code == 0 and "@font-face" in html and '<span class="g">Ho</span>' in html
     r = run("specimen", tmp_path / "missing.ttf", "-o", tmp_path / "m.png")
     assert r.exit_code == 1 and "no such font file" in r.output and not (tmp_path / "m.png").exists()
 

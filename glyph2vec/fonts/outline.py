@@ -142,6 +142,12 @@ def fit_outline_list(items: list, settings: OutlineSettings = OutlineSettings(),
         return [glyph_outline(P, DEFAULT, settings, c) for P, c in items]
     pitch = 2.0 / settings.resolution
     shapes = [P if isinstance(P, SampledField) else glyph_ramp(np.asarray(P), pitch) for P, _ in items]
-    with process_pool(min(jobs, len(items))) as pool:
+    pool = process_pool(min(jobs, len(items)))
+    try:
         return list(pool.map(_outline_job, [(shape, settings, c) for shape, (_, c) in zip(shapes, items)],
                              chunksize=max(1, len(items) // (4 * jobs))))
+    except BaseException:  # Ctrl-C (the workers ignore it) or a worker's error: stop what has not started
+        pool.shutdown(wait=False, cancel_futures=True)
+        raise
+    finally:
+        pool.shutdown(wait=True)

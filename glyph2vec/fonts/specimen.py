@@ -53,13 +53,18 @@ def _open(path: Path):
 
 
 def _lines(font_path: Path, waterfall: bool = True) -> list[tuple[str, int]]:
+    """(text, px) of each line, set only in the characters the font has (no .notdef boxes: a capitals-only
+    font's sample loses its digits, its digit line goes); lines left empty are dropped."""
     cmap = set(_open(font_path).getBestCmap() or {})
-    lines = [("".join(c for c in line if ord(c) in cmap), ALPHABET_PX) for line in ALPHABET_LINES]
-    lines = [(t, px) for t, px in lines if t]
-    lines += [(SAMPLE, SAMPLE_PX), (PANGRAM, 48)]
+
+    def has(text: str) -> str:
+        return " ".join("".join(c for c in word if ord(c) in cmap) for word in text.split()).strip()
+
+    lines = [(has(line), ALPHABET_PX) for line in ALPHABET_LINES]
+    lines += [(has(SAMPLE), SAMPLE_PX), (has(PANGRAM), 48)]
     if waterfall:
-        lines += [(SAMPLE, px) for px in WATERFALL]
-    return lines
+        lines += [(has(SAMPLE), px) for px in WATERFALL]
+    return [(t, px) for t, px in lines if t]
 
 
 def specimen_image(font_path: Path, compare: Path | None = None, width: int = 2400) -> np.ndarray:

@@ -13,8 +13,11 @@ ufo2ft builds it into the TTF glyph2vec writes directly (tests/test_ufo.py).
 from __future__ import annotations
 
 import os
+import plistlib
+import re
 import shutil
 import tempfile
+from dataclasses import dataclass
 from pathlib import Path
 
 from fontTools.pens.basePen import BasePen
@@ -146,22 +149,75 @@ def write_ufo(outlines: dict[str, GlyphOutline], path: Path, **kwargs) -> None:
         shutil.rmtree(tmp, ignore_errors=True)
 
 
-def read_ufo(path: Path) -> tuple[dict[str, GlyphOutline], dict[tuple[str, str], int] | None]:
-    """A UFO (e.g. one a designer edited) -> ({char: outline in font units}, its kerning flattened to
-    character pairs, or None when it has none). Each glyph's first Unicode names its character;
-    cubic outlines are converted to quadratic (cu2qu, within 1 unit) so every format can be written;
-    contours are wound TrueType's way (outer clockwise), as :func:`glyph2vec.fonts.outline.glyph_outline`'s."""
+@dataclass(frozen=True)
+class UFOSource:
+    """What :func:`read_ufo` reads of a UFO."""
+
+    outlines: dict  # {char: GlyphOutline in font units}
+    pairs: dict | None  # its kerning flattened to character pairs, or None when it has none
+    family: str | None  # fontinfo's familyName (None when unset)
+    style: str | None  # fontinfo's styleName
+
+
+def _unreadable(path: Path, exc: Exception) -> UFOError:
+    """One line for a UFO that ufoLib2 cannot open: which file of it is missing or broken."""
+    msg = str(exc)
+    missing = re.search(r"'([\w.]+\.plist)' is missing", msg)
+    if missing:
+        return UFOError(f"{path}: {missing.group(1)} is missing (a UFO source holds one)")
+    broken = re.search(r"'([\w.]+\.plist)' could not be read", msg)
+    if broken:
+        return UFOError(f"{path}: {broken.group(1)} is not a valid property list")
+    first = msg.strip().splitlines()[0] if msg.strip() else type(exc).__name__
+    return UFOError(f"{path}: not a readable UFO ({first})")
+
+
+def _glyph_files(path: Path) -> dict[str, str]:
+    """{glyph name: its .glif's path inside the UFO} of the default layer, as far as it can be read."""
+    try:
+        with open(path / "glyphs" / "contents.plist", "rb") as f:
+            return {name: f"glyphs/{file}" for name, file in plistlib.load(f).items()}
+    except Exception:  # noqa: BLE001 - the error being reported is the UFO's, not this one
+        return {}
+
+
+def _bad_glyph(path: Path, name: str, exc: Exception) -> UFOError:
+    where = _glyph_files(path).get(name, f"glyph {name}")
+    msg = str(exc)
+    if "invalid XML" in msg:
+        problem = "is not valid XML"
+    elif "does not exist" in msg:
+        problem = "is missing (contents.plist names it)"
+    else:
+        problem = f"cannot be read ({msg.strip().splitlines()[0] if msg.strip() else type(exc).__name__})"
+    return UFOError(f"{path}: glyph {name} ({where}) {problem}")
+
+
+def read_ufo(path: Path) -> UFOSource:
+    """A UFO (e.g. one a designer edited) -> its outlines (each glyph's first Unicode names its
+    character), kerning flattened to character pairs, and names. Cubic outlines are converted to
+    quadratic (cu2qu, within 1 unit) so every format can be written; contours are wound TrueType's way
+    (outer clockwise), as :func:`glyph2vec.fonts.outline.glyph_outline`'s. A broken or incomplete UFO
+    raises :class:`UFOError` naming the file of it at fault."""
     import ufoLib2
     from fontTools.pens.boundsPen import BoundsPen
     from fontTools.pens.cu2quPen import Cu2QuPen
 
     path = Path(path)
+    if not path.is_dir():
+        raise UFOError(f"{path}: not a UFO source (a .ufo folder)" if path.exists() else f"{path}: does not exist")
     try:
         font = ufoLib2.Font.open(path)
     except Exception as exc:  # noqa: BLE001 - ufoLib2 raises many kinds for a broken source
-        raise UFOError(f"{path}: not a readable UFO ({type(exc).__name__}: {exc})") from None
+        raise _unreadable(path, exc) from None
+    glyphs = []
+    for name in list(font.keys()):
+        try:
+            glyphs.append(font[name])
+        except Exception as exc:  # noqa: BLE001 - a broken .glif fails in fontTools' parser
+            raise _bad_glyph(path, name, exc) from None
     outlines, char_of = {}, {}
-    for g in font:
+    for g in glyphs:
         if g.name in (".notdef", "space") or not g.unicodes:
             continue
         ch = chr(g.unicodes[0])
@@ -173,8 +229,9 @@ def read_ufo(path: Path) -> tuple[dict[str, GlyphOutline], dict[tuple[str, str],
         char_of[g.name] = ch
     if not outlines:
         raise UFOError(f"{path}: the UFO has no glyph with a Unicode value")
+    family, style = font.info.familyName, font.info.styleName
     if not font.kerning:
-        return outlines, None
+        return UFOSource(outlines, None, family, style)
     members = {name: list(glyphs) for name, glyphs in font.groups.items()}
     pairs = {}
     # a glyph's own pair wins over a group's: glyph-glyph pairs first, group-group last
@@ -183,4 +240,4 @@ def read_ufo(path: Path) -> tuple[dict[str, GlyphOutline], dict[tuple[str, str],
             for gb in members.get(b, [b]):
                 if ga in char_of and gb in char_of:
                     pairs.setdefault((char_of[ga], char_of[gb]), int(round(v)))
-    return outlines, pairs
+    return UFOSource(outlines, pairs, family, style)

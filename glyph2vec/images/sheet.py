@@ -24,6 +24,8 @@ from ..errors import InputError
 from .normalize import (INK_THRESHOLD, UNIFORM_STD, Measured, detail, fix_polarity, flatten_background,
                         glyph_count_problem, ink_mask, place, read_image)
 
+#: An image narrower or lower than this many pixels is never a sheet of letters.
+SHEET_MIN_SIDE = 16
 #: A straight ink run at least this many median letter heights long is a rule of the template
 #: (a guide line, a box's side), not a stroke.
 RULE_LETTERS = 1.6
@@ -415,6 +417,8 @@ def sheet_of(path: Path):
     """The image split into its glyphs (a :class:`~glyph2vec.images.sheet.Sheet`) when it holds several:
     glyphs side by side, or rows of them (a stencil letter's pieces stand in one row); else None."""
     gray = read_image(path)
+    if min(gray.shape) < SHEET_MIN_SIDE:  # a strip a few pixels across holds one glyph at most
+        return None
     a, _ = fix_polarity(gray)
     mask = ink_mask(flatten_background(a))
     if not mask.any():

@@ -74,7 +74,7 @@ def run_style_transfer(job: StyleTransferJob, log=lambda m: None, warn=lambda m:
         raise InputError(f"--char {job.ref_char!r}: the model has no {job.ref_char!r} (it knows {model.cfg.chars})")
     given = [job.ref_char] if job.ref_char else [char_from_filename(p) for p in job.refs]
     given = [c if c is not None and c in model.cfg.chars else None for c in given]  # others: recognised
-    images = normalize.normalise([(g, c, str(p)) for g, c, p in zip(grays, given, job.refs)])
+    images = _place_references(grays, given, job.refs)
     if any(c is None for c in given):  # recognise, then place again as that letter
         guesses = recognise(model, np.stack(images))
         for k, (c, r) in enumerate(zip(given, guesses)):
@@ -84,7 +84,7 @@ def run_style_transfer(job: StyleTransferJob, log=lambda m: None, warn=lambda m:
                 (warn if r.probability < LOW_CONFIDENCE else log)(
                     msg + ("; low confidence: name the letter with --char or the file name (A.png)"
                            if r.probability < LOW_CONFIDENCE else ""))
-        images = normalize.normalise([(g, c, str(p)) for g, c, p in zip(grays, given, job.refs)])
+        images = _place_references(grays, given, job.refs)
     report.timings["normalise"] = time.perf_counter() - t
     steps = DEFAULT_STYLE_REFINE_STEPS if job.refine_steps is None else job.refine_steps
     params = transfer_params(model, np.stack(images), given, chars, steps, FOLLOW_REF_STEPS, report.timings)
@@ -122,3 +122,10 @@ def run_style_transfer(job: StyleTransferJob, log=lambda m: None, warn=lambda m:
         report.timings["preview"] = time.perf_counter() - t
     report.glyphs = len(outs)
     return report
+
+
+def _place_references(grays: list, chars: list, paths) -> list:
+    """Each reference placed on the canvas by its own letter's known height: references are crops (of a
+    specimen, a scan) that share no scale, so one drawn 64 px high and one 300 px high both land at the
+    convention's size for their letters (:func:`glyph2vec.images.normalize.normalise`, one at a time)."""
+    return [normalize.normalise([(g, c, str(p))])[0] for g, c, p in zip(grays, chars, paths)]

@@ -197,18 +197,18 @@ def vectorize(model, paths: list[Path], output: Path, font: Path | None = None, 
 
         preview_png(page, labels, preview)
         report.written.append(Path(preview))
-    if font is not None:
-        if outlines_by_char:
-            write_outlines(outlines_by_char, font, Path(font).suffix.lower()[1:], family=family, style=style,
-                           kern=kern, ufo_curves=ufo_curves, source={"images": len(good)})
-            report.written.append(Path(font))
-        else:
-            report.failures.append(f"{font}: no image is named after a character (A.png, U+0041.png); "
-                                   "no font written")
-    with staged_folder(output) as stage:  # the folder's files appear together, or not at all
+    with staged_folder(output) as stage:  # the folder's files appear together (with the font), or not at all
         for (_, _, stem, *_), outline in zip(good, fitted):
             write_atomic(stage / f"{stem}.svg", svg_document(outline))
         save_curves(Curves(glyphs, model.cfg.v, model.cfg.p), stage / CURVES_FILE)
+        if font is not None:
+            if outlines_by_char:
+                write_outlines(outlines_by_char, font, Path(font).suffix.lower()[1:], family=family, style=style,
+                               kern=kern, ufo_curves=ufo_curves, source={"images": len(good)})
+                report.written.append(Path(font))
+            else:
+                report.failures.append(f"{font}: no image is named after a character (A.png, U+0041.png); "
+                                       "no font written")
     report.written += [output / f"{g[2]}.svg" for g in good] + [output / CURVES_FILE]
     report.timings["write"] = time.perf_counter() - t
     return report

@@ -1,0 +1,118 @@
+"""Where type designers work: no Linux-only call on the README's paths, workers spawned (never forked),
+and a command line that answers ``--version`` and ``--help`` without importing torch."""
+
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import click
+import pytest
+from click.testing import CliRunner
+from fontTools.ttLib import TTFont
+
+from glyph2vec import parallel
+from glyph2vec.cli import main
+
+from conftest import assert_valid_font
+
+ROOT = Path(__file__).parent.parent
+EXAMPLES = ROOT / "examples"
+
+
+def _commands(group: click.Group, prefix=()):
+    for name, cmd in group.commands.items():
+        yield prefix + (name,)
+        if isinstance(cmd, click.Group):
+            yield from _commands(cmd, prefix + (name,))
+
+
+def test_version_and_every_help_answer_without_importing_torch():
+    """In a fresh interpreter: every command's --help (and --version) runs, and torch is never imported."""
+    commands = [list(c) for c in _commands(main)]
+    assert ["style-transfer"] in commands and ["train", "latent"] in commands and len(commands) >= 18
+    script = (
+        "import sys\n"
+        "from click.testing import CliRunner\n"
+        "from glyph2vec.cli import main\n"
+        f"for args in [['--version'], ['--help']] + [c + ['--help'] for c in {commands!r}]:\n"
+        "    r = CliRunner().invoke(main, args)\n"
+        "    assert r.exit_code == 0 and ('Usage:' in r.output or 'version' in r.output), (args, r.output)\n"
+        "    assert 'torch' not in sys.modules, args\n"
+        "print('ok', len(sys.modules))\n")
+    r = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, cwd=ROOT)
+    assert r.returncode == 0 and r.stdout.startswith("ok"), r.stderr
+
+
+def test_help_shows_defaults_read_from_the_configs():
+    """The defaults come from the config dataclasses (one place), read without torch."""
+    from glyph2vec.fonts.policy import CURVES
+    from glyph2vec.learning.config import TrainConfig
+    from glyph2vec.models.config import LatentTransferConfig
+
+    r = CliRunner().invoke(main, ["train", "latent", "--help"], terminal_width=200)
+    assert f"[default: {TrainConfig().steps}]" in r.output and f"[default: {TrainConfig().batch}; x>=1]" in r.output
+    assert f"[default: {LatentTransferConfig().neighbours}; x>=1]" in r.output
+    r = CliRunner().invoke(main, ["export", "--help"], terminal_width=200)
+    assert f"[default: {CURVES['tolerance']:g} from a model's curves" in r.output
+
+
+@pytest.fixture
+def no_linux_calls(monkeypatch):
+    """As on macOS or Windows with Python 3.11: no os.sched_getaffinity, no os.process_cpu_count."""
+    monkeypatch.delattr(os, "sched_getaffinity", raising=False)
+    monkeypatch.delattr(os, "process_cpu_count", raising=False)
+
+
+def test_usable_cpus_on_every_platform(monkeypatch, no_linux_calls):
+    assert parallel.usable_cpus() == (os.cpu_count() or 1)
+    monkeypatch.setattr(os, "sched_getaffinity", lambda pid: {0}, raising=False)
+    assert parallel.usable_cpus() == 1
+    monkeypatch.setattr(os, "process_cpu_count", lambda: 3, raising=False)
+    assert parallel.usable_cpus() == 3
+
+
+def test_workers_are_spawned_and_never_import_torch():
+    with parallel.process_pool(1) as pool:
+        method, has_torch = pool.submit(_worker_facts).result()
+    assert method == "spawn" and not has_torch
+
+
+def _worker_facts():
+    import multiprocessing
+
+    from glyph2vec.fonts.outline import glyph_outline  # noqa: F401 - what an outline worker imports
+
+    return multiprocessing.get_start_method(), "torch" in sys.modules
+
+
+def test_readme_commands_run_without_linux_only_calls_and_under_spawn(no_linux_calls, tmp_path, monkeypatch):
+    """The README's main command, vectorize of a folder and of a sheet, and export, as a Mac runs them;
+    the outline pool (62 and 26 glyphs: over PARALLEL_MIN_GLYPHS) runs in spawned workers."""
+    import multiprocessing
+
+    started = []
+    real = parallel.process_pool
+    monkeypatch.setattr(parallel, "process_pool", lambda n: started.append(n) or real(n))
+    monkeypatch.setattr(os, "cpu_count", lambda: 2)
+    monkeypatch.setattr(multiprocessing, "set_start_method", None)  # nothing may change the start method
+    runner = CliRunner()
+    font = tmp_path / "font.ttf"
+    r = runner.invoke(main, ["style-transfer", str(EXAMPLES / "abeezee" / "R.png"), "-o", str(font)])
+    assert r.exit_code == 0, r.output
+    assert_valid_font(font)
+    assert len(TTFont(str(font)).getGlyphOrder()) == 62 + 2
+    r = runner.invoke(main, ["vectorize", str(EXAMPLES / "abeezee"), "-o", str(tmp_path / "v"),
+                             "--font", str(tmp_path / "v.otf")])
+    assert r.exit_code == 0, r.output
+    assert len(list((tmp_path / "v").glob("*.svg"))) == 26
+    assert_valid_font(tmp_path / "v.otf")
+    r = runner.invoke(main, ["vectorize", str(EXAMPLES / "sheet" / "abeezee-sheet.jpg"), "-o", str(tmp_path / "s"),
+                             "--chars", "ABCDEFGHIJKLM NOPQRSTUVWXYZ abcdefghijklm nopqrstuvwxyz 0123456789"])
+    assert r.exit_code == 0, r.output
+    assert len(list((tmp_path / "s").glob("*.svg"))) == 62
+    r = runner.invoke(main, ["export", str(EXAMPLES / "shapes.json"), "-o", str(tmp_path / "shapes.ttf")])
+    assert r.exit_code == 0, r.output
+    assert_valid_font(tmp_path / "shapes.ttf")
+    assert started == [2, 2, 2]  # style-transfer, the folder, the sheet: each through the spawned pool
+    # (export's 6 example shapes are fitted here: fewer than PARALLEL_MIN_GLYPHS)
