@@ -72,8 +72,7 @@ def main(argv=None) -> None:
     ap.add_argument("--glyphs", type=int, default=260)
     ap.add_argument("--refine", type=int, nargs="*", default=[10, 20, 50, 100])
     ap.add_argument("--vae", type=Path, nargs="*",
-                    default=[Path("benchmarks/vae-beta1.pt"), Path("benchmarks/vae-beta0.001.pt")])
-    ap.add_argument("--card", type=Path, default=Path("glyph2vec/weights/MODEL_CARD.md"))
+                    default=[Path("runs/baselines/vae-beta1.pt"), Path("runs/baselines/vae-beta0.001.pt")])
     ap.add_argument("--skip", nargs="*", default=[], choices=list(PARTS),
                     help="parts not measured this run: their sections are kept from the previous --out, marked so")
     ap.add_argument("--only", nargs="*", default=None, choices=list(PARTS),
@@ -97,15 +96,10 @@ def main(argv=None) -> None:
     recon = load_checkpoint(default_checkpoint(), ReconModel)[0]
 
     def model_part():
-        measured = model.bench_model(lines, a.data, a.hires, a.glyphs, a.refine, a.vae, a.corpus)
-        if measured is not None:
-            notes = Path("glyph2vec/weights/TRAINING_NOTES.md")
-            model.write_model_card(a.card, *measured, notes.read_text(encoding="utf-8") if notes.exists() else "")
+        model.bench_model(lines, a.data, a.hires, a.glyphs, a.refine, a.vae, a.corpus)
 
     def transfer_part():
         transfer.bench_transfer(lines, a.transfer, default_checkpoint())
-        if a.transfer.exists():
-            transfer.write_transfer_card(Path("glyph2vec/weights/TRANSFER_MODEL_CARD.md"), a.transfer)
 
     runs = {
         "backend": lambda: backend.bench_backend(lines),

@@ -671,10 +671,13 @@ def specimen(obj, font, output, compare, force):
 @tolerance_opt
 @ufo_curves
 @no_kern
+@click.option("--json", "json_out", type=click.Path(dir_okay=False, path_type=Path), default=None,
+              help="Also write the report as JSON here: files, timings, and every training font the output leans on "
+                   "(file, family, license, weight).")
 @force
 @click.pass_obj
 def style_transfer(obj, refs, output, fmt, family, style, ref_char, chars, refine, svg_dir, curves_out, preview,
-                   checkpoint, tolerance, ufo_curves, no_kern, force):
+                   checkpoint, tolerance, ufo_curves, no_kern, json_out, force):
     """One glyph image (or a few of one font) -> a whole font in its style."""
     from .jobs.transfer import StyleTransferJob, run_style_transfer
     from .models.inference import use_threads
@@ -692,6 +695,15 @@ def style_transfer(obj, refs, output, fmt, family, style, ref_char, chars, refin
                            force=force, ufo_curves=ufo_curves)
     report = run_style_transfer(job, log=obj.info, warn=lambda m: click.echo(f"warning: {m}", err=True))
     obj.info(f"wrote {output} ({report.glyphs} glyphs) in {sum(report.timings.values()):.2f} s")
+    if report.leans_on:  # provenance: a design sold as new should know what it was retrieved from
+        obj.info(f"leans on {count(len(report.leans_on), 'training font')} (each {report.leans_on[0].weight:.0%} of "
+                 "the retrieved answer): " + "; ".join(f"{f.family} {f.style} ({f.license})" for f in report.leans_on))
+    if json_out:
+        import json
+
+        from .files import write_atomic
+
+        write_atomic(json_out, json.dumps(report.as_dict(), indent=1) + "\n")
     obj.debug("stages: " + ", ".join(f"{k} {v:.2f} s" for k, v in report.timings.items()))
 
 

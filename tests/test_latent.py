@@ -166,3 +166,38 @@ def test_train_latent_cli(fonts, tmp_path):
     assert blob["step"] == 3 and model.cfg.neighbours == 2 and model.cfg.lambda_image == 1.0
     r = CliRunner().invoke(main, args)
     assert r.exit_code == 1 and "--resume" in r.output
+
+
+def test_the_report_names_the_bank_fonts_the_output_leans_on(monkeypatch):
+    """On a synthetic bank: the fonts reported are the K rows nearest the reference's code, nearest
+    first, each weighing 1/K, with the rows' family and license; rows of another size are not trusted."""
+    from glyph2vec.models import inference
+
+    torch.manual_seed(0)
+    m = LatentTransferModel(tiny()).eval()
+    ref = torch.rand(1, 64, 64)
+    with torch.no_grad():
+        z = m.encode(ref[:, None])[0]  # (32,)
+    # bank rows along one direction from the reference's code: row 3 at it, row 1 near, the rest far
+    u, v = torch.randn(32), torch.randn(32)
+    step = torch.tensor([9.0, 1.0, 6.0, 0.0, 12.0])[:, None, None]  # (F, 1, 1)
+    letter = torch.arange(len(CHARS), dtype=torch.float32)[None, :, None]  # (1, C, 1)
+    m.fill_bank(z + step * u + letter * v)  # rank 2: kept exactly but for int8 steps
+    fonts = [{"file": f"f{k}.ttf", "family": f"Family {k}", "style": "Regular", "license": lic}
+             for k, lic in enumerate(["OFL-1.1", "GPL", "OFL-1.1", "Apache-2.0", "LPPL"])]
+    got = inference.leaned_on(m, ref.numpy(), ["O"], fonts)
+    assert [f.row for f in got] == [3, 1] and [f.weight for f in got] == [0.5, 0.5]
+    assert (got[0].family, got[0].license, got[1].license) == ("Family 3", "Apache-2.0", "GPL")
+    assert got[0].distance <= got[1].distance
+    assert inference.leaned_on(m, ref.numpy(), ["O"], fonts[:4]) == []  # rows of another bank
+    assert inference.leaned_on(m, ref.numpy(), ["O"], None) == []
+
+
+def test_the_shipped_bank_is_described_font_by_font():
+    from glyph2vec.models.inference import bank_fonts, default_transfer_checkpoint
+
+    rows = bank_fonts()
+    model = load_checkpoint(default_transfer_checkpoint(), TRANSFER_KINDS)[0]
+    assert len(rows) == model.bank_q.shape[0] == 2330
+    assert {"file", "family", "style", "license"} <= set(rows[0]) and all(r["license"] for r in rows)
+    assert bank_fonts("other.pt") is None  # another checkpoint's bank is not this one

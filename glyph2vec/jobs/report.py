@@ -14,3 +14,13 @@ class JobReport:
     glyphs: int = 0
     timings: dict = field(default_factory=dict)  # stage -> seconds
     notes: list = field(default_factory=list)  # "path: what was decided" (e.g. a recognised letter)
+    leans_on: list = field(default_factory=list)  # style-transfer: the training fonts its output leans on
+    #   (models.inference.BankFont, nearest first)
+
+    def as_dict(self) -> dict:
+        """The report as plain JSON values (``--json``)."""
+        from dataclasses import asdict
+
+        return {"written": [str(p) for p in self.written], "failures": list(self.failures), "glyphs": self.glyphs,
+                "timings_s": {k: round(v, 4) for k, v in self.timings.items()}, "notes": list(self.notes),
+                "leans_on": [asdict(f) for f in self.leans_on]}

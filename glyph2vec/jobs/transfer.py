@@ -17,8 +17,8 @@ from ..fonts.policy import OutlineSettings
 from ..fonts.svg import svg_document
 from ..fonts.write import write_outlines
 from ..images import normalize
-from ..models.inference import (FOLLOW_REF_STEPS, LOW_CONFIDENCE, default_transfer_checkpoint, recognise,
-                                transfer_params)
+from ..models.inference import (FOLLOW_REF_STEPS, LOW_CONFIDENCE, bank_fonts, default_transfer_checkpoint, leaned_on,
+                                recognise, transfer_params)
 from ..shapes.curves import Curves, save_curves
 from .report import JobReport
 
@@ -88,6 +88,7 @@ def run_style_transfer(job: StyleTransferJob, log=lambda m: None, warn=lambda m:
     report.timings["normalise"] = time.perf_counter() - t
     steps = DEFAULT_STYLE_REFINE_STEPS if job.refine_steps is None else job.refine_steps
     params = transfer_params(model, np.stack(images), given, chars, steps, FOLLOW_REF_STEPS, report.timings)
+    report.leans_on = leaned_on(model, np.stack(images), given, bank_fonts(job.checkpoint))
     t = time.perf_counter()
     outs = fit_outlines(params, job.settings)
     report.timings["outline"] = time.perf_counter() - t

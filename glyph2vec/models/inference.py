@@ -35,7 +35,52 @@ def default_transfer_checkpoint() -> Path:
     return Path(str(resources.files("glyph2vec") / "weights" / "transfer.pt"))
 
 
-@torch.no_grad()
+#: The shipped transfer model's bank, font by font (tools/bank_fonts.py): row, file, family, style, license.
+BANK_FONTS_FILE = "transfer_bank.tsv"
+
+
+@dataclass(frozen=True)
+class BankFont:
+    """A training font whose codes are in a transfer model's bank, as far as the model leans on it."""
+
+    row: int  # its row of the bank
+    file: str  # the font file it was read from
+    family: str
+    style: str
+    license: str  # the corpus manifest's license tag (e.g. OFL-1.1)
+    weight: float  # its share of the kNN + offset answer the learned correction starts from
+    distance: float  # summed squared code distance to the references (the retrieval's order)
+
+
+def bank_fonts(checkpoint: Path | None = None) -> list[dict] | None:
+    """The rows of a transfer checkpoint's bank as training fonts (file, family, style, license), or None
+    when they are not known (a checkpoint other than the shipped one, whose bank they describe)."""
+    import csv
+
+    if checkpoint is not None and Path(checkpoint).resolve() != default_transfer_checkpoint().resolve():
+        return None
+    path = Path(str(resources.files("glyph2vec") / "weights" / BANK_FONTS_FILE))
+    if not path.exists():
+        return None
+    with open(path, newline="", encoding="utf-8") as f:
+        return list(csv.DictReader(f, delimiter="\t"))
+
+
+def leaned_on(model, refs: np.ndarray, ref_chars: list[str], fonts: list[dict] | None) -> list[BankFont]:
+    """The training fonts a latent transfer model's output for these references leans on: the K bank
+    fonts it retrieves (nearest first), each weighing 1/K in the answer its correction starts from.
+    ``fonts``: the bank's rows (:func:`bank_fonts`); [] for a model without a bank or rows unknown."""
+    if not isinstance(model, LatentTransferModel) or not fonts or len(fonts) != model.bank_q.shape[0]:
+        return []
+    x = torch.as_tensor(refs, dtype=torch.float32)[:, None]
+    ref_idx = torch.tensor([model.cfg.chars.index(c) for c in ref_chars])
+    with torch.no_grad():
+        rows, dist = model.retrieve(model.encode(x), ref_idx)
+    k = len(rows)
+    return [BankFont(int(r), fonts[int(r)]["file"], fonts[int(r)]["family"], fonts[int(r)]["style"],
+                     fonts[int(r)]["license"], 1.0 / k, float(d)) for r, d in zip(rows, dist)]
+
+
 def use_threads(n: int | None = None) -> None:
     """Let torch use ``n`` threads (default: the CPUs this process may use, on every platform)."""
     from ..parallel import usable_cpus
@@ -56,11 +101,11 @@ def curves_of(model, image: np.ndarray, refine_steps: int = 0) -> torch.Tensor:
     return refine(model, P, image[None], refine_steps)[0]
 
 
+@torch.no_grad()
 def encode(model, images: np.ndarray) -> torch.Tensor:
     """images (N, S, S) in [0, 1] -> params (N, v, p, 6)."""
     x = torch.as_tensor(images, dtype=torch.float32)[:, None]
-    with torch.no_grad():
-        return model(x)
+    return model(x)
 
 
 #: Adam learning rate of test-time refinement per training field, chosen by measurement on

@@ -120,11 +120,18 @@ class LatentTransferModel(nn.Module):
     def nearest(self, z_refs: torch.Tensor, ref_idx: torch.Tensor, exclude: torch.Tensor | None = None) -> torch.Tensor:
         """The K bank fonts nearest the references (R, latent) of letters ref_idx (R,), squared code
         distances summed over the references; ``exclude`` (F,) bool: fonts not to retrieve. -> (K,)."""
+        return self.retrieve(z_refs, ref_idx, exclude)[0]
+
+    def retrieve(self, z_refs: torch.Tensor, ref_idx: torch.Tensor,
+                 exclude: torch.Tensor | None = None) -> tuple[torch.Tensor, torch.Tensor]:
+        """:meth:`nearest`'s K bank fonts, nearest first, and their summed squared code distances: (K,), (K,).
+        Each weighs 1/K in the kNN + offset answer that the correction starts from."""
         bank = self.bank()
         d = ((bank[:, ref_idx] - z_refs[None]) ** 2).sum(-1).sum(-1)  # (F,)
         if exclude is not None:
             d = d.masked_fill(exclude, float("inf"))
-        return torch.topk(d, self.cfg.neighbours, largest=False).indices
+        top = torch.topk(d, self.cfg.neighbours, largest=False)
+        return top.indices, top.values
 
     def baseline(self, nn_idx: torch.Tensor, z_ref: torch.Tensor, r: torch.Tensor, c: torch.Tensor) -> torch.Tensor:
         """kNN + offset, batched: neighbours (B, K), reference codes (B, latent), letters r, c (B,) -> (B, latent)."""
