@@ -25,7 +25,7 @@ def render_sheet(font_path: str, cap: int = SHEET_CAP, boxed: bool = False):
     ink box centre (x, y) on it, each letter's own image (gray uint8) as a folder would hold it)."""
     from PIL import Image, ImageDraw, ImageFont
 
-    from glyph2vec.fonts.read import split_font_path
+    from glyph2vec.files import split_font_path
 
     path, index = split_font_path(font_path)
     probe = ImageFont.truetype(str(path), 1000, index=index)

@@ -23,6 +23,12 @@ _CODE_POINT = re.compile(r"^(?:U\+|u\+|uni|u)([0-9A-Fa-f]{4,6})$")
 _UFO_CAPITAL = re.compile(r"^([A-Z])_$")
 
 
+def split_font_path(path) -> tuple[Path, int]:
+    """A dataset's font path, ``file`` or ``file#index`` (a face of a collection) -> (file, face index)."""
+    file, _, index = str(path).partition("#")
+    return Path(file), int(index or 0)
+
+
 def char_from_stem(stem: str) -> str | None:
     """'A' / 'A_' / 'U+0041' / 'uni0041' -> 'A'; 'a' -> 'a'; anything else -> None."""
     if len(stem) == 1 and stem.isprintable() and not stem.isspace():

@@ -1,6 +1,5 @@
 from pathlib import Path
 
-import numpy as np
 import pytest
 from fontTools.fontBuilder import FontBuilder
 from fontTools.pens.ttGlyphPen import TTGlyphPen
@@ -62,10 +61,6 @@ def box_font_factory(tmp_path):
         path = tmp_path / name
         return path, box_font(path, **kw)
     return make
-
-
-def iou(a: np.ndarray, b: np.ndarray) -> float:
-    return float((a & b).sum() / max((a | b).sum(), 1))
 
 
 def assert_valid_font(path: Path) -> None:

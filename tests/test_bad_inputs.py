@@ -2,7 +2,6 @@
 status, nothing half-written, names kept."""
 
 import os
-import signal
 import subprocess
 import sys
 import textwrap

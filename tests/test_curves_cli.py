@@ -10,7 +10,9 @@ from glyph2vec import __version__
 from glyph2vec.cli import main
 from glyph2vec.shapes.curves import Curves, CurvesError, load_curves, save_curves
 
-from conftest import assert_valid_font, iou
+from glyph2vec.learning.metrics import iou
+
+from conftest import assert_valid_font
 
 
 @pytest.fixture
@@ -53,7 +55,9 @@ def test_version_and_help():
     for cmd in (["render"], ["export"], ["dataset", "build"], ["dataset", "show"], ["train", "recon"],
                 ["vectorize"], ["reconstruct"], ["interpolate"], ["explain"], ["evaluate", "recon"]):
         r = run(*cmd, "--help")
-        assert r.exit_code == 0 and "Usage" in r.output, cmd
+        assert r.exit_code == 0 and r.output.startswith(f"Usage: main {' '.join(cmd)} [OPTIONS]"), cmd
+    r = run("render", "--help")  # the defaults shown are the ones used
+    assert "[default: 2048" in r.output and "--char TEXT" in r.output
 
 
 def test_render(curves_file, tmp_path):

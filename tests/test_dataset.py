@@ -8,7 +8,9 @@ from glyph2vec.learning.dataset import (DatasetError, build_dataset, collect_fon
 from glyph2vec.fonts.read import open_fonts, render_font
 from glyph2vec.jobs.export import export
 
-from conftest import assert_valid_font, iou
+from glyph2vec.learning.metrics import iou
+
+from conftest import assert_valid_font
 
 
 def ink_box(img):
@@ -86,7 +88,11 @@ def test_round_trip_and_version_check(box_font_factory, tmp_path):
     (tmp_path / "junk.npz").write_bytes(b"junk")
     with pytest.raises(DatasetError, match="junk.npz"):
         load_dataset(tmp_path / "junk.npz")
-    assert contact_sheet(back, 4).shape == (49, 98)
+    sheet = contact_sheet(back, 4)  # one row a font, one column a character, a 1 px gutter
+    assert sheet.shape == (49, 98)
+    np.testing.assert_array_equal(sheet[:48, :48], ds.images[0, 0])
+    np.testing.assert_array_equal(sheet[:48, 49:97], ds.images[0, 1])
+    assert (sheet[48] == 200).all() and (sheet[:, 48] == 200).all()
 
 
 def test_collect_paths(box_font_factory, tmp_path):
@@ -122,7 +128,8 @@ def test_cli_build_and_show(box_font_factory, tmp_path):
     r = CliRunner().invoke(main, ["dataset", "build", str(tmp_path / "fonts"), "-o", str(out)])
     assert r.exit_code == 1 and "already exists" in r.output
     r = CliRunner().invoke(main, ["dataset", "show", str(out), "-o", str(tmp_path / "g.png")])
-    assert r.exit_code == 0 and Image.open(tmp_path / "g.png").size == (66, 33)
+    assert r.exit_code == 0
+    np.testing.assert_array_equal(np.asarray(Image.open(tmp_path / "g.png")), contact_sheet(ds, 16))
     r = CliRunner().invoke(main, ["dataset", "build", str(tmp_path / "nothing-here"), "-o", str(tmp_path / "x.npz")])
     assert r.exit_code == 1 and "nothing-here" in r.output and not (tmp_path / "x.npz").exists()
 

@@ -45,8 +45,9 @@ def test_two_processes_train_like_one(two_fonts, tmp_path, kind, cls, atol):  # 
     two, blob2 = load_checkpoint(tmp_path / "ddp" / "last.pt", cls)
     one, blob1 = load_checkpoint(tmp_path / "one" / "last.pt", cls)
     assert blob2["step"] == blob1["step"] == ddp_worker.STEPS
-    # CPU seconds of both processes are counted (more than the single process's share of the steps)
-    assert blob2["history"][-1]["cpu_total_s"] > 0
+    # CPU seconds of both processes are counted: two busy processes spend more CPU than the wall time
+    last2 = blob2["history"][-1]
+    assert last2["cpu_total_s"] > last2["wall_total_s"], last2
     torch.manual_seed(0)
     start = cls(model_cfg)
     # the weights (parameters; BatchNorm's running statistics are buffers, not compared)

@@ -73,7 +73,11 @@ def test_settings_and_shapes_are_checked():
     with pytest.raises(ValueError, match="shape"):
         follow_fields(P, np.ones((1, 64, 32), np.float32))
     plain = follow_fields(P, _image(glyph([disc(0, CY, 0.5)]))[None], FollowSettings(steps=0))[0]
+    # without the steps the field is the model's own distance where it agrees with the image: the disc
     assert plain.values.shape == (256, 256)
+    poly = np.vstack(clean_contours(plain))
+    radius = np.hypot(poly[:, 0], poly[:, 1] - CY)
+    assert abs(radius.mean() - 0.5) < 0.01 and radius.std() < 0.01
 
 
 def test_a_large_drawing_is_followed_at_its_own_detail():

@@ -17,7 +17,9 @@ from glyph2vec.fonts.policy import FOLLOWED, OutlineSettings
 from glyph2vec.fonts.coverage import font_coverage
 from glyph2vec.jobs.export import export
 
-from conftest import assert_valid_font, iou
+from glyph2vec.learning.metrics import iou
+
+from conftest import assert_valid_font
 
 RES = 512
 EM = DEFAULT.upm
@@ -108,14 +110,22 @@ def test_orientation_ttf_and_cff(shapes, exported):
 
 
 def test_overlaps_are_removed(shapes):
-    # two overlapping discs: one contour, no self-intersection
+    """Two overlapping discs (r = 0.4, centres 0.44 apart): one contour enclosing their union's area
+    (within 2%: the curves' smoothing; counted twice where they overlap, the lens would add 20%)."""
+    import math
+
     import pathops
+
+    from glyph2vec.shapes.convention import DEFAULT
+
     out = glyph_outline(shapes["B"])
     path = pathops.Path()
     out.draw(path.getPen())
     assert len(list(path.contours)) == 1
-    simplified = pathops.simplify(path, clockwise=True)
-    assert abs(simplified.area - path.area) < 1e-6 * abs(path.area)
+    r, d = 0.4, 0.44
+    lens = 2 * r * r * math.acos(d / (2 * r)) - d / 2 * math.sqrt(4 * r * r - d * d)
+    union = (2 * math.pi * r * r - lens) * DEFAULT.units_per_field ** 2
+    assert abs(abs(path.area) - union) < 0.02 * union
 
 
 def test_curves_are_fitted_not_polylines(shapes):

@@ -69,7 +69,12 @@ def test_per_batch_points_and_primitive_field():
     per = implicit.exact_field(P, pts)
     for b in range(3):
         np.testing.assert_allclose(per[b], implicit.exact_field(P[b:b + 1], pts[b])[0], rtol=1e-6)
-    assert implicit.primitive_field(P, pts).shape == (3, 7, 4)
+    # a primitive is the max over its curves, the glyph the min over primitives
+    f = torch.stack([pts[..., 0] ** 2, pts[..., 0] * pts[..., 1], pts[..., 1] ** 2, pts[..., 0], pts[..., 1],
+                     torch.ones_like(pts[..., 0])], -1)  # (3, 7, 6)
+    by_hand = torch.einsum("bnk,bvpk->bnvp", f, P).amax(-1)  # (3, 7, 4)
+    torch.testing.assert_close(implicit.primitive_field(P, pts), by_hand)
+    torch.testing.assert_close(per, by_hand.amin(-1))
 
 
 def test_lines_only_zeroes_quadratic_terms():

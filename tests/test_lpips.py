@@ -5,7 +5,7 @@ import torch
 from click.testing import CliRunner
 
 from glyph2vec.cli import main
-from glyph2vec.learning.lpips import LPIPS, STAGES, TORCHVISION_CONVS, LPIPSWeightsError
+from glyph2vec.learning.lpips import LPIPS, SCALE, SHIFT, STAGES, TORCHVISION_CONVS, LPIPSWeightsError
 
 
 def _weights(tmp_path):
@@ -32,6 +32,21 @@ def test_lpips_from_the_two_files(tmp_path):
     assert d_same.shape == (3,) and torch.allclose(d_same, torch.zeros(3))
     assert (d_diff > 0).all()
     assert torch.allclose(m(x, y), m(y, x))  # symmetric
+    # the distance of Zhang et al. (2018), computed here from the two files' own tensors: each weight
+    # must have reached its layer (torchvision's feature indices, the lin layers in order)
+    alex, lin = torch.load(a, weights_only=True), torch.load(b, weights_only=True)
+    F = torch.nn.functional
+    shift, scale = torch.tensor(SHIFT).view(1, 3, 1, 1), torch.tensor(SCALE).view(1, 3, 1, 1)
+    fx, fy = ((2 * t.expand(-1, 3, -1, -1) - 1 - shift) / scale for t in (x, y))
+    want = torch.zeros(3)
+    for k, ((_, _, _, stride, pad, pool), idx) in enumerate(zip(STAGES, TORCHVISION_CONVS)):
+        if pool:
+            fx, fy = F.max_pool2d(fx, 3, 2), F.max_pool2d(fy, 3, 2)
+        w, bias = alex[f"features.{idx}.weight"], alex[f"features.{idx}.bias"]
+        fx, fy = F.relu(F.conv2d(fx, w, bias, stride, pad)), F.relu(F.conv2d(fy, w, bias, stride, pad))
+        nx, ny = (f / (f.pow(2).sum(1, keepdim=True).sqrt() + 1e-10) for f in (fx, fy))
+        want += ((nx - ny) ** 2 * lin[f"lin{k}.model.1.weight"]).sum(1).mean(dim=(1, 2))
+    torch.testing.assert_close(d_diff, want, rtol=1e-4, atol=1e-7)
 
 
 def test_lpips_refuses_other_files(tmp_path):

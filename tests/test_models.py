@@ -11,7 +11,7 @@ from glyph2vec.cli import main
 from glyph2vec.shapes.curves import Curves
 from glyph2vec.learning.dataset import GlyphDataset, build_dataset
 from glyph2vec.models.checkpoint import CheckpointError, load_checkpoint, save_checkpoint, slim_checkpoint
-from glyph2vec.models.config import ReconConfig
+from glyph2vec.models.config import ReconConfig, VAEConfig
 from glyph2vec.models.recon import ReconModel
 from glyph2vec.models.inference import default_checkpoint, refine
 from glyph2vec.jobs.export import export
@@ -235,7 +235,8 @@ def test_train_cli_vae_and_recon(small_ds, tmp_path):
         r = CliRunner().invoke(main, args[:-6] + ["--steps", "5", "--resume", "--val-every", "3"])
         assert r.exit_code == 0, r.output
         assert load_checkpoint(out / "last.pt", cls)[1]["step"] == 5
-    assert isinstance(load_checkpoint(tmp_path / "vae" / "best.pt", VAE)[0], VAE)
+    vae, _ = load_checkpoint(tmp_path / "vae" / "best.pt", VAE)
+    assert vae.cfg.width == 8 and vae.cfg.beta == VAEConfig().beta  # the options (and the defaults) reached it
     # the VAE fine-tunes like the reconstruction model: its totals continue from the weights' cost
     ft = ["-q", "train", "vae", "--data", str(tmp_path / "d.npz"), "--val", str(tmp_path / "d.npz"), "--steps", "2",
           "--batch", "4", "--width", "8", "--val-every", "2"]
@@ -327,7 +328,13 @@ def test_evaluation_reports_consistent_scores(shapes, tmp_path):
     with torch.no_grad():
         P = model(torch.from_numpy(ds.floats()[0, :1])[:, None])[0]
     sheet = explain_sheet(ds.floats()[0, 0], P, 32)
-    assert sheet.shape == (2 * 32 + 2, 9 * 34)
+    assert sheet.shape == (2 * 32 + 2, 9 * 34)  # input, reconstruction and 16 primitives, 9 a row
+    from glyph2vec.shapes.raster import render
+
+    np.testing.assert_allclose(sheet[:32, 34:66], render(P.numpy(), 32))  # the reconstruction
+    alone = [sheet[r * 34:r * 34 + 32, c * 34:c * 34 + 32] for r in range(2) for c in range(9)][2:]
+    union = np.min(np.stack(alone), axis=0)  # each primitive's ink; together they are the glyph
+    assert np.abs(union - render(P.numpy(), 32)).mean() < 0.02
 
 
 def test_potrace_baseline_traces_the_glyph():

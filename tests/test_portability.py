@@ -81,7 +81,9 @@ def test_workers_are_spawned_and_never_import_torch():
 def _worker_facts():
     import multiprocessing
 
-    from glyph2vec.fonts.outline import glyph_outline  # noqa: F401 - what an outline worker imports
+    import glyph2vec.fonts.outline  # what an outline worker imports
+
+    assert glyph2vec.fonts.outline.glyph_outline
 
     return multiprocessing.get_start_method(), "torch" in sys.modules
 

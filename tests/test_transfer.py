@@ -100,8 +100,18 @@ def test_style_refinement_only_moves_the_style_and_lowers_the_loss(two_fonts):
     f1 = refine_style(m, f0, refs, idx, 30)
     assert loss(f1) < loss(f0) and f1.shape == f0.shape
     assert all(torch.equal(v, m.state_dict()[k]) for k, v in weights.items())  # nothing else changed
-    out = transfer_params(m, two_fonts.floats()[1, :1], ["O"], CHARS, 5, follow_refs=5)
-    assert sorted(out) == sorted(CHARS) and all(P.shape == (16, 6, 6) for P in out.values())
+    ref = two_fonts.floats()[1, :1]
+    plain = transfer_params(m, ref, ["O"], CHARS, 5)
+    out = transfer_params(m, ref, ["O"], CHARS, 5, follow_refs=5)
+    assert sorted(out) == sorted(CHARS)
+
+    def miss(P):  # the reference letter against its image
+        with torch.no_grad():
+            return float(((m.recon.occupancy(torch.from_numpy(P)[None], pts) - torch.from_numpy(ref).reshape(1, -1))
+                          ** 2).mean())
+
+    assert miss(out["O"]) < miss(plain["O"])  # following the reference brings its own letter closer to it
+    assert all(np.array_equal(out[c], plain[c]) for c in CHARS if c != "O")  # the others are not touched
 
 
 def test_style_transfer_cli_writes_a_valid_font(two_fonts, tmp_path):

@@ -11,7 +11,9 @@ from glyph2vec.cli import main
 from glyph2vec.shapes.curves import Curves, save_curves
 from glyph2vec.fonts.coverage import font_coverage
 
-from conftest import assert_valid_font, iou
+from glyph2vec.learning.metrics import iou
+
+from conftest import assert_valid_font
 
 ufoLib2 = pytest.importorskip("ufoLib2")
 ufo2ft = pytest.importorskip("ufo2ft")

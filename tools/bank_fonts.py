@@ -17,6 +17,7 @@ from pathlib import Path
 import numpy as np
 import torch
 
+from glyph2vec.files import split_font_path
 from glyph2vec.learning.dataset import load_dataset
 from glyph2vec.models.checkpoint import load_checkpoint
 from glyph2vec.models.inference import BANK_FONTS_FILE, TRANSFER_KINDS, default_transfer_checkpoint
@@ -48,7 +49,7 @@ def main(data_path: str, manifest_path: str) -> None:
         w = csv.writer(f, delimiter="\t", lineterminator="\n")
         w.writerow(["row", "file", "family", "style", "license"])
         for k, p in enumerate(ds.paths):
-            name = Path(str(p).partition("#")[0]).name
+            name = split_font_path(p)[0].name
             r = rows.get(name, {})
             w.writerow([k, name, r.get("family", ""), r.get("style", ""), r.get("license", "") or "unknown"])
     print(f"wrote {out} ({len(ds.paths)} fonts)")

@@ -18,7 +18,7 @@ from PIL import Image, ImageDraw, ImageFont
 
 from glyph2vec.learning.dataset import load_dataset
 from glyph2vec.learning.evaluate import TRANSFER_SEED
-from glyph2vec.fonts.read import split_font_path
+from glyph2vec.files import split_font_path
 from glyph2vec.fonts.build import write_font
 from glyph2vec.models.inference import TRANSFER_KINDS
 from glyph2vec.models.checkpoint import load_checkpoint

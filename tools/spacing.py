@@ -15,6 +15,8 @@ import numpy as np
 from fontTools.pens.boundsPen import BoundsPen
 from fontTools.ttLib import TTFont
 
+from glyph2vec.fonts.read import h_height
+
 ALNUM = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789"
 folder, every = Path(sys.argv[1]), int(sys.argv[2]) if len(sys.argv) > 2 else 4
 paths = sorted(p for p in folder.iterdir() if p.suffix.lower() in (".ttf", ".otf"))[::every]
@@ -26,9 +28,7 @@ for p in paths:
         cmap, gs = f.getBestCmap(), f.getGlyphSet()
         if not all(ord(c) in cmap for c in ALNUM):
             continue
-        bp = BoundsPen(gs)
-        gs[cmap[ord("H")]].draw(bp)
-        cap = bp.bounds[3]
+        cap = h_height(f)
         rows = {}
         for c in ALNUM:
             g = gs[cmap[ord(c)]]

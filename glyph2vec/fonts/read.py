@@ -14,6 +14,7 @@ from fontTools.pens.recordingPen import DecomposingRecordingPen
 from fontTools.ttLib import TTCollection, TTFont
 
 from ..errors import Glyph2vecError
+from ..files import split_font_path
 from ..shapes.convention import DEFAULT, Convention
 from .coverage import field_to_pixels
 
@@ -29,12 +30,6 @@ class FontReadError(Glyph2vecError):
         super().__init__(f"{reason}: {detail}" if detail else reason)
         self.reason = reason
         self.detail = detail
-
-
-def split_font_path(path: str) -> tuple[Path, int]:
-    """A dataset's font path, ``file`` or ``file#index`` (a face of a collection) -> (file, face index)."""
-    file, _, index = str(path).partition("#")
-    return Path(file), int(index or 0)
 
 
 def open_font_path(path: str) -> TTFont:
@@ -133,13 +128,23 @@ def render_font(font: TTFont, chars: str, size: int, convention: Convention = DE
     return FontGlyphs(images, 1.0 / scale, digest.hexdigest(), scale / cap_scale)
 
 
-def _cap_height_units(font, chars, boxes, glyphset, cmap) -> float:
+def h_height(font: TTFont) -> float | None:
+    """The top of the H's ink in font units (the cap height every measure here uses), None when the
+    font has no H with ink above the baseline."""
+    cmap, glyphset = font.getBestCmap() or {}, font.getGlyphSet()
     name = cmap.get(ord("H"))
-    if name is not None and name in glyphset:
-        bp = BoundsPen(glyphset)
-        glyphset[name].draw(bp)
-        if bp.bounds is not None and bp.bounds[3] > 0:
-            return float(bp.bounds[3])
+    if name is None or name not in glyphset:
+        return None
+    bp = BoundsPen(glyphset)
+    glyphset[name].draw(bp)
+    return float(bp.bounds[3]) if bp.bounds is not None and bp.bounds[3] > 0 else None
+
+
+def _cap_height_units(font, chars, boxes, glyphset, cmap) -> float:
+    """The face's cap height: its H's top (:func:`h_height`), else OS/2 capHeight, else its tallest glyph."""
+    h = h_height(font)
+    if h is not None:
+        return h
     os2 = font.get("OS/2")
     cap = getattr(os2, "sCapHeight", 0) if os2 is not None else 0
     if cap and cap > 0:

@@ -181,18 +181,10 @@ def flatten_background(a: np.ndarray) -> np.ndarray:
 
 
 def _components(mask: np.ndarray) -> np.ndarray:
-    """8-connected components of a mask: labels 1..n, 0 = background. scikit-image's Cython
-    labeller itself: importing ``skimage.measure.label`` (0.4 s) or ``scipy.ndimage`` (0.3 s) would
-    cost more than the rest of a vectorize run's reading."""
-    mask = np.ascontiguousarray(mask)
-    try:  # private: pyproject bounds scikit-image to the releases it is tested with (tests/test_normalize.py)
-        from skimage.measure._ccomp import label_cython
+    """8-connected components of a mask: labels 1..n, 0 = background (scipy.ndimage's ``label``)."""
+    from scipy.ndimage import label
 
-        return label_cython(mask, background=0, connectivity=2)
-    except (ImportError, AttributeError, TypeError, ValueError):  # moved, renamed or a changed signature
-        from scipy.ndimage import label
-
-        return label(mask, structure=np.ones((3, 3), dtype=bool))[0]
+    return label(mask, structure=np.ones((3, 3), dtype=bool))[0]
 
 
 def ink_mask(a: np.ndarray, threshold: float = INK_THRESHOLD) -> np.ndarray:
@@ -328,14 +320,6 @@ def _placement(m: Measured, cap_pixels: float | None, convention: Convention,
     return k, w * k, h * k, base_row - bottom * src_cap * k
 
 
-def _around(a: np.ndarray, pick) -> np.ndarray:
-    """``pick`` (np.minimum or np.maximum) over each element's 3 x 3 neighbourhood, edges repeated:
-    separably, rows then columns."""
-    p = np.pad(a, 1, mode="edge")
-    r = pick(pick(p[:-2], p[1:-1]), p[2:])
-    return pick(pick(r[:, :-2], r[:, 1:-1]), r[:, 2:])
-
-
 def noise_level(gray: np.ndarray) -> float:
     """An image's noise in gray levels (0-1): the median absolute diagonal Haar detail over 0.6745
     (Donoho's estimate) over the 2 x 2 blocks of surely paper or surely ink (no edge in them) that
@@ -346,7 +330,10 @@ def noise_level(gray: np.ndarray) -> float:
         return 0.0
     b = np.asarray(gray[:n, :m], dtype=np.float32).reshape(n // 2, 2, m // 2, 2)
     lo, hi = b.min(axis=(1, 3)), b.max(axis=(1, 3))
-    near_lo, near_hi = _around(lo, np.minimum), _around(hi, np.maximum)  # each block and the 8 around it
+    from scipy.ndimage import maximum_filter, minimum_filter
+
+    # each block and the 8 around it, edges repeated
+    near_lo, near_hi = minimum_filter(lo, size=3, mode="nearest"), maximum_filter(hi, size=3, mode="nearest")
     flat = (near_lo > 0.75) | (near_hi < 0.25)
     live = flat & (lo < 1.0) & (hi > 0.0)
     if live.sum() < max(8, 0.01 * flat.sum()):

@@ -24,6 +24,7 @@ import numpy as np
 from ..shapes.convention import CONVENTION_VERSION
 from ..charsets import UPPER, parse_chars
 from ..parallel import process_pool, usable_cpus
+from .metrics import iou
 from ..errors import Glyph2vecError
 from ..fonts.read import READ_SUFFIXES, FontReadError, open_fonts, render_font
 
@@ -148,7 +149,7 @@ def caps_like_lowercase(images: np.ndarray, chars: str) -> bool:
             a = _normalised_ink(images[chars.index(lc)])
             b = _normalised_ink(images[chars.index(lc.upper())])
             if a is not None and b is not None:
-                scores.append((a & b).sum() / max((a | b).sum(), 1))
+                scores.append(iou(a, b))
     return bool(scores) and float(np.mean(scores)) >= CAPS_LIKE_IOU
 
 

@@ -134,18 +134,10 @@ def evaluate_vae(vae, ds: GlyphDataset, n_glyphs: int = 520) -> dict:
 def _face(path: str):
     """(font, glyph set, cmap, cap height or None) of a font file (``path#index`` for collections),
     opened once however many of its glyphs are measured; the cap height is the top of its H."""
-    from fontTools.pens.boundsPen import BoundsPen
-
-    from ..fonts.read import open_font_path
+    from ..fonts.read import h_height, open_font_path
 
     font = open_font_path(path)
-    gs, cmap = font.getGlyphSet(), font.getBestCmap()
-    cap = None
-    if ord("H") in cmap:
-        bp = BoundsPen(gs)
-        gs[cmap[ord("H")]].draw(bp)
-        cap = float(bp.bounds[3]) if bp.bounds else None
-    return font, gs, cmap, cap
+    return font, font.getGlyphSet(), font.getBestCmap(), h_height(font)
 
 
 def true_outline(path: str, char: str):
@@ -405,17 +397,15 @@ def side_bearing_error(font_paths: list[str], chars: str) -> dict:
     cap height; beside the error of one fixed side bearing for all (the convention's)."""
     from fontTools.pens.boundsPen import BoundsPen
 
-    from ..fonts.read import open_font_path
     from ..fonts.outline import side_bearings
+    from ..fonts.read import h_height, open_font_path
 
     ours, fixed, n = 0.0, 0.0, 0
     for path in font_paths:
         try:
             font = open_font_path(path)
             cmap, gs = font.getBestCmap(), font.getGlyphSet()
-            bp = BoundsPen(gs)
-            gs[cmap[ord("H")]].draw(bp)
-            k = DEFAULT.cap_height_units / bp.bounds[3]
+            k = DEFAULT.cap_height_units / h_height(font)
         except Exception:  # noqa: BLE001 - a font we cannot measure is left out
             continue
         for c in chars:
@@ -438,7 +428,7 @@ def true_kerning(path: str, pairs: list[str]) -> dict[str, float]:
     Needs uharfbuzz (a development dependency)."""
     import uharfbuzz as hb
 
-    from ..fonts.read import split_font_path
+    from ..files import split_font_path
 
     file, index = split_font_path(path)
     face = hb.Face(hb.Blob.from_file_path(str(file)), index)
@@ -520,7 +510,7 @@ def generated_outlines(transfer, recon, val: GlyphDataset, n_fonts: int = 12, jo
     the style-transfer font also written with these, as ``style_transfer_previous``. ``per_font``:
     each font's sharp turns per glyph, by method and for the true font."""
     from ..images.follow import follow_fields
-    from ..fonts.read import split_font_path
+    from ..files import split_font_path
     from ..models.inference import FOLLOW_REF_STEPS, transfer_params
     from ..fonts.outline import fit_outline_list
 

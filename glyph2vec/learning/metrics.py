@@ -4,7 +4,6 @@ wiggle of outlines (pen recordings). Pure functions of arrays and recordings."""
 from __future__ import annotations
 
 import numpy as np
-import torch
 
 from ..shapes.bezier import flatten_recording
 
@@ -24,6 +23,8 @@ def scores(pred: np.ndarray, target: np.ndarray, perceptual=None) -> dict:
     out = {"ssim": float(ssim_batch(pred, target).mean()), "l1": float(np.abs(pred - target).mean()),
            "l1_255": float(np.abs(pred - target).mean() * 255.0)}
     if perceptual is not None:  # an LPIPS module (glyph2vec.learning.lpips), when the user has its weights
+        import torch
+
         with torch.no_grad():
             d = [perceptual(torch.from_numpy(np.ascontiguousarray(pred[i:i + 256]))[:, None],
                             torch.from_numpy(np.ascontiguousarray(target[i:i + 256]))[:, None])
@@ -33,6 +34,7 @@ def scores(pred: np.ndarray, target: np.ndarray, perceptual=None) -> dict:
 
 
 def iou(a: np.ndarray, b: np.ndarray) -> float:
+    """Intersection over union of two boolean masks (0 when both are empty)."""
     return float((a & b).sum() / max((a | b).sum(), 1))
 
 

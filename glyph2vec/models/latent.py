@@ -21,7 +21,6 @@ carried over from the disentangled transfer model.
 from __future__ import annotations
 
 import csv
-from pathlib import Path
 
 import torch
 import torch.nn as nn
@@ -29,6 +28,7 @@ import torch.nn.functional as F
 
 from ..shapes import implicit
 from ..errors import DataMismatchError
+from ..files import split_font_path
 from .base import TrainData, as_float
 from .blocks import Encoder
 from .config import LatentTransferConfig
@@ -38,8 +38,6 @@ from .recon import ReconModel, sample_pixels
 ENCODE_CHUNK = 1024
 #: int8 levels either side of zero for the bank's PCA coefficients.
 BANK_LEVELS = 127
-
-
 
 
 class LatentTransferModel(nn.Module):
@@ -281,7 +279,7 @@ def families(paths) -> list[str]:
     corpus's layout), else the font's own file (leave-one-font-out)."""
     out, manifests = [], {}
     for p in paths:
-        path = Path(str(p).split("#")[0])
+        path = split_font_path(p)[0]
         man = path.parent.parent / "manifest.tsv"
         if man not in manifests:
             manifests[man] = {}

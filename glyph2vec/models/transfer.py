@@ -17,7 +17,6 @@ from __future__ import annotations
 
 import math
 import time
-from pathlib import Path
 
 import torch
 import torch.nn as nn
@@ -30,6 +29,7 @@ from .blocks import Encoder, mlp
 from .checkpoint import CheckpointError
 from .recon import ReconModel, sample_pixels, tau_at
 from ..errors import DataMismatchError
+from ..files import split_font_path
 from .config import TransferConfig
 
 #: Fitting M_merge o M_sep to the identity after a warm start: glyphs encoded, Adam steps, learning rate.
@@ -38,8 +38,6 @@ LATENT_FIT_STEPS = 1500
 LATENT_FIT_LR = 1e-3
 #: Triplets per step of the latent pretraining.
 LATENT_PRETRAIN_BATCH = 512
-
-
 
 
 class TransferModel(nn.Module):
@@ -131,7 +129,7 @@ class TransferModel(nn.Module):
         """Check the data's characters and take the content font's glyphs from it."""
         if data.chars != self.cfg.chars:
             raise DataMismatchError(f"the training data holds {data.chars!r}, the model is configured for {self.cfg.chars!r}")
-        names = [Path(p.split("#")[0]).name for p in data.paths]
+        names = [split_font_path(p)[0].name for p in data.paths]
         if self.cfg.content_font not in names:
             raise DataMismatchError(f"the content font {self.cfg.content_font} is not in the training data")
         self._content_index = names.index(self.cfg.content_font)

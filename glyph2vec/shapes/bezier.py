@@ -266,19 +266,14 @@ def split_at_extrema(seg: np.ndarray) -> list[np.ndarray]:
                 B[k] = A[k]
             elif 1 - EXTREMUM_MARGIN <= t < 1:
                 B[k] = E[k]
-    seg = np.stack([A, B, E])
-    out, rest, t0 = [], seg, 0.0
-    for t in sorted(ts):
-        if out and t - t0 < EXTREMUM_MARGIN:
-            continue
-        local = (t - t0) / (1 - t0)
-        a, b, e = rest
-        ab, be = a + (b - a) * local, b + (e - b) * local
-        m = ab + (be - ab) * local
-        out.append(np.stack([a, ab, m]))
-        rest, t0 = np.stack([m, be, e]), t
-    out.append(rest)
-    return out
+    from fontTools.misc.bezierTools import splitQuadraticAtT
+
+    ts = sorted(ts)
+    if len(ts) == 2 and ts[1] - ts[0] < EXTREMUM_MARGIN:  # two extrema together: one split
+        ts = ts[:1]
+    if not ts:
+        return [np.stack([A, B, E])]
+    return [np.asarray(s, dtype=float) for s in splitQuadraticAtT(tuple(A), tuple(B), tuple(E), *ts)]
 
 
 def _is_line(seg: np.ndarray, tol: float) -> bool:
@@ -381,14 +376,10 @@ def sharpen_corner(before: np.ndarray, after: np.ndarray, vertex: np.ndarray, tr
 
 def gaussian_along(pts: np.ndarray, sigma: float, wrap: bool) -> np.ndarray:
     """Gaussian filter of points (N, 2) along the first axis, sigma in samples, truncated at 4 sigma,
-    wrapping round (closed) or repeating the end points: scipy's ``gaussian_filter1d`` with
-    mode "wrap" / "nearest", without importing scipy.ndimage (0.3 s a run)."""
-    r = int(4.0 * sigma + 0.5)
-    x = np.arange(-r, r + 1)
-    k = np.exp(-0.5 * (x / sigma) ** 2)
-    k /= k.sum()
-    padded = np.pad(pts, ((r, r), (0, 0)), mode="wrap" if wrap else "edge")
-    return np.stack([np.convolve(padded[:, j], k, mode="valid") for j in range(pts.shape[1])], axis=1)
+    wrapping round (closed) or repeating the end points (scipy.ndimage's ``gaussian_filter1d``)."""
+    from scipy.ndimage import gaussian_filter1d
+
+    return gaussian_filter1d(pts, sigma, axis=0, mode="wrap" if wrap else "nearest", truncate=4.0)
 
 
 def smooth_polyline(pts: np.ndarray, sigma: float, closed: bool) -> np.ndarray:
