@@ -17,7 +17,7 @@ from benchmarks.fontforge import FONTFORGE_PYTHON, fontforge_report
 def bench_fonts(lines: list[str], recon, transfer_ckpt: Path | None, data: Path, corpus: Path) -> None:
     """FontForge validate and fontbakery on written fonts; spacing against the true fonts."""
     from glyph2vec.learning.dataset import load_dataset
-    from glyph2vec.learning.evaluate import side_bearing_error
+    from benchmarks.measures import side_bearing_error
 
     lines += ["## Written fonts", ""]
     val62 = Path("data/val62.npz")
@@ -149,7 +149,7 @@ def bench_kerning(lines: list[str], recon, n_fonts: int = 30, refine: int = 0) -
     import torch
 
     from glyph2vec.learning.dataset import load_dataset
-    from glyph2vec.learning.evaluate import kerning_error, true_kerning, true_profiles
+    from benchmarks.measures import kerning_error, true_kerning, true_profiles
     from glyph2vec.images.follow import follow_fields
     from glyph2vec.fonts.outline import glyph_outline
     from glyph2vec.fonts.kerning import CAPITAL_PAIRS, CONTROL_PAIRS, LOWERCASE_PAIRS, MIXED_PAIRS, kern_pairs, outline_profiles

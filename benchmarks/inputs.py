@@ -69,7 +69,8 @@ def bench_inputs(lines: list[str], recon, transfer_ckpt: Path, n_fonts: int = 12
     from glyph2vec.shapes import implicit
     from glyph2vec.images import normalize
     from glyph2vec.learning.dataset import GlyphDataset, load_dataset
-    from glyph2vec.learning.evaluate import TRANSFER_SEED, outline_quality
+    from glyph2vec.learning.evaluate import TRANSFER_SEED
+    from benchmarks.measures import outline_quality
     from glyph2vec.learning.metrics import row_scores
     from glyph2vec.images.follow import FollowSettings
     from glyph2vec.fonts.read import open_font_path, render_font

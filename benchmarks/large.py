@@ -170,7 +170,7 @@ def run_large(recon, corpus: Path, n_fonts: int = N_FONTS, caps=CAPS, vectorize_
     from PIL import Image
 
     from glyph2vec.shapes.convention import DEFAULT
-    from glyph2vec.learning.evaluate import true_outline
+    from benchmarks.measures import true_outline
     from glyph2vec.jobs.vectorize import vectorize
 
     rows: dict = {}
@@ -253,7 +253,7 @@ def placement_guess(recon, corpus: Path, n_fonts: int = N_FONTS, cap: int = 400)
     from PIL import Image
 
     from glyph2vec.shapes.convention import DEFAULT
-    from glyph2vec.learning.evaluate import true_outline
+    from benchmarks.measures import true_outline
     from glyph2vec.jobs.vectorize import vectorize
 
     units = DEFAULT.cap_height_units
@@ -300,7 +300,7 @@ def speed(corpus: Path) -> dict:
     ``python -c "import torch"`` in the same run."""
     from PIL import Image
 
-    from glyph2vec.learning.evaluate import true_outline
+    from benchmarks.measures import true_outline
     from glyph2vec.fonts.read import open_font_path, render_font
 
     font = seeded_fonts(corpus)[0]
@@ -333,7 +333,7 @@ def specimen(recon, corpus: Path, out: Path, side: int = 400) -> None:
     vectorize | potrace after mkbitmap | the true outline (each fitted into its square)."""
     from PIL import Image, ImageDraw
 
-    from glyph2vec.learning.evaluate import true_outline
+    from benchmarks.measures import true_outline
     from glyph2vec.jobs.vectorize import vectorize
 
     fonts, rows = seeded_fonts(corpus), []

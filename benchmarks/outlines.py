@@ -37,7 +37,7 @@ def contact_sheet_240(model, ds, out: Path, n: int = 12) -> None:
 
 def bench_outlines(lines: list[str], model, data: Path, hires: Path, glyphs: int = 104) -> None:
     from glyph2vec.learning.dataset import load_dataset
-    from glyph2vec.learning.evaluate import outline_quality
+    from benchmarks.measures import outline_quality
     from glyph2vec.images.follow import FollowSettings
 
     lines += ["## Outline quality (the back end)", ""]
@@ -92,7 +92,7 @@ def bench_subsets(lines: list[str], model, glyphs: int = 130) -> None:
     follow): the written outline's SSIM at 64×64, its IoU at 256 against the true outline (potrace
     beside it), turning, sharp turns, points and FontForge's verdict, each beside the true font's."""
     from glyph2vec.learning.dataset import GlyphDataset, load_dataset
-    from glyph2vec.learning.evaluate import outline_quality
+    from benchmarks.measures import outline_quality
     from glyph2vec.images.follow import FollowSettings
 
     val62, hires = Path("data/val62.npz"), Path("data/val62_256.npz")
@@ -132,7 +132,7 @@ def bench_generated(lines: list[str], recon, transfer_ckpt: Path, n_fonts: int =
     """Outlines written from generated curves (style-transfer, vectorize --no-follow) beside the true
     fonts' and vectorize's: wiggle, sharp turns, points per subset; written SSIM; FontForge."""
     from glyph2vec.learning.dataset import load_dataset
-    from glyph2vec.learning.evaluate import SUBSETS, generated_outlines
+    from benchmarks.measures import SUBSETS, generated_outlines
     from glyph2vec.fonts.policy import FOLLOWED, OutlineSettings
     from glyph2vec.models.inference import TRANSFER_KINDS
     from glyph2vec.models.checkpoint import load_checkpoint

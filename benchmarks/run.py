@@ -3,8 +3,9 @@
     python -m benchmarks.run [--out BENCHMARKS.md] [--corpus ../shared/fonts] [--glyphs 260] [--skip PART ...]
                              [--only PART ...]
 
-Run from the repository root. Each part lives in the module named by what it measures (backend,
-dataset, model, outlines, fonts, inputs, large, sheets, transfer, generated, ufo, fontbakery, fuzz); sections whose inputs are missing (the
+Run from the repository root. The parts (backend, dataset, model, outlines, fonts, inputs, large,
+sheets, transfer, generated, ufo, fontbakery, fuzz, startup) live in the modules of this folder
+(``generated`` in outlines, ``ufo`` and ``fontbakery`` in fonts); sections whose inputs are missing (the
 corpus, the datasets) are reported as skipped, and ``--skip`` keeps a part's previous sections.
 """
 
@@ -87,7 +88,8 @@ def main(argv=None) -> None:
     lines = ["# Benchmarks", "",
              f"Written by `make bench` (`python -m benchmarks.run`), glyph2vec {__version__}, "
              f"{time.strftime('%Y-%m-%d')}, on {platform.machine()} with {os.cpu_count()} cores, "
-             f"torch {torch.__version__} ({torch.get_num_threads()} threads), no GPU."
+             f"torch {torch.__version__} ({torch.get_num_threads()} threads), "
+             + (f"GPU {torch.cuda.get_device_name(0)}." if torch.cuda.is_available() else "no GPU.")
              + (f" Skipped this run (sections kept from the previous one): {', '.join(a.skip)}." if a.skip else ""), ""]
     from glyph2vec.models.recon import ReconModel
     from glyph2vec.models.checkpoint import load_checkpoint

@@ -12,8 +12,13 @@ import itertools
 import random
 from dataclasses import replace
 
-from glyph2vec.learning.dataset import load_dataset
-from glyph2vec.learning.evaluate import kerning_error, true_kerning, true_profiles
+import sys
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))  # the benchmarks beside the package
+
+from glyph2vec.learning.dataset import load_dataset  # noqa: E402
+from benchmarks.measures import kerning_error, true_kerning, true_profiles  # noqa: E402
 from glyph2vec.fonts.kerning import CAPITAL_PAIRS, CONTROL_PAIRS, LOWERCASE_PAIRS, MIXED_PAIRS, KernSettings, kern_pairs
 
 ap = argparse.ArgumentParser()

@@ -6,9 +6,12 @@ into the package); how the models were trained and chosen is in docs/TRAINING_NO
     python tools/model_cards.py
 """
 
+import sys
 from pathlib import Path
 
-from benchmarks.model import write_model_card
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))  # the benchmarks beside the package
+
+from benchmarks.model import write_model_card  # noqa: E402
 from benchmarks.transfer import write_transfer_card
 from glyph2vec.models.checkpoint import read_blob
 from glyph2vec.models.inference import default_checkpoint, default_transfer_checkpoint

@@ -62,7 +62,7 @@ def glyph_outline(params, convention: Convention = DEFAULT, settings: OutlineSet
     The zero level of the field, on a grid laid over the ink (sub-pixel accurate, notches and
     spurs under ``clean_radius`` removed: :func:`glyph2vec.shapes.contours.clean_contours`), is mapped
     to font units by :meth:`Convention.field_to_font` (the y-flip), shifted so the ink starts at
-    the left side bearing, fitted with least-squares quadratic splines (corners kept sharp,
+    the left side bearing, fitted by least-squares cubics turned quadratic by cu2qu (corners kept sharp,
     on-curve points at the extrema: :func:`glyph2vec.shapes.bezier.fit_closed_spline`) and cleaned by
     skia-pathops (TrueType winding: outer contours clockwise). ``char`` spaces the glyph with
     that character's side bearings (:func:`side_bearings`).

@@ -90,9 +90,9 @@ def model_distance(params: torch.Tensor, side: int, factor: int, limit: float) -
     return torch.stack(out).numpy()
 
 
-def coverage(distance: np.ndarray, factor: int) -> np.ndarray:
-    """Paper coverage (B, S, S) of the input pixels from a sampled distance (B, S*f, S*f): the mean
-    over each pixel's f x f block of a one-pixel ramp across the boundary (1 = paper)."""
+def image_of(distance: np.ndarray, factor: int) -> np.ndarray:
+    """The input pixels (B, S, S) rendered from a sampled distance (B, S*f, S*f), paper = 1 as the images
+    are: one minus the mean over each pixel's f x f block of a one-pixel ink ramp across the boundary."""
     pitch = 2.0 / distance.shape[-1]
     ink = np.clip(0.5 - distance / pitch, 0.0, 1.0)
     b, n = ink.shape[0], ink.shape[-1] // factor
@@ -112,7 +112,7 @@ def blend(model_d: np.ndarray, image_d: np.ndarray, images: np.ndarray, settings
     it does not; (B, S*f, S*f) each, field units. ``reach`` is in canvas pixels whatever the
     image's resolution."""
     f = _block(model_d, images)
-    residual = np.abs(coverage(model_d, f) - images)
+    residual = np.abs(image_of(model_d, f) - images)
     reach = settings.reach * images.shape[-1] * settings.upsample // model_d.shape[-1]  # in image pixels
     reach += 1 - reach % 2  # odd: a centred window
     if reach > 1:  # a max filter over reach x reach image pixels

@@ -1,4 +1,4 @@
-"""The one training loop for every model kind (``glyph2vec train recon|vae|transfer``).
+"""The one training loop for every model kind (``glyph2vec train recon|vae|transfer|latent``).
 
 Seeded, resumable (``last.pt`` holds the optimiser and the step), validates every
 ``val_every`` steps and keeps the best checkpoint by the model's ``selection_metric``.

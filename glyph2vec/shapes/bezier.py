@@ -401,8 +401,9 @@ def smooth_polyline(pts: np.ndarray, sigma: float, closed: bool) -> np.ndarray:
 
 def fit_closed_spline(points, pen, settings: FitSettings = FitSettings(), trim: float = 0.0,
                       smooth: float = 0.0) -> None:
-    """Fit a closed polyline (N, 2) with least-squares quadratic splines (corners kept, extrema
-    on on-curve points) and draw it on ``pen`` as one closed contour, in the polyline's direction.
+    """Fit a closed polyline (N, 2) as a designer draws it and draw it on ``pen`` as one closed
+    contour, in the polyline's direction: cut at its corners and extrema (on-curve points there),
+    each piece fitted by least-squares cubics (Schneider) turned into TrueType quadratics by cu2qu.
 
     ``trim`` (point units): the polyline is rounded within this distance of its corners (by the
     contour cleaning); those points are left out of the fits and each corner is rebuilt where the
