@@ -28,3 +28,18 @@ from benchmarks.sheets import _rotate, _scan, render_sheet  # noqa: E402
 page = _rotate(_scan(render_sheet(str(ABEEZEE), cap=90)[0], 0), 1.5)
 (HERE / "sheet").mkdir(exist_ok=True)
 Image.fromarray(page, mode="L").save(HERE / "sheet" / "abeezee-sheet.jpg", quality=80)
+
+# a good reference for the README's main command: one letter cropped from a specimen set at 200 px
+# (dark on light, some paper around it; any size works), and what the main command makes of it
+from PIL import ImageDraw, ImageFont  # noqa: E402
+
+
+def make_reference(out: Path = HERE / "reference") -> Path:
+    out.mkdir(exist_ok=True)
+    page = Image.new("L", (900, 320), 246)  # a specimen's off-white paper
+    ImageDraw.Draw(page).text((40, 40), "Rag", font=ImageFont.truetype(str(ABEEZEE), 200), fill=24)
+    page.crop((30, 45, 172, 270)).save(out / "R.png")
+    return out / "R.png"
+
+
+make_reference()

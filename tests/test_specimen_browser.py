@@ -12,7 +12,7 @@ from glyph2vec.jobs.export import export
 from glyph2vec.fonts.specimen import ALPHABET_PX, specimen_html, specimen_image
 
 CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")
-pytestmark = pytest.mark.skipif(CHROMIUM is None, reason="Debian's chromium is not installed (.ci/run installs it)")
+pytestmark = pytest.mark.skipif(CHROMIUM is None, reason="Debian's chromium is not installed: apt-get install chromium (.ci/run installs it)")
 #: Darker than this is glyph ink (the size labels are grey, 128-136).
 INK = 100
 
