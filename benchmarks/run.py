@@ -19,7 +19,7 @@ from pathlib import Path
 
 from glyph2vec import __version__
 
-from benchmarks import backend, dataset, fonts, fuzz, inputs, large, model, outlines, sheets, transfer
+from benchmarks import backend, dataset, fonts, fuzz, inputs, large, model, outlines, sheets, startup, transfer
 
 
 #: Each part of the bench and the headings of the sections it writes (what ``--skip`` keeps).
@@ -37,6 +37,7 @@ PARTS = {
     "ufo": ("## UFO sources",),
     "fontbakery": ("## fontbakery",),
     "fuzz": ("## Fuzzing",),
+    "startup": ("## Start-up and whole runs",),
 }
 
 
@@ -119,6 +120,7 @@ def main(argv=None) -> None:
         "ufo": lambda: fonts.bench_ufo(lines, a.transfer),
         "fontbakery": lambda: fonts.bench_fontbakery(lines, a.transfer),
         "fuzz": lambda: fuzz.bench_fuzz(lines),
+        "startup": lambda: startup.bench_startup(lines),
     }
     for part, run in runs.items():
         t = time.time()

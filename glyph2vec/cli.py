@@ -134,8 +134,10 @@ def emit_json(metrics: dict, path: Path | None) -> None:
 
 
 def count(n: int, noun: str) -> str:
-    """``1 image``, ``2 images``: a plain count."""
-    return f"{n} {noun}" if n == 1 else f"{n} {noun}s"
+    """``1 image``, ``2 images``: a plain count (:func:`glyph2vec.errors.plural`)."""
+    from .errors import plural
+
+    return plural(n, noun)
 
 
 def check_output(path: Path, overwrite: bool) -> None:
@@ -309,7 +311,7 @@ def dataset_build(obj, inputs, output, chars, size, jobs, force):
     if len(ds) == 0:
         fail("no usable fonts; nothing written")
     save_dataset(ds, output)
-    obj.info(f"wrote {output}: {len(ds)} fonts x {len(ds.chars)} chars at {size}x{size}")
+    obj.info(f"wrote {output}: {count(len(ds), 'font')} x {count(len(ds.chars), 'char')} at {size}x{size}")
 
 
 @dataset.command("show")
@@ -577,21 +579,26 @@ def vectorize(obj, inputs, output, font, checkpoint, refine, jobs, tolerance, uf
     Images are read through the normalisation that `glyph2vec preprocess` shows; images named
     after characters (A.png, a.png, A_.png, U+0041.png, uni0041.png) share one scale. One image
     of several glyphs (a sheet of letters) is split into its glyphs, one scale and baseline a row."""
-    from .images.follow import FollowSettings
-    from .jobs.vectorize import classifier_for, collect_images, vectorize as run_vectorize
-    from .models.inference import use_threads
+    from .fonts.outline import PARALLEL_MIN_GLYPHS, OutlineWorkers
+    from .images.normalize import collect_images
+    from .images.sheet import glyphs_expected
 
-    use_threads(jobs)
     paths = collect_images(inputs)
     if not paths:
         fail("no images found in " + ", ".join(map(str, inputs)))
-    model = _load_model(checkpoint)
-    recogniser = None if no_recognise else classifier_for(paths, sheet_chars)
+    # the outline workers start first: they import the back end while torch and the model load
+    with OutlineWorkers(None if glyphs_expected(paths) >= PARALLEL_MIN_GLYPHS else 1) as workers:
+        from .images.follow import FollowSettings
+        from .jobs.vectorize import classifier_for, vectorize as run_vectorize
+        from .models.inference import use_threads
 
-    report = run_vectorize(model, paths, output, font, refine, _outline_settings(tolerance), force, fail_fast,
-                           kern=not no_kern, recogniser=recogniser, follow=None if no_follow else FollowSettings(),
-                           ufo_curves=ufo_curves, sheet_chars=sheet_chars,
-                           preview=preview)
+        use_threads(jobs)
+        model = _load_model(checkpoint)
+        recogniser = None if no_recognise else classifier_for(paths, sheet_chars)
+        report = run_vectorize(model, paths, output, font, refine, _outline_settings(tolerance), force, fail_fast,
+                               kern=not no_kern, recogniser=recogniser,
+                               follow=None if no_follow else FollowSettings(), ufo_curves=ufo_curves,
+                               sheet_chars=sheet_chars, preview=preview, workers=workers)
     for line in report.notes:
         obj.info(line)
     _report_failures(obj, report)
@@ -614,7 +621,8 @@ def vectorize(obj, inputs, output, font, checkpoint, refine, jobs, tolerance, uf
 @click.pass_obj
 def preprocess(obj, inputs, output, fail_fast, force):
     """Show exactly what the models see: every image normalised as vectorize and style-transfer read it."""
-    from .jobs.vectorize import collect_images, preprocess as run_preprocess
+    from .images.normalize import collect_images
+    from .jobs.vectorize import preprocess as run_preprocess
 
     paths = collect_images(inputs)
     if not paths:
@@ -679,21 +687,26 @@ def specimen(obj, font, output, compare, force):
 def style_transfer(obj, refs, output, fmt, family, style, ref_char, chars, refine, svg_dir, curves_out, preview,
                    checkpoint, tolerance, ufo_curves, no_kern, json_out, force):
     """One glyph image (or a few of one font) -> a whole font in its style."""
-    from .jobs.transfer import StyleTransferJob, run_style_transfer
-    from .models.inference import use_threads
+    from .fonts.outline import PARALLEL_MIN_GLYPHS, OutlineWorkers
 
-    use_threads()  # the CPUs this process may use, as vectorize
     fmt = fmt or output.suffix.lower().lstrip(".")
     if fmt not in ("ttf", "otf", "woff2", "ufo"):
         fail(f"{output}: unknown font type {output.suffix!r} (use .ttf, .otf, .woff2 or .ufo, or --format)")
     if ref_char is not None and (len(refs) != 1 or len(ref_char) != 1):
         fail("--char names the letter of a single reference image (one character)")
-    job = StyleTransferJob(refs=tuple(refs), output=output, fmt=fmt, family=family, style=style,
-                           ref_char=ref_char, chars=chars,
-                           refine_steps=refine, svg_dir=svg_dir, curves=curves_out, preview=preview,
-                           checkpoint=checkpoint, settings=_outline_settings(tolerance), kern=not no_kern,
-                           force=force, ufo_curves=ufo_curves)
-    report = run_style_transfer(job, log=obj.info, warn=lambda m: click.echo(f"warning: {m}", err=True))
+    # the outline workers start first: they import the back end while torch and the model load
+    with OutlineWorkers(None if len(chars or "x" * 62) >= PARALLEL_MIN_GLYPHS else 1) as workers:
+        from .jobs.transfer import StyleTransferJob, run_style_transfer
+        from .models.inference import use_threads
+
+        use_threads()  # the CPUs this process may use, as vectorize
+        job = StyleTransferJob(refs=tuple(refs), output=output, fmt=fmt, family=family, style=style,
+                               ref_char=ref_char, chars=chars,
+                               refine_steps=refine, svg_dir=svg_dir, curves=curves_out, preview=preview,
+                               checkpoint=checkpoint, settings=_outline_settings(tolerance), kern=not no_kern,
+                               force=force, ufo_curves=ufo_curves)
+        report = run_style_transfer(job, log=obj.info, warn=lambda m: click.echo(f"warning: {m}", err=True),
+                                    workers=workers)
     obj.info(f"wrote {output} ({report.glyphs} glyphs) in {sum(report.timings.values()):.2f} s")
     if report.leans_on:  # provenance: a design sold as new should know what it was retrieved from
         obj.info(f"leans on {count(len(report.leans_on), 'training font')} (each {report.leans_on[0].weight:.0%} of "
@@ -727,7 +740,7 @@ def interpolate(obj, image_a, image_b, steps, size, output, svg_dir, checkpoint,
     check_output(output, force)
     model = _load_model(checkpoint)
     written = write_frames(walk(model, _load_image(image_a), _load_image(image_b), steps), output, size, svg_dir, force)
-    obj.info(f"wrote {output} ({steps} frames)" + (f" and {len(written) - 1} SVGs into {svg_dir}" if svg_dir else ""))
+    obj.info(f"wrote {output} ({steps} frames)" + (f" and {count(len(written) - 1, 'SVG')} into {svg_dir}" if svg_dir else ""))
 
 
 @main.command()

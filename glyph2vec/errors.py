@@ -1,4 +1,10 @@
-"""The one base type of the errors a user can cause; the CLI catches it once and prints one line."""
+"""The one base type of the errors a user can cause (the CLI catches it once and prints one line), and
+the plain counts its messages use."""
+
+
+def plural(n: int, noun: str) -> str:
+    """``1 glyph``, ``2 glyphs``, ``0 rows``: a plain count in a message."""
+    return f"{n} {noun}" if n == 1 else f"{n} {noun}s"
 
 
 class Glyph2vecError(Exception):

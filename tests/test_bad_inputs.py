@@ -185,14 +185,20 @@ DRIVER = textwrap.dedent("""
 
 @pytest.mark.parametrize("stage", ["start-up", "model", "writing"])
 def test_ctrl_c_at_any_stage_says_interrupted_and_leaves_the_old_state(tmp_path, stage):
+    import shutil
+
+    src = tmp_path / "src"
+    src.mkdir()
+    for ch in "ABCDEFG":  # seven letters: five SVGs, then curves.json and the font, to write
+        shutil.copy(EXAMPLES / "abeezee" / f"{ch}.png", src / f"{ch}.png")
     out = tmp_path / "out"
     out.mkdir()
     (out / "A_.svg").write_text("old")  # a previous run's file: kept as it was
-    args = ["vectorize", str(EXAMPLES / "abeezee"), "-o", str(out), "--font", str(tmp_path / "f.ttf"), "--force"]
+    args = ["vectorize", str(src), "-o", str(out), "--font", str(tmp_path / "f.ttf"), "--force"]
     r = subprocess.run([sys.executable, "-c", DRIVER, stage, *args], capture_output=True, text=True, cwd=ROOT,
                        env={**os.environ, "PYTHONPATH": str(ROOT)}, timeout=120)
     assert r.returncode == 130 and r.stderr.strip() == "interrupted", (r.returncode, r.stderr)
-    assert sorted(p.name for p in tmp_path.iterdir()) == ["out"]  # no font, no staging folder
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["out", "src"]  # no font, no staging folder
     assert sorted(p.name for p in out.iterdir()) == ["A_.svg"] and (out / "A_.svg").read_text() == "old"
 
 

@@ -141,6 +141,12 @@ def test_outlines_fitted_in_worker_processes_are_the_same(shapes):
     assert len(params) >= PARALLEL_MIN_GLYPHS
     one, two = fit_outlines(params, jobs=1), fit_outlines(params, jobs=2)
     assert list(one) == list(two) and all(one[c] == two[c] for c in one)
+    from glyph2vec.fonts.outline import OutlineWorkers
+
+    with OutlineWorkers(3) as workers:  # started ahead: two spawned workers take their shares, this process the rest
+        assert workers.pool is not None and workers.jobs == 3
+        three = fit_outlines(params, workers=workers)
+    assert list(three) == list(one) and all(one[c] == three[c] for c in one)
 
 
 @pytest.mark.parametrize("radius_units, kept", [(16.0, False), (24.0, True)])

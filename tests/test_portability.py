@@ -116,5 +116,5 @@ def test_readme_commands_run_without_linux_only_calls_and_under_spawn(no_linux_c
     r = runner.invoke(main, ["export", str(EXAMPLES / "shapes.json"), "-o", str(tmp_path / "shapes.ttf")])
     assert r.exit_code == 0, r.output
     assert_valid_font(tmp_path / "shapes.ttf")
-    assert started == [2, 2, 2]  # style-transfer, the folder, the sheet: each through the spawned pool
+    assert started == [1, 1, 1]  # style-transfer, the folder, the sheet: one spawned worker beside this process
     # (export's 6 example shapes are fitted here: fewer than PARALLEL_MIN_GLYPHS)

@@ -14,6 +14,7 @@ import numpy as np
 from fontTools.pens.boundsPen import BoundsPen
 from fontTools.pens.recordingPen import RecordingPen
 
+from ..errors import Glyph2vecError
 from ..shapes.convention import DEFAULT, Convention, char_metrics
 from .policy import OutlineSettings
 
@@ -121,33 +122,80 @@ def _outline_job(job: tuple) -> GlyphOutline:
     return glyph_outline(shape, DEFAULT, settings, char)
 
 
-def fit_outlines(params: dict, settings: OutlineSettings = OutlineSettings(), jobs: int | None = None) -> dict:
+def fit_outlines(params: dict, settings: OutlineSettings = OutlineSettings(), jobs: int | None = None,
+                 workers: "OutlineWorkers | None" = None) -> dict:
     """{char: P} -> {char: outline} (:func:`fit_outline_list`)."""
     chars = list(params)
-    return dict(zip(chars, fit_outline_list([(params[c], c) for c in chars], settings, jobs)))
+    return dict(zip(chars, fit_outline_list([(params[c], c) for c in chars], settings, jobs, workers)))
 
 
-def fit_outline_list(items: list, settings: OutlineSettings = OutlineSettings(), jobs: int | None = None) -> list:
-    """[(P, a sampled field or a ramp, char or None)] -> outlines, fitted over ``jobs`` worker processes
-    (default: the CPUs this process may use; 1: here). The outlines are the same as fitted one by one.
+def _warm() -> list[str]:
+    """What a worker imports before its first glyph (the back end: numpy, scipy, scikit-image, fontTools)."""
+    import pathops
+    from scipy import ndimage
+
+    from ..shapes import bezier, contours
+
+    return [m.__name__ for m in (pathops, ndimage, bezier, contours)]
+
+
+class OutlineWorkers:
+    """Outline workers started ahead of the work, for ``jobs`` CPUs: ``jobs - 1`` spawned processes (this
+    process fits its own share beside them). Spawned now, they import the back end while the caller
+    imports torch and runs its model, so the fit does not wait for them. A context manager; with ``jobs``
+    1 (or one CPU) there are none and the fit runs here."""
+
+    def __init__(self, jobs: int | None = None):
+        from ..parallel import process_pool, usable_cpus
+
+        self.jobs = jobs or usable_cpus()
+        self.pool = process_pool(self.jobs - 1) if self.jobs > 1 else None
+        if self.pool is not None:
+            for _ in range(self.jobs - 1):
+                self.pool.submit(_warm)
+
+    def __enter__(self) -> "OutlineWorkers":
+        return self
+
+    def __exit__(self, kind, exc, tb) -> None:
+        if self.pool is not None:
+            self.pool.shutdown(wait=kind is None, cancel_futures=kind is not None)
+
+
+def fit_outline_list(items: list, settings: OutlineSettings = OutlineSettings(), jobs: int | None = None,
+                     workers: OutlineWorkers | None = None) -> list:
+    """[(P, a sampled field or a ramp, char or None)] -> outlines, fitted on ``jobs`` CPUs (default: the
+    CPUs this process may use; 1: here alone), or with ``workers`` started ahead: the workers take their
+    shares, this process the last one. The outlines are the same as fitted one by one.
 
     Curve parameters become their ramps here (:func:`glyph2vec.shapes.contours.glyph_ramp`, the only
     step that needs torch), so the workers, started by :func:`glyph2vec.parallel.process_pool` (spawn,
     safe on every platform), import numpy, scipy and fontTools only."""
-    from ..parallel import process_pool, usable_cpus
     from ..shapes.contours import SampledField, glyph_ramp
 
-    jobs = jobs or usable_cpus()
-    if jobs <= 1 or len(items) < PARALLEL_MIN_GLYPHS:
+    here = [glyph_outline(P, DEFAULT, settings, c) for P, c in items] if len(items) < PARALLEL_MIN_GLYPHS else None
+    if here is not None or (workers is not None and workers.pool is None):
+        return here if here is not None else [glyph_outline(P, DEFAULT, settings, c) for P, c in items]
+    own = workers is None
+    workers = workers or OutlineWorkers(min(jobs, len(items)) if jobs else None)
+    if workers.pool is None:
         return [glyph_outline(P, DEFAULT, settings, c) for P, c in items]
+    share = len(items) * (workers.jobs - 1) // workers.jobs  # the workers'; the rest is fitted here
     pitch = 2.0 / settings.resolution
-    shapes = [P if isinstance(P, SampledField) else glyph_ramp(np.asarray(P), pitch) for P, _ in items]
-    pool = process_pool(min(jobs, len(items)))
+    sent = [(P if isinstance(P, SampledField) else glyph_ramp(np.asarray(P), pitch), settings, c)
+            for P, c in items[:share]]
+    from concurrent.futures.process import BrokenProcessPool
+
     try:
-        return list(pool.map(_outline_job, [(shape, settings, c) for shape, (_, c) in zip(shapes, items)],
-                             chunksize=max(1, len(items) // (4 * jobs))))
+        theirs = workers.pool.map(_outline_job, sent, chunksize=max(1, share // (4 * (workers.jobs - 1))))
+        mine = [glyph_outline(P, DEFAULT, settings, c) for P, c in items[share:]]
+        return list(theirs) + mine
+    except BrokenProcessPool:  # a worker was killed (out of memory, by the system): say so in one line
+        raise Glyph2vecError("an outline worker process stopped before it finished (out of memory?); "
+                             "nothing was written") from None
     except BaseException:  # Ctrl-C (the workers ignore it) or a worker's error: stop what has not started
-        pool.shutdown(wait=False, cancel_futures=True)
+        workers.pool.shutdown(wait=False, cancel_futures=True)
         raise
     finally:
-        pool.shutdown(wait=True)
+        if own:
+            workers.pool.shutdown(wait=True)

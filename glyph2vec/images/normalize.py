@@ -504,3 +504,15 @@ def load_glyph_images(paths: list[Path], chars: list[str | None] | None = None,
 def load_glyph_image(path: Path, char: str | None = None, convention: Convention = DEFAULT) -> np.ndarray:
     """One image as a glyph in the convention (:func:`load_glyph_images`)."""
     return load_glyph_images([path], [char], convention)[0]
+
+
+def collect_images(inputs) -> list[Path]:
+    """Image files of the inputs: files as given, folders searched (sorted, recursively)."""
+    out = []
+    for item in inputs:
+        item = Path(item)
+        if item.is_dir():
+            out += sorted(p for p in item.rglob("*") if p.suffix.lower() in IMAGE_SUFFIXES and p.is_file())
+        else:
+            out.append(item)
+    return out

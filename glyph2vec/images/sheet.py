@@ -20,7 +20,7 @@ from pathlib import Path
 import numpy as np
 
 from ..shapes.convention import DEFAULT, Convention, char_metrics
-from ..errors import InputError
+from ..errors import InputError, plural
 from .normalize import (INK_THRESHOLD, UNIFORM_STD, Measured, detail, fix_polarity, flatten_background,
                         glyph_count_problem, ink_mask, place, read_image)
 
@@ -338,7 +338,7 @@ def check_count(sheet: Sheet, chars: list[str], name: str = "sheet") -> None:
     """The found glyphs must be as many as the letters named."""
     if len(sheet.glyphs) != len(chars):
         per_row = np.bincount([g.row for g in sheet.glyphs]).tolist() if sheet.glyphs else []
-        raise InputError(f"{name}: found {len(sheet.glyphs)} glyphs in {len(per_row)} rows "
+        raise InputError(f"{name}: found {plural(len(sheet.glyphs), 'glyph')} in {plural(len(per_row), 'row')} "
                          f"({', '.join(map(str, per_row))}), but --chars names {len(chars)}")
 
 
@@ -432,3 +432,21 @@ def sheet_of(path: Path):
         return None
     rows = np.bincount([g.row for g in page.glyphs])
     return page if side_by_side or int((rows >= 2).sum()) >= 2 else None
+
+
+#: An image at least this many pixels on a side may be a page of letters (a drawing of one is smaller).
+PAGE_SIDE = 512
+
+
+def glyphs_expected(paths: list) -> int:
+    """How many glyphs a folder or an image will give, roughly, before reading it: one an image, or many
+    for a single image large enough to be a page of letters (its header only is read)."""
+    from PIL import Image
+
+    if len(paths) != 1:
+        return len(paths)
+    try:
+        with Image.open(paths[0]) as im:
+            return 62 if max(im.size) >= PAGE_SIDE else 1
+    except Exception:  # noqa: BLE001 - an unreadable image is reported when it is read
+        return 1

@@ -49,8 +49,9 @@ class StyleTransferJob:
     force: bool = False
 
 
-def run_style_transfer(job: StyleTransferJob, log=lambda m: None, warn=lambda m: None) -> JobReport:
-    """The ``style-transfer`` job: references -> a whole font (and optional SVGs, curves, preview)."""
+def run_style_transfer(job: StyleTransferJob, log=lambda m: None, warn=lambda m: None, workers=None) -> JobReport:
+    """The ``style-transfer`` job: references -> a whole font (and optional SVGs, curves, preview).
+    ``workers``: outline workers started ahead (:class:`glyph2vec.fonts.outline.OutlineWorkers`)."""
     from ..models.inference import TRANSFER_KINDS
     from ..models.checkpoint import load_checkpoint
 
@@ -90,7 +91,7 @@ def run_style_transfer(job: StyleTransferJob, log=lambda m: None, warn=lambda m:
     params = transfer_params(model, np.stack(images), given, chars, steps, FOLLOW_REF_STEPS, report.timings)
     report.leans_on = leaned_on(model, np.stack(images), given, bank_fonts(job.checkpoint))
     t = time.perf_counter()
-    outs = fit_outlines(params, job.settings)
+    outs = fit_outlines(params, job.settings, workers=workers)
     report.timings["outline"] = time.perf_counter() - t
     t = time.perf_counter()
     write_outlines(outs, job.output, job.fmt, family=job.family, style=job.style, kern=job.kern,

@@ -8,7 +8,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..errors import InputError
+from ..errors import InputError, plural
 from ..files import (check_output_dir, check_writable, file_stem, plan_names, png_bytes, refuse_existing, safe_stem,
                      staged_folder, write_atomic)
 from ..fonts.outline import fit_outline_list
@@ -17,7 +17,6 @@ from ..fonts.svg import svg_document
 from ..fonts.write import WRITE_SUFFIXES, write_outlines
 from ..images import normalize
 from ..images.follow import FollowSettings, follow_fields
-from ..images.normalize import IMAGE_SUFFIXES
 from ..charsets import parse_chars
 from ..images.sheet import sheet_of
 from ..models.inference import accept_readings, encode, recognise, refine
@@ -41,16 +40,6 @@ def classifier_for(paths: list[Path], sheet_chars: str | None = None):
     return None
 
 
-def collect_images(inputs) -> list[Path]:
-    """Image files of the inputs: files as given, folders searched (sorted, recursively)."""
-    out = []
-    for item in inputs:
-        item = Path(item)
-        if item.is_dir():
-            out += sorted(p for p in item.rglob("*") if p.suffix.lower() in IMAGE_SUFFIXES and p.is_file())
-        else:
-            out.append(item)
-    return out
 
 
 def read_font_images(plan: list, report: JobReport, fail_fast: bool, recogniser=None, most_detail: int = 1) -> list:
@@ -105,7 +94,7 @@ def read_sheet(path: Path, chars: str | None, report: JobReport, recogniser=None
         given = list(letters)
     else:
         if recogniser is None:
-            raise InputError(f"{name}: {len(page.glyphs)} glyphs on the page; name them in reading order "
+            raise InputError(f"{name}: {plural(len(page.glyphs), 'glyph')} on the page; name them in reading order "
                              "with --chars (the classifier is off)")
         unknown = [c for c, _ in sh.place_glyphs(page, [None] * len(page.glyphs))]
         guesses = recognise(recogniser, np.stack(unknown))
@@ -136,7 +125,7 @@ def vectorize(model, paths: list[Path], output: Path, font: Path | None = None, 
               family: str = "Glyph2vec", style: str = "Regular", kern: bool = True, recogniser=None,
               follow: FollowSettings | None = FollowSettings(),
               ufo_curves: str = "quadratic", sheet_chars: str | None = None,
-              preview: Path | None = None) -> JobReport:
+              preview: Path | None = None, workers=None) -> JobReport:
     """Glyph images of one font -> one SVG each, ``curves.json`` and optionally a font.
 
     The outlines follow the images where the model's curves do not (:mod:`glyph2vec.images.follow`;
@@ -148,13 +137,14 @@ def vectorize(model, paths: list[Path], output: Path, font: Path | None = None, 
     read by ``recogniser`` when given (:func:`read_font_images`). One image holding several glyphs
     (or any image with ``sheet_chars``, its letters in reading order) is a sheet, split into its
     glyphs (:func:`read_sheet`); ``preview``: the sheet with each glyph boxed and labelled. Nothing
-    existing is overwritten without ``force``; every file is written atomically."""
+    existing is overwritten without ``force``; every file is written atomically. ``workers``: outline workers
+    started ahead (:class:`glyph2vec.fonts.outline.OutlineWorkers`)."""
     t0 = time.perf_counter()
     report = JobReport()
     page = sheet_of(paths[0]) if sheet_chars is None and len(paths) == 1 else None
     sheet_mode = sheet_chars is not None or page is not None
     if sheet_mode and len(paths) != 1:
-        raise InputError(f"--chars names the letters of one sheet; {len(paths)} images were given")
+        raise InputError(f"--chars names the letters of one sheet; {plural(len(paths), 'image')} were given")
     if preview is not None and not sheet_mode:
         raise InputError(f"{preview}: --preview shows how a sheet was split; give one image of several glyphs")
     for out in [font, preview]:
@@ -186,7 +176,7 @@ def vectorize(model, paths: list[Path], output: Path, font: Path | None = None, 
     shapes = list(P.numpy()) if follow is None else follow_fields(P, batch, follow, [g[4] for g in good])
     report.timings["follow"] = time.perf_counter() - t
     t = time.perf_counter()
-    fitted = fit_outline_list([(shape, g[1]) for g, shape in zip(good, shapes)], settings)
+    fitted = fit_outline_list([(shape, g[1]) for g, shape in zip(good, shapes)], settings, workers=workers)
     report.timings["outline"] = time.perf_counter() - t
     t = time.perf_counter()
     glyphs = {ch: params for (_, ch, *_), params in zip(good, P.detach().numpy()) if ch is not None}
