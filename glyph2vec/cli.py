@@ -705,7 +705,7 @@ def style_transfer(obj, refs, output, fmt, family, style, ref_char, chars, refin
                                refine_steps=refine, svg_dir=svg_dir, curves=curves_out, preview=preview,
                                checkpoint=checkpoint, settings=_outline_settings(tolerance), kern=not no_kern,
                                force=force, ufo_curves=ufo_curves)
-        report = run_style_transfer(job, log=obj.info, warn=lambda m: click.echo(f"warning: {m}", err=True),
+        report = run_style_transfer(job, log=obj.info, warn=lambda m: click.echo(f"Warning: {m}", err=True),
                                     workers=workers)
     obj.info(f"wrote {output} ({report.glyphs} glyphs) in {sum(report.timings.values()):.2f} s")
     if report.leans_on:  # provenance: a design sold as new should know what it was retrieved from

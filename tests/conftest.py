@@ -73,3 +73,16 @@ def assert_valid_font(path: Path) -> None:
     assert r.returncode == 0, r.stderr
     TTFont(str(path)).getBestCmap()
     ImageFont.truetype(str(path), 40).getbbox("A")
+
+
+@pytest.fixture(autouse=True)
+def _one_torch_thread():
+    """Each test's torch ops on one thread: the tests' models are tiny, and a second thread costs more in
+    handing work over than it saves (the suite measured 136 s with two, on 2 cores). Commands under test
+    set their own threads (models.inference.use_threads), as they do for a user."""
+    import torch
+
+    before = torch.get_num_threads()
+    torch.set_num_threads(1)
+    yield
+    torch.set_num_threads(before)

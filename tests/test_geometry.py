@@ -8,7 +8,7 @@ from scipy.spatial import cKDTree
 from skimage.measure import find_contours
 
 from glyph2vec.shapes import raster
-from glyph2vec.shapes.bezier import FitError, FitSettings, find_corners, fit_closed_spline, polygon_area, split_at_extrema
+from glyph2vec.shapes.bezier import FitError, FitSettings, find_corners, fit_closed_spline, split_at_extrema
 from glyph2vec.shapes.contours import field_contours
 from glyph2vec.shapes.convention import DEFAULT
 from glyph2vec.shapes.curves import Curves
@@ -90,16 +90,18 @@ def test_orientation_ttf_and_cff(shapes, exported):
     def areas(path, char):
         f = TTFont(str(path))
         gs = f.getGlyphSet()
+        from fontTools.pens.areaPen import AreaPen
+        from fontTools.pens.recordingPen import replayRecording
+
         rec = RecordingPen()
         gs[f.getBestCmap()[ord(char)]].draw(rec)
         contours, cur = [], []
-        for op, args in rec.value:
-            if op in ("moveTo", "lineTo"):
-                cur.append(args[-1])
-            elif op in ("qCurveTo", "curveTo"):
-                cur.extend(args)
-            elif op == "closePath":
-                contours.append(polygon_area(np.array(cur)))
+        for op, args in rec.value:  # each contour's signed area (fontTools' AreaPen: > 0 counter-clockwise)
+            cur.append((op, args))
+            if op == "closePath":
+                pen = AreaPen()
+                replayRecording(cur, pen)
+                contours.append(pen.value)
                 cur = []
         return sorted(contours, key=abs, reverse=True)
 
