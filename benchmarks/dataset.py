@@ -7,7 +7,6 @@ import time
 from pathlib import Path
 
 
-
 def bench_dataset(lines: list[str], corpus: Path) -> None:
     from glyph2vec.learning.dataset import build_dataset, collect_font_paths
 

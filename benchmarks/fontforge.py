@@ -8,7 +8,6 @@ import tempfile
 from pathlib import Path
 
 
-
 #: FontForge's validation bits that a type designer would fix by hand.
 FF_OPEN, FF_SELF_INTERSECT, FF_DIRECTION, FF_EXTREMA = 0x2, 0x4, 0x8, 0x20
 

@@ -8,7 +8,6 @@ import sys
 import time
 
 
-
 def bench_fuzz(lines: list[str], examples: int = 10_000) -> None:
     """The fuzz tests at length (CI runs a few examples of each)."""
     t = time.time()

@@ -10,7 +10,6 @@ import time
 from pathlib import Path
 
 
-
 def bench_transfer(lines: list[str], transfer_ckpt: Path, recon_ckpt: Path, n_fonts: int = 30) -> None:
     from glyph2vec.learning.dataset import load_dataset
     from glyph2vec.learning.evaluate import evaluate_transfer

@@ -19,16 +19,6 @@ from ..shapes.convention import DEFAULT, Convention, char_metrics
 from .policy import OutlineSettings
 
 
-
-
-
-
-
-
-
-
-
-
 @dataclass(frozen=True)
 class GlyphOutline:
     """A fitted outline in font units (y up), TrueType orientation, no overlaps."""

@@ -40,8 +40,6 @@ def classifier_for(paths: list[Path], sheet_chars: str | None = None):
     return None
 
 
-
-
 def read_font_images(plan: list, report: JobReport, fail_fast: bool, recogniser=None, most_detail: int = 1) -> list:
     """Read and normalise one font's planned inputs (one scale): [(path, char, stem, image, fine)] of
     the good ones (``fine``: the image on a canvas as much finer as its pixels allow, at most

@@ -38,8 +38,6 @@ CASE_DISTINCT = "abdeghnqr"
 CAPS_LIKE_IOU = 0.75
 
 
-
-
 class DatasetError(Glyph2vecError):
     """A dataset file is missing, malformed or of another version."""
 

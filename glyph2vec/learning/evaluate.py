@@ -43,16 +43,6 @@ def sample_glyphs(ds: GlyphDataset, n: int) -> np.ndarray:
     return np.random.default_rng(SAMPLE_SEED).choice(total, size=min(n, total), replace=False)
 
 
-
-
-
-
-
-
-
-
-
-
 def evaluate_reconstruction(model, ds: GlyphDataset, hires: GlyphDataset | None = None, n_glyphs: int = 520,
                             refine_steps: int = 0, with_potrace: bool = False) -> dict:
     if hires is not None and not same_glyphs(hires, ds):
@@ -116,26 +106,7 @@ def evaluate_vae(vae, ds: GlyphDataset, n_glyphs: int = 520) -> dict:
     return scores(pred, target)
 
 
-
-
 # --------------------------------------------------------------------------- outline quality (the turning measure)
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
 
 
 # --------------------------------------------------------------------------- one-shot style transfer
@@ -158,8 +129,6 @@ def _nearest(train_glyphs: np.ndarray, ref: np.ndarray, k: int = 1) -> np.ndarra
     """Indices of the k training glyphs (T, S, S) nearest ``ref`` (S, S), L2 on pixels."""
     d = ((train_glyphs.reshape(len(train_glyphs), -1) - ref.reshape(1, -1)) ** 2).sum(1)
     return np.argsort(d)[:k]
-
-
 
 
 #: The content reference font (the content floor row: every letter as this font draws it).
@@ -301,17 +270,4 @@ def evaluate_transfer(model, val: GlyphDataset, train: GlyphDataset | None = Non
     return out
 
 
-
-
-
-
-
-
-
-
 # --------------------------------------------------------------------------- generated outlines
-
-
-
-
-

@@ -23,8 +23,6 @@ DISTANCE_SLOPE = 4.0
 from .config import ReconConfig
 
 
-
-
 def init_params(cfg: ReconConfig) -> torch.Tensor:
     """Initial curves: primitive i is a hexagon of lines centred on a grid cell.
 
@@ -184,5 +182,3 @@ class ReconModel(nn.Module):
         P = self(x)
         pts = implicit.pixel_centres(size, size, device=x.device)
         return {"trained": self.occupancy(P, pts).view(-1, size, size), "exact": implicit.exact_raster(P, size)}
-
-

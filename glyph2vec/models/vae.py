@@ -15,8 +15,6 @@ from .config import VAEConfig
 LOGVAR_CLAMP = 10.0
 
 
-
-
 class VAE(nn.Module):
     kind = "vae"
     Config = VAEConfig
