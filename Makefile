@@ -6,8 +6,8 @@ install:
 	$(PYTHON) -m pip install torch==2.13.0
 	$(PYTHON) -m pip install -e ".[test]"
 
-test:
-	$(PYTHON) -m pytest -q
+test:  ## on every CPU (pytest-xdist); one test file: python -m pytest tests/test_x.py
+	$(PYTHON) -m pytest -q -n auto
 
 test-slow:
 	$(PYTHON) -m pytest -q -m slow

@@ -86,3 +86,14 @@ def _one_torch_thread():
     torch.set_num_threads(1)
     yield
     torch.set_num_threads(before)
+
+
+@pytest.fixture(autouse=True)
+def _one_cpu_unless_workers_are_tested(request, monkeypatch):
+    """Commands under test run on one CPU (no outline workers spawned for a handful of glyphs, one torch
+    thread), except in the tests marked ``workers``, which test the workers themselves on every path a
+    user's run takes (tests/test_portability.py, tests/test_fonts.py)."""
+    if request.node.get_closest_marker("workers") is None:
+        from glyph2vec import parallel
+
+        monkeypatch.setattr(parallel, "usable_cpus", lambda: 1)

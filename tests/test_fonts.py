@@ -134,6 +134,7 @@ def test_written_fonts_have_what_release_checks_ask_for(shapes, tmp_path, suffix
         assert asm == ["PUSHW[ ]", "511", "SCANCTRL[ ]", "PUSHB[ ]", "4", "SCANTYPE[ ]"]  # smart dropout
 
 
+@pytest.mark.workers
 def test_outlines_fitted_in_worker_processes_are_the_same(shapes):
     from glyph2vec.fonts.outline import PARALLEL_MIN_GLYPHS, fit_outlines
 

@@ -64,6 +64,7 @@ def no_linux_calls(monkeypatch):
     monkeypatch.delattr(os, "process_cpu_count", raising=False)
 
 
+@pytest.mark.workers
 def test_usable_cpus_on_every_platform(monkeypatch, no_linux_calls):
     assert parallel.usable_cpus() == (os.cpu_count() or 1)
     monkeypatch.setattr(os, "sched_getaffinity", lambda pid: {0}, raising=False)
@@ -72,6 +73,7 @@ def test_usable_cpus_on_every_platform(monkeypatch, no_linux_calls):
     assert parallel.usable_cpus() == 3
 
 
+@pytest.mark.workers
 def test_workers_are_spawned_and_never_import_torch():
     with parallel.process_pool(1) as pool:
         method, has_torch = pool.submit(_worker_facts).result()
@@ -88,6 +90,7 @@ def _worker_facts():
     return multiprocessing.get_start_method(), "torch" in sys.modules
 
 
+@pytest.mark.workers
 def test_readme_commands_run_without_linux_only_calls_and_under_spawn(no_linux_calls, tmp_path, monkeypatch):
     """The README's main command, vectorize of a folder and of a sheet, and export, as a Mac runs them;
     the outline pool (62 and 26 glyphs: over PARALLEL_MIN_GLYPHS) runs in spawned workers."""
