@@ -144,7 +144,7 @@ def test_evaluate_transfer_runs_on_a_latent_model_with_its_retrieval_rows(fonts)
     m = LatentTransferModel(tiny()).eval()
     with torch.no_grad():
         m.fill_bank(m.recon.encoder(torch.from_numpy(fonts.floats()).flatten(0, 1)[:, None]).view(len(fonts), len(CHARS), -1))
-    out = evaluate_transfer(m, fonts, fonts, None, n_fonts=2, few_shot=2)
+    out = evaluate_transfer(m, fonts, fonts, None, n_fonts=2, few_shot=2, vector_fonts=0)  # rows, not outlines
     assert {"model_refine0", "code_knn_offset", "soft_knn_offset", "oracle_font"} <= set(out["rows"])
     # an untrained model is its kNN + offset row exactly (the reference letter included)
     rows = out["rows"]

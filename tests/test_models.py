@@ -49,7 +49,9 @@ def test_initial_field_is_not_saturated(field):
     assert 0.05 < float((occ < 0.5).float().mean()) < 0.95  # neither all ink nor all paper
 
 
-@pytest.mark.parametrize("field,tau,pixels", [("exact", 0, 0), ("relaxed", 0, 0), ("distance", 0.02, 1024)])
+# exact on sampled pixels (0.27 of its first loss after 60 steps, 1.9 s; all pixels: 0.23, 6.9 s), relaxed
+# on all of them (0.22, 3.7 s): each path of the loss once
+@pytest.mark.parametrize("field,tau,pixels", [("exact", 0, 1024), ("relaxed", 0, 0), ("distance", 0.02, 1024)])
 def test_loss_falls_in_the_first_steps(small_ds, tmp_path, field, tau, pixels):
     logs = []
     train(ReconConfig(field=field, **TINY), TrainConfig(steps=60, batch=8, lr=2e-3, lr_final=2e-3, val_every=60,
