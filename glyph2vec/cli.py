@@ -607,7 +607,7 @@ def vectorize(obj, inputs, output, font, checkpoint, refine, jobs, tolerance, uf
     if preview is not None and Path(preview) in report.written:
         obj.info(f"wrote {preview}")
     if report.glyphs:
-        obj.info(f"vectorized {report.glyphs} of {count(len(paths), 'image')} into {output}")
+        obj.info(f"vectorized {count(report.glyphs, 'glyph')} from {count(len(paths), 'image')} into {output}")
     obj.debug("stages: " + ", ".join(f"{k} {v:.2f} s" for k, v in report.timings.items()))
     if report.failures:
         sys.exit(1)
@@ -630,7 +630,7 @@ def preprocess(obj, inputs, output, fail_fast, force):
     report = run_preprocess(paths, output, force, fail_fast)
     _report_failures(obj, report)
     if report.glyphs:
-        obj.info(f"normalised {report.glyphs} of {count(len(paths), 'image')} into {output}")
+        obj.info(f"normalised {count(report.glyphs, 'glyph')} from {count(len(paths), 'image')} into {output}")
     if report.failures:
         sys.exit(1)
 
@@ -707,7 +707,10 @@ def style_transfer(obj, refs, output, fmt, family, style, ref_char, chars, refin
                                force=force, ufo_curves=ufo_curves)
         report = run_style_transfer(job, log=obj.info, warn=lambda m: click.echo(f"Warning: {m}", err=True),
                                     workers=workers)
-    obj.info(f"wrote {output} ({report.glyphs} glyphs) in {sum(report.timings.values()):.2f} s")
+    obj.info(f"wrote {output} ({count(report.glyphs, 'glyph')}) in {sum(report.timings.values()):.2f} s")
+    for extra in (svg_dir, curves_out, preview):
+        if extra is not None:
+            obj.info(f"wrote {extra}")
     if report.leans_on:  # provenance: a design sold as new should know what it was retrieved from
         obj.info(f"leans on {count(len(report.leans_on), 'training font')} (each {report.leans_on[0].weight:.0%} of "
                  "the retrieved answer): " + "; ".join(f"{f.family} {f.style} ({f.license})" for f in report.leans_on))

@@ -155,8 +155,8 @@ def test_quiet_verbose_and_debug(tmp_path):
     args = ["vectorize", str(folder / "H.png"), "-o", str(tmp_path / "v"), "--force"]
     quiet, normal, verbose = (CliRunner().invoke(main, flags + args) for flags in (["-q"], [], ["-v"]))
     assert quiet.exit_code == normal.exit_code == verbose.exit_code == 0
-    assert quiet.output == "" and "vectorized 1 of 1" in normal.output and "stages:" not in normal.output
-    assert "vectorized 1 of 1" in verbose.output and "stages: read" in verbose.output
+    assert quiet.output == "" and "vectorized 1 glyph from 1 image" in normal.output and "stages:" not in normal.output
+    assert "vectorized 1 glyph from 1 image" in verbose.output and "stages: read" in verbose.output
     bad = tmp_path / "missing.json"
     plain = CliRunner().invoke(main, ["render", str(bad), "-o", str(tmp_path / "x.png")])
     assert plain.exit_code == 1 and "missing.json" in plain.output and "Traceback" not in plain.output
