@@ -90,34 +90,55 @@ def _worker_facts():
     return multiprocessing.get_start_method(), "torch" in sys.modules
 
 
-@pytest.mark.workers
-def test_readme_commands_run_without_linux_only_calls_and_under_spawn(no_linux_calls, tmp_path, monkeypatch):
-    """The README's main command, vectorize of a folder and of a sheet, and export, as a Mac runs them;
-    the outline pool (62 and 26 glyphs: over PARALLEL_MIN_GLYPHS) runs in spawned workers."""
+@pytest.fixture
+def as_on_a_mac(no_linux_calls, monkeypatch):
+    """No Linux-only calls, two CPUs, and a record of the spawned pools the commands start (the start
+    method may not be changed by anything)."""
     import multiprocessing
 
     started = []
     real = parallel.process_pool
     monkeypatch.setattr(parallel, "process_pool", lambda n: started.append(n) or real(n))
     monkeypatch.setattr(os, "cpu_count", lambda: 2)
-    monkeypatch.setattr(multiprocessing, "set_start_method", None)  # nothing may change the start method
-    runner = CliRunner()
+    monkeypatch.setattr(multiprocessing, "set_start_method", None)
+    return started
+
+
+@pytest.mark.workers
+def test_readme_main_command_runs_as_on_a_mac(as_on_a_mac, tmp_path):
+    """The README's main command (62 glyphs: over PARALLEL_MIN_GLYPHS), its outlines fitted beside one
+    spawned worker."""
     font = tmp_path / "font.ttf"
-    r = runner.invoke(main, ["style-transfer", str(EXAMPLES / "abeezee" / "R.png"), "-o", str(font)])
+    r = CliRunner().invoke(main, ["style-transfer", str(EXAMPLES / "reference" / "R.png"), "-o", str(font),
+                                  "--preview", str(tmp_path / "font.png")])
     assert r.exit_code == 0, r.output
     assert_valid_font(font)
-    assert len(TTFont(str(font)).getGlyphOrder()) == 62 + 2
-    r = runner.invoke(main, ["vectorize", str(EXAMPLES / "abeezee"), "-o", str(tmp_path / "v"),
-                             "--font", str(tmp_path / "v.otf")])
+    assert len(TTFont(str(font)).getGlyphOrder()) == 62 + 2 and (tmp_path / "font.png").exists()
+    assert as_on_a_mac == [1]
+
+
+@pytest.mark.workers
+def test_vectorize_of_a_folder_runs_as_on_a_mac(as_on_a_mac, tmp_path):
+    r = CliRunner().invoke(main, ["vectorize", str(EXAMPLES / "abeezee"), "-o", str(tmp_path / "v"),
+                                  "--font", str(tmp_path / "v.otf")])
     assert r.exit_code == 0, r.output
     assert len(list((tmp_path / "v").glob("*.svg"))) == 26
     assert_valid_font(tmp_path / "v.otf")
-    r = runner.invoke(main, ["vectorize", str(EXAMPLES / "sheet" / "abeezee-sheet.jpg"), "-o", str(tmp_path / "s"),
-                             "--chars", "ABCDEFGHIJKLM NOPQRSTUVWXYZ abcdefghijklm nopqrstuvwxyz 0123456789"])
+    assert as_on_a_mac == [1]
+
+
+@pytest.mark.workers
+def test_vectorize_of_a_sheet_runs_as_on_a_mac(as_on_a_mac, tmp_path):
+    r = CliRunner().invoke(main, ["vectorize", str(EXAMPLES / "sheet" / "abeezee-sheet.jpg"), "-o", str(tmp_path / "s"),
+                                  "--chars", "ABCDEFGHIJKLM NOPQRSTUVWXYZ abcdefghijklm nopqrstuvwxyz 0123456789"])
     assert r.exit_code == 0, r.output
     assert len(list((tmp_path / "s").glob("*.svg"))) == 62
-    r = runner.invoke(main, ["export", str(EXAMPLES / "shapes.json"), "-o", str(tmp_path / "shapes.ttf")])
+    assert as_on_a_mac == [1]
+
+
+@pytest.mark.workers
+def test_export_runs_as_on_a_mac(as_on_a_mac, tmp_path):
+    r = CliRunner().invoke(main, ["export", str(EXAMPLES / "shapes.json"), "-o", str(tmp_path / "shapes.ttf")])
     assert r.exit_code == 0, r.output
     assert_valid_font(tmp_path / "shapes.ttf")
-    assert started == [1, 1, 1]  # style-transfer, the folder, the sheet: one spawned worker beside this process
-    # (export's 6 example shapes are fitted here: fewer than PARALLEL_MIN_GLYPHS)
+    assert as_on_a_mac == []  # its 6 example shapes are fitted here: fewer than PARALLEL_MIN_GLYPHS
