@@ -15,6 +15,7 @@ from pathlib import Path
 import click
 
 from . import __version__
+from .errors import plural
 
 # --------------------------------------------------------------------------- options, defined once
 
@@ -132,12 +133,6 @@ def emit_json(metrics: dict, path: Path | None) -> None:
     if path:
         path.write_text(text + "\n", encoding="utf-8")
 
-
-def count(n: int, noun: str) -> str:
-    """``1 image``, ``2 images``: a plain count (:func:`glyph2vec.errors.plural`)."""
-    from .errors import plural
-
-    return plural(n, noun)
 
 
 def check_output(path: Path, overwrite: bool) -> None:
@@ -272,7 +267,7 @@ def export(obj, curves_file, output, family, style, stamp_now, tolerance, ufo_cu
         written = run_export(curves, output, family=family or DEFAULT_FAMILY, style=style or DEFAULT_STYLE,
                              settings=_outline_settings(tolerance),
                              timestamp=stamp, kern=not no_kern, ufo_curves=ufo_curves)
-    obj.info(f"wrote {count(len(written), 'file')} to {output}")
+    obj.info(f"wrote {plural(len(written), 'file')} to {output}")
 
 
 # --------------------------------------------------------------------------- dataset
@@ -311,7 +306,7 @@ def dataset_build(obj, inputs, output, chars, size, jobs, force):
     if len(ds) == 0:
         fail("no usable fonts; nothing written")
     save_dataset(ds, output)
-    obj.info(f"wrote {output}: {count(len(ds), 'font')} x {count(len(ds.chars), 'char')} at {size}x{size}")
+    obj.info(f"wrote {output}: {plural(len(ds), 'font')} x {plural(len(ds.chars), 'char')} at {size}x{size}")
 
 
 @dataset.command("show")
@@ -607,7 +602,7 @@ def vectorize(obj, inputs, output, font, checkpoint, refine, jobs, tolerance, uf
     if preview is not None and Path(preview) in report.written:
         obj.info(f"wrote {preview}")
     if report.glyphs:
-        obj.info(f"vectorized {count(report.glyphs, 'glyph')} from {count(len(paths), 'image')} into {output}")
+        obj.info(f"vectorized {plural(report.glyphs, 'glyph')} from {plural(len(paths), 'image')} into {output}")
     obj.debug("stages: " + ", ".join(f"{k} {v:.2f} s" for k, v in report.timings.items()))
     if report.failures:
         sys.exit(1)
@@ -630,7 +625,7 @@ def preprocess(obj, inputs, output, fail_fast, force):
     report = run_preprocess(paths, output, force, fail_fast)
     _report_failures(obj, report)
     if report.glyphs:
-        obj.info(f"normalised {count(report.glyphs, 'glyph')} from {count(len(paths), 'image')} into {output}")
+        obj.info(f"normalised {plural(report.glyphs, 'glyph')} from {plural(len(paths), 'image')} into {output}")
     if report.failures:
         sys.exit(1)
 
@@ -695,7 +690,9 @@ def style_transfer(obj, refs, output, fmt, family, style, ref_char, chars, refin
     if ref_char is not None and (len(refs) != 1 or len(ref_char) != 1):
         fail("--char names the letter of a single reference image (one character)")
     # the outline workers start first: they import the back end while torch and the model load
-    with OutlineWorkers(None if len(chars or "x" * 62) >= PARALLEL_MIN_GLYPHS else 1) as workers:
+    from .models.config import ALNUM
+
+    with OutlineWorkers(None if len(chars or ALNUM) >= PARALLEL_MIN_GLYPHS else 1) as workers:
         from .jobs.transfer import StyleTransferJob, run_style_transfer
         from .models.inference import use_threads
 
@@ -707,12 +704,12 @@ def style_transfer(obj, refs, output, fmt, family, style, ref_char, chars, refin
                                force=force, ufo_curves=ufo_curves)
         report = run_style_transfer(job, log=obj.info, warn=lambda m: click.echo(f"Warning: {m}", err=True),
                                     workers=workers)
-    obj.info(f"wrote {output} ({count(report.glyphs, 'glyph')}) in {sum(report.timings.values()):.2f} s")
+    obj.info(f"wrote {output} ({plural(report.glyphs, 'glyph')}) in {sum(report.timings.values()):.2f} s")
     for extra in (svg_dir, curves_out, preview):
         if extra is not None:
             obj.info(f"wrote {extra}")
     if report.leans_on:  # provenance: a design sold as new should know what it was retrieved from
-        obj.info(f"leans on {count(len(report.leans_on), 'training font')} (each {report.leans_on[0].weight:.0%} of "
+        obj.info(f"leans on {plural(len(report.leans_on), 'training font')} (each {report.leans_on[0].weight:.0%} of "
                  "the retrieved answer): " + "; ".join(f"{f.family} {f.style} ({f.license})" for f in report.leans_on))
     if json_out:
         import json
@@ -743,7 +740,7 @@ def interpolate(obj, image_a, image_b, steps, size, output, svg_dir, checkpoint,
     check_output(output, force)
     model = _load_model(checkpoint)
     written = write_frames(walk(model, _load_image(image_a), _load_image(image_b), steps), output, size, svg_dir, force)
-    obj.info(f"wrote {output} ({steps} frames)" + (f" and {count(len(written) - 1, 'SVG')} into {svg_dir}" if svg_dir else ""))
+    obj.info(f"wrote {output} ({steps} frames)" + (f" and {plural(len(written) - 1, 'SVG')} into {svg_dir}" if svg_dir else ""))
 
 
 @main.command()

@@ -14,10 +14,12 @@ from concurrent.futures import ProcessPoolExecutor
 def usable_cpus() -> int:
     """The CPUs this process may run on: ``os.process_cpu_count`` (Python 3.13+), else the affinity
     mask where the system has one (Linux), else every CPU."""
-    if hasattr(os, "process_cpu_count"):
-        return os.process_cpu_count() or 1
-    if hasattr(os, "sched_getaffinity"):
-        return len(os.sched_getaffinity(0)) or 1
+    counted = getattr(os, "process_cpu_count", None)
+    if counted is not None:
+        return counted() or 1
+    affinity = getattr(os, "sched_getaffinity", None)  # Linux only: absent on macOS and Windows
+    if affinity is not None:
+        return len(affinity(0)) or 1
     return os.cpu_count() or 1
 
 

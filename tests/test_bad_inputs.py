@@ -135,9 +135,9 @@ def test_a_capitals_only_font_is_set_in_its_own_characters(tmp_path):
 
 
 def test_counts_are_plain():
-    from glyph2vec.cli import count
+    from glyph2vec.errors import plural
 
-    assert (count(1, "image"), count(2, "image"), count(0, "file")) == ("1 image", "2 images", "0 files")
+    assert (plural(1, "image"), plural(2, "image"), plural(0, "file")) == ("1 image", "2 images", "0 files")
 
 
 # --------------------------------------------------------------------------- interruptions

@@ -161,24 +161,27 @@ def fit_outline_list(items: list, settings: OutlineSettings = OutlineSettings(),
     Curve parameters become their ramps here (:func:`glyph2vec.shapes.contours.glyph_ramp`, the only
     step that needs torch), so the workers, started by :func:`glyph2vec.parallel.process_pool` (spawn,
     safe on every platform), import numpy, scipy and fontTools only."""
+    from concurrent.futures.process import BrokenProcessPool
+
     from ..shapes.contours import SampledField, glyph_ramp
 
-    here = [glyph_outline(P, DEFAULT, settings, c) for P, c in items] if len(items) < PARALLEL_MIN_GLYPHS else None
-    if here is not None or (workers is not None and workers.pool is None):
-        return here if here is not None else [glyph_outline(P, DEFAULT, settings, c) for P, c in items]
+    def here(part: list) -> list:
+        return [glyph_outline(P, DEFAULT, settings, c) for P, c in part]
+
+    if len(items) < PARALLEL_MIN_GLYPHS:
+        return here(items)
     own = workers is None
-    workers = workers or OutlineWorkers(min(jobs, len(items)) if jobs else None)
+    if own:
+        workers = OutlineWorkers(min(jobs, len(items)) if jobs else None)
     if workers.pool is None:
-        return [glyph_outline(P, DEFAULT, settings, c) for P, c in items]
+        return here(items)
     share = len(items) * (workers.jobs - 1) // workers.jobs  # the workers'; the rest is fitted here
     pitch = 2.0 / settings.resolution
     sent = [(P if isinstance(P, SampledField) else glyph_ramp(np.asarray(P), pitch), settings, c)
             for P, c in items[:share]]
-    from concurrent.futures.process import BrokenProcessPool
-
     try:
         theirs = workers.pool.map(_outline_job, sent, chunksize=max(1, share // (4 * (workers.jobs - 1))))
-        mine = [glyph_outline(P, DEFAULT, settings, c) for P, c in items[share:]]
+        mine = here(items[share:])
         return list(theirs) + mine
     except BrokenProcessPool:  # a worker was killed (out of memory, by the system): say so in one line
         raise Glyph2vecError("an outline worker process stopped before it finished (out of memory?); "

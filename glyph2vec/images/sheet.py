@@ -434,8 +434,9 @@ def sheet_of(path: Path):
     return page if side_by_side or int((rows >= 2).sum()) >= 2 else None
 
 
-#: An image at least this many pixels on a side may be a page of letters (a drawing of one is smaller).
-PAGE_SIDE = 512
+#: An image at least this many pixels on a side may be a page of letters (a drawing of one is smaller),
+#: taken to hold the alphabet's 62 glyphs until it is split.
+PAGE_SIDE, PAGE_GLYPHS = 512, 62
 
 
 def glyphs_expected(paths: list) -> int:
@@ -447,6 +448,6 @@ def glyphs_expected(paths: list) -> int:
         return len(paths)
     try:
         with Image.open(paths[0]) as im:
-            return 62 if max(im.size) >= PAGE_SIDE else 1
+            return PAGE_GLYPHS if max(im.size) >= PAGE_SIDE else 1
     except Exception:  # noqa: BLE001 - an unreadable image is reported when it is read
         return 1
