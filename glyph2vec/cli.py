@@ -531,7 +531,8 @@ def reconstruct(obj, image, size, output, checkpoint, refine, force):
     obj.info(f"wrote {output} ({size}x{size})")
 
 
-fail_fast = click.option("--fail-fast", is_flag=True, help="Stop at the first bad input (default: go on, list them).")
+fail_fast = click.option("--fail-fast", is_flag=True,
+                         help="Stop at the first bad input (with --each: font) (default: go on, list them).")
 
 
 def _report_failures(obj, report) -> None:
@@ -540,15 +541,142 @@ def _report_failures(obj, report) -> None:
         click.echo(f"Error: {line}", err=True)
 
 
+# --------------------------------------------------------------------------- batches (--each)
+
+class Shard(click.ParamType):
+    """``--shard K/N``: the K-th of N shares of a batch; a malformed one is a usage error."""
+
+    name = "K/N"
+
+    def convert(self, value, param, ctx):
+        from .errors import Glyph2vecError
+        from .jobs.batch import parse_shard
+
+        if isinstance(value, tuple):
+            return value
+        try:
+            return parse_shard(value)
+        except Glyph2vecError as exc:
+            self.fail(str(exc), param, ctx)
+
+
+def each_options(what: str):
+    """The options of a batch (``--each``), defined once for vectorize and style-transfer."""
+    def add(fn):
+        for opt in reversed([
+            click.option("--each", "each", type=click.Path(file_okay=False, path_type=Path), default=None,
+                         help=f"Convert every {what} of this folder, one font each, into the folder -o "
+                              "(resumable: fonts already done are skipped; see README, Batch)."),
+            click.option("--shard", type=Shard(), default=None,
+                         help="With --each: convert only the K-th of N shares of the fonts (for array jobs)."),
+            click.option("--summary", type=click.Path(dir_okay=False, path_type=Path), default=None,
+                         help="With --each: where to write the summary CSV [default: OUTDIR/summary.csv, "
+                              "a shard's OUTDIR/summary-K-of-N.csv]."),
+            fail_fast,
+        ]):
+            fn = opt(fn)
+        return fn
+    return add
+
+
+def refuse_with_each(each, given: dict) -> None:
+    """Options that name one font's files do not go with --each (and --each's own need it)."""
+    if each is None:
+        for name, value in given.items():
+            if name in ("--shard", "--summary", "--format") and value is not None:
+                raise click.UsageError(f"{name} goes with --each (a batch of fonts)")
+        return
+    for name, value in given.items():
+        if name not in ("--shard", "--summary", "--format") and value not in (None, (), False):
+            raise click.UsageError(f"{name} does not go with --each (each font's files are named by the batch)")
+
+
+class Progress:
+    """A batch's progress on stderr: a bar redrawn in place on a terminal (fonts done / total, the last
+    font, the time left), one line per font otherwise (a log). Failures are always shown."""
+
+    def __init__(self, obj, stream=None):
+        self.obj = obj
+        self.stream = stream or click.get_text_stream("stderr")
+        self.tty = self.stream.isatty()
+        self.t0 = time.perf_counter()
+        self.todo = self.converted = 0
+
+    def start(self, total: int, todo: int) -> None:
+        self.t0, self.todo = time.perf_counter(), todo
+        if self.obj.verbosity >= 1 and not self.tty:
+            click.echo(f"{plural(total, 'font')}, {todo} to convert", err=True)
+
+    def _eta(self) -> str:
+        if not self.converted:
+            return "--:--"
+        left = (time.perf_counter() - self.t0) / self.converted * max(self.todo - self.converted, 0)
+        return f"{int(left) // 60}:{int(left) % 60:02d}"
+
+    def result(self, r, done: int, total: int) -> None:
+        from .jobs.batch import FAILED, SKIPPED
+
+        if r.status != SKIPPED:
+            self.converted += 1
+        width = len(str(total))
+        head = f"[{done:>{width}}/{total}] {r.name}"
+        if r.status == FAILED:
+            line = f"{head}: failed: {r.message}"
+        elif r.status == SKIPPED:
+            line = f"{head}: skipped (done by an earlier run)"
+        else:
+            line = f"{head}: {plural(r.glyphs, 'glyph')} in {r.seconds:.1f} s" + (
+                f" ({plural(len(r.warnings), 'warning')}: see the summary)" if r.warnings else "")
+        if not self.tty:
+            if self.obj.verbosity >= 1 or r.status == FAILED:
+                click.echo(line, file=self.stream)
+            return
+        self.stream.write("\r\x1b[K")
+        if r.status == FAILED or (r.warnings and self.obj.verbosity >= 1):
+            self.stream.write(line + "\n")
+        if self.obj.verbosity >= 1 and done < total:
+            filled = round(20 * done / total)
+            self.stream.write(f"[{'#' * filled}{'-' * (20 - filled)}] {done}/{total}  {r.name}  "
+                              f"ETA {self._eta()}")
+        self.stream.flush()
+
+
+def run_each(obj, root: Path, outdir: Path, converter, jobs: int | None, force: bool, fail_fast: bool,
+             part, summary: Path | None) -> None:
+    """Run a batch (:func:`glyph2vec.jobs.batch.run_batch`) with its progress, summary and exit status."""
+    from .jobs.batch import FAILED, SKIPPED, WRITTEN, default_summary, find_fonts, run_batch, shard
+    from .parallel import usable_cpus
+
+    fonts = find_fonts(root, exclude=outdir)
+    if part is not None:
+        fonts = shard(fonts, *part)
+    summary = summary or default_summary(outdir, part)
+    progress = Progress(obj)
+    t = time.perf_counter()
+    results = run_batch(fonts, outdir, converter, jobs or usable_cpus(), force, fail_fast, summary,
+                        on_start=progress.start, on_result=progress.result)
+    counts = {s: sum(r.status == s for r in results) for s in (WRITTEN, SKIPPED, FAILED)}
+    obj.info(f"{plural(len(fonts), 'font')}: {counts[WRITTEN]} written, {counts[SKIPPED]} skipped, "
+             f"{counts[FAILED]} failed in {time.perf_counter() - t:.1f} s; summary in {summary}")
+    if counts[FAILED]:
+        sys.exit(1)
+
+
 @main.command()
-@click.argument("inputs", nargs=-1, required=True, type=in_path)
-@output_opt("Directory for the SVGs and the curves file.", "dir")
+@click.argument("inputs", nargs=-1, type=in_path)
+@output_opt("Directory for the SVGs and the curves file (with --each: for the fonts).", "dir")
 @click.option("--font", type=click.Path(dir_okay=False, path_type=Path), default=None,
               help="Also write a font (.ttf .otf .woff2, or a .ufo source) from images whose names name characters.")
+@click.option("--format", "fmt", type=click.Choice(["ttf", "otf", "woff2", "ufo"]), default=None,
+              help="With --each: the fonts' format [default: ttf].")
+@click.option("--family", default="Glyph2vec", show_default=True,
+              help="Font family name (with --each: followed by each font's name).")
+@click.option("--style", default="Regular", show_default=True, help="Font style name.")
 @checkpoint
 @refine_opt(VECTORIZE_REFINE_STEPS)
 @click.option("--jobs", type=click.IntRange(min=1), default=None,
-              help="Torch threads [default: the CPUs this process may use].")
+              help="CPUs to use: torch threads for one font; with --each, fonts converted at once, each in a "
+                   "worker of about 0.5 GB [default: the CPUs this process may use].")
 @tolerance_opt
 @ufo_curves
 @no_kern
@@ -561,19 +689,36 @@ def _report_failures(obj, report) -> None:
 @click.option("--chars", "sheet_chars", type=CharSet(spaced=True), default=None,
               help="The letters of a sheet (one image of several glyphs) in reading order: rows top to bottom, "
                    "left to right; whitespace ignored; a set name (alnum, upper, lower, digits) works too "
-                   "[default: each glyph read by the classifier].")
+                   "[default: each glyph read by the classifier]. With --each: of every sheet.")
 @click.option("--preview", type=click.Path(dir_okay=False, path_type=Path), default=None,
-              help="With a sheet: also write a PNG of it with each found glyph boxed and labelled.")
-@fail_fast
+              help="With a sheet: also write a PNG of it with each found glyph boxed and labelled "
+                   "(with --each, every sheet's is written as OUTDIR/<name>-preview.png).")
+@each_options("subfolder of glyph images or sheet image")
 @force
 @click.pass_obj
-def vectorize(obj, inputs, output, font, checkpoint, refine, jobs, tolerance, ufo_curves, no_kern, no_recognise,
-              no_follow, sheet_chars, preview, fail_fast, force):
+def vectorize(obj, inputs, output, font, fmt, family, style, checkpoint, refine, jobs, tolerance, ufo_curves, no_kern,
+              no_recognise, no_follow, sheet_chars, preview, each, shard, summary, fail_fast, force):
     """Glyph images (files or folders) of one font -> one SVG each, a curves file and optionally a font.
 
     Images are read through the normalisation that `glyph2vec preprocess` shows; images named
     after characters (A.png, a.png, A_.png, U+0041.png, uni0041.png) share one scale. One image
-    of several glyphs (a sheet of letters) is split into its glyphs, one scale and baseline a row."""
+    of several glyphs (a sheet of letters) is split into its glyphs, one scale and baseline a row.
+
+    With --each ROOT, every subfolder and sheet image of ROOT is one font, written as
+    OUTDIR/<name>.ttf with its SVGs in OUTDIR/<name>/."""
+    refuse_with_each(each, {"INPUTS": inputs, "--font": font, "--preview": preview, "--shard": shard,
+                            "--summary": summary, "--format": fmt})
+    if each is not None:
+        from .jobs.each import VectorizeEach
+
+        converter = VectorizeEach(fmt=fmt or "ttf", checkpoint=checkpoint, refine_steps=refine,
+                                  settings=_outline_settings(tolerance), kern=not no_kern, recognise=not no_recognise,
+                                  follow=not no_follow, ufo_curves=ufo_curves, sheet_chars=sheet_chars,
+                                  family=family, style=style)
+        run_each(obj, each, output, converter, jobs, force, fail_fast, shard, summary)
+        return
+    if not inputs:
+        raise click.UsageError("give the glyph images (files or folders), or --each ROOT for a batch of fonts")
     from .fonts.outline import PARALLEL_MIN_GLYPHS, OutlineWorkers
     from .images.normalize import collect_images
     from .images.sheet import glyphs_expected
@@ -591,7 +736,7 @@ def vectorize(obj, inputs, output, font, checkpoint, refine, jobs, tolerance, uf
         model = _load_model(checkpoint)
         recogniser = None if no_recognise else classifier_for(paths, sheet_chars)
         report = run_vectorize(model, paths, output, font, refine, _outline_settings(tolerance), force, fail_fast,
-                               kern=not no_kern, recogniser=recogniser,
+                               family=family, style=style, kern=not no_kern, recogniser=recogniser,
                                follow=None if no_follow else FollowSettings(), ufo_curves=ufo_curves,
                                sheet_chars=sheet_chars, preview=preview, workers=workers)
     for line in report.notes:
@@ -651,11 +796,13 @@ def specimen(obj, font, output, compare, force):
 
 
 @main.command("style-transfer")
-@click.argument("refs", nargs=-1, required=True, type=in_path)
-@output_opt("Font to write (.ttf .otf .woff2, or .ufo: a source for font editors).", "any")
+@click.argument("refs", nargs=-1, type=in_path)
+@output_opt("Font to write (.ttf .otf .woff2, or .ufo: a source for font editors); with --each, the folder "
+            "for the fonts.", "any")
 @click.option("--format", "fmt", type=click.Choice(["ttf", "otf", "woff2", "ufo"]), default=None,
               help="Font format [default: from the suffix of -o].")
-@click.option("--family", default="Glyph2vec Transfer", show_default=True, help="Font family name.")
+@click.option("--family", default="Glyph2vec Transfer", show_default=True,
+              help="Font family name (with --each: followed by each font's name).")
 @click.option("--style", default="Regular", show_default=True, help="Font style name.")
 @click.option("--char", "ref_char", default=None,
               help="The reference's letter (one reference; default: from its file name, else recognised).")
@@ -677,18 +824,43 @@ def specimen(obj, font, output, compare, force):
 @click.option("--json", "json_out", type=click.Path(dir_okay=False, path_type=Path), default=None,
               help="Also write the report as JSON here: files, timings, and every training font the output leans on "
                    "(file, family, license, weight).")
+@click.option("--jobs", type=click.IntRange(min=1), default=None,
+              help="CPUs to use: torch threads for one font; with --each, fonts made at once, each in a worker "
+                   "of about 0.5 GB [default: the CPUs this process may use].")
+@each_options("reference image (or subfolder of references of one style)")
 @force
 @click.pass_obj
 def style_transfer(obj, refs, output, fmt, family, style, ref_char, chars, refine, svg_dir, curves_out, preview,
-                   checkpoint, tolerance, ufo_curves, no_kern, json_out, force):
-    """One glyph image (or a few of one font) -> a whole font in its style."""
+                   checkpoint, tolerance, ufo_curves, no_kern, json_out, jobs, each, shard, summary, fail_fast, force):
+    """One glyph image (or a few of one font) -> a whole font in its style.
+
+    With --each REFS_DIR, every reference image of REFS_DIR (or subfolder of references of one style)
+    becomes OUTDIR/<name>.ttf."""
     from .fonts.outline import PARALLEL_MIN_GLYPHS, OutlineWorkers
 
+    refuse_with_each(each, {"REFS": refs, "--svg-dir": svg_dir, "--curves": curves_out, "--preview": preview,
+                            "--json": json_out, "--shard": shard, "--summary": summary})
+    if ref_char is not None and len(ref_char) != 1:
+        fail("--char names the letter of a single reference image (one character)")
+    if each is not None:
+        from .jobs.each import TransferEach
+
+        if output.suffix.lower() in (".ttf", ".otf", ".woff2") or output.is_file():
+            raise click.UsageError(f"-o {output}: with --each, -o names the folder for the fonts")
+        converter = TransferEach(fmt=fmt or "ttf", ufo_curves=ufo_curves, family=family, style=style,
+                                 ref_char=ref_char, chars=chars, refine_steps=refine, checkpoint=checkpoint,
+                                 settings=_outline_settings(tolerance), kern=not no_kern)
+        run_each(obj, each, output, converter, jobs, force, fail_fast, shard, summary)
+        return
+    if not refs:
+        raise click.UsageError("give the reference image(s), or --each REFS_DIR for a batch of fonts")
     fmt = fmt or output.suffix.lower().lstrip(".")
     if fmt not in ("ttf", "otf", "woff2", "ufo"):
         fail(f"{output}: unknown font type {output.suffix!r} (use .ttf, .otf, .woff2 or .ufo, or --format)")
     if ref_char is not None and (len(refs) != 1 or len(ref_char) != 1):
         fail("--char names the letter of a single reference image (one character)")
+    if fail_fast:
+        raise click.UsageError("--fail-fast goes with --each (a batch of fonts)")
     # the outline workers start first: they import the back end while torch and the model load
     from .models.config import ALNUM
 
@@ -696,7 +868,7 @@ def style_transfer(obj, refs, output, fmt, family, style, ref_char, chars, refin
         from .jobs.transfer import StyleTransferJob, run_style_transfer
         from .models.inference import use_threads
 
-        use_threads()  # the CPUs this process may use, as vectorize
+        use_threads(jobs)  # the CPUs this process may use, as vectorize
         job = StyleTransferJob(refs=tuple(refs), output=output, fmt=fmt, family=family, style=style,
                                ref_char=ref_char, chars=chars,
                                refine_steps=refine, svg_dir=svg_dir, curves=curves_out, preview=preview,

@@ -37,3 +37,20 @@ def process_pool(workers: int) -> ProcessPoolExecutor:
 
     return ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context("spawn"),
                                initializer=_ignore_interrupts)
+
+
+def stop_pool(pool: ProcessPoolExecutor) -> None:
+    """Stop a pool now: work not started is cancelled and the workers are ended (Ctrl-C, a fatal error),
+    rather than waited for. ``terminate_workers`` where Python has it (3.14+), else each process's own
+    ``terminate`` (the same on every platform)."""
+    terminate = getattr(pool, "terminate_workers", None)
+    if terminate is not None:
+        terminate()
+        return
+    processes = list((getattr(pool, "_processes", None) or {}).values())
+    pool.shutdown(wait=False, cancel_futures=True)
+    for p in processes:
+        if p.is_alive():
+            p.terminate()
+    for p in processes:
+        p.join(timeout=5)

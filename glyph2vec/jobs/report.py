@@ -14,6 +14,7 @@ class JobReport:
     glyphs: int = 0
     timings: dict = field(default_factory=dict)  # stage -> seconds
     notes: list = field(default_factory=list)  # "path: what was decided" (e.g. a recognised letter)
+    warnings: list = field(default_factory=list)  # "path: what to check" (e.g. a reading in doubt)
     leans_on: list = field(default_factory=list)  # style-transfer: the training fonts its output leans on
     #   (models.inference.BankFont, nearest first)
 
@@ -23,4 +24,5 @@ class JobReport:
 
         return {"written": [str(p) for p in self.written], "failures": list(self.failures), "glyphs": self.glyphs,
                 "timings_s": {k: round(v, 4) for k, v in self.timings.items()}, "notes": list(self.notes),
+                "warnings": list(self.warnings),
                 "leans_on": [asdict(f) for f in self.leans_on]}

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass
+from functools import lru_cache
 from pathlib import Path
 
 import numpy as np
@@ -52,9 +53,6 @@ class StyleTransferJob:
 def run_style_transfer(job: StyleTransferJob, log=lambda m: None, warn=lambda m: None, workers=None) -> JobReport:
     """The ``style-transfer`` job: references -> a whole font (and optional SVGs, curves, preview).
     ``workers``: outline workers started ahead (:class:`glyph2vec.fonts.outline.OutlineWorkers`)."""
-    from ..models.inference import TRANSFER_KINDS
-    from ..models.checkpoint import load_checkpoint
-
     t0 = time.perf_counter()
     report = JobReport()
     for out in [job.output, job.curves, job.preview]:
@@ -64,7 +62,7 @@ def run_style_transfer(job: StyleTransferJob, log=lambda m: None, warn=lambda m:
     grays = [normalize.read_image(p) for p in job.refs]  # bad input fails before anything is loaded
     report.timings["read"] = time.perf_counter() - t0
     t = time.perf_counter()
-    model, _ = load_checkpoint(job.checkpoint or default_transfer_checkpoint(), TRANSFER_KINDS)
+    model = transfer_model(job.checkpoint)
     report.timings["load"] = time.perf_counter() - t
     chars = job.chars or model.cfg.chars
     if job.svg_dir is not None:  # every SVG's name is checked before anything is written
@@ -124,6 +122,15 @@ def run_style_transfer(job: StyleTransferJob, log=lambda m: None, warn=lambda m:
         report.timings["preview"] = time.perf_counter() - t
     report.glyphs = len(outs)
     return report
+
+
+@lru_cache(maxsize=1)
+def transfer_model(checkpoint: Path | None = None):
+    """A transfer checkpoint's model (default: the shipped one), loaded once a process."""
+    from ..models.checkpoint import load_checkpoint
+    from ..models.inference import TRANSFER_KINDS
+
+    return load_checkpoint(checkpoint or default_transfer_checkpoint(), TRANSFER_KINDS)[0]
 
 
 def _place_references(grays: list, chars: list, paths) -> list:

@@ -4,6 +4,7 @@ one font -> one SVG each, ``curves.json`` and optionally a font; or the 64x64 ca
 from __future__ import annotations
 
 import time
+from functools import lru_cache
 from pathlib import Path
 
 import numpy as np
@@ -33,11 +34,28 @@ def classifier_for(paths: list[Path], sheet_chars: str | None = None):
     """The shipped character classifier when some input may need its letter read (an image whose name
     names none, a sheet among them, without ``--chars``), else None (nothing loaded)."""
     from ..files import char_from_filename
-    from ..models.inference import load_transfer_model
 
     if sheet_chars is None and any(char_from_filename(p) is None for p in paths):
-        return load_transfer_model()
+        return _shipped_classifier()
     return None
+
+
+@lru_cache(maxsize=1)
+def _shipped_classifier():
+    """The shipped transfer model (its classifier reads letters), loaded once a process."""
+    from ..models.inference import load_transfer_model
+
+    return load_transfer_model()
+
+
+@lru_cache(maxsize=1)
+def recon_model(checkpoint: Path | None = None):
+    """A reconstruction checkpoint's model (default: the shipped one), loaded once a process."""
+    from ..models.checkpoint import load_checkpoint
+    from ..models.inference import default_checkpoint
+    from ..models.recon import ReconModel
+
+    return load_checkpoint(checkpoint or default_checkpoint(), ReconModel)[0]
 
 
 def read_font_images(plan: list, report: JobReport, fail_fast: bool, recogniser=None, most_detail: int = 1) -> list:
@@ -123,7 +141,7 @@ def vectorize(model, paths: list[Path], output: Path, font: Path | None = None, 
               family: str = "Glyph2vec", style: str = "Regular", kern: bool = True, recogniser=None,
               follow: FollowSettings | None = FollowSettings(),
               ufo_curves: str = "quadratic", sheet_chars: str | None = None,
-              preview: Path | None = None, workers=None) -> JobReport:
+              preview: Path | None = None, workers=None, page=None) -> JobReport:
     """Glyph images of one font -> one SVG each, ``curves.json`` and optionally a font.
 
     The outlines follow the images where the model's curves do not (:mod:`glyph2vec.images.follow`;
@@ -136,10 +154,12 @@ def vectorize(model, paths: list[Path], output: Path, font: Path | None = None, 
     (or any image with ``sheet_chars``, its letters in reading order) is a sheet, split into its
     glyphs (:func:`read_sheet`); ``preview``: the sheet with each glyph boxed and labelled. Nothing
     existing is overwritten without ``force``; every file is written atomically. ``workers``: outline workers
-    started ahead (:class:`glyph2vec.fonts.outline.OutlineWorkers`)."""
+    started ahead (:class:`glyph2vec.fonts.outline.OutlineWorkers`); ``page``: the one image already
+    split (:func:`glyph2vec.images.sheet.sheet_of`)."""
     t0 = time.perf_counter()
     report = JobReport()
-    page = sheet_of(paths[0]) if sheet_chars is None and len(paths) == 1 else None
+    if page is None and sheet_chars is None and len(paths) == 1:
+        page = sheet_of(paths[0])
     sheet_mode = sheet_chars is not None or page is not None
     if sheet_mode and len(paths) != 1:
         raise InputError(f"--chars names the letters of one sheet; {plural(len(paths), 'image')} were given")

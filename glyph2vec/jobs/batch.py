@@ -1,0 +1,377 @@
+"""Many fonts in one call (``vectorize --each``, ``style-transfer --each``): the fonts of a folder found,
+shared out (``--shard K/N``), converted by worker processes that load the models once, each written
+whole or not at all, skipped when already done, and listed in a summary.
+
+A batch is generic: what one font is made of and how it is made is a *converter* (a frozen
+dataclass of the job's options, :mod:`glyph2vec.jobs.each`) with two methods:
+
+- ``outputs(font)``: the names it writes in the batch's folder (``alice.ttf``, ``alice``);
+- ``convert(font, stage, threads)``: makes them inside ``stage`` and returns a
+  :class:`~glyph2vec.jobs.report.JobReport` (its models loaded once a process).
+
+How a font's output stays whole: a worker writes into ``OUTDIR/.glyph2vec-batch/<name>.stage``; this
+process then records the font as *moving*, renames each output into place, and records it *done*
+(the record holds the options, a signature of the input files, the outputs). A later run with the
+same options skips a done font whose outputs are there, redoes a font that was moving when it was
+stopped, and refuses (unless ``--force``) to write over anything else.
+"""
+
+from __future__ import annotations
+
+import csv
+import dataclasses
+import hashlib
+import io
+import json
+import os
+import shutil
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+from ..errors import InputError
+from ..files import make_output_dir, safe_stem, write_atomic
+
+#: The folder inside a batch's output folder that holds its records and its staging folders.
+STATE_DIR = ".glyph2vec-batch"
+#: The summary written beside the fonts unless ``--summary`` says where (a shard's: ``summary-K-of-N.csv``).
+SUMMARY_FILE = "summary.csv"
+#: The summary's columns, in order.
+SUMMARY_FIELDS = ("name", "input", "output", "status", "glyphs", "warnings", "seconds", "message")
+
+# A font's status in the summary.
+WRITTEN = "written"  # converted and written by this run
+SKIPPED = "skipped"  # already done by an earlier run with the same options and inputs
+FAILED = "failed"  # nothing written; the message says why
+NOT_DONE = "not done"  # the run was interrupted before it got to this font
+
+
+@dataclass(frozen=True)
+class BatchFont:
+    """One font of a batch: its name (its output's stem) and its input (a folder, a sheet, a reference)."""
+
+    name: str
+    source: Path  # the folder or image file in the batch's root
+    inputs: tuple  # the image files it is made from (a folder's, searched recursively; or the file)
+    problem: str = ""  # set when the font cannot be made at all (its name clashes with another's)
+
+    @property
+    def is_folder(self) -> bool:
+        return self.source.is_dir()
+
+
+@dataclass(frozen=True)
+class FontResult:
+    """What became of one font of a batch (a row of the summary)."""
+
+    name: str
+    input: str
+    output: str  # the font written (or to be written)
+    status: str  # WRITTEN, SKIPPED, FAILED or NOT_DONE
+    glyphs: int = 0
+    warnings: tuple = ()  # one line each: inputs of the font that were left out, readings in doubt
+    seconds: float = 0.0
+    message: str = ""  # why it failed
+
+    def row(self) -> dict:
+        return {"name": self.name, "input": self.input, "output": self.output, "status": self.status,
+                "glyphs": self.glyphs, "warnings": len(self.warnings), "seconds": f"{self.seconds:.2f}",
+                "message": self.message or " | ".join(self.warnings)}
+
+
+# --------------------------------------------------------------------------- finding and sharing fonts
+
+
+def find_fonts(root: Path, exclude: Path | None = None) -> list[BatchFont]:
+    """The fonts of a batch's root folder, sorted by name: each subfolder (its images, searched
+    recursively) and each image file is one font, named by its stem. Hidden entries and ``exclude``
+    (the batch's own output folder, when it lies in the root) are left out. Two entries that would
+    write the same name (case-insensitively: ``alice/`` and ``Alice.png``) are both kept, the second
+    with its problem, so that the summary lists it."""
+    from ..images.normalize import IMAGE_SUFFIXES, collect_images
+
+    root = Path(root)
+    if not root.is_dir():
+        raise InputError(f"{root}: not a folder (--each takes a folder of fonts: subfolders or sheet images)")
+    skip = Path(exclude).resolve() if exclude is not None else None
+    fonts, taken = [], {}
+    for entry in sorted(root.iterdir(), key=lambda p: p.name):
+        if entry.name.startswith(".") or (skip is not None and entry.resolve() == skip):
+            continue
+        if entry.is_dir():
+            inputs = tuple(collect_images([entry]))
+            if not inputs:
+                continue  # a folder of something else
+            name = safe_stem(entry.name)
+        elif entry.is_file() and entry.suffix.lower() in IMAGE_SUFFIXES:
+            inputs, name = (entry,), safe_stem(entry.stem)
+        else:
+            continue
+        key = name.casefold()
+        problem = (f"{entry}: would write the same {name} as {taken[key]} (rename one)" if key in taken else "")
+        taken.setdefault(key, entry)
+        fonts.append(BatchFont(name, entry, inputs, problem))
+    if not fonts:
+        raise InputError(f"{root}: no fonts found (give a folder holding one subfolder of glyph images, "
+                         "or one image, per font)")
+    return fonts
+
+
+def parse_shard(text: str) -> tuple[int, int]:
+    """``"2/5"`` -> (2, 5): the K-th of N shares (1 <= K <= N)."""
+    k, sep, n = str(text).partition("/")
+    try:
+        k, n = int(k), int(n)
+    except ValueError:
+        k = n = 0
+    if not sep or n < 1 or not 1 <= k <= n:
+        raise InputError(f"--shard {text!r}: expected K/N with 1 <= K <= N, e.g. 1/4")
+    return k, n
+
+
+def shard(fonts: list[BatchFont], k: int, n: int) -> list[BatchFont]:
+    """The K-th of N disjoint shares of the fonts, chosen from their sorted names: the i-th name
+    (0-based) belongs to share ``i % N + 1``. The shares together hold every font once; each array
+    task of a scheduler can take its own with no coordination."""
+    ordered = sorted(fonts, key=lambda f: f.name)
+    return [f for i, f in enumerate(ordered) if i % n == k - 1]
+
+
+def default_summary(outdir: Path, part: tuple[int, int] | None) -> Path:
+    """Where the summary goes unless told: ``OUTDIR/summary.csv``, or one file per shard."""
+    if part is None or part == (1, 1):
+        return Path(outdir) / SUMMARY_FILE
+    return Path(outdir) / f"summary-{part[0]}-of-{part[1]}.csv"
+
+
+# --------------------------------------------------------------------------- records
+
+
+def _options_key(converter) -> str:
+    """The options that shape a batch's output, as a short hash (a record made with others differs)."""
+    blob = json.dumps(dataclasses.asdict(converter), sort_keys=True, default=str)
+    return hashlib.sha256(f"{type(converter).__name__}:{blob}".encode()).hexdigest()[:16]
+
+
+def _signature(font: BatchFont) -> str:
+    """The input files' names, sizes and modification times, as a short hash."""
+    parts = []
+    for p in font.inputs:
+        st = os.stat(p)
+        parts.append([os.path.relpath(p, font.source.parent), st.st_size, st.st_mtime_ns])
+    return hashlib.sha256(json.dumps(parts).encode()).hexdigest()[:16]
+
+
+def _record_path(outdir: Path, name: str) -> Path:
+    return Path(outdir) / STATE_DIR / f"{name}.json"
+
+
+def _stage_path(outdir: Path, name: str) -> Path:
+    return Path(outdir) / STATE_DIR / f"{name}.stage"
+
+
+def _read_record(outdir: Path, name: str) -> dict | None:
+    try:
+        return json.loads(_record_path(outdir, name).read_text(encoding="utf-8"))
+    except (OSError, ValueError):
+        return None
+
+
+def _write_record(outdir: Path, name: str, record: dict) -> None:
+    write_atomic(_record_path(outdir, name), json.dumps(record, indent=1) + "\n")
+
+
+def _remove(path: Path) -> None:
+    if path.is_dir():
+        shutil.rmtree(path)
+    elif path.exists():
+        path.unlink()
+
+
+# --------------------------------------------------------------------------- the run
+
+
+@dataclass
+class BatchPlan:
+    """The fonts of a run, sorted: those to convert, and the results known before any work."""
+
+    todo: list
+    known: dict  # name -> FontResult (skipped, or refused)
+
+
+def plan_batch(fonts: list[BatchFont], outdir: Path, converter, force: bool) -> BatchPlan:
+    """Decide, before any work, which fonts are converted: a font done by an earlier run with the same
+    options and inputs, whose outputs are all there, is skipped (unless ``force``); one whose outputs
+    exist otherwise is refused (unless ``force``); one that was stopped while moving into place is redone."""
+    key = _options_key(converter)
+    todo, known = [], {}
+    for font in fonts:
+        outs = converter.outputs(font)
+        output = str(Path(outdir) / outs[0])
+        if font.problem:
+            known[font.name] = FontResult(font.name, str(font.source), output, FAILED, message=font.problem)
+            continue
+        record = _read_record(outdir, font.name)
+        present = [o for o in outs if (Path(outdir) / o).exists()]
+        same = (record is not None and record.get("options") == key and record.get("signature") == _signature(font))
+        if not force and same and record.get("state") == "done" and len(present) == len(outs):
+            known[font.name] = FontResult(font.name, str(font.source), output, SKIPPED, record.get("glyphs", 0),
+                                          tuple(record.get("warnings", ())), record.get("seconds", 0.0),
+                                          "done by an earlier run")
+            continue
+        if present and not force and not (record is not None and record.get("state") == "moving"):
+            first = Path(outdir) / present[0]
+            if record is not None and record.get("state") == "done":
+                why = "with other options" if record.get("options") != key else "from inputs that have changed since"
+                msg = f"{first}: written by an earlier batch {why} (use --force to redo it)"
+            else:
+                msg = f"{first}: already exists (use --force to overwrite)"
+            known[font.name] = FontResult(font.name, str(font.source), output, FAILED, message=msg)
+            continue
+        todo.append(font)
+    return BatchPlan(todo, known)
+
+
+def _convert(converter, font: BatchFont, stage: Path, threads: int) -> FontResult:
+    """One font converted into its staging folder (in a worker or here): its result, FAILED with the
+    one-line reason when the job refused it."""
+    from ..errors import Glyph2vecError
+
+    t = time.perf_counter()
+    _remove(stage)
+    stage.mkdir(parents=True)
+    output = str(stage.parent.parent / converter.outputs(font)[0])
+    try:
+        report = converter.convert(font, stage, threads)
+    except Glyph2vecError as exc:
+        _remove(stage)
+        return FontResult(font.name, str(font.source), output, FAILED, seconds=time.perf_counter() - t,
+                          message=str(exc))
+    missing = [o for o in converter.outputs(font) if not (stage / o).exists()]
+    if missing:  # e.g. no image of the folder names a character: the job wrote SVGs but no font
+        _remove(stage)
+        why = report.failures[-1] if report.failures else f"{missing[0]} was not written"
+        return FontResult(font.name, str(font.source), output, FAILED, report.glyphs,
+                          seconds=time.perf_counter() - t, message=why)
+    return FontResult(font.name, str(font.source), output, WRITTEN, report.glyphs,
+                      tuple(report.failures + report.warnings), time.perf_counter() - t)
+
+
+def _commit(outdir: Path, font: BatchFont, converter, result: FontResult) -> None:
+    """Move a converted font's outputs from its staging folder into place, recorded before and after."""
+    outs = converter.outputs(font)
+    record = {"input": str(font.source), "options": _options_key(converter), "signature": _signature(font),
+              "outputs": outs, "glyphs": result.glyphs, "warnings": list(result.warnings),
+              "seconds": round(result.seconds, 3), "state": "moving"}
+    _write_record(outdir, font.name, record)
+    stage = _stage_path(outdir, font.name)
+    for o in outs:
+        target = Path(outdir) / o
+        _remove(target)
+        os.replace(stage / o, target)
+    _write_record(outdir, font.name, {**record, "state": "done"})
+    _remove(stage)
+
+
+def write_summary(path: Path, results: list[FontResult]) -> None:
+    """The summary: one CSV row per font (sorted by name), written atomically."""
+    buf = io.StringIO()
+    w = csv.DictWriter(buf, fieldnames=SUMMARY_FIELDS, lineterminator="\n")
+    w.writeheader()
+    for r in sorted(results, key=lambda r: r.name):
+        w.writerow(r.row())
+    write_atomic(path, buf.getvalue())
+
+
+def run_batch(fonts: list[BatchFont], outdir: Path, converter, jobs: int = 1, force: bool = False,
+              fail_fast: bool = False, summary: Path | None = None,
+              on_start=lambda total, todo: None, on_result=lambda result, done, total: None) -> list[FontResult]:
+    """Convert a batch's fonts into ``outdir``; their results (sorted by name), also written to
+    ``summary`` (default :func:`default_summary` unsharded).
+
+    ``jobs`` fonts are converted at once, each in a spawned worker process that loads the models
+    once and uses one thread (memory: one loaded model set a worker, whatever the batch's size); with
+    ``jobs`` 1, or one font to do, the font is converted here. A font that fails is listed and the
+    others go on (``fail_fast``: no new font starts after it). ``on_start(total, to_convert)`` and
+    ``on_result(result, done, total)`` report progress. An interruption stops the workers, leaves
+    every finished font whole and no staging folder behind, writes the summary so far, and is raised."""
+    outdir = Path(outdir)
+    make_output_dir(outdir)
+    make_output_dir(outdir / STATE_DIR)
+    summary = Path(summary) if summary is not None else default_summary(outdir, None)
+    plan = plan_batch(fonts, outdir, converter, force)
+    results = dict(plan.known)
+    total = len(fonts)
+    on_start(total, len(plan.todo))
+    done = 0
+    for name in sorted(plan.known):
+        done += 1
+        on_result(plan.known[name], done, total)
+    failed = any(r.status == FAILED for r in plan.known.values())
+
+    def finish(font: BatchFont, result: FontResult) -> None:
+        nonlocal done, failed
+        if result.status == WRITTEN:
+            _commit(outdir, font, converter, result)
+        results[font.name] = result
+        failed = failed or result.status == FAILED
+        done += 1
+        on_result(result, done, total)
+
+    todo = [] if (fail_fast and failed) else list(plan.todo)
+    try:
+        if jobs <= 1 or len(todo) <= 1:
+            for font in todo:
+                finish(font, _convert(converter, font, _stage_path(outdir, font.name), jobs))
+                if fail_fast and failed:
+                    break
+        else:
+            _run_in_workers(todo, outdir, converter, min(jobs, len(todo)), fail_fast, finish, lambda: failed)
+    except BaseException:
+        for font in todo:
+            if font.name not in results:
+                _remove(_stage_path(outdir, font.name))
+        _write_partial_summary(summary, fonts, results, converter, outdir)
+        raise
+    _write_partial_summary(summary, fonts, results, converter, outdir)
+    return sorted(results.values(), key=lambda r: r.name)
+
+
+def _write_partial_summary(summary: Path, fonts, results: dict, converter, outdir: Path) -> None:
+    rows = list(results.values()) + [FontResult(f.name, str(f.source), str(outdir / converter.outputs(f)[0]),
+                                                NOT_DONE) for f in fonts if f.name not in results]
+    write_summary(summary, rows)
+
+
+def _run_in_workers(todo: list, outdir: Path, converter, workers: int, fail_fast: bool, finish, failed) -> None:
+    """The fonts converted by ``workers`` spawned processes, one font each at a time, in name order;
+    each result committed here as it comes."""
+    from concurrent.futures import FIRST_COMPLETED, wait
+    from concurrent.futures.process import BrokenProcessPool
+
+    from ..errors import Glyph2vecError
+    from ..parallel import process_pool, stop_pool
+
+    pool = process_pool(workers)
+    queue = list(todo)
+    running = {}
+    try:
+        while queue or running:
+            while queue and len(running) < workers and not (fail_fast and failed()):
+                font = queue.pop(0)
+                running[pool.submit(_convert, converter, font, _stage_path(outdir, font.name), 1)] = font
+            if not running:
+                break
+            finished, _ = wait(running, return_when=FIRST_COMPLETED)
+            for future in sorted(finished, key=lambda f: running[f].name):
+                font = running.pop(future)
+                try:
+                    result = future.result()
+                except BrokenProcessPool:
+                    raise Glyph2vecError(f"{font.source}: a batch worker stopped before it finished (out of "
+                                         "memory?); the fonts done so far are written, run again to go on") from None
+                finish(font, result)
+    except BaseException:
+        stop_pool(pool)
+        raise
+    pool.shutdown(wait=True)

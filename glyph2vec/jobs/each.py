@@ -1,0 +1,112 @@
+"""What one font of a batch is, for each job that batches (:func:`glyph2vec.jobs.batch.run_batch`):
+the job's options, frozen, with the names a font writes and how it is made. Importing this module
+imports no torch: the process that runs the batch only plans it and moves the fonts into place; its
+workers import the jobs (and torch) when they convert their first font."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+from ..errors import InputError
+from ..fonts.policy import OutlineSettings
+
+#: A sheet's split, shown beside its font in a batch: ``<name>-preview.png``.
+PREVIEW_SUFFIX = "-preview.png"
+
+
+def family_of(family: str, font) -> str:
+    """A batch font's family: the given family followed by the font's name (``Glyph2vec alice``); an
+    empty family gives the name alone. Fonts of one batch can then be installed side by side."""
+    return f"{family} {font.name}".strip()
+
+
+@dataclass(frozen=True)
+class VectorizeEach:
+    """``vectorize``'s options for every font of a batch (``vectorize --each``): a folder or sheet is
+    written as ``<name>.<fmt>``, its SVGs and curves file in ``<name>/``, and a sheet's split as
+    ``<name>-preview.png``."""
+
+    fmt: str = "ttf"  # ttf, otf, woff2 or ufo
+    checkpoint: Path | None = None  # reconstruction checkpoint (None: the shipped one)
+    refine_steps: int = 0  # test-time refinement steps of the curves
+    settings: OutlineSettings = OutlineSettings()
+    kern: bool = True  # a kern feature from the outlines
+    recognise: bool = True  # images whose names name no letter are read by the shipped classifier
+    follow: bool = True  # the outline follows the image where the curves do not (False: the curves' own)
+    ufo_curves: str = "quadratic"  # a UFO's outlines: quadratic or cubic
+    sheet_chars: str | None = None  # the letters of every sheet, in reading order (None: read)
+    family: str = "Glyph2vec"  # each font's family: this, then the font's name (family_of)
+    style: str = "Regular"
+
+    def outputs(self, font) -> list[str]:
+        names = [f"{font.name}.{self.fmt}", font.name]
+        return names if font.is_folder else names + [font.name + PREVIEW_SUFFIX]
+
+    def convert(self, font, stage: Path, threads: int):
+        """One font of the batch, written into ``stage`` under :meth:`outputs`' names: a JobReport."""
+        from ..fonts.outline import PARALLEL_MIN_GLYPHS, OutlineWorkers
+        from ..images.follow import FollowSettings
+        from ..images.sheet import sheet_of
+        from ..models.inference import use_threads
+        from .vectorize import classifier_for, recon_model, vectorize
+
+        paths = list(font.inputs)
+        sheet_chars = None if font.is_folder else self.sheet_chars
+        page = None
+        if not font.is_folder and sheet_chars is None:
+            page = sheet_of(paths[0])
+            if page is None:
+                raise InputError(f"{font.source}: one glyph, not a sheet of letters (put each font's glyph "
+                                 "images in a folder of their own)")
+        many = len(paths) >= PARALLEL_MIN_GLYPHS or not font.is_folder
+        with OutlineWorkers(threads if many else 1) as workers:
+            use_threads(threads)
+            recogniser = classifier_for(paths, sheet_chars) if self.recognise else None
+            return vectorize(recon_model(self.checkpoint), paths, stage / font.name,
+                             stage / f"{font.name}.{self.fmt}", self.refine_steps, self.settings,
+                             family=family_of(self.family, font), style=self.style, kern=self.kern,
+                             recogniser=recogniser, follow=FollowSettings() if self.follow else None,
+                             ufo_curves=self.ufo_curves, sheet_chars=sheet_chars,
+                             preview=None if font.is_folder else stage / (font.name + PREVIEW_SUFFIX),
+                             workers=workers, page=page)
+
+
+@dataclass(frozen=True)
+class TransferEach:
+    """``style-transfer``'s options for every font of a batch (``style-transfer --each``): a reference
+    image, or a folder of references of one style, becomes ``<name>.<fmt>``."""
+
+    fmt: str = "ttf"  # ttf, otf, woff2 or ufo
+    ufo_curves: str = "quadratic"  # a UFO's outlines: quadratic or cubic
+    family: str = "Glyph2vec Transfer"  # each font's family: this, then the font's name (family_of)
+    style: str = "Regular"
+    ref_char: str | None = None  # the letter of every single reference (None: its file name's, else read)
+    chars: str | None = None  # characters to generate (None: the model's set)
+    refine_steps: int | None = None  # style refinement steps (None: the job's measured default)
+    checkpoint: Path | None = None  # transfer checkpoint (None: the shipped one)
+    settings: OutlineSettings = OutlineSettings()
+    kern: bool = True  # a kern feature from the outlines
+
+    def outputs(self, font) -> list[str]:
+        return [f"{font.name}.{self.fmt}"]
+
+    def convert(self, font, stage: Path, threads: int):
+        """One font of the batch, written into ``stage`` under :meth:`outputs`' name: a JobReport."""
+        from ..fonts.outline import OutlineWorkers
+        from ..models.inference import use_threads
+        from .transfer import StyleTransferJob, run_style_transfer
+
+        if self.ref_char is not None and len(font.inputs) != 1:
+            raise InputError(f"{font.source}: --char names the letter of a single reference; this folder holds "
+                             f"{len(font.inputs)} images")
+        warnings = []
+        job = StyleTransferJob(refs=tuple(font.inputs), output=stage / self.outputs(font)[0], fmt=self.fmt,
+                               ufo_curves=self.ufo_curves, family=family_of(self.family, font), style=self.style,
+                               ref_char=self.ref_char, chars=self.chars, refine_steps=self.refine_steps,
+                               checkpoint=self.checkpoint, settings=self.settings, kern=self.kern)
+        with OutlineWorkers(threads) as workers:
+            use_threads(threads)
+            report = run_style_transfer(job, warn=warnings.append, workers=workers)
+        report.warnings += warnings
+        return report
