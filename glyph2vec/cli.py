@@ -597,7 +597,7 @@ class Progress:
 
     def __init__(self, obj, stream=None):
         self.obj = obj
-        self.stream = stream or click.get_text_stream("stderr")
+        self.stream = stream or sys.stderr
         self.tty = self.stream.isatty()
         self.t0 = time.perf_counter()
         self.todo = self.converted = 0

@@ -286,8 +286,8 @@ def write_summary(path: Path, results: list[FontResult]) -> None:
 def run_batch(fonts: list[BatchFont], outdir: Path, converter, jobs: int = 1, force: bool = False,
               fail_fast: bool = False, summary: Path | None = None,
               on_start=lambda total, todo: None, on_result=lambda result, done, total: None) -> list[FontResult]:
-    """Convert a batch's fonts into ``outdir``; their results (sorted by name), also written to
-    ``summary`` (default :func:`default_summary` unsharded).
+    """Convert a batch's fonts into ``outdir``; every font's result (sorted by name; NOT_DONE where
+    ``fail_fast`` stopped first), also written to ``summary`` (default :func:`default_summary` unsharded).
 
     ``jobs`` fonts are converted at once, each in a spawned worker process that loads the models
     once and uses one thread (memory: one loaded model set a worker, whatever the batch's size); with
@@ -331,16 +331,18 @@ def run_batch(fonts: list[BatchFont], outdir: Path, converter, jobs: int = 1, fo
         for font in todo:
             if font.name not in results:
                 _remove(_stage_path(outdir, font.name))
-        _write_partial_summary(summary, fonts, results, converter, outdir)
+        _write_summary_of(summary, fonts, results, converter, outdir)
         raise
-    _write_partial_summary(summary, fonts, results, converter, outdir)
-    return sorted(results.values(), key=lambda r: r.name)
+    return _write_summary_of(summary, fonts, results, converter, outdir)
 
 
-def _write_partial_summary(summary: Path, fonts, results: dict, converter, outdir: Path) -> None:
+def _write_summary_of(summary: Path, fonts, results: dict, converter, outdir: Path) -> list[FontResult]:
+    """Every font's result (NOT_DONE for those not reached), sorted by name, written to the summary."""
     rows = list(results.values()) + [FontResult(f.name, str(f.source), str(outdir / converter.outputs(f)[0]),
                                                 NOT_DONE) for f in fonts if f.name not in results]
+    rows.sort(key=lambda r: r.name)
     write_summary(summary, rows)
+    return rows
 
 
 def _run_in_workers(todo: list, outdir: Path, converter, workers: int, fail_fast: bool, finish, failed) -> None:
