@@ -259,3 +259,22 @@ def test_fail_fast_starts_no_font_after_a_failure(tmp_path):
     results = batch.run_batch(batch.find_fonts(root), tmp_path / "out", Copy(), fail_fast=True)
     assert [r.status for r in results] == ["failed", "not done", "not done"]
     assert [row["status"] for row in _summary(tmp_path / "out" / "summary.csv")] == ["failed", "not done", "not done"]
+
+
+def test_on_a_terminal_the_progress_is_one_bar_redrawn_in_place():
+    import io
+
+    from glyph2vec.cli import Ctx, Progress
+
+    class Terminal(io.StringIO):
+        def isatty(self):
+            return True
+
+    screen = Terminal()
+    progress = Progress(Ctx(1), screen)
+    progress.start(3, 3)
+    for k, (name, status) in enumerate([("a", batch.WRITTEN), ("b", batch.FAILED), ("c", batch.WRITTEN)], 1):
+        progress.result(batch.FontResult(name, name, f"{name}.ttf", status, 2, seconds=1.0, message="b: bad"), k, 3)
+    text = screen.getvalue()
+    assert text.count("\r\x1b[K") == 3 and "\n" not in text.replace("[2/3] b: failed: b: bad\n", "")
+    assert "] 1/3  a  ETA " in text and "] 2/3  b  ETA " in text and text.endswith("\r\x1b[K")
