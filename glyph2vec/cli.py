@@ -66,10 +66,20 @@ def _tolerance_opt():
 tolerance_opt = _tolerance_opt()
 
 
-def _outline_settings(tolerance: float | None):
+no_tidy = click.option("--no-tidy", is_flag=True,
+                       help="Leave the outlines as fitted (default: tidied as a designer would: letters on "
+                            "their zones, straight lines level or upright, stems of one width; see README).")
+no_hint = click.option("--no-hint", is_flag=True,
+                       help="Write a TrueType font without hints (default: hinted by ttfautohint from its zones).")
+
+
+def _outline_settings(tolerance: float | None, tidy_off: bool = False):
     from .fonts.policy import OutlineSettings
 
-    return OutlineSettings() if tolerance is None else OutlineSettings(tolerance=tolerance)
+    settings = OutlineSettings() if tolerance is None else OutlineSettings(tolerance=tolerance)
+    from dataclasses import replace
+
+    return replace(settings, tidy=None) if tidy_off else settings
 
 
 class Ctx:
@@ -236,11 +246,14 @@ def render(obj, curves_file, size, char, output, force):
 @click.option("--now", "stamp_now", is_flag=True,
               help="Stamp head.created/modified with the current time (default: a fixed date, reproducible bytes).")
 @tolerance_opt
+@no_tidy
+@no_hint
 @ufo_curves
 @no_kern
 @force
 @click.pass_obj
-def export(obj, curves_file, output, family, style, stamp_now, tolerance, ufo_curves, no_kern, force):
+def export(obj, curves_file, output, family, style, stamp_now, tolerance, no_tidy, no_hint, ufo_curves, no_kern,
+           force):
     """Export a curves file, or a UFO (a designer's edited source), as a font (.ttf .otf .woff2 .ufo)
     or SVGs into a directory. A UFO's own kerning is kept (else it is computed from the outlines)."""
     from .fonts.build import FIXED_TIMESTAMP
@@ -262,11 +275,12 @@ def export(obj, curves_file, output, family, style, stamp_now, tolerance, ufo_cu
         ufo = read_ufo(curves_file)  # its own names are kept unless --family/--style are given
         written = export_outlines(ufo.outlines, output, family=family or ufo.family or DEFAULT_FAMILY,
                                   style=style or ufo.style or DEFAULT_STYLE, timestamp=stamp, kern=not no_kern,
-                                  pairs=ufo.pairs, ufo_curves=ufo_curves, source={"ufo": curves_file})
+                                  pairs=ufo.pairs, ufo_curves=ufo_curves, source={"ufo": curves_file},
+                                  hint=not no_hint)
     else:
         written = run_export(curves, output, family=family or DEFAULT_FAMILY, style=style or DEFAULT_STYLE,
-                             settings=_outline_settings(tolerance),
-                             timestamp=stamp, kern=not no_kern, ufo_curves=ufo_curves)
+                             settings=_outline_settings(tolerance, no_tidy),
+                             timestamp=stamp, kern=not no_kern, ufo_curves=ufo_curves, hint=not no_hint)
     obj.info(f"wrote {plural(len(written), 'file')} to {output}")
 
 
@@ -515,19 +529,21 @@ def train_latent(obj, warm, neighbours, mlp_width, mlp_layers, bank_dims, lambda
 @output_file
 @checkpoint
 @refine_opt(DEFAULT_REFINE_STEPS)
+@no_tidy
 @force
 @click.pass_obj
-def reconstruct(obj, image, size, output, checkpoint, refine, force):
+def reconstruct(obj, image, size, output, checkpoint, refine, no_tidy, force):
     """Reconstruct a glyph image at any resolution (e.g. 64x64 in, 2048x2048 out), rendered from the
-    outline a font gets from the curves (the decoder's seams smoothed away)."""
-    from .fonts.outline import glyph_outline
+    outline a font gets from the curves (the decoder's seams smoothed away, the outline tidied)."""
+    from .fonts.outline import fit_outline_list
     from .fonts.coverage import outline_coverage
     from .shapes.raster import save_png
 
     check_output(output, force)
     model = _load_model(checkpoint)
     P = _curves_of(model, _load_image(image), refine)
-    save_png(1.0 - outline_coverage(glyph_outline(P.numpy()), size), output)
+    outline = fit_outline_list([(P.numpy(), None)], _outline_settings(None, no_tidy))[0]
+    save_png(1.0 - outline_coverage(outline, size), output)
     obj.info(f"wrote {output} ({size}x{size})")
 
 
@@ -678,6 +694,8 @@ def run_each(obj, root: Path, outdir: Path, converter, jobs: int | None, force: 
               help="CPUs to use: torch threads for one font; with --each, fonts converted at once, each in a "
                    "worker of about 0.5 GB [default: the CPUs this process may use].")
 @tolerance_opt
+@no_tidy
+@no_hint
 @ufo_curves
 @no_kern
 @click.option("--no-recognise", is_flag=True,
@@ -696,8 +714,8 @@ def run_each(obj, root: Path, outdir: Path, converter, jobs: int | None, force: 
 @each_options("subfolder of glyph images or sheet image")
 @force
 @click.pass_obj
-def vectorize(obj, inputs, output, font, fmt, family, style, checkpoint, refine, jobs, tolerance, ufo_curves, no_kern,
-              no_recognise, no_follow, sheet_chars, preview, each, shard, summary, fail_fast, force):
+def vectorize(obj, inputs, output, font, fmt, family, style, checkpoint, refine, jobs, tolerance, no_tidy, no_hint,
+              ufo_curves, no_kern, no_recognise, no_follow, sheet_chars, preview, each, shard, summary, fail_fast, force):
     """Glyph images (files or folders) of one font -> one SVG each, a curves file and optionally a font.
 
     Images are read through the normalisation that `glyph2vec preprocess` shows; images named
@@ -712,7 +730,8 @@ def vectorize(obj, inputs, output, font, fmt, family, style, checkpoint, refine,
         from .jobs.each import VectorizeEach
 
         converter = VectorizeEach(fmt=fmt or "ttf", checkpoint=checkpoint, refine_steps=refine,
-                                  settings=_outline_settings(tolerance), kern=not no_kern, recognise=not no_recognise,
+                                  settings=_outline_settings(tolerance, no_tidy), kern=not no_kern, hint=not no_hint,
+                                  recognise=not no_recognise,
                                   follow=not no_follow, ufo_curves=ufo_curves, sheet_chars=sheet_chars,
                                   family=family, style=style)
         run_each(obj, each, output, converter, jobs, force, fail_fast, shard, summary)
@@ -735,8 +754,9 @@ def vectorize(obj, inputs, output, font, fmt, family, style, checkpoint, refine,
         use_threads(jobs)
         model = _load_model(checkpoint)
         recogniser = None if no_recognise else classifier_for(paths, sheet_chars)
-        report = run_vectorize(model, paths, output, font, refine, _outline_settings(tolerance), force, fail_fast,
-                               family=family, style=style, kern=not no_kern, recogniser=recogniser,
+        report = run_vectorize(model, paths, output, font, refine, _outline_settings(tolerance, no_tidy), force,
+                               fail_fast, family=family, style=style, kern=not no_kern, hint=not no_hint,
+                               recogniser=recogniser,
                                follow=None if no_follow else FollowSettings(), ufo_curves=ufo_curves,
                                sheet_chars=sheet_chars, preview=preview, workers=workers)
     for line in report.notes:
@@ -819,6 +839,8 @@ def specimen(obj, font, output, compare, force):
 @click.option("--checkpoint", type=click.Path(dir_okay=False, path_type=Path), default=None,
               help="Transfer checkpoint (default: the one shipped in the package).")
 @tolerance_opt
+@no_tidy
+@no_hint
 @ufo_curves
 @no_kern
 @click.option("--json", "json_out", type=click.Path(dir_okay=False, path_type=Path), default=None,
@@ -831,7 +853,8 @@ def specimen(obj, font, output, compare, force):
 @force
 @click.pass_obj
 def style_transfer(obj, refs, output, fmt, family, style, ref_char, chars, refine, svg_dir, curves_out, preview,
-                   checkpoint, tolerance, ufo_curves, no_kern, json_out, jobs, each, shard, summary, fail_fast, force):
+                   checkpoint, tolerance, no_tidy, no_hint, ufo_curves, no_kern, json_out, jobs, each, shard, summary,
+                   fail_fast, force):
     """One glyph image (or a few of one font) -> a whole font in its style.
 
     With --each REFS_DIR, every reference image of REFS_DIR (or subfolder of references of one style)
@@ -849,7 +872,7 @@ def style_transfer(obj, refs, output, fmt, family, style, ref_char, chars, refin
             raise click.UsageError(f"-o {output}: with --each, -o names the folder for the fonts")
         converter = TransferEach(fmt=fmt or "ttf", ufo_curves=ufo_curves, family=family, style=style,
                                  ref_char=ref_char, chars=chars, refine_steps=refine, checkpoint=checkpoint,
-                                 settings=_outline_settings(tolerance), kern=not no_kern)
+                                 settings=_outline_settings(tolerance, no_tidy), kern=not no_kern, hint=not no_hint)
         run_each(obj, each, output, converter, jobs, force, fail_fast, shard, summary)
         return
     if not refs:
@@ -872,7 +895,8 @@ def style_transfer(obj, refs, output, fmt, family, style, ref_char, chars, refin
         job = StyleTransferJob(refs=tuple(refs), output=output, fmt=fmt, family=family, style=style,
                                ref_char=ref_char, chars=chars,
                                refine_steps=refine, svg_dir=svg_dir, curves=curves_out, preview=preview,
-                               checkpoint=checkpoint, settings=_outline_settings(tolerance), kern=not no_kern,
+                               checkpoint=checkpoint, settings=_outline_settings(tolerance, no_tidy), kern=not no_kern,
+                               hint=not no_hint,
                                force=force, ufo_curves=ufo_curves)
         report = run_style_transfer(job, log=obj.info, warn=lambda m: click.echo(f"Warning: {m}", err=True),
                                     workers=workers)
@@ -902,16 +926,18 @@ def style_transfer(obj, refs, output, fmt, family, style, ref_char, chars, refin
 @click.option("--svg-dir", type=click.Path(file_okay=False, path_type=Path), default=None,
               help="Also write one SVG per frame here.")
 @checkpoint
+@no_tidy
 @force
 @click.pass_obj
-def interpolate(obj, image_a, image_b, steps, size, output, svg_dir, checkpoint, force):
+def interpolate(obj, image_a, image_b, steps, size, output, svg_dir, checkpoint, no_tidy, force):
     """Linear interpolation between the latents of two glyph images, as a strip."""
     from .models.inference import interpolate as walk
     from .jobs.frames import write_frames
 
     check_output(output, force)
     model = _load_model(checkpoint)
-    written = write_frames(walk(model, _load_image(image_a), _load_image(image_b), steps), output, size, svg_dir, force)
+    written = write_frames(walk(model, _load_image(image_a), _load_image(image_b), steps), output, size, svg_dir, force,
+                           _outline_settings(None, no_tidy))
     obj.info(f"wrote {output} ({steps} frames)" + (f" and {plural(len(written) - 1, 'SVG')} into {svg_dir}" if svg_dir else ""))
 
 

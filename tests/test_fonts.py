@@ -129,9 +129,9 @@ def test_written_fonts_have_what_release_checks_ask_for(shapes, tmp_path, suffix
     assert os2.usWinAscent == pytest.approx(max(highs), abs=1) and os2.usWinDescent == pytest.approx(-min(lows), abs=1)
     assert (hhea.ascent, hhea.descent, hhea.lineGap) == (os2.sTypoAscender, os2.sTypoDescender, os2.sTypoLineGap)
     assert os2.fsSelection & 0x80  # USE_TYPO_METRICS
-    if suffix == "ttf":
+    if suffix == "ttf":  # hinted by ttfautohint, whose prep turns on dropout control too
         asm = [line.split("\t")[0] for line in f["prep"].program.getAssembly()]
-        assert asm == ["PUSHW[ ]", "511", "SCANCTRL[ ]", "PUSHB[ ]", "4", "SCANTYPE[ ]"]  # smart dropout
+        assert "fpgm" in f and "cvt " in f and "SCANCTRL[ ]" in asm and "SCANTYPE[ ]" in asm
 
 
 @pytest.mark.workers

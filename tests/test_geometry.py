@@ -27,7 +27,9 @@ EM = DEFAULT.upm
 
 #: The back end at the precision it follows an image with (outline.FOLLOWED), and at the defaults for
 #: a model's curves (outline.CURVES: seams below a canvas pixel smoothed away, fitted within 20 units).
-SETTINGS = {"precise": OutlineSettings(**FOLLOWED), "curves": OutlineSettings()}
+#: The fit itself, against the exact field: untidied (the tidy step moves a ring's extrema onto the
+#: zones on purpose; tests/test_tidy.py tests it).
+SETTINGS = {"precise": OutlineSettings(**FOLLOWED, tidy=None), "curves": OutlineSettings(tidy=None)}
 #: (IoU at 512, max distance of the rendered boundary from the exact one in font units) per setting:
 #: precise 0.5% of the em; the curves' defaults half their tolerance plus the grid's pitch.
 BOUNDS = {"precise": (0.98, 0.005 * EM), "curves": (0.96, 12.5)}

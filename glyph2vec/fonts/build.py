@@ -12,6 +12,7 @@ from ..files import write_atomic
 from ..shapes.convention import DEFAULT, Convention
 from .metadata import LANGUAGE_SYSTEMS, VENDOR_ID, FontWriteError, font_metadata, glyph_name, win_metrics
 from .outline import GlyphOutline
+from .tidy import font_structure
 
 
 #: head.created / head.modified of reproducible fonts (seconds since 1904-01-01: 2024-01-01).
@@ -22,8 +23,13 @@ BINARY_FORMATS = ("ttf", "otf", "woff2")
 
 def build_font(outlines: dict[str, GlyphOutline], fmt: str, family: str = "Glyph2vec", style: str = "Regular",
                version: str = "1.000", convention: Convention = DEFAULT, timestamp: int | None = FIXED_TIMESTAMP,
-               kern: bool = True, pairs: dict | None = None):
+               kern: bool = True, pairs: dict | None = None, hint: bool = True):
     """Build a TTFont from per-character outlines; ``fmt`` is ttf, otf or woff2.
+
+    The font carries its measured structure (:func:`glyph2vec.fonts.tidy.font_structure`): its italic
+    angle in ``post`` and the ``hhea`` caret; a CFF font its zones as ``BlueValues``/``OtherBlues`` and
+    its stems as ``StdHW``/``StdVW``; a TrueType one (``hint``) is hinted by ttfautohint, which finds
+    the same zones in its letters (:func:`autohint`).
 
     ``kern``: a GPOS ``kern`` feature with pair adjustments computed from the outlines
     (:mod:`glyph2vec.fonts.kerning`), or ``pairs`` ({(char, char): units}, e.g. a UFO's). A letter whose other case is not among the outlines stands for
@@ -53,8 +59,10 @@ def build_font(outlines: dict[str, GlyphOutline], fmt: str, family: str = "Glyph
             pen = TTGlyphPen(None)
             outline.draw(pen)
             drawn[name] = pen.glyph(dropImpliedOnCurves=True)
+    structure = font_structure(outlines)
     if cff:
-        fb.setupCFF(meta.ps_name, {"FullName": f"{family} {style}"}, drawn, {})
+        fb.setupCFF(meta.ps_name, {"FullName": f"{family} {style}", "ItalicAngle": -structure.italic_angle},
+                    drawn, cff_private(structure))
     else:
         fb.setupGlyf(drawn)
     # hmtx lsb must equal the xMin of the stored control box, or renderers shift the glyph; the
@@ -73,7 +81,8 @@ def build_font(outlines: dict[str, GlyphOutline], fmt: str, family: str = "Glyph
     fb.setupHorizontalMetrics({n: (o.advance, lsb[n]) for n, o in glyphs.items()})
     win_ascent, win_descent = win_metrics(boxes.values())
     asc, desc, gap = meta.ascender, meta.descender, meta.line_gap
-    fb.setupHorizontalHeader(ascent=asc, descent=desc, lineGap=gap)
+    rise, run = caret_slope(structure.italic_angle, c.upm)
+    fb.setupHorizontalHeader(ascent=asc, descent=desc, lineGap=gap, caretSlopeRise=rise, caretSlopeRun=run)
     fb.setupNameTable({"familyName": family, "styleName": style, "uniqueFontIdentifier": f"{version};{meta.ps_name}",
                        "fullName": f"{family} {style}", "psName": meta.ps_name, "version": f"Version {version}"},
                       mac=False)
@@ -85,15 +94,67 @@ def build_font(outlines: dict[str, GlyphOutline], fmt: str, family: str = "Glyph
     fb.font["OS/2"].recalcCodePageRanges(fb.font)
     if not cff:
         fb.font["prep"] = _smart_dropout_prep()
-    fb.setupPost()
+    fb.setupPost(italicAngle=-structure.italic_angle)
     if kern:
         _add_kerning(fb.font, outlines, pairs)
     if timestamp is not None:
         fb.updateHead(created=timestamp, modified=timestamp, fontRevision=float(version))
         fb.font.recalcTimestamp = False
+    font = autohint(fb.font) if hint and not cff else fb.font
     if fmt == "woff2":
-        fb.font.flavor = "woff2"
-    return fb.font
+        font.flavor = "woff2"
+    return font
+
+
+#: CFF's default BlueScale, and the share of 1 / BlueScale a zone may span (the Type 1 rule that
+#: BlueScale x the tallest zone stays under 1).
+BLUE_SCALE = 0.039625
+BLUE_ROOM = 0.95
+
+
+def cff_private(structure) -> dict:
+    """A CFF Private dict of a font's structure: its zones (the baseline and the tops in BlueValues,
+    each from its line to its overshoot; the descender in OtherBlues) and its stems."""
+    blues, others = [], []
+    for z in structure.zones:
+        lo, hi = sorted((z.flat, z.overshoot if z.overshoot is not None else z.flat))
+        (others if z.name == "descender" else blues).append((int(lo), int(hi)))
+    private = {"BlueValues": [v for pair in sorted(blues)[:7] for v in pair],
+               "OtherBlues": [v for pair in sorted(others)[:5] for v in pair]}
+    tallest = max([hi - lo for lo, hi in blues + others] + [1])
+    private["BlueScale"] = min(BLUE_SCALE, BLUE_ROOM / tallest)
+    if structure.std_hw:
+        private["StdHW"] = structure.std_hw
+    if structure.std_vw:
+        private["StdVW"] = structure.std_vw
+    return {k: v for k, v in private.items() if v != []}
+
+
+def caret_slope(italic_angle: float, upm: int) -> tuple[int, int]:
+    """hhea's caret slope (rise, run) of an italic angle (degrees, leaning right): upright (1, 0)."""
+    if italic_angle == 0:
+        return 1, 0
+    return upm, int(round(upm * math.tan(math.radians(italic_angle))))
+
+
+def autohint(font):
+    """A TrueType font hinted by ttfautohint (its blue zones found from the font's own letters, which the
+    tidy step put on one line each); a font it cannot hint (no Latin letter to find zones from, say)
+    is returned as it was, unhinted."""
+    from fontTools.ttLib import TTFont
+    from ttfautohint import TAError, ttfautohint
+
+    buf = io.BytesIO()
+    font.save(buf)
+    try:
+        hinted = ttfautohint(in_buffer=buf.getvalue(), no_info=True, fallback_script="latn")
+    except TAError:
+        return font
+    out = TTFont(io.BytesIO(hinted))
+    for field in ("created", "modified"):  # ttfautohint stamps the time it ran: keep the font's own
+        setattr(out["head"], field, getattr(font["head"], field))
+    out.recalcTimestamp = font.recalcTimestamp
+    return out
 
 
 def kerning_pairs(outlines: dict[str, GlyphOutline]) -> dict[tuple[str, str], int]:

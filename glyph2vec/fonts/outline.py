@@ -153,7 +153,24 @@ class OutlineWorkers:
 
 
 def fit_outline_list(items: list, settings: OutlineSettings = OutlineSettings(), jobs: int | None = None,
-                     workers: OutlineWorkers | None = None) -> list:
+                     workers: OutlineWorkers | None = None, one_font: bool = True) -> list:
+    """[(P, a sampled field or a ramp, char or None)] of one font -> its outlines: fitted
+    (:func:`fit_each`), then tidied as one font (:func:`glyph2vec.fonts.tidy.tidy_outlines`: zones,
+    straight lines, stems, clean points) unless ``settings.tidy`` is None; ``one_font`` False: glyphs
+    of no common font (the frames of a walk), each tidied alone. The one outline path of every
+    writer: fonts, UFOs and SVGs."""
+    fitted = fit_each(items, settings, jobs, workers)
+    if settings.tidy is None:
+        return fitted
+    from .tidy import tidy_outlines
+
+    if not one_font:
+        return [tidy_outlines([o], [c], settings.tidy)[0] for o, (_, c) in zip(fitted, items)]
+    return tidy_outlines(fitted, [c for _, c in items], settings.tidy)
+
+
+def fit_each(items: list, settings: OutlineSettings = OutlineSettings(), jobs: int | None = None,
+             workers: OutlineWorkers | None = None) -> list:
     """[(P, a sampled field or a ramp, char or None)] -> outlines, fitted on ``jobs`` CPUs (default: the
     CPUs this process may use; 1: here alone), or with ``workers`` started ahead: the workers take their
     shares, this process the last one. The outlines are the same as fitted one by one.

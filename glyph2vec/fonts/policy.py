@@ -36,6 +36,26 @@ CURVES = dict(tolerance=20.0, corner_angle=55.0, clean_radius=12.0, spur_radius=
               hole_area=1000.0)
 
 @dataclass(frozen=True)
+class TidySettings:
+    """The tidy step's tolerances (:mod:`glyph2vec.fonts.tidy`), named once; lengths in font units of
+    the written fonts (a cap height of 700)."""
+
+    zone_tolerance: float = 16.0  # a flat edge or extremum this near a zone is put on it (2.3% of the cap height)
+    overshoot_most: float = 30.0  # a round letter passing a zone by up to this overshoots it
+    bounce: float = 0.5  # flat letters spread (median deviation) over this x the tolerance: a bouncing design
+    straight_angle: float = 5.0  # degrees: lines and handles this near horizontal or vertical become so
+    flat_cut_angle: float = 12.0  # degrees: a line this near flat from a point put on a zone goes onto it too
+    shortest_line: float = 2.0  # shorter lines are left as they are (a step of a pixel face)
+    align_within: float = 4.0  # lines of one glyph this near share one line (an H's stem either side of its bar)
+    group_spread: float = 24.0  # points that would share a line but spread more than this are left
+    upright_angle: float = 3.0  # degrees: stems leaning less make an upright face
+    lean_most: float = 25.0  # degrees: lines leaning more are not stems (diagonals)
+    stem_line: float = 60.0  # lines shorter than this are not stems (nor count towards the lean)
+    stem_tolerance: float = 0.12  # stems within this share of their cluster's width are made one width
+    straight_curve: float = 1.0  # a curve whose handles lie this near its chord is a line
+
+
+@dataclass(frozen=True)
 class OutlineSettings:
     """How a field becomes an outline. Fields left None take the source's defaults (:data:`CURVES`
     for curve parameters, :data:`FOLLOWED` for a sampled field): :meth:`resolved`."""
@@ -49,6 +69,7 @@ class OutlineSettings:
     clean_radius: float | None = None  # closing radius, font units: notches narrower than twice it go
     spur_radius: float | None = None  # opening radius, font units: spurs thinner than twice it go
     smooth: float | None = None  # Gaussian smoothing of the traced outline between corners, font units
+    tidy: TidySettings | None = TidySettings()  # the tidy step over the font (None: --no-tidy)
 
     def resolved(self, from_curves: bool, pitch: float | None = None) -> "OutlineSettings":
         """These settings with every None taken from the source's defaults; a sampled field finer

@@ -32,6 +32,7 @@ class VectorizeEach:
     refine_steps: int = 0  # test-time refinement steps of the curves
     settings: OutlineSettings = OutlineSettings()
     kern: bool = True  # a kern feature from the outlines
+    hint: bool = True  # a TrueType font hinted by ttfautohint
     recognise: bool = True  # images whose names name no letter are read by the shipped classifier
     follow: bool = True  # the outline follows the image where the curves do not (False: the curves' own)
     ufo_curves: str = "quadratic"  # a UFO's outlines: quadratic or cubic
@@ -65,7 +66,7 @@ class VectorizeEach:
             recogniser = classifier_for(paths, sheet_chars) if self.recognise else None
             return vectorize(recon_model(self.checkpoint), paths, stage / font.name,
                              stage / f"{font.name}.{self.fmt}", self.refine_steps, self.settings,
-                             family=family_of(self.family, font), style=self.style, kern=self.kern,
+                             family=family_of(self.family, font), style=self.style, kern=self.kern, hint=self.hint,
                              recogniser=recogniser, follow=FollowSettings() if self.follow else None,
                              ufo_curves=self.ufo_curves, sheet_chars=sheet_chars,
                              preview=None if font.is_folder else stage / (font.name + PREVIEW_SUFFIX),
@@ -87,6 +88,7 @@ class TransferEach:
     checkpoint: Path | None = None  # transfer checkpoint (None: the shipped one)
     settings: OutlineSettings = OutlineSettings()
     kern: bool = True  # a kern feature from the outlines
+    hint: bool = True  # a TrueType font hinted by ttfautohint
 
     def outputs(self, font) -> list[str]:
         return [f"{font.name}.{self.fmt}"]
@@ -104,7 +106,7 @@ class TransferEach:
         job = StyleTransferJob(refs=tuple(font.inputs), output=stage / self.outputs(font)[0], fmt=self.fmt,
                                ufo_curves=self.ufo_curves, family=family_of(self.family, font), style=self.style,
                                ref_char=self.ref_char, chars=self.chars, refine_steps=self.refine_steps,
-                               checkpoint=self.checkpoint, settings=self.settings, kern=self.kern)
+                               checkpoint=self.checkpoint, settings=self.settings, kern=self.kern, hint=self.hint)
         with OutlineWorkers(threads) as workers:
             use_threads(threads)
             report = run_style_transfer(job, warn=warnings.append, workers=workers)

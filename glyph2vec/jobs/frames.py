@@ -24,7 +24,7 @@ def write_frames(P, strip: Path, size: int, svg_dir: Path | None = None, force: 
     refuse_existing(frames, force)
     strip_png = png_bytes(to_uint8(np.hstack([render(P[i], size) for i in range(len(P))])))
     if frames:
-        outs = fit_outline_list([(P[i].numpy(), None) for i in range(len(P))], settings)
+        outs = fit_outline_list([(P[i].numpy(), None) for i in range(len(P))], settings, one_font=False)
         with staged_folder(svg_dir) as stage:
             for path, o in zip(frames, outs):
                 write_atomic(stage / path.name, svg_document(o))

@@ -47,6 +47,7 @@ class StyleTransferJob:
     checkpoint: Path | None = None
     settings: OutlineSettings = OutlineSettings()
     kern: bool = True  # a GPOS kern feature from the outlines
+    hint: bool = True  # a TrueType font hinted by ttfautohint
     force: bool = False
 
 
@@ -93,7 +94,7 @@ def run_style_transfer(job: StyleTransferJob, log=lambda m: None, warn=lambda m:
     report.timings["outline"] = time.perf_counter() - t
     t = time.perf_counter()
     write_outlines(outs, job.output, job.fmt, family=job.family, style=job.style, kern=job.kern,
-                   ufo_curves=job.ufo_curves,
+                   ufo_curves=job.ufo_curves, hint=job.hint,
                    source={"checkpoint": job.checkpoint or "shipped transfer.pt",
                            "references": ", ".join(map(str, job.refs))})
     report.written.append(job.output)

@@ -141,7 +141,7 @@ def vectorize(model, paths: list[Path], output: Path, font: Path | None = None, 
               family: str = "Glyph2vec", style: str = "Regular", kern: bool = True, recogniser=None,
               follow: FollowSettings | None = FollowSettings(),
               ufo_curves: str = "quadratic", sheet_chars: str | None = None,
-              preview: Path | None = None, workers=None, page=None) -> JobReport:
+              preview: Path | None = None, workers=None, page=None, hint: bool = True) -> JobReport:
     """Glyph images of one font -> one SVG each, ``curves.json`` and optionally a font.
 
     The outlines follow the images where the model's curves do not (:mod:`glyph2vec.images.follow`;
@@ -212,7 +212,7 @@ def vectorize(model, paths: list[Path], output: Path, font: Path | None = None, 
         if font is not None:
             if outlines_by_char:
                 write_outlines(outlines_by_char, font, Path(font).suffix.lower()[1:], family=family, style=style,
-                               kern=kern, ufo_curves=ufo_curves, source={"images": len(good)})
+                               kern=kern, ufo_curves=ufo_curves, source={"images": len(good)}, hint=hint)
                 report.written.append(Path(font))
             else:
                 report.failures.append(f"{font}: no image is named after a character (A.png, U+0041.png); "
