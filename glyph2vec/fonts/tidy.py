@@ -455,7 +455,7 @@ def stems_of(contours, axis: str, settings: TidySettings = TidySettings()) -> li
             if any(min(hi0, hi1) - max(lo0, lo1) >= 0.5 * min(hi0 - lo0, hi1 - lo1)
                    for lo0, hi0, _ in lines0 for lo1, hi1, _ in lines1):
                 best = (x1, near1, lines1)
-        if best is not None and not best[1]:
+        if best is not None and not best[1] and best[0] - x0 <= settings.stem_most:
             out.append((best[0] - x0, tuple(e for *_, e in lines0), tuple(e for *_, e in best[2])))
     return out
 
