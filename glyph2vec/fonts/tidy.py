@@ -254,7 +254,7 @@ def _snap_target(values: list[float], flat_edge: bool, zones: list[Zone], tol: f
 def tidy_glyph(contours, zones: list[Zone], lean: float, settings: TidySettings = TidySettings()):
     """One glyph's contours tidied (a new list): zones, straight lines, italic angle, integer points
     without leftovers."""
-    cs = [_straight_curves([list(p) for p in c], settings.straight_curve) for c in contours]
+    cs = [_straight_curves([list(p) for p in c], settings.straight_curve, settings.stem_line) for c in contours]
     tol = settings.zone_tolerance
     # horizontal: flat edges and extrema share one y, on a zone where one is near
     groups, on_line = _aligned(cs, "h", settings)
@@ -292,8 +292,9 @@ def tidy_glyph(contours, zones: list[Zone], lean: float, settings: TidySettings 
     return [_clean(c) for c in cs if len(c) >= 2]  # (cleaned again once the stems are even)
 
 
-def _straight_curves(c: list, within: float) -> list:
-    """A contour whose curves that are straight (every handle within ``within`` of the chord) are lines."""
+def _straight_curves(c: list, within: float, least: float) -> list:
+    """A contour whose curves that are straight (every handle within ``within`` of the chord) and at least
+    ``least`` long are lines."""
     ons = [i for i, p in enumerate(c) if p[2] == "on"]
     if len(ons) < 2:
         return c
@@ -304,7 +305,7 @@ def _straight_curves(c: list, within: float) -> list:
             continue
         (x0, y0), (x1, y1) = c[a][:2], c[b % len(c)][:2]
         chord = math.hypot(x1 - x0, y1 - y0)
-        if chord == 0:
+        if chord < least:  # a short piece of a bowl stays a curve (a polygon of lines would be jagged)
             continue
         if all(abs((x1 - x0) * (c[m][1] - y0) - (y1 - y0) * (c[m][0] - x0)) / chord <= within for m in offs):
             keep -= set(offs)
@@ -448,57 +449,73 @@ def stems_of(contours, axis: str, settings: TidySettings = TidySettings()) -> li
     for (x0, near0), lines0 in columns.items():
         if not near0:
             continue
-        best = None
-        for (x1, near1), lines1 in columns.items():
-            if x1 <= x0 or (best is not None and x1 >= best[0]):
+        beyond = [(x1, lines1) for (x1, near1), lines1 in columns.items() if not near1 and x1 > x0]
+        # along the near edge, the far edge first met to its right, and for how long: a stem's other
+        # side is the one met most (an n's stem, not the notch where its arch begins)
+        cuts = sorted({v for lo, hi, _ in lines0 for v in (lo, hi)} |
+                      {v for _, ls in beyond for lo, hi, _ in ls for v in (lo, hi)})
+        met = {}
+        for lo, hi in zip(cuts, cuts[1:]):
+            mid = (lo + hi) / 2
+            if not any(l0 <= mid <= h0 for l0, h0, _ in lines0):
                 continue
-            if any(min(hi0, hi1) - max(lo0, lo1) >= 0.5 * min(hi0 - lo0, hi1 - lo1)
-                   for lo0, hi0, _ in lines0 for lo1, hi1, _ in lines1):
-                best = (x1, near1, lines1)
-        if best is not None and not best[1] and best[0] - x0 <= settings.stem_most:
-            out.append((best[0] - x0, tuple(e for *_, e in lines0), tuple(e for *_, e in best[2])))
+            first = min((x1 for x1, ls in beyond if any(l1 <= mid <= h1 for l1, h1, _ in ls)), default=None)
+            if first is not None:
+                met[first] = met.get(first, 0.0) + hi - lo
+        if not met:
+            continue
+        x1 = max(met, key=lambda x: (met[x], -x))
+        lines1 = columns[(x1, False)]
+        span0 = sum(hi - lo for lo, hi, _ in lines0)
+        span1 = sum(hi - lo for lo, hi, _ in lines1)
+        if x1 - x0 <= settings.stem_most and met[x1] >= 0.5 * min(span0, span1):
+            out.append((x1 - x0, tuple(e for *_, e in lines0), tuple(e for *_, e in lines1)))
     return out
 
 
 def even_stems(glyphs: list, axis: str, zones: list[Zone], settings: TidySettings = TidySettings()) -> None:
-    """Stems of one font (in place) whose widths lie within ``settings.stem_tolerance`` of their
-    cluster's median are brought to it: the two edges move apart or together by half the difference
-    each, or an edge on a zone stays and the other moves the whole of it. Stems further off are kept
-    (a thin stroke of a contrasted face, a bolder bar on purpose)."""
+    """Stems of one font (in place) brought to the width most of their neighbours share: each stem's
+    target is the mode its width climbs to (the median of the widths within ``settings.stem_tolerance``
+    of it, taken again until it settles), so that a font's 84-unit stems stay 84 beside a few 90s. The
+    two edges move apart or together by half the difference each, or an edge on a zone stays and the
+    other moves the whole of it. Stems further off their mode are kept (a thin stroke of a contrasted
+    face, a bolder bar on purpose)."""
     a = 0 if axis == "v" else 1
     found = [(w, g, e0, e1) for g in glyphs for w, e0, e1 in stems_of(g, axis, settings)]
     if len(found) < 2:
         return
-    found.sort(key=lambda s: s[0])
-    clusters, cur = [], [found[0]]
-    for s in found[1:]:
-        if s[0] - cur[-1][0] <= settings.stem_tolerance * cur[-1][0]:
-            cur.append(s)
-        else:
-            clusters.append(cur)
-            cur = [s]
-    clusters.append(cur)
+    widths = np.array([s[0] for s in found])
+    tol = settings.stem_tolerance
     lines = {z.flat for z in zones} | {z.overshoot for z in zones if z.overshoot is not None}
-    for cl in clusters:
-        if len(cl) < 2:
+    moved = set()  # edges already moved: a stem sharing one (an H's stem either side of its bar) moves its other
+    for w0, g, e0, e1 in sorted(found, key=lambda s: s[0]):
+        mode = w0
+        for _ in range(MODE_STEPS):
+            near = widths[np.abs(widths - mode) <= tol * mode]
+            if len(near) < 2:
+                break
+            mode = float(np.median(near))
+        if sum(abs(widths - mode) <= tol * mode) < 2:
             continue
-        target = float(round(float(np.median([s[0] for s in cl]))))
-        moved = set()  # edges already moved: a stem sharing one moves only its other
-        for _, g, e0, e1 in cl:
-            (k0, i0, _), (k1, i1, _) = e0[0], e1[0]
-            w = g[k1][i1][a] - g[k0][i0][a]  # now, after the stems moved before it
-            d = target - w
-            if d == 0 or abs(d) > settings.stem_tolerance * target:
-                continue
-            pinned0 = (id(g), e0) in moved or (axis == "h" and g[k0][i0][a] in lines)
-            pinned1 = (id(g), e1) in moved or (axis == "h" and g[k1][i1][a] in lines)
-            if pinned0 and pinned1:
-                continue
-            move0 = 0.0 if pinned0 else (-d if pinned1 else -d / 2)
-            move1 = 0.0 if pinned1 else (d if pinned0 else d / 2)
-            for edge, move in ((e0, move0), (e1, move1)):
-                _move_edge(g, edge, a, move)
-            moved |= {(id(g), e0), (id(g), e1)}
+        target = float(round(mode))
+        (k0, i0, _), (k1, i1, _) = e0[0], e1[0]
+        w = g[k1][i1][a] - g[k0][i0][a]  # now, after the stems moved before it
+        d = target - w
+        if d == 0 or abs(d) > tol * target:
+            continue
+        pinned0 = (id(g), e0) in moved or (axis == "h" and g[k0][i0][a] in lines)
+        pinned1 = (id(g), e1) in moved or (axis == "h" and g[k1][i1][a] in lines)
+        if pinned0 and pinned1:
+            continue
+        move0 = 0.0 if pinned0 else (-d if pinned1 else -d / 2)
+        move1 = 0.0 if pinned1 else (d if pinned0 else d / 2)
+        for edge, move in ((e0, move0), (e1, move1)):
+            _move_edge(g, edge, a, move)
+        moved |= {(id(g), e0), (id(g), e1)}
+
+
+#: Rounds of the climb of a stem's width to its mode (:func:`even_stems`).
+MODE_STEPS = 8
 
 
 def _move_edge(glyph: list, edge: tuple, a: int, move: float) -> None:
