@@ -196,19 +196,25 @@ SHORT_PATH_EPSILON = 0.006
 SHORT_PATH_ABSOLUTE_EPSILON = 3
 
 
-def _segments(rec):
-    """(start, controls, end) of every segment of an outline, closing lines included."""
-    out, start, cur = [], None, None
+def _contour_segments(rec) -> list[list]:
+    """Each contour's segments (start, controls, end), its closing line included; contours of only
+    off-curve points (a TrueType circle of implied points) are left out."""
+    out, cur, start, at, whole = [], [], None, None, True
     for op, pts in rec:
         if op == "moveTo":
-            start = cur = tuple(pts[0])
+            cur, start, at, whole = [], tuple(pts[0]), tuple(pts[0]), True
         elif op in ("lineTo", "qCurveTo", "curveTo"):
-            out.append((cur, tuple(map(tuple, pts[:-1])), tuple(pts[-1])))
-            cur = tuple(pts[-1])
-        elif op == "closePath":
-            if cur != start:
-                out.append((cur, (), start))
-            cur = start
+            if pts[-1] is None:
+                whole = False
+                continue
+            cur.append((at, tuple(map(tuple, pts[:-1])), tuple(pts[-1])))
+            at = tuple(pts[-1])
+        elif op in ("closePath", "endPath"):
+            if at is not None and start is not None and at != start:
+                cur.append((at, (), start))
+            if whole and cur:
+                out.append(cur)
+            cur, start, at = [], None, None
     return out
 
 
@@ -230,13 +236,7 @@ def outline_checks(path: Path) -> dict:
         rec = _glyph_recording(font, c)
         if not rec:
             continue
-        contours, cur = [], []
-        for seg in _segments(rec):
-            cur.append(seg)
-            if seg[2] == cur[0][0]:
-                contours.append(cur)
-                cur = []
-        for segs in contours:
+        for segs in _contour_segments(rec):
             total = sum(math.dist(s, e) for s, _, e in segs) or 1.0
             for k, (s, ctrl, e) in enumerate(segs):
                 if any(0 < abs(e[1] - y) <= ALIGNMENT_MISS_EPSILON for y in lines_y):
