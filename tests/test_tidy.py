@@ -172,6 +172,11 @@ def test_the_otf_carries_the_measured_zones_and_stems_and_the_hinted_ttf_passes_
     assert [tuple(private.BlueValues[i:i + 2]) for i in range(0, len(private.BlueValues), 2)] == expected
     assert (0, 0) not in expected and expected[0][1] == 0 and expected[0][0] < 0  # the baseline and its overshoot
     assert private.StdVW == structure.std_vw == 90
+    write_outlines(out, tmp_path / "f.ufo", "ufo")  # the source a designer opens shows the same zones
+    import ufoLib2
+
+    info = ufoLib2.Font.open(tmp_path / "f.ufo").info
+    assert info.postscriptBlueValues == list(private.BlueValues) and info.postscriptStemSnapV == [90]
     write_outlines(out, tmp_path / "f.ttf", "ttf")
     assert "fpgm" in TTFont(str(tmp_path / "f.ttf"))
     assert_valid_font(tmp_path / "f.ttf")

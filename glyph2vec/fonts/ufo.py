@@ -122,6 +122,7 @@ def build_ufo(outlines: dict[str, GlyphOutline], family: str = "Glyph2vec", styl
     info.openTypeOS2Selection = [7]  # USE_TYPO_METRICS, as the TTF (metadata.fs_selection); ufo2ft sets the rest
     info.openTypeOS2VendorID = VENDOR_ID
     info.openTypeOS2Type = []  # installable embedding (fsType 0)
+    _structure_info(info, outlines)
     if kern:
         pairs = kerning_pairs(outlines) if pairs is None else pairs
         groups, kerning = _groups({(glyph_name(a), glyph_name(b)): v for (a, b), v in pairs.items()})
@@ -131,6 +132,21 @@ def build_ufo(outlines: dict[str, GlyphOutline], family: str = "Glyph2vec", styl
     font.lib["public.glyphOrder"] = list(meta.glyphs)
     font.lib[LIB_KEY] = {"version": __version__, **{k: str(v) for k, v in (source or {}).items()}}
     return font
+
+
+def _structure_info(info, outlines: dict) -> None:
+    """The font's measured structure in its fontinfo, as the binary fonts carry it: the italic angle and
+    the PostScript blue zones and stems (the zones a font editor shows; ufo2ft writes them into CFF)."""
+    from .build import cff_private
+    from .tidy import font_structure
+
+    structure = font_structure(outlines)
+    private = cff_private(structure)
+    info.italicAngle = -structure.italic_angle
+    info.postscriptBlueValues = private.get("BlueValues", [])
+    info.postscriptOtherBlues = private.get("OtherBlues", [])
+    info.postscriptStemSnapH = [private["StdHW"]] if "StdHW" in private else []
+    info.postscriptStemSnapV = [private["StdVW"]] if "StdVW" in private else []
 
 
 def write_ufo(outlines: dict[str, GlyphOutline], path: Path, **kwargs) -> None:
