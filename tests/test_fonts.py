@@ -139,6 +139,8 @@ def test_outlines_fitted_in_worker_processes_are_the_same(shapes):
     from glyph2vec.fonts.outline import PARALLEL_MIN_GLYPHS, fit_outlines
 
     params = {ch: shapes["OHDBLJ"[i % 6]] for i, ch in enumerate("ABCDEFGHIJ")}
+    params["A"] = np.zeros_like(params["A"])
+    params["A"][..., 5] = 1.0  # a generated glyph with no ink at all: an empty outline, in a worker too
     assert len(params) >= PARALLEL_MIN_GLYPHS
     one, two = fit_outlines(params, jobs=1), fit_outlines(params, jobs=2)
     assert list(one) == list(two) and all(one[c] == two[c] for c in one)

@@ -48,7 +48,7 @@ class TidySettings:
     shortest_line: float = 2.0  # shorter lines are left as they are (a step of a pixel face)
     align_within: float = 4.0  # lines of one glyph this near share one line (an H's stem either side of its bar)
     group_spread: float = 24.0  # points that would share a line but spread more than this are left
-    upright_angle: float = 3.0  # degrees: stems leaning less make an upright face
+    upright_angle: float = 5.0  # degrees: stems leaning less make an upright face (as straight_angle: made upright)
     lean_most: float = 25.0  # degrees: lines leaning more are not stems (diagonals)
     stem_line: float = 60.0  # lines shorter than this are not stems (nor count towards the lean)
     stem_most: float = 250.0  # a stem is no wider than this (a heavy face's capital stem is about 200)

@@ -419,14 +419,28 @@ def tidy_outlines(outlines: list, chars: list, settings: TidySettings = TidySett
     zones = measure_zones(named, settings)
     lean = lean_of(everything, settings)
     tidied = [tidy_glyph(c, zones, lean, settings) if c else None for c in parsed]
-    if lean == 0.0:
-        even_stems([c for c in tidied if c], "v", zones, settings)
-    even_stems([c for c in tidied if c], "h", zones, settings)
+    glyphs = [c for c in tidied if c]
+    _shear(glyphs, lean, -1)  # a slanted face's stems stand upright while they are measured and evened
+    even_stems(glyphs, "v", zones, settings)
+    _shear(glyphs, lean, 1)
+    even_stems(glyphs, "h", zones, settings)
     out = []
     for o, c in zip(outlines, tidied):
         rec = recording_of([_clean(k) for k in c]) if c else ()
         out.append(replace(o, recording=rec, bounds=recording_bounds(rec)) if rec else o)
     return out
+
+
+def _shear(glyphs: list, lean: float, sign: int) -> None:
+    """Shear glyphs in place by their lean (``sign`` -1 makes a slanted face's stems upright, 1 puts
+    them back), x rounded to 1/100 unit so that parallel stem edges line up."""
+    if lean == 0.0:
+        return
+    t = sign * math.tan(math.radians(lean))
+    for g in glyphs:
+        for c in g:
+            for p in c:
+                p[0] = round(p[0] + p[1] * t, 2) if sign < 0 else p[0] + p[1] * t
 
 
 def stems_of(contours, axis: str, settings: TidySettings = TidySettings()) -> list[tuple]:
@@ -440,10 +454,10 @@ def stems_of(contours, axis: str, settings: TidySettings = TidySettings()) -> li
     for k, c in enumerate(contours):
         for i, j in _lines(c):
             p, q = c[i], c[j]
-            if p[a] == q[a] and abs(q[b] - p[b]) >= settings.stem_line:
+            if abs(p[a] - q[a]) <= EDGE_SLACK and abs(q[b] - p[b]) >= settings.stem_line:
                 run = q[b] - p[b]
                 near = run > 0 if axis == "v" else run < 0
-                col = columns.setdefault((p[a], near), [])
+                col = columns.setdefault((float(round((p[a] + q[a]) / 2)), near), [])
                 col.append((min(p[b], q[b]), max(p[b], q[b]), (k, i, j)))
     out = []
     for (x0, near0), lines0 in columns.items():
@@ -514,6 +528,9 @@ def even_stems(glyphs: list, axis: str, zones: list[Zone], settings: TidySetting
         moved |= {(id(g), e0), (id(g), e1)}
 
 
+#: How far the two ends of a stem's edge may differ across it, font units: a slanted face's edges,
+#: sheared upright, are off by their rounding to whole units.
+EDGE_SLACK = 1.0
 #: Rounds of the climb of a stem's width to its mode (:func:`even_stems`).
 MODE_STEPS = 8
 

@@ -66,8 +66,9 @@ def sampled_ramp(field: SampledField) -> Ramp | None:
 
 def glyph_ramp(shape, pitch: float = DEFAULT_PITCH) -> Ramp | None:
     """Any glyph shape as its ramp: a :class:`Ramp` as it is, a :class:`SampledField` on its own
-    grid, curve parameters (v, p, 6) on a grid of ``pitch`` over their ink (this imports torch)."""
-    if isinstance(shape, Ramp):
+    grid, curve parameters (v, p, 6) on a grid of ``pitch`` over their ink (this imports torch); None
+    (no ink: what a shape without ink gives here) as it is."""
+    if shape is None or isinstance(shape, Ramp):
         return shape
     if isinstance(shape, SampledField):
         return sampled_ramp(shape)
