@@ -44,7 +44,9 @@ class TidySettings:
     overshoot_most: float = 30.0  # a round letter passing a zone by up to this overshoots it
     bounce: float = 0.5  # flat letters spread (median deviation) over this x the tolerance: a bouncing design
     straight_angle: float = 5.0  # degrees: lines and handles this near horizontal or vertical become so
+    corner_turn: float = 30.0  # degrees: a point the outline turns this much at is a corner, not a smooth point
     flat_cut_angle: float = 12.0  # degrees: a line this near flat from a point put on a zone goes onto it too
+    flat_line: float = 20.0  # a level line this long is a flat edge (a shorter one may be a bowl's bottom)
     shortest_line: float = 2.0  # shorter lines are left as they are (a step of a pixel face)
     align_within: float = 4.0  # lines of one glyph this near share one line (an H's stem either side of its bar)
     group_spread: float = 24.0  # points that would share a line but spread more than this are left
@@ -53,7 +55,7 @@ class TidySettings:
     stem_line: float = 60.0  # lines shorter than this are not stems (nor count towards the lean)
     stem_most: float = 250.0  # a stem is no wider than this (a heavy face's capital stem is about 200)
     stem_tolerance: float = 0.12  # stems within this share of their cluster's width are made one width
-    straight_curve: float = 1.0  # a curve whose handles lie this near its chord is a line
+    straight_curve: float = 2.0  # a curve whose handles lie this near its chord is a line
 
 
 @dataclass(frozen=True)

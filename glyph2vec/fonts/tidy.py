@@ -182,8 +182,6 @@ def measure_zones(glyphs: dict, settings: TidySettings = TidySettings()) -> list
                 if len(passes) >= max(1, len(rvalues) // 2):
                     over = float(round(float(np.median(passes))))
         zones.append(Zone(name, flat, over, edge == "bottom"))
-    if not zones:  # glyphs of no known letter (interpolate's frames): the convention's lines only
-        zones = [Zone(n, v, None, n == "baseline") for n, v in CONVENTION_ZONES.items()]
     return sorted(zones, key=lambda z: z.flat)
 
 
@@ -215,8 +213,9 @@ class _Groups:
 
 def _aligned(contours, axis: str, settings: TidySettings) -> tuple[list, set]:
     """Groups of points that should share their y (axis "h") or x ("v"): the ends of lines within
-    ``straight_angle`` of the axis, and on-curve points with the handles beside them that are; and the
-    keys of points that lie on such a line (a flat edge, not a round extremum)."""
+    ``straight_angle`` of the axis, and extrema with the handles beside them that are (a bowl's arc
+    is never flattened); and the keys of points that lie on such a line (a flat edge, not a round
+    extremum)."""
     g, on_line = _Groups(), set()
     for k, c in enumerate(contours):
         n = len(c)
@@ -224,17 +223,40 @@ def _aligned(contours, axis: str, settings: TidySettings) -> tuple[list, set]:
             p = c[i]
             if p[2] != "on":
                 continue
-            for j in ((i - 1) % n, (i + 1) % n):
+            sides = [(i - 1) % n, (i + 1) % n]
+            near = {j: _near_axis(p, c[j], axis, settings) for j in sides}
+            (a, b) = (c[sides[0]], c[sides[1]])
+            smooth = _turn(a, p, b) < settings.corner_turn
+            m = 1 if axis == "h" else 0  # the coordinate the group shares
+            extremum = (a[m] - p[m]) * (b[m] - p[m]) >= 0  # neither side goes on past p along it
+            for j in sides:
                 q = c[j]
-                dx, dy = q[0] - p[0], q[1] - p[1]
-                if math.hypot(dx, dy) < 1e-9 or _angle_off(dx, dy, axis) > settings.straight_angle:
+                if not near[j]:
                     continue
-                if q[2] == "on" and math.hypot(dx, dy) < settings.shortest_line:
-                    continue
+                other = sides[1] if j == sides[0] else sides[0]
+                if q[2] != "on" and (not extremum or (smooth and not near[other])):
+                    continue  # a handle is levelled only at an extremum, and never on one side of a smooth point
                 g.join((k, i), (k, j))
-                if q[2] == "on":
+                if q[2] == "on" and math.dist(p[:2], q[:2]) >= settings.flat_line:
                     on_line |= {(k, i), (k, j)}
     return g.groups(), on_line
+
+
+def _near_axis(p, q, axis: str, settings: TidySettings) -> bool:
+    """Whether the way from p to q lies within ``straight_angle`` of the axis (a line no shorter than
+    ``shortest_line``)."""
+    dx, dy = q[0] - p[0], q[1] - p[1]
+    if math.hypot(dx, dy) < 1e-9 or _angle_off(dx, dy, axis) > settings.straight_angle:
+        return False
+    return q[2] != "on" or math.hypot(dx, dy) >= settings.shortest_line
+
+
+def _turn(a, p, b) -> float:
+    """Degrees the outline turns at p, coming from a and going to b."""
+    d0, d1 = (p[0] - a[0], p[1] - a[1]), (b[0] - p[0], b[1] - p[1])
+    if math.hypot(*d0) < 1e-9 or math.hypot(*d1) < 1e-9:
+        return 0.0
+    return abs(math.degrees(math.atan2(d0[0] * d1[1] - d0[1] * d1[0], d0[0] * d1[0] + d0[1] * d1[1])))
 
 
 def _snap_target(values: list[float], flat_edge: bool, zones: list[Zone], tol: float) -> float | None:
@@ -256,7 +278,9 @@ def tidy_glyph(contours, zones: list[Zone], lean: float, settings: TidySettings 
     without leftovers."""
     cs = [_straight_curves([list(p) for p in c], settings.straight_curve, settings.stem_line) for c in contours]
     tol = settings.zone_tolerance
-    # horizontal: flat edges and extrema share one y, on a zone where one is near
+    # horizontal: flat edges and extrema share one y, on a zone where one is near; the points between
+    # follow them as a hinted glyph's do (interpolated), so that a moved extremum leaves no kink
+    before = _coords(cs, 1)
     groups, on_line = _aligned(cs, "h", settings)
     placed = []
     for grp in groups:
@@ -265,11 +289,13 @@ def tidy_glyph(contours, zones: list[Zone], lean: float, settings: TidySettings 
             continue
         target = _snap_target(ys, any(key in on_line for key in grp), zones, tol)
         placed.append((float(round(np.mean(ys))) if target is None else target, target is not None, grp))
-    _place(cs, placed, 1, settings)
+    touched = _place(cs, placed, 1, settings)
     # a glyph's lowest and highest points near a bottom or top zone go onto it (a pointed foot, a
     # cut stroke end), and so does the far end of a nearly flat line from such a point (a flat cut)
     _snap_extrema(cs, zones, on_line, settings)
+    interpolate_untouched(cs, before, touched | _changed(cs, before, 1), 1)
     # vertical: upright stems and extrema share one x; a slanted face's stems take its angle
+    before = _coords(cs, 0)
     if lean == 0.0:
         groups, _ = _aligned(cs, "v", settings)
         placed = []
@@ -277,7 +303,7 @@ def tidy_glyph(contours, zones: list[Zone], lean: float, settings: TidySettings 
             xs = [cs[k][i][0] for k, i in grp]
             if max(xs) - min(xs) <= settings.group_spread:
                 placed.append((float(round(np.mean(xs))), False, grp))
-        _place(cs, placed, 0, settings)
+        interpolate_untouched(cs, before, _place(cs, placed, 0, settings), 0)
     else:
         t = math.tan(math.radians(lean))
         for c in cs:
@@ -289,7 +315,41 @@ def tidy_glyph(contours, zones: list[Zone], lean: float, settings: TidySettings 
                 if abs(now - lean) <= settings.straight_angle:
                     xm, ym = (x0 + x1) / 2, (y0 + y1) / 2
                     c[i][0], c[j][0] = xm + (y0 - ym) * t, xm + (y1 - ym) * t
+        interpolate_untouched(cs, before, {(k, m) for k, c in enumerate(cs) for i, j in _lines(c) for m in (i, j)}, 0)
     return [_clean(c) for c in cs if len(c) >= 2]  # (cleaned again once the stems are even)
+
+
+def _coords(cs, a: int) -> list[list[float]]:
+    return [[p[a] for p in c] for c in cs]
+
+
+def _changed(cs, before, a: int) -> set:
+    return {(k, i) for k, c in enumerate(cs) for i, p in enumerate(c) if p[a] != before[k][i]}
+
+
+def interpolate_untouched(cs, before, touched: set, a: int) -> None:
+    """TrueType's IUP on coordinate ``a`` (0: x, 1: y): every point not ``touched`` follows the touched
+    points around it on its contour: one between them in the original outline is interpolated between
+    where they went, one beyond them moves with the nearer. A contour nothing touched stays."""
+    for k, c in enumerate(cs):
+        t = sorted(i for kk, i in touched if kk == k)
+        if not t:
+            continue
+        n, old = len(c), before[k]
+        for idx, i1 in enumerate(t):
+            i2 = t[(idx + 1) % len(t)]
+            (o1, n1), (o2, n2) = (old[i1], c[i1][a]), (old[i2], c[i2][a])
+            lo, hi = ((o1, n1), (o2, n2)) if o1 <= o2 else ((o2, n2), (o1, n1))
+            j = (i1 + 1) % n
+            while j != i2 and j not in t:
+                o = old[j]
+                if o <= lo[0]:
+                    c[j][a] = o + lo[1] - lo[0]
+                elif o >= hi[0]:
+                    c[j][a] = o + hi[1] - hi[0]
+                else:
+                    c[j][a] = lo[1] + (o - lo[0]) * (hi[1] - lo[1]) / (hi[0] - lo[0])
+                j = (j + 1) % n
 
 
 def _straight_curves(c: list, within: float, least: float) -> list:
@@ -312,12 +372,12 @@ def _straight_curves(c: list, within: float, least: float) -> list:
     return [c[i] for i in sorted(keep)]
 
 
-def _place(cs, placed: list, a: int, settings: TidySettings) -> None:
+def _place(cs, placed: list, a: int, settings: TidySettings) -> set:
     """Give each group its coordinate ``a``; groups of one glyph that end within ``align_within`` of
     one another take one value (the two pieces of an H's stem either side of its bar), a zone's if one
-    of them is on a zone, else their mean."""
+    of them is on a zone, else their mean. The points placed."""
     placed = sorted(placed, key=lambda t: t[0])
-    run = []
+    run, keys = [], set()
     for item in placed + [None]:
         if item is not None and run and item[0] - run[-1][0] <= settings.align_within:
             run.append(item)
@@ -328,7 +388,9 @@ def _place(cs, placed: list, a: int, settings: TidySettings) -> None:
             for _, _, grp in run:
                 for k, i in grp:
                     cs[k][i][a] = value
+                    keys.add((k, i))
         run = [item] if item is not None else []
+    return keys
 
 
 def _snap_extrema(cs, zones: list[Zone], on_line: set, settings: TidySettings) -> None:
@@ -347,7 +409,7 @@ def _snap_extrema(cs, zones: list[Zone], on_line: set, settings: TidySettings) -
             low, high = prev[1] >= p[1] and nxt[1] >= p[1], prev[1] <= p[1] and nxt[1] <= p[1]
             if not (low or high):
                 continue
-            smooth = prev[2] != "on" and nxt[2] != "on"  # a round extremum, not a corner or a flat end
+            smooth = (k, i) not in on_line and _turn(prev, p, nxt) < settings.corner_turn  # round, not a corner
             values = [v for z in zones if z.bottom == low
                       for v in ([z.flat] if ((k, i) in on_line or not smooth) else
                                 ([] if z.overshoot is None else [z.flat, z.overshoot]))]
@@ -500,18 +562,15 @@ def even_stems(glyphs: list, axis: str, zones: list[Zone], settings: TidySetting
         return
     widths = np.array([s[0] for s in found])
     tol = settings.stem_tolerance
+    before = {id(g): _coords(g, a) for g in glyphs}
+    moved_points = {id(g): set() for g in glyphs}
     lines = {z.flat for z in zones} | {z.overshoot for z in zones if z.overshoot is not None}
     moved = set()  # edges already moved: a stem sharing one (an H's stem either side of its bar) moves its other
-    for w0, g, e0, e1 in sorted(found, key=lambda s: s[0]):
-        mode = w0
-        for _ in range(MODE_STEPS):
-            near = widths[np.abs(widths - mode) <= tol * mode]
-            if len(near) < 2:
-                break
-            mode = float(np.median(near))
-        if sum(abs(widths - mode) <= tol * mode) < 2:
+    modes = _stem_modes(widths, tol)
+    for (w0, g, e0, e1), mode in zip(found, modes):
+        if mode is None:
             continue
-        target = float(round(mode))
+        target = mode
         (k0, i0, _), (k1, i1, _) = e0[0], e1[0]
         w = g[k1][i1][a] - g[k0][i0][a]  # now, after the stems moved before it
         d = target - w
@@ -524,22 +583,51 @@ def even_stems(glyphs: list, axis: str, zones: list[Zone], settings: TidySetting
         move0 = 0.0 if pinned0 else (-d if pinned1 else -d / 2)
         move1 = 0.0 if pinned1 else (d if pinned0 else d / 2)
         for edge, move in ((e0, move0), (e1, move1)):
-            _move_edge(g, edge, a, move)
+            moved_points[id(g)] |= _move_edge(g, edge, a, move)
         moved |= {(id(g), e0), (id(g), e1)}
+    for g in glyphs:  # the curves beside a moved stem follow it; the other straight lines stay
+        if moved_points[id(g)]:
+            lines = {(k, m) for k, c in enumerate(g) for i, j in _lines(c) for m in (i, j)}
+            interpolate_untouched(g, before[id(g)], lines | moved_points[id(g)], a)
 
 
 #: How far the two ends of a stem's edge may differ across it, font units: a slanted face's edges,
 #: sheared upright, are off by their rounding to whole units.
 EDGE_SLACK = 1.0
+def _stem_modes(widths: np.ndarray, tol: float) -> list:
+    """Each stem width's mode: the median of the widths within ``tol`` of it, taken again until it
+    settles; modes within MODE_MERGE of one another are one (the most shared). None: a width no
+    other shares."""
+    climbed = []
+    for w in widths:
+        mode = float(w)
+        for _ in range(MODE_STEPS):
+            near = widths[np.abs(widths - mode) <= tol * mode]
+            if len(near) < 2:
+                break
+            mode = float(np.median(near))
+        climbed.append(mode if (np.abs(widths - mode) <= tol * mode).sum() >= 2 else None)
+    found = sorted({m for m in climbed if m is not None})
+    merged = {}
+    for m in found:  # each mode joins the best-supported mode near it
+        support = lambda v: int((np.abs(widths - v) <= tol * v).sum())  # noqa: E731
+        near = [v for v in found if abs(v - m) <= MODE_MERGE * m]
+        merged[m] = float(round(max(near, key=lambda v: (support(v), -abs(v - m)))))
+    return [None if m is None else merged[m] for m in climbed]
+
+
+#: Modes of stem widths this near (a share of the width) are one mode.
+MODE_MERGE = 0.04
 #: Rounds of the climb of a stem's width to its mode (:func:`even_stems`).
 MODE_STEPS = 8
 
 
-def _move_edge(glyph: list, edge: tuple, a: int, move: float) -> None:
+def _move_edge(glyph: list, edge: tuple, a: int, move: float) -> set:
     """Move a stem's edge (its lines: (contour, i, j)) by ``move`` along coordinate ``a``, each point
-    once, with the handles beside it that stand on its line (a stem running into a bowl keeps its tangent)."""
+    once, with the handles beside it that stand on its line (a stem running into a bowl keeps its
+    tangent); the points moved."""
     if move == 0.0:
-        return
+        return set()
     points = set()
     for k, i, j in edge:
         c = glyph[k]
@@ -549,6 +637,7 @@ def _move_edge(glyph: list, edge: tuple, a: int, move: float) -> None:
         points |= {(k, m) for m in ((i - 1) % n, (j + 1) % n) if c[m][2] != "on" and c[m][a] == at}
     for k, m in points:
         glyph[k][m][a] += move
+    return points
 
 
 def font_structure(outlines: dict, settings: TidySettings = TidySettings()) -> Structure:
