@@ -2,6 +2,7 @@
 Glyphs are drawn here as a fitter's outlines are (pathops, TrueType orientation), a few units off."""
 
 import math
+from pathlib import Path
 
 import numpy as np
 import pathops
@@ -183,3 +184,27 @@ def test_the_otf_carries_the_measured_zones_and_stems_and_the_hinted_ttf_passes_
     write_outlines(out, tmp_path / "plain.ttf", "ttf", hint=False)
     assert "fpgm" not in TTFont(str(tmp_path / "plain.ttf"))
     assert_valid_font(tmp_path / "plain.ttf")
+
+
+def test_no_tidy_writes_the_outlines_as_fitted_and_the_default_levels_the_extrema(tmp_path):
+    from click.testing import CliRunner
+
+    from glyph2vec.cli import main
+
+    shapes = str(Path(__file__).parent.parent / "examples" / "shapes.json")
+    for name, extra in (("tidy", []), ("fitted", ["--no-tidy", "--no-hint"])):
+        r = CliRunner().invoke(main, ["export", shapes, "-o", str(tmp_path / f"{name}.ttf"), *extra])
+        assert r.exit_code == 0, r.output
+        assert_valid_font(tmp_path / f"{name}.ttf")
+    tidy, fitted = TTFont(str(tmp_path / "tidy.ttf")), TTFont(str(tmp_path / "fitted.ttf"))
+    assert "fpgm" in tidy and "fpgm" not in fitted
+    glyph = tidy.getBestCmap()[ord("O")]
+    coords = tidy["glyf"][glyph].getCoordinates(tidy["glyf"])
+    assert list(coords[0]) != list(fitted["glyf"][glyph].getCoordinates(fitted["glyf"])[0])
+    pts, ends, flags = list(coords[0]), coords[1], coords[2]
+    start = 0
+    for end in ends:  # on every contour of the ring, the lowest point's handles are level with it
+        contour = pts[start:end + 1]
+        low = min((i for i in range(len(contour)) if flags[start + i] & 1), key=lambda i: contour[i][1])
+        assert contour[low - 1][1] == contour[low][1] == contour[(low + 1) % len(contour)][1]
+        start = end + 1
