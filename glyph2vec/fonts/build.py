@@ -137,6 +137,11 @@ def caret_slope(italic_angle: float, upm: int) -> tuple[int, int]:
     return upm, int(round(upm * math.tan(math.radians(italic_angle))))
 
 
+#: head.flags bit 3: "force ppem to integer values", which a hinted font sets (fontbakery's
+#: integer_ppem_if_hinted).
+HEAD_INTEGER_PPEM = 1 << 3
+
+
 def autohint(font):
     """A TrueType font hinted by ttfautohint (its blue zones found from the font's own letters, which the
     tidy step put on one line each); a font it cannot hint (no Latin letter to find zones from, say)
@@ -151,6 +156,7 @@ def autohint(font):
     except TAError:
         return font
     out = TTFont(io.BytesIO(hinted))
+    out["head"].flags |= HEAD_INTEGER_PPEM  # hinted instructions assume whole pixel sizes
     for field in ("created", "modified"):  # ttfautohint stamps the time it ran: keep the font's own
         setattr(out["head"], field, getattr(font["head"], field))
     out.recalcTimestamp = font.recalcTimestamp

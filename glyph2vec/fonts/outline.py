@@ -160,13 +160,20 @@ def fit_outline_list(items: list, settings: OutlineSettings = OutlineSettings(),
     of no common font (the frames of a walk), each tidied alone. The one outline path of every
     writer: fonts, UFOs and SVGs."""
     fitted = fit_each(items, settings, jobs, workers)
-    if settings.tidy is None:
+    tidy = settings.tidy
+    if tidy is True:  # by source: a drawing's outline is put right by a few units only
+        from ..shapes.contours import Ramp, SampledField
+        from .policy import TIDY_CURVES, TIDY_FOLLOWED
+
+        followed = all(isinstance(P, SampledField) or (isinstance(P, Ramp) and not P.from_curves) for P, _ in items)
+        tidy = TIDY_FOLLOWED if followed and items else TIDY_CURVES
+    if not tidy:
         return fitted
     from .tidy import tidy_outlines
 
     if not one_font:
-        return [tidy_outlines([o], [c], settings.tidy)[0] for o, (_, c) in zip(fitted, items)]
-    return tidy_outlines(fitted, [c for _, c in items], settings.tidy)
+        return [tidy_outlines([o], [c], tidy)[0] for o, (_, c) in zip(fitted, items)]
+    return tidy_outlines(fitted, [c for _, c in items], tidy)
 
 
 def fit_each(items: list, settings: OutlineSettings = OutlineSettings(), jobs: int | None = None,

@@ -58,6 +58,18 @@ class TidySettings:
     straight_curve: float = 2.0  # a curve whose handles lie this near its chord is a line
 
 
+#: The tidy step by source, named once. ``TIDY_CURVES``: a model's own curves (style-transfer, export,
+#: reconstruct, interpolate, vectorize --no-follow), whose zones, lines and stems are the model's guess:
+#: the defaults above. ``TIDY_FOLLOWED``: an outline that follows an image (vectorize), whose drawing is
+#: the design: only what is off by a few units is put right (zones within 3 units, points that would
+#: share a line within 3 units of one another; no stem evening, no merging of nearby lines). Measured
+#: (BENCHMARKS.md, "Typeface structure" and "Large drawings"): on a val font's 26 capitals drawn at
+#: 400 px the defaults cost 0.016 of shape IoU against the true outline, these 0.003.
+TIDY_CURVES = TidySettings()
+TIDY_FOLLOWED = TidySettings(zone_tolerance=3.0, align_within=0.0, stem_tolerance=0.0, group_spread=3.0,
+                             flat_cut_angle=0.0, straight_curve=0.0)
+
+
 @dataclass(frozen=True)
 class OutlineSettings:
     """How a field becomes an outline. Fields left None take the source's defaults (:data:`CURVES`
@@ -72,7 +84,8 @@ class OutlineSettings:
     clean_radius: float | None = None  # closing radius, font units: notches narrower than twice it go
     spur_radius: float | None = None  # opening radius, font units: spurs thinner than twice it go
     smooth: float | None = None  # Gaussian smoothing of the traced outline between corners, font units
-    tidy: TidySettings | None = TidySettings()  # the tidy step over the font (None: --no-tidy)
+    tidy: TidySettings | bool | None = True  # the tidy step over the font (True: TIDY_CURVES or TIDY_FOLLOWED
+    #   by source; None or False: --no-tidy)
 
     def resolved(self, from_curves: bool, pitch: float | None = None) -> "OutlineSettings":
         """These settings with every None taken from the source's defaults; a sampled field finer
