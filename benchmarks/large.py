@@ -410,7 +410,7 @@ def bench_large(lines: list[str], recon, corpus: Path, n_fonts: int = N_FONTS) -
             f"{o[:, 2].mean():.1f} ({o[:, 2].mean() / t[:, 1].mean():.2f}×) / {p[:, 2].mean():.1f} "
             f"({t[:, 1].mean():.1f}) | {o[:, 3].mean():.0f} ({o[:, 3].mean() / t[:, 2].mean():.2f}×) / "
             f"{p[:, 3].mean():.0f} ({t[:, 2].mean():.0f}) | {share(ff[(cap, kind)])} | "
-            f"{ms.get('read', 0):.0f} + {ms.get('follow', 0):.0f} + {ms.get('outline+write', 0):.0f} "
+            f"{ms.get('read', 0):.0f} + {ms.get('follow', 0):.0f} + {ms.get('outline', 0) + ms.get('write', 0):.0f} "
             f"({sum(ms.values()):.0f}) / {1000 * r['potrace_s'] / n:.0f} |")
     lines += ["", "The scale and baseline vectorize guessed for each font (no metrics given: each image is cropped "
               "to its ink): scale error = the written H's height over the written cap height relative to the "
