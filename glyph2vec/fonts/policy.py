@@ -54,7 +54,7 @@ class TidySettings:
     lean_most: float = 25.0  # degrees: lines leaning more are not stems (diagonals)
     stem_line: float = 60.0  # lines shorter than this are not stems (nor count towards the lean)
     stem_most: float = 250.0  # a stem is no wider than this (a heavy face's capital stem is about 200)
-    stem_tolerance: float = 0.12  # stems within this share of their cluster's width are made one width
+    stem_tolerance: float = 0.16  # stems within this share of their cluster's width are made one width
     straight_curve: float = 2.0  # a curve whose handles lie this near its chord is a line
 
 
