@@ -328,28 +328,21 @@ def _changed(cs, before, a: int) -> set:
 
 
 def interpolate_untouched(cs, before, touched: set, a: int) -> None:
-    """TrueType's IUP on coordinate ``a`` (0: x, 1: y): every point not ``touched`` follows the touched
-    points around it on its contour: one between them in the original outline is interpolated between
-    where they went, one beyond them moves with the nearer. A contour nothing touched stays."""
+    """TrueType's IUP on coordinate ``a`` (0: x, 1: y), by fontTools' ``iup_contour``: every point not
+    ``touched`` follows the touched points around it on its contour: one between them in the original
+    outline is interpolated between where they went, one beyond them moves with the nearer. A contour
+    nothing touched stays."""
+    from fontTools.varLib.iup import iup_contour
+
     for k, c in enumerate(cs):
-        t = sorted(i for kk, i in touched if kk == k)
+        t = {i for kk, i in touched if kk == k}
         if not t:
             continue
-        n, old = len(c), before[k]
-        for idx, i1 in enumerate(t):
-            i2 = t[(idx + 1) % len(t)]
-            (o1, n1), (o2, n2) = (old[i1], c[i1][a]), (old[i2], c[i2][a])
-            lo, hi = ((o1, n1), (o2, n2)) if o1 <= o2 else ((o2, n2), (o1, n1))
-            j = (i1 + 1) % n
-            while j != i2 and j not in t:
-                o = old[j]
-                if o <= lo[0]:
-                    c[j][a] = o + lo[1] - lo[0]
-                elif o >= hi[0]:
-                    c[j][a] = o + hi[1] - hi[0]
-                else:
-                    c[j][a] = lo[1] + (o - lo[0]) * (hi[1] - lo[1]) / (hi[0] - lo[0])
-                j = (j + 1) % n
+        old = before[k]
+        deltas = [(c[i][a] - old[i], 0.0) if i in t else None for i in range(len(c))]
+        for i, (d, _) in enumerate(iup_contour(deltas, [(o, 0.0) for o in old])):
+            if i not in t:
+                c[i][a] = old[i] + d
 
 
 def _straight_curves(c: list, within: float, least: float) -> list:
