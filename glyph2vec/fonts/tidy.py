@@ -587,6 +587,8 @@ def even_stems(glyphs: list, axis: str, zones: list[Zone], settings: TidySetting
 #: How far the two ends of a stem's edge may differ across it, font units: a slanted face's edges,
 #: sheared upright, are off by their rounding to whole units.
 EDGE_SLACK = 1.0
+
+
 def _stem_modes(widths: np.ndarray, tol: float) -> list:
     """Each stem width's mode: the median of the widths within ``tol`` of it, taken again until it
     settles; modes within MODE_MERGE of one another are one (the most shared). None: a width no
@@ -601,11 +603,11 @@ def _stem_modes(widths: np.ndarray, tol: float) -> list:
             mode = float(np.median(near))
         climbed.append(mode if (np.abs(widths - mode) <= tol * mode).sum() >= 2 else None)
     found = sorted({m for m in climbed if m is not None})
+    support = {v: int((np.abs(widths - v) <= tol * v).sum()) for v in found}
     merged = {}
     for m in found:  # each mode joins the best-supported mode near it
-        support = lambda v: int((np.abs(widths - v) <= tol * v).sum())  # noqa: E731
         near = [v for v in found if abs(v - m) <= MODE_MERGE * m]
-        merged[m] = float(round(max(near, key=lambda v: (support(v), -abs(v - m)))))
+        merged[m] = float(round(max(near, key=lambda v: (support[v], -abs(v - m)))))
     return [None if m is None else merged[m] for m in climbed]
 
 
