@@ -45,7 +45,8 @@ def test_written_font_renders_back_onto_its_field(shapes, tmp_path):
     from glyph2vec.fonts.policy import FOLLOWED, OutlineSettings
 
     curves = Curves({ch: shapes[ch] for ch in "HODBL"})
-    export(curves, tmp_path / "g.ttf", settings=OutlineSettings(**FOLLOWED))  # the mapping, at the precise fit
+    # the mapping, at the precise fit, untidied (the tidy step would bring these unrelated shapes to one stem)
+    export(curves, tmp_path / "g.ttf", settings=OutlineSettings(**FOLLOWED, tidy=None))
     assert_valid_font(tmp_path / "g.ttf")
     g = render_font(open_fonts(tmp_path / "g.ttf")[0], "HODBL", 64)
     for i, ch in enumerate("HODBL"):

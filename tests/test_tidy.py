@@ -201,3 +201,15 @@ def test_no_tidy_writes_the_outlines_as_fitted_and_no_hint_leaves_the_hints_out(
     glyph = tidy.getBestCmap()[ord("O")]
     coords = tidy["glyf"][glyph].getCoordinates(tidy["glyf"])
     assert list(coords[0]) != list(fitted["glyf"][glyph].getCoordinates(fitted["glyf"])[0])
+
+
+def test_a_coarse_follow_is_tidied_within_its_own_pixel_and_a_fine_one_within_a_few_units():
+    from glyph2vec.fonts.policy import FOLLOWED_PITCH, TIDY_COARSE, TIDY_FOLLOWED, TIDY_FOLLOWED_PITCH, followed_tidy
+
+    assert followed_tidy(FOLLOWED_PITCH) == TIDY_COARSE and followed_tidy(TIDY_FOLLOWED_PITCH / 2) == TIDY_FOLLOWED
+    half = followed_tidy((FOLLOWED_PITCH + TIDY_FOLLOWED_PITCH) / 2)
+    assert TIDY_FOLLOWED.group_spread < half.group_spread < TIDY_COARSE.group_spread
+    # a bottom 5 units off level along 100 units: levelled from a 64x64 follow, kept from a fine drawing
+    sloped = {"L": _outline([[(60, 0), (60, 700), (160, 700), (160, 5)]])}
+    assert {p[1] for p in _points(_tidy(sloped, TIDY_COARSE)["L"]) if p[1] < 50} == {0}
+    assert {p[1] for p in _points(_tidy(sloped, TIDY_FOLLOWED)["L"]) if p[1] < 50} == {0, 5}

@@ -154,21 +154,33 @@ class OutlineWorkers:
 
 def fit_outline_list(items: list, settings: OutlineSettings = OutlineSettings(), jobs: int | None = None,
                      workers: OutlineWorkers | None = None, one_font: bool = True) -> list:
-    """[(P, a sampled field or a ramp, char or None)] of one font -> its outlines: fitted
+    """[(P, a sampled field or a ramp, char or None)] of one font -> its outlines: a model's stem letters
+    brought to one stem by their fields' level (:mod:`glyph2vec.fonts.level`), fitted
     (:func:`fit_each`), then tidied as one font (:func:`glyph2vec.fonts.tidy.tidy_outlines`: zones,
     straight lines, stems, clean points) unless ``settings.tidy`` is None; ``one_font`` False: glyphs
     of no common font (the frames of a walk), each tidied alone. The one outline path of every
     writer: fonts, UFOs and SVGs."""
-    fitted = fit_each(items, settings, jobs, workers)
+    from ..shapes.contours import Ramp, SampledField
+
     tidy = settings.tidy
     if tidy is True:  # by source: a drawing's outline is put right by a few units only
-        from ..shapes.contours import Ramp, SampledField
-        from .policy import TIDY_CURVES, TIDY_FOLLOWED
+        from .policy import TIDY_CURVES, followed_tidy
 
         followed = all(isinstance(P, SampledField) or (isinstance(P, Ramp) and not P.from_curves) for P, _ in items)
-        tidy = TIDY_FOLLOWED if followed and items else TIDY_CURVES
+        # the followed fields' tolerances by their median pitch (a font's glyphs are followed alike)
+        tidy = followed_tidy(float(np.median([P.pitch for P, _ in items]))) if followed and items else TIDY_CURVES
     if not tidy:
-        return fitted
+        return fit_each(items, settings, jobs, workers)
+    curves = [k for k, (P, _) in enumerate(items) if P is not None and not isinstance(P, (SampledField, Ramp))]
+    if tidy.level_tolerance and curves and one_font:  # a model's stems evened by their fields' level (fonts.level)
+        from .level import levelled_ramp, stem_levels
+
+        levels = stem_levels([items[k] for k in curves], tidy)
+        items, resolved = list(items), settings.resolved(from_curves=True)
+        for k, level in zip(curves, levels):
+            if level:
+                items[k] = (levelled_ramp(items[k][0], level, resolved), items[k][1])
+    fitted = fit_each(items, settings, jobs, workers)
     from .tidy import tidy_outlines
 
     if not one_font:
@@ -187,7 +199,7 @@ def fit_each(items: list, settings: OutlineSettings = OutlineSettings(), jobs: i
     safe on every platform), import numpy, scipy and fontTools only."""
     from concurrent.futures.process import BrokenProcessPool
 
-    from ..shapes.contours import SampledField, glyph_ramp
+    from ..shapes.contours import Ramp, SampledField, glyph_ramp
 
     def here(part: list) -> list:
         return [glyph_outline(P, DEFAULT, settings, c) for P, c in part]
@@ -201,7 +213,7 @@ def fit_each(items: list, settings: OutlineSettings = OutlineSettings(), jobs: i
         return here(items)
     share = len(items) * (workers.jobs - 1) // workers.jobs  # the workers'; the rest is fitted here
     pitch = 2.0 / settings.resolution
-    sent = [(P if isinstance(P, SampledField) else glyph_ramp(np.asarray(P), pitch), settings, c)
+    sent = [(P if isinstance(P, (SampledField, Ramp)) else glyph_ramp(np.asarray(P), pitch), settings, c)
             for P, c in items[:share]]
     try:
         theirs = workers.pool.map(_outline_job, sent, chunksize=max(1, share // (4 * (workers.jobs - 1))))

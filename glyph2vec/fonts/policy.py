@@ -56,18 +56,40 @@ class TidySettings:
     stem_most: float = 250.0  # a stem is no wider than this (a heavy face's capital stem is about 200)
     stem_tolerance: float = 0.16  # stems within this share of their cluster's width are made one width
     straight_curve: float = 2.0  # a curve whose handles lie this near its chord is a line
+    level_tolerance: float = 0.2  # a model's glyph whose stem is within this share of its font's is made
+    #   that width by its field's level, before fitting (:mod:`glyph2vec.fonts.level`; 0: not)
 
 
 #: The tidy step by source, named once. ``TIDY_CURVES``: a model's own curves (style-transfer, export,
 #: reconstruct, interpolate, vectorize --no-follow), whose zones, lines and stems are the model's guess:
 #: the defaults above. ``TIDY_FOLLOWED``: an outline that follows an image (vectorize), whose drawing is
 #: the design: only what is off by a few units is put right (zones within 3 units, points that would
-#: share a line within 3 units of one another; no stem evening, no merging of nearby lines). Measured
-#: (BENCHMARKS.md, "Typeface structure" and "Large drawings"): on a val font's 26 capitals drawn at
-#: 400 px the defaults cost 0.016 of shape IoU against the true outline, these 0.003.
+#: share a line within 3 units of one another, stems within 3% of their mode; no merging of nearby
+#: lines, no field levels: a drawing's field is no model's). Measured (BENCHMARKS.md, "Typeface
+#: structure" and "Large drawings"): on a val font's 26 capitals drawn at 400 px the defaults cost 0.016
+#: of shape IoU against the true outline, these 0.003; on the structure bench's 8 fonts drawn at cap
+#: 300 px stems within 3% took the stem CV from 0.033 to 0.029 for 0.0011 of shape IoU.
 TIDY_CURVES = TidySettings()
-TIDY_FOLLOWED = TidySettings(zone_tolerance=3.0, align_within=0.0, stem_tolerance=0.0, group_spread=3.0,
-                             flat_cut_angle=0.0, straight_curve=0.0)
+TIDY_FOLLOWED = TidySettings(zone_tolerance=3.0, align_within=0.0, stem_tolerance=0.03, group_spread=3.0,
+                             flat_cut_angle=0.0, straight_curve=0.0, level_tolerance=0.0)
+#: The pitch (field units) of the followed fields TIDY_FOLLOWED was chosen on: drawings at a cap height of
+#: 300-400 px, followed 8x finer than the canvas.
+TIDY_FOLLOWED_PITCH = 2.0 / 512
+#: ``TIDY_COARSE``: a 64x64 image followed 4x finer (FOLLOWED_PITCH), whose edges are known only to its own
+#: pixel (19 font units): zones within 4.5 units, points that would share a line within 6. Measured on the
+#: 8 fonts of the Typeface structure bench's 64x64 folders (BENCHMARKS.md): semi 0.63 -> 0.08 a glyph,
+#: zone 0.20 -> 0.12, shape IoU against the true glyphs 0.9684 -> 0.9668; zones within 6 cost 0.0025.
+TIDY_COARSE = replace(TIDY_FOLLOWED, zone_tolerance=4.5, group_spread=6.0)
+
+
+def followed_tidy(pitch: float) -> TidySettings:
+    """The tidy step for a followed field of ``pitch`` field units: TIDY_FOLLOWED up to
+    :data:`TIDY_FOLLOWED_PITCH`, TIDY_COARSE from FOLLOWED_PITCH, their tolerances linear between."""
+    k = min(max((pitch - TIDY_FOLLOWED_PITCH) / (FOLLOWED_PITCH - TIDY_FOLLOWED_PITCH), 0.0), 1.0)
+    if k == 0.0:
+        return TIDY_FOLLOWED
+    return replace(TIDY_FOLLOWED, **{f: (1 - k) * getattr(TIDY_FOLLOWED, f) + k * getattr(TIDY_COARSE, f)
+                                     for f in ("zone_tolerance", "group_spread")})
 
 
 @dataclass(frozen=True)

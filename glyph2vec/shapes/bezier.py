@@ -352,20 +352,26 @@ def _arc(pts: np.ndarray) -> np.ndarray:
     return np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(pts, axis=0), axis=1))])
 
 
-#: The shortest side (in trims) along which a corner's tangent is fitted to rebuild it sharp.
-CORNER_ARM = 5.0
+#: A corner's tangent on each side is fitted over this many trims beyond the corner's rounding, or over
+#: what the side has of its own between the roundings at its two ends (the top of a stem, a serif's
+#: foot), when that is at least CORNER_ARM_LEAST trims long.
+CORNER_ARM = 3.0
+CORNER_ARM_LEAST = 1.0
 
 
 def sharpen_corner(before: np.ndarray, after: np.ndarray, vertex: np.ndarray, trim: float) -> np.ndarray:
     """The corner point where the piece ``before`` (ending at the corner) and ``after`` (starting
     there) would meet if the rounding within ``trim`` of the corner were not there: the crossing
-    of their tangent lines fitted over the next 3 trims; ``vertex`` when they do not cross nearby."""
+    of their tangent lines, each fitted from one trim beyond the corner over the next
+    :data:`CORNER_ARM` trims of its side (less on a short side, which is rounded at both ends);
+    ``vertex`` when a side is too short to tell its tangent or the lines do not cross nearby."""
     ab, aa = _arc(before[::-1]), _arc(after)
-    if ab[-1] < CORNER_ARM * trim or aa[-1] < CORNER_ARM * trim:  # too short a side to tell its tangent
+    reach_b = min((1.0 + CORNER_ARM) * trim, ab[-1] - trim)
+    reach_a = min((1.0 + CORNER_ARM) * trim, aa[-1] - trim)
+    if min(reach_b, reach_a) < (1.0 + CORNER_ARM_LEAST) * trim:  # too short a side to tell its tangent
         return vertex
-    reach = min(4.0, CORNER_ARM - 1.0) * trim
-    lb = _tangent_line(before[::-1][(ab >= trim) & (ab <= reach)])
-    la = _tangent_line(after[(aa >= trim) & (aa <= reach)])
+    lb = _tangent_line(before[::-1][(ab >= trim) & (ab <= reach_b)])
+    la = _tangent_line(after[(aa >= trim) & (aa <= reach_a)])
     if lb is None or la is None:
         return vertex
     x = _intersect(lb, la)

@@ -209,22 +209,24 @@ def active_distance(P: torch.Tensor, pts: torch.Tensor) -> torch.Tensor:
 
 
 @torch.no_grad()
-def curve_ramp(params, pitch: float):
+def curve_ramp(params, pitch: float, level: float = 0.0):
     """Curve parameters (v, p, 6) as a :class:`~glyph2vec.shapes.contours.Ramp` over their ink
     window: 1 inside, 0 outside, linear across one pixel at the boundary (:func:`active_distance`,
     sub-pixel position kept). Evaluated coarse-to-fine: only pixels near the boundary see the fine
-    grid. None when the glyph is empty."""
+    grid. ``level`` (field units): the glyph is where the field is at most ``level`` instead of 0, so
+    every edge moves out by it (> 0: bolder, < 0: lighter) and the shape is kept. None when the glyph
+    is empty."""
     from .contours import Ramp
 
     P = torch.as_tensor(params, dtype=torch.float32)
-    window = ink_window(P, pitch)
+    window = ink_window(P, pitch, LEVEL_MARGIN + int(math.ceil(max(level, 0.0) / pitch)))
     if window is None:
         return None
     x0, y0, x1, y1 = window
     nx, ny = int(round((x1 - x0) / pitch)), int(round((y1 - y0) / pitch))
     cx, cy = -(-nx // COARSE), -(-ny // COARSE)
     big = pitch * COARSE
-    coarse = active_distance(P, implicit.pixel_centres(cy, cx, (x0, y0, x0 + cx * big, y0 + cy * big)))
+    coarse = active_distance(P, implicit.pixel_centres(cy, cx, (x0, y0, x0 + cx * big, y0 + cy * big))) - level
     coarse = coarse.view(cy, cx).numpy()
     up = np.repeat(np.repeat(coarse, COARSE, 0), COARSE, 1)[:ny, :nx]  # (ny, nx)
     ramp = (up <= 0).astype(np.float32)
@@ -232,6 +234,42 @@ def curve_ramp(params, pitch: float):
     rr, cc = np.nonzero(band)
     if rr.size:
         pts = torch.from_numpy(np.stack([x0 + (cc + 0.5) * pitch, y0 + (rr + 0.5) * pitch], 1).astype(np.float32))
-        d = active_distance(P, pts).numpy()
+        d = active_distance(P, pts).numpy() - level
         ramp[rr, cc] = np.clip(0.5 - d / pitch, 0.0, 1.0)
     return Ramp(ramp, window, pitch, from_curves=True)
+
+
+#: Fine pixels kept around the ink of a ramp (beyond its level, when bolder).
+LEVEL_MARGIN = 4
+
+
+@torch.no_grad()
+def left_runs(params, ys, pitch: float, least: float = 0.0) -> list:
+    """The width (field units) of the first ink run from the left that is at least ``least`` wide, along
+    each horizontal line y in ``ys`` (field units) across the field square, sampled every ``pitch``
+    with the edges placed where the field crosses zero between samples; None on a line with no such run."""
+    P = torch.as_tensor(params, dtype=torch.float32)
+    n = int(round(2.0 / pitch))
+    xs = -1.0 + (np.arange(n) + 0.5) * pitch
+    ys = np.asarray(ys, np.float64)
+    pts = np.stack(np.broadcast_arrays(xs[None, :], ys[:, None]), -1).reshape(-1, 2)
+    d = active_distance(P, torch.from_numpy(pts.astype(np.float32))).numpy().reshape(len(ys), n)
+
+    def edge(r, i):  # where the field crosses zero between samples i - 1 and i
+        return xs[i - 1] + pitch * r[i - 1] / (r[i - 1] - r[i])
+
+    out = []
+    for r in d:
+        inside = np.concatenate([[False], r <= 0, [False]])
+        starts = np.nonzero(inside[1:-1] & ~inside[:-2])[0]
+        ends = np.nonzero(inside[1:-1] & ~inside[2:])[0] + 1  # first sample outside after each run
+        width = None
+        for i, j in zip(starts, ends):
+            if i == 0 or j >= n:  # a run cut by the square's edge is no stem
+                continue
+            w = edge(r, j) - edge(r, i)
+            if w >= least:
+                width = float(w)
+                break
+        out.append(width)
+    return out
