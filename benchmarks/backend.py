@@ -67,6 +67,8 @@ def bench_backend(lines: list[str]) -> None:
     lines.append(f"| contour + fit + overlap removal per glyph (grid of pitch 2/512 over the ink) | "
                  f"{1000 * np.mean(times):.0f} ms mean, {1000 * max(times):.0f} ms max |")
     from glyph2vec.shapes.convention import DEFAULT as c
+    from dataclasses import replace
+
     from glyph2vec.fonts.policy import FOLLOWED, OutlineSettings
 
     for label, settings in (("precise settings (`outline.FOLLOWED`, as an outline that follows an image)",
@@ -75,7 +77,9 @@ def bench_backend(lines: list[str]) -> None:
                              "away, fitted within 20 units)", OutlineSettings())):
         with tempfile.TemporaryDirectory() as d:
             path = Path(d) / "s.ttf"
-            export(Curves(shapes), path, settings=settings)
+            # the back end alone: the tidy step changes a font's shapes on purpose (these unrelated shapes
+            # would be brought to one stem), and is measured in "Typeface structure"
+            export(Curves(shapes), path, settings=replace(settings, tidy=None))
             font = TTFont(str(path))
             ious, pts = [], []
             for ch, P in shapes.items():

@@ -246,12 +246,16 @@ LEVEL_MARGIN = 4
 @torch.no_grad()
 def left_runs(params, ys, pitch: float, least: float = 0.0) -> list:
     """The width (field units) of the first ink run from the left that is at least ``least`` wide, along
-    each horizontal line y in ``ys`` (field units) across the field square, sampled every ``pitch``
-    with the edges placed where the field crosses zero between samples; None on a line with no such run."""
+    each horizontal line y in ``ys`` (field units) across the glyph's ink window (:func:`ink_window`), sampled
+    every ``pitch`` with the edges placed where the field crosses zero between samples; None on a line with
+    no such run."""
     P = torch.as_tensor(params, dtype=torch.float32)
-    n = int(round(2.0 / pitch))
-    xs = -1.0 + (np.arange(n) + 0.5) * pitch
+    window = ink_window(P, pitch)  # the lines are sampled across the ink only
     ys = np.asarray(ys, np.float64)
+    if window is None:
+        return [None] * len(ys)
+    n = int(round((window[2] - window[0]) / pitch))
+    xs = window[0] + (np.arange(n) + 0.5) * pitch
     pts = np.stack(np.broadcast_arrays(xs[None, :], ys[:, None]), -1).reshape(-1, 2)
     d = active_distance(P, torch.from_numpy(pts.astype(np.float32))).numpy().reshape(len(ys), n)
 
@@ -265,7 +269,7 @@ def left_runs(params, ys, pitch: float, least: float = 0.0) -> list:
         ends = np.nonzero(inside[1:-1] & ~inside[2:])[0] + 1  # first sample outside after each run
         width = None
         for i, j in zip(starts, ends):
-            if i == 0 or j >= n:  # a run cut by the square's edge is no stem
+            if i == 0 or j >= n:  # a run cut by the window's edge is no stem
                 continue
             w = edge(r, j) - edge(r, i)
             if w >= least:
