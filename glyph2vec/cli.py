@@ -838,6 +838,9 @@ def specimen(obj, font, output, compare, force):
               help="Also write a specimen PNG of the new font (alphabet and a sample line).")
 @click.option("--checkpoint", type=click.Path(dir_okay=False, path_type=Path), default=None,
               help="Transfer checkpoint (default: the one shipped in the package).")
+@click.option("--as-solid", is_flag=True,
+              help="Take the references as solid letters: an outline (hollow) reference otherwise gives an outline "
+                   "font, and an inline or stencil one is refused.")
 @tolerance_opt
 @no_tidy
 @no_hint
@@ -853,7 +856,7 @@ def specimen(obj, font, output, compare, force):
 @force
 @click.pass_obj
 def style_transfer(obj, refs, output, fmt, family, style, ref_char, chars, refine, svg_dir, curves_out, preview,
-                   checkpoint, tolerance, no_tidy, no_hint, ufo_curves, no_kern, json_out, jobs, each, shard, summary,
+                   checkpoint, as_solid, tolerance, no_tidy, no_hint, ufo_curves, no_kern, json_out, jobs, each, shard, summary,
                    fail_fast, force):
     """One glyph image (or a few of one font) -> a whole font in its style.
 
@@ -872,7 +875,8 @@ def style_transfer(obj, refs, output, fmt, family, style, ref_char, chars, refin
             raise click.UsageError(f"-o {output}: with --each, -o names the folder for the fonts")
         converter = TransferEach(fmt=fmt or "ttf", ufo_curves=ufo_curves, family=family, style=style,
                                  ref_char=ref_char, chars=chars, refine_steps=refine, checkpoint=checkpoint,
-                                 settings=_outline_settings(tolerance, no_tidy), kern=not no_kern, hint=not no_hint)
+                                 settings=_outline_settings(tolerance, no_tidy), kern=not no_kern, hint=not no_hint,
+                                 as_solid=as_solid)
         run_each(obj, each, output, converter, jobs, force, fail_fast, shard, summary)
         return
     if not refs:
@@ -896,7 +900,7 @@ def style_transfer(obj, refs, output, fmt, family, style, ref_char, chars, refin
                                ref_char=ref_char, chars=chars,
                                refine_steps=refine, svg_dir=svg_dir, curves=curves_out, preview=preview,
                                checkpoint=checkpoint, settings=_outline_settings(tolerance, no_tidy), kern=not no_kern,
-                               hint=not no_hint,
+                               hint=not no_hint, as_solid=as_solid,
                                force=force, ufo_curves=ufo_curves)
         report = run_style_transfer(job, log=obj.info, warn=lambda m: click.echo(f"Warning: {m}", err=True),
                                     workers=workers)

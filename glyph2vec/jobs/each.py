@@ -89,6 +89,7 @@ class TransferEach:
     settings: OutlineSettings = OutlineSettings()
     kern: bool = True  # a kern feature from the outlines
     hint: bool = True  # a TrueType font hinted by ttfautohint
+    as_solid: bool = False  # every reference taken as a solid letter (no outline, inline or stencil reading)
 
     def outputs(self, font) -> list[str]:
         return [f"{font.name}.{self.fmt}"]
@@ -106,7 +107,8 @@ class TransferEach:
         job = StyleTransferJob(refs=tuple(font.inputs), output=stage / self.outputs(font)[0], fmt=self.fmt,
                                ufo_curves=self.ufo_curves, family=family_of(self.family, font), style=self.style,
                                ref_char=self.ref_char, chars=self.chars, refine_steps=self.refine_steps,
-                               checkpoint=self.checkpoint, settings=self.settings, kern=self.kern, hint=self.hint)
+                               checkpoint=self.checkpoint, settings=self.settings, kern=self.kern, hint=self.hint,
+                               as_solid=self.as_solid)
         with OutlineWorkers(threads) as workers:
             use_threads(threads)
             report = run_style_transfer(job, warn=warnings.append, workers=workers)

@@ -18,6 +18,7 @@ from ..fonts.policy import OutlineSettings
 from ..fonts.svg import svg_document
 from ..fonts.write import write_outlines
 from ..images import normalize
+from ..images.drawing import Style, filled, line_units, read_drawing
 from ..models.inference import (FOLLOW_REF_STEPS, LOW_CONFIDENCE, bank_fonts, default_transfer_checkpoint, leaned_on,
                                 recognise, transfer_params)
 from ..shapes.curves import Curves, save_curves
@@ -48,6 +49,7 @@ class StyleTransferJob:
     settings: OutlineSettings = OutlineSettings()
     kern: bool = True  # a GPOS kern feature from the outlines
     hint: bool = True  # a TrueType font hinted by ttfautohint
+    as_solid: bool = False  # take every reference as a solid letter (no outline, inline or stencil reading)
     force: bool = False
 
 
@@ -85,12 +87,26 @@ def run_style_transfer(job: StyleTransferJob, log=lambda m: None, warn=lambda m:
                     msg + ("; low confidence: name the letter with --char or the file name (A.png)"
                            if r.probability < LOW_CONFIDENCE else ""))
         images = _place_references(grays, given, job.refs)
+    line = None if job.as_solid else _outline_line(grays, given, job.refs, log)
+    if line is not None:  # an outline face: the model is shown the letters its lines go round
+        images = _place_references([filled(g, read_drawing(g, c)) for g, c in zip(grays, given)], given, job.refs)
     report.timings["normalise"] = time.perf_counter() - t
     steps = DEFAULT_STYLE_REFINE_STEPS if job.refine_steps is None else job.refine_steps
     params = transfer_params(model, np.stack(images), given, chars, steps, FOLLOW_REF_STEPS, report.timings)
     report.leans_on = leaned_on(model, np.stack(images), given, bank_fonts(job.checkpoint))
     t = time.perf_counter()
-    outs = fit_outlines(params, job.settings, workers=workers)
+    if line is None:
+        outs = fit_outlines(params, job.settings, workers=workers)
+    else:  # each glyph drawn back as its contour, a line as wide as the references'
+        from ..shapes.convention import DEFAULT
+        from ..shapes.raster import contour_ramp
+
+        s = DEFAULT.units_per_field
+        cleaned = job.settings.resolved(from_curves=True)  # the seams the outline would close, closed first
+        drawn = {c: contour_ramp(P, 2.0 / job.settings.resolution, line / s, cleaned.clean_radius / s,
+                                 cleaned.spur_radius / s, (cleaned.hole_area or cleaned.speck_area) / s ** 2)
+                 for c, P in params.items()}
+        outs = fit_outlines(drawn, job.settings, workers=workers)
     report.timings["outline"] = time.perf_counter() - t
     t = time.perf_counter()
     write_outlines(outs, job.output, job.fmt, family=job.family, style=job.style, kern=job.kern,
@@ -132,6 +148,28 @@ def transfer_model(checkpoint: Path | None = None):
     from ..models.inference import TRANSFER_KINDS
 
     return load_checkpoint(checkpoint or default_transfer_checkpoint(), TRANSFER_KINDS)[0]
+
+
+def _outline_line(grays: list, chars: list, paths, log) -> float | None:
+    """How the references are drawn (:func:`glyph2vec.images.drawing.read_drawing`): None when solid, the
+    line width in font units when all are outline (hollow) letters; an inline or stencil letter, or
+    outline and solid letters mixed, is refused in one line naming the reference."""
+    drawings = [read_drawing(g, c) for g, c in zip(grays, chars)]
+    for d, p in zip(drawings, paths):
+        if d.style in (Style.INLINE, Style.STENCIL):
+            raise InputError(f"{p}: {d.describe()}; glyph2vec writes solid and outline faces only: give a letter "
+                             "of the face drawn solid, or --as-solid to take it as it is")
+    outline = [d.style is Style.OUTLINE for d in drawings]
+    if not any(outline):
+        return None
+    if not all(outline):
+        solid = paths[outline.index(False)]
+        raise InputError(f"{solid}: a solid letter among outline (hollow) references ({paths[outline.index(True)]}); "
+                         "give references of one style")
+    width = float(np.median([line_units(d, c) for d, c in zip(drawings, chars)]))
+    for d, p in zip(drawings, paths):
+        log(f"{p}: {d.describe()}: the font is drawn as outlines {width:.0f} units wide")
+    return width
 
 
 def _place_references(grays: list, chars: list, paths) -> list:

@@ -209,17 +209,18 @@ def active_distance(P: torch.Tensor, pts: torch.Tensor) -> torch.Tensor:
 
 
 @torch.no_grad()
-def curve_ramp(params, pitch: float, level: float = 0.0):
+def curve_ramp(params, pitch: float, level: float = 0.0, window: Window | None = None):
     """Curve parameters (v, p, 6) as a :class:`~glyph2vec.shapes.contours.Ramp` over their ink
     window: 1 inside, 0 outside, linear across one pixel at the boundary (:func:`active_distance`,
     sub-pixel position kept). Evaluated coarse-to-fine: only pixels near the boundary see the fine
     grid. ``level`` (field units): the glyph is where the field is at most ``level`` instead of 0, so
-    every edge moves out by it (> 0: bolder, < 0: lighter) and the shape is kept. None when the glyph
-    is empty."""
+    every edge moves out by it (> 0: bolder, < 0: lighter) and the shape is kept. ``window``: the grid's
+    window (on the pitch's grid; default: the ink's, :func:`ink_window`). None when the glyph is empty."""
     from .contours import Ramp
 
     P = torch.as_tensor(params, dtype=torch.float32)
-    window = ink_window(P, pitch, LEVEL_MARGIN + int(math.ceil(max(level, 0.0) / pitch)))
+    if window is None:
+        window = ink_window(P, pitch, LEVEL_MARGIN + int(math.ceil(max(level, 0.0) / pitch)))
     if window is None:
         return None
     x0, y0, x1, y1 = window
@@ -241,6 +242,40 @@ def curve_ramp(params, pitch: float, level: float = 0.0):
 
 #: Fine pixels kept around the ink of a ramp (beyond its level, when bolder).
 LEVEL_MARGIN = 4
+
+
+def contour_ramp(params, pitch: float, width: float, clean: float = 0.0, spur: float = 0.0,
+                 least_hole: float = 0.0):
+    """Curve parameters drawn as their contour, an outline face's glyph: a line ``width`` field units
+    wide centred on the glyph's edge, as a :class:`~glyph2vec.shapes.contours.Ramp`. The glyph is first
+    cleaned as its outline would be (closed by ``clean``, opened by ``spur``, holes under ``least_hole``
+    square field units filled: :func:`~glyph2vec.shapes.contours.close_open`), so that no seam gets a line
+    of its own; the line is measured from it by its distance transform (the field's own values deep
+    inside a glyph are no distance where primitives meet). None when the glyph is empty."""
+    from scipy import ndimage
+
+    from .contours import close_open
+
+    plain = curve_ramp(params, pitch)
+    if plain is None:
+        return None
+    pad = int(math.ceil((width / 2 + max(clean, spur)) / pitch)) + LEVEL_MARGIN
+    values = close_open(np.pad(plain.values, pad), clean / pitch, spur / pitch)
+    x0, y0, x1, y1 = plain.window
+    holes, n = ndimage.label(values <= 0.5)
+    small = np.bincount(holes.ravel()) * pitch * pitch < least_hole
+    small[0] = False
+    small[holes[0, 0]] = False  # the paper outside the glyph
+    values = np.where(small[holes], 1.0, values)
+    inside = values > 0.5
+    # signed distance to the edge in pixels, from the pixel centres (the ramp's sub-pixel edge kept
+    # for the pixels the edge crosses)
+    edge = (values > 0.0) & (values < 1.0)
+    d = np.where(inside, -ndimage.distance_transform_edt(inside), ndimage.distance_transform_edt(~inside))
+    d = np.where(edge, 0.5 - values, d + np.where(inside, 0.5, -0.5))
+    line = np.clip(0.5 - (np.abs(d) - width / 2 / pitch), 0.0, 1.0).astype(np.float32)
+    window = (x0 - pad * pitch, y0 - pad * pitch, x1 + pad * pitch, y1 + pad * pitch)
+    return type(plain)(line, window, pitch, from_curves=True)
 
 
 @torch.no_grad()
