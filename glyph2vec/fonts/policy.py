@@ -117,3 +117,24 @@ class OutlineSettings:
         if not from_curves and pitch is not None and pitch < FOLLOWED_PITCH:
             defaults = {k: v if k == "corner_angle" else v * pitch / FOLLOWED_PITCH for k, v in defaults.items()}
         return replace(self, **{k: v for k, v in defaults.items() if getattr(self, k) is None})
+
+
+#: Glyphs drawn as their contour (an outline face): the fit's tolerance, its closing, opening and smoothing,
+#: and the tidy step's zone and line tolerances are at most these shares of the line's width, so that no
+#: step can move one side of a line onto the other.
+LINE_SHARE_FIT = 0.2
+LINE_SHARE_TIDY = 0.4
+
+
+def for_lines(settings: OutlineSettings, line: float) -> OutlineSettings:
+    """``settings`` (resolved as a model's curves) for glyphs drawn as their contour in a line ``line``
+    font units wide (:func:`glyph2vec.shapes.raster.contour_ramp`)."""
+    s = settings.resolved(from_curves=True)
+    fit = LINE_SHARE_FIT * line
+    tidy = TIDY_CURVES if s.tidy is True else s.tidy
+    if tidy:
+        near = LINE_SHARE_TIDY * line
+        tidy = replace(tidy, zone_tolerance=min(tidy.zone_tolerance, near), group_spread=min(tidy.group_spread, near),
+                       align_within=min(tidy.align_within, near / 2), level_tolerance=0.0)
+    return replace(s, tolerance=min(s.tolerance, 2 * fit), clean_radius=min(s.clean_radius, fit),
+                   spur_radius=min(s.spur_radius, fit), smooth=min(s.smooth, fit), tidy=tidy)

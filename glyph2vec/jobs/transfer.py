@@ -14,7 +14,7 @@ from ..files import (char_from_filename, check_output_dir, check_writable, file_
                      write_atomic)
 from ..fonts.build import write_font
 from ..fonts.outline import fit_outlines
-from ..fonts.policy import OutlineSettings
+from ..fonts.policy import OutlineSettings, for_lines
 from ..fonts.svg import svg_document
 from ..fonts.write import write_outlines
 from ..images import normalize
@@ -106,7 +106,7 @@ def run_style_transfer(job: StyleTransferJob, log=lambda m: None, warn=lambda m:
         drawn = {c: contour_ramp(P, 2.0 / job.settings.resolution, line / s, cleaned.clean_radius / s,
                                  cleaned.spur_radius / s, (cleaned.hole_area or cleaned.speck_area) / s ** 2)
                  for c, P in params.items()}
-        outs = fit_outlines(drawn, job.settings, workers=workers)
+        outs = fit_outlines(drawn, for_lines(job.settings, line), workers=workers)
     report.timings["outline"] = time.perf_counter() - t
     t = time.perf_counter()
     write_outlines(outs, job.output, job.fmt, family=job.family, style=job.style, kern=job.kern,
