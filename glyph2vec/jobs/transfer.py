@@ -104,7 +104,8 @@ def run_style_transfer(job: StyleTransferJob, log=lambda m: None, warn=lambda m:
         s = DEFAULT.units_per_field
         cleaned = job.settings.resolved(from_curves=True)  # the seams the outline would close, closed first
         drawn = {c: contour_ramp(P, 2.0 / job.settings.resolution, line / s, cleaned.clean_radius / s,
-                                 cleaned.spur_radius / s, (cleaned.hole_area or cleaned.speck_area) / s ** 2)
+                                 cleaned.spur_radius / s, (cleaned.hole_area or cleaned.speck_area) / s ** 2,
+                                 LINE_SMOOTH * cleaned.smooth / s)
                  for c, P in params.items()}
         outs = fit_outlines(drawn, for_lines(job.settings, line), workers=workers)
     report.timings["outline"] = time.perf_counter() - t
@@ -148,6 +149,11 @@ def transfer_model(checkpoint: Path | None = None):
     from ..models.inference import TRANSFER_KINDS
 
     return load_checkpoint(checkpoint or default_transfer_checkpoint(), TRANSFER_KINDS)[0]
+
+
+#: An outline face's line follows its solid letter's edge smoothed over this share of the curves' smoothing
+#: (the line's own fit is too fine to smooth it: fonts.policy.for_lines).
+LINE_SMOOTH = 0.5
 
 
 def _outline_line(grays: list, chars: list, paths, log) -> float | None:

@@ -245,12 +245,13 @@ LEVEL_MARGIN = 4
 
 
 def contour_ramp(params, pitch: float, width: float, clean: float = 0.0, spur: float = 0.0,
-                 least_hole: float = 0.0):
+                 least_hole: float = 0.0, smooth: float = 0.0):
     """Curve parameters drawn as their contour, an outline face's glyph: a line ``width`` field units
     wide centred on the glyph's edge, as a :class:`~glyph2vec.shapes.contours.Ramp`. The glyph is first
     cleaned as its outline would be (closed by ``clean``, opened by ``spur``, holes under ``least_hole``
-    square field units filled: :func:`~glyph2vec.shapes.contours.close_open`), so that no seam gets a line
-    of its own; the line is measured from it by its distance transform (the field's own values deep
+    square field units filled: :func:`~glyph2vec.shapes.contours.close_open`) and its edge smoothed (a
+    Gaussian of ``smooth`` field units over the ramp), so that no seam gets a line of its own and the line
+    does not wobble; the line is measured from it by its distance transform (the field's own values deep
     inside a glyph are no distance where primitives meet). None when the glyph is empty."""
     from scipy import ndimage
 
@@ -267,6 +268,9 @@ def contour_ramp(params, pitch: float, width: float, clean: float = 0.0, spur: f
     small[0] = False
     small[holes[0, 0]] = False  # the paper outside the glyph
     values = np.where(small[holes], 1.0, values)
+    if smooth > 0:  # blurred, then steepened back to a ramp one pixel across (a Gaussian's slope at its edge)
+        sigma = smooth / pitch
+        values = np.clip(0.5 + (ndimage.gaussian_filter(values, sigma) - 0.5) * math.sqrt(2 * math.pi) * sigma, 0.0, 1.0)
     inside = values > 0.5
     # signed distance to the edge in pixels, from the pixel centres (the ramp's sub-pixel edge kept
     # for the pixels the edge crosses)
