@@ -144,7 +144,8 @@ def test_evaluate_transfer_runs_on_a_latent_model_with_its_retrieval_rows(fonts)
     m = LatentTransferModel(tiny()).eval()
     with torch.no_grad():
         m.fill_bank(m.recon.encoder(torch.from_numpy(fonts.floats()).flatten(0, 1)[:, None]).view(len(fonts), len(CHARS), -1))
-    out = evaluate_transfer(m, fonts, fonts, None, n_fonts=2, few_shot=2, vector_fonts=0)  # rows, not outlines
+    # rows, not outlines; the references' codes as the encoder gives them
+    out = evaluate_transfer(m, fonts, fonts, None, n_fonts=2, few_shot=2, vector_fonts=0, code_steps=0)
     assert {"model_refine0", "code_knn_offset", "soft_knn_offset", "oracle_font"} <= set(out["rows"])
     # an untrained model is its kNN + offset row exactly (the reference letter included)
     rows = out["rows"]
@@ -201,3 +202,23 @@ def test_the_shipped_bank_is_described_font_by_font():
     assert len(rows) == model.bank_q.shape[0] == 2330
     assert {"file", "family", "style", "license"} <= set(rows[0]) and all(r["license"] for r in rows)
     assert bank_fonts("other.pt") is None  # another checkpoint's bank is not this one
+
+
+def test_a_references_code_refined_against_its_image_decodes_closer_to_it():
+    from glyph2vec.models.inference import default_transfer_checkpoint, refine_code
+    from glyph2vec.shapes import implicit
+
+    model = load_checkpoint(default_transfer_checkpoint(), TRANSFER_KINDS)[0]
+    image = np.ones((1, 64, 64), np.float32)
+    image[0, 12:48, 20:30] = 0.0  # an I, a stem of the convention's cap height
+    pts = implicit.pixel_centres(64, 64)
+    with torch.no_grad():
+        z = model.encode(torch.from_numpy(image)[:, None])
+
+        def loss(code):
+            return float(((model.recon.occupancy(model.recon.decode(code), pts) - torch.from_numpy(image).reshape(1, -1))
+                          ** 2).mean())
+
+        refined = refine_code(model.recon, z, image, 30, 1e-2)
+    assert loss(refined) < 0.8 * loss(z)
+    assert torch.equal(refine_code(model.recon, z, image, 0, 1e-2), z)

@@ -177,15 +177,19 @@ def _code_retrieval_rows(model, truth: np.ndarray, refs: list[str], few: list[li
 
 
 def evaluate_transfer(model, val: GlyphDataset, train: GlyphDataset | None = None, recon=None, n_fonts: int = 60,
-                      refine_steps: tuple = (0,), few_shot: int = 4, vector_fonts: int = 0, perceptual=None) -> dict:
+                      refine_steps: tuple = (0,), few_shot: int = 4, vector_fonts: int = 0, perceptual=None,
+                      code_steps: int | None = None) -> dict:
     """The one-shot table: for each of ``n_fonts`` val fonts (seeded), one seeded capital as the only
     reference, every character generated and scored against the font's true glyphs; with the
     training data, the training-free rows on the same references (content floor, nearest-font
     retrieval on pixels and blurred pixels, latent kNN + offset with ``recon``, oracle retrieval).
 
-    The model's rows are what ``style-transfer`` writes: the reference letter itself then follows
-    its image (``FOLLOW_REF_STEPS`` refinement steps); one row without that shows what it adds."""
-    from ..models.inference import FOLLOW_REF_STEPS, transfer_params
+    The model's rows are what ``style-transfer`` writes: a latent model's reference codes refined
+    against their images (``code_steps``, default ``CODE_REFINE_STEPS``), and the reference letter itself
+    then follows its image (``FOLLOW_REF_STEPS`` refinement steps); one row without that shows what it adds."""
+    from ..models.inference import CODE_REFINE_STEPS, FOLLOW_REF_STEPS, transfer_params
+
+    code_steps = CODE_REFINE_STEPS if code_steps is None else code_steps
 
     chars = model.cfg.chars
     if val.chars != chars:
@@ -207,7 +211,7 @@ def evaluate_transfer(model, val: GlyphDataset, train: GlyphDataset | None = Non
         params = []
         for k, letters in enumerate(ref_letters):
             imgs = truth[k][[chars.index(c) for c in letters]]
-            P = transfer_params(model, imgs, list(letters), chars, steps, follow)
+            P = transfer_params(model, imgs, list(letters), chars, steps, follow, code_steps=code_steps)
             params.append(P)
             preds.append(implicit.exact_raster(torch.from_numpy(np.stack([P[c] for c in chars])), S).numpy())
         return np.stack(preds), params, (time.perf_counter() - t0) / len(ref_letters)

@@ -184,12 +184,42 @@ def refine_style(model, f: torch.Tensor, refs: torch.Tensor, ref_idx: torch.Tens
 FOLLOW_REF_STEPS = 20
 
 
+def refine_code(recon, z: torch.Tensor, images: np.ndarray, steps: int, lr: float) -> torch.Tensor:
+    """Test-time refinement of the references' own codes (R, latent) against their images (R, S, S)
+    through the decoder and the model's training field, for ``steps`` Adam steps at ``lr``: a code
+    that decodes closer to the reference retrieves and corrects from where the reference is."""
+    if steps <= 0:
+        return z
+    size = images.shape[-1]
+    target = torch.as_tensor(images, dtype=torch.float32).reshape(len(images), -1)
+    pts = implicit.pixel_centres(size, size)
+    code = z.detach().clone().requires_grad_(True)
+    opt = Adam(code, lr=lr)
+    with torch.enable_grad():  # (its callers decode under no_grad)
+        for _ in range(steps):
+            loss = ((recon.occupancy(recon.decode(code), pts) - target) ** 2).mean()
+            opt.zero_grad()
+            loss.backward()
+            opt.step()
+    return code.detach()
+
+
+#: Refinement of the references' codes before retrieval and correction (:func:`refine_code`): steps and
+#: Adam rate, chosen on evaluate transfer's 30 val fonts (``tools/code_refine_ab.py``; BENCHMARKS.md,
+#: "One-shot style transfer"): SSIM A-Z 0.8652 with none, 0.8657 at 15 steps, 0.8671 at 30, 0.8668 at 60
+#: (0.8666 at 5e-3, 0.8668 for 30 at 2e-2), for about 0.1 s a font.
+CODE_REFINE_STEPS = 30
+CODE_REFINE_LR = 1e-2
+
+
 @torch.no_grad()
 def transfer_params(model, refs: np.ndarray, ref_chars: list[str], chars: str, refine_steps: int,
-                    follow_refs: int = 0, timings: dict | None = None) -> dict[str, np.ndarray]:
+                    follow_refs: int = 0, timings: dict | None = None,
+                    code_steps: int = CODE_REFINE_STEPS) -> dict[str, np.ndarray]:
     """References (R, S, S) of the letters ``ref_chars`` -> curve parameters of every char of ``chars``.
 
-    One style vector for all references (their mean), refined for ``refine_steps``; with
+    One style vector for all references (their mean), refined for ``refine_steps``; a latent model's
+    reference codes refined against their images for ``code_steps`` first (:func:`refine_code`); with
     ``follow_refs`` > 0 the reference letters themselves are then refined against their images
     for that many steps (the output follows the input where the model's shape cannot)."""
     timings = timings if timings is not None else {}
@@ -204,6 +234,7 @@ def transfer_params(model, refs: np.ndarray, ref_chars: list[str], chars: str, r
         if refine_steps > 0:
             raise InputError("--refine: the latent transfer model has no style vector to refine (use 0)")
         z = model.encode(x)
+        z = refine_code(model.recon, z, refs, code_steps, CODE_REFINE_LR)
         timings["encode"] = time.perf_counter() - t
         t = time.perf_counter()
         P = model.recon.decode(model.codes_for(z, ref_idx, idx))
