@@ -40,7 +40,8 @@ class TidySettings:
     """The tidy step's tolerances (:mod:`glyph2vec.fonts.tidy`), named once; lengths in font units of
     the written fonts (a cap height of 700)."""
 
-    zone_tolerance: float = 16.0  # a flat edge or extremum this near a zone is put on it (2.3% of the cap height)
+    zone_tolerance: float = 24.0  # a flat edge or extremum this near a zone is put on it (3.4% of the cap height;
+    #   16 left a generated I and T 23-26 units under the cap height once the references' codes were refined)
     overshoot_most: float = 30.0  # a round letter passing a zone by up to this overshoots it
     bounce: float = 0.5  # flat letters spread (median deviation) over this x the tolerance: a bouncing design
     straight_angle: float = 5.0  # degrees: lines and handles this near horizontal or vertical become so
