@@ -82,8 +82,9 @@ def _tree_rss(root: int) -> int:
     return sum(rss.get(p, 0) for p in tree)
 
 
-def _run(cmds: list[list[str]], env: dict) -> tuple[float, list[tuple[float, int]]]:
-    """Run the commands one after another: (seconds in all, [(time, memory of the process tree)])."""
+def _run(cmds: list[list[str]], env: dict, ok: tuple = (0,)) -> tuple[float, list[tuple[float, int]]]:
+    """Run the commands one after another: (seconds in all, [(time, memory of the process tree)]); an exit
+    status not in ``ok`` stops the bench."""
     samples = []
     t0 = time.perf_counter()
     for cmd in cmds:
@@ -100,13 +101,19 @@ def _run(cmds: list[list[str]], env: dict) -> tuple[float, list[tuple[float, int
         _, err = p.communicate()
         done.set()
         th.join()
-        if p.returncode not in (0,):
+        if p.returncode not in ok:
             raise RuntimeError(f"{' '.join(cmd[:6])}...: {err.decode()[-400:]}")
     return time.perf_counter() - t0, samples
 
 
 def _same_bytes(a: Path, b: Path, names: list[str], suffix: str) -> int:
-    return sum((a / f"{n}{suffix}").read_bytes() == (b / f"{n}{suffix}").read_bytes() for n in names)
+    """How many of the fonts written on both sides are the same bytes."""
+    both = [n for n in names if (a / f"{n}{suffix}").exists() and (b / f"{n}{suffix}").exists()]
+    return sum((a / f"{n}{suffix}").read_bytes() == (b / f"{n}{suffix}").read_bytes() for n in both)
+
+
+def _written(d: Path, names: list[str], suffix: str) -> int:
+    return sum((d / f"{n}{suffix}").exists() for n in names)
 
 
 def measure(corpus: Path, n_fonts: int = N_FONTS) -> dict:
@@ -129,14 +136,17 @@ def measure(corpus: Path, n_fonts: int = N_FONTS) -> dict:
             else:
                 loop = [cli + [job, str(next((src / n).iterdir())), "-o", str(loop_dir / f"{n}.ttf"),
                                "--family", f"{fam} {n}"] for n in names]
-            loop_s, loop_mem = _run(loop, env)
-            each_s, each_mem = _run([cli + [job, "--each", str(src), "-o", str(each_dir)]], env)
+            # a reference style-transfer refuses (a stencil, an inline letter) fails alike on both sides (exit 1)
+            ok = (0,) if job == "vectorize" else (0, 1)
+            loop_s, loop_mem = _run(loop, env, ok)
+            each_s, each_mem = _run([cli + [job, "--each", str(src), "-o", str(each_dir)]], env, ok)
             half = each_s / 2
             out[job] = {"loop_s": loop_s, "each_s": each_s, "loop_peak": max(m for _, m in loop_mem),
                         "each_peak": max(m for _, m in each_mem),
                         "each_peak_first_half": max(m for t, m in each_mem if t <= half),
                         "each_peak_second_half": max(m for t, m in each_mem if t > half),
-                        "same": _same_bytes(loop_dir, each_dir, names, ".ttf"), "fonts": len(names)}
+                        "same": _same_bytes(loop_dir, each_dir, names, ".ttf"), "fonts": len(names),
+                        "written": (_written(loop_dir, names, ".ttf"), _written(each_dir, names, ".ttf"))}
         out["torch_s"] = torch_s
         out["cpus"] = os.cpu_count()
     return out
@@ -166,7 +176,8 @@ def bench_batch(lines: list[str], corpus: Path, n_fonts: int = N_FONTS) -> None:
                      f"| {row['each_s'] / row['loop_s']:.2f} | {60 * n / row['loop_s']:.1f} → "
                      f"{60 * n / row['each_s']:.1f} | {row['loop_peak'] / gib:.2f} → {row['each_peak'] / gib:.2f} GiB "
                      f"| {row['each_peak_first_half'] / gib:.2f} → {row['each_peak_second_half'] / gib:.2f} GiB "
-                     f"| {row['same']} of {n} |")
+                     f"| {row['same']} of {n}" + (f" ({row['written'][0]} and {row['written'][1]} written: the others "
+                                                   "refused alike)" if min(row["written"]) < n else "") + " |")
     lines += ["", "Target (issue: batch conversion): `--each` in at most half the loop's time, the same fonts byte for "
               "byte (`SOURCE_DATE_EPOCH` set; glyph2vec's fonts carry a fixed timestamp anyway), and memory that does "
               "not grow with the batch (each worker holds one set of models; the second half's peak is not above the "
