@@ -87,9 +87,9 @@ def run_style_transfer(job: StyleTransferJob, log=lambda m: None, warn=lambda m:
                     msg + ("; low confidence: name the letter with --char or the file name (A.png)"
                            if r.probability < LOW_CONFIDENCE else ""))
         images = _place_references(grays, given, job.refs)
-    line = None if job.as_solid else _outline_line(grays, given, job.refs, log)
+    line, drawings = (None, None) if job.as_solid else _outline_line(grays, given, job.refs, log)
     if line is not None:  # an outline face: the model is shown the letters its lines go round
-        images = _place_references([filled(g, read_drawing(g, c)) for g, c in zip(grays, given)], given, job.refs)
+        images = _place_references([filled(g, d) for g, d in zip(grays, drawings)], given, job.refs)
     report.timings["normalise"] = time.perf_counter() - t
     steps = DEFAULT_STYLE_REFINE_STEPS if job.refine_steps is None else job.refine_steps
     params = transfer_params(model, np.stack(images), given, chars, steps, FOLLOW_REF_STEPS, report.timings)
@@ -156,9 +156,9 @@ def transfer_model(checkpoint: Path | None = None):
 LINE_SMOOTH = 0.5
 
 
-def _outline_line(grays: list, chars: list, paths, log) -> float | None:
-    """How the references are drawn (:func:`glyph2vec.images.drawing.read_drawing`): None when solid, the
-    line width in font units when all are outline (hollow) letters; an inline or stencil letter, or
+def _outline_line(grays: list, chars: list, paths, log) -> tuple:
+    """How the references are drawn (:func:`glyph2vec.images.drawing.read_drawing`): (the line width in
+    font units, or None when they are solid; each reference's drawing); an inline or stencil letter, or
     outline and solid letters mixed, is refused in one line naming the reference."""
     drawings = [read_drawing(g, c) for g, c in zip(grays, chars)]
     for d, p in zip(drawings, paths):
@@ -167,7 +167,7 @@ def _outline_line(grays: list, chars: list, paths, log) -> float | None:
                              "of the face drawn solid, or --as-solid to take it as it is")
     outline = [d.style is Style.OUTLINE for d in drawings]
     if not any(outline):
-        return None
+        return None, drawings
     if not all(outline):
         solid = paths[outline.index(False)]
         raise InputError(f"{solid}: a solid letter among outline (hollow) references ({paths[outline.index(True)]}); "
@@ -175,7 +175,7 @@ def _outline_line(grays: list, chars: list, paths, log) -> float | None:
     width = float(np.median([line_units(d, c) for d, c in zip(drawings, chars)]))
     for d, p in zip(drawings, paths):
         log(f"{p}: {d.describe()}: the font is drawn as outlines {width:.0f} units wide")
-    return width
+    return width, drawings
 
 
 def _place_references(grays: list, chars: list, paths) -> list:

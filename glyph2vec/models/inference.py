@@ -116,24 +116,31 @@ def encode(model, images: np.ndarray) -> torch.Tensor:
 REFINE_LR = {"exact": 5e-3, "distance": 4e-2, "relaxed": 5e-3}
 
 
+def _fit_to_images(model, start: torch.Tensor, decode, images: np.ndarray, steps: int, lr: float) -> torch.Tensor:
+    """``start`` optimised for ``steps`` Adam steps at ``lr`` so that ``decode(start)`` (curve parameters,
+    (N, v, p, 6)) draws ``images`` (N, S, S) through the model's differentiable training field."""
+    if steps <= 0:
+        return start
+    size = images.shape[-1]
+    target = torch.as_tensor(images, dtype=torch.float32).reshape(len(images), -1)
+    pts = implicit.pixel_centres(size, size)
+    x = start.detach().clone().requires_grad_(True)
+    opt = Adam(x, lr=lr)
+    with torch.enable_grad():  # (callers decode under no_grad)
+        for _ in range(steps):
+            loss = ((model.occupancy(decode(x), pts) - target) ** 2).mean()
+            opt.zero_grad()
+            loss.backward()
+            opt.step()
+    return x.detach()
+
+
 def refine(model, params: torch.Tensor, images: np.ndarray, steps: int, lr: float | None = None) -> torch.Tensor:
     """Test-time refinement: optimise params (N, v, p, 6) against the images through the
     model's differentiable training field for ``steps`` Adam steps (``lr``: REFINE_LR of
     the model's field unless given)."""
     lr = REFINE_LR[model.cfg.field] if lr is None else lr
-    if steps <= 0:
-        return params
-    size = images.shape[-1]
-    target = torch.as_tensor(images, dtype=torch.float32).reshape(len(images), -1)
-    pts = implicit.pixel_centres(size, size)
-    P = params.detach().clone().requires_grad_(True)
-    opt = Adam(P, lr=lr)
-    for _ in range(steps):
-        loss = ((model.occupancy(P, pts) - target) ** 2).mean()
-        opt.zero_grad()
-        loss.backward()
-        opt.step()
-    return P.detach()
+    return _fit_to_images(model, params, lambda P: P, images, steps, lr)
 
 
 #: Adam learning rate of test-time style refinement (the style vector f): on 8 val fonts, 20 steps
@@ -188,20 +195,7 @@ def refine_code(recon, z: torch.Tensor, images: np.ndarray, steps: int, lr: floa
     """Test-time refinement of the references' own codes (R, latent) against their images (R, S, S)
     through the decoder and the model's training field, for ``steps`` Adam steps at ``lr``: a code
     that decodes closer to the reference retrieves and corrects from where the reference is."""
-    if steps <= 0:
-        return z
-    size = images.shape[-1]
-    target = torch.as_tensor(images, dtype=torch.float32).reshape(len(images), -1)
-    pts = implicit.pixel_centres(size, size)
-    code = z.detach().clone().requires_grad_(True)
-    opt = Adam(code, lr=lr)
-    with torch.enable_grad():  # (its callers decode under no_grad)
-        for _ in range(steps):
-            loss = ((recon.occupancy(recon.decode(code), pts) - target) ** 2).mean()
-            opt.zero_grad()
-            loss.backward()
-            opt.step()
-    return code.detach()
+    return _fit_to_images(recon, z, recon.decode, images, steps, lr)
 
 
 #: Refinement of the references' codes before retrieval and correction (:func:`refine_code`): steps and
