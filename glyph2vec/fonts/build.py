@@ -8,6 +8,7 @@ import io
 import math
 from pathlib import Path
 
+from ..charsets import key_sample, key_text
 from ..files import write_atomic
 from ..shapes.convention import DEFAULT, Convention
 from .metadata import LANGUAGE_SYSTEMS, VENDOR_ID, FontWriteError, font_metadata, glyph_name, win_metrics
@@ -95,8 +96,7 @@ def build_font(outlines: dict[str, GlyphOutline], fmt: str, family: str = "Glyph
     if not cff:
         fb.font["prep"] = _smart_dropout_prep()
     fb.setupPost(italicAngle=-structure.italic_angle)
-    if kern:
-        _add_kerning(fb.font, outlines, pairs)
+    _add_features(fb.font, outlines, pairs if kern else {})
     if timestamp is not None:
         fb.updateHead(created=timestamp, modified=timestamp, fontRevision=float(version))
         fb.font.recalcTimestamp = False
@@ -164,23 +164,44 @@ def autohint(font):
 
 
 def kerning_pairs(outlines: dict[str, GlyphOutline]) -> dict[tuple[str, str], int]:
-    """{(left char, right char): adjustment in font units} computed from the outlines
-    (:mod:`glyph2vec.fonts.kerning`): what a written font's kern feature holds."""
+    """{(left key, right key): adjustment in font units} computed from the outlines
+    (:mod:`glyph2vec.fonts.kerning`): what a written font's kern feature holds. Alternates kern as their
+    default glyph does (one kerning class), ligatures as glyphs of their own."""
     from .kerning import kern_pairs, outline_profiles
 
-    return kern_pairs(outline_profiles(outlines))
+    return with_alternates(kern_pairs(outline_profiles({k: o for k, o in outlines.items() if key_sample(k) == 0})),
+                           outlines)
 
 
-def _add_kerning(font, outlines: dict[str, GlyphOutline], pairs: dict | None = None) -> None:
-    """A GPOS ``kern`` feature (DFLT and latn) with pair adjustments (default: the outlines'
-    :func:`kerning_pairs`), if any."""
+def with_alternates(pairs: dict, keys) -> dict:
+    """Pairs of default glyphs given to every alternate of each side too (keys the font has)."""
+    alternates: dict[str, list] = {}
+    for k in keys:
+        if key_sample(k):
+            alternates.setdefault(key_text(k), []).append(k)
+    if not alternates:
+        return dict(pairs)
+    out = {}
+    for (a, b), v in pairs.items():
+        for a2 in [a] + alternates.get(a, []):
+            for b2 in [b] + alternates.get(b, []):
+                out[(a2, b2)] = v
+    return out
+
+
+def _add_features(font, outlines: dict[str, GlyphOutline], pairs: dict | None = None) -> None:
+    """The font's OpenType features (DFLT and latn): its ``liga`` and ``calt`` substitutions
+    (:mod:`glyph2vec.fonts.features`) and a GPOS ``kern`` feature with pair adjustments (default: the
+    outlines' :func:`kerning_pairs`; ``{}``: none)."""
     from fontTools.feaLib.builder import addOpenTypeFeaturesFromString
 
+    from .features import substitution_features
+
     pairs = kerning_pairs(outlines) if pairs is None else pairs
-    if not pairs:
-        return
     rules = "".join(f"    pos {glyph_name(a)} {glyph_name(b)} {v};\n" for (a, b), v in sorted(pairs.items()))
-    addOpenTypeFeaturesFromString(font, LANGUAGE_SYSTEMS + f"feature kern {{\n{rules}}} kern;\n")
+    fea = substitution_features(outlines) + (f"feature kern {{\n{rules}}} kern;\n" if rules else "")
+    if fea:
+        addOpenTypeFeaturesFromString(font, LANGUAGE_SYSTEMS + fea)
 
 
 def _smart_dropout_prep():

@@ -10,6 +10,7 @@ from dataclasses import dataclass
 
 from fontTools.pens.recordingPen import RecordingPen
 
+from ..charsets import glyph_key, key_sample, key_text
 from ..errors import Glyph2vecError
 from ..shapes.convention import DEFAULT, Convention
 from .outline import GlyphOutline
@@ -19,11 +20,39 @@ class FontWriteError(Glyph2vecError):
     """A font (binary or UFO) cannot be written as asked."""
 
 
-def glyph_name(char: str) -> str:
+def _char_name(char: str) -> str:
     from fontTools.agl import UV2AGL
 
     cp = ord(char)
     return UV2AGL.get(cp, f"uni{cp:04X}" if cp <= 0xFFFF else f"u{cp:05X}")
+
+
+#: The suffix of an alternate glyph's name before its sample number (``a.alt1``).
+ALT_SUFFIX = ".alt"
+
+
+def glyph_name(key: str) -> str:
+    """The glyph name of a glyph key (:mod:`glyph2vec.charsets`), by the AGL's rules: ``A``, ``f_i`` for a
+    ligature, ``a.alt1`` for a letter's second sample."""
+    text, sample = key_text(key), key_sample(key)
+    base = "_".join(_char_name(c) for c in text)
+    return base if sample == 0 else f"{base}{ALT_SUFFIX}{sample}"
+
+
+def key_of_glyph_name(name: str) -> str | None:
+    """The glyph key a glyph name written by :func:`glyph_name` stands for (None: a name of no text)."""
+    from fontTools.agl import toUnicode
+
+    base, dot, suffix = name.partition(".")
+    sample = 0
+    if dot:
+        if not (f".{suffix}".startswith(ALT_SUFFIX) and suffix[len(ALT_SUFFIX) - 1:].isdigit()):
+            return None
+        sample = int(suffix[len(ALT_SUFFIX) - 1:])
+    text = toUnicode(base)
+    if not text or any(not c.isprintable() or c.isspace() for c in text):
+        return None
+    return glyph_key(text, sample)
 
 
 def notdef(convention: Convention = DEFAULT) -> GlyphOutline:
@@ -120,15 +149,16 @@ class FontMetadata:
 
 def font_metadata(outlines: dict[str, GlyphOutline], family: str = "Glyph2vec", style: str = "Regular",
                   version: str = "1.000", convention: Convention = DEFAULT) -> FontMetadata:
-    """The metadata of a font of per-character outlines. A letter whose other case is not among the
+    """The metadata of a font of outlines by glyph key (:mod:`glyph2vec.charsets`: characters, and their
+    alternates and ligatures, which take no code point and come after them). A letter whose other case is not among the
     outlines stands for it too (a capitals-only font types capitals for lowercase: a unicase font)."""
     if not family.strip():
         raise FontWriteError("the family name is empty")
     c = convention
     glyphs = {".notdef": (notdef(c), []), "space": (GlyphOutline((), None, c.upm // 4), [0x20, 0xA0])}
-    for ch, outline in sorted(outlines.items()):
-        glyphs[glyph_name(ch)] = (outline, [ord(ch)])
-    for ch in sorted(outlines):
+    for key, outline in sorted(outlines.items(), key=lambda kv: (key_sample(kv[0]), len(key_text(kv[0])), kv[0])):
+        glyphs[glyph_name(key)] = (outline, [ord(key)] if len(key) == 1 else [])  # alternates and ligatures: no code point
+    for ch in sorted(k for k in outlines if len(k) == 1):
         other = ch.swapcase()
         if ch.isalpha() and len(other) == 1 and other != ch and other not in outlines:
             glyphs[glyph_name(ch)][1].append(ord(other))

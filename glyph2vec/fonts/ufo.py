@@ -27,7 +27,8 @@ from fontTools.pens.reverseContourPen import ReverseContourPen
 from .. import __version__
 from ..shapes.convention import DEFAULT, Convention
 from .build import kerning_pairs
-from .metadata import LANGUAGE_SYSTEMS, VENDOR_ID, FontWriteError, font_metadata, glyph_name, win_metrics
+from .metadata import (LANGUAGE_SYSTEMS, VENDOR_ID, FontWriteError, font_metadata, glyph_name, key_of_glyph_name,
+                       win_metrics)
 from .outline import GlyphOutline
 
 #: Curve kinds a UFO's outlines may be written in.
@@ -128,7 +129,9 @@ def build_ufo(outlines: dict[str, GlyphOutline], family: str = "Glyph2vec", styl
         groups, kerning = _groups({(glyph_name(a), glyph_name(b)): v for (a, b), v in pairs.items()})
         font.groups.update(groups)
         font.kerning.update(kerning)
-    font.features.text = LANGUAGE_SYSTEMS
+    from .features import substitution_features
+
+    font.features.text = LANGUAGE_SYSTEMS + substitution_features(outlines)
     font.lib["public.glyphOrder"] = list(meta.glyphs)
     font.lib[LIB_KEY] = {"version": __version__, **{k: str(v) for k, v in (source or {}).items()}}
     return font
@@ -234,9 +237,11 @@ def read_ufo(path: Path) -> UFOSource:
             raise _bad_glyph(path, name, exc) from None
     outlines, char_of = {}, {}
     for g in glyphs:
-        if g.name in (".notdef", "space") or not g.unicodes:
+        if g.name in (".notdef", "space"):
             continue
-        ch = chr(g.unicodes[0])
+        ch = chr(g.unicodes[0]) if g.unicodes else key_of_glyph_name(g.name)  # alternates and ligatures by name
+        if ch is None:
+            continue
         rec = RecordingPen()
         g.draw(Cu2QuPen(rec, max_err=1.0, reverse_direction=True))  # back to TrueType's winding
         bp = BoundsPen(None)
