@@ -62,6 +62,15 @@ def key_sample(key: str) -> int:
     return int(n) if n else 0
 
 
+def is_glyph_key(key) -> bool:
+    """Whether ``key`` is a glyph key: printable characters without spaces, an optional sample number."""
+    if not isinstance(key, str):
+        return False
+    text, mark, n = key.partition(SAMPLE_MARK)
+    return (bool(text) and all(c.isprintable() and not c.isspace() for c in text)
+            and (not mark or (n.isdigit() and int(n) > 0 and str(int(n)) == n)))
+
+
 def key_char(key: str) -> str | None:
     """The one character whose glyph (default or alternate) a key is, None for a ligature."""
     text = key_text(key)

@@ -711,11 +711,15 @@ def run_each(obj, root: Path, outdir: Path, converter, jobs: int | None, force: 
 @click.option("--preview", type=click.Path(dir_okay=False, path_type=Path), default=None,
               help="With a sheet: also write a PNG of it with each found glyph boxed and labelled "
                    "(with --each, every sheet's is written as OUTDIR/<name>-preview.png).")
+@click.option("--template", "template_pages", is_flag=True,
+              help="Read the images as the pages of a filled `glyph2vec template` and refuse any that is not "
+                   "(default: a page with the template's corner marks is read as one).")
 @each_options("subfolder of glyph images or sheet image")
 @force
 @click.pass_obj
 def vectorize(obj, inputs, output, font, fmt, family, style, checkpoint, refine, jobs, tolerance, no_tidy, no_hint,
-              ufo_curves, no_kern, no_recognise, no_follow, sheet_chars, preview, each, shard, summary, fail_fast, force):
+              ufo_curves, no_kern, no_recognise, no_follow, sheet_chars, preview, template_pages, each, shard, summary,
+              fail_fast, force):
     """Glyph images (files or folders) of one font -> one SVG each, a curves file and optionally a font.
 
     Images are read through the normalisation that `glyph2vec preprocess` shows; images named
@@ -725,7 +729,7 @@ def vectorize(obj, inputs, output, font, fmt, family, style, checkpoint, refine,
     With --each ROOT, every subfolder and sheet image of ROOT is one font, written as
     OUTDIR/<name>.ttf with its SVGs in OUTDIR/<name>/."""
     refuse_with_each(each, {"INPUTS": inputs, "--font": font, "--preview": preview, "--shard": shard,
-                            "--summary": summary, "--format": fmt})
+                            "--summary": summary, "--format": fmt, "--template": template_pages})
     if each is not None:
         from .jobs.each import VectorizeEach
 
@@ -758,7 +762,7 @@ def vectorize(obj, inputs, output, font, fmt, family, style, checkpoint, refine,
                                fail_fast, family=family, style=style, kern=not no_kern, hint=not no_hint,
                                recogniser=recogniser,
                                follow=None if no_follow else FollowSettings(), ufo_curves=ufo_curves,
-                               sheet_chars=sheet_chars, preview=preview, workers=workers)
+                               sheet_chars=sheet_chars, preview=preview, workers=workers, template=template_pages)
     for line in report.notes:
         obj.info(line)
     _report_failures(obj, report)
@@ -771,6 +775,66 @@ def vectorize(obj, inputs, output, font, fmt, family, style, checkpoint, refine,
     obj.debug("stages: " + ", ".join(f"{k} {v:.2f} s" for k, v in report.timings.items()))
     if report.failures:
         sys.exit(1)
+
+
+def _template_defaults():
+    from .images.template import PAPERS, TemplateSpec  # plain Python: no numpy, no torch
+
+    return TemplateSpec(), list(PAPERS)
+
+
+_TEMPLATE, _PAPERS = _template_defaults()
+
+
+class EntrySet(click.ParamType):
+    """A template's ``--chars``: set names, characters, ``{fi}`` or ``f_i`` ligatures
+    (:func:`glyph2vec.charsets.parse_entries`); a malformed one is a usage error."""
+
+    name = "CHARS"
+
+    def convert(self, value, param, ctx):
+        from .charsets import parse_entries
+        from .errors import Glyph2vecError
+
+        try:
+            parse_entries(value)
+        except Glyph2vecError as exc:
+            self.fail(str(exc), param, ctx)
+        return value
+
+
+@main.command()
+@output_opt("template.pdf (every page), or template.png / template.svg (one file a page: template-2.png ...).")
+@click.option("--chars", type=EntrySet(), default=_TEMPLATE.chars, show_default=True,
+              help="The characters: set names (alnum, upper, lower, digits; joined by +), the characters "
+                   "themselves, or ligatures as {fi} or f_i.")
+@click.option("--samples", type=click.IntRange(min=1, max=9), default=_TEMPLATE.samples, show_default=True,
+              help="Cells for each character; the second and later samples become alternates that the font "
+                   "cycles through (calt).")
+@click.option("--ligatures", default=_TEMPLATE.ligatures, metavar="'fi fl ...'",
+              help="Ligatures, one cell each, space separated (f_i also works); the font sets them for their "
+                   "letters (liga).")
+@click.option("--paper", type=click.Choice(_PAPERS), default=_TEMPLATE.paper, show_default=True)
+@click.option("--cell", type=click.FloatRange(min=1.0), default=_TEMPLATE.cell, show_default=True,
+              help="Writing-area side of a cell, mm.")
+@force
+@click.pass_obj
+def template(obj, output, chars, samples, ligatures, paper, cell, force):
+    """A handwriting template to print: one labelled cell per character with guide lines, corner marks
+    and a layout code. Fill it in, photograph or scan it, and `glyph2vec vectorize PAGE.jpg -o DIR
+    --font f.ttf` reads it back (no --chars: the page names its cells)."""
+    from .files import check_writable, write_atomic
+    from .images.template import TEMPLATE_FORMATS, TemplateSpec, template_files
+
+    fmt = output.suffix.lower().lstrip(".")
+    if fmt not in TEMPLATE_FORMATS:
+        fail(f"{output}: unknown template type {output.suffix!r} (use .pdf, .png or .svg)")
+    files = template_files(TemplateSpec(chars, samples, ligatures, paper, cell), output, fmt)
+    for path in files:
+        check_writable(path, force)
+    for path, data in files.items():
+        write_atomic(path, data)
+    obj.info(f"wrote {', '.join(map(str, files))}")
 
 
 @main.command()

@@ -58,6 +58,16 @@ def file_stem(ch: str) -> str:
     return f"U+{ord(ch):04X}"
 
 
+def key_stem(key: str) -> str:
+    """The file stem of a glyph key (:mod:`glyph2vec.charsets`): a character's :func:`file_stem`; a
+    ligature's letters' stems joined by ``_`` (``f_i``); an alternate's with ``.alt1`` after it."""
+    from .charsets import key_sample, key_text
+
+    text, sample = key_text(key), key_sample(key)
+    stem = file_stem(text) if len(text) == 1 else "_".join(file_stem(c) for c in text)
+    return stem if sample == 0 else f"{stem}.alt{sample}"
+
+
 def write_atomic(path, data: bytes | str) -> None:
     """Write a file so that it is either the old one or the complete new one: a temporary file in
     the same folder, flushed to disk, then renamed over ``path``."""

@@ -38,7 +38,8 @@ def test_curves_round_trip(shapes, curves_file):
     (lambda d: d.update(format="other"), "not a glyph2vec curves file"),
     (lambda d: d.update(format_version=7), "format version 7"),
     (lambda d: d["glyphs"].update(A=[[1, 2]]), "glyph 'A' has shape"),
-    (lambda d: d["glyphs"].update(AB=d["glyphs"]["H"]), "not a single character"),
+    (lambda d: d["glyphs"].update({"A B": d["glyphs"]["H"]}), "is not a character"),
+    (lambda d: d["glyphs"].update({"A 0": d["glyphs"]["H"]}), "is not a character"),
     (lambda d: d["convention"].update(version=0), "convention version 0"),
 ])
 def test_curves_errors(curves_file, mutate, message):

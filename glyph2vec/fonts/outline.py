@@ -114,9 +114,12 @@ def _outline_job(job: tuple) -> GlyphOutline:
 
 def fit_outlines(params: dict, settings: OutlineSettings = OutlineSettings(), jobs: int | None = None,
                  workers: "OutlineWorkers | None" = None) -> dict:
-    """{char: P} -> {char: outline} (:func:`fit_outline_list`)."""
-    chars = list(params)
-    return dict(zip(chars, fit_outline_list([(params[c], c) for c in chars], settings, jobs, workers)))
+    """{glyph key: P} -> {glyph key: outline} (:func:`fit_outline_list`; an alternate is spaced and tidied
+    as its letter, a ligature as a glyph of no known letter)."""
+    from ..charsets import key_char
+
+    keys = list(params)
+    return dict(zip(keys, fit_outline_list([(params[k], key_char(k)) for k in keys], settings, jobs, workers)))
 
 
 def _warm() -> list[str]:

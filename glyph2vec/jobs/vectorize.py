@@ -10,15 +10,15 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import InputError, plural
-from ..files import (check_output_dir, check_writable, file_stem, plan_names, png_bytes, refuse_existing, safe_stem,
-                     staged_folder, write_atomic)
+from ..files import (check_output_dir, check_writable, file_stem, key_stem, plan_names, png_bytes, refuse_existing,
+                     safe_stem, staged_folder, write_atomic)
 from ..fonts.outline import fit_outline_list
 from ..fonts.policy import OutlineSettings
 from ..fonts.svg import svg_document
 from ..fonts.write import WRITE_SUFFIXES, write_outlines
 from ..images import normalize
 from ..images.follow import FollowSettings, follow_fields
-from ..charsets import parse_chars
+from ..charsets import key_char, parse_entries, sample_keys
 from ..images.sheet import sheet_of
 from ..models.inference import accept_readings, encode, recognise, refine
 from ..shapes.curves import Curves, save_curves
@@ -97,7 +97,8 @@ def read_sheet(path: Path, chars: str | None, report: JobReport, recogniser=None
     :class:`~glyph2vec.images.sheet.Sheet`, its labels, and the good glyphs as :func:`read_font_images`
     gives them: [(path, char, stem, canvas, fine)]).
 
-    ``chars``: the letters in reading order (whitespace ignored); the count must match. Without it
+    ``chars``: the letters in reading order (:func:`glyph2vec.charsets.parse_entries`: a letter named
+    twice is a second sample, an alternate; ``{fi}`` or ``f_i`` a ligature); the count must match. Without it
     each glyph is read by ``recogniser``; an uncertain or repeated reading is reported and its glyph
     kept out of the font (its SVG is named by its place, row and column)."""
     from ..images import sheet as sh
@@ -105,9 +106,9 @@ def read_sheet(path: Path, chars: str | None, report: JobReport, recogniser=None
     name = str(path)
     page = page if page is not None else sh.split_sheet(normalize.read_image(path), name)
     if chars is not None:
-        letters = list(parse_chars("".join(chars.split())))  # whitespace ignored; set names allowed
-        sh.check_count(page, letters, name)
-        given = list(letters)
+        entries = parse_entries(chars)
+        sh.check_count(page, entries, name)
+        given = sample_keys(entries)
     else:
         if recogniser is None:
             raise InputError(f"{name}: {plural(len(page.glyphs), 'glyph')} on the page; name them in reading order "
@@ -119,15 +120,34 @@ def read_sheet(path: Path, chars: str | None, report: JobReport, recogniser=None
                                 report.notes, confident_notes=False)
         report.notes.append(f"{name}: read {sum(c is not None for c in given)} of {len(page.glyphs)} glyphs "
                             "by the classifier")
-    placed = sh.place_glyphs(page, given, most_detail=most_detail)
+    placed = sh.place_glyphs(page, [key_char(c) if c is not None else None for c in given], most_detail=most_detail)
     stem = safe_stem(Path(path).stem)
     good, labels = [], []
     for k, (c, (canvas, fine)) in enumerate(zip(given, placed)):
         g = page.glyphs[k]
-        out_stem = file_stem(c) if c is not None else f"{stem}-row{g.row + 1}-{_column(page, k) + 1:02d}"
+        out_stem = key_stem(c) if c is not None else f"{stem}-row{g.row + 1}-{_column(page, k) + 1:02d}"
         good.append((Path(path), c, out_stem, canvas, fine))
-        labels.append(c if c is not None else "?")
+        labels.append(c.replace(" ", ".") if c is not None else "?")
     return page, labels, good
+
+
+def read_template(pages: list, report: JobReport, most_detail: int = 1) -> list:
+    """Read template pages (:func:`glyph2vec.images.scan.template_pages`) -> the good glyphs as
+    :func:`read_font_images` gives them, [(path, glyph key, stem, canvas, fine)], every cell placed by
+    its printed baseline and cap height; empty cells, ink over a border and missing pages go to
+    ``report.notes``."""
+    from ..images.scan import missing_pages, page_notes, placed
+
+    good = []
+    for rp in pages:
+        report.notes += page_notes(rp)
+        for cell, canvas, fine in placed(rp, most_detail):
+            good.append((Path(rp.name), cell.key, key_stem(cell.key), canvas, fine))
+    gone = missing_pages(pages)
+    if gone:
+        report.notes.append(f"warning: {plural(len(gone), 'page')} of the template not given: "
+                            f"{', '.join(map(str, gone))} (their characters are left out)")
+    return good
 
 
 def _column(page, k: int) -> int:
@@ -141,7 +161,8 @@ def vectorize(model, paths: list[Path], output: Path, font: Path | None = None, 
               family: str = "Glyph2vec", style: str = "Regular", kern: bool = True, recogniser=None,
               follow: FollowSettings | None = FollowSettings(),
               ufo_curves: str = "quadratic", sheet_chars: str | None = None,
-              preview: Path | None = None, workers=None, page=None, hint: bool = True) -> JobReport:
+              preview: Path | None = None, workers=None, page=None, hint: bool = True,
+              template: bool = False) -> JobReport:
     """Glyph images of one font -> one SVG each, ``curves.json`` and optionally a font.
 
     The outlines follow the images where the model's curves do not (:mod:`glyph2vec.images.follow`;
@@ -153,14 +174,24 @@ def vectorize(model, paths: list[Path], output: Path, font: Path | None = None, 
     read by ``recogniser`` when given (:func:`read_font_images`). One image holding several glyphs
     (or any image with ``sheet_chars``, its letters in reading order) is a sheet, split into its
     glyphs (:func:`read_sheet`); ``preview``: the sheet with each glyph boxed and labelled. Nothing
-    existing is overwritten without ``force``; every file is written atomically. ``workers``: outline workers
+    existing is overwritten without ``force``; every file is written atomically. Images that are the pages
+    of a filled template (:mod:`glyph2vec.images.template`; found by their corner marks, or ``template``:
+    taken as such, and refused when they are not) give their cells' glyphs, a letter's second sample an
+    alternate, a ligature's cell its ligature (:func:`read_template`). ``workers``: outline workers
     started ahead (:class:`glyph2vec.fonts.outline.OutlineWorkers`); ``page``: the one image already
     split (:func:`glyph2vec.images.sheet.sheet_of`)."""
     t0 = time.perf_counter()
     report = JobReport()
-    if page is None and sheet_chars is None and len(paths) == 1:
+    pages = None
+    if page is None and sheet_chars is None:
+        from ..images.scan import template_pages
+
+        pages = template_pages(paths, template)
+    elif template:
+        raise InputError("--template reads a filled template, which names its own characters; leave out --chars")
+    if pages is None and page is None and sheet_chars is None and len(paths) == 1:
         page = sheet_of(paths[0])
-    sheet_mode = sheet_chars is not None or page is not None
+    sheet_mode = pages is None and (sheet_chars is not None or page is not None)
     if sheet_mode and len(paths) != 1:
         raise InputError(f"--chars names the letters of one sheet; {plural(len(paths), 'image')} were given")
     if preview is not None and not sheet_mode:
@@ -173,7 +204,10 @@ def vectorize(model, paths: list[Path], output: Path, font: Path | None = None, 
     output = Path(output)
     check_output_dir(output)
     most_detail = follow.most_detail if follow is not None else 1
-    if sheet_mode:
+    if pages is not None:
+        good = read_template(pages, report, most_detail)
+        refuse_existing([output / CURVES_FILE] + [output / f"{g[2]}.svg" for g in good], force)
+    elif sheet_mode:
         page, labels, good = read_sheet(paths[0], sheet_chars, report, recogniser, most_detail, page)
         refuse_existing([output / CURVES_FILE] + [output / f"{g[2]}.svg" for g in good], force)
     else:
@@ -194,7 +228,8 @@ def vectorize(model, paths: list[Path], output: Path, font: Path | None = None, 
     shapes = list(P.numpy()) if follow is None else follow_fields(P, batch, follow, [g[4] for g in good])
     report.timings["follow"] = time.perf_counter() - t
     t = time.perf_counter()
-    fitted = fit_outline_list([(shape, g[1]) for g, shape in zip(good, shapes)], settings, workers=workers)
+    fitted = fit_outline_list([(shape, key_char(g[1]) if g[1] else None) for g, shape in zip(good, shapes)], settings,
+                              workers=workers)  # an alternate fitted and tidied as its letter
     report.timings["outline"] = time.perf_counter() - t
     t = time.perf_counter()
     glyphs = {ch: params for (_, ch, *_), params in zip(good, P.detach().numpy()) if ch is not None}

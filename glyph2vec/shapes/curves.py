@@ -24,6 +24,7 @@ from pathlib import Path
 import numpy as np
 
 from .convention import CONVENTION_VERSION, DEFAULT, Convention
+from ..charsets import is_glyph_key
 from ..errors import Glyph2vecError
 from ..files import write_atomic
 
@@ -38,7 +39,8 @@ class CurvesError(Glyph2vecError, ValueError):
 
 @dataclass(frozen=True)
 class Curves:
-    """Curve parameters per character: each value is a float32 array (v, p, 6)."""
+    """Curve parameters per glyph key (a character; a ligature's characters, ``fi``; an alternate,
+    ``a 1``: :mod:`glyph2vec.charsets`): each value is a float32 array (v, p, 6)."""
 
     glyphs: dict = field(default_factory=dict)
     v: int = 16
@@ -46,8 +48,9 @@ class Curves:
 
     def __post_init__(self):
         for ch, P in self.glyphs.items():
-            if not isinstance(ch, str) or len(ch) != 1:
-                raise CurvesError(f"glyph key {ch!r} is not a single character")
+            if not is_glyph_key(ch):
+                raise CurvesError(f"glyph key {ch!r} is not a character, a ligature's characters, or either "
+                                  "with a sample number ('a 1')")
             if np.shape(P) != (self.v, self.p, 6):
                 raise CurvesError(f"glyph {ch!r} has shape {np.shape(P)}, expected ({self.v}, {self.p}, 6)")
             if not np.all(np.isfinite(P)):

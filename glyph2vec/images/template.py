@@ -1,0 +1,406 @@
+"""Handwriting templates: the page a user prints, fills in and photographs (``glyph2vec template``), as
+pure geometry in millimetres (y down), drawn as PDF, PNG or SVG.
+
+A page holds, in reading order, one cell per character and sample (a ligature's cell two wide): a light
+box, its label in small type above a writing area that spans the canvas the models read (from
+:data:`WRITE_BELOW` caps under the baseline to :data:`WRITE_ABOVE` caps over it), and light guide lines
+for the baseline, x height, cap height and descender. The printed box, labels and lines are lighter
+than :data:`PRINT_DARKEST` so that reading drops them with the paper. Four corner marks (a ring round a
+dot, as a QR code's) and a *layout code* make a page readable from a photograph: the code, a grid of
+modules beside the top-left mark, carries the template's whole specification (characters, samples,
+ligatures, paper, cell) and the page's number, under a CRC-32, so that a filled page names its own
+cells (:mod:`glyph2vec.images.scan`).
+"""
+
+from __future__ import annotations
+
+import zlib
+from dataclasses import dataclass
+
+from ..charsets import glyph_key, parse_entries, parse_ligatures
+from ..errors import InputError
+from ..shapes.convention import DEFAULT, Convention
+
+#: Paper sizes, (width, height) in mm.
+PAPERS = {"a4": (210.0, 297.0), "letter": (215.9, 279.4)}
+#: Page edge to the corner marks' outer edge, mm.
+MARGIN = 10.0
+#: Corner mark side, mm: a ring of MARK_MODULES modules round a dot of 3 (the QR finder's 7-5-3).
+MARK = 7.0
+MARK_MODULES = 7
+#: Layout code: its modules' side, mm; modules a row; its place right of the top-left mark.
+CODE_MODULE = 1.2
+CODE_COLUMNS = 64
+CODE_GAP = 6.0  # mm between the top-left mark and the code
+#: The code's first row: a magic number (16 bits), then its data rows (8 bits) and their check (8 bits).
+CODE_MAGIC = 0x4732
+ROWS_CHECK = 0xA5
+#: Writing area of a cell, in cap heights around the baseline: the models' canvas (1.333 over, 0.444 under).
+WRITE_ABOVE = (1.0 + DEFAULT.baseline_y) / DEFAULT.cap_height
+WRITE_BELOW = (1.0 - DEFAULT.baseline_y) / DEFAULT.cap_height
+#: Label band above each writing area, mm, and its type size, mm.
+LABEL = 4.5
+LABEL_TYPE = 3.0
+#: Space between cells, mm.
+CELL_GAP = 2.0
+#: Space between the marks and the code and the first row of cells (room for the instructions), mm.
+HEADER = 9.0
+#: Gray levels of what is printed (0 black, 1 paper): reading takes ink darker than PRINT_DARKEST only.
+BOX_GRAY, GUIDE_GRAY, LABEL_GRAY, TITLE_GRAY = 0.72, 0.80, 0.62, 0.55
+PRINT_DARKEST = min(BOX_GRAY, GUIDE_GRAY, LABEL_GRAY, TITLE_GRAY)
+#: Line widths, mm.
+BOX_LINE, GUIDE_LINE = 0.25, 0.2
+#: Default and least writing-area side, mm.
+DEFAULT_CELL, LEAST_CELL = 20.0, 10.0
+#: Output formats of a template.
+TEMPLATE_FORMATS = ("pdf", "png", "svg")
+#: PNG resolution, dots per inch.
+PNG_DPI = 300
+MM_PER_INCH = 25.4
+
+
+class TemplateError(InputError):
+    """A template cannot be made as asked, or a page cannot be read as one."""
+
+
+@dataclass(frozen=True)
+class TemplateSpec:
+    """What a template is made of: everything its layout code carries (besides the page's number)."""
+
+    chars: str = "alnum"  # the characters, as --chars takes them (set names, {fi}, f_i)
+    samples: int = 1  # cells a character (the second and later become alternates)
+    ligatures: str = ""  # ligatures, space separated ("fi fl"), one cell each
+    paper: str = "a4"  # a key of PAPERS
+    cell: float = DEFAULT_CELL  # writing-area side, mm
+
+    def text(self) -> str:
+        return "|".join(["g2v1", self.chars, str(self.samples), self.ligatures, self.paper, f"{self.cell:g}"])
+
+    @classmethod
+    def from_text(cls, text: str) -> "TemplateSpec":
+        parts = text.split("|")
+        if len(parts) != 6 or parts[0] != "g2v1":
+            raise ValueError("not a glyph2vec layout")
+        return cls(parts[1], int(parts[2]), parts[3], parts[4], float(parts[5]))
+
+
+@dataclass(frozen=True)
+class Cell:
+    """One cell of a page, mm (y down)."""
+
+    key: str  # the glyph key it is for ('a', 'a 1', 'fi')
+    label: str  # what its label prints
+    row: int
+    column: int
+    x: float  # the writing area's left edge
+    y: float  # the writing area's top edge
+    width: float
+    height: float
+    cap: float  # cap height, mm
+
+    @property
+    def baseline(self) -> float:
+        return self.y + WRITE_ABOVE * self.cap
+
+    def guide(self, caps: float) -> float:
+        """The y of a guide line ``caps`` cap heights over the baseline."""
+        return self.baseline - caps * self.cap
+
+
+@dataclass(frozen=True)
+class Page:
+    number: int  # from 0
+    cells: tuple
+
+
+@dataclass(frozen=True)
+class Layout:
+    spec: TemplateSpec
+    size: tuple  # paper (width, height), mm
+    pages: tuple  # Page
+
+    def mark_centres(self) -> list[tuple[float, float]]:
+        """The corner marks' centres, mm: top-left, top-right, bottom-right, bottom-left."""
+        w, h = self.size
+        a, b = MARGIN + MARK / 2, MARK / 2 + MARGIN
+        return [(a, a), (w - b, a), (w - b, h - b), (a, h - b)]
+
+
+def guide_lines(convention: Convention = DEFAULT) -> dict[str, float]:
+    """The guide lines, cap heights over the baseline."""
+    c = convention
+    return {"cap height": 1.0, "x height": c.x_height_units / c.cap_height_units, "baseline": 0.0,
+            "descender": c.descender_units / c.cap_height_units}
+
+
+def _label(key: str) -> str:
+    from ..charsets import key_sample, key_text
+
+    text, sample = key_text(key), key_sample(key)
+    return text + (f"  ({sample + 1})" if sample else "")
+
+
+def layout(spec: TemplateSpec) -> Layout:
+    """The cells of every page: each character ``samples`` times (the whole set, then again), then the
+    ligatures, in reading order; as many pages as they take. Raises :class:`TemplateError`."""
+    if spec.paper not in PAPERS:
+        raise TemplateError(f"--paper {spec.paper!r}: use one of {', '.join(PAPERS)}")
+    if spec.samples < 1:
+        raise TemplateError(f"--samples {spec.samples}: at least 1")
+    w, h = PAPERS[spec.paper]
+    room = w - 2 * MARGIN
+    if not LEAST_CELL <= spec.cell <= (room - CELL_GAP) / 2:
+        raise TemplateError(f"--cell {spec.cell:g}: between {LEAST_CELL:g} and {(room - CELL_GAP) / 2:g} mm "
+                            f"on {spec.paper}")
+    texts = parse_entries(spec.chars)
+    if any(texts.count(t) > 1 for t in texts):
+        raise TemplateError(f"--chars {spec.chars!r}: a character named twice (use --samples for several samples)")
+    ligs = parse_ligatures(spec.ligatures) if spec.ligatures.strip() else []
+    clash = [t for t in ligs if t in texts]
+    if clash:
+        raise TemplateError(f"--ligatures {clash[0]!r} is in --chars already")
+    keys = [glyph_key(t, s) for s in range(spec.samples) for t in texts] + ligs
+    cap = spec.cell / (WRITE_ABOVE + WRITE_BELOW)
+    pitch_x, pitch_y = spec.cell + CELL_GAP, LABEL + spec.cell + CELL_GAP
+    columns = int((room + CELL_GAP) // pitch_x)
+    code_height = len(code_bits(spec, 99, 99)) * CODE_MODULE  # (the page numbers' digits: at most)
+    top = MARGIN + max(MARK, code_height) + HEADER
+    bottom = h - MARGIN - MARK - CELL_GAP
+    rows = int((bottom - top + CELL_GAP) // pitch_y)
+    left = MARGIN + (room - (columns * pitch_x - CELL_GAP)) / 2
+    pages, cells, r, c = [], [], 0, 0
+    for key in keys:
+        span = 2 if len(key.split(" ")[0]) > 1 else 1
+        if c + span > columns:
+            r, c = r + 1, 0
+        if r >= rows:
+            pages.append(Page(len(pages), tuple(cells)))
+            cells, r, c = [], 0, 0
+        width = span * spec.cell + (span - 1) * CELL_GAP
+        cells.append(Cell(key, _label(key), r, c, left + c * pitch_x, top + r * pitch_y + LABEL, width, spec.cell, cap))
+        c += span
+    pages.append(Page(len(pages), tuple(cells)))
+    return Layout(spec, (w, h), tuple(pages))
+
+
+# --------------------------------------------------------------------------- the layout code
+
+
+def code_bits(spec: TemplateSpec, page: int, pages: int) -> list[list[int]]:
+    """The layout code's modules (1 = dark), rows of CODE_COLUMNS: a header row, then the data
+    (flag byte, the payload, zlib-compressed when shorter, and its CRC-32)."""
+    payload = f"{page}|{pages}|{spec.text()}".encode("utf-8")
+    packed = zlib.compress(payload, 9)
+    data = (b"\x01" + packed) if len(packed) < len(payload) else (b"\x00" + payload)
+    data += zlib.crc32(data).to_bytes(4, "big")
+    bits = [(byte >> (7 - i)) & 1 for byte in data for i in range(8)]
+    n_rows = -(-len(bits) // CODE_COLUMNS)
+    if n_rows > 255:
+        raise TemplateError("the template's characters are too many for its layout code")
+    bits += [0] * (n_rows * CODE_COLUMNS - len(bits))
+    head = [(CODE_MAGIC >> (15 - i)) & 1 for i in range(16)] + [(n_rows >> (7 - i)) & 1 for i in range(8)]
+    head += [((n_rows ^ ROWS_CHECK) >> (7 - i)) & 1 for i in range(8)]
+    head += [i % 2 for i in range(CODE_COLUMNS - len(head))]  # alternating: a timing row
+    return [head] + [bits[i:i + CODE_COLUMNS] for i in range(0, len(bits), CODE_COLUMNS)]
+
+
+def code_origin() -> tuple[float, float]:
+    """The code's top-left corner, mm."""
+    return MARGIN + MARK + CODE_GAP, MARGIN
+
+
+def code_rows(head: list[int]) -> int | None:
+    """The data rows a header row announces, or None when it is not a glyph2vec code's header."""
+    def num(bits):
+        return int("".join(map(str, bits)), 2)
+
+    if num(head[:16]) != CODE_MAGIC:
+        return None
+    rows, check = num(head[16:24]), num(head[24:32])
+    return rows if rows ^ ROWS_CHECK == check and rows > 0 else None
+
+
+def decode_code(rows: list[list[int]]) -> tuple[int, int, TemplateSpec] | None:
+    """Data rows read off a page -> (page, pages, spec), or None when the CRC or the layout fails."""
+    bits = [b for r in rows for b in r]
+    data = bytes(int("".join(map(str, bits[i:i + 8])), 2) for i in range(0, len(bits) - 7, 8))
+    for end in range(len(data), 4, -1):  # the padding is zero bits after the CRC
+        body, crc = data[:end - 4], data[end - 4:end]
+        if zlib.crc32(body).to_bytes(4, "big") == crc and data[end:].strip(b"\x00") == b"":
+            try:
+                text = zlib.decompress(body[1:]) if body[:1] == b"\x01" else body[1:]
+                page, pages, spec = text.decode("utf-8").split("|", 2)
+                return int(page), int(pages), TemplateSpec.from_text(spec)
+            except (ValueError, zlib.error, UnicodeDecodeError):
+                return None
+    return None
+
+
+# --------------------------------------------------------------------------- drawing
+
+
+@dataclass(frozen=True)
+class Mark:
+    """One thing printed: a filled or stroked box, a line, or a text, mm; ``gray`` 0 black ... 1 paper."""
+
+    kind: str  # "fill", "box", "line" or "text"
+    x: float
+    y: float
+    w: float = 0.0  # box: width; line: x end
+    h: float = 0.0  # box: height; line: y end
+    gray: float = 0.0
+    line: float = 0.0  # stroke width, mm
+    text: str = ""
+    size: float = 0.0  # type size (cap-to-descender), mm
+
+
+def page_marks(layout_: Layout, page: Page) -> list[Mark]:
+    """Everything page ``page`` prints."""
+    out = []
+    u = MARK / MARK_MODULES
+    for cx, cy in layout_.mark_centres():
+        x0, y0 = cx - MARK / 2, cy - MARK / 2
+        out += [Mark("fill", x0, y0, MARK, MARK), Mark("fill", x0 + u, y0 + u, MARK - 2 * u, MARK - 2 * u, 1.0),
+                Mark("fill", x0 + 2 * u, y0 + 2 * u, MARK - 4 * u, MARK - 4 * u)]
+    ox, oy = code_origin()
+    rows = code_bits(layout_.spec, page.number, len(layout_.pages))
+    for r, bits in enumerate(rows):
+        for c, b in enumerate(bits):
+            if b:
+                out.append(Mark("fill", ox + c * CODE_MODULE, oy + r * CODE_MODULE, CODE_MODULE, CODE_MODULE))
+    title_x = ox + CODE_COLUMNS * CODE_MODULE + CODE_GAP
+    out.append(Mark("text", title_x, MARGIN + 3.0, gray=TITLE_GRAY, size=2.6, text="glyph2vec template"))
+    out.append(Mark("text", title_x, MARGIN + 6.6, gray=TITLE_GRAY, size=2.6,
+                    text=f"page {page.number + 1} of {len(layout_.pages)}"))
+    first = min((c.y - LABEL for c in page.cells), default=MARGIN + MARK + HEADER)
+    out.append(Mark("text", ox, first - 2.5, gray=TITLE_GRAY, size=2.3,
+                    text="Write each character in its box in dark ink, sitting on the thick line; "
+                         "keep the four corner marks in the picture."))
+    guides = guide_lines()
+    for cell in page.cells:
+        out.append(Mark("box", cell.x, cell.y - LABEL, cell.width, cell.height + LABEL, BOX_GRAY, BOX_LINE))
+        out.append(Mark("text", cell.x + 1.0, cell.y - 1.0, gray=LABEL_GRAY, size=LABEL_TYPE, text=cell.label))
+        for name, caps in guides.items():
+            y = cell.guide(caps)
+            out.append(Mark("line", cell.x, y, cell.x + cell.width, y, GUIDE_GRAY,
+                            GUIDE_LINE * (2 if name == "baseline" else 1)))
+    return out
+
+
+def _pdf_text(s: str) -> str:
+    raw = s.encode("latin-1", "replace").decode("latin-1")
+    return raw.replace("\\", "\\\\").replace("(", "\\(").replace(")", "\\)")
+
+
+def pdf_bytes(layout_: Layout) -> bytes:
+    """The template as a PDF, one page per page, vector (Helvetica for the type)."""
+    pt = 72.0 / MM_PER_INCH
+    w, h = layout_.size
+    streams = []
+    for page in layout_.pages:
+        ops = []
+        for m in page_marks(layout_, page):
+            g = f"{m.gray:.3f}"
+            if m.kind == "fill":
+                ops.append(f"{g} g {m.x * pt:.2f} {(h - m.y - m.h) * pt:.2f} {m.w * pt:.2f} {m.h * pt:.2f} re f")
+            elif m.kind == "box":
+                ops.append(f"{g} G {m.line * pt:.2f} w {m.x * pt:.2f} {(h - m.y - m.h) * pt:.2f} "
+                           f"{m.w * pt:.2f} {m.h * pt:.2f} re S")
+            elif m.kind == "line":
+                ops.append(f"{g} G {m.line * pt:.2f} w {m.x * pt:.2f} {(h - m.y) * pt:.2f} m "
+                           f"{m.w * pt:.2f} {(h - m.h) * pt:.2f} l S")
+            else:
+                ops.append(f"BT /F1 {m.size * pt * 1.4:.2f} Tf {g} g {m.x * pt:.2f} {(h - m.y) * pt:.2f} Td "
+                           f"({_pdf_text(m.text)}) Tj ET")
+        streams.append("\n".join(ops).encode("latin-1"))
+    n = len(streams)
+    objects = [b"<< /Type /Catalog /Pages 2 0 R >>",
+               f"<< /Type /Pages /Kids [{' '.join(f'{4 + 2 * i} 0 R' for i in range(n))}] /Count {n} >>".encode(),
+               b"<< /Type /Font /Subtype /Type1 /BaseFont /Helvetica /Encoding /WinAnsiEncoding >>"]
+    for i, stream in enumerate(streams):
+        objects.append(f"<< /Type /Page /Parent 2 0 R /MediaBox [0 0 {w * pt:.2f} {h * pt:.2f}] "
+                       f"/Resources << /Font << /F1 3 0 R >> >> /Contents {5 + 2 * i} 0 R >>".encode())
+        objects.append(f"<< /Length {len(stream)} >>\nstream\n".encode() + stream + b"\nendstream")
+    out = bytearray(b"%PDF-1.4\n")
+    offsets = []
+    for k, obj in enumerate(objects, 1):
+        offsets.append(len(out))
+        out += f"{k} 0 obj\n".encode() + obj + b"\nendobj\n"
+    xref = len(out)
+    out += f"xref\n0 {len(objects) + 1}\n0000000000 65535 f \n".encode()
+    out += b"".join(f"{o:010d} 00000 n \n".encode() for o in offsets)
+    out += f"trailer\n<< /Size {len(objects) + 1} /Root 1 0 R >>\nstartxref\n{xref}\n%%EOF\n".encode()
+    return bytes(out)
+
+
+def svg_text(layout_: Layout, page: Page) -> str:
+    """One page as an SVG document (mm)."""
+    from xml.sax.saxutils import escape
+
+    w, h = layout_.size
+    parts = [f'<svg xmlns="http://www.w3.org/2000/svg" width="{w}mm" height="{h}mm" viewBox="0 0 {w} {h}">',
+             f'<rect width="{w}" height="{h}" fill="#fff"/>']
+    for m in page_marks(layout_, page):
+        colour = "#" + f"{int(round(m.gray * 255)):02x}" * 3
+        if m.kind == "fill":
+            parts.append(f'<rect x="{m.x:.3f}" y="{m.y:.3f}" width="{m.w:.3f}" height="{m.h:.3f}" fill="{colour}"/>')
+        elif m.kind == "box":
+            parts.append(f'<rect x="{m.x:.3f}" y="{m.y:.3f}" width="{m.w:.3f}" height="{m.h:.3f}" fill="none" '
+                         f'stroke="{colour}" stroke-width="{m.line}"/>')
+        elif m.kind == "line":
+            parts.append(f'<line x1="{m.x:.3f}" y1="{m.y:.3f}" x2="{m.w:.3f}" y2="{m.h:.3f}" stroke="{colour}" '
+                         f'stroke-width="{m.line}"/>')
+        else:
+            parts.append(f'<text x="{m.x:.3f}" y="{m.y:.3f}" font-family="Helvetica, Arial, sans-serif" '
+                         f'font-size="{m.size * 1.4:.2f}" fill="{colour}">{escape(m.text)}</text>')
+    parts.append("</svg>")
+    return "\n".join(parts) + "\n"
+
+
+def page_image(layout_: Layout, page: Page, dpi: float = PNG_DPI):
+    """One page as an 8-bit gray PIL image at ``dpi``."""
+    from PIL import Image, ImageDraw, ImageFont
+
+    k = dpi / MM_PER_INCH
+    w, h = layout_.size
+    im = Image.new("L", (int(round(w * k)), int(round(h * k))), 255)
+    draw = ImageDraw.Draw(im)
+    fonts = {}
+    for m in page_marks(layout_, page):
+        v = int(round(m.gray * 255))
+        if m.kind == "fill":
+            draw.rectangle([m.x * k, m.y * k, (m.x + m.w) * k - 1, (m.y + m.h) * k - 1], fill=v)
+        elif m.kind == "box":
+            draw.rectangle([m.x * k, m.y * k, (m.x + m.w) * k, (m.y + m.h) * k], outline=v,
+                           width=max(1, int(round(m.line * k))))
+        elif m.kind == "line":
+            draw.line([m.x * k, m.y * k, m.w * k, m.h * k], fill=v, width=max(1, int(round(m.line * k))))
+        else:
+            size = max(6, int(round(m.size * 1.4 * k)))
+            if size not in fonts:
+                fonts[size] = ImageFont.load_default(size=size)
+            draw.text((m.x * k, m.y * k), m.text, fill=v, font=fonts[size], anchor="ls")
+    return im
+
+
+def template_files(spec: TemplateSpec, path, fmt: str) -> dict:
+    """{path: bytes} of a template: one PDF of every page, or one PNG or SVG a page (``name-2.png`` for
+    the second page of several)."""
+    from pathlib import Path
+
+    from ..files import png_bytes
+
+    import numpy as np
+
+    path = Path(path)
+    lay = layout(spec)
+    if fmt == "pdf":
+        return {path: pdf_bytes(lay)}
+    out = {}
+    for page in lay.pages:
+        target = path if len(lay.pages) == 1 else path.with_name(f"{path.stem}-{page.number + 1}{path.suffix}")
+        if fmt == "svg":
+            out[target] = svg_text(lay, page).encode("utf-8")
+        else:
+            out[target] = png_bytes(np.asarray(page_image(lay, page)))
+    return out
