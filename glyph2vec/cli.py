@@ -121,14 +121,14 @@ class CharSet(click.ParamType):
     name = "CHARS"
 
     def __init__(self, spaced: bool = False):
-        self.spaced = spaced  # a sheet's letters: whitespace between rows is ignored, the text passed on as given
+        self.spaced = spaced  # a sheet's letters (charsets.parse_entries: repeats and ligatures), passed on as given
 
     def convert(self, value, param, ctx):
-        from .charsets import parse_chars
+        from .charsets import parse_chars, parse_entries
         from .errors import Glyph2vecError
 
         try:
-            chars = parse_chars("".join(value.split()) if self.spaced else value)
+            chars = parse_entries(value) if self.spaced else parse_chars(value)
         except Glyph2vecError as exc:
             self.fail(str(exc), param, ctx)
         return value if self.spaced else chars
@@ -706,7 +706,8 @@ def run_each(obj, root: Path, outdir: Path, converter, jobs: int | None, force: 
                    "curves do not, see BENCHMARKS.md).")
 @click.option("--chars", "sheet_chars", type=CharSet(spaced=True), default=None,
               help="The letters of a sheet (one image of several glyphs) in reading order: rows top to bottom, "
-                   "left to right; whitespace ignored; a set name (alnum, upper, lower, digits) works too "
+                   "left to right; whitespace ignored; a set name (alnum, upper, lower, digits) works too; a "
+                   "letter named again is its next sample (an alternate, cycled by calt), {fi} or f_i a ligature "
                    "[default: each glyph read by the classifier]. With --each: of every sheet.")
 @click.option("--preview", type=click.Path(dir_okay=False, path_type=Path), default=None,
               help="With a sheet: also write a PNG of it with each found glyph boxed and labelled "

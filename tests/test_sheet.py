@@ -142,7 +142,7 @@ def test_vectorize_splits_a_sheet_writes_its_font_and_preview_and_refuses_a_wron
         assert im.size == (page().shape[1], page().shape[0])
         assert np.asarray(im.convert("RGB"))[..., 2].max() > 200  # the boxes are drawn in colour
     for args, message, status in ((["--chars", "HIiop"], "but --chars names 5", 1),  # the page disagrees
-                                  (["--chars", "HIiopp"], "given more than once", 2)):  # a malformed option
+                                  (["--chars", "HIi{op"], "unclosed", 2)):  # a malformed option
         r = CliRunner().invoke(main, ["vectorize", str(src), *args, "-o", str(tmp_path / "bad")])
         assert r.exit_code == status and message in r.output and "Traceback" not in r.output
         assert not (tmp_path / "bad").exists()  # nothing written
@@ -150,6 +150,20 @@ def test_vectorize_splits_a_sheet_writes_its_font_and_preview_and_refuses_a_wron
     Image.new("L", (300, 200), 255).save(blank)
     r = CliRunner().invoke(main, ["vectorize", str(blank), "--chars", "AB", "-o", str(tmp_path / "bad")])
     assert r.exit_code == 1 and "blank" in r.output and not (tmp_path / "bad").exists()
+
+
+def test_a_letter_named_twice_on_a_sheet_is_an_alternate(tmp_path):
+    from fontTools.ttLib import TTFont
+
+    src = tmp_path / "sheet.png"
+    Image.fromarray(np.round(page() * 255).astype(np.uint8)).save(src)
+    out, font = tmp_path / "o", tmp_path / "f.ttf"
+    r = CliRunner().invoke(main, ["vectorize", str(src), "--chars", "HIi opi", "-o", str(out), "--font", str(font)])
+    assert r.exit_code == 0, r.output
+    assert "i.alt1.svg" in {p.name for p in out.iterdir()}
+    f = TTFont(str(font))
+    assert "i.alt1" in f.getGlyphOrder() and "i.alt1" not in f.getBestCmap().values()
+    assert "calt" in {fr.FeatureTag for fr in f["GSUB"].table.FeatureList.FeatureRecord}
 
 
 def test_without_chars_the_classifier_reads_a_sheet_and_reports_what_it_is_unsure_of(tmp_path):

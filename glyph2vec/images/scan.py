@@ -35,8 +35,11 @@ SCAN_INK = min(INK_THRESHOLD, PRINT_DARKEST - 0.12)
 MARK_LEAST = 0.012
 #: A mark's dot to its ring, by area: 9 to 40 modules printed; accepted within these.
 DOT_RING = (0.12, 0.5)
-#: The corners' angles may be this far from square (degrees) before the perspective is beyond reach.
+#: The corners' angles may be this far from square (degrees), and a side of the marks' quadrilateral this
+#: many times longer than the side across (the near edge of a page seen at an angle), before the
+#: perspective is beyond reach (about 35 degrees of tilt; the marks are lost beyond 45 at 150 dpi).
 MOST_CORNER_ANGLE = 30.0
+MOST_FORESHORTENING = 1.3
 #: Ink of a cell reaching this far beyond its writing area (mm) is reported as running over its border.
 OVERRUN_MM = 1.0
 #: Ink components smaller than this (mm^2) are specks of the paper, not writing.
@@ -139,6 +142,11 @@ def _corners(marks: list, name: str) -> np.ndarray:
     if len(set(picked)) < 4:
         raise TemplateError(f"{name}: the template's corner marks are not at the page's four corners")
     quad = pts[picked]
+    sides = [float(np.linalg.norm(quad[(k + 1) % 4] - quad[k])) for k in range(4)]
+    ratio = max(max(sides[0], sides[2]) / min(sides[0], sides[2]), max(sides[1], sides[3]) / min(sides[1], sides[3]))
+    if ratio > MOST_FORESHORTENING:
+        raise TemplateError(f"{name}: the page is photographed too much at an angle (its far edge {ratio:.2f} "
+                            "times shorter than its near one); take the picture from above the page")
     for k in range(4):
         a, b, c = quad[k - 1], quad[k], quad[(k + 1) % 4]
         u, v = a - b, c - b
@@ -181,11 +189,11 @@ def locate(level: np.ndarray, name: str):
     """(homography page mm -> image, page number, pages, layout), or None when the image has no
     template marks. Raises :class:`TemplateError` for a template that cannot be read."""
     marks = find_marks(level)
-    if len(marks) < 3:
+    if len(marks) < 2:  # one ring round a dot may be anything's; two are a template's
         return None
-    if len(marks) == 3:
-        raise TemplateError(f"{name}: 3 of the template's 4 corner marks found; the page is cut off "
-                            "(keep all four corners in the picture)")
+    if len(marks) < 4:
+        raise TemplateError(f"{name}: {len(marks)} of the template's 4 corner marks found; the page is cut off "
+                            "or photographed too much at an angle (keep all four corners in the picture)")
     quad = _corners(marks, name)
     seen_paper = set()
     for paper, (w, h) in PAPERS.items():
