@@ -97,6 +97,8 @@ def test_empty_or_malformed_chars_are_usage_errors(tmp_path, chars):
     for args in (["style-transfer", EXAMPLES / "abeezee" / "R.png", "-o", tmp_path / "f.ttf"],
                  ["dataset", "build", tmp_path, "-o", tmp_path / "d.npz"],
                  ["vectorize", EXAMPLES / "sheet" / "abeezee-sheet.jpg", "-o", tmp_path / "s"]):
+        if chars == "AA" and args[0] == "vectorize":
+            continue  # a sheet's letter named twice is its second sample (an alternate), not an error
         r = invoke(*args, "--chars", chars)
         assert r.exit_code == 2 and "Invalid value for '--chars'" in r.output, (args, chars, r.output)
     assert list(tmp_path.iterdir()) == []
