@@ -23,6 +23,7 @@ class Drawn:
 
     key: str
     bottom: float  # its ink's bottom, cap heights above the cell's printed baseline
+    box: tuple  # its ink box on the page, mm (y0, y1, x0, x1)
     image: np.ndarray  # the letter alone, as drawn (gray uint8, paper 255), for a folder
 
 
@@ -75,8 +76,11 @@ def fill_page(layout, page, font_path: str, seed: int, keys=None, dpi: float = F
         t = tile[max(0, -y0):max(0, -y0) + sub.shape[0], max(0, -x0):max(0, -x0) + sub.shape[1]]
         im[max(0, y0):y0 + h, max(0, x0):x0 + w] = np.minimum(sub, t)
         rows = np.nonzero((tile < 128).any(axis=1))[0]
+        cols = np.nonzero((tile < 128).any(axis=0))[0]
         bottom_px = y0 + rows.max() + 1 if rows.size else cy
-        drawn.append(Drawn(cell.key, (cell.baseline * k - bottom_px) / (cell.cap * k), tile))
+        box = (y0 + rows.min(), y0 + rows.max() + 1, x0 + cols.min(), x0 + cols.max() + 1) if rows.size else (0, 0, 0, 0)
+        drawn.append(Drawn(cell.key, (cell.baseline * k - bottom_px) / (cell.cap * k), tuple(v / k for v in box),
+                           tile))
     return im, drawn
 
 

@@ -16,8 +16,11 @@ from benchmarks.pages import JITTER_POSITION, JITTER_ROTATION, JITTER_SIZE, fill
 TEMPLATE_FONTS = 3
 TEMPLATE_SEED = 1357
 LIGATURES = "fi fl ff th"
-#: A cell is read as its character when its glyph has the cell's key and this shape IoU with what was drawn.
-READ_IOU = 0.8
+#: A cell's glyph is its drawing when their ink boxes (mm) overlap by this IoU.
+READ_BOX_IOU = 0.9
+#: A drawing deeper than this under the baseline (cap heights) runs beyond the canvas (0.444 caps, less its
+#: one-pixel margin) and is shrunk about its baseline to be taken whole.
+LEAST_BELOW = 0.42
 VARIANTS = {
     "clean page": lambda a, s: a,
     "flatbed scan (0.8° askew, blur, grey paper, noise, JPEG q85)": flatbed_scan,
@@ -74,6 +77,14 @@ def _shaped(path: Path, text: str) -> list[str]:
     return [order[i.codepoint] for i in buf.glyph_infos]
 
 
+def _same_ink(a: tuple, b: tuple) -> bool:
+    """Whether two ink boxes (y0, y1, x0, x1) overlap by READ_BOX_IOU."""
+    h = max(0.0, min(a[1], b[1]) - max(a[0], b[0]))
+    w = max(0.0, min(a[3], b[3]) - max(a[2], b[2]))
+    area = lambda r: (r[1] - r[0]) * (r[3] - r[2])  # noqa: E731
+    return h * w / max(area(a) + area(b) - h * w, 1e-9) >= READ_BOX_IOU
+
+
 def _ots(path: Path) -> bool:
     import ots
 
@@ -87,11 +98,13 @@ def bench_templates(lines: list[str], recon, corpus: Path = Path("../shared/font
 
     from PIL import Image
 
-    from glyph2vec.charsets import key_text
+    from glyph2vec.charsets import CHAR_SETS, key_text
+    from glyph2vec.images.sheet import ON_BASELINE
+    from glyph2vec.shapes.convention import char_metrics
     from glyph2vec.files import file_stem
     from glyph2vec.fonts.metadata import glyph_name
     from glyph2vec.images.follow import FollowSettings
-    from glyph2vec.images.scan import placed, read_page
+    from glyph2vec.images.scan import read_page
     from glyph2vec.images.template import TemplateSpec, layout
     from glyph2vec.jobs.vectorize import vectorize
     from glyph2vec.learning.metrics import shape_iou
@@ -107,8 +120,10 @@ def bench_templates(lines: list[str], recon, corpus: Path = Path("../shared/font
     spec = TemplateSpec(chars="alnum", samples=2, ligatures=LIGATURES)
     lay = layout(spec)
     cells = sum(len(p.cells) for p in lay.pages)
-    stats = {v: {"right": 0, "cells": 0, "iou": [], "lig_iou": [], "base": [], "s": [], "valid": 0}
+    stats = {v: {"right": 0, "cells": 0, "iou": [], "lig_iou": [], "base": [], "s": [], "valid": 0, "shrunk": 0}
              for v in VARIANTS}
+    metrics = char_metrics()
+    on_line = {c for c in CHAR_SETS["alnum"] if abs(metrics[c]["bottom"]) <= ON_BASELINE}  # letters on the line
     folder = {"iou": [], "base": []}
     shaping, fb_font = [], None
     with tempfile.TemporaryDirectory() as tmp:
@@ -131,7 +146,7 @@ def bench_templates(lines: list[str], recon, corpus: Path = Path("../shared/font
                     if len(key_text(k)) == 1 and (" " in k) == bool(sample):
                         folder["iou"].append(shape_iou(glyph_mask(out, glyph_name(key_text(k))), truth[k]))
                         y = _ymin(out, glyph_name(key_text(k)))
-                        if y is not None:
+                        if y is not None and key_text(k) in on_line:
                             folder["base"].append(abs(y / 700.0 - drawn[k].bottom))
             for vi, (vname, fn) in enumerate(VARIANTS.items()):
                 st = stats[vname]
@@ -145,10 +160,9 @@ def bench_templates(lines: list[str], recon, corpus: Path = Path("../shared/font
                     rp = read_page(a.astype(np.float32) / 255.0, str(src))
                     if rp is None:
                         continue
-                    got = {c.key: canvas for c, canvas, _ in placed(rp)}
-                    for d in ds:
-                        if d.key in got and shape_iou(got[d.key] < 0.5, d.image < 128) >= READ_IOU:
-                            st["right"] += 1
+                    got = {g[0].key: g[4] for g in rp.glyphs}
+                    for d in ds:  # right: its cell's glyph is where the letter was drawn, and as large
+                        st["right"] += int(d.key in got and _same_ink(got[d.key], d.box))
                 out = tmp / f"t{fi}-{vi}.ttf"
                 t = time.perf_counter()
                 vectorize(recon, paths[::-1], tmp / f"tv{fi}-{vi}", font=out, follow=FollowSettings())  # pages in any order
@@ -159,8 +173,10 @@ def bench_templates(lines: list[str], recon, corpus: Path = Path("../shared/font
                     iou = shape_iou(mask, truth[k])
                     (st["iou"] if len(key_text(k)) == 1 else st["lig_iou"]).append(iou)
                     y = _ymin(out, glyph_name(k))
-                    if y is not None and len(key_text(k)) == 1:
+                    if y is not None and key_text(k) in on_line:
                         st["base"].append(abs(y / 700.0 - d.bottom))
+                    if y is not None and len(key_text(k)) == 1 and d.bottom < -LEAST_BELOW:
+                        st["shrunk"] += 1
                 if fi == 0:
                     shaping.append((vname, _shaped(out, "banana little"), _shaped(out, "fine")))
                     if vi == 0:
@@ -174,23 +190,25 @@ def bench_templates(lines: list[str], recon, corpus: Path = Path("../shared/font
               f"with a seeded jitter (position ±{JITTER_POSITION:.0%} of the cell, size ±{JITTER_SIZE:.0%}, rotation "
               f"±{JITTER_ROTATION:g}°; `benchmarks/pages.py`), printed at 300 dpi, then read by `vectorize PAGE2 PAGE1 "
               "-o DIR --font f.ttf` (pages given out of order; `jobs.vectorize.vectorize` in process). **Read as its "
-              f"character**: the page's cell gives a glyph of its key whose shape matches what was drawn (shape IoU ≥ "
-              f"{READ_IOU}). **Glyph IoU**: the written glyph (by name: alternates have no code point) against the "
+              f"character**: the page's cell gives a glyph of its key whose ink box on the page is the drawn letter's "
+              f"(box IoU ≥ {READ_BOX_IOU}: found where it was drawn, whole and alone). **Glyph IoU**: the written glyph (by name: alternates have no code point) against the "
               "drawing itself, each cropped to its ink box and fitted into 256×256 (`metrics.shape_iou`); its peer is the "
               "same drawings handed over as folders of single clean images (one folder a sample: a folder names a letter "
-              "once). **Baseline error**: where the written glyph's ink bottom stands over the baseline against where "
-              "the drawing's stood over the printed guide line, in cap heights; the folder's peer places each letter "
-              "by its typical bottom (a folder has no line).", "",
+              "once). **Baseline error**, of the letters that stand on the baseline (" + "".join(sorted(on_line)) +
+              "): where the written glyph's ink bottom stands against where the drawing's stood over the printed guide "
+              "line, in cap heights; the folder's peer places each letter by its typical bottom (a folder has no "
+              "line). **Shrunk**: drawings whose descender the jitter pushed deeper than the canvas reaches "
+              f"({LEAST_BELOW} caps under the baseline): taken whole, made smaller about the baseline.", "",
               "| page | read as its character | glyph IoU (letters) | ligatures' IoU | baseline error, cap heights "
-              "(mean / max) | OTS | s for both pages (in process) |", "|---|---|---|---|---|---|---|"]
+              "(mean / max) | shrunk to fit | OTS | s for both pages (in process) |", "|---|---|---|---|---|---|---|---|"]
     for vname, st in stats.items():
         b = np.asarray(st["base"])
         lines.append(f"| {vname} | {st['right']}/{st['cells']} ({100 * st['right'] / max(st['cells'], 1):.1f}%) | "
                      f"{np.mean(st['iou']):.4f} | {np.mean(st['lig_iou']):.4f} | {b.mean():.4f} / {b.max():.4f} | "
-                     f"{st['valid']}/{n} | {np.mean(st['s']):.1f} |")
+                     f"{st['shrunk']} | {st['valid']}/{n} | {np.mean(st['s']):.1f} |")
     fb_ = np.asarray(folder["base"])
     lines.append(f"| the same drawings as folders | — | {np.mean(folder['iou']):.4f} | — | {fb_.mean():.4f} / "
-                 f"{fb_.max():.4f} | | |")
+                 f"{fb_.max():.4f} | | | |")
     lines += ["", "Shaping (HarfBuzz, the first font's fonts): "]
     for vname, banana, fine in shaping:
         lines.append(f"- {vname}: \"banana little\" → `{' '.join(banana)}`; \"fine\" → `{' '.join(fine)}`")

@@ -55,7 +55,7 @@ class ReadPage:
     name: str  # the file it came from
     layout: Layout
     number: int  # page number, from 0
-    glyphs: tuple  # (Cell, Measured, cap pixels, baseline row) of every cell with ink
+    glyphs: tuple  # (Cell, Measured, cap pixels, baseline row, ink box in page mm (y0, y1, x0, x1)) of each cell with ink
     empty: tuple  # the cells with no ink
     overruns: tuple  # the cells whose ink runs over their writing area
     page: np.ndarray  # the page resampled at READ_PX_PER_MM, paper = 1
@@ -234,7 +234,8 @@ def resample_page(level: np.ndarray, Hm: np.ndarray, size: tuple, px_per_mm: flo
 
 
 def cell_glyphs(page: np.ndarray, cells, px_per_mm: float = READ_PX_PER_MM):
-    """Each cell's ink: ([(cell, Measured, cap pixels, baseline row)], empty cells, overrun cells). An ink
+    """Each cell's ink: ([(cell, Measured, cap pixels, baseline row, ink box in page mm)], empty cells, overrun
+    cells). An ink
     component belongs to the cell whose writing area holds most of it (taken whole); one in no writing
     area (the label band, the margins) is left."""
     from scipy import ndimage
@@ -276,7 +277,7 @@ def cell_glyphs(page: np.ndarray, cells, px_per_mm: float = READ_PX_PER_MM):
         gray = np.where(keep, page[f0:f1, g0:g1], 1.0).astype(np.float32)
         box = (b[0] - f0, b[1] - f0, b[2] - g0, b[3] - g0)
         m = Measured(gray, box, key_char(c.key), False)
-        glyphs.append((c, m, c.cap * k, c.baseline * k - f0))
+        glyphs.append((c, m, c.cap * k, c.baseline * k - f0, tuple(v / k for v in b)))
     return glyphs, empty, overruns
 
 
@@ -347,7 +348,7 @@ def missing_pages(pages: list[ReadPage]) -> list[int]:
 def placed(rp: ReadPage, most_detail: int = 1) -> list:
     """Each glyph of a read page on the canvas: [(cell, canvas, finer canvas or None)]."""
     out = []
-    for cell, m, cap, base in rp.glyphs:
+    for cell, m, cap, base, _ in rp.glyphs:
         out.append((cell, place(m, cap, baseline_row=base), detail(m, cap, baseline_row=base, most=most_detail)))
     return out
 
