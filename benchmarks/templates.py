@@ -200,15 +200,15 @@ def bench_templates(lines: list[str], recon, corpus: Path = Path("../shared/font
               "line). **Shrunk**: drawings whose descender the jitter pushed deeper than the canvas reaches "
               f"({LEAST_BELOW} caps under the baseline): taken whole, made smaller about the baseline.", "",
               "| page | read as its character | glyph IoU (letters) | ligatures' IoU | baseline error, cap heights "
-              "(mean / max) | shrunk to fit | OTS | s for both pages (in process) |", "|---|---|---|---|---|---|---|---|"]
+              "(mean / 95th percentile / max) | shrunk to fit | OTS | s for both pages (in process) |", "|---|---|---|---|---|---|---|---|"]
     for vname, st in stats.items():
         b = np.asarray(st["base"])
         lines.append(f"| {vname} | {st['right']}/{st['cells']} ({100 * st['right'] / max(st['cells'], 1):.1f}%) | "
-                     f"{np.mean(st['iou']):.4f} | {np.mean(st['lig_iou']):.4f} | {b.mean():.4f} / {b.max():.4f} | "
-                     f"{st['shrunk']} | {st['valid']}/{n} | {np.mean(st['s']):.1f} |")
+                     f"{np.mean(st['iou']):.4f} | {np.mean(st['lig_iou']):.4f} | {b.mean():.4f} / {np.quantile(b, 0.95):.4f} / "
+                     f"{b.max():.4f} | {st['shrunk']} | {st['valid']}/{n} | {np.mean(st['s']):.1f} |")
     fb_ = np.asarray(folder["base"])
     lines.append(f"| the same drawings as folders | — | {np.mean(folder['iou']):.4f} | — | {fb_.mean():.4f} / "
-                 f"{fb_.max():.4f} | | | |")
+                 f"{np.quantile(fb_, 0.95):.4f} / {fb_.max():.4f} | | | |")
     lines += ["", "Shaping (HarfBuzz, the first font's fonts): "]
     for vname, banana, fine in shaping:
         lines.append(f"- {vname}: \"banana little\" → `{' '.join(banana)}`; \"fine\" → `{' '.join(fine)}`")

@@ -43,3 +43,37 @@ def make_reference(out: Path = HERE / "reference") -> Path:
 
 
 make_reference()
+
+# a filled handwriting template, as a phone photographs it: `glyph2vec template --samples 2 --ligatures
+# "fi fl ff th"` with every cell written in Architects Daughter (a handwriting face, OFL) with the bench's
+# jitter, each page photographed at 15 degrees (benchmarks/pages.py); then the font it makes, set at 100 px
+import subprocess  # noqa: E402
+
+from benchmarks.pages import fill_page, phone_photo  # noqa: E402
+from glyph2vec.images.template import TemplateSpec, layout  # noqa: E402
+
+HAND = HERE.parent.parent / "shared" / "fonts" / "train" / "gf-architects-daughter-400-normal.ttf"
+TEMPLATE = HERE / "template"
+TEMPLATE.mkdir(exist_ok=True)
+lay = layout(TemplateSpec(samples=2, ligatures="fi fl ff th"))
+pages = []
+for page in lay.pages:
+    filled, _ = fill_page(lay, page, str(HAND), seed=100 + page.number)
+    pages.append(TEMPLATE / f"page-{page.number + 1}.jpg")
+    Image.fromarray(phone_photo(filled, seed=100 + page.number, long_side=1800), mode="L").save(pages[-1], quality=80)
+run = [sys.executable, "-m", "glyph2vec"]
+subprocess.run(run + ["vectorize", *map(str, pages), "-o", "/tmp/glyph2vec-hand", "--font", "/tmp/hand.ttf",
+                      "--family", "My Hand", "--force"], check=True)
+
+
+def set_line(font_path, lines, out, px=100):
+    """Lines of text set in a font at ``px`` (HarfBuzz shaping through Pillow's raqm layout: calt, liga)."""
+    font = ImageFont.truetype(str(font_path), px, layout_engine=ImageFont.Layout.RAQM)
+    im = Image.new("L", (1900, int(px * 1.35) * len(lines) + px // 3), 255)
+    d = ImageDraw.Draw(im)
+    for k, text in enumerate(lines):
+        d.text((px // 3, px // 6 + k * int(px * 1.35)), text, font=font, fill=0)
+    im.save(out)
+
+
+set_line("/tmp/hand.ttf", ["banana little fine", "Handwriting Template 2026"], TEMPLATE / "hand-100px.png")
