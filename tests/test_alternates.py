@@ -86,6 +86,11 @@ def test_alternates_kern_with_their_default(outlines):
         if a == "a" and (b in "ant"):
             assert pairs[(glyph_key(a, 1), b)] == v
     assert with_alternates({("a", "V"): -40}, ["a", "a 1", "V"]) == {("a", "V"): -40, ("a 1", "V"): -40}
+    from glyph2vec.fonts.ufo import _groups
+
+    pairs = with_alternates({("a", "V"): -40, ("V", "a"): -30, ("T", "o"): -60}, ["a", "a 1", "V", "T", "o"])
+    groups, _ = _groups({(glyph_name(x), glyph_name(y)): v for (x, y), v in pairs.items()})
+    assert ["a", "a.alt1"] in groups.values()  # the UFO's kerning classes put an alternate with its default
 
 
 def test_ufo_carries_alternates_ligatures_and_features(outlines, tmp_path):

@@ -237,82 +237,85 @@ def decode_code(rows: list[list[int]]) -> tuple[int, int, TemplateSpec] | None:
 
 
 # --------------------------------------------------------------------------- drawing
+#
+# A page is drawn onto a *page sink* (as fontTools draws a glyph onto a pen): ``fill`` a box, stroke a
+# ``box`` or a ``line``, set ``text``; mm, y down, ``gray`` 0 black ... 1 paper. The PDF, SVG and PNG
+# writers are sinks.
 
 
-@dataclass(frozen=True)
-class Mark:
-    """One thing printed: a filled or stroked box, a line, or a text, mm; ``gray`` 0 black ... 1 paper."""
-
-    kind: str  # "fill", "box", "line" or "text"
-    x: float
-    y: float
-    w: float = 0.0  # box: width; line: x end
-    h: float = 0.0  # box: height; line: y end
-    gray: float = 0.0
-    line: float = 0.0  # stroke width, mm
-    text: str = ""
-    size: float = 0.0  # type size (cap-to-descender), mm
-
-
-def page_marks(layout_: Layout, page: Page) -> list[Mark]:
-    """Everything page ``page`` prints."""
-    out = []
+def draw_page(layout_: Layout, page: Page, sink) -> None:
+    """Everything page ``page`` prints, onto ``sink``."""
     u = MARK / MARK_MODULES
     for cx, cy in layout_.mark_centres():
         x0, y0 = cx - MARK / 2, cy - MARK / 2
-        out += [Mark("fill", x0, y0, MARK, MARK), Mark("fill", x0 + u, y0 + u, MARK - 2 * u, MARK - 2 * u, 1.0),
-                Mark("fill", x0 + 2 * u, y0 + 2 * u, MARK - 4 * u, MARK - 4 * u)]
+        sink.fill(x0, y0, MARK, MARK, 0.0)
+        sink.fill(x0 + u, y0 + u, MARK - 2 * u, MARK - 2 * u, 1.0)
+        sink.fill(x0 + 2 * u, y0 + 2 * u, MARK - 4 * u, MARK - 4 * u, 0.0)
     ox, oy = code_origin()
-    rows = code_bits(layout_.spec, page.number, len(layout_.pages))
-    for r, bits in enumerate(rows):
+    for r, bits in enumerate(code_bits(layout_.spec, page.number, len(layout_.pages))):
         for c, b in enumerate(bits):
             if b:
-                out.append(Mark("fill", ox + c * CODE_MODULE, oy + r * CODE_MODULE, CODE_MODULE, CODE_MODULE))
+                sink.fill(ox + c * CODE_MODULE, oy + r * CODE_MODULE, CODE_MODULE, CODE_MODULE, 0.0)
     title_x = ox + CODE_COLUMNS * CODE_MODULE + CODE_GAP
-    out.append(Mark("text", title_x, MARGIN + 3.0, gray=TITLE_GRAY, size=2.6, text="glyph2vec template"))
-    out.append(Mark("text", title_x, MARGIN + 6.6, gray=TITLE_GRAY, size=2.6,
-                    text=f"page {page.number + 1} of {len(layout_.pages)}"))
+    sink.text(title_x, MARGIN + 3.0, 2.6, TITLE_GRAY, "glyph2vec template")
+    sink.text(title_x, MARGIN + 6.6, 2.6, TITLE_GRAY, f"page {page.number + 1} of {len(layout_.pages)}")
     first = min((c.y - LABEL for c in page.cells), default=MARGIN + MARK + HEADER)
-    out.append(Mark("text", ox, first - 2.5, gray=TITLE_GRAY, size=2.3,
-                    text="Write each character in its box in dark ink, sitting on the thick line; "
-                         "keep the four corner marks in the picture."))
+    sink.text(ox, first - 2.5, 2.3, TITLE_GRAY, "Write each character in its box in dark ink, sitting on the thick "
+              "line; keep the four corner marks in the picture.")
     guides = guide_lines()
     for cell in page.cells:
-        out.append(Mark("box", cell.x, cell.y - LABEL, cell.width, cell.height + LABEL, BOX_GRAY, BOX_LINE))
-        out.append(Mark("text", cell.x + 1.0, cell.y - 1.0, gray=LABEL_GRAY, size=LABEL_TYPE, text=cell.label))
+        sink.box(cell.x, cell.y - LABEL, cell.width, cell.height + LABEL, BOX_GRAY, BOX_LINE)
+        sink.text(cell.x + 1.0, cell.y - 1.0, LABEL_TYPE, LABEL_GRAY, cell.label)
         for name, caps in guides.items():
             y = cell.guide(caps)
-            out.append(Mark("line", cell.x, y, cell.x + cell.width, y, GUIDE_GRAY,
-                            GUIDE_LINE * (2 if name == "baseline" else 1)))
-    return out
+            sink.line(cell.x, y, cell.x + cell.width, y, GUIDE_GRAY, GUIDE_LINE * (2 if name == "baseline" else 1))
 
 
-def _pdf_text(s: str) -> str:
-    raw = s.encode("latin-1", "replace").decode("latin-1")
-    return raw.replace("\\", "\\\\").replace("(", "\\(").replace(")", "\\)")
+#: Type size of the sinks' text: the em, as a multiple of the size asked (cap-to-descender, mm).
+EM_PER_SIZE = 1.4
+
+
+class PdfPage:
+    """A page sink writing a PDF content stream (points, y up)."""
+
+    def __init__(self, height: float):
+        self.h, self.pt, self.ops = height, 72.0 / MM_PER_INCH, []
+
+    def _y(self, y: float) -> float:
+        return (self.h - y) * self.pt
+
+    def fill(self, x, y, w, h, gray):
+        k = self.pt
+        self.ops.append(f"{gray:.3f} g {x * k:.2f} {self._y(y + h):.2f} {w * k:.2f} {h * k:.2f} re f")
+
+    def box(self, x, y, w, h, gray, width):
+        k = self.pt
+        self.ops.append(f"{gray:.3f} G {width * k:.2f} w {x * k:.2f} {self._y(y + h):.2f} {w * k:.2f} {h * k:.2f} re S")
+
+    def line(self, x0, y0, x1, y1, gray, width):
+        k = self.pt
+        self.ops.append(f"{gray:.3f} G {width * k:.2f} w {x0 * k:.2f} {self._y(y0):.2f} m {x1 * k:.2f} "
+                        f"{self._y(y1):.2f} l S")
+
+    def text(self, x, y, size, gray, text):
+        raw = text.encode("latin-1", "replace").decode("latin-1")
+        raw = raw.replace("\\", "\\\\").replace("(", "\\(").replace(")", "\\)")
+        self.ops.append(f"BT /F1 {size * EM_PER_SIZE * self.pt:.2f} Tf {gray:.3f} g {x * self.pt:.2f} "
+                        f"{self._y(y):.2f} Td ({raw}) Tj ET")
+
+    def stream(self) -> bytes:
+        return "\n".join(self.ops).encode("latin-1")
 
 
 def pdf_bytes(layout_: Layout) -> bytes:
     """The template as a PDF, one page per page, vector (Helvetica for the type)."""
-    pt = 72.0 / MM_PER_INCH
     w, h = layout_.size
+    pt = 72.0 / MM_PER_INCH
     streams = []
     for page in layout_.pages:
-        ops = []
-        for m in page_marks(layout_, page):
-            g = f"{m.gray:.3f}"
-            if m.kind == "fill":
-                ops.append(f"{g} g {m.x * pt:.2f} {(h - m.y - m.h) * pt:.2f} {m.w * pt:.2f} {m.h * pt:.2f} re f")
-            elif m.kind == "box":
-                ops.append(f"{g} G {m.line * pt:.2f} w {m.x * pt:.2f} {(h - m.y - m.h) * pt:.2f} "
-                           f"{m.w * pt:.2f} {m.h * pt:.2f} re S")
-            elif m.kind == "line":
-                ops.append(f"{g} G {m.line * pt:.2f} w {m.x * pt:.2f} {(h - m.y) * pt:.2f} m "
-                           f"{m.w * pt:.2f} {(h - m.h) * pt:.2f} l S")
-            else:
-                ops.append(f"BT /F1 {m.size * pt * 1.4:.2f} Tf {g} g {m.x * pt:.2f} {(h - m.y) * pt:.2f} Td "
-                           f"({_pdf_text(m.text)}) Tj ET")
-        streams.append("\n".join(ops).encode("latin-1"))
+        sink = PdfPage(h)
+        draw_page(layout_, page, sink)
+        streams.append(sink.stream())
     n = len(streams)
     objects = [b"<< /Type /Catalog /Pages 2 0 R >>",
                f"<< /Type /Pages /Kids [{' '.join(f'{4 + 2 * i} 0 R' for i in range(n))}] /Count {n} >>".encode(),
@@ -333,54 +336,85 @@ def pdf_bytes(layout_: Layout) -> bytes:
     return bytes(out)
 
 
+class SvgPage:
+    """A page sink writing SVG elements (mm, y down)."""
+
+    def __init__(self):
+        self.parts = []
+
+    @staticmethod
+    def _colour(gray: float) -> str:
+        return "#" + f"{int(round(gray * 255)):02x}" * 3
+
+    def fill(self, x, y, w, h, gray):
+        self.parts.append(f'<rect x="{x:.3f}" y="{y:.3f}" width="{w:.3f}" height="{h:.3f}" fill="{self._colour(gray)}"/>')
+
+    def box(self, x, y, w, h, gray, width):
+        self.parts.append(f'<rect x="{x:.3f}" y="{y:.3f}" width="{w:.3f}" height="{h:.3f}" fill="none" '
+                          f'stroke="{self._colour(gray)}" stroke-width="{width}"/>')
+
+    def line(self, x0, y0, x1, y1, gray, width):
+        self.parts.append(f'<line x1="{x0:.3f}" y1="{y0:.3f}" x2="{x1:.3f}" y2="{y1:.3f}" '
+                          f'stroke="{self._colour(gray)}" stroke-width="{width}"/>')
+
+    def text(self, x, y, size, gray, text):
+        from xml.sax.saxutils import escape
+
+        self.parts.append(f'<text x="{x:.3f}" y="{y:.3f}" font-family="Helvetica, Arial, sans-serif" '
+                          f'font-size="{size * EM_PER_SIZE:.2f}" fill="{self._colour(gray)}">{escape(text)}</text>')
+
+
 def svg_text(layout_: Layout, page: Page) -> str:
     """One page as an SVG document (mm)."""
-    from xml.sax.saxutils import escape
-
     w, h = layout_.size
-    parts = [f'<svg xmlns="http://www.w3.org/2000/svg" width="{w}mm" height="{h}mm" viewBox="0 0 {w} {h}">',
-             f'<rect width="{w}" height="{h}" fill="#fff"/>']
-    for m in page_marks(layout_, page):
-        colour = "#" + f"{int(round(m.gray * 255)):02x}" * 3
-        if m.kind == "fill":
-            parts.append(f'<rect x="{m.x:.3f}" y="{m.y:.3f}" width="{m.w:.3f}" height="{m.h:.3f}" fill="{colour}"/>')
-        elif m.kind == "box":
-            parts.append(f'<rect x="{m.x:.3f}" y="{m.y:.3f}" width="{m.w:.3f}" height="{m.h:.3f}" fill="none" '
-                         f'stroke="{colour}" stroke-width="{m.line}"/>')
-        elif m.kind == "line":
-            parts.append(f'<line x1="{m.x:.3f}" y1="{m.y:.3f}" x2="{m.w:.3f}" y2="{m.h:.3f}" stroke="{colour}" '
-                         f'stroke-width="{m.line}"/>')
-        else:
-            parts.append(f'<text x="{m.x:.3f}" y="{m.y:.3f}" font-family="Helvetica, Arial, sans-serif" '
-                         f'font-size="{m.size * 1.4:.2f}" fill="{colour}">{escape(m.text)}</text>')
-    parts.append("</svg>")
-    return "\n".join(parts) + "\n"
+    sink = SvgPage()
+    draw_page(layout_, page, sink)
+    head = [f'<svg xmlns="http://www.w3.org/2000/svg" width="{w}mm" height="{h}mm" viewBox="0 0 {w} {h}">',
+            f'<rect width="{w}" height="{h}" fill="#fff"/>']
+    return "\n".join(head + sink.parts + ["</svg>"]) + "\n"
+
+
+class ImagePage:
+    """A page sink drawing onto an 8-bit gray PIL image at ``dpi``."""
+
+    def __init__(self, size: tuple, dpi: float):
+        from PIL import Image, ImageDraw
+
+        self.k = dpi / MM_PER_INCH
+        self.image = Image.new("L", (int(round(size[0] * self.k)), int(round(size[1] * self.k))), 255)
+        self.draw = ImageDraw.Draw(self.image)
+        self.fonts = {}
+
+    def _width(self, width: float) -> int:
+        return max(1, int(round(width * self.k)))
+
+    def fill(self, x, y, w, h, gray):
+        k = self.k
+        self.draw.rectangle([x * k, y * k, (x + w) * k - 1, (y + h) * k - 1], fill=int(round(gray * 255)))
+
+    def box(self, x, y, w, h, gray, width):
+        k = self.k
+        self.draw.rectangle([x * k, y * k, (x + w) * k, (y + h) * k], outline=int(round(gray * 255)),
+                            width=self._width(width))
+
+    def line(self, x0, y0, x1, y1, gray, width):
+        k = self.k
+        self.draw.line([x0 * k, y0 * k, x1 * k, y1 * k], fill=int(round(gray * 255)), width=self._width(width))
+
+    def text(self, x, y, size, gray, text):
+        from PIL import ImageFont
+
+        px = max(6, int(round(size * EM_PER_SIZE * self.k)))
+        if px not in self.fonts:
+            self.fonts[px] = ImageFont.load_default(size=px)
+        self.draw.text((x * self.k, y * self.k), text, fill=int(round(gray * 255)), font=self.fonts[px], anchor="ls")
 
 
 def page_image(layout_: Layout, page: Page, dpi: float = PNG_DPI):
     """One page as an 8-bit gray PIL image at ``dpi``."""
-    from PIL import Image, ImageDraw, ImageFont
-
-    k = dpi / MM_PER_INCH
-    w, h = layout_.size
-    im = Image.new("L", (int(round(w * k)), int(round(h * k))), 255)
-    draw = ImageDraw.Draw(im)
-    fonts = {}
-    for m in page_marks(layout_, page):
-        v = int(round(m.gray * 255))
-        if m.kind == "fill":
-            draw.rectangle([m.x * k, m.y * k, (m.x + m.w) * k - 1, (m.y + m.h) * k - 1], fill=v)
-        elif m.kind == "box":
-            draw.rectangle([m.x * k, m.y * k, (m.x + m.w) * k, (m.y + m.h) * k], outline=v,
-                           width=max(1, int(round(m.line * k))))
-        elif m.kind == "line":
-            draw.line([m.x * k, m.y * k, m.w * k, m.h * k], fill=v, width=max(1, int(round(m.line * k))))
-        else:
-            size = max(6, int(round(m.size * 1.4 * k)))
-            if size not in fonts:
-                fonts[size] = ImageFont.load_default(size=size)
-            draw.text((m.x * k, m.y * k), m.text, fill=v, font=fonts[size], anchor="ls")
-    return im
+    sink = ImagePage(layout_.size, dpi)
+    draw_page(layout_, page, sink)
+    return sink.image
 
 
 def template_files(spec: TemplateSpec, path, fmt: str) -> dict:
