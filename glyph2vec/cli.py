@@ -880,6 +880,24 @@ def specimen(obj, font, output, compare, force):
     obj.info(f"wrote {output}")
 
 
+#: The weights a family may ask for (OS/2 usWeightClass).
+LIGHTEST, HEAVIEST = 100, 900
+
+
+def _check_weights(weights: tuple, style: str, single: dict) -> None:
+    """--weights: each within 100-900, none twice, with no option that names one font's files or style."""
+    bad = [w for w in weights if not LIGHTEST <= w <= HEAVIEST]
+    if bad:
+        raise click.UsageError(f"--weights: {bad[0]} is outside {LIGHTEST}-{HEAVIEST}")
+    if len(set(weights)) != len(weights):
+        raise click.UsageError("--weights: a weight given twice")
+    if style != "Regular":
+        raise click.UsageError("--style does not go with --weights (each font's style is its weight's name)")
+    for name, value in single.items():
+        if value is not None:
+            raise click.UsageError(f"{name} does not go with --weights (it names one font's files)")
+
+
 @main.command("style-transfer")
 @click.argument("refs", nargs=-1, type=in_path)
 @output_opt("Font to write (.ttf .otf .woff2, or .ufo: a source for font editors); with --each, the folder "
@@ -906,6 +924,9 @@ def specimen(obj, font, output, compare, force):
 @click.option("--as-solid", is_flag=True,
               help="Take the references as solid letters: an outline (hollow) reference otherwise gives an outline "
                    "font, and an inline or stencil one is refused.")
+@click.option("--weights", type=IntList(), default=None, metavar="W,W,...",
+              help="A family: one font a weight (100-900, e.g. 300,400,700), written into the folder -o as "
+                   "Family-Light.ttf ...; the reference's own weight is read from the training fonts nearest it.")
 @tolerance_opt
 @no_tidy
 @no_hint
@@ -921,8 +942,8 @@ def specimen(obj, font, output, compare, force):
 @force
 @click.pass_obj
 def style_transfer(obj, refs, output, fmt, family, style, ref_char, chars, refine, svg_dir, curves_out, preview,
-                   checkpoint, as_solid, tolerance, no_tidy, no_hint, ufo_curves, no_kern, json_out, jobs, each, shard, summary,
-                   fail_fast, force):
+                   checkpoint, as_solid, weights, tolerance, no_tidy, no_hint, ufo_curves, no_kern, json_out, jobs, each,
+                   shard, summary, fail_fast, force):
     """One glyph image (or a few of one font) -> a whole font in its style.
 
     With --each REFS_DIR, every reference image of REFS_DIR (or subfolder of references of one style)
@@ -930,7 +951,9 @@ def style_transfer(obj, refs, output, fmt, family, style, ref_char, chars, refin
     from .fonts.outline import PARALLEL_MIN_GLYPHS, OutlineWorkers
 
     refuse_with_each(each, {"REFS": refs, "--svg-dir": svg_dir, "--curves": curves_out, "--preview": preview,
-                            "--json": json_out, "--shard": shard, "--summary": summary})
+                            "--json": json_out, "--shard": shard, "--summary": summary, "--weights": weights})
+    if weights is not None:
+        _check_weights(weights, style, {"--svg-dir": svg_dir, "--curves": curves_out, "--preview": preview})
     if ref_char is not None and len(ref_char) != 1:
         fail("--char names the letter of a single reference image (one character)")
     if each is not None:
@@ -946,9 +969,11 @@ def style_transfer(obj, refs, output, fmt, family, style, ref_char, chars, refin
         return
     if not refs:
         raise click.UsageError("give the reference image(s), or --each REFS_DIR for a batch of fonts")
-    fmt = fmt or output.suffix.lower().lstrip(".")
+    fmt = fmt or ("ttf" if weights else output.suffix.lower().lstrip("."))
     if fmt not in ("ttf", "otf", "woff2", "ufo"):
         fail(f"{output}: unknown font type {output.suffix!r} (use .ttf, .otf, .woff2 or .ufo, or --format)")
+    if weights and output.suffix.lower() in (".ttf", ".otf", ".woff2"):
+        raise click.UsageError(f"-o {output}: with --weights, -o names the folder for the family's fonts")
     if ref_char is not None and (len(refs) != 1 or len(ref_char) != 1):
         fail("--char names the letter of a single reference image (one character)")
     if fail_fast:
@@ -965,11 +990,15 @@ def style_transfer(obj, refs, output, fmt, family, style, ref_char, chars, refin
                                ref_char=ref_char, chars=chars,
                                refine_steps=refine, svg_dir=svg_dir, curves=curves_out, preview=preview,
                                checkpoint=checkpoint, settings=_outline_settings(tolerance, no_tidy), kern=not no_kern,
-                               hint=not no_hint, as_solid=as_solid,
+                               hint=not no_hint, as_solid=as_solid, weights=weights,
                                force=force, ufo_curves=ufo_curves)
         report = run_style_transfer(job, log=obj.info, warn=lambda m: click.echo(f"Warning: {m}", err=True),
                                     workers=workers)
-    obj.info(f"wrote {output} ({plural(report.glyphs, 'glyph')}) in {sum(report.timings.values()):.2f} s")
+    if weights:
+        obj.info(f"wrote {', '.join(map(str, report.written))} ({plural(report.glyphs, 'glyph')}) in "
+                 f"{sum(report.timings.values()):.2f} s")
+    else:
+        obj.info(f"wrote {output} ({plural(report.glyphs, 'glyph')}) in {sum(report.timings.values()):.2f} s")
     for extra in (svg_dir, curves_out, preview):
         if extra is not None:
             obj.info(f"wrote {extra}")

@@ -1,6 +1,7 @@
 """Write glyph2vec/weights/transfer_bank.tsv: which training font each row of the shipped transfer
-model's bank of codes is, with its family, style and license (from the corpus manifest), so that
-style-transfer can say which training fonts its output leans on and the model card can count them.
+model's bank of codes is, with its family, style, license, family key, weight and italic flag (from the
+corpus manifest), so that style-transfer can say which training fonts its output leans on, the model card
+can count them, and a family's other weights can be found (``style-transfer --weights``).
 
 The bank's rows are the fonts of the training dataset in its order (``dataset build
 ../shared/fonts/train --chars alnum``, the fonts kept). This checks that order against the bank
@@ -47,11 +48,12 @@ def main(data_path: str, manifest_path: str) -> None:
     out = Path("glyph2vec/weights") / BANK_FONTS_FILE
     with open(out, "w", newline="", encoding="utf-8") as f:
         w = csv.writer(f, delimiter="\t", lineterminator="\n")
-        w.writerow(["row", "file", "family", "style", "license"])
+        w.writerow(["row", "file", "family", "style", "license", "family_key", "weight", "italic"])
         for k, p in enumerate(ds.paths):
             name = split_font_path(p)[0].name
             r = rows.get(name, {})
-            w.writerow([k, name, r.get("family", ""), r.get("style", ""), r.get("license", "") or "unknown"])
+            w.writerow([k, name, r.get("family", ""), r.get("style", ""), r.get("license", "") or "unknown",
+                        r.get("family_key", "") or name, r.get("weight", "") or "400", r.get("italic", "") or "0"])
     print(f"wrote {out} ({len(ds.paths)} fonts)")
 
 

@@ -11,7 +11,8 @@ from pathlib import Path
 from ..charsets import key_sample, key_text
 from ..files import write_atomic
 from ..shapes.convention import DEFAULT, Convention
-from .metadata import LANGUAGE_SYSTEMS, VENDOR_ID, FontWriteError, font_metadata, glyph_name, win_metrics
+from .metadata import (LANGUAGE_SYSTEMS, VENDOR_ID, FontWriteError, font_metadata, glyph_name, style_link,
+                       win_metrics)
 from .outline import GlyphOutline
 from .tidy import font_structure
 
@@ -84,13 +85,15 @@ def build_font(outlines: dict[str, GlyphOutline], fmt: str, family: str = "Glyph
     asc, desc, gap = meta.ascender, meta.descender, meta.line_gap
     rise, run = caret_slope(structure.italic_angle, c.upm)
     fb.setupHorizontalHeader(ascent=asc, descent=desc, lineGap=gap, caretSlopeRise=rise, caretSlopeRun=run)
-    fb.setupNameTable({"familyName": family, "styleName": style, "uniqueFontIdentifier": f"{version};{meta.ps_name}",
-                       "fullName": f"{family} {style}", "psName": meta.ps_name, "version": f"Version {version}"},
-                      mac=False)
+    linked_family, linked_style, typographic = style_link(family, style)
+    fb.setupNameTable({"familyName": linked_family, "styleName": linked_style,
+                       "uniqueFontIdentifier": f"{version};{meta.ps_name}", "fullName": f"{family} {style}",
+                       "psName": meta.ps_name, "version": f"Version {version}", **typographic}, mac=False)
     fb.setupOS2(sTypoAscender=asc, sTypoDescender=desc, sTypoLineGap=gap,
                 usWinAscent=win_ascent, usWinDescent=win_descent, sxHeight=meta.x_height,
                 sCapHeight=meta.cap_height, achVendID=VENDOR_ID, fsType=0,
                 fsSelection=meta.fs_selection, usWeightClass=meta.weight_class, version=4)
+    fb.font["head"].macStyle = (0x01 if meta.fs_selection & 0x20 else 0) | (0x02 if meta.fs_selection & 0x01 else 0)
     fb.font["OS/2"].recalcUnicodeRanges(fb.font)
     fb.font["OS/2"].recalcCodePageRanges(fb.font)
     if not cff:

@@ -90,10 +90,15 @@ def measured_height(outlines: dict, char: str, default: int) -> int:
     return int(round(o.bounds[3])) if o is not None and o.bounds else default
 
 
-def fs_selection(style: str) -> int:
-    """OS/2 fsSelection: ITALIC 0x01, BOLD 0x20, REGULAR 0x40, USE_TYPO_METRICS 0x80."""
+def _italic(style: str) -> bool:
     s = style.lower()
-    bits = (0x01 if "italic" in s or "oblique" in s else 0) | (0x20 if "bold" in s else 0)
+    return "italic" in s or "oblique" in s
+
+
+def fs_selection(style: str) -> int:
+    """OS/2 fsSelection: ITALIC 0x01, BOLD 0x20 (a Bold style, weight 700, not SemiBold or ExtraBold),
+    REGULAR 0x40, USE_TYPO_METRICS 0x80."""
+    bits = (0x01 if _italic(style) else 0) | (0x20 if weight_class(style) == 700 else 0)
     return (bits or 0x40) | 0x80
 
 
@@ -105,9 +110,28 @@ LANGUAGE_SYSTEMS = "languagesystem DFLT dflt;\nlanguagesystem latn dflt;\n"
 VENDOR_ID = "G2V "
 
 
+#: Weight classes by the names style names use (longest first: "SemiBold" before "Bold").
+WEIGHT_WORDS = (("extralight", 200), ("ultralight", 200), ("semibold", 600), ("demibold", 600), ("extrabold", 800),
+                ("ultrabold", 800), ("thin", 100), ("light", 300), ("medium", 500), ("bold", 700), ("black", 900),
+                ("heavy", 900))
+
+
 def weight_class(style: str) -> int:
-    """OS/2 usWeightClass from the style name: 700 for a bold style, else 400."""
-    return 700 if "bold" in style.lower() else 400
+    """OS/2 usWeightClass from the style name ("Light" 300, "SemiBold" 600, "Bold" 700, ...), else 400."""
+    s = style.lower().replace(" ", "").replace("-", "")
+    return next((w for word, w in WEIGHT_WORDS if word in s), 400)
+
+
+def style_link(family: str, style: str) -> tuple[str, str, dict]:
+    """The names a style is linked by (name IDs 1 and 2, and 16 and 17 when they differ): a Regular, Bold,
+    Italic or Bold Italic keeps its family; any other weight is its own family of four (``Family Light``,
+    ``Regular``), under the typographic family ``Family`` and subfamily ``Light``."""
+    weight, italic = weight_class(style), _italic(style)
+    if weight in (400, 700):
+        return family, style, {}
+    word = style.replace("Italic", "").replace("Oblique", "").strip() or style
+    return f"{family} {word}", "Italic" if italic else "Regular", {"typographicFamily": family,
+                                                                     "typographicSubfamily": style}
 
 
 def postscript_name(family: str, style: str) -> str:

@@ -28,7 +28,7 @@ from .. import __version__
 from ..shapes.convention import DEFAULT, Convention
 from .build import kerning_pairs
 from .metadata import (LANGUAGE_SYSTEMS, VENDOR_ID, FontWriteError, font_metadata, glyph_name, key_of_glyph_name,
-                       win_metrics)
+                       style_link, win_metrics)
 from .outline import GlyphOutline
 
 #: Curve kinds a UFO's outlines may be written in.
@@ -110,6 +110,10 @@ def build_ufo(outlines: dict[str, GlyphOutline], family: str = "Glyph2vec", styl
     major, _, minor = version.partition(".")
     info = font.info
     info.familyName, info.styleName = family, style
+    linked_family, linked_style, _ = style_link(family, style)
+    info.styleMapFamilyName = linked_family
+    info.styleMapStyleName = linked_style.lower() if linked_style.lower() in ("regular", "bold", "italic", "bold italic") \
+        else "regular"
     info.unitsPerEm = c.upm
     asc, desc, gap = meta.ascender, meta.descender, meta.line_gap
     info.ascender, info.descender = asc, desc

@@ -50,7 +50,22 @@ class StyleTransferJob:
     kern: bool = True  # a GPOS kern feature from the outlines
     hint: bool = True  # a TrueType font hinted by ttfautohint
     as_solid: bool = False  # take every reference as a solid letter (no outline, inline or stencil reading)
+    weights: tuple | None = None  # a family: one font a weight (100-900), written into the folder ``output``
     force: bool = False
+
+
+def family_targets(job: StyleTransferJob) -> dict[int, Path]:
+    """The font each weight of a family job writes: ``OUTPUT/Family-Light.ttf`` ..."""
+    from ..fonts.metadata import postscript_name
+
+    return {w: Path(job.output) / f"{postscript_name(job.family, weight_style(w))}.{job.fmt}" for w in job.weights}
+
+
+def weight_style(weight: int) -> str:
+    """The style name of a weight: 300 Light, 400 Regular, 700 Bold (the nearest hundred's name)."""
+    from ..models.family import WEIGHT_NAMES
+
+    return WEIGHT_NAMES[min(900, max(100, int(round(weight / 100)) * 100))]
 
 
 def run_style_transfer(job: StyleTransferJob, log=lambda m: None, warn=lambda m: None, workers=None) -> JobReport:
@@ -58,7 +73,10 @@ def run_style_transfer(job: StyleTransferJob, log=lambda m: None, warn=lambda m:
     ``workers``: outline workers started ahead (:class:`glyph2vec.fonts.outline.OutlineWorkers`)."""
     t0 = time.perf_counter()
     report = JobReport()
-    for out in [job.output, job.curves, job.preview]:
+    if job.weights:  # a family: a folder of fonts, checked before any work
+        check_output_dir(job.output)
+        refuse_existing(list(family_targets(job).values()), job.force)
+    for out in [None if job.weights else job.output, job.curves, job.preview]:
         if out is not None:
             check_writable(out, job.force)
 
@@ -91,6 +109,10 @@ def run_style_transfer(job: StyleTransferJob, log=lambda m: None, warn=lambda m:
     if line is not None:  # an outline face: the model is shown the letters its lines go round
         images = _place_references([filled(g, d) for g, d in zip(grays, drawings)], given, job.refs)
     report.timings["normalise"] = time.perf_counter() - t
+    if job.weights:
+        if line is not None:
+            raise InputError(f"{job.refs[0]}: --weights makes solid faces; give a solid reference, or --as-solid")
+        return _write_family(job, model, np.stack(images), given, chars, report, log, workers)
     steps = DEFAULT_STYLE_REFINE_STEPS if job.refine_steps is None else job.refine_steps
     params = transfer_params(model, np.stack(images), given, chars, steps, FOLLOW_REF_STEPS, report.timings)
     report.leans_on = leaned_on(model, np.stack(images), given, bank_fonts(job.checkpoint))
@@ -139,6 +161,39 @@ def run_style_transfer(job: StyleTransferJob, log=lambda m: None, warn=lambda m:
         report.written.append(job.preview)
         report.timings["preview"] = time.perf_counter() - t
     report.glyphs = len(outs)
+    return report
+
+
+def _write_family(job: StyleTransferJob, model, refs: np.ndarray, given: list, chars: str, report: JobReport, log,
+                  workers) -> JobReport:
+    """A family of one font a weight (:func:`glyph2vec.models.inference.family_params`), written together
+    into the folder ``job.output`` (all of them, or none)."""
+    from ..models.family import WEIGHT_NAMES
+    from ..models.inference import family_params
+
+    t = time.perf_counter()
+    own, by_weight = family_params(model, refs, given, chars, list(job.weights), bank_fonts(job.checkpoint),
+                                   report.timings)
+    report.timings["family"] = time.perf_counter() - t
+    report.notes.append(f"the reference's weight: {own} ({WEIGHT_NAMES[own]}), read from the training fonts "
+                        "nearest it; the other weights move as their families do")
+    log(report.notes[-1])
+    report.leans_on = leaned_on(model, refs, given, bank_fonts(job.checkpoint))
+    targets = family_targets(job)
+    t = time.perf_counter()
+    outs = {w: fit_outlines(params, job.settings, workers=workers) for w, params in by_weight.items()}
+    report.timings["outline"] = time.perf_counter() - t
+    t = time.perf_counter()
+    with staged_folder(job.output) as stage:
+        for w, o in outs.items():
+            write_outlines(o, stage / targets[w].name, job.fmt, family=job.family, style=weight_style(w), kern=job.kern,
+                           ufo_curves=job.ufo_curves, hint=job.hint,
+                           source={"checkpoint": job.checkpoint or "shipped transfer.pt",
+                                   "references": ", ".join(map(str, job.refs)), "weight": w,
+                                   "reference weight": own})
+    report.written += list(targets.values())
+    report.timings["write"] = time.perf_counter() - t
+    report.glyphs = sum(len(o) for o in outs.values())
     return report
 
 

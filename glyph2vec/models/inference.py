@@ -255,6 +255,38 @@ def transfer_params(model, refs: np.ndarray, ref_chars: list[str], chars: str, r
     return out
 
 
+@torch.no_grad()
+def family_params(model, refs: np.ndarray, ref_chars: list[str], chars: str, weights: list[int], rows: list[dict] | None,
+                  timings: dict | None = None) -> tuple[int, dict[int, dict[str, np.ndarray]]]:
+    """References of one font -> (their weight, estimated; {weight: curve parameters of every char}): the
+    reference's own weight exactly as :func:`transfer_params` makes it, every other weight by the analogy
+    of :mod:`glyph2vec.models.family` (the nearest training families' move between the two weights, added
+    to each letter's code). ``rows``: the bank's fonts (:func:`bank_fonts`)."""
+    from .family import BankFamilies, nearest_fonts, reference_weight, weight_offset
+
+    if not isinstance(model, LatentTransferModel):
+        raise InputError("--weights needs the latent transfer model (its bank of training fonts)")
+    if rows is None or len(rows) != model.bank_q.shape[0]:
+        raise InputError("--weights: the fonts of this checkpoint's bank are not known (the shipped model's are)")
+    fams = BankFamilies.from_rows(rows)
+    x = torch.as_tensor(refs, dtype=torch.float32)[:, None]
+    ref_idx = torch.tensor([model.cfg.chars.index(c) for c in ref_chars])
+    idx = torch.tensor([model.cfg.chars.index(c) for c in chars])
+    z = refine_code(model.recon, model.encode(x), refs, CODE_REFINE_STEPS, CODE_REFINE_LR)
+    order = nearest_fonts(model, z, ref_idx)
+    own = reference_weight(order, fams)
+    codes = model.codes_for(z, ref_idx, idx)  # (N, latent)
+    out = {}
+    for w in weights:
+        if w == own:
+            out[w] = transfer_params(model, refs, ref_chars, chars, 0, FOLLOW_REF_STEPS, timings)
+            continue
+        offset, _ = weight_offset(model, order, fams, own, w)
+        P = model.recon.decode(codes + offset[idx])
+        out[w] = {c: P[i].numpy() for i, c in enumerate(chars)}
+    return own, out
+
+
 def accept_readings(guesses: list, where: list[str], taken: set, noun: str, hint, notes: list,
                     confident_notes: bool = True) -> list[str | None]:
     """The classifier's readings of images, most confident first: an uncertain one (under

@@ -1,0 +1,97 @@
+"""A family from one reference: its weight read from the training fonts it is nearest, and its other
+weights made by analogy in the latent transfer model's code space.
+
+The bank holds every training font's codes (F fonts x C letters), and the fonts come in families (the
+corpus manifest's ``family_key``, ``weight`` and ``italic``, shipped beside the bank). For a reference
+whose nearest bank fonts are n_1, n_2, ... (code distance of its letters, as retrieval orders them)::
+
+    w_ref  = the median weight of the WEIGHT_VOTERS nearest fonts (rounded to a hundred)
+    for a weight w, the nearest ANALOGY_FAMILIES families that have both w_ref and w (same slant):
+        d_c(w) = mean over them of  z[their w, c] - z[their w_ref, c]         (C, latent)
+    z_c(w) = z_c + d_c(w)                                                       each letter c
+
+so the generated font moves as its neighbours' families move between those two weights, letter by
+letter: a bold's heavier stems, its narrower counters and its wider letters, as drawn by designers.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import torch
+
+from ..errors import InputError
+
+#: Weight class names (OS/2 usWeightClass), as style names say them.
+WEIGHT_NAMES = {100: "Thin", 200: "ExtraLight", 300: "Light", 400: "Regular", 500: "Medium", 600: "SemiBold",
+                700: "Bold", 800: "ExtraBold", 900: "Black"}
+#: The reference's weight is the median of this many nearest bank fonts' weights.
+WEIGHT_VOTERS = 8
+#: A weight's offset is the mean over this many nearest families that have both weights.
+ANALOGY_FAMILIES = 8
+#: Families are looked for among this many nearest bank fonts.
+ANALOGY_SEARCH = 400
+
+
+@dataclass(frozen=True)
+class BankFamilies:
+    """The bank's fonts as families: each row's family key, weight and slant."""
+
+    family: tuple  # (F,) family keys
+    weight: np.ndarray  # (F,) int
+    italic: np.ndarray  # (F,) bool
+
+    @classmethod
+    def from_rows(cls, rows: list[dict]) -> "BankFamilies":
+        """From the bank's rows (:func:`glyph2vec.models.inference.bank_fonts`)."""
+        if not rows or "family_key" not in rows[0]:
+            raise InputError("--weights: the transfer model's bank has no families (its rows name no family_key)")
+        return cls(tuple(r["family_key"] for r in rows), np.array([int(float(r["weight"] or 400)) for r in rows]),
+                   np.array([r["italic"] in ("1", "true", "True") for r in rows]))
+
+    def member(self, row: int, weight: int) -> int | None:
+        """The bank row of ``row``'s family at ``weight`` (its own slant), or None."""
+        hit = np.nonzero((np.asarray(self.family) == self.family[row]) & (self.weight == weight)
+                         & (self.italic == self.italic[row]))[0]
+        return int(hit[0]) if len(hit) else None
+
+
+def nearest_fonts(model, z_refs: torch.Tensor, ref_idx: torch.Tensor) -> np.ndarray:
+    """Every bank font, nearest the references first (summed squared code distance, as retrieval)."""
+    bank = model.bank()
+    d = ((bank[:, ref_idx] - z_refs[None]) ** 2).sum(-1).sum(-1)
+    return torch.argsort(d).numpy()
+
+
+def reference_weight(order: np.ndarray, fams: BankFamilies, voters: int = WEIGHT_VOTERS) -> int:
+    """The reference's weight: the median weight of its nearest bank fonts, to the hundred (100-900)."""
+    w = float(np.median(fams.weight[order[:voters]]))
+    return int(min(900, max(100, round(w / 100) * 100)))
+
+
+def weight_offset(model, order: np.ndarray, fams: BankFamilies, source: int, target: int,
+                  families: int = ANALOGY_FAMILIES, search: int = ANALOGY_SEARCH) -> tuple[torch.Tensor, list[int]]:
+    """The code offset (C, latent) from weight ``source`` to ``target``, by the nearest families that
+    have both, and the bank rows of their ``target`` members. Raises :class:`InputError` when none of
+    the nearest ``search`` fonts' families has both weights."""
+    bank = model.bank()
+    if source == target:
+        return torch.zeros_like(bank[0]), []
+    seen, pairs = set(), []
+    for row in order[:search]:
+        key = (fams.family[row], bool(fams.italic[row]))
+        if key in seen:
+            continue
+        seen.add(key)
+        a, b = fams.member(int(row), source), fams.member(int(row), target)
+        if a is not None and b is not None:
+            pairs.append((a, b))
+            if len(pairs) == families:
+                break
+    if not pairs:
+        raise InputError(f"no family among the {search} training fonts nearest the reference has both weight "
+                         f"{source} and {target}; ask for weights nearer the reference's")
+    src = torch.tensor([a for a, _ in pairs])
+    dst = torch.tensor([b for _, b in pairs])
+    return (bank[dst] - bank[src]).mean(0), [b for _, b in pairs]
