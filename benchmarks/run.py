@@ -4,7 +4,7 @@
                              [--only PART ...]
 
 Run from the repository root. The parts (backend, dataset, model, outlines, fonts, inputs, large,
-sheets, transfer, generated, ufo, fontbakery, fuzz, startup, batch, structure, drawings, templates) live in the modules of this folder
+sheets, transfer, generated, ufo, fontbakery, fuzz, startup, batch, structure, drawings, templates, family) live in the modules of this folder
 (``generated`` in outlines, ``ufo`` and ``fontbakery`` in fonts); sections whose inputs are missing (the
 corpus, the datasets) are reported as skipped, and ``--skip`` keeps a part's previous sections.
 """
@@ -19,8 +19,8 @@ from pathlib import Path
 
 from glyph2vec import __version__
 
-from benchmarks import (backend, batch, dataset, drawings, fonts, fuzz, inputs, large, model, outlines, sheets, startup,
-                        structure, templates, transfer)
+from benchmarks import (backend, batch, dataset, drawings, family, fonts, fuzz, inputs, large, model, outlines, sheets,
+                        startup, structure, templates, transfer)
 
 
 #: Each part of the bench and the headings of the sections it writes (what ``--skip`` keeps).
@@ -43,6 +43,7 @@ PARTS = {
     "structure": ("## Typeface structure",),
     "drawings": ("## Reference drawings",),
     "templates": ("## Handwriting templates",),
+    "family": ("## Families",),
 }
 
 
@@ -130,6 +131,7 @@ def main(argv=None) -> None:
         "structure": lambda: structure.bench_structure(lines, a.corpus),
         "drawings": lambda: drawings.bench_drawings(lines, a.corpus),
         "templates": lambda: templates.bench_templates(lines, recon, a.corpus),
+        "family": lambda: family.bench_family(lines, a.corpus),
     }
     for part, run in runs.items():
         t = time.time()

@@ -1,0 +1,204 @@
+"""A family from one reference (`style-transfer --weights`): val families with a regular and a bold (and a
+light), the bold (light) made from one seeded capital of the regular, beside offset rows and the oracle."""
+
+from __future__ import annotations
+
+import csv
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+
+FAMILY_SEED = 4242
+#: Stems are read on these letters' left stems, between these shares of the cap height over the baseline.
+STEM_LETTERS, STEM_ROWS = "HILNinlmh", (0.2, 0.6)
+
+
+def stem_width(img: np.ndarray, chars: str, letters: str = STEM_LETTERS) -> float | None:
+    """The median left-stem width (canvas px, sub-pixel: the ink coverage summed over the run) of a font's
+    64x64 glyphs (C, S, S), paper 1."""
+    from glyph2vec.shapes.convention import DEFAULT
+
+    c = DEFAULT
+    px = c.canvas / 2
+    base = (c.baseline_y + 1) * px
+    cap = c.cap_height * px
+    rows = range(int(base - STEM_ROWS[1] * cap), int(base - STEM_ROWS[0] * cap))
+    widths = []
+    for ch in letters:
+        if ch not in chars:
+            continue
+        cov = 1.0 - img[chars.index(ch)]
+        for r in rows:
+            line = cov[r]
+            on = np.nonzero(line > 0.5)[0]
+            if not len(on):
+                continue
+            a = b = on[0]
+            while a > 0 and line[a - 1] > 0.05:
+                a -= 1
+            while b + 1 < len(line) and line[b + 1] > 0.05:
+                b += 1
+            widths.append(float(line[a:b + 1].sum()))
+    return float(np.median(widths)) if widths else None
+
+
+def offset(img: np.ndarray, px: float) -> np.ndarray:
+    """Glyph images (N, S, S) made bolder (``px`` > 0) or lighter by ``px`` on every edge: what a font
+    editor's "Change Weight" does (a uniform offset of the outline), anti-aliased."""
+    from scipy.ndimage import distance_transform_edt
+
+    out = np.empty_like(img)
+    for k, g in enumerate(img):
+        ink = g < 0.5
+        signed = distance_transform_edt(~ink) - distance_transform_edt(ink)  # > 0 outside the ink
+        out[k] = 1.0 - np.clip(0.5 - (signed - px), 0.0, 1.0)
+    return out.astype(np.float32)
+
+
+def holes(img: np.ndarray) -> np.ndarray:
+    """Counters of each glyph image (N, S, S): paper components that do not touch the border."""
+    from scipy.ndimage import label
+
+    out = []
+    for g in img:
+        lab, n = label(g >= 0.5)
+        edge = set(np.unique(np.concatenate([lab[0], lab[-1], lab[:, 0], lab[:, -1]]))) - {0}
+        out.append(n - len(edge))
+    return np.array(out)
+
+
+def _manifest(corpus: Path) -> dict:
+    with open(corpus / "manifest.tsv", newline="", encoding="utf-8") as f:
+        return {r["file"]: r for r in csv.DictReader(f, delimiter="\t")}
+
+
+def _pairs(paths, manifest: dict, source: int, target: int) -> list[tuple[int, int]]:
+    """(dataset index of the ``source`` weight, of the ``target`` weight) of each upright val family with both."""
+    by = {}
+    for i, p in enumerate(paths):
+        r = manifest.get(Path(str(p).split("#")[0]).name)
+        if r and r["italic"] == "0":
+            by.setdefault(r["family_key"], {})[int(r["weight"])] = i
+    return [(w[source], w[target]) for _, w in sorted(by.items()) if source in w and target in w]
+
+
+def bench_family(lines: list[str], corpus: Path = Path("../shared/fonts")) -> None:
+    import torch
+
+    from glyph2vec.jobs.transfer import transfer_model
+    from glyph2vec.learning.dataset import load_dataset
+    from glyph2vec.learning.metrics import ssim_batch
+    from glyph2vec.models.family import BankFamilies
+    from glyph2vec.models.inference import bank_fonts, family_params, transfer_params
+    from glyph2vec.shapes.implicit import exact_raster
+
+    lines += ["## Families", ""]
+    val62 = Path("data/val62.npz")
+    if not val62.exists() or not (corpus / "manifest.tsv").exists():
+        lines += ["Skipped: data/val62.npz or the corpus manifest not found.", ""]
+        return
+    ds = load_dataset(val62)
+    chars = ds.chars
+    caps = [i for i, c in enumerate(chars) if c.isupper()]
+    manifest = _manifest(corpus)
+    model = transfer_model()
+    rows = bank_fonts()
+    fams = BankFamilies.from_rows(rows)
+    rng = np.random.default_rng(FAMILY_SEED)
+
+    def raster(params: dict) -> np.ndarray:
+        return exact_raster(torch.from_numpy(np.stack([params[c] for c in chars])), 64).numpy()
+
+    table = []
+    for source, target in ((400, 700), (400, 300)):
+        pairs = _pairs(ds.paths, manifest, source, target)
+        acc = {k: {"ssim": [], "l1": [], "ratio": [], "topo": []} for k in
+               ("analogy", "regular", "offset", "true offset", "oracle")}
+        own_w, oracle_n = [], 0
+        for reg, tgt in pairs:
+            ref = str(rng.choice(list(model.cfg.ref_chars)))
+            refs = ds.images[reg, chars.index(ref)][None].astype(np.float32) / 255.0
+            true_reg = ds.images[reg].astype(np.float32) / 255.0
+            true_tgt = ds.images[tgt].astype(np.float32) / 255.0
+            own, by = family_params(model, refs, [ref], chars, [target], rows)
+            own_w.append(own)
+            gen = raster(by[target])
+            regular = raster(transfer_params(model, refs, [ref], chars, 0, 20))
+            s_reg, s_tgt = stem_width(true_reg, chars), stem_width(true_tgt, chars)
+            d = (s_tgt - s_reg) / 2.0 if s_reg and s_tgt else 0.0
+            rows_ = {"analogy": gen, "regular": regular, "offset": offset(regular, d), "true offset": offset(true_reg, d)}
+            # the oracle: the bank font nearest the true regular (all its letters' codes), its family's target weight
+            with torch.no_grad():
+                z = model.encode(torch.from_numpy(true_reg)[:, None])
+            near = int(((model.bank() - z[None]) ** 2).sum(-1).sum(-1).argmin())
+            sib = fams.member(near, target)
+            if sib is not None:
+                oracle_n += 1
+                with torch.no_grad():
+                    rows_["oracle"] = exact_raster(model.recon.decode(model.bank()[sib]), 64).numpy()
+            true_ratio = s_tgt / s_reg if s_reg and s_tgt else None
+            true_holes = holes(true_tgt)
+            gen_reg_stem = stem_width(regular, chars)
+            for k, img in rows_.items():
+                a = acc[k]
+                a["ssim"].append(float(ssim_batch(img[caps], true_tgt[caps]).mean()))
+                a["l1"].append(float(np.abs(img[caps] - true_tgt[caps]).mean()))
+                base_stem = s_reg if k in ("true offset", "oracle") else gen_reg_stem
+                s = stem_width(img, chars)
+                if true_ratio and s and base_stem:
+                    a["ratio"].append(abs((s / base_stem) / true_ratio - 1.0))
+                a["topo"].append(float((holes(img) == true_holes).mean()))
+        table.append((source, target, len(pairs), acc, own_w, oracle_n))
+    speed = _speed()
+    lines += ["`python -m benchmarks.run --only family`: every upright val family with both weights (the manifest's "
+              f"`family_key`; seeded, seed {FAMILY_SEED}): one capital of its regular (a 64×64 glyph of "
+              "`data/val62.npz`) in, the other weight made as `style-transfer REF --weights` makes it "
+              "(`inference.family_params`: the reference's weight read from its nearest training fonts, the target "
+              "weight by the nearest training families' move between the two weights, added to each letter's code). "
+              "Scored against the true font of the target weight at 64×64 (the model's raster), capitals A–Z: SSIM "
+              "and L1; **stem ratio off**: |(target stem / regular stem) ÷ the true fonts' ratio − 1| (stems: the "
+              f"median left-stem width of {STEM_LETTERS} between {STEM_ROWS[0]:.0%} and {STEM_ROWS[1]:.0%} of the cap "
+              "height, sub-pixel), its regular being the generated regular for generated rows and the true regular "
+              "for the others; **counters as the true font's**: the share of glyphs with as many counters as the "
+              "true target font's. Peers: the generated regular unchanged; it offset uniformly by half the true "
+              "fonts' stem difference on every edge (\"Change Weight\" with the weight known); the true regular "
+              "offset the same; the oracle (the training font nearest the true regular, all 62 letters' codes) "
+              "family's own font of the target weight, decoded from its bank codes, where it has one.", "",
+              "| weights | families | row | SSIM A–Z | L1 A–Z | stem ratio off (median) | within 10% | counters as the "
+              "true font's |", "|---|---|---|---|---|---|---|---|"]
+    for source, target, n, acc, own_w, oracle_n in table:
+        for k, a in acc.items():
+            if not a["ssim"]:
+                continue
+            label = {"analogy": "**analogy (ours)**", "regular": "generated regular, unchanged",
+                     "offset": "generated regular, offset", "true offset": "true regular, offset",
+                     "oracle": f"oracle's sibling ({oracle_n} of {n} have one)"}[k]
+            r = np.asarray(a["ratio"])
+            lines.append(f"| {source} → {target} | {n} | {label} | {np.mean(a['ssim']):.4f} | {np.mean(a['l1']):.4f} | "
+                         f"{np.median(r):.3f} | {(r <= 0.1).mean():.0%} | {np.mean(a['topo']):.1%} |")
+        lines.append(f"| {source} → {target} | | weight read for the reference | median {int(np.median(own_w))}, "
+                     f"{np.mean(np.asarray(own_w) == source):.0%} exactly {source} | | | | |")
+    lines += ["", speed, ""]
+
+
+def _speed() -> str:
+    """Whole runs: one style-transfer against three weights, beside ``import torch`` of the same run."""
+    def timed(cmd):
+        t = time.perf_counter()
+        subprocess.run(cmd, check=True, capture_output=True)
+        return time.perf_counter() - t
+
+    ref = "examples/reference/R.png"
+    with tempfile.TemporaryDirectory() as d:
+        torch_s = timed([sys.executable, "-c", "import torch"])
+        one = timed([sys.executable, "-m", "glyph2vec", "style-transfer", ref, "-o", f"{d}/one.ttf"])
+        three = timed([sys.executable, "-m", "glyph2vec", "style-transfer", ref, "-o", f"{d}/fam", "--weights",
+                       "300,400,700"])
+    return (f"Speed (whole runs, `{ref}`, 62 glyphs a font): one `style-transfer` {one:.1f} s; `--weights 300,400,700` "
+            f"{three:.1f} s, **{three / one:.2f}×** (target ≤ 2×); `python -c \"import torch\"` {torch_s:.1f} s in the "
+            f"same run ({one / torch_s:.1f}× and {three / torch_s:.1f}× it). Three fonts' outlines are three times one "
+            "font's fitting, which is most of a run.")

@@ -1,0 +1,111 @@
+"""A family from one reference: the weight analogy on a small synthetic bank, the names and weight classes
+of each weight's font, and --weights' bad inputs."""
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+import torch
+from click.testing import CliRunner
+
+from glyph2vec.cli import main
+from glyph2vec.errors import InputError
+from glyph2vec.fonts.metadata import fs_selection, style_link, weight_class
+from glyph2vec.models.family import BankFamilies, reference_weight, weight_offset
+
+REF = Path(__file__).parent.parent / "examples" / "reference" / "R.png"
+
+
+class _Bank:
+    """A stand-in for the latent model: a bank of codes (F, C, latent)."""
+
+    def __init__(self, codes):
+        self.codes = torch.as_tensor(codes, dtype=torch.float32)
+
+    def bank(self):
+        return self.codes
+
+
+def _rows(spec):
+    return [{"family_key": f, "weight": str(w), "italic": i} for f, w, i in spec]
+
+
+def test_the_analogy_moves_as_the_nearest_families_move():
+    rng = np.random.default_rng(0)
+    spec = [("a", 400, "0"), ("a", 700, "0"), ("b", 400, "0"), ("b", 700, "0"), ("b", 700, "1"), ("c", 300, "0")]
+    fams = BankFamilies.from_rows(_rows(spec))
+    codes = rng.normal(size=(6, 3, 4))
+    move = {"a": np.array([1.0, 0, 0, 0]), "b": np.array([0, 2.0, 0, 0])}
+    codes[1] = codes[0] + move["a"]  # each family's bold: its regular moved
+    codes[3] = codes[2] + move["b"]
+    bank = _Bank(codes)
+    assert fams.member(0, 700) == 1 and fams.member(2, 700) == 3 and fams.member(0, 300) is None
+    assert fams.member(4, 400) is None  # an italic's family member is italic
+    order = np.array([0, 2, 5, 1, 3, 4])
+    off, used = weight_offset(bank, order, fams, 400, 700)
+    assert used == [1, 3]
+    np.testing.assert_allclose(off.numpy(), np.broadcast_to((move["a"] + move["b"]) / 2, (3, 4)), atol=1e-6)
+    off1, used1 = weight_offset(bank, order, fams, 400, 700, families=1)  # the nearest family alone
+    np.testing.assert_allclose(off1.numpy()[0], move["a"], atol=1e-6)
+    assert torch.count_nonzero(weight_offset(bank, order, fams, 400, 400)[0]) == 0
+    with pytest.raises(InputError, match="both weight 400 and 900"):
+        weight_offset(bank, order, fams, 400, 900)
+    assert reference_weight(order, fams, voters=3) == 400
+    assert reference_weight(np.array([5, 5, 0]), fams, voters=3) == 300
+    with pytest.raises(InputError, match="no families"):
+        BankFamilies.from_rows([{"file": "x.ttf"}])
+
+
+@pytest.mark.parametrize("style,weight,bold,names", [
+    ("Regular", 400, False, ("F", "Regular", {})),
+    ("Bold", 700, True, ("F", "Bold", {})),
+    ("Light", 300, False, ("F Light", "Regular", {"typographicFamily": "F", "typographicSubfamily": "Light"})),
+    ("SemiBold", 600, False, ("F SemiBold", "Regular", {"typographicFamily": "F", "typographicSubfamily": "SemiBold"})),
+    ("ExtraBold Italic", 800, False, ("F ExtraBold", "Italic",
+                                      {"typographicFamily": "F", "typographicSubfamily": "ExtraBold Italic"})),
+])
+def test_weight_classes_and_style_linking(style, weight, bold, names):
+    assert weight_class(style) == weight
+    assert bool(fs_selection(style) & 0x20) == bold
+    assert style_link("F", style) == names
+
+
+@pytest.mark.parametrize("args,message", [
+    (["--weights", "400,1000"], "outside 100-900"),
+    (["--weights", "400,400"], "given twice"),
+    (["--weights", "400,700", "--style", "Bold"], "--style does not go with --weights"),
+    (["--weights", "400,700", "--preview", "p.png"], "--preview does not go with --weights"),
+    (["--weights", "4x0"], "comma-separated integers"),
+])
+def test_bad_weights_are_usage_errors(tmp_path, args, message):
+    r = CliRunner().invoke(main, ["style-transfer", str(REF), "-o", str(tmp_path / "fam"), *args])
+    assert r.exit_code == 2 and message in r.output and "Traceback" not in r.output
+    assert not (tmp_path / "fam").exists()
+
+
+def test_a_family_of_two_weights(tmp_path):
+    from fontTools.ttLib import TTFont
+
+    out = tmp_path / "fam"
+    r = CliRunner().invoke(main, ["style-transfer", str(REF), "-o", str(out), "--weights", "400,700",
+                                  "--chars", "HIOno", "--family", "My Face"])
+    assert r.exit_code == 0, r.output
+    assert "the reference's weight: 400" in r.output
+    assert sorted(p.name for p in out.iterdir()) == ["MyFace-Bold.ttf", "MyFace-Regular.ttf"]
+    bold, regular = TTFont(str(out / "MyFace-Bold.ttf")), TTFont(str(out / "MyFace-Regular.ttf"))
+    assert bold["OS/2"].usWeightClass == 700 and bold["head"].macStyle & 1 and bold["OS/2"].fsSelection & 0x20
+    assert regular["OS/2"].usWeightClass == 400 and regular["name"].getDebugName(1) == "My Face"
+    # the bold's stems are heavier: more ink in its I
+    def ink(font):
+        from fontTools.pens.areaPen import AreaPen
+
+        gs = font.getGlyphSet()
+        pen = AreaPen(gs)
+        gs["I"].draw(pen)
+        return abs(pen.value)
+    assert ink(bold) > 1.2 * ink(regular)
+    r = CliRunner().invoke(main, ["style-transfer", str(REF), "-o", str(out), "--weights", "400,700", "--chars", "HI",
+                                  "--family", "My Face"])
+    assert r.exit_code == 1 and "already exists" in r.output
+    r = CliRunner().invoke(main, ["style-transfer", str(REF), "-o", str(tmp_path / "f.ttf"), "--weights", "400,700"])
+    assert r.exit_code == 2 and "names the folder" in r.output
