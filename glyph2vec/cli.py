@@ -927,6 +927,9 @@ def _check_weights(weights: tuple, style: str, single: dict) -> None:
 @click.option("--weights", type=IntList(), default=None, metavar="W,W,...",
               help="A family: one font a weight (100-900, e.g. 300,400,700), written into the folder -o as "
                    "Family-Light.ttf ...; the reference's own weight is read from the training fonts nearest it.")
+@click.option("--variable", is_flag=True,
+              help="With --weights: one variable font (axis wght over the weights, its default the reference's "
+                   "weight) with its designspace and UFO masters, instead of a font a weight.")
 @tolerance_opt
 @no_tidy
 @no_hint
@@ -942,7 +945,7 @@ def _check_weights(weights: tuple, style: str, single: dict) -> None:
 @force
 @click.pass_obj
 def style_transfer(obj, refs, output, fmt, family, style, ref_char, chars, refine, svg_dir, curves_out, preview,
-                   checkpoint, as_solid, weights, tolerance, no_tidy, no_hint, ufo_curves, no_kern, json_out, jobs, each,
+                   checkpoint, as_solid, weights, variable, tolerance, no_tidy, no_hint, ufo_curves, no_kern, json_out, jobs, each,
                    shard, summary, fail_fast, force):
     """One glyph image (or a few of one font) -> a whole font in its style.
 
@@ -954,6 +957,10 @@ def style_transfer(obj, refs, output, fmt, family, style, ref_char, chars, refin
                             "--json": json_out, "--shard": shard, "--summary": summary, "--weights": weights})
     if weights is not None:
         _check_weights(weights, style, {"--svg-dir": svg_dir, "--curves": curves_out, "--preview": preview})
+    if variable and (weights is None or len(weights) < 2):
+        raise click.UsageError("--variable needs --weights with two weights or more (the axis' ends)")
+    if variable and fmt not in (None, "ttf"):
+        raise click.UsageError("--variable writes a TrueType variable font (and UFO masters): leave out --format")
     if ref_char is not None and len(ref_char) != 1:
         fail("--char names the letter of a single reference image (one character)")
     if each is not None:
@@ -990,7 +997,7 @@ def style_transfer(obj, refs, output, fmt, family, style, ref_char, chars, refin
                                ref_char=ref_char, chars=chars,
                                refine_steps=refine, svg_dir=svg_dir, curves=curves_out, preview=preview,
                                checkpoint=checkpoint, settings=_outline_settings(tolerance, no_tidy), kern=not no_kern,
-                               hint=not no_hint, as_solid=as_solid, weights=weights,
+                               hint=not no_hint, as_solid=as_solid, weights=weights, variable=variable,
                                force=force, ufo_curves=ufo_curves)
         report = run_style_transfer(job, log=obj.info, warn=lambda m: click.echo(f"Warning: {m}", err=True),
                                     workers=workers)

@@ -109,3 +109,68 @@ def test_a_family_of_two_weights(tmp_path):
     assert r.exit_code == 1 and "already exists" in r.output
     r = CliRunner().invoke(main, ["style-transfer", str(REF), "-o", str(tmp_path / "f.ttf"), "--weights", "400,700"])
     assert r.exit_code == 2 and "names the folder" in r.output
+
+
+def _rings_and_h():
+    from glyph2vec.shapes.curves import box, disc, glyph
+
+    cy = -0.0625
+    thin = {"O": glyph([disc(0, cy, 0.55) + disc(0, cy, 0.45, inside=False)]),
+            "H": glyph([box(-0.5, -0.625, -0.4, 0.5), box(0.4, -0.625, 0.5, 0.5), box(-0.45, -0.1, 0.45, -0.02)])}
+    thick = {"O": glyph([disc(0, cy, 0.58) + disc(0, cy, 0.3, inside=False)]),
+             "H": glyph([box(-0.55, -0.625, -0.3, 0.5), box(0.3, -0.625, 0.55, 0.5), box(-0.45, -0.15, 0.45, 0.05)])}
+    return thin, thick
+
+
+def test_masters_moved_onto_another_field_are_compatible_and_fit_it(tmp_path):
+    import subprocess
+    import sys
+
+    from fontTools.pens.areaPen import AreaPen
+    from fontTools.ttLib import TTFont
+
+    from glyph2vec.fonts.masters import compatible, crossing, master_outlines, write_variable
+    from glyph2vec.fonts.outline import fit_outlines
+    from glyph2vec.fonts.policy import OutlineSettings
+
+    thin, thick = _rings_and_h()
+    s = OutlineSettings()
+    default = fit_outlines(thin, s, jobs=1)
+    bold = master_outlines(default, thick, s.resolution)
+    fitted = fit_outlines(thick, s, jobs=1)
+    assert compatible([default, bold]) == []
+    for k in bold:
+        assert not crossing(bold[k].recording)
+        assert np.allclose(bold[k].bounds, fitted[k].bounds, atol=4)  # the thick field's own extent
+
+        def area(rec):
+            pen = AreaPen()
+            for op, pts in rec:
+                getattr(pen, op)(*pts)
+            return abs(pen.value)
+        assert area(bold[k].recording) == pytest.approx(area(fitted[k].recording), rel=0.03)
+    out = write_variable({400: default, 700: bold}, 400, tmp_path, "VF Test", {400: "Regular", 700: "Bold"}.get)
+    r = subprocess.run([sys.executable, "-m", "fontTools.varLib.interpolatable", str(out["designspace"])],
+                       capture_output=True, text=True)
+    assert r.returncode == 0 and r.stdout.strip() == "", r.stdout
+    vf = TTFont(str(out["variable"]))
+    assert [(a.axisTag, a.minValue, a.defaultValue, a.maxValue) for a in vf["fvar"].axes] == [("wght", 400, 400, 700)]
+    assert "gvar" in vf and len(out["masters"]) == 2
+    from conftest import assert_valid_font
+
+    assert_valid_font(out["variable"])
+
+
+def test_variable_family_and_its_bad_inputs(tmp_path):
+    r = CliRunner().invoke(main, ["style-transfer", str(REF), "-o", str(tmp_path / "v"), "--variable"])
+    assert r.exit_code == 2 and "--variable needs --weights" in r.output
+    r = CliRunner().invoke(main, ["style-transfer", str(REF), "-o", str(tmp_path / "v"), "--weights", "600,900",
+                                  "--variable", "--chars", "HIO"])
+    assert r.exit_code == 1 and "does not hold the reference's weight (400" in r.output
+    assert not (tmp_path / "v").exists()
+    r = CliRunner().invoke(main, ["style-transfer", str(REF), "-o", str(tmp_path / "v"), "--weights", "400,700",
+                                  "--variable", "--chars", "HIOno"])
+    assert r.exit_code == 0, r.output
+    names = sorted(p.name for p in (tmp_path / "v").iterdir())
+    assert names == ["Glyph2vecTransfer-Bold.ufo", "Glyph2vecTransfer-Regular.ufo", "Glyph2vecTransfer-VF.ttf",
+                     "Glyph2vecTransfer-Variable.designspace"]

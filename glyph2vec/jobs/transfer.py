@@ -51,14 +51,21 @@ class StyleTransferJob:
     hint: bool = True  # a TrueType font hinted by ttfautohint
     as_solid: bool = False  # take every reference as a solid letter (no outline, inline or stencil reading)
     weights: tuple | None = None  # a family: one font a weight (100-900), written into the folder ``output``
+    variable: bool = False  # with weights: one variable TTF (axis wght), its designspace and UFO masters instead
     force: bool = False
 
 
-def family_targets(job: StyleTransferJob) -> dict[int, Path]:
-    """The font each weight of a family job writes: ``OUTPUT/Family-Light.ttf`` ..."""
+def family_targets(job: StyleTransferJob) -> dict:
+    """What a family job writes into its folder: each weight's font (``Family-Light.ttf`` ...), or for a
+    variable font its designspace, the variable TTF and (by weight) the UFO masters."""
     from ..fonts.metadata import postscript_name
 
-    return {w: Path(job.output) / f"{postscript_name(job.family, weight_style(w))}.{job.fmt}" for w in job.weights}
+    out = Path(job.output)
+    if job.variable:
+        return {"designspace": out / f"{postscript_name(job.family, 'Variable')}.designspace",
+                "variable": out / f"{postscript_name(job.family, 'VF')}.ttf",
+                **{w: out / f"{postscript_name(job.family, weight_style(w))}.ufo" for w in job.weights}}
+    return {w: out / f"{postscript_name(job.family, weight_style(w))}.{job.fmt}" for w in job.weights}
 
 
 def weight_style(weight: int) -> str:
@@ -168,17 +175,25 @@ def _write_family(job: StyleTransferJob, model, refs: np.ndarray, given: list, c
                   workers) -> JobReport:
     """A family of one font a weight (:func:`glyph2vec.models.inference.family_params`), written together
     into the folder ``job.output`` (all of them, or none)."""
-    from ..models.family import WEIGHT_NAMES
+    from ..models.family import WEIGHT_NAMES, estimate_weight
     from ..models.inference import family_params
 
     t = time.perf_counter()
-    own, by_weight = family_params(model, refs, given, chars, list(job.weights), bank_fonts(job.checkpoint),
-                                   report.timings)
+    weights = list(job.weights)
+    if job.variable:  # the default master is the reference's own weight, inside the asked range
+        own = estimate_weight(model, refs, given, bank_fonts(job.checkpoint))
+        if not min(weights) <= own <= max(weights):
+            raise InputError(f"--weights {','.join(map(str, weights))}: the range does not hold the reference's weight "
+                             f"({own}, {WEIGHT_NAMES[own]}), a variable font's default master")
+        weights = sorted(set(weights) | {own})
+    own, by_weight = family_params(model, refs, given, chars, weights, bank_fonts(job.checkpoint), report.timings)
     report.timings["family"] = time.perf_counter() - t
     report.notes.append(f"the reference's weight: {own} ({WEIGHT_NAMES[own]}), read from the training fonts "
                         "nearest it; the other weights move as their families do")
     log(report.notes[-1])
     report.leans_on = leaned_on(model, refs, given, bank_fonts(job.checkpoint))
+    if job.variable:
+        return _write_variable(job, own, by_weight, report, workers)
     targets = family_targets(job)
     t = time.perf_counter()
     outs = {w: fit_outlines(params, job.settings, workers=workers) for w, params in by_weight.items()}
@@ -194,6 +209,30 @@ def _write_family(job: StyleTransferJob, model, refs: np.ndarray, given: list, c
     report.written += list(targets.values())
     report.timings["write"] = time.perf_counter() - t
     report.glyphs = sum(len(o) for o in outs.values())
+    return report
+
+
+def _write_variable(job: StyleTransferJob, own: int, by_weight: dict, report: JobReport, workers) -> JobReport:
+    """A variable font of a family: the reference's weight fitted once, every other master its points moved
+    onto that weight's field (:mod:`glyph2vec.fonts.masters`), written as UFO masters, a designspace and
+    the variable TTF, together into the folder ``job.output``."""
+    from ..fonts.masters import compatible, master_outlines, write_variable
+
+    t = time.perf_counter()
+    default = fit_outlines(by_weight[own], job.settings, workers=workers)
+    masters = {w: default if w == own else master_outlines(default, P, job.settings.resolution)
+               for w, P in by_weight.items()}
+    bad = compatible(list(masters.values()))
+    if bad:  # the point moves keep every point: this would be a bug, not the user's input
+        raise InputError(f"the masters of {', '.join(bad[:5])} are not point-compatible; no font written")
+    report.timings["outline"] = time.perf_counter() - t
+    t = time.perf_counter()
+    with staged_folder(job.output) as stage:
+        written = write_variable(masters, own, stage, job.family, weight_style, kern=job.kern)
+    report.written += [Path(job.output) / written["variable"].name, Path(job.output) / written["designspace"].name]
+    report.written += [Path(job.output) / p.name for p in written["masters"]]
+    report.timings["write"] = time.perf_counter() - t
+    report.glyphs = len(default)
     return report
 
 

@@ -70,6 +70,18 @@ def reference_weight(order: np.ndarray, fams: BankFamilies, voters: int = WEIGHT
     return int(min(900, max(100, round(w / 100) * 100)))
 
 
+def estimate_weight(model, refs, ref_chars: list[str], rows: list[dict] | None) -> int:
+    """The weight of reference glyphs (R, S, S), as :func:`glyph2vec.models.inference.family_params` reads it."""
+    from .inference import CODE_REFINE_LR, CODE_REFINE_STEPS, refine_code
+
+    fams = BankFamilies.from_rows(rows or [])
+    ref_idx = torch.tensor([model.cfg.chars.index(c) for c in ref_chars])
+    with torch.no_grad():
+        z = model.encode(torch.as_tensor(refs, dtype=torch.float32)[:, None])
+    z = refine_code(model.recon, z, refs, CODE_REFINE_STEPS, CODE_REFINE_LR)
+    return reference_weight(nearest_fonts(model, z, ref_idx), fams)
+
+
 def weight_offset(model, order: np.ndarray, fams: BankFamilies, source: int, target: int,
                   families: int = ANALOGY_FAMILIES, search: int = ANALOGY_SEARCH) -> tuple[torch.Tensor, list[int]]:
     """The code offset (C, latent) from weight ``source`` to ``target``, by the nearest families that
