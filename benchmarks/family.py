@@ -183,6 +183,7 @@ def bench_family(lines: list[str], corpus: Path = Path("../shared/fonts")) -> No
         lines.append(f"| {source} → {target} | | weight read for the reference | median {int(np.median(own_w))}, "
                      f"{np.mean(np.asarray(own_w) == source):.0%} exactly {source} | | | | |")
     lines += ["", speed, ""]
+    bench_variable(lines)
 
 
 def _speed() -> str:
@@ -202,3 +203,112 @@ def _speed() -> str:
             f"{three:.1f} s, **{three / one:.2f}×** (target ≤ 2×); `python -c \"import torch\"` {torch_s:.1f} s in the "
             f"same run ({one / torch_s:.1f}× and {three / torch_s:.1f}× it). Three fonts' outlines are three times one "
             "font's fitting, which is most of a run.")
+
+
+#: The variable font's part: its weights, the instances compared with the static fonts, and the specimen.
+VARIABLE_WEIGHTS = "300,400,700"
+AXIS_STEPS = 7
+AXIS_TEXT = "Hamburg Rag 0123"
+AXIS_SPECIMEN = Path("benchmarks/family-axis-100px.png")
+
+
+def set_line(font, text: str, px: int) -> np.ndarray:
+    """A line of text set in a TTFont (an instance) by FreeType through fontTools' FreeTypePen, glyph by
+    glyph at their advances (no shaping): gray (H, W) uint8, paper 255."""
+    from fontTools.pens.freetypePen import FreeTypePen
+
+    gs, cmap = font.getGlyphSet(), font.getBestCmap()
+    upm = font["head"].unitsPerEm
+    pen, x = FreeTypePen(gs), 0.0
+    from fontTools.pens.transformPen import TransformPen
+
+    for ch in text:
+        name = cmap.get(ord(ch))
+        if name is None:
+            continue
+        gs[name].draw(TransformPen(pen, (1, 0, 0, 1, x, 0)))
+        x += gs[name].width
+    k = px / upm
+    w, h = int(x * k) + px // 2, int(1.3 * px)
+    a = pen.array(width=w, height=h, transform=(k, 0, 0, k, px // 4, 0.3 * px))
+    return (255 - np.clip(a, 0, 1) * 255).astype(np.uint8)
+
+
+def bench_variable(lines: list[str], exe: str | None = None) -> None:
+    """`--weights ... --variable` on the README's reference: interpolatable, OTS, fontbakery, instances
+    against the static fonts, whole-run time, and the weight axis in AXIS_STEPS steps."""
+    import os
+    import shutil
+
+    from fontTools.ttLib import TTFont
+    from fontTools.varLib.instancer import instantiateVariableFont
+    from PIL import Image
+
+    from glyph2vec.fonts.coverage import font_coverage
+    from glyph2vec.learning.metrics import ssim_batch
+    from glyph2vec.models.config import ALNUM
+
+    ref = "examples/reference/R.png"
+    exe = exe or os.environ.get("FONTBAKERY") or shutil.which("fontbakery")
+    with tempfile.TemporaryDirectory() as d:
+        d = Path(d)
+
+        def timed(cmd):
+            t = time.perf_counter()
+            subprocess.run([sys.executable, "-m", "glyph2vec", *cmd], check=True, capture_output=True)
+            return time.perf_counter() - t
+
+        one = timed(["style-transfer", ref, "-o", str(d / "one.ttf")])
+        static = timed(["style-transfer", ref, "-o", str(d / "static"), "--weights", VARIABLE_WEIGHTS])
+        var = timed(["style-transfer", ref, "-o", str(d / "var"), "--weights", VARIABLE_WEIGHTS, "--variable"])
+        vf_path = next((d / "var").glob("*-VF.ttf"))
+        ds = next((d / "var").glob("*.designspace"))
+        interp = subprocess.run([sys.executable, "-m", "fontTools.varLib.interpolatable", str(ds)],
+                                capture_output=True, text=True)
+        import ots
+
+        ots_ok = ots.sanitize(str(vf_path), str(d / "ots.ttf"), capture_output=True).returncode == 0
+        window = (-100, -300, 1100, 900)
+        ssim = {}
+        for w in map(int, VARIABLE_WEIGHTS.split(",")):
+            inst = instantiateVariableFont(TTFont(str(vf_path)), {"wght": w})
+            inst.save(str(d / f"inst{w}.ttf"))
+            static_font = next(p for p in (d / "static").glob("*.ttf") if TTFont(str(p))["OS/2"].usWeightClass == w)
+            a = np.stack([1 - font_coverage(d / f"inst{w}.ttf", c, 64, window) for c in ALNUM]).astype(np.float32)
+            b = np.stack([1 - font_coverage(static_font, c, 64, window) for c in ALNUM]).astype(np.float32)
+            ssim[w] = ssim_batch(a, b)
+        fb = None
+        if exe:
+            r = subprocess.run([exe, "check-universal", str(vf_path)], capture_output=True, text=True)
+            counts = {}
+            for line in (r.stdout + r.stderr).splitlines():
+                s = line.strip()
+                for k in ("FAIL", "ERROR", "WARN"):
+                    if s.startswith(f"{k}:"):
+                        counts[k] = int(s.split(":")[1].split()[0])
+            fb = f"FAIL {counts.get('FAIL', 0)}, ERROR {counts.get('ERROR', 0)}, WARN {counts.get('WARN', 0)}"
+        lo, hi = min(map(int, VARIABLE_WEIGHTS.split(","))), max(map(int, VARIABLE_WEIGHTS.split(",")))
+        rows = []
+        for k in range(AXIS_STEPS):
+            w = lo + (hi - lo) * k / (AXIS_STEPS - 1)
+            rows.append(set_line(instantiateVariableFont(TTFont(str(vf_path)), {"wght": w}), AXIS_TEXT, 100))
+        width = max(r.shape[1] for r in rows)
+        Image.fromarray(np.vstack([np.pad(r, ((0, 0), (0, width - r.shape[1])), constant_values=255)
+                                   for r in rows])).save(AXIS_SPECIMEN)
+    problems = [l for l in interp.stdout.splitlines() if l.strip()]
+    lines += ["### Variable font", "",
+              f"`style-transfer {ref} -o DIR --weights {VARIABLE_WEIGHTS} --variable`: the reference's weight fitted once, "
+              "the other masters its points moved onto their fields (`fonts/masters.py`), UFO masters, a designspace and "
+              "the variable TTF ufo2ft compiles.", "",
+              f"- `fontTools.varLib.interpolatable` on the designspace: {len(problems)} problems reported"
+              + (f" ({problems[0][:120]} ...)" if problems else "") + f"; OTS: {'passes' if ots_ok else 'FAILS'}; "
+              f"fontbakery check-universal: {fb or 'not run (FONTBAKERY unset)'}.",
+              "- Instances (fontTools' instancer) against the static fonts `--weights` writes, 62 glyphs rendered by "
+              "FreeType at 64×64: " + "; ".join(f"{w}: SSIM mean {v.mean():.4f}, least {v.min():.4f} "
+                                                 f"({(v >= 0.99).mean():.0%} of glyphs ≥ 0.99)" for w, v in ssim.items())
+              + ". The static fonts fit each weight's field afresh; the variable font moves one weight's points, so "
+              "the two differ where the fields' shapes do (a bold's rounder joins, a closing counter).",
+              f"- Whole runs: one `style-transfer` {one:.1f} s; three static weights {static:.1f} s ({static / one:.2f}×, "
+              f"target ≤ 2×); the variable font {var:.1f} s ({var / one:.2f}×, target ≤ 3×).",
+              f"- The weight axis in {AXIS_STEPS} steps from {lo} to {hi}, each instance set at 100 px by FreeType 2.13 "
+              f"(fontTools' FreeTypePen, no shaping): `{AXIS_SPECIMEN}`.", ""]
