@@ -1030,15 +1030,30 @@ def style_transfer(obj, refs, output, fmt, family, style, ref_char, chars, refin
 @output_file
 @click.option("--svg-dir", type=click.Path(file_okay=False, path_type=Path), default=None,
               help="Also write one SVG per frame here.")
+@click.option("--variable", is_flag=True,
+              help="Write a variable font (-o ab.ttf) between the two references' whole fonts (each as style-transfer "
+                   "makes it), on one axis BLND from 0 (A) to 100 (B), with --steps named instances.")
 @checkpoint
 @no_tidy
 @force
 @click.pass_obj
-def interpolate(obj, image_a, image_b, steps, size, output, svg_dir, checkpoint, no_tidy, force):
-    """Linear interpolation between the latents of two glyph images, as a strip."""
+def interpolate(obj, image_a, image_b, steps, size, output, svg_dir, variable, checkpoint, no_tidy, force):
+    """Linear interpolation between the latents of two glyph images, as a strip (or, --variable, a
+    variable font between the two references' styles)."""
     from .models.inference import interpolate as walk
     from .jobs.frames import write_frames
 
+    if variable:
+        if output.suffix.lower() != ".ttf":
+            raise click.UsageError(f"-o {output}: --variable writes a variable TrueType font (.ttf)")
+        if svg_dir is not None:
+            raise click.UsageError("--svg-dir does not go with --variable")
+        from .jobs.transfer import run_style_blend
+
+        report = run_style_blend((image_a, image_b), output, steps, _outline_settings(None, no_tidy),
+                                 checkpoint=None, force=force, log=obj.info)
+        obj.info(f"wrote {output} ({plural(report.glyphs, 'glyph')}, axis BLND with {steps} instances)")
+        return
     check_output(output, force)
     model = _load_model(checkpoint)
     written = write_frames(walk(model, _load_image(image_a), _load_image(image_b), steps), output, size, svg_dir, force,

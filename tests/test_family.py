@@ -174,3 +174,18 @@ def test_variable_family_and_its_bad_inputs(tmp_path):
     names = sorted(p.name for p in (tmp_path / "v").iterdir())
     assert names == ["Glyph2vecTransfer-Bold.ufo", "Glyph2vecTransfer-Regular.ufo", "Glyph2vecTransfer-VF.ttf",
                      "Glyph2vecTransfer-Variable.designspace"]
+
+
+def test_interpolate_writes_a_variable_font_between_two_references(tmp_path):
+    from fontTools.ttLib import TTFont
+
+    other = REF.parent.parent / "abeezee" / "O.png"
+    r = CliRunner().invoke(main, ["interpolate", str(REF), str(other), "--variable", "-o", str(tmp_path / "ab.otf")])
+    assert r.exit_code == 2 and "variable TrueType font" in r.output
+    r = CliRunner().invoke(main, ["interpolate", str(REF), str(other), "--variable", "--steps", "3",
+                                  "-o", str(tmp_path / "ab.ttf")])
+    assert r.exit_code == 0, r.output
+    vf = TTFont(str(tmp_path / "ab.ttf"))
+    assert [(a.axisTag, a.minValue, a.maxValue) for a in vf["fvar"].axes] == [("BLND", 0, 100)]
+    assert [i.coordinates["BLND"] for i in vf["fvar"].instances] == [0, 50, 100]
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["ab.ttf"]  # its masters were built aside

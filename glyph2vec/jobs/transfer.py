@@ -99,19 +99,7 @@ def run_style_transfer(job: StyleTransferJob, log=lambda m: None, warn=lambda m:
     t = time.perf_counter()
     if job.ref_char is not None and job.ref_char not in model.cfg.chars:
         raise InputError(f"--char {job.ref_char!r}: the model has no {job.ref_char!r} (it knows {model.cfg.chars})")
-    given = [job.ref_char] if job.ref_char else [char_from_filename(p) for p in job.refs]
-    given = [c if c is not None and c in model.cfg.chars else None for c in given]  # others: recognised
-    images = _place_references(grays, given, job.refs)
-    if any(c is None for c in given):  # recognise, then place again as that letter
-        guesses = recognise(model, np.stack(images))
-        for k, (c, r) in enumerate(zip(given, guesses)):
-            if c is None:
-                given[k] = r.char
-                msg = f"{job.refs[k]}: read as {r.char!r} (p = {r.probability:.2f})"
-                (warn if r.probability < LOW_CONFIDENCE else log)(
-                    msg + ("; low confidence: name the letter with --char or the file name (A.png)"
-                           if r.probability < LOW_CONFIDENCE else ""))
-        images = _place_references(grays, given, job.refs)
+    images, given = read_references(model, grays, job.refs, job.ref_char, log, warn)
     line, drawings = (None, None) if job.as_solid else _outline_line(grays, given, job.refs, log)
     if line is not None:  # an outline face: the model is shown the letters its lines go round
         images = _place_references([filled(g, d) for g, d in zip(grays, drawings)], given, job.refs)
@@ -270,6 +258,65 @@ def _outline_line(grays: list, chars: list, paths, log) -> tuple:
     for d, p in zip(drawings, paths):
         log(f"{p}: {d.describe()}: the font is drawn as outlines {width:.0f} units wide")
     return width, drawings
+
+
+def read_references(model, grays: list, paths, ref_char: str | None = None, log=lambda m: None,
+                    warn=lambda m: None) -> tuple[list, list]:
+    """References of one font -> (each placed on the canvas, its letter): the letter from ``ref_char``
+    or its file name, else read by the model's classifier (said, and warned when unsure)."""
+    given = [ref_char] if ref_char else [char_from_filename(p) for p in paths]
+    given = [c if c is not None and c in model.cfg.chars else None for c in given]  # others: recognised
+    images = _place_references(grays, given, paths)
+    if any(c is None for c in given):  # recognise, then place again as that letter
+        guesses = recognise(model, np.stack(images))
+        for k, (c, r) in enumerate(zip(given, guesses)):
+            if c is None:
+                given[k] = r.char
+                msg = f"{paths[k]}: read as {r.char!r} (p = {r.probability:.2f})"
+                (warn if r.probability < LOW_CONFIDENCE else log)(
+                    msg + ("; low confidence: name the letter with --char or the file name (A.png)"
+                           if r.probability < LOW_CONFIDENCE else ""))
+        images = _place_references(grays, given, paths)
+    return images, given
+
+
+#: A variable font between two references: its axis (a custom one: tag in capitals), from 0 (the first
+#: reference's font, the default) to 100 (the second's).
+BLEND_AXIS = ("BLND", "Blend", 0, 100)
+
+
+def run_style_blend(refs: tuple, output: Path, steps: int, settings: OutlineSettings = OutlineSettings(),
+                    family: str = "Glyph2vec Blend", checkpoint: Path | None = None, force: bool = False,
+                    log=lambda m: None, workers=None) -> JobReport:
+    """``interpolate A.png B.png --variable``: each reference's whole font (as ``style-transfer`` makes it),
+    the first fitted, the second its points moved onto that font's fields, as one variable TTF with the
+    axis BLEND_AXIS and ``steps`` named instances along it."""
+    import tempfile
+
+    from ..fonts.masters import compatible, master_outlines, write_variable
+
+    report = JobReport()
+    check_writable(output, force)
+    grays = [normalize.read_image(p) for p in refs]
+    model = transfer_model(checkpoint)
+    params = []
+    for g, p in zip(grays, refs):
+        images, given = read_references(model, [g], [p], None, log, log)
+        params.append(transfer_params(model, np.stack(images), given, model.cfg.chars, 0, FOLLOW_REF_STEPS,
+                                      report.timings))
+    default = fit_outlines(params[0], settings, workers=workers)
+    other = master_outlines(default, params[1], settings.resolution)
+    bad = compatible([default, other])
+    if bad:
+        raise InputError(f"the masters of {', '.join(bad[:5])} are not point-compatible; no font written")
+    tag, name, lo, hi = BLEND_AXIS
+    with tempfile.TemporaryDirectory(dir=Path(output).parent) as d:
+        built = write_variable({lo: default, hi: other}, lo, Path(d), family, lambda v: f"Blend {v:g}",
+                               axis=(tag, name), instances=[lo + (hi - lo) * k / (steps - 1) for k in range(steps)])
+        write_atomic(output, Path(built["variable"]).read_bytes())
+    report.written.append(Path(output))
+    report.glyphs = len(default)
+    return report
 
 
 def _place_references(grays: list, chars: list, paths) -> list:
