@@ -279,13 +279,9 @@ def bench_variable(lines: list[str], exe: str | None = None) -> None:
             ssim[w] = ssim_batch(a, b)
         fb = None
         if exe:
-            r = subprocess.run([exe, "check-universal", str(vf_path)], capture_output=True, text=True)
-            counts = {}
-            for line in (r.stdout + r.stderr).splitlines():
-                s = line.strip()
-                for k in ("FAIL", "ERROR", "WARN"):
-                    if s.startswith(f"{k}:"):
-                        counts[k] = int(s.split(":")[1].split()[0])
+            from benchmarks.fonts import fontbakery_counts
+
+            counts = fontbakery_counts(exe, vf_path)
             fb = f"FAIL {counts.get('FAIL', 0)}, ERROR {counts.get('ERROR', 0)}, WARN {counts.get('WARN', 0)}"
         lo, hi = min(map(int, VARIABLE_WEIGHTS.split(","))), max(map(int, VARIABLE_WEIGHTS.split(",")))
         rows = []

@@ -86,6 +86,18 @@ def _potrace_timing(paths: list[Path]) -> list[str]:
     return [f"potrace after 4× bicubic on the same images, in-process (no start-up): {ms:.0f} ms per glyph."]
 
 
+def fontbakery_counts(exe: str, font: Path) -> dict:
+    """``fontbakery check-universal`` on one font: {"FAIL": n, "ERROR": n, "WARN": n}."""
+    r = subprocess.run([exe, "check-universal", str(font)], capture_output=True, text=True)
+    counts = {k: 0 for k in ("FAIL", "ERROR", "WARN")}
+    for line in (r.stdout + r.stderr).splitlines():
+        s = line.strip()
+        for k in counts:
+            if s.startswith(f"{k}:"):
+                counts[k] = int(s.split(":")[1].split()[0])
+    return counts
+
+
 def bench_fontbakery(lines: list[str], transfer_ckpt: Path, exe: str | None = None) -> None:
     """fontbakery check-universal on the fonts each writer produces (a development-only tool:
     FONTBAKERY=/path/to/fontbakery, else the one on PATH)."""

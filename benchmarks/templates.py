@@ -4,7 +4,6 @@ read back; beside the same drawings handed over as a folder."""
 
 from __future__ import annotations
 
-import subprocess
 import tempfile
 import time
 from pathlib import Path
@@ -218,13 +217,9 @@ def bench_templates(lines: list[str], recon, corpus: Path = Path("../shared/font
 def _fontbakery(font: Path, exe: str | None) -> str | None:
     if not exe:
         return None
-    r = subprocess.run([exe, "check-universal", str(font)], capture_output=True, text=True)
-    counts = {}
-    for line in (r.stdout + r.stderr).splitlines():
-        s = line.strip()
-        for k in ("FAIL", "ERROR", "WARN"):
-            if s.startswith(f"{k}:"):
-                counts[k] = int(s.split(":")[1].split()[0])
+    from benchmarks.fonts import fontbakery_counts
+
+    counts = fontbakery_counts(exe, font)
     return (f"fontbakery check-universal on the first font's clean-page TTF (alternates, calt, liga, kern): "
             f"FAIL {counts.get('FAIL', 0)}, ERROR {counts.get('ERROR', 0)} (checks that need the network), "
             f"WARN {counts.get('WARN', 0)}.")
