@@ -117,7 +117,7 @@ def bench_family(lines: list[str], corpus: Path = Path("../shared/fonts")) -> No
     for source, target in ((400, 700), (400, 300)):
         pairs = _pairs(ds.paths, manifest, source, target)
         acc = {k: {"ssim": [], "l1": [], "ratio": [], "topo": []} for k in
-               ("analogy", "regular", "offset", "true offset", "oracle")}
+               ("learned", "analogy", "regular", "offset", "true offset", "oracle")}
         own_w, oracle_n = [], 0
         for reg, tgt in pairs:
             ref = str(rng.choice(list(model.cfg.ref_chars)))
@@ -127,10 +127,11 @@ def bench_family(lines: list[str], corpus: Path = Path("../shared/fonts")) -> No
             own, by = family_params(model, refs, [ref], chars, [target], rows)
             own_w.append(own)
             gen = raster(by[target])
+            analogy = raster(family_params(model, refs, [ref], chars, [target], rows, learned=False)[1][target])
             regular = raster(transfer_params(model, refs, [ref], chars, 0, 20))
             s_reg, s_tgt = stem_width(true_reg, chars), stem_width(true_tgt, chars)
             d = (s_tgt - s_reg) / 2.0 if s_reg and s_tgt else 0.0
-            rows_ = {"analogy": gen, "regular": regular, "offset": offset(regular, d), "true offset": offset(true_reg, d)}
+            rows_ = {"learned": gen, "analogy": analogy, "regular": regular, "offset": offset(regular, d), "true offset": offset(true_reg, d)}
             # the oracle: the bank font nearest the true regular (all its letters' codes), its family's target weight
             with torch.no_grad():
                 z = model.encode(torch.from_numpy(true_reg)[:, None])
@@ -157,8 +158,11 @@ def bench_family(lines: list[str], corpus: Path = Path("../shared/fonts")) -> No
     lines += ["`python -m benchmarks.run --only family`: every upright val family with both weights (the manifest's "
               f"`family_key`; seeded, seed {FAMILY_SEED}): one capital of its regular (a 64×64 glyph of "
               "`data/val62.npz`) in, the other weight made as `style-transfer REF --weights` makes it "
-              "(`inference.family_params`: the reference's weight read from its nearest training fonts, the target "
-              "weight by the nearest training families' move between the two weights, added to each letter's code). "
+              "(`inference.family_params`: the reference's weight read from its nearest training fonts; the target "
+              "weight by the learned correction `weights/weight_shift.pt`, an MLP trained on the bank's codes of every "
+              "pair of one training family's weights (`tools/train_weight_shift.py`, 61 s on 2 cores), or by the "
+              "analogy, the nearest 8 training families' move between the two weights; either added to each letter's "
+              "code). "
               "Scored against the true font of the target weight at 64×64 (the model's raster), capitals A–Z: SSIM "
               "and L1; **stem ratio off**: |(target stem / regular stem) ÷ the true fonts' ratio − 1| (stems: the "
               f"median left-stem width of {STEM_LETTERS} between {STEM_ROWS[0]:.0%} and {STEM_ROWS[1]:.0%} of the cap "
@@ -174,7 +178,8 @@ def bench_family(lines: list[str], corpus: Path = Path("../shared/fonts")) -> No
         for k, a in acc.items():
             if not a["ssim"]:
                 continue
-            label = {"analogy": "**analogy (ours)**", "regular": "generated regular, unchanged",
+            label = {"learned": "**learned correction (ours, shipped)**", "analogy": "analogy (ours, the first lead)",
+                     "regular": "generated regular, unchanged",
                      "offset": "generated regular, offset", "true offset": "true regular, offset",
                      "oracle": f"oracle's sibling ({oracle_n} of {n} have one)"}[k]
             r = np.asarray(a["ratio"])

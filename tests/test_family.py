@@ -189,3 +189,31 @@ def test_interpolate_writes_a_variable_font_between_two_references(tmp_path):
     assert [(a.axisTag, a.minValue, a.maxValue) for a in vf["fvar"].axes] == [("BLND", 0, 100)]
     assert [i.coordinates["BLND"] for i in vf["fvar"].instances] == [0, 50, 100]
     assert sorted(p.name for p in tmp_path.iterdir()) == ["ab.ttf"]  # its masters were built aside
+
+
+def test_the_learned_correction_learns_a_family_move_and_round_trips(tmp_path):
+    from glyph2vec.models.checkpoint import load_checkpoint, save_checkpoint
+    from glyph2vec.models.config import WeightShiftConfig
+    from glyph2vec.models.family import WeightShiftModel, family_pairs, train_weight_shift
+
+    rng = np.random.default_rng(1)
+    spec = [(f"f{k}", w, "0") for k in range(12) for w in (400, 700)]
+    fams = BankFamilies.from_rows(_rows(spec))
+    codes = rng.normal(size=(24, 3, 8)).astype(np.float32)
+    move = np.array([0.5, -0.3, 0, 0, 0, 0, 0, 0.2], np.float32)
+    codes[1::2] = codes[0::2] + move  # every family's bold: its regular moved alike
+    bank = torch.as_tensor(codes)
+    assert len(family_pairs(fams)) == 24  # each family's two weights, both ways
+    cfg = WeightShiftConfig(latent=8, chars=3, width=32, char_embed=4, steps=600, lr=3e-3)
+    model = train_weight_shift(bank, fams, bank.reshape(-1, 8).mean(0), bank.reshape(-1, 8).std(0), cfg, log=lambda m: None)
+    z = torch.as_tensor(rng.normal(size=(5, 8)).astype(np.float32))  # codes it has not seen
+    c = torch.tensor([0, 1, 2, 0, 1])
+    with torch.no_grad():
+        up = model(z, c, torch.full((5,), 400.0), torch.full((5,), 700.0))
+        down = model(z, c, torch.full((5,), 700.0), torch.full((5,), 400.0))
+    assert np.abs(up.numpy() - move).mean() < 0.1 and np.abs(down.numpy() + move).mean() < 0.1
+    save_checkpoint(tmp_path / "w.pt", model, {})
+    back = load_checkpoint(tmp_path / "w.pt", WeightShiftModel)[0]
+    with torch.no_grad():
+        np.testing.assert_allclose(back(z, c, torch.full((5,), 400.0), torch.full((5,), 700.0)).numpy(), up.numpy(),
+                                   atol=1e-6)

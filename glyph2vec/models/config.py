@@ -105,6 +105,17 @@ class LatentTransferConfig:
 
 
 @dataclass
+class WeightShiftConfig:
+    latent: int = 256  # code size (the reconstruction model's latent)
+    chars: int = 62  # letters the codes are of (the transfer model's set, in its order)
+    width: int = 512  # hidden width of the MLP (two hidden layers)
+    char_embed: int = 16  # letter embedding size
+    steps: int = 3000  # training steps (Adam, batch 512) on the bank's pairs of a family's weights
+    lr: float = 1e-3  # Adam learning rate
+    seed: int = 0  # sampling seed of training
+
+
+@dataclass
 class VAEConfig:
     canvas: int = 64  # image side in pixels
     width: int = 32  # channels of the first encoder stage; the decoder mirrors it

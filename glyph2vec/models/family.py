@@ -12,6 +12,14 @@ whose nearest bank fonts are n_1, n_2, ... (code distance of its letters, as ret
 
 so the generated font moves as its neighbours' families move between those two weights, letter by
 letter: a bold's heavier stems, its narrower counters and its wider letters, as drawn by designers.
+
+The learned correction (:class:`WeightShiftModel`, shipped as ``weights/weight_shift.pt``) learns that move
+from every pair of one family's weights in the bank, codes alone::
+
+    d_c(w) = s * MLP([(z_c - m) / s, e_c, w_ref / 1000, w / 1000])     (latent,)  m, s: the codes' mean, spread
+
+and is what ``--weights`` uses (BENCHMARKS.md, "Families": as near the true weights as the analogy, with
+stems nearer their true ratio and more counters as the true fonts').
 """
 
 from __future__ import annotations
@@ -21,7 +29,10 @@ from dataclasses import dataclass
 import numpy as np
 import torch
 
+import torch.nn as nn
+
 from ..errors import InputError
+from .config import WeightShiftConfig
 
 #: Weight class names (OS/2 usWeightClass), as style names say them.
 WEIGHT_NAMES = {100: "Thin", 200: "ExtraLight", 300: "Light", 400: "Regular", 500: "Medium", 600: "SemiBold",
@@ -107,3 +118,70 @@ def weight_offset(model, order: np.ndarray, fams: BankFamilies, source: int, tar
     src = torch.tensor([a for a, _ in pairs])
     dst = torch.tensor([b for _, b in pairs])
     return (bank[dst] - bank[src]).mean(0), [b for _, b in pairs]
+
+
+# --------------------------------------------------------------------------- the learned correction
+
+
+#: Weights enter the correction as weight / WEIGHT_SCALE.
+WEIGHT_SCALE = 1000.0
+
+
+class WeightShiftModel(nn.Module):
+    """A letter's code and two weights -> the move of that code between a family's fonts of those weights."""
+
+    kind = "weight_shift"
+    Config = WeightShiftConfig
+
+    def __init__(self, cfg: WeightShiftConfig):
+        super().__init__()
+        self.cfg = cfg
+        self.embed = nn.Embedding(cfg.chars, cfg.char_embed)  # e_c
+        self.net = nn.Sequential(nn.Linear(cfg.latent + cfg.char_embed + 2, cfg.width), nn.GELU(),
+                                 nn.Linear(cfg.width, cfg.width), nn.GELU(), nn.Linear(cfg.width, cfg.latent))
+        self.register_buffer("code_mean", torch.zeros(cfg.latent))  # the bank's statistics, carried along
+        self.register_buffer("code_std", torch.ones(cfg.latent))
+
+    def forward(self, z: torch.Tensor, c: torch.Tensor, source: torch.Tensor, target: torch.Tensor) -> torch.Tensor:
+        """Codes (B, latent) of letters c (B,), weights (B,) -> their moves (B, latent)."""
+        m, s = self.code_mean, self.code_std
+        x = torch.cat([(z - m) / s, self.embed(c), source[:, None] / WEIGHT_SCALE, target[:, None] / WEIGHT_SCALE], 1)
+        return self.net(x) * s
+
+
+def family_pairs(fams: BankFamilies) -> np.ndarray:
+    """(a, b) bank rows of one family and slant with different weights: (N, 2)."""
+    fam = np.asarray(fams.family)
+    out = []
+    for key in sorted(set(fams.family)):
+        rows = np.nonzero(fam == key)[0]
+        out += [(a, b) for a in rows for b in rows
+                if a != b and fams.italic[a] == fams.italic[b] and fams.weight[a] != fams.weight[b]]
+    return np.array(out, dtype=np.int64).reshape(-1, 2)
+
+
+def train_weight_shift(bank: torch.Tensor, fams: BankFamilies, code_mean: torch.Tensor, code_std: torch.Tensor,
+                       cfg: WeightShiftConfig = WeightShiftConfig(), log=print) -> WeightShiftModel:
+    """Train the correction on a bank's codes (F, C, latent): every pair of one family's weights, every letter."""
+    pairs = family_pairs(fams)
+    if not len(pairs):
+        raise InputError("the bank holds no family with two weights")
+    torch.manual_seed(cfg.seed)
+    model = WeightShiftModel(cfg)
+    model.code_mean.copy_(code_mean)
+    model.code_std.copy_(code_std)
+    opt = torch.optim.Adam(model.parameters(), cfg.lr)
+    gen = torch.Generator().manual_seed(cfg.seed)
+    weight = torch.as_tensor(fams.weight, dtype=torch.float32)
+    for step in range(cfg.steps):
+        k = torch.randint(0, len(pairs), (512,), generator=gen)
+        c = torch.randint(0, bank.shape[1], (512,), generator=gen)
+        a, b = torch.as_tensor(pairs[k.numpy(), 0]), torch.as_tensor(pairs[k.numpy(), 1])
+        za, zb = bank[a, c], bank[b, c]
+        loss = (((model(za, c, weight[a], weight[b]) - (zb - za)) / model.code_std) ** 2).mean()
+        opt.zero_grad()
+        loss.backward()
+        opt.step()
+        if step % 1000 == 0 or step == cfg.steps - 1:
+            log(f"weight shift: step {step}, loss {loss.item():.4f} ({len(pairs)} pairs)")
+    return model.eval()

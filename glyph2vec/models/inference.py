@@ -35,6 +35,24 @@ def default_transfer_checkpoint() -> Path:
     return Path(str(resources.files("glyph2vec") / "weights" / "transfer.pt"))
 
 
+def default_weight_shift_checkpoint() -> Path:
+    """The learned weight correction shipped inside the package (:class:`glyph2vec.models.family.WeightShiftModel`)."""
+    return Path(str(resources.files("glyph2vec") / "weights" / "weight_shift.pt"))
+
+
+_WEIGHT_SHIFT = {}
+
+
+def weight_shift_model():
+    """The shipped weight correction, loaded once a process."""
+    if "model" not in _WEIGHT_SHIFT:
+        from .checkpoint import load_checkpoint
+        from .family import WeightShiftModel
+
+        _WEIGHT_SHIFT["model"] = load_checkpoint(default_weight_shift_checkpoint(), WeightShiftModel)[0]
+    return _WEIGHT_SHIFT["model"]
+
+
 #: The shipped transfer model's bank, font by font (tools/bank_fonts.py): row, file, family, style, license.
 BANK_FONTS_FILE = "transfer_bank.tsv"
 
@@ -257,11 +275,12 @@ def transfer_params(model, refs: np.ndarray, ref_chars: list[str], chars: str, r
 
 @torch.no_grad()
 def family_params(model, refs: np.ndarray, ref_chars: list[str], chars: str, weights: list[int], rows: list[dict] | None,
-                  timings: dict | None = None) -> tuple[int, dict[int, dict[str, np.ndarray]]]:
+                  timings: dict | None = None, learned: bool = True) -> tuple[int, dict[int, dict[str, np.ndarray]]]:
     """References of one font -> (their weight, estimated; {weight: curve parameters of every char}): the
-    reference's own weight exactly as :func:`transfer_params` makes it, every other weight by the analogy
-    of :mod:`glyph2vec.models.family` (the nearest training families' move between the two weights, added
-    to each letter's code). ``rows``: the bank's fonts (:func:`bank_fonts`)."""
+    reference's own weight exactly as :func:`transfer_params` makes it, every other weight by the learned
+    correction of :mod:`glyph2vec.models.family` (``learned`` False: by the analogy, the nearest training
+    families' move between the two weights) added to each letter's code. ``rows``: the bank's fonts
+    (:func:`bank_fonts`)."""
     from .family import BankFamilies, nearest_fonts, reference_weight, weight_offset
 
     if not isinstance(model, LatentTransferModel):
@@ -281,8 +300,12 @@ def family_params(model, refs: np.ndarray, ref_chars: list[str], chars: str, wei
         if w == own:
             out[w] = transfer_params(model, refs, ref_chars, chars, 0, FOLLOW_REF_STEPS, timings)
             continue
-        offset, _ = weight_offset(model, order, fams, own, w)
-        P = model.recon.decode(codes + offset[idx])
+        if learned:
+            n = len(idx)
+            move = weight_shift_model()(codes, idx, torch.full((n,), float(own)), torch.full((n,), float(w)))
+        else:
+            move = weight_offset(model, order, fams, own, w)[0][idx]
+        P = model.recon.decode(codes + move)
         out[w] = {c: P[i].numpy() for i, c in enumerate(chars)}
     return own, out
 
