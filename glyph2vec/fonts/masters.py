@@ -42,6 +42,8 @@ def _sampler(ramp, convention: Convention, x_shift: float):
 #: this share of the way along them.
 CORNER_TURN = 25.0
 SIDE_PROBE = 0.3
+#: A corner moves at most this many times as far as its sides do (an acute apex's sides meet far out).
+CORNER_REACH = 1.5
 
 
 def _unit_normal(t: np.ndarray) -> np.ndarray:
@@ -105,7 +107,10 @@ def moved_outline(outline: GlyphOutline, ramp, char: str | None = None,
                 n1, n2 = _unit_normal(t_in[corner][j]), _unit_normal(t_out[corner][j])
                 M = np.array([n1, n2])
                 if abs(np.linalg.det(M)) > 1e-6:
-                    d_on[np.nonzero(corner)[0][j]] = np.linalg.solve(M, [u @ n1, v @ n2])
+                    d = np.linalg.solve(M, [u @ n1, v @ n2])
+                    reach = CORNER_REACH * max(np.linalg.norm(u), np.linalg.norm(v))
+                    norm = float(np.linalg.norm(d))  # an acute corner's meet runs far: no further than this
+                    d_on[np.nonzero(corner)[0][j]] = d if norm <= reach else d * (reach / norm)
         new = P.copy()
         new[on] = P[on] + d_on
         off = ~on
@@ -124,8 +129,18 @@ def moved_outline(outline: GlyphOutline, ramp, char: str | None = None,
                     d_b[j] = new[(i + 1) % n] - P[(i + 1) % n]
             new[off] = (4 * (M + d_m) - (A + d_a) - (B + d_b)) / 2
         moved.append((P, new, c))
-    for share in MOVE_SHARES:  # the whole move, unless it makes contours cross (a deep crotch, a closing counter)
-        trial = [[[float(x), float(y), p[2]] for (x, y), p in zip(P + share * (new - P), c)] for P, new, c in moved]
+    def placed(share: float) -> list:
+        return [[[float(x), float(y), p[2]] for (x, y), p in zip(P + share * (new - P), c)] for P, new, c in moved]
+
+    for _ in range(LOCAL_TRIES):  # where contours would cross (a deep crotch), the points there move less
+        where = crossings(recording_of(placed(1.0)))
+        if not len(where):
+            break
+        for P, new, c in moved:
+            near = np.min(np.linalg.norm(new[:, None, :] - where[None, :, :], axis=2), axis=1) < LOCAL_REACH
+            new[near] = P[near] + 0.5 * (new[near] - P[near])
+    for share in MOVE_SHARES:  # and if they still do, the whole glyph moves less
+        trial = placed(share)
         if not crossing(recording_of(trial)):
             break
     moved = trial
@@ -145,14 +160,23 @@ def moved_outline(outline: GlyphOutline, ramp, char: str | None = None,
 MOVE_SHARES = (1.0, 0.75, 0.5, 0.25, 0.0)
 
 
+#: Rounds of halving the moves of the points within LOCAL_REACH font units of a crossing.
+LOCAL_TRIES, LOCAL_REACH = 4, 60.0
+
+
 def crossing(recording, flatness: float = 4.0) -> bool:
     """Whether an outline's contours cross themselves or each other (segments of its flattened
     polylines that properly intersect, adjacent ones apart)."""
+    return bool(len(crossings(recording, flatness)))
+
+
+def crossings(recording, flatness: float = 4.0) -> np.ndarray:
+    """Where an outline's contours cross themselves or each other: (K, 2) points, font units."""
     from ..shapes.bezier import flatten_recording
 
     polys = flatten_recording(recording, flatness)
     if not polys:
-        return False
+        return np.zeros((0, 2))
     a = np.concatenate([p for p in polys])
     b = np.concatenate([np.roll(p, -1, axis=0) for p in polys])
     owner = np.concatenate([np.full(len(p), k) for k, p in enumerate(polys)])
@@ -170,7 +194,11 @@ def crossing(recording, flatness: float = 4.0) -> bool:
     same = owner[:, None] == owner[None, :]
     gap = np.abs(index[:, None] - index[None, :])
     adjacent = same & ((gap <= 1) | (gap == sizes[:, None] - 1))
-    return bool((hit & ~adjacent).any())
+    i, j = np.nonzero(hit & ~adjacent)
+    if not len(i):
+        return np.zeros((0, 2))
+    t = d3[i, j] / (d3[i, j] - d4[i, j])  # where along segment i the crossing is
+    return a[i] + t[:, None] * (b[i] - a[i])
 
 
 def master_outlines(default: dict, params: dict, resolution: int, convention: Convention = DEFAULT) -> dict:
