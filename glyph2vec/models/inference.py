@@ -262,13 +262,19 @@ def transfer_params(model, refs: np.ndarray, ref_chars: list[str], chars: str, r
     else:
         P = model.generate(x[:1].expand(len(idx), -1, -1, -1), idx)
     timings["decode"] = time.perf_counter() - t
-    out = {c: P[i].numpy() for i, c in enumerate(chars)}
-    if follow_refs > 0:
+    return _follow_references(model, {c: P[i].numpy() for i, c in enumerate(chars)}, refs, ref_chars, follow_refs,
+                              timings)
+
+
+def _follow_references(model, out: dict, refs: np.ndarray, ref_chars: list[str], steps: int, timings: dict) -> dict:
+    """The reference letters' parameters refined against their own images for ``steps`` (the output follows
+    the input where the model's shape cannot)."""
+    if steps > 0:
         t = time.perf_counter()
         for k, c in enumerate(ref_chars):
             if c in out:
                 with torch.enable_grad():
-                    out[c] = refine(model.recon, torch.from_numpy(out[c])[None], refs[k:k + 1], follow_refs)[0].numpy()
+                    out[c] = refine(model.recon, torch.from_numpy(out[c])[None], refs[k:k + 1], steps)[0].numpy()
         timings["follow"] = time.perf_counter() - t
     return out
 
@@ -297,8 +303,10 @@ def family_params(model, refs: np.ndarray, ref_chars: list[str], chars: str, wei
     codes = model.codes_for(z, ref_idx, idx)  # (N, latent)
     out = {}
     for w in weights:
-        if w == own:
-            out[w] = transfer_params(model, refs, ref_chars, chars, 0, FOLLOW_REF_STEPS, timings)
+        if w == own:  # exactly what style-transfer makes of the references
+            P = model.recon.decode(codes)
+            out[w] = _follow_references(model, {c: P[i].numpy() for i, c in enumerate(chars)}, refs, ref_chars,
+                                        FOLLOW_REF_STEPS, timings if timings is not None else {})
             continue
         if learned:
             n = len(idx)
