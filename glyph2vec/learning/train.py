@@ -120,6 +120,13 @@ class Distributed:
             import torch.distributed as dist
 
             if dist.is_initialized():
+                # every process past its last collective before the group goes: a gloo group torn down while
+                # the other process still talks to it aborts that process at exit ("terminate called without
+                # an active exception", seen once in a few runs of tests/test_distributed.py)
+                import gc
+
+                gc.collect()  # the DDP wrapper's reducer (it holds the group's pending work) goes first
+                dist.barrier()
                 dist.destroy_process_group()
 
 
