@@ -61,15 +61,11 @@ def _moves(sample, pts: np.ndarray, tangents: np.ndarray) -> np.ndarray:
     steps = np.arange(-MOVE_REACH, MOVE_REACH + MOVE_STEP / 2, MOVE_STEP)  # (T,)
     probe = pts[:, None, :] + steps[None, :, None] * normals[:, None, :]  # (N, T, 2)
     v = sample(probe.reshape(-1, 2)).reshape(len(pts), len(steps)) - 0.5
-    out = np.zeros((len(pts), 2))
-    for k in range(len(pts)):
-        s = np.sign(v[k])
-        cross = np.nonzero((s[:-1] > 0) & (s[1:] < 0))[0]  # from ink to paper going outward, as the edge does
-        if not len(cross):
-            continue
-        roots = steps[cross] + MOVE_STEP * v[k, cross] / (v[k, cross] - v[k, cross + 1])
-        out[k] = normals[k] * roots[np.argmin(np.abs(roots))]
-    return out
+    cross = (v[:, :-1] > 0) & (v[:, 1:] < 0)  # from ink to paper going outward, as the edge does
+    with np.errstate(divide="ignore", invalid="ignore"):
+        roots = np.where(cross, steps[:-1] + MOVE_STEP * v[:, :-1] / (v[:, :-1] - v[:, 1:]), np.inf)
+    nearest = roots[np.arange(len(pts)), np.argmin(np.abs(roots), axis=1)]
+    return np.where(np.isfinite(nearest)[:, None], normals * np.where(np.isfinite(nearest), nearest, 0.0)[:, None], 0.0)
 
 
 def moved_outline(outline: GlyphOutline, ramp, char: str | None = None,
@@ -118,17 +114,14 @@ def moved_outline(outline: GlyphOutline, ramp, char: str | None = None,
             A, B, C = left[off], right[off], P[off]
             M = (A + 2 * C + B) / 4
             d_m = _moves(sample, M, B - A)
-            d_a = _moves(sample, A, B - A)
-            d_b = _moves(sample, B, B - A)
-            # an anchor that is an on-curve point moves as that point did
-            idx = np.nonzero(off)[0]
-            for j, i in enumerate(idx):
-                if on[(i - 1) % n]:
-                    d_a[j] = new[(i - 1) % n] - P[(i - 1) % n]
-                if on[(i + 1) % n]:
-                    d_b[j] = new[(i + 1) % n] - P[(i + 1) % n]
+            # an anchor that is an on-curve point moves as that point did; a midpoint of two off-curves, itself
+            step = new - P
+            before, after = np.nonzero(off)[0] - 1, (np.nonzero(off)[0] + 1) % n
+            d_a = np.where(on[before][:, None], step[before], _moves(sample, A, B - A))
+            d_b = np.where(on[after][:, None], step[after], _moves(sample, B, B - A))
             new[off] = (4 * (M + d_m) - (A + d_a) - (B + d_b)) / 2
         moved.append((P, new, c))
+
     def placed(share: float) -> list:
         return [[[float(x), float(y), p[2]] for (x, y), p in zip(P + share * (new - P), c)] for P, new, c in moved]
 

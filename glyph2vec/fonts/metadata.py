@@ -44,11 +44,10 @@ def key_of_glyph_name(name: str) -> str | None:
     from fontTools.agl import toUnicode
 
     base, dot, suffix = name.partition(".")
-    sample = 0
-    if dot:
-        if not (f".{suffix}".startswith(ALT_SUFFIX) and suffix[len(ALT_SUFFIX) - 1:].isdigit()):
-            return None
-        sample = int(suffix[len(ALT_SUFFIX) - 1:])
+    number = suffix[len(ALT_SUFFIX) - 1:]
+    if dot and not (f"{dot}{suffix}".startswith(ALT_SUFFIX) and number.isdigit()):
+        return None
+    sample = int(number) if dot else 0
     text = toUnicode(base)
     if not text or any(not c.isprintable() or c.isspace() for c in text):
         return None

@@ -151,24 +151,30 @@ def fix_polarity(a: np.ndarray) -> tuple[np.ndarray, bool]:
 GROUND_SIDE = 128
 
 
-def flatten_background(a: np.ndarray) -> np.ndarray:
-    """Stretch the gray levels so the ground (border median) is white and the darkest ink black;
-    an uneven ground (a scan's shading) is divided out by a heavily blurred copy of the image."""
+def ground_of(a: np.ndarray, side: int, sizes) -> np.ndarray:
+    """The paper's level under an image (H, W), paper 1: a max filter removes the strokes, a blur smooths
+    what is left; both on a copy reduced by block maxima to about ``side`` pixels (strokes cannot come
+    back), then enlarged again. ``sizes(f, small_shape)``: (max filter side, blur radius) in the reduced
+    copy's pixels, ``f`` its reduction."""
     from PIL import Image, ImageFilter
 
     h, w = a.shape
-    radius = max(h, w) / 8.0
-    # the ground: a max filter removes the strokes, a blur smooths what is left; both on a copy
-    # reduced by block maxima (strokes cannot come back), then enlarged again
-    f = max(1, max(h, w) // GROUND_SIDE)
+    f = max(1, max(h, w) // side)
     H, W = -(-h // f) * f, -(-w // f) * f
     small = np.pad(a, ((0, H - h), (0, W - w)), mode="edge").reshape(H // f, f, W // f, f).max(axis=(1, 3))
     im = Image.fromarray(np.round(small * 255).astype(np.uint8))
-    k = max(3, int(radius / f / 2) | 1)
-    ground = im.filter(ImageFilter.MaxFilter(min(k, 61))).filter(ImageFilter.GaussianBlur(radius / f))
+    k, blur = sizes(f, small.shape)
+    ground = im.filter(ImageFilter.MaxFilter(k)).filter(ImageFilter.GaussianBlur(blur))
     if f > 1:
         ground = ground.resize((W, H), Image.BILINEAR)
-    g = np.maximum(np.asarray(ground, dtype=np.float32)[:h, :w] / 255.0, 1e-3)
+    return np.asarray(ground, dtype=np.float32)[:h, :w] / 255.0
+
+
+def flatten_background(a: np.ndarray) -> np.ndarray:
+    """Stretch the gray levels so the ground (border median) is white and the darkest ink black;
+    an uneven ground (a scan's shading) is divided out by a heavily blurred copy of the image."""
+    radius = max(a.shape) / 8.0
+    g = np.maximum(ground_of(a, GROUND_SIDE, lambda f, _: (min(max(3, int(radius / f / 2) | 1), 61), radius / f)), 1e-3)
     b = np.clip(a / g, 0.0, 1.0)
     lo = float(np.percentile(b, 0.5))
     hi = float(np.median(_border(b)))

@@ -21,7 +21,7 @@ import numpy as np
 
 from ..charsets import key_char
 from ..errors import plural
-from .normalize import INK_THRESHOLD, Measured, detail, place
+from .normalize import INK_THRESHOLD, Measured, detail, ground_of, place
 from .template import (CODE_COLUMNS, CODE_MODULE, MARK, PAPERS, PRINT_DARKEST, Layout, TemplateError,
                        code_origin, code_rows, decode_code, layout)
 
@@ -63,17 +63,11 @@ class ReadPage:
 
 def paper_level(gray: np.ndarray) -> np.ndarray:
     """The image divided by its paper's level (uneven light, a shadow), paper ~1, ink dark."""
-    from PIL import Image, ImageFilter
+    def sizes(f, small_shape):
+        k = max(3, int(LEVEL_FILTER * max(small_shape)) | 1)
+        return k, k
 
-    h, w = gray.shape
-    f = max(1, max(h, w) // LEVEL_SIDE)
-    H, W = -(-h // f) * f, -(-w // f) * f
-    small = np.pad(gray, ((0, H - h), (0, W - w)), mode="edge").reshape(H // f, f, W // f, f).max(axis=(1, 3))
-    k = max(3, int(LEVEL_FILTER * max(small.shape)) | 1)
-    im = Image.fromarray(np.round(small * 255).astype(np.uint8))
-    ground = im.filter(ImageFilter.MaxFilter(k)).filter(ImageFilter.GaussianBlur(k))
-    ground = ground.resize((W, H), Image.BILINEAR) if f > 1 else ground
-    g = np.maximum(np.asarray(ground, dtype=np.float32)[:h, :w] / 255.0, 0.05)
+    g = np.maximum(ground_of(gray, LEVEL_SIDE, sizes), 0.05)
     return np.clip(gray / g, 0.0, 1.0).astype(np.float32)
 
 

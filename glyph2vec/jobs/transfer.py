@@ -163,23 +163,21 @@ def _write_family(job: StyleTransferJob, model, refs: np.ndarray, given: list, c
                   workers) -> JobReport:
     """A family of one font a weight (:func:`glyph2vec.models.inference.family_params`), written together
     into the folder ``job.output`` (all of them, or none)."""
-    from ..models.family import WEIGHT_NAMES, estimate_weight
+    from ..models.family import WEIGHT_NAMES
     from ..models.inference import family_params
 
     t = time.perf_counter()
-    weights = list(job.weights)
-    if job.variable:  # the default master is the reference's own weight, inside the asked range
-        own = estimate_weight(model, refs, given, bank_fonts(job.checkpoint))
-        if not min(weights) <= own <= max(weights):
-            raise InputError(f"--weights {','.join(map(str, weights))}: the range does not hold the reference's weight "
-                             f"({own}, {WEIGHT_NAMES[own]}), a variable font's default master")
-        weights = sorted(set(weights) | {own})
-    own, by_weight = family_params(model, refs, given, chars, weights, bank_fonts(job.checkpoint), report.timings)
+    weights, rows = list(job.weights), bank_fonts(job.checkpoint)
+    # a variable font's default master is the reference's own weight, which must lie inside the asked range
+    own, by_weight = family_params(model, refs, given, chars, weights, rows, report.timings, with_own=job.variable)
+    if job.variable and not min(weights) <= own <= max(weights):
+        raise InputError(f"--weights {','.join(map(str, weights))}: the range does not hold the reference's weight "
+                         f"({own}, {WEIGHT_NAMES[own]}), a variable font's default master")
     report.timings["family"] = time.perf_counter() - t
     report.notes.append(f"the reference's weight: {own} ({WEIGHT_NAMES[own]}), read from the training fonts "
                         "nearest it; the other weights move as their families do")
     log(report.notes[-1])
-    report.leans_on = leaned_on(model, refs, given, bank_fonts(job.checkpoint))
+    report.leans_on = leaned_on(model, refs, given, rows)
     if job.variable:
         return _write_variable(job, own, by_weight, report, workers)
     targets = family_targets(job)
@@ -205,6 +203,7 @@ def _write_variable(job: StyleTransferJob, own: int, by_weight: dict, report: Jo
     onto that weight's field (:mod:`glyph2vec.fonts.masters`), written as UFO masters, a designspace and
     the variable TTF, together into the folder ``job.output``."""
     from ..fonts.masters import compatible, master_outlines, write_variable
+    from ..fonts.metadata import postscript_name
 
     t = time.perf_counter()
     default = fit_outlines(by_weight[own], job.settings, workers=workers)
@@ -215,6 +214,8 @@ def _write_variable(job: StyleTransferJob, own: int, by_weight: dict, report: Jo
         raise InputError(f"the masters of {', '.join(bad[:5])} are not point-compatible; no font written")
     report.timings["outline"] = time.perf_counter() - t
     t = time.perf_counter()
+    refuse_existing([Path(job.output) / f"{postscript_name(job.family, weight_style(w))}.ufo" for w in masters],
+                    job.force)  # the reference's own master too, which no --weights named
     with staged_folder(job.output) as stage:
         written = write_variable(masters, own, stage, job.family, weight_style, kern=job.kern)
     report.written += [Path(job.output) / written["variable"].name, Path(job.output) / written["designspace"].name]

@@ -110,7 +110,8 @@ class WeightShiftConfig:
     chars: int = 62  # letters the codes are of (the transfer model's set, in its order)
     width: int = 512  # hidden width of the MLP (two hidden layers)
     char_embed: int = 16  # letter embedding size
-    steps: int = 3000  # training steps (Adam, batch 512) on the bank's pairs of a family's weights
+    steps: int = 3000  # training steps (Adam) on the bank's pairs of a family's weights
+    batch: int = 512  # (pair, letter) samples a step
     lr: float = 1e-3  # Adam learning rate
     seed: int = 0  # sampling seed of training
 

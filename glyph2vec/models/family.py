@@ -25,6 +25,7 @@ stems nearer their true ratio and more counters as the true fonts').
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 import torch
@@ -61,11 +62,17 @@ class BankFamilies:
         return cls(tuple(r["family_key"] for r in rows), np.array([int(float(r["weight"] or 400)) for r in rows]),
                    np.array([r["italic"] in ("1", "true", "True") for r in rows]))
 
+    @cached_property
+    def _rows(self) -> dict:
+        """{(family key, italic, weight): the first bank row of it}."""
+        out = {}
+        for row, key in enumerate(zip(self.family, self.italic.tolist(), self.weight.tolist())):
+            out.setdefault(key, row)
+        return out
+
     def member(self, row: int, weight: int) -> int | None:
         """The bank row of ``row``'s family at ``weight`` (its own slant), or None."""
-        hit = np.nonzero((np.asarray(self.family) == self.family[row]) & (self.weight == weight)
-                         & (self.italic == self.italic[row]))[0]
-        return int(hit[0]) if len(hit) else None
+        return self._rows.get((self.family[row], bool(self.italic[row]), int(weight)))
 
 
 def nearest_fonts(model, z_refs: torch.Tensor, ref_idx: torch.Tensor) -> np.ndarray:
@@ -79,18 +86,6 @@ def reference_weight(order: np.ndarray, fams: BankFamilies, voters: int = WEIGHT
     """The reference's weight: the median weight of its nearest bank fonts, to the hundred (100-900)."""
     w = float(np.median(fams.weight[order[:voters]]))
     return int(min(900, max(100, round(w / 100) * 100)))
-
-
-def estimate_weight(model, refs, ref_chars: list[str], rows: list[dict] | None) -> int:
-    """The weight of reference glyphs (R, S, S), as :func:`glyph2vec.models.inference.family_params` reads it."""
-    from .inference import CODE_REFINE_LR, CODE_REFINE_STEPS, refine_code
-
-    fams = BankFamilies.from_rows(rows or [])
-    ref_idx = torch.tensor([model.cfg.chars.index(c) for c in ref_chars])
-    with torch.no_grad():
-        z = model.encode(torch.as_tensor(refs, dtype=torch.float32)[:, None])
-    z = refine_code(model.recon, z, refs, CODE_REFINE_STEPS, CODE_REFINE_LR)
-    return reference_weight(nearest_fonts(model, z, ref_idx), fams)
 
 
 def weight_offset(model, order: np.ndarray, fams: BankFamilies, source: int, target: int,
@@ -174,8 +169,8 @@ def train_weight_shift(bank: torch.Tensor, fams: BankFamilies, code_mean: torch.
     gen = torch.Generator().manual_seed(cfg.seed)
     weight = torch.as_tensor(fams.weight, dtype=torch.float32)
     for step in range(cfg.steps):
-        k = torch.randint(0, len(pairs), (512,), generator=gen)
-        c = torch.randint(0, bank.shape[1], (512,), generator=gen)
+        k = torch.randint(0, len(pairs), (cfg.batch,), generator=gen)
+        c = torch.randint(0, bank.shape[1], (cfg.batch,), generator=gen)
         a, b = torch.as_tensor(pairs[k.numpy(), 0]), torch.as_tensor(pairs[k.numpy(), 1])
         za, zb = bank[a, c], bank[b, c]
         loss = (((model(za, c, weight[a], weight[b]) - (zb - za)) / model.code_std) ** 2).mean()

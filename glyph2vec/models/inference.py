@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass
+from functools import lru_cache
 from importlib import resources
 from pathlib import Path
 
@@ -40,17 +41,13 @@ def default_weight_shift_checkpoint() -> Path:
     return Path(str(resources.files("glyph2vec") / "weights" / "weight_shift.pt"))
 
 
-_WEIGHT_SHIFT = {}
-
-
+@lru_cache(maxsize=1)
 def weight_shift_model():
     """The shipped weight correction, loaded once a process."""
-    if "model" not in _WEIGHT_SHIFT:
-        from .checkpoint import load_checkpoint
-        from .family import WeightShiftModel
+    from .checkpoint import load_checkpoint
+    from .family import WeightShiftModel
 
-        _WEIGHT_SHIFT["model"] = load_checkpoint(default_weight_shift_checkpoint(), WeightShiftModel)[0]
-    return _WEIGHT_SHIFT["model"]
+    return load_checkpoint(default_weight_shift_checkpoint(), WeightShiftModel)[0]
 
 
 #: The shipped transfer model's bank, font by font (tools/bank_fonts.py): row, file, family, style, license.
@@ -281,12 +278,13 @@ def _follow_references(model, out: dict, refs: np.ndarray, ref_chars: list[str],
 
 @torch.no_grad()
 def family_params(model, refs: np.ndarray, ref_chars: list[str], chars: str, weights: list[int], rows: list[dict] | None,
-                  timings: dict | None = None, learned: bool = True) -> tuple[int, dict[int, dict[str, np.ndarray]]]:
+                  timings: dict | None = None, learned: bool = True,
+                  with_own: bool = False) -> tuple[int, dict[int, dict[str, np.ndarray]]]:
     """References of one font -> (their weight, estimated; {weight: curve parameters of every char}): the
     reference's own weight exactly as :func:`transfer_params` makes it, every other weight by the learned
     correction of :mod:`glyph2vec.models.family` (``learned`` False: by the analogy, the nearest training
     families' move between the two weights) added to each letter's code. ``rows``: the bank's fonts
-    (:func:`bank_fonts`)."""
+    (:func:`bank_fonts`); ``with_own``: the reference's own weight made too, asked for or not."""
     from .family import BankFamilies, nearest_fonts, reference_weight, weight_offset
 
     if not isinstance(model, LatentTransferModel):
@@ -302,7 +300,7 @@ def family_params(model, refs: np.ndarray, ref_chars: list[str], chars: str, wei
     own = reference_weight(order, fams)
     codes = model.codes_for(z, ref_idx, idx)  # (N, latent)
     out = {}
-    for w in weights:
+    for w in sorted(set(weights) | {own}) if with_own else weights:
         if w == own:  # exactly what style-transfer makes of the references
             P = model.recon.decode(codes)
             out[w] = _follow_references(model, {c: P[i].numpy() for i, c in enumerate(chars)}, refs, ref_chars,
