@@ -263,6 +263,9 @@ def bench_variable(lines: list[str], exe: str | None = None) -> None:
             subprocess.run([sys.executable, "-m", "glyph2vec", *cmd], check=True, capture_output=True)
             return time.perf_counter() - t
 
+        t = time.perf_counter()
+        subprocess.run([sys.executable, "-c", "import torch"], check=True, capture_output=True)
+        torch_s = time.perf_counter() - t
         one = timed(["style-transfer", ref, "-o", str(d / "one.ttf")])
         static = timed(["style-transfer", ref, "-o", str(d / "static"), "--weights", VARIABLE_WEIGHTS])
         var = timed(["style-transfer", ref, "-o", str(d / "var"), "--weights", VARIABLE_WEIGHTS, "--variable"])
@@ -310,6 +313,7 @@ def bench_variable(lines: list[str], exe: str | None = None) -> None:
               + ". The static fonts fit each weight's field afresh; the variable font moves one weight's points, so "
               "the two differ where the fields' shapes do (a bold's rounder joins, a closing counter).",
               f"- Whole runs: one `style-transfer` {one:.1f} s; three static weights {static:.1f} s ({static / one:.2f}×, "
-              f"target ≤ 2×); the variable font {var:.1f} s ({var / one:.2f}×, target ≤ 3×).",
+              f"target ≤ 2×); the variable font {var:.1f} s ({var / one:.2f}×, target ≤ 3×); `python -c \"import torch\"` "
+              f"{torch_s:.1f} s in the same run ({one / torch_s:.1f}×, {static / torch_s:.1f}× and {var / torch_s:.1f}× it).",
               f"- The weight axis in {AXIS_STEPS} steps from {lo} to {hi}, each instance set at 100 px by FreeType 2.13 "
               f"(fontTools' FreeTypePen, no shaping): `{AXIS_SPECIMEN}`.", ""]

@@ -182,6 +182,12 @@ def bench_templates(lines: list[str], recon, corpus: Path = Path("../shared/font
                         fb_font = tmp / "fontbakery.ttf"
                         shutil.copy(out, fb_font)
         fb = _fontbakery(fb_font, os.environ.get("FONTBAKERY") or shutil.which("fontbakery")) if fb_font else None
+    import subprocess
+    import sys
+
+    t = time.perf_counter()
+    subprocess.run([sys.executable, "-c", "import torch"], check=True, capture_output=True)
+    torch_s = time.perf_counter() - t
     n = len(fonts)
     lines += [f"`python -m benchmarks.run --only templates` ({n} val fonts, seeded): `glyph2vec template --samples 2 "
               f"--ligatures \"{LIGATURES}\"` ({len(lay.pages)} A4 pages, {cells} cells: 62 characters twice and "
@@ -208,7 +214,10 @@ def bench_templates(lines: list[str], recon, corpus: Path = Path("../shared/font
     fb_ = np.asarray(folder["base"])
     lines.append(f"| the same drawings as folders | — | {np.mean(folder['iou']):.4f} | — | {fb_.mean():.4f} / "
                  f"{np.quantile(fb_, 0.95):.4f} / {fb_.max():.4f} | | | |")
-    lines += ["", "Shaping (HarfBuzz, the first font's fonts): "]
+    s_all = [v for st in stats.values() for v in st["s"]]
+    lines += ["", f"Speed: {np.mean(s_all):.1f} s for both pages (128 glyphs) in process, against `python -c \"import "
+              f"torch\"` {torch_s:.1f} s in the same run ({np.mean(s_all) / torch_s:.1f}×).", "",
+              "Shaping (HarfBuzz, the first font's fonts): "]
     for vname, banana, fine in shaping:
         lines.append(f"- {vname}: \"banana little\" → `{' '.join(banana)}`; \"fine\" → `{' '.join(fine)}`")
     lines += ["", fb or "fontbakery not found (`FONTBAKERY=fb/bin/fontbakery make bench ONLY=templates`): skipped.", ""]
