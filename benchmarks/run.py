@@ -4,7 +4,8 @@
                              [--only PART ...]
 
 Run from the repository root. The parts (backend, dataset, model, outlines, fonts, inputs, large,
-sheets, transfer, generated, ufo, fontbakery, fuzz, startup, batch, structure, drawings, templates, family) live in the modules of this folder
+sheets, transfer, generated, ufo, fontbakery, fuzz, startup, batch, structure, drawings, templates, family, whole) live in the
+modules of this folder
 (``generated`` in outlines, ``ufo`` and ``fontbakery`` in fonts); sections whose inputs are missing (the
 corpus, the datasets) are reported as skipped, and ``--skip`` keeps a part's previous sections.
 """
@@ -20,7 +21,7 @@ from pathlib import Path
 from glyph2vec import __version__
 
 from benchmarks import (backend, batch, dataset, drawings, family, fonts, fuzz, inputs, large, model, outlines, sheets,
-                        startup, structure, templates, transfer)
+                        startup, structure, templates, transfer, whole)
 
 
 #: Each part of the bench and the headings of the sections it writes (what ``--skip`` keeps).
@@ -44,6 +45,7 @@ PARTS = {
     "drawings": ("## Reference drawings",),
     "templates": ("## Handwriting templates",),
     "family": ("## Families",),
+    "whole": ("## Whole letters",),
 }
 
 
@@ -132,6 +134,7 @@ def main(argv=None) -> None:
         "drawings": lambda: drawings.bench_drawings(lines, a.corpus),
         "templates": lambda: templates.bench_templates(lines, recon, a.corpus),
         "family": lambda: family.bench_family(lines, a.corpus),
+        "whole": lambda: whole.bench_whole(lines, a.transfer),
     }
     for part, run in runs.items():
         t = time.time()

@@ -1164,5 +1164,24 @@ def evaluate_transfer_cmd(obj, data, train_data, checkpoint, recon_ckpt, fonts, 
     emit_json(metrics, json_out)
 
 
+@evaluate.command("topology")
+@click.option("--data", type=in_path, required=True, help="Validation dataset with the model's characters.")
+@click.option("--checkpoint", type=click.Path(dir_okay=False, path_type=Path), default=None,
+              help="Transfer checkpoint (default: the shipped one).")
+@click.option("--fonts", type=click.IntRange(min=1), default=30, show_default=True,
+              help="Fonts (evaluate transfer's seeded sample and reference capitals).")
+@click.option("--json", "json_out", type=click.Path(dir_okay=False, path_type=Path), default=None)
+@click.pass_obj
+def evaluate_topology_cmd(obj, data, checkpoint, fonts, json_out):
+    """Whole letters: glyphs written with more pieces or fewer counters than the true font's, font by font."""
+    from .learning.dataset import load_dataset
+    from .learning.evaluate import evaluate_topology
+    from .models.checkpoint import load_checkpoint
+    from .models.inference import TRANSFER_KINDS, default_transfer_checkpoint
+
+    model = load_checkpoint(checkpoint or default_transfer_checkpoint(), TRANSFER_KINDS)[0]
+    emit_json(evaluate_topology(model, load_dataset(data), fonts), json_out)
+
+
 if __name__ == "__main__":  # pragma: no cover
     main()

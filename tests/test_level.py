@@ -81,11 +81,13 @@ def test_a_level_that_would_cut_a_hairline_is_halved():
     # opening (spurs under 16 units) removes: two pieces, so half the level is taken (a 20-unit bar)
     hairline = glyph((0, 100, 0, 700), (100, 300, 300, 330), (300, 400, 0, 700))
     settings = OutlineSettings().resolved(from_curves=True)
-    ramp = levelled_ramp(hairline, -10.0, settings)
+    ramp, level = levelled_ramp(hairline, -10.0, settings)
+    assert level == -5.0
     row = ramp.values[int((_y(200) - ramp.window[1]) / ramp.pitch)]
     first = row[: int(round(200 / S / ramp.pitch))]
     assert first.sum() * ramp.pitch * S == pytest.approx(90, abs=0.5)
     # thickening that keeps the pieces and counters is taken whole
-    ramp = levelled_ramp(stem(100), 10.0, settings)
+    ramp, level = levelled_ramp(stem(100), 10.0, settings)
+    assert level == 10.0
     row = ramp.values[int((_y(200) - ramp.window[1]) / ramp.pitch)]
     assert row.sum() * ramp.pitch * S == pytest.approx(120, abs=0.5)

@@ -66,29 +66,19 @@ def stem_levels(items: list, settings: TidySettings, convention: Convention = DE
     return levels
 
 
-def _topology(ramp, settings: OutlineSettings, convention: Convention) -> tuple[int, int]:
-    """(pieces, counters) of a ramp as it will be outlined: closed and opened as
-    :func:`glyph2vec.shapes.contours.clean_contours` does, specks and holes under the settings' areas not
-    counted (a level that opens a seam inside the ink opens a crack the closing fills again)."""
-    from scipy import ndimage
+def _topology(ramp, settings: OutlineSettings, convention: Convention):
+    """Pieces and counters of a ramp as it will be outlined (:mod:`glyph2vec.fonts.whole`): closed and
+    opened as :func:`glyph2vec.shapes.contours.clean_contours` does, specks and holes under the settings'
+    areas not counted (a level that opens a seam inside the ink opens a crack the closing fills again)."""
+    from ..shapes.topology import ink_topology
+    from .whole import ink_as_outlined, least_areas
 
-    from ..shapes.contours import close_open
-
-    px = convention.units_per_field * ramp.pitch  # font units a pixel
-    pad = 2 + int(np.ceil(max(settings.clean_radius, settings.spur_radius) / px))
-    ink = close_open(np.pad(ramp.values, pad), settings.clean_radius / px, settings.spur_radius / px) > 0.5
-    least_piece = settings.speck_area / px ** 2
-    least_hole = (settings.hole_area or settings.speck_area) / px ** 2
-    pieces, n = ndimage.label(ink, structure=np.ones((3, 3)))
-    sizes = np.bincount(pieces.ravel())[1:]
-    paper, m = ndimage.label(~ink)
-    holes = np.bincount(paper.ravel())[1:]
-    outside = paper[0, 0]
-    return int((sizes >= least_piece).sum()), int(sum(1 for k, a in enumerate(holes, 1) if k != outside and a >= least_hole))
+    ink = ink_as_outlined(settings, ramp.pitch, convention)(ramp.values)
+    return ink_topology(ink, *least_areas(settings, ramp.pitch, convention))
 
 
 def levelled_ramp(params, level: float, settings: OutlineSettings, convention: Convention = DEFAULT):
-    """The ramp of curve parameters at ``level`` font units (:func:`glyph2vec.shapes.raster.curve_ramp`),
+    """(ramp, its level) of curve parameters at ``level`` font units (:func:`glyph2vec.shapes.raster.curve_ramp`),
     or at half of it, or at 0, the first that keeps the glyph's pieces and counters as they will be
     outlined (``settings``, resolved): thinning a glyph must not cut a hairline, thickening it must not
     close a counter."""
@@ -97,10 +87,10 @@ def levelled_ramp(params, level: float, settings: OutlineSettings, convention: C
     pitch = 2.0 / settings.resolution
     plain = curve_ramp(params, pitch)
     if plain is None or level == 0.0:
-        return plain
+        return plain, 0.0
     before = _topology(plain, settings, convention)
     for share in (1.0, 0.5):
         ramp = curve_ramp(params, pitch, share * level / convention.units_per_field)
         if ramp is not None and _topology(ramp, settings, convention) == before:
-            return ramp
-    return plain
+            return ramp, share * level
+    return plain, 0.0

@@ -175,20 +175,57 @@ def fit_outline_list(items: list, settings: OutlineSettings = OutlineSettings(),
     if not tidy:
         return fit_each(items, settings, jobs, workers)
     curves = [k for k, (P, _) in enumerate(items) if P is not None and not isinstance(P, (SampledField, Ramp))]
+    params = {k: items[k][0] for k in curves}
+    levels = {}
     if tidy.level_tolerance and curves and one_font:  # a model's stems evened by their fields' level (fonts.level)
         from .level import levelled_ramp, stem_levels
 
-        levels = stem_levels([items[k] for k in curves], tidy)
         items, resolved = list(items), settings.resolved(from_curves=True)
-        for k, level in zip(curves, levels):
+        for k, level in zip(curves, stem_levels([items[k] for k in curves], tidy)):
             if level:
-                items[k] = (levelled_ramp(items[k][0], level, resolved), items[k][1])
+                ramp, levels[k] = levelled_ramp(items[k][0], level, resolved)
+                items[k] = (ramp, items[k][1])
     fitted = fit_each(items, settings, jobs, workers)
+    if curves and (tidy.join_depth or tidy.open_depth):
+        fitted = _made_whole(fitted, items, params, levels, tidy, settings)
     from .tidy import tidy_outlines
 
     if not one_font:
         return [tidy_outlines([o], [c], tidy)[0] for o, (_, c) in zip(fitted, items)]
     return tidy_outlines(fitted, [c for _, c in items], tidy)
+
+
+def _made_whole(fitted: list, items: list, params: dict, levels: dict, tidy, settings: OutlineSettings) -> list:
+    """The fitted outlines of a model's glyphs (``params``: item index -> curve parameters, ``levels``: the
+    level each was outlined at) that came out in more pieces or with fewer counters than their letters
+    have in most training fonts, made whole where their fields show the way and fitted again
+    (:mod:`glyph2vec.fonts.whole`); the others as they are. Counted on the outline itself, so only the
+    few glyphs that need it pay for the field."""
+    from ..charsets import key_char
+    from ..shapes.contours import Ramp
+    from ..shapes.raster import curve_ramp
+    from ..shapes.topology import recording_topology
+    from .whole import letter_topology, whole_glyph
+
+    resolved = settings.resolved(from_curves=True)
+    least = (resolved.speck_area, resolved.hole_area or resolved.speck_area)
+    fitted = list(fitted)
+    for k, P in params.items():
+        c = items[k][1]
+        letter = key_char(c) if c is not None else None  # an alternate is its letter
+        want = letter_topology(letter) if letter is not None else None
+        if want is None or fitted[k].recording is None:
+            continue
+        got = recording_topology(fitted[k].recording, *least)
+        if not ((want.pieces is not None and got.pieces > want.pieces)
+                or (want.counters is not None and got.counters < want.counters)):
+            continue
+        level = levels.get(k, 0.0)
+        ramp = items[k][0] if isinstance(items[k][0], Ramp) else curve_ramp(P, 2.0 / resolved.resolution)
+        ramp, joined, opened = whole_glyph(P, ramp, letter, tidy, resolved, level)
+        if joined or opened:
+            fitted[k] = glyph_outline(ramp, DEFAULT, settings, c)
+    return fitted
 
 
 def fit_each(items: list, settings: OutlineSettings = OutlineSettings(), jobs: int | None = None,

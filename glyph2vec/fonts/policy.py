@@ -59,6 +59,13 @@ class TidySettings:
     straight_curve: float = 2.0  # a curve whose handles lie this near its chord is a line
     level_tolerance: float = 0.2  # a model's glyph whose stem is within this share of its font's is made
     #   that width by its field's level, before fitting (:mod:`glyph2vec.fonts.level`; 0: not)
+    join_depth: float = 29.0  # a model's glyph in more pieces than its letter has is joined along its field's
+    #   lowest way where that way stays this near zero (1.5 canvas pixels; :mod:`glyph2vec.fonts.whole`; 0: not)
+    open_depth: float = 29.0  # a counter its letter has and the glyph lacks is opened at its field's highest
+    #   hill inside the ink where the hill comes this near zero (0: not)
+    join_width: float = 19.0  # a joining stroke is at least this wide (a canvas pixel; more than the spurs CURVES
+    #   opens, 16)
+    open_width: float = 12.0  # an opened counter reaches this far below its hill's top
 
 
 #: The tidy step by source, named once. ``TIDY_CURVES``: a model's own curves (style-transfer, export,
@@ -72,7 +79,8 @@ class TidySettings:
 #: 300 px stems within 3% took the stem CV from 0.033 to 0.029 for 0.0011 of shape IoU.
 TIDY_CURVES = TidySettings()
 TIDY_FOLLOWED = TidySettings(zone_tolerance=3.0, align_within=0.0, stem_tolerance=0.03, group_spread=3.0,
-                             flat_cut_angle=0.0, straight_curve=0.0, level_tolerance=0.0)
+                             flat_cut_angle=0.0, straight_curve=0.0, level_tolerance=0.0, join_depth=0.0,
+                             open_depth=0.0)
 #: The pitch (field units) of the followed fields TIDY_FOLLOWED was chosen on: drawings at a cap height of
 #: 300-400 px, followed 8x finer than the canvas.
 TIDY_FOLLOWED_PITCH = 2.0 / 512

@@ -176,6 +176,89 @@ def _code_retrieval_rows(model, truth: np.ndarray, refs: list[str], few: list[li
     return rows
 
 
+def _seeded_references(rng, n_val: int, n_fonts: int, chars: str) -> tuple[np.ndarray, list[str]]:
+    """``evaluate transfer``'s draw: ``n_fonts`` val fonts (sorted) and one capital of each."""
+    fonts = np.sort(rng.choice(n_val, size=min(n_fonts, n_val), replace=False))
+    upper = "".join(c for c in chars if c.isupper()) or chars
+    return fonts, [upper[i] for i in rng.integers(0, len(upper), size=len(fonts))]
+
+
+def seeded_references(n_val: int, n_fonts: int, chars: str) -> tuple[np.ndarray, list[str]]:
+    """The val fonts and reference capitals ``evaluate transfer --fonts n_fonts`` draws."""
+    return _seeded_references(np.random.default_rng(TRANSFER_SEED), n_val, n_fonts, chars)
+
+
+def font_topologies(path: str, chars: str) -> dict:
+    """Each character's :class:`~glyph2vec.shapes.topology.Topology` in a font file (``path#index``),
+    overlaps removed, specks and pinholes under the written outlines' least areas (speck 100, hole 1000
+    square units at a cap height of 700) left out; characters the font lacks are not in it."""
+    from fontTools.pens.recordingPen import DecomposingRecordingPen
+
+    from ..fonts.policy import CURVES, DEFAULT_SPECK_AREA
+    from ..fonts.read import h_height, open_font_path
+    from ..shapes.convention import DEFAULT
+    from ..shapes.topology import recording_topology
+
+    font = open_font_path(path)
+    gs, cmap = font.getGlyphSet(), font.getBestCmap() or {}
+    cap = h_height(font) or font["head"].unitsPerEm * 0.7
+    k = (cap / DEFAULT.cap_height_units) ** 2
+    out = {}
+    for c in chars:
+        if ord(c) in cmap:
+            rec = DecomposingRecordingPen(gs)
+            gs[cmap[ord(c)]].draw(rec)
+            out[c] = recording_topology(rec.value, DEFAULT_SPECK_AREA * k, CURVES["hole_area"] * k)
+    return out
+
+
+def evaluate_topology(model, val: GlyphDataset, n_fonts: int = 30, settings: dict | None = None,
+                      fonts=None, refs=None, keep: bool = False) -> dict:
+    """Whole letters, glyph by glyph against the true font: for ``evaluate transfer``'s seeded val fonts
+    and references (or ``fonts`` and ``refs`` given), every character generated from the one capital
+    and outlined as ``style-transfer`` writes it, with each of ``settings`` (name -> OutlineSettings;
+    default: the written defaults). A glyph is **broken** when it has more pieces than the true glyph,
+    its **counter closed** when it has fewer counters (overlaps removed; specks and pinholes under the
+    outline's least areas not counted). Per font: the letters of each, the true glyphs off their letters'
+    usual topology (:func:`glyph2vec.fonts.whole.letter_topology`: more pieces, fewer counters or more
+    than one counter more: texture holes, symbols, stencils), the seconds
+    the outlines took; ``keep``: the outlines too."""
+    from ..fonts.outline import fit_outline_list
+    from ..fonts.policy import OutlineSettings
+    from ..fonts.whole import letter_topology
+    from ..models.inference import FOLLOW_REF_STEPS, transfer_params
+    from ..shapes.topology import recording_topology
+
+    chars = model.cfg.chars
+    if val.chars != chars:
+        raise DataMismatchError(f"the validation data holds {val.chars!r}; the model generates {chars!r}")
+    settings = settings or {"written": OutlineSettings()}
+    if fonts is None:
+        fonts, refs = seeded_references(len(val), n_fonts, chars)
+    written = OutlineSettings().resolved(from_curves=True)
+    least = (written.speck_area, written.hole_area)
+    rows = []
+    for f, ref in zip(fonts, refs):
+        truth = val.images[f].astype(np.float32) / 255.0
+        true = font_topologies(val.paths[f], chars)
+        P = transfer_params(model, truth[[chars.index(ref)]], [ref], chars, 0, FOLLOW_REF_STEPS)
+        off = [c for c, t in true.items() if (w := letter_topology(c)) is not None
+               and (t.pieces > w.pieces or not w.counters <= t.counters <= w.counters + 1)]
+        row = {"font": Path(val.paths[f].split("#")[0]).name, "reference": ref, "glyphs": len(true),
+               "true_off_letter": "".join(off)}
+        for name, s in settings.items():
+            t0 = time.perf_counter()
+            outs = fit_outline_list([(P[c], c) for c in chars], s)
+            got = {c: recording_topology(o.recording, *least) for c, o in zip(chars, outs)}
+            row[name] = {"seconds": time.perf_counter() - t0,
+                         "broken": "".join(c for c in true if got[c].pieces > true[c].pieces),
+                         "closed": "".join(c for c in true if got[c].counters < true[c].counters)}
+            if keep:
+                row[name]["outlines"] = dict(zip(chars, outs))
+        rows.append(row)
+    return {"fonts": len(rows), "chars": chars, "rows": rows}
+
+
 def evaluate_transfer(model, val: GlyphDataset, train: GlyphDataset | None = None, recon=None, n_fonts: int = 60,
                       refine_steps: tuple = (0,), few_shot: int = 4, vector_fonts: int = 0, perceptual=None,
                       code_steps: int | None = None) -> dict:
@@ -195,9 +278,8 @@ def evaluate_transfer(model, val: GlyphDataset, train: GlyphDataset | None = Non
     if val.chars != chars:
         raise DataMismatchError(f"the validation data holds {val.chars!r}; the model generates {chars!r}")
     rng = np.random.default_rng(TRANSFER_SEED)
-    fonts = np.sort(rng.choice(len(val), size=min(n_fonts, len(val)), replace=False))
+    fonts, refs = _seeded_references(rng, len(val), n_fonts, chars)
     upper = "".join(c for c in chars if c.isupper()) or chars
-    refs = [upper[i] for i in rng.integers(0, len(upper), size=len(fonts))]
     few = [list(rng.choice([c for c in upper if c != r], size=few_shot - 1, replace=False)) + [r] for r in refs]
     truth = val.images[fonts].astype(np.float32) / 255.0  # (F, C, S, S)
     S = val.size

@@ -74,9 +74,15 @@ DEFAULT = Convention()
 
 
 @lru_cache(maxsize=1)
-def char_metrics() -> dict:
-    """Where each character sits in the training fonts, in cap heights (medians, ``char_metrics.json``,
-    written by ``tools/char_metrics.py`` and ``tools/spacing.py``): ``top`` and ``bottom`` of the ink
-    above the baseline, ink ``width``, and the side bearings ``lsb`` / ``rsb``."""
+def char_metrics_document() -> dict:
+    """``char_metrics.json`` as it is: what the training fonts say of each character (written by
+    ``tools/char_metrics.py``, ``tools/spacing.py`` and ``tools/topology_prior.py``)."""
     text = (resources.files("glyph2vec") / "char_metrics.json").read_text(encoding="utf-8")
-    return json.loads(text)["chars"]
+    return json.loads(text)
+
+
+def char_metrics() -> dict:
+    """Where each character sits in the training fonts, in cap heights (medians, ``char_metrics.json``):
+    ``top`` and ``bottom`` of the ink above the baseline, ink ``width``, and the side bearings ``lsb`` /
+    ``rsb``."""
+    return char_metrics_document()["chars"]

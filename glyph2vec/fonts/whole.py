@@ -1,0 +1,88 @@
+"""Whole letters: a model's glyph in more pieces, or with fewer counters, than its letter has in most
+training fonts is made whole where its own field shows the way, before it is fitted (issue: whole
+letters). An ``e`` whose top hairline the field draws as a valley just short of zero gets that
+hairline; an ``e`` whose eye the field leaves as a hill just short of zero gets its eye; a gap or a
+filled bowl the field does not show stays as drawn (:func:`glyph2vec.shapes.topology.whole_ramp`).
+
+The letters' topology is counted on the training fonts' outlines (``char_metrics.json`` key
+``topology``, written by ``tools/topology_prior.py``): a letter is held to a count of pieces, or of
+counters, only where at least :data:`PRIOR_SHARE` of those fonts agree (an ``i`` in at most two pieces,
+a ``g`` with at least one counter; a ``4`` with or without its counter is the design's).
+"""
+
+from __future__ import annotations
+
+from functools import lru_cache
+
+import numpy as np
+
+from ..shapes.convention import DEFAULT, Convention
+from .policy import OutlineSettings, TidySettings
+
+#: A letter is held to its pieces (at most) or its counters (at least) where this share of the
+#: training fonts agree.
+PRIOR_SHARE = 0.85
+
+
+def _bound(counts: dict, at_most: bool) -> int | None:
+    total = sum(counts.values())
+    run = 0
+    for n in sorted((int(k) for k in counts), reverse=not at_most):
+        run += counts[str(n)]
+        if run >= PRIOR_SHARE * total:
+            return n
+    return None
+
+
+@lru_cache(maxsize=None)
+def letter_topology(char: str):
+    """The pieces a letter has at most and the counters it has at least in :data:`PRIOR_SHARE` of the
+    training fonts (:class:`~glyph2vec.shapes.topology.Topology`), or None for a character not counted."""
+    from ..shapes.convention import char_metrics_document
+    from ..shapes.topology import Topology
+
+    counts = char_metrics_document().get("topology", {}).get(char)
+    if counts is None:
+        return None
+    return Topology(_bound(counts["pieces"], True), _bound(counts["counters"], False))
+
+
+def ink_as_outlined(settings: OutlineSettings, pitch: float, convention: Convention = DEFAULT):
+    """``values -> bool mask``: a ramp's ink as it will be outlined, closed and opened as
+    :func:`glyph2vec.shapes.contours.clean_contours` does (``settings`` resolved)."""
+    from ..shapes.contours import close_open
+
+    px = convention.units_per_field * pitch  # font units a pixel
+    close, open_ = settings.clean_radius / px, settings.spur_radius / px
+    pad = 2 + int(np.ceil(max(close, open_)))
+
+    def ink_of(values: np.ndarray) -> np.ndarray:
+        return (close_open(np.pad(values, pad), close, open_) > 0.5)[pad:-pad, pad:-pad]
+
+    return ink_of
+
+
+def least_areas(settings: OutlineSettings, pitch: float, convention: Convention = DEFAULT) -> tuple[float, float]:
+    """(least piece, least counter) in pixels of ``pitch``: what the outline keeps (``settings`` resolved)."""
+    px = convention.units_per_field * pitch
+    return settings.speck_area / px ** 2, (settings.hole_area or settings.speck_area) / px ** 2
+
+
+def whole_glyph(params, ramp, char: str | None, tidy: TidySettings, settings: OutlineSettings,
+                level: float = 0.0, convention: Convention = DEFAULT):
+    """A model's glyph (curve parameters and its ramp at ``level`` font units) made whole towards its
+    letter's topology (:func:`letter_topology`): (the ramp, pieces joined, counters opened)."""
+    from ..shapes.topology import WholeSettings, whole_ramp
+
+    want = letter_topology(char) if char else None
+    if ramp is None or want is None or not (tidy.join_depth or tidy.open_depth):
+        return ramp, 0, 0
+    from ..shapes.topology import Topology
+
+    want = Topology(99 if want.pieces is None else want.pieces, 0 if want.counters is None else want.counters)
+    s = convention.units_per_field
+    whole = WholeSettings(join_depth=tidy.join_depth / s, open_depth=tidy.open_depth / s,
+                          least_width=tidy.join_width / s, counter_depth=tidy.open_width / s)
+    least_piece, least_hole = least_areas(settings, ramp.pitch, convention)
+    return whole_ramp(params, ramp, want, ink_as_outlined(settings, ramp.pitch, convention), least_piece,
+                      least_hole, whole, level / s)

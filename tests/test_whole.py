@@ -1,0 +1,146 @@
+"""Whole letters (glyph2vec.shapes.topology, glyph2vec.fonts.whole) on analytic curve parameters: a
+stroke broken where its field runs as a valley just short of zero is joined, a gap the field does not
+bridge is kept, a counter left open by such a valley is sealed, a filled counter whose field rises to
+a hill just short of zero is opened; the letters' own topology (an i in two pieces) is kept."""
+
+import numpy as np
+import pytest
+from fontTools.pens.recordingPen import RecordingPen
+
+from glyph2vec.fonts.outline import fit_outline_list
+from glyph2vec.fonts.policy import TIDY_CURVES, OutlineSettings
+from glyph2vec.fonts.whole import letter_topology
+from glyph2vec.shapes.convention import DEFAULT
+from glyph2vec.shapes.topology import Topology, recording_topology
+
+S = DEFAULT.units_per_field  # font units a field unit
+V, P = 16, 6
+
+
+def _x(units: float) -> float:
+    return -0.6 + units / S
+
+
+def _y(units: float) -> float:
+    return DEFAULT.baseline_y - units / S
+
+
+def glyph(*boxes):
+    """Curve parameters of the union of boxes (x0, x1, y0, y1[, lift]) in font units (y up); a box with
+    ``lift`` has its field raised by that many units: its ink is that much thinner on every side, and a
+    box thinner than twice its lift is a valley of the field that stops ``lift - half its width`` short
+    of zero."""
+    params = np.zeros((V, P, 6), np.float32)
+    params[:, :, 5] = 1.0
+    for k, (x0, x1, y0, y1, *lift) in enumerate(boxes):
+        d = (lift[0] if lift else 0.0) / S
+        X0, X1, Y0, Y1 = _x(x0), _x(x1), _y(y1), _y(y0)
+        half = [[0, 0, 0, 1, 0, -X1 + d], [0, 0, 0, -1, 0, X0 + d], [0, 0, 0, 0, 1, -Y1 + d], [0, 0, 0, 0, -1, Y0 + d]]
+        params[k] = half + half[:2]
+    return params
+
+
+def topology_of(params, char, whole=True):
+    from dataclasses import replace
+
+    tidy = TIDY_CURVES if whole else replace(TIDY_CURVES, join_depth=0.0, open_depth=0.0)
+    out = fit_outline_list([(params, char)], OutlineSettings(tidy=tidy), jobs=1, one_font=False)[0]
+    return recording_topology(out.recording, 100, 1000)
+
+
+# a stem cut at 300-340 units by a 40-unit gap; in the gap, a 20-unit hairline whose field is lifted
+STEM = [(0, 100, 0, 300), (0, 100, 340, 700)]
+
+
+def test_a_stroke_broken_on_a_shallow_valley_is_joined():
+    valley = glyph(*STEM, (40, 60, 290, 350, 15))  # its floor 5 units above zero
+    assert topology_of(valley, "l", whole=False) == Topology(2, 0)
+    assert topology_of(valley, "l") == Topology(1, 0)
+
+
+def test_a_gap_the_field_does_not_bridge_stays():
+    # a 100-unit gap: its middle 50 units from either piece, beyond the join depth (29)
+    far = [(0, 100, 0, 300), (0, 100, 400, 700)]
+    assert topology_of(glyph(*far), "l") == Topology(2, 0)
+    deep = glyph(*far, (40, 60, 290, 410, 45))  # a valley 35 units above zero
+    assert topology_of(deep, "l") == Topology(2, 0)
+    assert topology_of(glyph(*far, (40, 60, 290, 410, 20)), "l") == Topology(1, 0)  # 10 above: joined
+
+
+def test_a_letter_in_two_pieces_keeps_them():
+    valley = glyph(*STEM, (40, 60, 290, 350, 15))
+    assert letter_topology("i").pieces == 2
+    assert topology_of(valley, "i") == Topology(2, 0)
+
+
+def _ring(gap_lift=None, gap=40):
+    """An o of four bars (100 units wide) round a 300-unit counter; with ``gap_lift`` the top bar is cut
+    by a ``gap`` that a lifted bar of the field spans."""
+    bars = [(0, 100, 0, 500), (400, 500, 0, 500), (0, 500, 0, 100)]
+    if gap_lift is None:
+        return bars + [(0, 500, 400, 500)]
+    a, b = 250 - gap / 2, 250 + gap / 2
+    return bars + [(0, a, 400, 500), (b, 500, 400, 500), (a - 10, b + 10, 430, 470, gap_lift)]
+
+
+def test_a_counter_left_open_by_a_valley_is_sealed():
+    sealed = glyph(*_ring(gap_lift=25))  # a 40-unit high bar lifted 25: its floor 5 above zero
+    assert topology_of(sealed, "o", whole=False) == Topology(1, 0)
+    assert topology_of(sealed, "o") == Topology(1, 1)
+    # a 100-unit gap (its middle 50 units from the bar) and a valley 50 above zero: a c it stays
+    assert topology_of(glyph(*_ring(gap_lift=70, gap=100)), "o") == Topology(1, 0)
+
+
+def test_a_filled_counter_whose_field_rises_near_zero_is_opened():
+    # the counter filled by two boxes that overlap by 6 units: their seam is a ridge of the field 3 units
+    # under zero
+    filled = glyph(*_ring(), (60, 253, 60, 440), (247, 440, 60, 440))
+    assert topology_of(filled, "o", whole=False) == Topology(1, 0)
+    assert topology_of(filled, "o") == Topology(1, 1)
+    # filled deep (a 40-unit overlap: the ridge 20 under zero, and opening it would leave a slit under the
+    # outline's least counter) and a letter without counters are left
+    assert topology_of(glyph(*_ring(), (60, 270, 60, 440), (230, 440, 60, 440)), "o") == Topology(1, 0)
+    assert letter_topology("l").counters == 0
+
+
+def test_topology_counts_overlaps_as_one_piece_and_skips_pinholes():
+    pen = RecordingPen()
+    for x0, y0, x1, y1 in ((0, 0, 100, 700), (0, 300, 400, 400)):  # an overlapping cross: one piece
+        pen.moveTo((x0, y0)), pen.lineTo((x0, y1)), pen.lineTo((x1, y1)), pen.lineTo((x1, y0)), pen.closePath()
+    pen.moveTo((500, 0)), pen.lineTo((500, 700)), pen.lineTo((900, 700)), pen.lineTo((900, 0)), pen.closePath()
+    for x0, x1 in ((600, 800), (850, 860)):  # a counter and a 10x10 pinhole, wound the other way
+        pen.moveTo((x0, 100)), pen.lineTo((x1, 100)), pen.lineTo((x1, 100 + (x1 - x0))), pen.lineTo((x0, 100 + (x1 - x0))), pen.closePath()
+    assert recording_topology(pen.value) == Topology(2, 2)
+    assert recording_topology(pen.value, 100, 1000) == Topology(2, 1)
+
+
+@pytest.mark.parametrize("char, pieces, counters", [("e", 1, 1), ("o", 1, 1), ("B", 1, 2), ("i", 2, 0), ("4", 1, 0)])
+def test_the_letters_topology_is_the_training_fonts(char, pieces, counters):
+    assert letter_topology(char) == Topology(pieces, counters)
+
+
+def test_a_model_font_already_whole_is_written_as_without_the_step():
+    # the shipped model's glyphs of tests/data/generated.json are whole: the step leaves every one alone
+    from pathlib import Path
+
+    from glyph2vec.shapes.curves import load_curves
+
+    glyphs = load_curves(Path(__file__).parent / "data" / "generated.json").glyphs
+    items = [(P, c) for c, P in glyphs.items()]
+    for (_, c), a, b in zip(items, topology_outlines(items, True), topology_outlines(items, False)):
+        assert a.recording == b.recording, c
+
+
+def topology_outlines(items, whole):
+    from dataclasses import replace
+
+    tidy = TIDY_CURVES if whole else replace(TIDY_CURVES, join_depth=0.0, open_depth=0.0)
+    return fit_outline_list(items, OutlineSettings(tidy=tidy), jobs=1)
+
+
+def test_a_fonts_topologies_are_read_glyph_by_glyph(box_font_factory):
+    from glyph2vec.learning.evaluate import font_topologies
+
+    path, _ = box_font_factory(chars="HIO")
+    got = font_topologies(str(path), "HIOx")
+    assert got == {c: Topology(1, 0) for c in "HIO"}  # boxes, and no x in the font
