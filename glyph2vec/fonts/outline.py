@@ -191,8 +191,23 @@ def fit_outline_list(items: list, settings: OutlineSettings = OutlineSettings(),
     from .tidy import tidy_outlines
 
     if not one_font:
-        return [tidy_outlines([o], [c], tidy)[0] for o, (_, c) in zip(fitted, items)]
-    return tidy_outlines(fitted, [c for _, c in items], tidy)
+        tidied = [tidy_outlines([o], [c], tidy)[0] for o, (_, c) in zip(fitted, items)]
+    else:
+        tidied = tidy_outlines(fitted, [c for _, c in items], tidy)
+    return _topology_kept(fitted, tidied, settings)
+
+
+def _topology_kept(fitted: list, tidied: list, settings: OutlineSettings) -> list:
+    """The tidied outlines, but a glyph's fitted one where tidying changed its pieces or counters (points
+    moved onto a zone or an italic stem line can make a thin stroke's two sides cross: the tidy step
+    puts a glyph right, it must not break it)."""
+    from ..shapes.topology import recording_topology
+
+    resolved = settings.resolved(from_curves=True)
+    least = (resolved.speck_area, resolved.hole_area or resolved.speck_area)
+    return [t if t is f or t.recording == f.recording
+            or recording_topology(t.recording, *least) == recording_topology(f.recording, *least) else f
+            for f, t in zip(fitted, tidied)]
 
 
 def _made_whole(fitted: list, items: list, params: dict, levels: dict, tidy, settings: OutlineSettings) -> list:
