@@ -144,3 +144,20 @@ def test_a_fonts_topologies_are_read_glyph_by_glyph(box_font_factory):
     path, _ = box_font_factory(chars="HIO")
     got = font_topologies(str(path), "HIOx")
     assert got == {c: Topology(1, 0) for c in "HIO"}  # boxes, and no x in the font
+
+
+def test_an_outline_faces_letter_is_made_whole_before_its_contour_is_drawn():
+    # an outline face draws each solid letter as its contour: a broken l would give two rings
+    from glyph2vec.fonts.whole import ink_as_outlined, whole_curve_ramp
+    from glyph2vec.shapes.raster import contour_ramp
+    from glyph2vec.shapes.topology import ink_topology
+
+    settings = OutlineSettings()
+    resolved = settings.resolved(from_curves=True)
+    valley = glyph(*STEM, (40, 60, 290, 350, 15))
+    pitch = 2.0 / resolved.resolution
+    ink_of = ink_as_outlined(resolved, pitch)
+    rings = [contour_ramp(valley, pitch, 20 / S, ramp=r) for r in (None, whole_curve_ramp(valley, "l", settings))]
+    # (the joining stroke is narrower than two lines: drawn solid, it parts the l's inside in two)
+    assert [ink_topology(ink_of(r.values)).pieces for r in rings] == [2, 1]
+    assert whole_curve_ramp(valley, "l", OutlineSettings(tidy=None)).values.shape == rings[0].values.shape

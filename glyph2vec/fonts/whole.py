@@ -86,3 +86,20 @@ def whole_glyph(params, ramp, char: str | None, tidy: TidySettings, settings: Ou
     least_piece, least_hole = least_areas(settings, ramp.pitch, convention)
     return whole_ramp(params, ramp, want, ink_as_outlined(settings, ramp.pitch, convention), least_piece,
                       least_hole, whole, level / s)
+
+
+def whole_curve_ramp(params, char: str | None, settings: OutlineSettings, convention: Convention = DEFAULT):
+    """A model's glyph as its ramp on the settings' grid (:func:`glyph2vec.shapes.raster.curve_ramp`),
+    made whole towards its letter's topology (:func:`whole_glyph`) unless the settings tidy nothing:
+    what an outline face's glyph is drawn from (its contour, :func:`glyph2vec.shapes.raster.contour_ramp`)."""
+    from ..charsets import key_char
+    from ..shapes.raster import curve_ramp
+    from .policy import TIDY_CURVES
+
+    resolved = settings.resolved(from_curves=True)
+    ramp = curve_ramp(params, 2.0 / resolved.resolution)
+    tidy = TIDY_CURVES if settings.tidy is True else settings.tidy  # a model's curves by source
+    letter = key_char(char) if char is not None else None
+    if not tidy:
+        return ramp
+    return whole_glyph(params, ramp, letter, tidy, resolved, 0.0, convention)[0]

@@ -115,6 +115,7 @@ def run_style_transfer(job: StyleTransferJob, log=lambda m: None, warn=lambda m:
     if line is None:
         outs = fit_outlines(params, job.settings, workers=workers)
     else:  # each glyph drawn back as its contour, a line as wide as the references'
+        from ..fonts.whole import whole_curve_ramp
         from ..shapes.convention import DEFAULT
         from ..shapes.raster import contour_ramp
 
@@ -122,8 +123,8 @@ def run_style_transfer(job: StyleTransferJob, log=lambda m: None, warn=lambda m:
         cleaned = job.settings.resolved(from_curves=True)  # the seams the outline would close, closed first
         drawn = {c: contour_ramp(P, 2.0 / job.settings.resolution, line / s, cleaned.clean_radius / s,
                                  cleaned.spur_radius / s, (cleaned.hole_area or cleaned.speck_area) / s ** 2,
-                                 LINE_SMOOTH * cleaned.smooth / s)
-                 for c, P in params.items()}
+                                 LINE_SMOOTH * cleaned.smooth / s, ramp=whole_curve_ramp(P, c, job.settings))
+                 for c, P in params.items()}  # each solid letter made whole before it is drawn as its contour
         outs = fit_outlines(drawn, for_lines(job.settings, line), workers=workers)
     report.timings["outline"] = time.perf_counter() - t
     t = time.perf_counter()

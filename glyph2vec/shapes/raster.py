@@ -245,19 +245,21 @@ LEVEL_MARGIN = 4
 
 
 def contour_ramp(params, pitch: float, width: float, clean: float = 0.0, spur: float = 0.0,
-                 least_hole: float = 0.0, smooth: float = 0.0):
+                 least_hole: float = 0.0, smooth: float = 0.0, ramp=None):
     """Curve parameters drawn as their contour, an outline face's glyph: a line ``width`` field units
     wide centred on the glyph's edge, as a :class:`~glyph2vec.shapes.contours.Ramp`. The glyph is first
     cleaned as its outline would be (closed by ``clean``, opened by ``spur``, holes under ``least_hole``
     square field units filled: :func:`~glyph2vec.shapes.contours.close_open`) and its edge smoothed (a
     Gaussian of ``smooth`` field units over the ramp), so that no seam gets a line of its own and the line
     does not wobble; the line is measured from it by its distance transform (the field's own values deep
-    inside a glyph are no distance where primitives meet). None when the glyph is empty."""
+    inside a glyph are no distance where primitives meet). ``ramp``: the glyph's own ramp on ``pitch``
+    (default :func:`curve_ramp`'s; e.g. made whole, :mod:`glyph2vec.fonts.whole`). None when the glyph is
+    empty."""
     from scipy import ndimage
 
     from .contours import close_open
 
-    plain = curve_ramp(params, pitch)
+    plain = curve_ramp(params, pitch) if ramp is None else ramp
     if plain is None:
         return None
     pad = int(math.ceil((width / 2 + max(clean, spur)) / pitch)) + LEVEL_MARGIN
