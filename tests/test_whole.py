@@ -160,4 +160,5 @@ def test_an_outline_faces_letter_is_made_whole_before_its_contour_is_drawn():
     rings = [contour_ramp(valley, pitch, 20 / S, ramp=r) for r in (None, whole_curve_ramp(valley, "l", settings))]
     # (the joining stroke is narrower than two lines: drawn solid, it parts the l's inside in two)
     assert [ink_topology(ink_of(r.values)).pieces for r in rings] == [2, 1]
-    assert whole_curve_ramp(valley, "l", OutlineSettings(tidy=None)).values.shape == rings[0].values.shape
+    untidied = whole_curve_ramp(valley, "l", OutlineSettings(tidy=None))  # --no-tidy: the letter as drawn
+    assert ink_topology(ink_of(untidied.values)).pieces == 2
