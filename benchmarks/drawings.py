@@ -148,12 +148,18 @@ def contact_sheet(sheet: list, out: Path, px: int = 200) -> None:
         tile.paste(c, (a.width + 20, px + 30))
         ImageDraw.Draw(tile).text((2, 2), f"{f.stem}: reference | true face drawn as outlines / written", fill=0)
         tiles.append(tile)
-    width = max(t.width for t in tiles)
-    page = Image.new("L", (width, sum(t.height + 20 for t in tiles)), 255)
+    save_stacked(tiles, out)
+
+
+def save_stacked(tiles: list, out: Path, gap: int = 20) -> None:
+    """Contact-sheet tiles (PIL images) one under the other, ``gap`` pixels apart, saved as ``out``."""
+    from PIL import Image
+
+    page = Image.new("L", (max(t.width for t in tiles), sum(t.height + gap for t in tiles)), 255)
     y = 0
     for t in tiles:
         page.paste(t, (0, y))
-        y += t.height + 20
+        y += t.height + gap
     page.save(out)
 
 

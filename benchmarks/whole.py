@@ -112,6 +112,7 @@ def contact_sheet(rows: list, out: Path, px: int = 200) -> None:
     font, then written without and with the whole-letters step, :data:`SHEET_TEXT` at ``px``."""
     from PIL import Image, ImageDraw
 
+    from benchmarks.drawings import save_stacked
     from glyph2vec.fonts.read import open_font_path, render_font
     from glyph2vec.fonts.write import write_font
 
@@ -142,14 +143,8 @@ def contact_sheet(rows: list, out: Path, px: int = 200) -> None:
             ImageDraw.Draw(tile).text((2, 2), f"{r['font']} from its {r['reference']}: true font / written without "
                                               "the whole-letters step / with it", fill=0)
             tiles.append(tile)
-    if not tiles:
-        return
-    page = Image.new("L", (max(t.width for t in tiles), sum(t.height + 20 for t in tiles)), 255)
-    y = 0
-    for t in tiles:
-        page.paste(t, (0, y))
-        y += t.height + 20
-    page.save(out)
+    if tiles:
+        save_stacked(tiles, out)
 
 
 def bench_whole(lines: list[str], transfer_ckpt: Path) -> None:

@@ -1,7 +1,6 @@
 """A model's glyphs brought to one stem by their field's level (glyph2vec.fonts.level), on analytic curve
 parameters: boxes whose widths are known exactly."""
 
-import numpy as np
 import pytest
 
 from glyph2vec.fonts.level import glyph_stem, levelled_ramp, stem_levels
@@ -10,34 +9,11 @@ from glyph2vec.fonts.policy import TIDY_CURVES, OutlineSettings
 from glyph2vec.shapes.convention import DEFAULT
 from glyph2vec.shapes.raster import curve_ramp, left_runs
 
+from boxes import box_glyph, field_y
+
 S = DEFAULT.units_per_field  # font units a field unit
-V, P = 16, 6
-
-
-def _x(units: float) -> float:
-    """A font x (ink starting near the left of the square) as a field x."""
-    return -0.6 + units / S
-
-
-def _y(units: float) -> float:
-    """A font y (above the baseline) as a field y (down)."""
-    return DEFAULT.baseline_y - units / S
-
-
-def _box_curves(x0, x1, y0, y1):
-    """A box as one primitive's curves: the max of four half-planes (the two spare curves repeat one)."""
-    half = [[0, 0, 0, 1, 0, -x1], [0, 0, 0, -1, 0, x0], [0, 0, 0, 0, 1, -y1], [0, 0, 0, 0, -1, y0]]
-    return half + half[:2]
-
-
-def glyph(*boxes):
-    """Curve parameters (16, 6, 6) of the union of boxes (x0, x1, y0, y1) in font units (y up); the
-    unused primitives are never inside."""
-    params = np.zeros((V, P, 6), np.float32)
-    params[:, :, 5] = 1.0
-    for k, (x0, x1, y0, y1) in enumerate(boxes):
-        params[k] = _box_curves(_x(x0), _x(x1), _y(y1), _y(y0))
-    return params
+_y = field_y
+glyph = box_glyph
 
 
 def stem(width):

@@ -3,7 +3,6 @@ stroke broken where its field runs as a valley just short of zero is joined, a g
 bridge is kept, a counter left open by such a valley is sealed, a filled counter whose field rises to
 a hill just short of zero is opened; the letters' own topology (an i in two pieces) is kept."""
 
-import numpy as np
 import pytest
 from fontTools.pens.recordingPen import RecordingPen
 
@@ -13,31 +12,10 @@ from glyph2vec.fonts.whole import letter_topology
 from glyph2vec.shapes.convention import DEFAULT
 from glyph2vec.shapes.topology import Topology, recording_topology
 
+from boxes import box_glyph
+
 S = DEFAULT.units_per_field  # font units a field unit
-V, P = 16, 6
-
-
-def _x(units: float) -> float:
-    return -0.6 + units / S
-
-
-def _y(units: float) -> float:
-    return DEFAULT.baseline_y - units / S
-
-
-def glyph(*boxes):
-    """Curve parameters of the union of boxes (x0, x1, y0, y1[, lift]) in font units (y up); a box with
-    ``lift`` has its field raised by that many units: its ink is that much thinner on every side, and a
-    box thinner than twice its lift is a valley of the field that stops ``lift - half its width`` short
-    of zero."""
-    params = np.zeros((V, P, 6), np.float32)
-    params[:, :, 5] = 1.0
-    for k, (x0, x1, y0, y1, *lift) in enumerate(boxes):
-        d = (lift[0] if lift else 0.0) / S
-        X0, X1, Y0, Y1 = _x(x0), _x(x1), _y(y1), _y(y0)
-        half = [[0, 0, 0, 1, 0, -X1 + d], [0, 0, 0, -1, 0, X0 + d], [0, 0, 0, 0, 1, -Y1 + d], [0, 0, 0, 0, -1, Y0 + d]]
-        params[k] = half + half[:2]
-    return params
+glyph = box_glyph
 
 
 def topology_of(params, char, whole=True):
