@@ -140,3 +140,29 @@ def test_an_outline_faces_letter_is_made_whole_before_its_contour_is_drawn():
     assert [ink_topology(ink_of(r.values)).pieces for r in rings] == [2, 1]
     untidied = whole_curve_ramp(valley, "l", OutlineSettings(tidy=None))  # --no-tidy: the letter as drawn
     assert ink_topology(ink_of(untidied.values)).pieces == 2
+
+
+def test_evaluate_topology_scores_a_font_glyph_by_glyph(box_font_factory, tmp_path):
+    # a font of boxes (every glyph one piece, no counter) through `evaluate topology`: the JSON names the
+    # letters whose true glyphs are off their letters' usual topology (the boxes of letters with counters)
+    import json
+
+    from click.testing import CliRunner
+
+    from glyph2vec.cli import main
+    from glyph2vec.models.config import ALNUM
+
+    (tmp_path / "fonts").mkdir()
+    box_font_factory("fonts/boxes.ttf", chars=ALNUM)
+    data, out = tmp_path / "d.npz", tmp_path / "t.json"
+    r = CliRunner().invoke(main, ["dataset", "build", str(tmp_path / "fonts"), "--chars", "alnum", "--jobs", "1",
+                                  "-o", str(data)])
+    assert r.exit_code == 0, r.output
+    r = CliRunner().invoke(main, ["evaluate", "topology", "--data", str(data), "--fonts", "1", "--json", str(out)])
+    assert r.exit_code == 0, r.output
+    row = json.loads(out.read_text())["rows"][0]
+    assert row["font"] == "boxes.ttf" and row["glyphs"] == 62 and len(row["reference"]) == 1
+    # boxes where most fonts have a counter (o, B, 8 ...) are off; a box i (at most two pieces) is not
+    assert {"o", "B", "8", "e"} <= set(row["true_off_letter"]) and "i" not in row["true_off_letter"]
+    # a glyph is broken only when it has more pieces than the box, closed never (a box has no counter)
+    assert row["written"]["closed"] == "" and set(row["written"]["broken"]) <= set(ALNUM)
