@@ -187,7 +187,7 @@ def fit_outline_list(items: list, settings: OutlineSettings = OutlineSettings(),
                 items[k] = (ramp, items[k][1])
     fitted = fit_each(items, settings, jobs, workers)
     if curves and (tidy.join_depth or tidy.open_depth):
-        fitted = _made_whole(fitted, items, params, levels, tidy, settings)
+        fitted = _made_whole(fitted, items, params, levels, tidy, settings, workers)
     from .tidy import tidy_outlines
 
     if not one_font:
@@ -210,21 +210,22 @@ def _topology_kept(fitted: list, tidied: list, settings: OutlineSettings) -> lis
             for f, t in zip(fitted, tidied)]
 
 
-def _made_whole(fitted: list, items: list, params: dict, levels: dict, tidy, settings: OutlineSettings) -> list:
+def _made_whole(fitted: list, items: list, params: dict, levels: dict, tidy, settings: OutlineSettings,
+                workers: "OutlineWorkers | None" = None) -> list:
     """The fitted outlines of a model's glyphs (``params``: item index -> curve parameters, ``levels``: the
     level each was outlined at) that came out in more pieces or with fewer counters than their letters
     have in most training fonts, made whole where their fields show the way and fitted again
-    (:mod:`glyph2vec.fonts.whole`); the others as they are. Counted on the outline itself, so only the
-    few glyphs that need it pay for the field."""
+    (:mod:`glyph2vec.fonts.whole`; shared with the outline workers when they are started); the others as
+    they are. Counted on the outline itself, so only the few glyphs that need it pay for the field."""
     from ..charsets import key_char
     from ..shapes.contours import Ramp
     from ..shapes.raster import curve_ramp
-    from ..shapes.topology import recording_topology
-    from .whole import letter_topology, whole_glyph
+    from ..shapes.topology import field_on, recording_topology
+    from .whole import letter_topology, whole_outline_job
 
     resolved = settings.resolved(from_curves=True)
     least = (resolved.speck_area, resolved.hole_area or resolved.speck_area)
-    fitted = list(fitted)
+    jobs, where = [], []
     for k, P in params.items():
         c = items[k][1]
         letter = key_char(c) if c is not None else None  # an alternate is its letter
@@ -235,13 +236,28 @@ def _made_whole(fitted: list, items: list, params: dict, levels: dict, tidy, set
         if not ((want.pieces is not None and got.pieces > want.pieces)
                 or (want.counters is not None and got.counters < want.counters)):
             continue
-        level = levels.get(k, 0.0)
         ramp = items[k][0] if isinstance(items[k][0], Ramp) else curve_ramp(P, 2.0 / resolved.resolution)
-        ramp, joined, opened = whole_glyph(P, ramp, letter, tidy, resolved, level)
-        if joined or opened:
-            fitted[k] = glyph_outline(ramp, DEFAULT, settings, c)
-    return fitted
+        field = field_on(P, ramp) - levels.get(k, 0.0) / DEFAULT.units_per_field
+        jobs.append((field, ramp, letter, c, tidy, settings))
+        where.append(k)
+    if workers is not None and workers.pool is not None and len(jobs) > 1:
+        from concurrent.futures.process import BrokenProcessPool
 
+        share = len(jobs) * (workers.jobs - 1) // workers.jobs  # the workers'; the rest is done here
+        try:
+            theirs = workers.pool.map(whole_outline_job, jobs[:share])
+            done = [whole_outline_job(j) for j in jobs[share:]]
+            done = list(theirs) + done
+        except BrokenProcessPool:
+            raise Glyph2vecError("an outline worker process stopped before it finished (out of memory?); "
+                                 "nothing was written") from None
+    else:
+        done = [whole_outline_job(j) for j in jobs]
+    fitted = list(fitted)
+    for k, o in zip(where, done):
+        if o is not None:
+            fitted[k] = o
+    return fitted
 
 def fit_each(items: list, settings: OutlineSettings = OutlineSettings(), jobs: int | None = None,
              workers: OutlineWorkers | None = None) -> list:

@@ -68,24 +68,59 @@ def least_areas(settings: OutlineSettings, pitch: float, convention: Convention 
     return settings.speck_area / px ** 2, (settings.hole_area or settings.speck_area) / px ** 2
 
 
-def whole_glyph(params, ramp, char: str | None, tidy: TidySettings, settings: OutlineSettings,
-                level: float = 0.0, convention: Convention = DEFAULT):
-    """A model's glyph (curve parameters and its ramp at ``level`` font units) made whole towards its
-    letter's topology (:func:`letter_topology`): (the ramp, pieces joined, counters opened)."""
-    from ..shapes.topology import WholeSettings, whole_ramp
+def _whole_settings(tidy: TidySettings, convention: Convention):
+    from ..shapes.topology import WholeSettings
 
-    want = letter_topology(char) if char else None
-    if ramp is None or want is None or not (tidy.join_depth or tidy.open_depth):
-        return ramp, 0, 0
+    s = convention.units_per_field
+    return WholeSettings(join_depth=tidy.join_depth / s, open_depth=tidy.open_depth / s,
+                         least_width=tidy.join_width / s, counter_depth=tidy.open_width / s)
+
+
+def _wanted(char: str | None):
     from ..shapes.topology import Topology
 
-    want = Topology(99 if want.pieces is None else want.pieces, 0 if want.counters is None else want.counters)
-    s = convention.units_per_field
-    whole = WholeSettings(join_depth=tidy.join_depth / s, open_depth=tidy.open_depth / s,
-                          least_width=tidy.join_width / s, counter_depth=tidy.open_width / s)
+    want = letter_topology(char) if char else None
+    if want is None:
+        return None
+    return Topology(99 if want.pieces is None else want.pieces, 0 if want.counters is None else want.counters)
+
+
+def made_whole(field: np.ndarray, ramp, char: str | None, tidy: TidySettings, settings: OutlineSettings,
+               convention: Convention = DEFAULT):
+    """A model's glyph (its ramp and its field at the ramp's pixel centres and level,
+    :func:`glyph2vec.shapes.topology.field_on`) made whole towards its letter's topology
+    (:func:`letter_topology`; ``settings`` resolved): (the ramp, pieces joined, counters opened).
+    numpy only: the outline workers run it."""
+    from ..shapes.topology import whole_ramp
+
+    want = _wanted(char)
+    if ramp is None or want is None or not (tidy.join_depth or tidy.open_depth):
+        return ramp, 0, 0
     least_piece, least_hole = least_areas(settings, ramp.pitch, convention)
-    return whole_ramp(params, ramp, want, ink_as_outlined(settings, ramp.pitch, convention), least_piece,
-                      least_hole, whole, level / s)
+    return whole_ramp(field, ramp, want, ink_as_outlined(settings, ramp.pitch, convention), least_piece,
+                      least_hole, _whole_settings(tidy, convention))
+
+
+def whole_glyph(params, ramp, char: str | None, tidy: TidySettings, settings: OutlineSettings,
+                level: float = 0.0, convention: Convention = DEFAULT):
+    """:func:`made_whole` of curve parameters and their ramp at ``level`` font units (the field read here:
+    this needs torch)."""
+    from ..shapes.topology import field_on
+
+    if ramp is None or _wanted(char) is None or not (tidy.join_depth or tidy.open_depth):
+        return ramp, 0, 0
+    return made_whole(field_on(params, ramp) - level / convention.units_per_field, ramp, char, tidy, settings,
+                      convention)
+
+
+def whole_outline_job(job: tuple):
+    """An outline worker's share of the whole-letters step: (field, ramp, letter, key, tidy, settings) ->
+    the glyph's outline made whole, or None when nothing could be done."""
+    from .outline import glyph_outline
+
+    field, ramp, letter, key, tidy, settings = job
+    ramp, joined, opened = made_whole(field, ramp, letter, tidy, settings.resolved(from_curves=True))
+    return glyph_outline(ramp, DEFAULT, settings, key) if joined or opened else None
 
 
 def whole_curve_ramp(params, char: str | None, settings: OutlineSettings, convention: Convention = DEFAULT):

@@ -115,12 +115,16 @@ def _join_one(field: np.ndarray, ink: np.ndarray, pieces: np.ndarray, k: int, se
               pitch: float):
     """The stroke (a path of pixels, its widths) that joins piece ``k`` to the other pieces along the
     field's lowest way, or None when that way rises above the join depth."""
-    path = _descent(field, ink, pieces == k, (pieces > 0) & (pieces != k), pitch)
+    path = _descent(field, ink, pieces == k, (pieces > 0) & (pieces != k), pitch, settings.join_depth)
     if path is None:
         return None
     if float(field[path[:, 0], path[:, 1]].max()) > settings.join_depth:
         return None
     return _stroke_on(path, ink, settings, pitch)
+
+
+#: The highest hills tried as a counter, at most.
+MOST_HILLS = 8
 
 
 def _open_one(field: np.ndarray, ink: np.ndarray, settings: WholeSettings, least_hole: float):
@@ -134,7 +138,7 @@ def _open_one(field: np.ndarray, ink: np.ndarray, settings: WholeSettings, least
         return None
     # highest local maxima first
     peaks = (vals == ndimage.maximum_filter(vals, size=5)) & np.isfinite(vals) & (vals >= -settings.open_depth)
-    for r, c in sorted(zip(*np.nonzero(peaks)), key=lambda rc: -vals[rc]):
+    for r, c in sorted(zip(*np.nonzero(peaks)), key=lambda rc: -vals[rc])[:MOST_HILLS]:
         top = float(field[r, c])
         level = top - settings.counter_depth
         region, _ = _labels(field > level, False)
@@ -148,21 +152,25 @@ def _open_one(field: np.ndarray, ink: np.ndarray, settings: WholeSettings, least
 
 
 def _descent(field: np.ndarray, ink: np.ndarray, seeds: np.ndarray, targets: np.ndarray, pitch: float,
-             through_ink: bool = True):
-    """The field's lowest way (pixels) from ``seeds`` to the nearest of ``targets`` (masks), or None;
-    ``through_ink`` False: across the paper only (the ink that is no target cannot be crossed)."""
+             depth: float, through_ink: bool = True):
+    """The field's lowest way (pixels) from ``seeds`` to the nearest of ``targets`` (masks) that stays
+    within ``depth`` of zero, or None; ``through_ink`` False: across the paper only (the ink that is no
+    target cannot be crossed)."""
     from skimage.graph import MCP_Geometric
 
     if not targets.any():
         return None
     height = np.maximum(field, 0.0) / pitch  # pixels above zero
     cost = 0.05 + height * height  # the valley's floor, cheap on ink
+    cost[field > depth] = np.inf  # no way over a ridge higher than the depth (and none searched there)
     cost[ink] = 0.01 if through_ink else np.inf
     cost[targets] = 0.01
     mcp = MCP_Geometric(cost)
     costs, _ = mcp.find_costs(np.argwhere(seeds))
-    ends = np.argwhere(targets)
-    end = ends[int(np.argmin(costs[targets]))]
+    reached = costs[targets]
+    if not np.isfinite(reached).any():
+        return None
+    end = np.argwhere(targets)[int(np.argmin(reached))]
     return np.array(mcp.traceback(tuple(end)))
 
 
@@ -213,20 +221,26 @@ def _seal_one(field: np.ndarray, ramp_values: np.ndarray, ink_of, got: Topology,
     def at(t):
         return np.maximum(ramp_values, np.clip(0.5 - (field - t) / pitch, 0.0, 1.0))
 
-    def more(t):
-        return ink_topology(ink_of(at(t)), least_piece, least_hole).counters > got.counters
+    def state(t):  # the ink at level t, and whether it has the new counter
+        ink = ink_of(at(t))
+        return ink, ink_topology(ink, least_piece, least_hole).counters > got.counters
 
     lo, hi = 0.0, settings.join_depth
-    if not more(hi):
+    ink_t, sealed = state(hi)
+    if not sealed:
         return None
-    while hi - lo > pitch / 8:  # the sealing level, to an eighth of a pixel
+    ink0 = ink_of(ramp_values)
+    was = ink0
+    while hi - lo > pitch / 2:  # the sealing level, to half a pixel
         mid = (lo + hi) / 2
-        lo, hi = (lo, mid) if more(mid) else (mid, hi)
-    ink0, ink_t = ink_of(ramp_values), ink_of(at(hi))
+        ink, sealed = state(mid)
+        if sealed:
+            hi, ink_t = mid, ink
+        else:
+            lo, was = mid, ink
     paper, _ = _labels(~np.pad(ink_t, 1), False)  # the border's ring of paper: the outside
     outside = (paper == paper[0, 0])[1:-1, 1:-1]
     paper = paper[1:-1, 1:-1]
-    was = ink_of(at(lo))
     before, _ = _labels(~np.pad(was, 1), False)
     outside_before = (before == before[0, 0])[1:-1, 1:-1]
     eight = np.ones((3, 3), bool)
@@ -245,7 +259,7 @@ def _seal_one(field: np.ndarray, ramp_values: np.ndarray, ink_of, got: Topology,
                 break
         else:
             continue
-        first = _descent(field, ink0, saddle, ink0, pitch, through_ink=False)
+        first = _descent(field, ink0, saddle, ink0, pitch, settings.join_depth, through_ink=False)
         if first is None:
             continue
         # the other side: the ink beyond the line from the new counter to the outside through the saddle
@@ -258,31 +272,29 @@ def _seal_one(field: np.ndarray, ramp_values: np.ndarray, ink_of, got: Topology,
         mine = side(*first[-1])
         keep = side(rows, cols) == -mine
         other[rows[keep], cols[keep]] = True
-        second = _descent(field, ink0, saddle, other, pitch, through_ink=False)
+        second = _descent(field, ink0, saddle, other, pitch, settings.join_depth, through_ink=False)
         if second is None:
             continue
         return _stroke_on(np.concatenate([first[::-1], second]), ink0, settings, pitch)
     return None
 
 
-def whole_ramp(params, ramp, want: Topology, ink_of, least_piece: float, least_hole: float,
-               settings: WholeSettings, level: float = 0.0):
-    """A curve ramp (:func:`glyph2vec.shapes.raster.curve_ramp` of ``params`` at ``level`` field units)
-    whose glyph has more pieces or fewer counters than ``want`` made whole where its field shows the way
-    (module doc): extra pieces joined to the others, the smallest first; missing counters opened, the
-    highest hill first. ``ink_of(values) -> bool mask``: the ink as it will be outlined (closed and
-    opened); pieces and holes under ``least_piece`` / ``least_hole`` pixels do not count. Returns (ramp,
-    pieces joined, counters opened); the ramp as it came when nothing was done."""
+def whole_ramp(field: np.ndarray, ramp, want: Topology, ink_of, least_piece: float, least_hole: float,
+               settings: WholeSettings):
+    """A glyph's ramp whose glyph has more pieces or fewer counters than ``want`` made whole where its
+    ``field`` (field units, <= 0 inside, at the ramp's pixel centres and at the ramp's level:
+    :func:`field_on`) shows the way (module doc): extra pieces joined to the others, the smallest first;
+    missing counters sealed or opened, the highest hill first. ``ink_of(values) -> bool mask``: the ink as
+    it will be outlined (closed and opened); pieces and holes under ``least_piece`` / ``least_hole`` pixels
+    do not count. numpy, scipy and scikit-image only (the outline workers run it). Returns (ramp, pieces
+    joined and gaps sealed, counters opened); the ramp as it came when nothing was done."""
     from scipy import ndimage
 
     values, pitch = ramp.values, ramp.pitch
-    field = None
     joined = opened = 0
     ink = ink_of(values)
     got = ink_topology(ink, least_piece, least_hole)
     while got.pieces > want.pieces and settings.join_depth > 0:
-        if field is None:
-            field = field_on(params, ramp) - level
         pieces, _ = _labels(ink, True)
         sizes = np.bincount(pieces.ravel())
         sizes[0] = 0
@@ -292,36 +304,34 @@ def whole_ramp(params, ramp, want: Topology, ink_of, least_piece: float, least_h
             if stroke is None:
                 continue
             trial = np.maximum(values, _stroke(*stroke, values.shape, pitch))
-            after = ink_topology(ink_of(trial), least_piece, least_hole)
+            trial_ink = ink_of(trial)
+            after = ink_topology(trial_ink, least_piece, least_hole)
             if after.pieces < got.pieces and after.counters >= got.counters - 1:
-                values, ink, got = trial, ink_of(trial), after
+                values, ink, got = trial, trial_ink, after
                 joined += 1
                 break
         else:
             break  # no piece can be joined
     while got.counters < want.counters and settings.join_depth > 0:  # a counter left open by a gap
-        if field is None:
-            field = field_on(params, ramp) - level
         # the gap that closes last is sealed first; where a counter has more than one gap, the next
         # is sealed on what that gives, until the counter is there
-        trial, seals, after = values, 0, got
+        trial, trial_ink, seals, after = values, ink, 0, got
         while seals < MOST_SEALS:
             seal = _seal_one(field, trial, ink_of, got, least_piece, least_hole, settings, pitch)
             if seal is None:
                 break
             trial = np.maximum(trial, _stroke(*seal, values.shape, pitch))
+            trial_ink = ink_of(trial)
             seals += 1
-            after = ink_topology(ink_of(trial), least_piece, least_hole)
+            after = ink_topology(trial_ink, least_piece, least_hole)
             if after.counters > got.counters:
                 break
         if not (after.counters > got.counters and after.pieces <= got.pieces):
             break
-        values, ink, got = trial, ink_of(trial), after
+        values, ink, got = trial, trial_ink, after
         joined += seals
     spent = np.zeros(values.shape, bool)
     while got.counters < want.counters and settings.open_depth > 0:
-        if field is None:
-            field = field_on(params, ramp) - level
         hill = _open_one(np.where(spent, -np.inf, field), ink, settings, least_hole)
         if hill is None:
             break
@@ -329,9 +339,10 @@ def whole_ramp(params, ramp, want: Topology, ink_of, least_piece: float, least_h
         spent |= ndimage.binary_dilation(region, iterations=3)
         near = ndimage.binary_dilation(region, iterations=2)
         trial = np.where(near, np.minimum(values, np.clip(0.5 - (field - top) / pitch, 0.0, 1.0)), values)
-        after = ink_topology(ink_of(trial), least_piece, least_hole)
+        trial_ink = ink_of(trial)
+        after = ink_topology(trial_ink, least_piece, least_hole)
         if after.counters > got.counters and after.pieces <= got.pieces:
-            values, ink, got = trial.astype(np.float32), ink_of(trial), after
+            values, ink, got = trial.astype(np.float32), trial_ink, after
             opened += 1
     if not (joined or opened):
         return ramp, 0, 0
