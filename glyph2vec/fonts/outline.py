@@ -230,13 +230,15 @@ def _made_whole(fitted: list, items: list, params: dict, levels: dict, tidy, set
         c = items[k][1]
         letter = key_char(c) if c is not None else None  # an alternate is its letter
         want = letter_topology(letter) if letter is not None else None
-        if want is None or fitted[k].recording is None:
+        if want is None or not fitted[k].recording:  # no ink: nothing to make whole
             continue
         got = recording_topology(fitted[k].recording, *least)
         if not ((want.pieces is not None and got.pieces > want.pieces)
                 or (want.counters is not None and got.counters < want.counters)):
             continue
         ramp = items[k][0] if isinstance(items[k][0], Ramp) else curve_ramp(P, 2.0 / resolved.resolution)
+        if ramp is None:
+            continue
         field = field_on(P, ramp) - levels.get(k, 0.0) / DEFAULT.units_per_field
         jobs.append((field, ramp, letter, c, tidy, settings))
         where.append(k)
