@@ -1,8 +1,10 @@
-"""Whole letters: a model's glyph in more pieces, or with fewer counters, than its letter has in most
-training fonts is made whole where its own field shows the way, before it is fitted (issue: whole
-letters). An ``e`` whose top hairline the field draws as a valley just short of zero gets that
-hairline; an ``e`` whose eye the field leaves as a hill just short of zero gets its eye; a gap or a
-filled bowl the field does not show stays as drawn (:func:`glyph2vec.shapes.topology.whole_ramp`).
+"""Whole letters: a model's glyph whose fitted outline has more pieces, or fewer counters, than its
+letter has in most training fonts is made whole where its own field shows the way, and fitted again
+(issue: whole letters; :func:`glyph2vec.fonts.outline.fit_outline_list`). An ``e`` whose bar the field
+draws as a valley just short of zero gets that bar; an ``e`` whose eye the field leaves as a hill just
+short of zero gets its eye; a gap or a filled bowl the field does not show stays as drawn
+(:func:`glyph2vec.shapes.topology.whole_ramp`). An outline face's solid letters are made whole before
+each is drawn as its contour (:func:`whole_curve_ramp`).
 
 The letters' topology is counted on the training fonts' outlines (``char_metrics.json`` key
 ``topology``, written by ``tools/topology_prior.py``): a letter is held to a count of pieces, or of
