@@ -14,8 +14,9 @@
 - **Thin faces:** every val font whose hairline (the median over o O b d p q Q D C of the thinnest
   run of ink down the glyph's middle, on the 256 px dataset) is under 2 canvas pixels, from one seeded
   capital each; those under one canvas pixel are the issue's hairline faces.
-- **Look at it:** `benchmarks/whole-200px.png`: the five faces the step changed most, each as its
-  true font, then written without and with the step, at 200 px.
+- **Look at it:** `benchmarks/whole-200px.png`: the five faces the step changed most, and
+  `benchmarks/whole-faces-200px.png`: a hairline serif, a pixel face, a round-ended face and a square face,
+  each as its true font, then written without and with the step, at 200 px.
 """
 
 from __future__ import annotations
@@ -38,6 +39,10 @@ ASIDE_SHARE = 1 / 3
 #: The contact sheet: the faces the step changed most (of those not counted apart), this many.
 SHEET_FACES = 5
 SHEET_TEXT = "Rabegkmp 2349"
+#: The faces the issue asks to look at (the outline face: the outline references' sheet of the part
+#: ``drawings``, ``benchmarks/outline-refs-200px.png``).
+FACES = (("a hairline serif", "gf-noto-serif-hk-300-normal.ttf"), ("a pixel face", "deb-8-bit-limit-brk-regular.ttf"),
+         ("a round-ended face", "deb-comic-neue-regular.otf"), ("a square face", "gf-zen-dots-400-normal.ttf"))
 SEED = 35
 
 
@@ -107,9 +112,10 @@ def _changed(row) -> int:
     return sum(len(row["without"][k]) - len(row["with"][k]) for k in ("broken", "closed"))
 
 
-def contact_sheet(rows: list, out: Path, px: int = 200) -> None:
-    """The :data:`SHEET_FACES` faces of ``rows`` (outlines kept) the step changed most: each as its true
-    font, then written without and with the whole-letters step, :data:`SHEET_TEXT` at ``px``."""
+def contact_sheet(rows: list, out: Path, px: int = 200, faces: tuple | None = None) -> None:
+    """The :data:`SHEET_FACES` faces of ``rows`` (outlines kept) the step changed most, or the ``faces``
+    ((what it is, font file name), ...) among them: each as its true font, then written without and with
+    the whole-letters step, :data:`SHEET_TEXT` at ``px``."""
     from PIL import Image, ImageDraw
 
     from benchmarks.drawings import save_stacked
@@ -128,9 +134,13 @@ def contact_sheet(rows: list, out: Path, px: int = 200) -> None:
 
     tiles = []
     with tempfile.TemporaryDirectory() as d:
-        chosen = sorted((r for r in rows if "outlines" in r["with"] and not _aside(r)), key=_changed,
-                        reverse=True)[:SHEET_FACES]
-        for r in chosen:
+        kept = [r for r in rows if "outlines" in r["with"]]
+        if faces is None:
+            chosen = [("", r) for r in sorted((r for r in kept if not _aside(r)), key=_changed,
+                                              reverse=True)[:SHEET_FACES]]
+        else:
+            chosen = [(what + ", ", r) for what, name in faces for r in kept if r["font"] == name][:len(faces)]
+        for what, r in chosen:
             imgs = [line(open_font_path(r["path"]))]
             for name in ("without", "with"):
                 path = Path(d) / f"{name}.ttf"
@@ -140,7 +150,7 @@ def contact_sheet(rows: list, out: Path, px: int = 200) -> None:
             tile = Image.new("L", (w, 3 * px + 60), 255)
             for k, im in enumerate(imgs):
                 tile.paste(im, (0, 20 + k * (px + 10)))
-            ImageDraw.Draw(tile).text((2, 2), f"{r['font']} from its {r['reference']}: true font / written without "
+            ImageDraw.Draw(tile).text((2, 2), f"{what}{r['font']} from its {r['reference']}: true font / written without "
                                               "the whole-letters step / with it", fill=0)
             tiles.append(tile)
     if tiles:
@@ -192,4 +202,8 @@ def bench_whole(lines: list[str], transfer_ckpt: Path) -> None:
     _table(lines, thin_rows, hair)
     sheet = Path("benchmarks/whole-200px.png")
     contact_sheet(seeded["rows"] + thin_rows, sheet)
-    lines += [f"Contact sheet: `{sheet}`.", ""]
+    faces = Path("benchmarks/whole-faces-200px.png")
+    contact_sheet(seeded["rows"] + thin_rows, faces, faces=FACES)
+    lines += [f"Contact sheets: `{sheet}` (the five faces the step changed most); `{faces}` ("
+              + ", ".join(f"{what}: {name}" for what, name in FACES) + "; the outline face: "
+              "`benchmarks/outline-refs-200px.png`).", ""]
