@@ -45,14 +45,6 @@ def _line(solid: np.ndarray, width: float) -> np.ndarray:
     return ndimage.binary_dilation(solid, disk(width / 2)) & ~ndimage.binary_erosion(solid, disk(width / 2))
 
 
-def _topology(mask: np.ndarray) -> tuple[int, int]:
-    from scipy import ndimage
-
-    m = np.pad(mask, 1)
-    pieces = ndimage.label(m, structure=np.ones((3, 3)))[1]
-    return pieces, ndimage.label(~m)[1] - 1
-
-
 def reading(corpus: Path) -> dict:
     from glyph2vec.images.drawing import Style, read_drawing
 
@@ -80,6 +72,7 @@ def outline_fonts(corpus: Path, tmp: Path) -> dict:
     from fontTools.ttLib import TTFont
 
     from glyph2vec.fonts.read import open_font_path, render_font
+    from glyph2vec.shapes.topology import ink_topology
 
     fonts = sorted((corpus / "val").glob("*.[ot]tf"))
     rng = np.random.default_rng(SEED + 1)
@@ -108,10 +101,10 @@ def outline_fonts(corpus: Path, tmp: Path) -> dict:
         width = LINE * RENDER * 36 / 64  # the line at the render's cap height (36 of 64 rows)
         broken = closed = 0
         for k in range(len(ALNUM)):
-            t = _topology(_line(np.asarray(true.images[k]) < 128, width))
-            o = _topology(np.asarray(ours.images[k]) < 128)
-            broken += o[0] > t[0]
-            closed += o[1] < t[1]
+            t = ink_topology(_line(np.asarray(true.images[k]) < 128, width))
+            o = ink_topology(np.asarray(ours.images[k]) < 128)
+            broken += o.pieces > t.pieces
+            closed += o.counters < t.counters
         rows.append({"font": f.name, "char": c, "broken": broken, "closed": closed, "glyphs": len(ALNUM)})
         sheet.append((f, ref_path, out))
     return {"rows": rows, "sheet": sheet}

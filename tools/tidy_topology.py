@@ -13,21 +13,13 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
 
-def topology(font, ch: str) -> tuple[int, int]:
-    """(pieces, counters) of a glyph, overlaps removed."""
-    import pathops
-    from fontTools.pens.recordingPen import replayRecording
-
+def topology(font, ch: str):
+    """(pieces, counters) of a glyph, overlaps removed (:func:`glyph2vec.shapes.topology.recording_topology`)."""
     from benchmarks.structure import _glyph_recording
+    from glyph2vec.shapes.topology import recording_topology
 
-    rec = _glyph_recording(font, ch)
-    if not rec:
-        return 0, 0
-    path = pathops.Path()
-    replayRecording(rec, path.getPen())
-    path = pathops.simplify(path, fix_winding=True, clockwise=True)
-    pieces = sum(1 for c in path.contours if c.clockwise)
-    return pieces, len(list(path.contours)) - pieces
+    t = recording_topology(_glyph_recording(font, ch))
+    return t.pieces, t.counters
 
 
 if __name__ == "__main__":

@@ -202,9 +202,9 @@ def _topology_kept(fitted: list, tidied: list, settings: OutlineSettings) -> lis
     moved onto a zone or an italic stem line can make a thin stroke's two sides cross: the tidy step
     puts a glyph right, it must not break it)."""
     from ..shapes.topology import recording_topology
+    from .whole import least_units
 
-    resolved = settings.resolved(from_curves=True)
-    least = (resolved.speck_area, resolved.hole_area or resolved.speck_area)
+    least = least_units(settings)
     return [t if t is f or t.recording == f.recording
             or recording_topology(t.recording, *least) == recording_topology(f.recording, *least) else f
             for f, t in zip(fitted, tidied)]
@@ -221,10 +221,10 @@ def _made_whole(fitted: list, items: list, params: dict, levels: dict, tidy, set
     from ..shapes.contours import Ramp
     from ..shapes.raster import curve_ramp
     from ..shapes.topology import field_on, recording_topology
-    from .whole import letter_topology, whole_outline_job
+    from .whole import least_units, letter_topology, whole_outline_job
 
     resolved = settings.resolved(from_curves=True)
-    least = (resolved.speck_area, resolved.hole_area or resolved.speck_area)
+    least = least_units(settings)
     jobs, where = [], []
     for k, P in params.items():
         c = items[k][1]
@@ -233,8 +233,7 @@ def _made_whole(fitted: list, items: list, params: dict, levels: dict, tidy, set
         if want is None or not fitted[k].recording:  # no ink: nothing to make whole
             continue
         got = recording_topology(fitted[k].recording, *least)
-        if not ((want.pieces is not None and got.pieces > want.pieces)
-                or (want.counters is not None and got.counters < want.counters)):
+        if got.pieces <= want.pieces and got.counters >= want.counters:
             continue
         ramp = items[k][0] if isinstance(items[k][0], Ramp) else curve_ramp(P, 2.0 / resolved.resolution)
         if ramp is None:
@@ -243,16 +242,8 @@ def _made_whole(fitted: list, items: list, params: dict, levels: dict, tidy, set
         jobs.append((field, ramp, letter, c, tidy, settings))
         where.append(k)
     if workers is not None and workers.pool is not None and len(jobs) > 1:
-        from concurrent.futures.process import BrokenProcessPool
-
         share = len(jobs) * (workers.jobs - 1) // workers.jobs  # the workers'; the rest is done here
-        try:
-            theirs = workers.pool.map(whole_outline_job, jobs[:share])
-            done = [whole_outline_job(j) for j in jobs[share:]]
-            done = list(theirs) + done
-        except BrokenProcessPool:
-            raise Glyph2vecError("an outline worker process stopped before it finished (out of memory?); "
-                                 "nothing was written") from None
+        done = _shared(workers, whole_outline_job, jobs[:share], lambda: [whole_outline_job(j) for j in jobs[share:]])
     else:
         done = [whole_outline_job(j) for j in jobs]
     fitted = list(fitted)
@@ -270,7 +261,6 @@ def fit_each(items: list, settings: OutlineSettings = OutlineSettings(), jobs: i
     Curve parameters become their ramps here (:func:`glyph2vec.shapes.contours.glyph_ramp`, the only
     step that needs torch), so the workers, started by :func:`glyph2vec.parallel.process_pool` (spawn,
     safe on every platform), import numpy, scipy and fontTools only."""
-    from concurrent.futures.process import BrokenProcessPool
 
     from ..shapes.contours import Ramp, SampledField, glyph_ramp
 
@@ -289,15 +279,25 @@ def fit_each(items: list, settings: OutlineSettings = OutlineSettings(), jobs: i
     sent = [(P if isinstance(P, (SampledField, Ramp)) else glyph_ramp(np.asarray(P), pitch), settings, c)
             for P, c in items[:share]]
     try:
-        theirs = workers.pool.map(_outline_job, sent, chunksize=max(1, share // (4 * (workers.jobs - 1))))
-        mine = here(items[share:])
-        return list(theirs) + mine
+        return _shared(workers, _outline_job, sent, lambda: here(items[share:]),
+                       max(1, share // (4 * (workers.jobs - 1))))
+    finally:
+        if own:
+            workers.pool.shutdown(wait=True)
+
+
+def _shared(workers: OutlineWorkers, job, sent: list, mine, chunksize: int = 1) -> list:
+    """``job`` over ``sent`` on the workers while ``mine()`` does the rest here: their results, then
+    this process's."""
+    from concurrent.futures.process import BrokenProcessPool
+
+    try:
+        theirs = workers.pool.map(job, sent, chunksize=chunksize)
+        here = mine()
+        return list(theirs) + here
     except BrokenProcessPool:  # a worker was killed (out of memory, by the system): say so in one line
         raise Glyph2vecError("an outline worker process stopped before it finished (out of memory?); "
                              "nothing was written") from None
     except BaseException:  # Ctrl-C (the workers ignore it) or a worker's error: stop what has not started
         workers.pool.shutdown(wait=False, cancel_futures=True)
         raise
-    finally:
-        if own:
-            workers.pool.shutdown(wait=True)

@@ -26,14 +26,15 @@ from .policy import OutlineSettings, TidySettings
 PRIOR_SHARE = 0.85
 
 
-def _bound(counts: dict, at_most: bool) -> int | None:
+def _bound(counts: dict, at_most: bool) -> int:
+    """The least count (``at_most``) or the greatest one that :data:`PRIOR_SHARE` of the fonts keep to."""
     total = sum(counts.values())
     run = 0
     for n in sorted((int(k) for k in counts), reverse=not at_most):
         run += counts[str(n)]
         if run >= PRIOR_SHARE * total:
             return n
-    return None
+    return n
 
 
 @lru_cache(maxsize=None)
@@ -64,6 +65,12 @@ def ink_as_outlined(settings: OutlineSettings, pitch: float, convention: Convent
     return ink_of
 
 
+def least_units(settings: OutlineSettings) -> tuple[float, float]:
+    """(least piece, least counter) in square font units: what a model's outline keeps."""
+    resolved = settings.resolved(from_curves=True)
+    return resolved.speck_area, resolved.hole_area or resolved.speck_area
+
+
 def least_areas(settings: OutlineSettings, pitch: float, convention: Convention = DEFAULT) -> tuple[float, float]:
     """(least piece, least counter) in pixels of ``pitch``: what the outline keeps (``settings`` resolved)."""
     px = convention.units_per_field * pitch
@@ -78,15 +85,6 @@ def _whole_settings(tidy: TidySettings, convention: Convention):
                          least_width=tidy.join_width / s, counter_depth=tidy.open_width / s)
 
 
-def _wanted(char: str | None):
-    from ..shapes.topology import Topology
-
-    want = letter_topology(char) if char else None
-    if want is None:
-        return None
-    return Topology(99 if want.pieces is None else want.pieces, 0 if want.counters is None else want.counters)
-
-
 def made_whole(field: np.ndarray, ramp, char: str | None, tidy: TidySettings, settings: OutlineSettings,
                convention: Convention = DEFAULT):
     """A model's glyph (its ramp and its field at the ramp's pixel centres and level,
@@ -95,24 +93,12 @@ def made_whole(field: np.ndarray, ramp, char: str | None, tidy: TidySettings, se
     numpy only: the outline workers run it."""
     from ..shapes.topology import whole_ramp
 
-    want = _wanted(char)
+    want = letter_topology(char) if char else None
     if ramp is None or want is None or not (tidy.join_depth or tidy.open_depth):
         return ramp, 0, 0
     least_piece, least_hole = least_areas(settings, ramp.pitch, convention)
     return whole_ramp(field, ramp, want, ink_as_outlined(settings, ramp.pitch, convention), least_piece,
                       least_hole, _whole_settings(tidy, convention))
-
-
-def whole_glyph(params, ramp, char: str | None, tidy: TidySettings, settings: OutlineSettings,
-                level: float = 0.0, convention: Convention = DEFAULT):
-    """:func:`made_whole` of curve parameters and their ramp at ``level`` font units (the field read here:
-    this needs torch)."""
-    from ..shapes.topology import field_on
-
-    if ramp is None or _wanted(char) is None or not (tidy.join_depth or tidy.open_depth):
-        return ramp, 0, 0
-    return made_whole(field_on(params, ramp) - level / convention.units_per_field, ramp, char, tidy, settings,
-                      convention)
 
 
 def whole_outline_job(job: tuple):
@@ -127,16 +113,17 @@ def whole_outline_job(job: tuple):
 
 def whole_curve_ramp(params, char: str | None, settings: OutlineSettings, convention: Convention = DEFAULT):
     """A model's glyph as its ramp on the settings' grid (:func:`glyph2vec.shapes.raster.curve_ramp`),
-    made whole towards its letter's topology (:func:`whole_glyph`) unless the settings tidy nothing:
+    made whole towards its letter's topology (:func:`made_whole`) unless the settings tidy nothing:
     what an outline face's glyph is drawn from (its contour, :func:`glyph2vec.shapes.raster.contour_ramp`)."""
     from ..charsets import key_char
     from ..shapes.raster import curve_ramp
+    from ..shapes.topology import field_on
     from .policy import TIDY_CURVES
 
     resolved = settings.resolved(from_curves=True)
     ramp = curve_ramp(params, 2.0 / resolved.resolution)
     tidy = TIDY_CURVES if settings.tidy is True else settings.tidy  # a model's curves by source
     letter = key_char(char) if char is not None else None
-    if not tidy:
+    if not tidy or ramp is None or letter is None or letter_topology(letter) is None:
         return ramp
-    return whole_glyph(params, ramp, letter, tidy, resolved, 0.0, convention)[0]
+    return made_whole(field_on(params, ramp), ramp, letter, tidy, resolved, convention)[0]

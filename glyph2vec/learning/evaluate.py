@@ -225,7 +225,7 @@ def evaluate_topology(model, val: GlyphDataset, n_fonts: int = 30, settings: dic
     the outlines took; ``keep``: the outlines too."""
     from ..fonts.outline import fit_outline_list
     from ..fonts.policy import OutlineSettings
-    from ..fonts.whole import letter_topology
+    from ..fonts.whole import least_units, letter_topology
     from ..models.inference import FOLLOW_REF_STEPS, transfer_params
     from ..shapes.topology import recording_topology
 
@@ -235,8 +235,7 @@ def evaluate_topology(model, val: GlyphDataset, n_fonts: int = 30, settings: dic
     settings = settings or {"written": OutlineSettings()}
     if fonts is None:
         fonts, refs = seeded_references(len(val), n_fonts, chars)
-    written = OutlineSettings().resolved(from_curves=True)
-    least = (written.speck_area, written.hole_area)
+    least = least_units(OutlineSettings())
     rows = []
     for f, ref in zip(fonts, refs):
         truth = val.images[f].astype(np.float32) / 255.0

@@ -116,11 +116,7 @@ def _join_one(field: np.ndarray, ink: np.ndarray, pieces: np.ndarray, k: int, se
     """The stroke (a path of pixels, its widths) that joins piece ``k`` to the other pieces along the
     field's lowest way, or None when that way rises above the join depth."""
     path = _descent(field, ink, pieces == k, (pieces > 0) & (pieces != k), pitch, settings.join_depth)
-    if path is None:
-        return None
-    if float(field[path[:, 0], path[:, 1]].max()) > settings.join_depth:
-        return None
-    return _stroke_on(path, ink, settings, pitch)
+    return None if path is None else _stroke_on(path, ink, settings, pitch)
 
 
 #: The highest hills tried as a counter, at most.
