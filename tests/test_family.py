@@ -129,19 +129,22 @@ def test_masters_moved_onto_another_field_are_compatible_and_fit_it(tmp_path):
     from fontTools.pens.areaPen import AreaPen
     from fontTools.ttLib import TTFont
 
-    from glyph2vec.fonts.masters import compatible, crossing, master_outlines, write_variable
+    from glyph2vec.fonts.masters import _Edge, compatible, crossing, master_outlines, write_variable
     from glyph2vec.fonts.outline import fit_outlines
     from glyph2vec.fonts.policy import OutlineSettings
 
     thin, thick = _rings_and_h()
     s = OutlineSettings()
     default = fit_outlines(thin, s, jobs=1)
-    bold = master_outlines(default, thick, s.resolution)
     fitted = fit_outlines(thick, s, jobs=1)
+    bold = master_outlines(default, fitted)
     assert compatible([default, bold]) == []
     for k in bold:
         assert not crossing(bold[k].recording)
-        assert np.allclose(bold[k].bounds, fitted[k].bounds, atol=4)  # the thick field's own extent
+        assert np.allclose(bold[k].bounds, fitted[k].bounds, atol=2)  # the thick master's own outline
+        assert bold[k].advance == fitted[k].advance
+        edge = _Edge(fitted[k], fitted[k].x_shift)  # the ring's counter shrinks by 93 units a side
+        assert edge.mismatch(bold[k].recording) < 0.01 * edge.area
 
         def area(rec):
             pen = AreaPen()
@@ -159,6 +162,20 @@ def test_masters_moved_onto_another_field_are_compatible_and_fit_it(tmp_path):
     from conftest import assert_valid_font
 
     assert_valid_font(out["variable"])
+
+
+def test_crossings_are_found_on_long_straight_segments_and_not_where_contours_only_meet():
+    from glyph2vec.fonts.masters import crossings
+
+    bowtie = (("moveTo", ((0, 0),)), ("lineTo", ((1000, 1000),)), ("lineTo", ((1000, 0),)), ("lineTo", ((0, 1000),)),
+              ("closePath", ()))
+    assert np.allclose(crossings(bowtie), [[500, 500]])
+    square = (("moveTo", ((0, 0),)), ("lineTo", ((0, 1000),)), ("lineTo", ((1000, 1000),)), ("lineTo", ((1000, 0),)),
+              ("closePath", ()))
+    assert len(crossings(square)) == 0
+    bar = (("moveTo", ((-200, 450),)), ("lineTo", ((-200, 550),)), ("lineTo", ((1200, 550),)), ("lineTo", ((1200, 450),)),
+           ("closePath", ()))
+    assert len(crossings(square + bar)) == 4  # a bar through the square's two sides: two edges each
 
 
 def test_variable_family_and_its_bad_inputs(tmp_path):

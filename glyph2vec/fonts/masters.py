@@ -1,41 +1,238 @@
 """Point-compatible masters for a variable font: one fitted outline, the default master's, moved onto
-each other master's zero level point by point, so that every master has the same contours, points and
-point order (what gvar interpolates between), then written as UFO masters, a designspace and the
-variable TTF ufo2ft compiles from them.
+each other master's own outline (fitted and tidied as that weight's static font is), so that every
+master has the same contours, points and point order (what gvar interpolates between) and each instance
+at a master's weight is that weight's static font as near as the default's points can draw it; then
+written as UFO masters, a designspace and the variable TTF ufo2ft compiles from them.
 
-A point moves along the outline's normal to the nearest zero crossing of the other master's field
-(within :data:`MOVE_REACH`). An on-curve point moves itself; an off-curve point is placed so that its
-segment passes through its old midpoint moved the same way (the segment's ends moved too), so that the
-curve follows the other field between its points as well as at them.
+The points are fitted to the other outline's edge (least squares, both ways: the curve onto the edge,
+the edge onto the curve, the moves even along a contour); where the fit crosses itself, each point moved
+along its normal to the nearest edge (within :data:`MOVE_REACH`) is the other candidate. Contours that
+would cross move less near the crossing, and a glyph that still crosses, less as a whole.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from ..shapes.convention import DEFAULT, Convention
-from .outline import GlyphOutline, side_bearings
+from .outline import GlyphOutline
 
 #: Font units searched along the normal, either way, for the other master's edge; and the search step.
 MOVE_REACH = 160.0
 MOVE_STEP = 2.0
 
 
-def _sampler(ramp, convention: Convention, x_shift: float):
-    """A function of font-unit points (N, 2) -> the ramp's values there (1 inside, 0 outside)."""
+#: Font units a pixel of the raster a target master's outline is sampled on (its edges sub-pixel, from
+#: FreeType's coverage read linearly).
+TARGET_PITCH = 2.0
+
+
+def _outline_sampler(target: GlyphOutline, x_shift: float):
+    """A function of font-unit points (N, 2) of a glyph placed at ``x_shift`` (the font x of the field's
+    x = 0) -> the coverage of ``target``, the same glyph of another master as it is written (1 ink, 0 paper)."""
+    from fontTools.pens.freetypePen import FreeTypePen
+    from fontTools.pens.recordingPen import replayRecording
     from scipy.ndimage import map_coordinates
 
-    a, _, _, d, _, f = convention.field_to_font()
-    x0, y0, _, _ = ramp.window
+    pad = MOVE_REACH + 4 * TARGET_PITCH
+    x0, y0, x1, y1 = (target.bounds[0] - pad, target.bounds[1] - pad, target.bounds[2] + pad, target.bounds[3] + pad)
+    w, h = int(np.ceil((x1 - x0) / TARGET_PITCH)), int(np.ceil((y1 - y0) / TARGET_PITCH))
+    pen = FreeTypePen(None)
+    replayRecording(target.recording, pen)
+    k = 1.0 / TARGET_PITCH
+    cover = pen.array(width=w, height=h, transform=(k, 0, 0, k, -x0 * k, -y0 * k))  # row 0 at the top (y1)
+    dx = target.x_shift - x_shift  # the same field point in the target's placing
 
     def sample(pts: np.ndarray) -> np.ndarray:
-        xf = (pts[:, 0] - x_shift) / a
-        yf = (pts[:, 1] - f) / d
-        cols = (xf - x0) / ramp.pitch - 0.5
-        rows = (yf - y0) / ramp.pitch - 0.5
-        return map_coordinates(ramp.values, [rows, cols], order=1, cval=0.0)
+        cols = (pts[:, 0] + dx - x0) / TARGET_PITCH - 0.5
+        rows = h - 0.5 - (pts[:, 1] - y0) / TARGET_PITCH
+        return map_coordinates(cover, [rows, cols], order=1, cval=0.0)
 
     return sample
+
+
+#: The fit of the moved points to the target outline (:func:`_fitted`): Gauss-Newton rounds; font units
+#: a pixel of the target's distance field; font units between samples along either outline; how far an
+#: edge point of the target looks for the moved curve (facing its way) to pull it out; the weight of
+#: neighbouring points moving alike (the move from the default is an offset, smooth along a contour);
+#: the damping of each round and the most a point moves in one.
+FIT_ROUNDS = 6
+FIT_PITCH = 4.0
+FIT_SPACING = 5.0
+FIT_MATCH = 100.0
+FIT_NEAREST = 8  # the curve's points an edge point looks through for one facing its way
+FIT_SMOOTH = 0.2
+FIT_DAMP = 1e-2
+FIT_STEP = 40.0
+#: The share of the target's area a fit may miss before the point moves are tried beside it.
+FIT_CHECK = 0.03
+
+
+class _Edge:
+    """The target outline's edge, in the moving outline's placing: its signed distance field (font units,
+    + outside), bilinear, and its points with their outward normals, every FIT_SPACING units."""
+
+    def __init__(self, target: GlyphOutline, x_shift: float):
+        from fontTools.pens.freetypePen import FreeTypePen
+        from fontTools.pens.recordingPen import replayRecording
+        from scipy.ndimage import distance_transform_edt
+
+        from ..shapes.bezier import flatten_recording
+
+        self.dx = dx = target.x_shift - x_shift
+        pad = 2 * FIT_MATCH
+        bx0, by0, bx1, by1 = target.bounds
+        self.x0, self.y0 = bx0 - dx - pad, by0 - pad
+        w, self.h = int(np.ceil((bx1 - bx0 + 2 * pad) / FIT_PITCH)), int(np.ceil((by1 - by0 + 2 * pad) / FIT_PITCH))
+        pen = FreeTypePen(None)
+        replayRecording(target.recording, pen)
+        k = 1.0 / FIT_PITCH
+        c = pen.array(width=w, height=self.h, transform=(k, 0, 0, k, -(bx0 - pad) * k, -self.y0 * k))
+        self.cover, self.width = c, w
+        self.area = float(c.sum()) * FIT_PITCH ** 2  # square font units
+        ink = c >= 0.5
+        # pixels the edge crosses: their coverage says where (a straight edge: distance 0.5 - coverage)
+        d = np.where(ink, 0.5 - distance_transform_edt(ink), distance_transform_edt(~ink) - 0.5)
+        d = np.where((c > 0) & (c < 1), 0.5 - c, d) * FIT_PITCH
+        self.d = d
+        self.gy, self.gx = np.gradient(d, FIT_PITCH)
+        self.gy = -self.gy  # rows run down
+        pts, normals = [], []
+        for poly in flatten_recording(target.recording, 1.0):
+            q = _resampled(np.asarray(poly, float))
+            t = np.roll(q, -1, axis=0) - np.roll(q, 1, axis=0)
+            pts.append(q - [dx, 0.0])
+            normals.append(np.stack([-t[:, 1], t[:, 0]], 1) / np.maximum(np.linalg.norm(t, axis=1, keepdims=True), 1e-9))
+        self.points = np.concatenate(pts) if pts else np.zeros((0, 2))
+        self.normals = np.concatenate(normals) if normals else np.zeros((0, 2))
+
+    def mismatch(self, recording) -> float:
+        """The area (square font units) where an outline in the moving placing and the target differ."""
+        from fontTools.pens.freetypePen import FreeTypePen
+        from fontTools.pens.recordingPen import replayRecording
+
+        pen = FreeTypePen(None)
+        replayRecording(recording, pen)
+        k = 1.0 / FIT_PITCH
+        c = pen.array(width=self.width, height=self.h, transform=(k, 0, 0, k, -self.x0 * k, -self.y0 * k))
+        return float(np.abs(c - self.cover).sum()) * FIT_PITCH ** 2
+
+    def at(self, pts: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """-> (distance (K,), gradient (K, 2)) at font-unit points."""
+        from scipy.ndimage import map_coordinates
+
+        cols = (pts[:, 0] - self.x0) / FIT_PITCH - 0.5
+        rows = self.h - 0.5 - (pts[:, 1] - self.y0) / FIT_PITCH
+        far = 2 * FIT_MATCH
+        grid = [rows, cols]
+        return (map_coordinates(self.d, grid, order=1, cval=far),
+                np.stack([map_coordinates(g, grid, order=1, cval=0.0) for g in (self.gx, self.gy)], 1))
+
+
+def _resampled(poly: np.ndarray) -> np.ndarray:
+    """A closed polyline resampled every FIT_SPACING units or so (at least 3 points)."""
+    closed = np.vstack([poly, poly[:1]])
+    seg = np.linalg.norm(np.diff(closed, axis=0), axis=1)
+    s = np.concatenate([[0.0], np.cumsum(seg)])
+    n = max(3, int(np.ceil(s[-1] / FIT_SPACING)))
+    at = np.linspace(0, s[-1], n, endpoint=False)
+    return np.stack([np.interp(at, s, closed[:, 0]), np.interp(at, s, closed[:, 1])], 1)
+
+
+def _sampling(P: np.ndarray, on: np.ndarray, first: int = 0) -> tuple[np.ndarray, np.ndarray]:
+    """Points every FIT_SPACING units or so along a closed TrueType contour (on-curve and quadratic
+    off-curve points, implied on-curves between two off-curves), each as a weighted sum of three of its
+    points (the outline is linear in its control points): (indices (K, 3), counted from ``first``;
+    weights (K, 3))."""
+    n = len(P)
+    idx, wt = [], []
+    for j in range(n):
+        i, l = (j - 1) % n, (j + 1) % n
+        if on[j] and on[l]:  # a line from j to l
+            m = max(2, int(np.ceil(np.linalg.norm(P[l] - P[j]) / FIT_SPACING)))
+            t = np.arange(m) / m
+            idx.append(np.tile([j, l, l], (m, 1)))
+            wt.append(np.stack([1 - t, t, 0 * t], 1))
+        elif not on[j]:  # the quadratic from its anchor before to its anchor after
+            a = P[i] if on[i] else (P[i] + P[j]) / 2
+            b = P[l] if on[l] else (P[j] + P[l]) / 2
+            m = max(3, int(np.ceil((np.linalg.norm(a - P[j]) + np.linalg.norm(P[j] - b)) / FIT_SPACING)))
+            t = np.arange(m) / m
+            ta, tb, tc = (1 - t) ** 2, t ** 2, 2 * t * (1 - t)  # the anchors' and the off-curve point's shares
+            # an implied anchor is half its off-curve neighbour and half this point
+            wi = ta if on[i] else ta / 2
+            wl = tb if on[l] else tb / 2
+            wj = tc + (0 if on[i] else ta / 2) + (0 if on[l] else tb / 2)
+            idx.append(np.tile([i, j, l], (m, 1)))
+            wt.append(np.stack([wi, wj, wl], 1))
+    if not idx:
+        return np.zeros((0, 3), int), np.zeros((0, 3))
+    return np.vstack(idx) + first, np.vstack(wt)
+
+
+def _normal_equations(cols: np.ndarray, vals: np.ndarray, r: np.ndarray, size: int):
+    """Rows of a least-squares problem, each a few entries (``cols``, ``vals``: (R, E)) and its residual
+    (R,) -> (JᵀJ (size, size), Jᵀr (size,))."""
+    pair = (cols[:, :, None] * size + cols[:, None, :]).ravel()
+    A = np.bincount(pair, (vals[:, :, None] * vals[:, None, :]).ravel(), size * size).reshape(size, size)
+    return A, np.bincount(cols.ravel(), (vals * r[:, None]).ravel(), size)
+
+
+def _fitted(start: list, edge: _Edge) -> list:
+    """A glyph's contours (``start``: [(points (n, 2), which are on-curve)]) fitted to the target's edge,
+    from where they are: Gauss-Newton on the distance of the curve's points to the edge (where the edge
+    faces the curve's way and lies within FIT_MATCH) and of the edge's points to the curve, the moves
+    kept even along each contour (an offset's are). -> the fitted points, contour by contour."""
+    from scipy.spatial import cKDTree
+
+    ns = [len(P) for P, _ in start]
+    firsts = np.cumsum([0] + ns[:-1])
+    parts = [_sampling(P, on, f) for (P, on), f in zip(start, firsts)]
+    idx = np.vstack([i for i, _ in parts])  # (K, 3) every contour's samples from the glyph's points
+    wt = np.vstack([w for _, w in parts])
+    owner = np.concatenate([np.full(len(i), k) for k, (i, _) in enumerate(parts)])
+    ahead = np.concatenate([np.roll(np.nonzero(owner == k)[0], -1) for k in range(len(parts))])
+    behind = np.concatenate([np.roll(np.nonzero(owner == k)[0], 1) for k in range(len(parts))])
+    n = sum(ns)
+    P0 = np.vstack([P for P, _ in start])
+    X = P0.astype(float)
+    # neighbours along each contour, for the evenness of the moves: rows of +1 and -1 on x, then on y
+    nb = np.concatenate([np.stack([np.arange(m) + f, (np.arange(m) + 1) % m + f], 1) for m, f in zip(ns, firsts)])
+    smooth = np.sqrt(FIT_SMOOTH)
+    even_cols = np.vstack([nb, nb + n])
+    even_vals = np.tile([smooth, -smooth], (len(even_cols), 1))
+    for _ in range(FIT_ROUNDS):
+        S = (wt[:, :, None] * X[idx]).sum(1)  # (K, 2) the curve's points
+        t = S[ahead] - S[behind]
+        normal = np.stack([-t[:, 1], t[:, 0]], 1) / np.maximum(np.linalg.norm(t, axis=1, keepdims=True), 1e-9)
+        dist, grad = edge.at(S)
+        # the curve onto the edge, where the nearest edge faces the curve's way and lies within reach
+        use = np.nonzero((np.abs(dist) < FIT_MATCH) & ((grad * normal).sum(1) > 0.5))[0]
+        ks, dirs, res = [use], [grad[use]], [dist[use]]
+        # the edge's points onto the curve: each to the curve's nearest point facing its way
+        if len(edge.points) and len(S):
+            gap, k = cKDTree(S).query(edge.points, k=min(FIT_NEAREST, len(S)), distance_upper_bound=FIT_MATCH)
+            gap, k = gap.reshape(len(k), -1), k.reshape(len(k), -1)
+            found = np.isfinite(gap)
+            k = np.where(found, k, 0)
+            facing = found & ((normal[k] * edge.normals[:, None, :]).sum(2) > 0.5)
+            first = np.argmax(facing, axis=1)
+            near = facing[np.arange(len(k)), first]
+            q, nq, k = edge.points[near], edge.normals[near], k[near, first[near]]
+            ks, dirs, res = ks + [k], dirs + [nq], res + [((S[k] - q) * nq).sum(1)]
+        k, g, r = np.concatenate(ks), np.vstack(dirs), np.concatenate(res)
+        cols = np.hstack([idx[k], idx[k] + n])  # (R, 6): x then y of each sample's three points
+        vals = np.hstack([wt[k] * g[:, :1], wt[k] * g[:, 1:]])
+        move = X - P0
+        even_r = smooth * np.concatenate([move[nb[:, 0], 0] - move[nb[:, 1], 0], move[nb[:, 0], 1] - move[nb[:, 1], 1]])
+        A, b = _normal_equations(cols, vals, r, 2 * n)
+        A2, b2 = _normal_equations(even_cols, even_vals, even_r, 2 * n)
+        A += A2
+        A[np.diag_indices_from(A)] += FIT_DAMP * (1.0 + np.diag(A).mean())
+        step = np.linalg.solve(A, -(b + b2))
+        step = np.stack([step[:n], step[n:]], 1)
+        big = np.linalg.norm(step, axis=1, keepdims=True)
+        X = X + step * np.minimum(1.0, FIT_STEP / np.maximum(big, 1e-9))
+    return [X[f:f + m] for f, m in zip(firsts, ns)]
 
 
 #: An on-curve point where the outline turns more than this (degrees) is a corner; its sides are probed
@@ -52,7 +249,7 @@ def _unit_normal(t: np.ndarray) -> np.ndarray:
 
 def _moves(sample, pts: np.ndarray, tangents: np.ndarray) -> np.ndarray:
     """Displacements (N, 2) of edge points along their outward normals to the nearest edge of the other
-    field that faces the same way (ink behind, paper ahead). ``tangents`` follow the contour's direction,
+    outline that faces the same way (ink behind, paper ahead). ``tangents`` follow the contour's direction,
     TrueType's: ink on the right (outer contours clockwise), so the left normal points to the paper."""
     if not len(pts):
         return np.zeros((0, 2))
@@ -61,96 +258,121 @@ def _moves(sample, pts: np.ndarray, tangents: np.ndarray) -> np.ndarray:
     steps = np.arange(-MOVE_REACH, MOVE_REACH + MOVE_STEP / 2, MOVE_STEP)  # (T,)
     probe = pts[:, None, :] + steps[None, :, None] * normals[:, None, :]  # (N, T, 2)
     v = sample(probe.reshape(-1, 2)).reshape(len(pts), len(steps)) - 0.5
-    cross = (v[:, :-1] > 0) & (v[:, 1:] < 0)  # from ink to paper going outward, as the edge does
+    cross = (v[:, :-1] >= 0) & (v[:, 1:] < 0)  # from ink to paper going outward (an edge on a probe counts)
     with np.errstate(divide="ignore", invalid="ignore"):
         roots = np.where(cross, steps[:-1] + MOVE_STEP * v[:, :-1] / (v[:, :-1] - v[:, 1:]), np.inf)
     nearest = roots[np.arange(len(pts)), np.argmin(np.abs(roots), axis=1)]
     return np.where(np.isfinite(nearest)[:, None], normals * np.where(np.isfinite(nearest), nearest, 0.0)[:, None], 0.0)
 
 
-def moved_outline(outline: GlyphOutline, ramp, char: str | None = None,
-                  convention: Convention = DEFAULT) -> GlyphOutline:
-    """The outline's points moved onto another master's field (its ramp, field units); the same contours
-    and points, spaced by the character's side bearings."""
+def moved_outline(outline: GlyphOutline, target: GlyphOutline | None) -> GlyphOutline:
+    """The outline's points moved onto another master's outline of the glyph (``target``, fitted and
+    tidied as that weight's static font is); the same contours and points, placed and spaced as the
+    target is. The points are fitted to the target's edge from where they are (:func:`_fitted`); where
+    that crosses itself beyond what :func:`_uncrossed` undoes, or misses the target by more than
+    FIT_CHECK of its area, each point moved along its normal onto the edge (:func:`_point_moves`) is
+    tried too, and the nearer to the target kept."""
     from fontTools.pens.boundsPen import BoundsPen
     from fontTools.pens.recordingPen import replayRecording
 
     from .tidy import contours_of, recording_of
 
     contours = contours_of(outline.recording) if outline.recording else None
-    if not contours or ramp is None:
+    if not contours or target is None or not target.recording:
         return outline
-    sample = _sampler(ramp, convention, outline.x_shift)
-    moved = []
-    for c in contours:
-        P = np.array([[p[0], p[1]] for p in c])
-        on = np.array([p[2] == "on" for p in c])
-        n = len(c)
-        prev_, next_ = np.roll(P, 1, axis=0), np.roll(P, -1, axis=0)
-        # the curve's anchor either side of each point: an on-curve point, or the midpoint of two off-curves
-        left = np.where(np.roll(on, 1)[:, None], prev_, (prev_ + P) / 2)
-        right = np.where(np.roll(on, -1)[:, None], next_, (next_ + P) / 2)
-        d_on = _moves(sample, P[on], (next_ - prev_)[on])
-        # a corner moves where its two sides, each moved along its own normal, meet
-        t_in, t_out = (P - prev_)[on], (next_ - P)[on]
-        cos = (t_in * t_out).sum(1) / np.maximum(np.linalg.norm(t_in, axis=1) * np.linalg.norm(t_out, axis=1), 1e-9)
-        corner = cos < np.cos(np.radians(CORNER_TURN))
-        if corner.any():
-            Pc = P[on][corner]
-            m_in = _moves(sample, Pc - SIDE_PROBE * t_in[corner], t_in[corner])
-            m_out = _moves(sample, Pc + SIDE_PROBE * t_out[corner], t_out[corner])
-            for j, (u, v) in enumerate(zip(m_in, m_out)):
-                n1, n2 = _unit_normal(t_in[corner][j]), _unit_normal(t_out[corner][j])
-                M = np.array([n1, n2])
-                if abs(np.linalg.det(M)) > 1e-6:
-                    d = np.linalg.solve(M, [u @ n1, v @ n2])
-                    reach = CORNER_REACH * max(np.linalg.norm(u), np.linalg.norm(v))
-                    norm = float(np.linalg.norm(d))  # an acute corner's meet runs far: no further than this
-                    d_on[np.nonzero(corner)[0][j]] = d if norm <= reach else d * (reach / norm)
-        new = P.copy()
-        new[on] = P[on] + d_on
-        off = ~on
-        if off.any():
-            A, B, C = left[off], right[off], P[off]
-            M = (A + 2 * C + B) / 4
-            d_m = _moves(sample, M, B - A)
-            # an anchor that is an on-curve point moves as that point did; a midpoint of two off-curves, itself
-            step = new - P
-            before, after = np.nonzero(off)[0] - 1, (np.nonzero(off)[0] + 1) % n
-            d_a = np.where(on[before][:, None], step[before], _moves(sample, A, B - A))
-            d_b = np.where(on[after][:, None], step[after], _moves(sample, B, B - A))
-            new[off] = (4 * (M + d_m) - (A + d_a) - (B + d_b)) / 2
-        moved.append((P, new, c))
+    start = [(np.array([[p[0], p[1]] for p in c]), np.array([p[2] == "on" for p in c]), c) for c in contours]
+
+    def point_moved() -> list:
+        sample = _outline_sampler(target, outline.x_shift)
+        return _uncrossed([(P, _point_moves(sample, P, on), c) for P, on, c in start])[0]
+
+    if FIT_ROUNDS and all(p[2] in ("on", "q") for c in contours for p in c):  # TrueType's quadratics
+        edge = _Edge(target, outline.x_shift)
+        fit = _fitted([(P, on) for P, on, _ in start], edge)
+        moved, whole = _uncrossed([(P, f, c) for (P, _, c), f in zip(start, fit)])
+        if not whole or edge.mismatch(recording_of(moved)) > FIT_CHECK * edge.area:
+            moved = min((moved, point_moved()), key=lambda m: edge.mismatch(recording_of(m)))
+    else:
+        moved = point_moved()
+    rec = recording_of(moved)
+    bp = BoundsPen(None)
+    replayRecording(rec, bp)
+    if bp.bounds is None:
+        return outline
+    dx = target.x_shift - outline.x_shift  # placed and spaced as the target master's glyph is
+    shifted = recording_of([[[x + dx, y, k] for x, y, k in c] for c in moved])
+    b = (bp.bounds[0] + dx, bp.bounds[1], bp.bounds[2] + dx, bp.bounds[3])
+    return GlyphOutline(shifted, b, target.advance, target.x_shift)
+
+
+def _point_moves(sample, P: np.ndarray, on: np.ndarray) -> np.ndarray:
+    """A contour's points (n, 2; ``on``: which are on-curve) each moved along its normal onto the edge
+    ``sample`` reads: an on-curve point itself (a corner where its two sides, each moved, meet); an
+    off-curve point so that its segment passes through its old midpoint moved the same way."""
+    n = len(P)
+    prev_, next_ = np.roll(P, 1, axis=0), np.roll(P, -1, axis=0)
+    # the curve's anchor either side of each point: an on-curve point, or the midpoint of two off-curves
+    left = np.where(np.roll(on, 1)[:, None], prev_, (prev_ + P) / 2)
+    right = np.where(np.roll(on, -1)[:, None], next_, (next_ + P) / 2)
+    d_on = _moves(sample, P[on], (next_ - prev_)[on])
+    t_in, t_out = (P - prev_)[on], (next_ - P)[on]
+    cos = (t_in * t_out).sum(1) / np.maximum(np.linalg.norm(t_in, axis=1) * np.linalg.norm(t_out, axis=1), 1e-9)
+    corner = cos < np.cos(np.radians(CORNER_TURN))
+    if corner.any():
+        Pc = P[on][corner]
+        m_in = _moves(sample, Pc - SIDE_PROBE * t_in[corner], t_in[corner])
+        m_out = _moves(sample, Pc + SIDE_PROBE * t_out[corner], t_out[corner])
+        for j, (u, v) in enumerate(zip(m_in, m_out)):
+            n1, n2 = _unit_normal(t_in[corner][j]), _unit_normal(t_out[corner][j])
+            M = np.array([n1, n2])
+            if abs(np.linalg.det(M)) > 1e-6:
+                d = np.linalg.solve(M, [u @ n1, v @ n2])
+                reach = CORNER_REACH * max(np.linalg.norm(u), np.linalg.norm(v))
+                norm = float(np.linalg.norm(d))  # an acute corner's meet runs far: no further than this
+                d_on[np.nonzero(corner)[0][j]] = d if norm <= reach else d * (reach / norm)
+    new = P.copy()
+    new[on] = P[on] + d_on
+    off = ~on
+    if off.any():
+        A, B, C = left[off], right[off], P[off]
+        M = (A + 2 * C + B) / 4
+        d_m = _moves(sample, M, B - A)
+        # an anchor that is an on-curve point moves as that point did; a midpoint of two off-curves, itself
+        step = new - P
+        before, after = np.nonzero(off)[0] - 1, (np.nonzero(off)[0] + 1) % n
+        d_a = np.where(on[before][:, None], step[before], _moves(sample, A, B - A))
+        d_b = np.where(on[after][:, None], step[after], _moves(sample, B, B - A))
+        new[off] = (4 * (M + d_m) - (A + d_a) - (B + d_b)) / 2
+    return new
+
+
+#: Shares of a glyph's move tried in turn until its contours do not cross (0: the default's shape kept).
+MOVE_SHARES = (1.0, 0.75, 0.5, 0.25, 0.0)
+
+
+def _uncrossed(moved: list) -> tuple[list, bool]:
+    """A glyph's moved contours [(points before, after, the contour's points)] -> contours of points that do
+    not cross, and whether the whole move was kept: where contours would cross (a deep crotch) the points
+    within LOCAL_REACH of the crossing move less, and if they still do, the whole glyph does."""
+    from .tidy import recording_of
+
+    moved = [(P, new.copy(), c) for P, new, c in moved]
 
     def placed(share: float) -> list:
         return [[[float(x), float(y), p[2]] for (x, y), p in zip(P + share * (new - P), c)] for P, new, c in moved]
 
-    for _ in range(LOCAL_TRIES):  # where contours would cross (a deep crotch), the points there move less
+    for _ in range(LOCAL_TRIES):
         where = crossings(recording_of(placed(1.0)))
         if not len(where):
             break
         for P, new, c in moved:
             near = np.min(np.linalg.norm(new[:, None, :] - where[None, :, :], axis=2), axis=1) < LOCAL_REACH
             new[near] = P[near] + 0.5 * (new[near] - P[near])
-    for share in MOVE_SHARES:  # and if they still do, the whole glyph moves less
+    for share in MOVE_SHARES:
         trial = placed(share)
         if not crossing(recording_of(trial)):
-            break
-    moved = trial
-    rec = recording_of(moved)
-    bp = BoundsPen(None)
-    replayRecording(rec, bp)
-    if bp.bounds is None:
-        return outline
-    lsb, rsb = side_bearings(char, convention)
-    dx = lsb - bp.bounds[0]
-    shifted = recording_of([[[x + dx, y, k] for x, y, k in c] for c in moved])
-    b = (bp.bounds[0] + dx, bp.bounds[1], bp.bounds[2] + dx, bp.bounds[3])
-    return GlyphOutline(shifted, b, int(round(b[2] + rsb)), outline.x_shift + dx)
-
-
-#: Shares of a glyph's move tried in turn until its contours do not cross (0: the default's shape kept).
-MOVE_SHARES = (1.0, 0.75, 0.5, 0.25, 0.0)
+            return trial, share == 1.0
+    return trial, False
 
 
 #: Rounds of halving the moves of the points within LOCAL_REACH font units of a crossing.
@@ -163,11 +385,29 @@ def crossing(recording, flatness: float = 4.0) -> bool:
     return bool(len(crossings(recording, flatness)))
 
 
+#: Font units a segment of a flattened outline is cut to at most, for the search for crossings (the pairs
+#: tested are those whose midpoints lie this near).
+CROSSING_PIECE = 24.0
+
+
+def _densified(poly: np.ndarray) -> np.ndarray:
+    """A closed polyline with points put into its segments longer than CROSSING_PIECE, evenly."""
+    nxt = np.roll(poly, -1, axis=0)
+    cuts = np.maximum(1, np.ceil(np.linalg.norm(nxt - poly, axis=1) / CROSSING_PIECE).astype(int))
+    if (cuts == 1).all():
+        return poly
+    t = np.concatenate([np.arange(c) / c for c in cuts])
+    start = np.repeat(np.arange(len(poly)), cuts)
+    return poly[start] + t[:, None] * (nxt[start] - poly[start])
+
+
 def crossings(recording, flatness: float = 4.0) -> np.ndarray:
     """Where an outline's contours cross themselves or each other: (K, 2) points, font units."""
+    from scipy.spatial import cKDTree
+
     from ..shapes.bezier import flatten_recording
 
-    polys = flatten_recording(recording, flatness)
+    polys = [_densified(np.asarray(p, float)) for p in flatten_recording(recording, flatness)]
     if not polys:
         return np.zeros((0, 2))
     a = np.concatenate([p for p in polys])
@@ -179,30 +419,34 @@ def crossings(recording, flatness: float = 4.0) -> np.ndarray:
     def orient(p, q, r):
         return (q[..., 0] - p[..., 0]) * (r[..., 1] - p[..., 1]) - (q[..., 1] - p[..., 1]) * (r[..., 0] - p[..., 0])
 
-    A, B = a[:, None], b[:, None]
-    C, D = a[None, :], b[None, :]
-    d1, d2 = orient(A, B, C), orient(A, B, D)
-    d3, d4 = orient(C, D, A), orient(C, D, B)
-    hit = (d1 * d2 < 0) & (d3 * d4 < 0)
-    same = owner[:, None] == owner[None, :]
-    gap = np.abs(index[:, None] - index[None, :])
-    adjacent = same & ((gap <= 1) | (gap == sizes[:, None] - 1))
-    i, j = np.nonzero(hit & ~adjacent)
-    if not len(i):
+    # only segments whose midpoints lie within the longest segment's length can meet
+    reach = float(np.linalg.norm(b - a, axis=1).max())
+    pairs = cKDTree((a + b) / 2).query_pairs(reach, output_type="ndarray")
+    if not len(pairs):
         return np.zeros((0, 2))
-    t = d3[i, j] / (d3[i, j] - d4[i, j])  # where along segment i the crossing is
+    i, j = pairs[:, 0], pairs[:, 1]
+    d1, d2 = orient(a[i], b[i], a[j]), orient(a[i], b[i], b[j])
+    d3, d4 = orient(a[j], b[j], a[i]), orient(a[j], b[j], b[i])
+    gap = np.abs(index[i] - index[j])
+    adjacent = (owner[i] == owner[j]) & ((gap <= 1) | (gap == sizes[i] - 1))
+    hit = (d1 * d2 < 0) & (d3 * d4 < 0) & ~adjacent
+    i, d3, d4 = i[hit], d3[hit], d4[hit]
+    t = d3 / (d3 - d4)  # where along segment i the crossing is
     return a[i] + t[:, None] * (b[i] - a[i])
 
 
-def master_outlines(default: dict, params: dict, resolution: int, convention: Convention = DEFAULT) -> dict:
-    """{key: GlyphOutline} of the default master and {key: curve parameters} of another -> that master's
-    outlines, point-compatible with the default's."""
-    from ..charsets import key_char
-    from ..shapes.contours import glyph_ramp
+def master_outlines(default: dict, targets: dict, workers=None) -> dict:
+    """{key: GlyphOutline} of the default master and of another, each fitted on its own -> that master's
+    outlines as the default's points moved onto them (point-compatible with the default's); shared with
+    the outline workers (:class:`glyph2vec.fonts.outline.OutlineWorkers`) when given."""
+    from .outline import each_shared
 
-    pitch = 2.0 / resolution
-    return {k: moved_outline(o, glyph_ramp(np.asarray(params[k]), pitch) if k in params else None, key_char(k),
-                             convention) for k, o in default.items()}
+    return dict(zip(default, each_shared(workers, _moved_pair, [(o, targets.get(k)) for k, o in default.items()])))
+
+
+def _moved_pair(pair: tuple) -> GlyphOutline:
+    """:func:`moved_outline` of (outline, target): a worker's job."""
+    return moved_outline(*pair)
 
 
 def compatible(masters: list[dict]) -> list[str]:

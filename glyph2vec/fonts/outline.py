@@ -241,11 +241,7 @@ def _made_whole(fitted: list, items: list, params: dict, levels: dict, tidy, set
         field = field_on(P, ramp) - levels.get(k, 0.0) / DEFAULT.units_per_field
         jobs.append((field, ramp, letter, c, tidy, settings))
         where.append(k)
-    if workers is not None and workers.pool is not None and len(jobs) > 1:
-        share = len(jobs) * (workers.jobs - 1) // workers.jobs  # the workers'; the rest is done here
-        done = _shared(workers, whole_outline_job, jobs[:share], lambda: [whole_outline_job(j) for j in jobs[share:]])
-    else:
-        done = [whole_outline_job(j) for j in jobs]
+    done = each_shared(workers, whole_outline_job, jobs)
     fitted = list(fitted)
     for k, o in zip(where, done):
         if o is not None:
@@ -284,6 +280,15 @@ def fit_each(items: list, settings: OutlineSettings = OutlineSettings(), jobs: i
     finally:
         if own:
             workers.pool.shutdown(wait=True)
+
+
+def each_shared(workers: OutlineWorkers | None, job, items: list) -> list:
+    """``[job(item) for item in items]``, shared with the outline workers when there are any (``job`` a
+    function of a module that does not import torch)."""
+    if workers is None or workers.pool is None or len(items) < 2:
+        return [job(i) for i in items]
+    share = len(items) * (workers.jobs - 1) // workers.jobs  # the workers'; the rest is done here
+    return _shared(workers, job, items[:share], lambda: [job(i) for i in items[share:]])
 
 
 def _shared(workers: OutlineWorkers, job, sent: list, mine, chunksize: int = 1) -> list:

@@ -200,16 +200,16 @@ def _write_family(job: StyleTransferJob, model, refs: np.ndarray, given: list, c
 
 
 def _write_variable(job: StyleTransferJob, own: int, by_weight: dict, report: JobReport, workers) -> JobReport:
-    """A variable font of a family: the reference's weight fitted once, every other master its points moved
-    onto that weight's field (:mod:`glyph2vec.fonts.masters`), written as UFO masters, a designspace and
-    the variable TTF, together into the folder ``job.output``."""
+    """A variable font of a family: every weight fitted as its static font is, then the reference's
+    weight's points moved onto each other weight's outlines (:mod:`glyph2vec.fonts.masters`), written as
+    UFO masters, a designspace and the variable TTF, together into the folder ``job.output``."""
     from ..fonts.masters import compatible, master_outlines, write_variable
     from ..fonts.metadata import postscript_name
 
     t = time.perf_counter()
-    default = fit_outlines(by_weight[own], job.settings, workers=workers)
-    masters = {w: default if w == own else master_outlines(default, P, job.settings.resolution)
-               for w, P in by_weight.items()}
+    fitted = {w: fit_outlines(P, job.settings, workers=workers) for w, P in by_weight.items()}
+    default = fitted[own]
+    masters = {w: default if w == own else master_outlines(default, o, workers) for w, o in fitted.items()}
     bad = compatible(list(masters.values()))
     if bad:  # the point moves keep every point: this would be a bug, not the user's input
         raise InputError(f"the masters of {', '.join(bad[:5])} are not point-compatible; no font written")
@@ -291,8 +291,8 @@ def run_style_blend(refs: tuple, output: Path, steps: int, settings: OutlineSett
                     family: str = "Glyph2vec Blend", checkpoint: Path | None = None, force: bool = False,
                     log=lambda m: None, workers=None) -> JobReport:
     """``interpolate A.png B.png --variable``: each reference's whole font (as ``style-transfer`` makes it),
-    the first fitted, the second its points moved onto that font's fields, as one variable TTF with the
-    axis BLEND_AXIS and ``steps`` named instances along it."""
+    the first's points moved onto the second's outlines, as one variable TTF with the axis BLEND_AXIS and
+    ``steps`` named instances along it."""
     import tempfile
 
     from ..fonts.masters import compatible, master_outlines, write_variable
@@ -307,7 +307,7 @@ def run_style_blend(refs: tuple, output: Path, steps: int, settings: OutlineSett
         params.append(transfer_params(model, np.stack(images), given, model.cfg.chars, 0, FOLLOW_REF_STEPS,
                                       report.timings))
     default = fit_outlines(params[0], settings, workers=workers)
-    other = master_outlines(default, params[1], settings.resolution)
+    other = master_outlines(default, fit_outlines(params[1], settings, workers=workers), workers)
     bad = compatible([default, other])
     if bad:
         raise InputError(f"the masters of {', '.join(bad[:5])} are not point-compatible; no font written")
