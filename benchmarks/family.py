@@ -239,81 +239,151 @@ def set_line(font, text: str, px: int) -> np.ndarray:
     return (255 - np.clip(a, 0, 1) * 255).astype(np.uint8)
 
 
+def hb_coverage(path, chars: str, size: int, window: tuple, location: dict | None = None) -> np.ndarray:
+    """Each character shaped by HarfBuzz in a font file (at a variation ``location``: the instance
+    HarfBuzz itself interpolates), its glyph drawn by HarfBuzz and rasterised by FreeType on ``window``
+    (font units): coverage (N, size, size), 1 = ink."""
+    import uharfbuzz as hb
+    from fontTools.pens.freetypePen import FreeTypePen
+
+    font = hb.Font(hb.Face(hb.Blob(Path(path).read_bytes())))
+    if location:
+        font.set_variations(location)
+    x0, y0, x1, y1 = window
+    sx, sy = size / (x1 - x0), size / (y1 - y0)
+    out = []
+    for c in chars:
+        buf = hb.Buffer()
+        buf.add_str(c)
+        buf.guess_segment_properties()
+        hb.shape(font, buf)
+        pen = FreeTypePen(None)
+        font.draw_glyph_with_pen(buf.glyph_infos[0].codepoint, pen)
+        out.append(pen.array(width=size, height=size, transform=(sx, 0, 0, sy, -x0 * sx, -y0 * sy)))
+    return np.stack(out)
+
+
+#: Val references (one seeded capital each) the variable font is checked on beside the README's.
+VARIABLE_REFERENCES, VARIABLE_SEED = 6, 77
+
+
+def _variable_references(folder: Path) -> list[tuple[str, str]]:
+    """[(png path, what it is)]: the README's reference, then VARIABLE_REFERENCES seeded val fonts' capitals
+    (64×64, as data/val62.npz holds them), written into ``folder``."""
+    from PIL import Image
+
+    refs = [("examples/reference/R.png", "README reference (R)")]
+    val62 = Path("data/val62.npz")
+    if not val62.exists():
+        return refs
+    from glyph2vec.learning.dataset import load_dataset
+
+    ds = load_dataset(val62)
+    rng = np.random.default_rng(VARIABLE_SEED)
+    caps = [c for c in ds.chars if c.isupper()]
+    for i in rng.choice(len(ds.paths), VARIABLE_REFERENCES, replace=False):
+        c = str(rng.choice(caps))
+        path = folder / f"ref{i}_{c}.png"
+        Image.fromarray(ds.images[i, ds.chars.index(c)]).save(path)
+        refs.append((str(path), f"{Path(ds.paths[i]).name} ({c})"))
+    return refs
+
+
 def bench_variable(lines: list[str], exe: str | None = None) -> None:
-    """`--weights ... --variable` on the README's reference: interpolatable, OTS, fontbakery, instances
-    against the static fonts, whole-run time, and the weight axis in AXIS_STEPS steps."""
+    """`--weights ... --variable` on the README's reference and on seeded val references: interpolatable,
+    OTS, fontbakery (the README's), the instances HarfBuzz shapes against the static fonts `--weights`
+    writes, whole-run time, and the weight axis in AXIS_STEPS steps."""
     import os
+    import re
     import shutil
 
     from fontTools.ttLib import TTFont
     from fontTools.varLib.instancer import instantiateVariableFont
     from PIL import Image
 
-    from glyph2vec.fonts.coverage import font_coverage
     from glyph2vec.learning.metrics import ssim_batch
     from glyph2vec.models.config import ALNUM
 
-    ref = "examples/reference/R.png"
+    weights = list(map(int, VARIABLE_WEIGHTS.split(",")))
     exe = exe or os.environ.get("FONTBAKERY") or shutil.which("fontbakery")
+    window = (-100, -300, 1100, 900)
+
+    def run(*cmd):
+        t = time.perf_counter()
+        r = subprocess.run([sys.executable, "-m", "glyph2vec", *cmd], capture_output=True, text=True)
+        return time.perf_counter() - t, r
+
+    table, all_ssim, problems_all = [], {w: [] for w in weights}, 0
     with tempfile.TemporaryDirectory() as d:
         d = Path(d)
-
-        def timed(cmd):
-            t = time.perf_counter()
-            subprocess.run([sys.executable, "-m", "glyph2vec", *cmd], check=True, capture_output=True)
-            return time.perf_counter() - t
-
         t = time.perf_counter()
         subprocess.run([sys.executable, "-c", "import torch"], check=True, capture_output=True)
         torch_s = time.perf_counter() - t
-        one = timed(["style-transfer", ref, "-o", str(d / "one.ttf")])
-        static = timed(["style-transfer", ref, "-o", str(d / "static"), "--weights", VARIABLE_WEIGHTS])
-        var = timed(["style-transfer", ref, "-o", str(d / "var"), "--weights", VARIABLE_WEIGHTS, "--variable"])
-        vf_path = next((d / "var").glob("*-VF.ttf"))
-        ds = next((d / "var").glob("*.designspace"))
-        interp = subprocess.run([sys.executable, "-m", "fontTools.varLib.interpolatable", str(ds)],
-                                capture_output=True, text=True)
-        import ots
+        one, _ = run("style-transfer", "examples/reference/R.png", "-o", str(d / "one.ttf"))
+        for n, (ref, label) in enumerate(_variable_references(d)):
+            static_s, rs = run("style-transfer", ref, "-o", str(d / f"static{n}"), "--weights", VARIABLE_WEIGHTS)
+            var_s, rv = run("style-transfer", ref, "-o", str(d / f"var{n}"), "--weights", VARIABLE_WEIGHTS,
+                            "--variable")
+            if rs.returncode or rv.returncode:
+                table.append(f"| {label} | not written: {(rv.stderr or rs.stderr).strip().splitlines()[-1][:100]} "
+                             "| | | | |")
+                continue
+            own = re.search(r"reference's weight: (\d+)", rv.stdout + rv.stderr)
+            vf_path = next((d / f"var{n}").glob("*-VF.ttf"))
+            ds_path = next((d / f"var{n}").glob("*.designspace"))
+            interp = subprocess.run([sys.executable, "-m", "fontTools.varLib.interpolatable", str(ds_path)],
+                                    capture_output=True, text=True)
+            problems = [l for l in interp.stdout.splitlines() if l.strip()]
+            problems_all += len(problems)
+            cells = []
+            for w in weights:
+                static_font = next(p for p in (d / f"static{n}").glob("*.ttf")
+                                   if TTFont(str(p))["OS/2"].usWeightClass == w)
+                a = 1 - hb_coverage(vf_path, ALNUM, 64, window, {"wght": w}).astype(np.float32)
+                b = 1 - hb_coverage(static_font, ALNUM, 64, window).astype(np.float32)
+                v = ssim_batch(a, b)
+                all_ssim[w].append(v)
+                cells.append(f"{v.mean():.4f} / {v.min():.3f} / {(v >= 0.99).mean():.0%}")
+            table.append(f"| {label} | {own.group(1) if own else '?'} | " + " | ".join(cells) + f" | {len(problems)} |")
+            if n == 0:  # the README's: validity, speed, the axis specimen
+                readme = (static_s, var_s, vf_path)
+                import ots
 
-        ots_ok = ots.sanitize(str(vf_path), str(d / "ots.ttf"), capture_output=True).returncode == 0
-        window = (-100, -300, 1100, 900)
-        ssim = {}
-        for w in map(int, VARIABLE_WEIGHTS.split(",")):
-            inst = instantiateVariableFont(TTFont(str(vf_path)), {"wght": w})
-            inst.save(str(d / f"inst{w}.ttf"))
-            static_font = next(p for p in (d / "static").glob("*.ttf") if TTFont(str(p))["OS/2"].usWeightClass == w)
-            a = np.stack([1 - font_coverage(d / f"inst{w}.ttf", c, 64, window) for c in ALNUM]).astype(np.float32)
-            b = np.stack([1 - font_coverage(static_font, c, 64, window) for c in ALNUM]).astype(np.float32)
-            ssim[w] = ssim_batch(a, b)
-        fb = None
-        if exe:
-            from benchmarks.fonts import fontbakery_counts
+                ots_ok = ots.sanitize(str(vf_path), str(d / "ots.ttf"), capture_output=True).returncode == 0
+                fb = None
+                if exe:
+                    from benchmarks.fonts import fontbakery_counts
 
-            counts = fontbakery_counts(exe, vf_path)
-            fb = f"FAIL {counts.get('FAIL', 0)}, ERROR {counts.get('ERROR', 0)}, WARN {counts.get('WARN', 0)}"
-        lo, hi = min(map(int, VARIABLE_WEIGHTS.split(","))), max(map(int, VARIABLE_WEIGHTS.split(",")))
-        rows = []
-        for k in range(AXIS_STEPS):
-            w = lo + (hi - lo) * k / (AXIS_STEPS - 1)
-            rows.append(set_line(instantiateVariableFont(TTFont(str(vf_path)), {"wght": w}), AXIS_TEXT, 100))
-        width = max(r.shape[1] for r in rows)
-        Image.fromarray(np.vstack([np.pad(r, ((0, 0), (0, width - r.shape[1])), constant_values=255)
-                                   for r in rows])).save(AXIS_SPECIMEN)
-    problems = [l for l in interp.stdout.splitlines() if l.strip()]
+                    counts = fontbakery_counts(exe, vf_path)
+                    fb = f"FAIL {counts.get('FAIL', 0)}, ERROR {counts.get('ERROR', 0)}, WARN {counts.get('WARN', 0)}"
+                lo, hi = min(weights), max(weights)
+                rows = [set_line(instantiateVariableFont(TTFont(str(vf_path)), {"wght": lo + (hi - lo) * k / (AXIS_STEPS - 1)}),
+                                 AXIS_TEXT, 100) for k in range(AXIS_STEPS)]
+                width = max(r.shape[1] for r in rows)
+                Image.fromarray(np.vstack([np.pad(r, ((0, 0), (0, width - r.shape[1])), constant_values=255)
+                                           for r in rows])).save(AXIS_SPECIMEN)
+    static_s, var_s, _ = readme
+    pooled = {w: np.concatenate(v) for w, v in all_ssim.items() if v}
     lines += ["### Variable font", "",
-              f"`style-transfer {ref} -o DIR --weights {VARIABLE_WEIGHTS} --variable`: the reference's weight fitted once, "
-              "the other masters its points moved onto their fields (`fonts/masters.py`), UFO masters, a designspace and "
-              "the variable TTF ufo2ft compiles.", "",
-              f"- `fontTools.varLib.interpolatable` on the designspace: {len(problems)} problems reported"
-              + (f" ({problems[0][:120]} ...)" if problems else "") + f"; OTS: {'passes' if ots_ok else 'FAILS'}; "
-              f"fontbakery check-universal: {fb or 'not run (FONTBAKERY unset)'}.",
-              "- Instances (fontTools' instancer) against the static fonts `--weights` writes, 62 glyphs rendered by "
-              "FreeType at 64×64: " + "; ".join(f"{w}: SSIM mean {v.mean():.4f}, least {v.min():.4f} "
-                                                 f"({(v >= 0.99).mean():.0%} of glyphs ≥ 0.99)" for w, v in ssim.items())
-              + ". The static fonts fit each weight's field afresh; the variable font moves one weight's points, so "
-              "the two differ where the fields' shapes do (a bold's rounder joins, a closing counter).",
-              f"- Whole runs: one `style-transfer` {one:.1f} s; three static weights {static:.1f} s ({static / one:.2f}×, "
-              f"target ≤ 2×); the variable font {var:.1f} s ({var / one:.2f}×, target ≤ 3×); `python -c \"import torch\"` "
-              f"{torch_s:.1f} s in the same run ({one / torch_s:.1f}×, {static / torch_s:.1f}× and {var / torch_s:.1f}× it).",
-              f"- The weight axis in {AXIS_STEPS} steps from {lo} to {hi}, each instance set at 100 px by FreeType 2.13 "
-              f"(fontTools' FreeTypePen, no shaping): `{AXIS_SPECIMEN}`.", ""]
+              f"`style-transfer REF -o DIR --weights {VARIABLE_WEIGHTS} --variable`: every weight fitted as its static "
+              "font is, then the reference's weight's points fitted to each other weight's outline (least squares "
+              "both ways, `fonts/masters.py`), UFO masters, a designspace and the variable TTF ufo2ft compiles. "
+              f"References: the README's and {VARIABLE_REFERENCES} val fonts' capitals (seed {VARIABLE_SEED}, 64×64 "
+              "from `data/val62.npz`).", "",
+              f"- `fontTools.varLib.interpolatable` on the designspaces: {problems_all} problems reported; the README "
+              f"reference's variable font: OTS {'passes' if ots_ok else 'FAILS'}; fontbakery check-universal: "
+              f"{fb or 'not run (FONTBAKERY unset)'}.",
+              "- Instances against the static fonts `--weights` writes: HarfBuzz (uharfbuzz "
+              f"{__import__('uharfbuzz').__version__}) shapes each of the 62 characters in the variable font at the "
+              "weight and draws its glyph (HarfBuzz's own interpolation); the static font's glyph is drawn the same "
+              "way; both rendered by FreeType at 64×64, SSIM per glyph: mean / least / share ≥ 0.99.", "",
+              "| reference | weight read | " + " | ".join(f"{w}" for w in weights) + " | interpolatable problems |",
+              "|---|---|" + "---|" * len(weights) + "---|", *table,
+              "| **all** | | " + " | ".join(f"**{v.mean():.4f}** / {v.min():.3f} / {(v >= 0.99).mean():.0%}"
+                                           for v in pooled.values()) + f" | {problems_all} |", "",
+              f"- Whole runs on the README reference: one `style-transfer` {one:.1f} s; three static weights "
+              f"{static_s:.1f} s ({static_s / one:.2f}×, target ≤ 2×); the variable font {var_s:.1f} s "
+              f"({var_s / one:.2f}×, target ≤ 3×); `python -c \"import torch\"` {torch_s:.1f} s in the same run "
+              f"({one / torch_s:.1f}×, {static_s / torch_s:.1f}× and {var_s / torch_s:.1f}× it).",
+              f"- The weight axis in {AXIS_STEPS} steps from {min(weights)} to {max(weights)}, each instance set at "
+              f"100 px by FreeType (fontTools' instancer and FreeTypePen, no shaping): `{AXIS_SPECIMEN}`.", ""]

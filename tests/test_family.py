@@ -234,3 +234,30 @@ def test_the_learned_correction_learns_a_family_move_and_round_trips(tmp_path):
     with torch.no_grad():
         np.testing.assert_allclose(back(z, c, torch.full((5,), 400.0), torch.full((5,), 700.0)).numpy(), up.numpy(),
                                    atol=1e-6)
+
+
+def test_a_weight_move_that_would_thin_glyphs_away_or_fill_them_is_cut_back():
+    from glyph2vec.jobs.transfer import transfer_model
+    from glyph2vec.models.inference import INK_SIZE, INK_SUPERSAMPLE, _held_moves, _ink_bounds, weight_shift_model
+    from glyph2vec.shapes.implicit import exact_raster
+
+    model = transfer_model()
+    bank, letters = model.bank(), [model.cfg.chars.index(c) for c in "HOae"]
+    codes = bank[:2, letters].reshape(-1, bank.shape[-1])
+    idx = torch.tensor(letters * 2)
+
+    def ink(z):
+        return 1 - exact_raster(model.recon.decode(z), INK_SIZE, supersample=INK_SUPERSAMPLE).mean(dim=(1, 2))
+
+    base = ink(codes)
+    for own, w in ((400, 300), (400, 700)):  # the learned correction's move, four times over
+        n = len(codes)
+        move = 4 * weight_shift_model()(codes, idx, torch.full((n,), float(own)), torch.full((n,), float(w)))
+        lo, hi = _ink_bounds(own, w)
+        raw = ink(codes + move) / base
+        assert ((raw < lo) | (raw > hi)).any()  # the move as it is takes some glyphs out of bounds
+        held = _held_moves(model, codes, move, (lo, hi))
+        r = ink(codes + held) / base
+        assert ((r >= lo) & (r <= hi)).all()
+        kept = torch.isclose(held, move).all(dim=1)  # a glyph within its bounds keeps its whole move
+        assert torch.equal(kept, (raw >= lo) & (raw <= hi))

@@ -283,7 +283,8 @@ def family_params(model, refs: np.ndarray, ref_chars: list[str], chars: str, wei
     """References of one font -> (their weight, estimated; {weight: curve parameters of every char}): the
     reference's own weight exactly as :func:`transfer_params` makes it, every other weight by the learned
     correction of :mod:`glyph2vec.models.family` (``learned`` False: by the analogy, the nearest training
-    families' move between the two weights) added to each letter's code. ``rows``: the bank's fonts
+    families' move between the two weights) added to each letter's code, cut back for a glyph it would
+    thin away or fill (:data:`INK_STEP`). ``rows``: the bank's fonts
     (:func:`bank_fonts`); ``with_own``: the reference's own weight made too, asked for or not."""
     from .family import BankFamilies, nearest_fonts, reference_weight, weight_offset
 
@@ -311,9 +312,63 @@ def family_params(model, refs: np.ndarray, ref_chars: list[str], chars: str, wei
             move = weight_shift_model()(codes, idx, torch.full((n,), float(own)), torch.full((n,), float(w)))
         else:
             move = weight_offset(model, order, fams, own, w)[0][idx]
-        P = model.recon.decode(codes + move)
+        P = model.recon.decode(codes + _held_moves(model, codes, move, _ink_bounds(own, w)))
         out[w] = {c: P[i].numpy() for i, c in enumerate(chars)}
     return own, out
+
+
+#: A weight one step (100) lighter than the reference's keeps at least INK_STEP[0] of each glyph's ink (its
+#: area at 64 px), one step heavier at most INK_STEP[1] times it; k steps, those to the power k. The val
+#: references' glyphs move within 0.59-0.90 (300 from 400) and 1.08-1.86 (700 from 400); a face far from
+#: the training families' (a hairline handwriting face) moves much further by the same correction: its
+#: light glyphs vanish, its bold ones fill. Beyond the bounds a glyph's move is cut back until it is within.
+INK_STEP = (0.55, 1.5)
+#: Halvings of the search for the share of a glyph's move that keeps it within its bounds.
+HOLD_SEARCH = 6
+
+
+def _ink_bounds(own: int, w: int) -> tuple[float, float]:
+    """(least, most) ink of a glyph at weight ``w``, a share of its ink at the reference's weight ``own``."""
+    steps = abs(w - own) / 100.0
+    return (INK_STEP[0] ** steps, np.inf) if w < own else (0.0, INK_STEP[1] ** steps)
+
+
+def _held_moves(model, codes: torch.Tensor, move: torch.Tensor, bounds: tuple[float, float]) -> torch.Tensor:
+    """The weight moves of a font's codes (N, latent), each glyph's cut back (the largest share of it,
+    searched by halving) where it would take the glyph's ink outside ``bounds`` (shares of its ink
+    unmoved). The ink is read at one sample a pixel first; the glyphs that are not within the bounds by
+    INK_MARGIN there are read again, and searched, at INK_SUPERSAMPLE (a hairline's ink needs it)."""
+    lo, hi = bounds
+
+    def ratio(k: torch.Tensor, share: torch.Tensor, samples: int) -> torch.Tensor:
+        def ink(z):
+            return 1.0 - implicit.exact_raster(model.recon.decode(z), INK_SIZE, supersample=samples).mean(dim=(1, 2))
+
+        return ink(codes[k] + share[:, None] * move[k]) / ink(codes[k]).clamp_min(1e-6)
+
+    every = torch.arange(len(codes))
+    rough = ratio(every, torch.ones(len(codes)), 1)
+    k = every[(rough < lo * INK_MARGIN) | (rough > hi / INK_MARGIN)]
+    if len(k):
+        r = ratio(k, torch.ones(len(k)), INK_SUPERSAMPLE)
+        k = k[(r < lo) | (r > hi)]
+    if not len(k):
+        return move
+    good, bad = torch.zeros(len(k)), torch.ones(len(k))  # no move is within; the whole move is not
+    for _ in range(HOLD_SEARCH):
+        mid = (good + bad) / 2
+        r = ratio(k, mid, INK_SUPERSAMPLE)
+        ok = (r >= lo) & (r <= hi)
+        good, bad = torch.where(ok, mid, good), torch.where(ok, bad, mid)
+    held = move.clone()
+    held[k] = good[:, None] * move[k]
+    return held
+
+
+#: The size the ink of a glyph is measured at (the model's raster), and its samples a pixel each way.
+INK_SIZE, INK_SUPERSAMPLE = 64, 2
+#: A glyph whose ink read roughly is within its bounds by this factor is taken as within.
+INK_MARGIN = 1.25
 
 
 def accept_readings(guesses: list, where: list[str], taken: set, noun: str, hint, notes: list,
