@@ -113,7 +113,7 @@ def bench_family(lines: list[str], corpus: Path = Path("../shared/fonts")) -> No
     def raster(params: dict) -> np.ndarray:
         return exact_raster(torch.from_numpy(np.stack([params[c] for c in chars])), 64).numpy()
 
-    table = []
+    table, chosen = [], []
     for source, target in ((400, 700), (400, 300)):
         pairs = _pairs(ds.paths, manifest, source, target)
         acc = {k: {"ssim": [], "l1": [], "ratio": [], "topo": []} for k in
@@ -121,6 +121,8 @@ def bench_family(lines: list[str], corpus: Path = Path("../shared/fonts")) -> No
         own_w, oracle_n = [], 0
         for reg, tgt in pairs:
             ref = str(rng.choice(list(model.cfg.ref_chars)))
+            if target == 700:
+                chosen.append((reg, tgt, ref))
             refs = ds.images[reg, chars.index(ref)][None].astype(np.float32) / 255.0
             true_reg = ds.images[reg].astype(np.float32) / 255.0
             true_tgt = ds.images[tgt].astype(np.float32) / 255.0
@@ -188,7 +190,41 @@ def bench_family(lines: list[str], corpus: Path = Path("../shared/fonts")) -> No
         lines.append(f"| {source} → {target} | | weight read for the reference | median {int(np.median(own_w))}, "
                      f"{np.mean(np.asarray(own_w) == source):.0%} exactly {source} | | | | |")
     lines += ["", speed, ""]
+    family_sheet(ds, chosen[:SHEET_FAMILIES])
+    lines += [f"Contact sheet: `{FAMILY_SHEET}`, the first {SHEET_FAMILIES} of the 400 → 700 families (their bench "
+              f"references): \"{SHEET_TEXT}\" at {SHEET_PX} px set by FreeType, each family's true regular, true bold "
+              "and the bold `style-transfer REF --weights 700` writes, left to right.", ""]
     bench_variable(lines)
+
+
+#: The contact sheet of the families: how many, the text and its size.
+SHEET_FAMILIES, SHEET_TEXT, SHEET_PX = 6, "Hamb04", 200
+FAMILY_SHEET = Path("benchmarks/family-200px.png")
+
+
+def family_sheet(ds, chosen: list) -> None:
+    """``chosen``: [(regular's index in ``ds``, bold's, the reference capital)] -> FAMILY_SHEET: a row a
+    family, its true regular, true bold and the bold written from the capital, set at SHEET_PX."""
+    from fontTools.ttLib import TTFont
+    from PIL import Image
+
+    rows = []
+    with tempfile.TemporaryDirectory() as d:
+        for reg, tgt, ref in chosen:
+            png = Path(d) / f"{reg}_{ref}.png"
+            Image.fromarray(ds.images[reg, ds.chars.index(ref)]).save(png)
+            out = Path(d) / f"fam{reg}"
+            subprocess.run([sys.executable, "-m", "glyph2vec", "style-transfer", str(png), "-o", str(out), "--weights",
+                            "700"], check=True, capture_output=True)
+            made = next(out.glob("*.ttf"))
+            cells = [set_line(TTFont(str(ds.paths[k])), SHEET_TEXT, SHEET_PX) for k in (reg, tgt)]
+            cells.append(set_line(TTFont(str(made)), SHEET_TEXT, SHEET_PX))
+            h = max(c.shape[0] for c in cells)
+            rows.append(np.hstack([np.pad(c, ((0, h - c.shape[0]), (0, SHEET_PX // 4)), constant_values=255)
+                                   for c in cells]))
+    width = max(r.shape[1] for r in rows)
+    Image.fromarray(np.vstack([np.pad(r, ((0, 0), (0, width - r.shape[1])), constant_values=255) for r in rows])
+                    ).save(FAMILY_SHEET)
 
 
 def _speed() -> str:

@@ -333,31 +333,31 @@ def _ink_bounds(own: int, w: int) -> tuple[float, float]:
     return (INK_STEP[0] ** steps, np.inf) if w < own else (0.0, INK_STEP[1] ** steps)
 
 
+@torch.no_grad()
 def _held_moves(model, codes: torch.Tensor, move: torch.Tensor, bounds: tuple[float, float]) -> torch.Tensor:
     """The weight moves of a font's codes (N, latent), each glyph's cut back (the largest share of it,
     searched by halving) where it would take the glyph's ink outside ``bounds`` (shares of its ink
-    unmoved). The ink is read at one sample a pixel first; the glyphs that are not within the bounds by
-    INK_MARGIN there are read again, and searched, at INK_SUPERSAMPLE (a hairline's ink needs it)."""
+    unmoved). The ink is read roughly first (INK_ROUGH pixels, one sample each); the glyphs that are not
+    within the bounds by INK_MARGIN there are read again, and searched, at INK_SIZE and INK_SUPERSAMPLE (a
+    hairline's ink needs it)."""
     lo, hi = bounds
 
-    def ratio(k: torch.Tensor, share: torch.Tensor, samples: int) -> torch.Tensor:
-        def ink(z):
-            return 1.0 - implicit.exact_raster(model.recon.decode(z), INK_SIZE, supersample=samples).mean(dim=(1, 2))
+    def ink(z: torch.Tensor, size: int = INK_SIZE, samples: int = INK_SUPERSAMPLE) -> torch.Tensor:
+        return 1.0 - implicit.exact_raster(model.recon.decode(z), size, supersample=samples).mean(dim=(1, 2))
 
-        return ink(codes[k] + share[:, None] * move[k]) / ink(codes[k]).clamp_min(1e-6)
-
-    every = torch.arange(len(codes))
-    rough = ratio(every, torch.ones(len(codes)), 1)
-    k = every[(rough < lo * INK_MARGIN) | (rough > hi / INK_MARGIN)]
+    rough = ink(codes + move, INK_ROUGH, 1) / ink(codes, INK_ROUGH, 1).clamp_min(1e-6)
+    k = torch.nonzero((rough < lo * INK_MARGIN) | (rough > hi / INK_MARGIN)).flatten()
     if len(k):
-        r = ratio(k, torch.ones(len(k)), INK_SUPERSAMPLE)
-        k = k[(r < lo) | (r > hi)]
+        base = ink(codes[k]).clamp_min(1e-6)
+        r = ink(codes[k] + move[k]) / base
+        out = (r < lo) | (r > hi)
+        k, base = k[out], base[out]
     if not len(k):
         return move
     good, bad = torch.zeros(len(k)), torch.ones(len(k))  # no move is within; the whole move is not
     for _ in range(HOLD_SEARCH):
         mid = (good + bad) / 2
-        r = ratio(k, mid, INK_SUPERSAMPLE)
+        r = ink(codes[k] + mid[:, None] * move[k]) / base
         ok = (r >= lo) & (r <= hi)
         good, bad = torch.where(ok, mid, good), torch.where(ok, bad, mid)
     held = move.clone()
@@ -367,8 +367,9 @@ def _held_moves(model, codes: torch.Tensor, move: torch.Tensor, bounds: tuple[fl
 
 #: The size the ink of a glyph is measured at (the model's raster), and its samples a pixel each way.
 INK_SIZE, INK_SUPERSAMPLE = 64, 2
-#: A glyph whose ink read roughly is within its bounds by this factor is taken as within.
-INK_MARGIN = 1.25
+#: The size the ink is read at roughly first (one sample a pixel), and the factor by which a glyph's ink
+#: read so must be within its bounds to be taken as within.
+INK_ROUGH, INK_MARGIN = 64, 1.25
 
 
 def accept_readings(guesses: list, where: list[str], taken: set, noun: str, hint, notes: list,
