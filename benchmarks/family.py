@@ -156,7 +156,6 @@ def bench_family(lines: list[str], corpus: Path = Path("../shared/fonts")) -> No
                     a["ratio"].append(abs((s / base_stem) / true_ratio - 1.0))
                 a["topo"].append(float((holes(img) == true_holes).mean()))
         table.append((source, target, len(pairs), acc, own_w, oracle_n))
-    speed = _speed()
     lines += ["`python -m benchmarks.run --only family`: every upright val family with both weights (the manifest's "
               f"`family_key`; seeded, seed {FAMILY_SEED}): one capital of its regular (a 64×64 glyph of "
               "`data/val62.npz`) in, the other weight made as `style-transfer REF --weights` makes it "
@@ -189,7 +188,8 @@ def bench_family(lines: list[str], corpus: Path = Path("../shared/fonts")) -> No
                          f"{np.median(r):.3f} | {(r <= 0.1).mean():.0%} | {np.mean(a['topo']):.1%} |")
         lines.append(f"| {source} → {target} | | weight read for the reference | median {int(np.median(own_w))}, "
                      f"{np.mean(np.asarray(own_w) == source):.0%} exactly {source} | | | | |")
-    lines += ["", speed, ""]
+    lines += ["", "Speed: the whole runs under \"Variable font\" below (one font, three static weights, the variable font, "
+              "each the median of three, beside `import torch`).", ""]
     family_sheet(ds, chosen[:SHEET_FAMILIES])
     lines += [f"Contact sheet: `{FAMILY_SHEET}`, the first {SHEET_FAMILIES} of the 400 → 700 families (their bench "
               f"references): \"{SHEET_TEXT}\" at {SHEET_PX} px set by FreeType, each family's true regular, true bold "
@@ -225,25 +225,6 @@ def family_sheet(ds, chosen: list) -> None:
     width = max(r.shape[1] for r in rows)
     Image.fromarray(np.vstack([np.pad(r, ((0, 0), (0, width - r.shape[1])), constant_values=255) for r in rows])
                     ).save(FAMILY_SHEET)
-
-
-def _speed() -> str:
-    """Whole runs: one style-transfer against three weights, beside ``import torch`` of the same run."""
-    def timed(cmd):
-        t = time.perf_counter()
-        subprocess.run(cmd, check=True, capture_output=True)
-        return time.perf_counter() - t
-
-    ref = "examples/reference/R.png"
-    with tempfile.TemporaryDirectory() as d:
-        torch_s = timed([sys.executable, "-c", "import torch"])
-        one = timed([sys.executable, "-m", "glyph2vec", "style-transfer", ref, "-o", f"{d}/one.ttf"])
-        three = timed([sys.executable, "-m", "glyph2vec", "style-transfer", ref, "-o", f"{d}/fam", "--weights",
-                       "300,400,700"])
-    return (f"Speed (whole runs, `{ref}`, 62 glyphs a font): one `style-transfer` {one:.1f} s; `--weights 300,400,700` "
-            f"{three:.1f} s, **{three / one:.2f}×** (target ≤ 2×); `python -c \"import torch\"` {torch_s:.1f} s in the "
-            f"same run ({one / torch_s:.1f}× and {three / torch_s:.1f}× it). Three fonts' outlines are three times one "
-            "font's fitting, which is most of a run.")
 
 
 #: The variable font's part: its weights, the instances compared with the static fonts, and the specimen.
@@ -299,6 +280,8 @@ def hb_coverage(path, chars: str, size: int, window: tuple, location: dict | Non
     return np.stack(out)
 
 
+#: Whole runs timed on the README reference, of which the median is given (this machine's times vary).
+SPEED_RUNS = 3
 #: Val references (one seeded capital each) the variable font is checked on beside the README's.
 VARIABLE_REFERENCES, VARIABLE_SEED = 6, 77
 
@@ -355,7 +338,8 @@ def bench_variable(lines: list[str], exe: str | None = None) -> None:
         t = time.perf_counter()
         subprocess.run([sys.executable, "-c", "import torch"], check=True, capture_output=True)
         torch_s = time.perf_counter() - t
-        one, _ = run("style-transfer", "examples/reference/R.png", "-o", str(d / "one.ttf"))
+        one = float(np.median([run("style-transfer", "examples/reference/R.png", "-o", str(d / f"one{k}.ttf"))[0]
+                               for k in range(SPEED_RUNS)]))
         for n, (ref, label) in enumerate(_variable_references(d)):
             static_s, rs = run("style-transfer", ref, "-o", str(d / f"static{n}"), "--weights", VARIABLE_WEIGHTS)
             var_s, rv = run("style-transfer", ref, "-o", str(d / f"var{n}"), "--weights", VARIABLE_WEIGHTS,
@@ -381,7 +365,13 @@ def bench_variable(lines: list[str], exe: str | None = None) -> None:
                 all_ssim[w].append(v)
                 cells.append(f"{v.mean():.4f} / {v.min():.3f} / {(v >= 0.99).mean():.0%}")
             table.append(f"| {label} | {own.group(1) if own else '?'} | " + " | ".join(cells) + f" | {len(problems)} |")
-            if n == 0:  # the README's: validity, speed, the axis specimen
+            if n == 0:  # the README's: validity, speed (the median of SPEED_RUNS runs), the axis specimen
+                static_s = float(np.median([static_s] + [run(
+                    "style-transfer", ref, "-o", str(d / f"static{n}-{k}"), "--weights", VARIABLE_WEIGHTS)[0]
+                    for k in range(1, SPEED_RUNS)]))
+                var_s = float(np.median([var_s] + [run(
+                    "style-transfer", ref, "-o", str(d / f"var{n}-{k}"), "--weights", VARIABLE_WEIGHTS, "--variable")[0]
+                    for k in range(1, SPEED_RUNS)]))
                 readme = (static_s, var_s, vf_path)
                 import ots
 
@@ -417,7 +407,8 @@ def bench_variable(lines: list[str], exe: str | None = None) -> None:
               "|---|---|" + "---|" * len(weights) + "---|", *table,
               "| **all** | | " + " | ".join(f"**{v.mean():.4f}** / {v.min():.3f} / {(v >= 0.99).mean():.0%}"
                                            for v in pooled.values()) + f" | {problems_all} |", "",
-              f"- Whole runs on the README reference: one `style-transfer` {one:.1f} s; three static weights "
+              f"- Whole runs on the README reference (the median of {SPEED_RUNS}): one `style-transfer` {one:.1f} s; "
+              f"three static weights "
               f"{static_s:.1f} s ({static_s / one:.2f}×, target ≤ 2×); the variable font {var_s:.1f} s "
               f"({var_s / one:.2f}×, target ≤ 3×); `python -c \"import torch\"` {torch_s:.1f} s in the same run "
               f"({one / torch_s:.1f}×, {static_s / torch_s:.1f}× and {var_s / torch_s:.1f}× it).",

@@ -55,7 +55,7 @@ def _outline_sampler(target: GlyphOutline, x_shift: float):
 #: edge point of the target looks for the moved curve (facing its way) to pull it out; the weight of
 #: neighbouring points moving alike (the move from the default is an offset, smooth along a contour);
 #: the damping of each round and the most a point moves in one.
-FIT_ROUNDS = 6
+FIT_ROUNDS = 4
 FIT_PITCH = 4.0
 FIT_SPACING = 5.0
 FIT_MATCH = 100.0
@@ -63,6 +63,8 @@ FIT_NEAREST = 8  # the curve's points an edge point looks through for one facing
 FIT_SMOOTH = 0.2
 FIT_DAMP = 1e-2
 FIT_STEP = 40.0
+#: Font units the target outline is flattened within before its edge points are spaced out.
+FIT_FLATNESS = 2.0
 #: The share of the target's area a fit may miss before the point moves are tried beside it.
 FIT_CHECK = 0.03
 
@@ -79,7 +81,7 @@ class _Edge:
         from ..shapes.bezier import flatten_recording
 
         self.dx = dx = target.x_shift - x_shift
-        pad = 2 * FIT_MATCH
+        pad = FIT_MATCH + 4 * FIT_PITCH  # beyond it no point is matched
         bx0, by0, bx1, by1 = target.bounds
         self.x0, self.y0 = bx0 - dx - pad, by0 - pad
         w, self.h = int(np.ceil((bx1 - bx0 + 2 * pad) / FIT_PITCH)), int(np.ceil((by1 - by0 + 2 * pad) / FIT_PITCH))
@@ -97,7 +99,7 @@ class _Edge:
         self.gy, self.gx = np.gradient(d, FIT_PITCH)
         self.gy = -self.gy  # rows run down
         pts, normals = [], []
-        for poly in flatten_recording(target.recording, 1.0):
+        for poly in flatten_recording(target.recording, FIT_FLATNESS):
             q = _resampled(np.asarray(poly, float))
             t = np.roll(q, -1, axis=0) - np.roll(q, 1, axis=0)
             pts.append(q - [dx, 0.0])
