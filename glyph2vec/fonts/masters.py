@@ -55,7 +55,7 @@ def _outline_sampler(target: GlyphOutline, x_shift: float):
 #: edge point of the target looks for the moved curve (facing its way) to pull it out; the weight of
 #: neighbouring points moving alike (the move from the default is an offset, smooth along a contour);
 #: the damping of each round and the most a point moves in one.
-FIT_ROUNDS = 4
+FIT_ROUNDS = 6
 FIT_PITCH = 4.0
 FIT_SPACING = 5.0
 FIT_MATCH = 100.0
