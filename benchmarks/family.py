@@ -12,6 +12,8 @@ from pathlib import Path
 
 import numpy as np
 
+from benchmarks.drawings import save_stacked
+
 FAMILY_SEED = 4242
 #: Stems are read on these letters' left stems, between these shares of the cap height over the baseline.
 STEM_LETTERS, STEM_ROWS = "HILNinlmh", (0.2, 0.6)
@@ -220,11 +222,9 @@ def family_sheet(ds, chosen: list) -> None:
             cells = [set_line(TTFont(str(ds.paths[k])), SHEET_TEXT, SHEET_PX) for k in (reg, tgt)]
             cells.append(set_line(TTFont(str(made)), SHEET_TEXT, SHEET_PX))
             h = max(c.shape[0] for c in cells)
-            rows.append(np.hstack([np.pad(c, ((0, h - c.shape[0]), (0, SHEET_PX // 4)), constant_values=255)
-                                   for c in cells]))
-    width = max(r.shape[1] for r in rows)
-    Image.fromarray(np.vstack([np.pad(r, ((0, 0), (0, width - r.shape[1])), constant_values=255) for r in rows])
-                    ).save(FAMILY_SHEET)
+            rows.append(Image.fromarray(np.hstack([np.pad(c, ((0, h - c.shape[0]), (0, SHEET_PX // 4)),
+                                                          constant_values=255) for c in cells])))
+    save_stacked(rows, FAMILY_SHEET, gap=0)
 
 
 #: The variable font's part: its weights, the instances compared with the static fonts, and the specimen.
@@ -372,7 +372,7 @@ def bench_variable(lines: list[str], exe: str | None = None) -> None:
                 var_s = float(np.median([var_s] + [run(
                     "style-transfer", ref, "-o", str(d / f"var{n}-{k}"), "--weights", VARIABLE_WEIGHTS, "--variable")[0]
                     for k in range(1, SPEED_RUNS)]))
-                readme = (static_s, var_s, vf_path)
+                readme = (static_s, var_s)
                 import ots
 
                 ots_ok = ots.sanitize(str(vf_path), str(d / "ots.ttf"), capture_output=True).returncode == 0
@@ -383,12 +383,10 @@ def bench_variable(lines: list[str], exe: str | None = None) -> None:
                     counts = fontbakery_counts(exe, vf_path)
                     fb = f"FAIL {counts.get('FAIL', 0)}, ERROR {counts.get('ERROR', 0)}, WARN {counts.get('WARN', 0)}"
                 lo, hi = min(weights), max(weights)
-                rows = [set_line(instantiateVariableFont(TTFont(str(vf_path)), {"wght": lo + (hi - lo) * k / (AXIS_STEPS - 1)}),
-                                 AXIS_TEXT, 100) for k in range(AXIS_STEPS)]
-                width = max(r.shape[1] for r in rows)
-                Image.fromarray(np.vstack([np.pad(r, ((0, 0), (0, width - r.shape[1])), constant_values=255)
-                                           for r in rows])).save(AXIS_SPECIMEN)
-    static_s, var_s, _ = readme
+                save_stacked([Image.fromarray(set_line(instantiateVariableFont(
+                    TTFont(str(vf_path)), {"wght": lo + (hi - lo) * k / (AXIS_STEPS - 1)}), AXIS_TEXT, 100))
+                    for k in range(AXIS_STEPS)], AXIS_SPECIMEN, gap=0)
+    static_s, var_s = readme
     pooled = {w: np.concatenate(v) for w, v in all_ssim.items() if v}
     lines += ["### Variable font", "",
               f"`style-transfer REF -o DIR --weights {VARIABLE_WEIGHTS} --variable`: every weight fitted as its static "

@@ -337,15 +337,14 @@ def _ink_bounds(own: int, w: int) -> tuple[float, float]:
 def _held_moves(model, codes: torch.Tensor, move: torch.Tensor, bounds: tuple[float, float]) -> torch.Tensor:
     """The weight moves of a font's codes (N, latent), each glyph's cut back (the largest share of it,
     searched by halving) where it would take the glyph's ink outside ``bounds`` (shares of its ink
-    unmoved). The ink is read roughly first (INK_ROUGH pixels, one sample each); the glyphs that are not
-    within the bounds by INK_MARGIN there are read again, and searched, at INK_SIZE and INK_SUPERSAMPLE (a
-    hairline's ink needs it)."""
+    unmoved). The ink is read roughly first (one sample a pixel); the glyphs that are not within the
+    bounds by INK_MARGIN there are read again, and searched, at INK_SUPERSAMPLE (a hairline's ink needs it)."""
     lo, hi = bounds
 
-    def ink(z: torch.Tensor, size: int = INK_SIZE, samples: int = INK_SUPERSAMPLE) -> torch.Tensor:
-        return 1.0 - implicit.exact_raster(model.recon.decode(z), size, supersample=samples).mean(dim=(1, 2))
+    def ink(z: torch.Tensor, samples: int = INK_SUPERSAMPLE) -> torch.Tensor:
+        return 1.0 - implicit.exact_raster(model.recon.decode(z), INK_SIZE, supersample=samples).mean(dim=(1, 2))
 
-    rough = ink(codes + move, INK_ROUGH, 1) / ink(codes, INK_ROUGH, 1).clamp_min(1e-6)
+    rough = ink(codes + move, 1) / ink(codes, 1).clamp_min(1e-6)
     k = torch.nonzero((rough < lo * INK_MARGIN) | (rough > hi / INK_MARGIN)).flatten()
     if len(k):
         base = ink(codes[k]).clamp_min(1e-6)
@@ -367,9 +366,9 @@ def _held_moves(model, codes: torch.Tensor, move: torch.Tensor, bounds: tuple[fl
 
 #: The size the ink of a glyph is measured at (the model's raster), and its samples a pixel each way.
 INK_SIZE, INK_SUPERSAMPLE = 64, 2
-#: The size the ink is read at roughly first (one sample a pixel), and the factor by which a glyph's ink
-#: read so must be within its bounds to be taken as within.
-INK_ROUGH, INK_MARGIN = 64, 1.25
+#: The factor by which a glyph's ink read roughly (one sample a pixel) must be within its bounds to be taken
+#: as within.
+INK_MARGIN = 1.25
 
 
 def accept_readings(guesses: list, where: list[str], taken: set, noun: str, hint, notes: list,
