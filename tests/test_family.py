@@ -131,6 +131,7 @@ def test_masters_moved_onto_another_field_are_compatible_and_fit_it(tmp_path):
 
     from glyph2vec.fonts.masters import _Edge, compatible, crossing, master_outlines, write_variable
     from glyph2vec.fonts.outline import fit_outlines
+    from glyph2vec.fonts.tidy import contours_of
     from glyph2vec.fonts.policy import OutlineSettings
 
     thin, thick = _rings_and_h()
@@ -145,6 +146,14 @@ def test_masters_moved_onto_another_field_are_compatible_and_fit_it(tmp_path):
         assert bold[k].advance == fitted[k].advance
         edge = _Edge(fitted[k], fitted[k].x_shift)  # the ring's counter shrinks by 93 units a side
         assert edge.mismatch(bold[k].recording) < 0.01 * edge.area
+        # the default's level and upright lines stay so, on the thick master's own whole-unit coordinates
+        ons = {(p[0], p[1]) for c in contours_of(fitted[k].recording) for p in c if p[2] == "on"}
+        for c0, c1 in zip(contours_of(default[k].recording), contours_of(bold[k].recording)):
+            for (p, q), (u, v) in zip(zip(c0, c0[1:] + c0[:1]), zip(c1, c1[1:] + c1[:1])):
+                if p[2] == q[2] == "on" and (p[0] == q[0] or p[1] == q[1]):
+                    assert (u[0] == v[0]) if p[0] == q[0] else (u[1] == v[1]), (k, p, q, u, v)
+        if k == "H":
+            assert all((p[0], p[1]) in ons for c in contours_of(bold[k].recording) for p in c if p[2] == "on")
 
         def area(rec):
             pen = AreaPen()

@@ -292,15 +292,58 @@ def moved_outline(outline: GlyphOutline, target: GlyphOutline | None) -> GlyphOu
             moved = min((moved, point_moved()), key=lambda m: edge.mismatch(recording_of(m)))
     else:
         moved = point_moved()
+    dx = target.x_shift - outline.x_shift  # placed and spaced as the target master's glyph is
+    snapped = _snapped(moved, [(P, on) for P, on, _ in start], target, dx)
+    if not crossing(recording_of(snapped)):
+        moved = snapped
     rec = recording_of(moved)
     bp = BoundsPen(None)
     replayRecording(rec, bp)
     if bp.bounds is None:
         return outline
-    dx = target.x_shift - outline.x_shift  # placed and spaced as the target master's glyph is
     shifted = recording_of([[[x + dx, y, k] for x, y, k in c] for c in moved])
     b = (bp.bounds[0] + dx, bp.bounds[1], bp.bounds[2] + dx, bp.bounds[3])
     return GlyphOutline(shifted, b, target.advance, target.x_shift)
+
+
+#: Font units within which a moved on-curve point takes the target's own coordinate (the tidied target's
+#: zones, stems and lines lie on whole units, as the default's do).
+SNAP = 2.0
+#: Font units within which the two ends of a line the default has level (upright) are made level again.
+LEVEL_REACH = 4.0
+
+
+def _snapped(moved: list, start: list, target: GlyphOutline, dx: float) -> list:
+    """A glyph's moved contours ([[x, y, kind]], in the moving placing; ``start``: [(the default's points,
+    which are on-curve)]) with each on-curve point's x and y taken from the target's on-curve points where
+    one is within SNAP, and the default's level and upright lines level and upright again where their ends
+    are within LEVEL_REACH: the fit leaves
+    a point a fraction of a unit off the target's zone or line, which a font editor shows as a sloping
+    crossbar or a leaning stem."""
+    from .tidy import contours_of
+
+    ons = np.array([[p[0] - dx, p[1]] for c in (contours_of(target.recording) or []) for p in c if p[2] == "on"])
+    if not len(ons):
+        return moved
+    out = []
+    for c, (P, on) in zip(moved, start):
+        Q = np.array([[p[0], p[1]] for p in c])
+        for axis in (0, 1):
+            values = np.unique(ons[:, axis])
+            j = np.clip(np.searchsorted(values, Q[:, axis]), 1, max(len(values) - 1, 1))
+            nearest = np.where(np.abs(values[j - 1] - Q[:, axis]) <= np.abs(values[j % len(values)] - Q[:, axis]),
+                               values[j - 1], values[j % len(values)])
+            near = on & (np.abs(nearest - Q[:, axis]) <= SNAP)
+            Q[near, axis] = nearest[near]
+            ahead = np.roll(np.arange(len(P)), -1)
+            taken = set(values.tolist())
+            for _ in range(2):  # a run of level (upright) lines ends at one height (x)
+                for i in np.nonzero(on & on[ahead] & (P[:, axis] == P[ahead, axis]))[0]:
+                    a, b = Q[i, axis], Q[ahead[i], axis]
+                    if a != b and abs(a - b) <= LEVEL_REACH:  # the target's own value if one end has it
+                        Q[i, axis] = Q[ahead[i], axis] = a if a in taken else b if b in taken else np.round((a + b) / 2)
+        out.append([[float(x), float(y), p[2]] for (x, y), p in zip(Q, c)])
+    return out
 
 
 def _point_moves(sample, P: np.ndarray, on: np.ndarray) -> np.ndarray:
