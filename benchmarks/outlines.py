@@ -151,7 +151,7 @@ def bench_generated(lines: list[str], recon, transfer_ckpt: Path, n_fonts: int =
               "/ turning(step = cap height / 25) − 1 (turning: the sum of |direction change| of the outline "
               "resampled at a uniform arc-length step; cap height: the height of the font's H); mean over "
               "glyphs. Sharp turns (> 45° at the fine step) and points per glyph; beside each the true fonts' on "
-              "the same glyphs. Rows: the style-transfer font (curves' outline defaults, `outline.CURVES`); the "
+              "the same glyphs. Rows: the style-transfer font (curves' outline defaults, `outline.CURVES`, convex corners rounded as the reference's read: `fonts.corners.reference_radius`); the "
               "same curves through the previous defaults (`outline.FOLLOWED`, what style-transfer used before); "
               "the true glyphs through `vectorize` (following the image) and `vectorize --no-follow` (the "
               "encoder's curves, `outline.CURVES`).", "",
@@ -172,13 +172,14 @@ def bench_generated(lines: list[str], recon, transfer_ckpt: Path, n_fonts: int =
                      f" | {sharp} | {pts} | {'—' if key == 'true' else share(ff)} |")
     lines += ["", "Sharp turns per glyph (all 62 characters) font by font, × the true font's (the table above "
               "pools every glyph, so the faces with many sharp turns weigh most there).", "",
-              "| font (reference) | true | style-transfer | vectorize --no-follow | vectorize |", "|---|---|---|---|---|"]
+              "| font (reference) | corner radius read | true | style-transfer | vectorize --no-follow | vectorize |",
+              "|---|---|---|---|---|---|"]
     ratios = {key: [] for key in ("style_transfer", "vectorize_no_follow", "vectorize")}
     for row in r["per_font"]:
         st = row["sharp_turns"]
         for key in ratios:
             ratios[key].append(st[key] / st["true"])
-        lines.append(f"| {row['font']} ({row['reference']}) | {st['true']:.1f} | " + " | ".join(
+        lines.append(f"| {row['font']} ({row['reference']}) | {row['radius']:g} | {st['true']:.1f} | " + " | ".join(
             f"{st[key]:.1f} ({st[key] / st['true']:.2f})" for key in ratios) + " |")
     lines += ["", "Median over fonts of the ratio, and the fonts within 0.9–1.1× of their true font: " + "; ".join(
         f"{names[key]} {np.median(v):.2f}×, {sum(0.9 <= x <= 1.1 for x in v)} of {len(v)}"

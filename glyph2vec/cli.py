@@ -924,6 +924,9 @@ def _check_weights(weights: tuple, style: str, single: dict) -> None:
 @click.option("--as-solid", is_flag=True,
               help="Take the references as solid letters: an outline (hollow) reference otherwise gives an outline "
                    "font, and an inline or stencil one is refused.")
+@click.option("--corner-radius", type=click.FloatRange(min=0.0), default=None,
+              help="Round the font's convex corners to this radius, font units at a cap height of 700 (0: as the "
+                   "model draws them) [default: read from the references: square corners stay square].")
 @click.option("--weights", type=IntList(), default=None, metavar="W,W,...",
               help="A family: one font a weight (100-900, e.g. 300,400,700), written into the folder -o as "
                    "Family-Light.ttf ...; the reference's own weight is read from the training fonts nearest it.")
@@ -945,7 +948,7 @@ def _check_weights(weights: tuple, style: str, single: dict) -> None:
 @force
 @click.pass_obj
 def style_transfer(obj, refs, output, fmt, family, style, ref_char, chars, refine, svg_dir, curves_out, preview,
-                   checkpoint, as_solid, weights, variable, tolerance, no_tidy, no_hint, ufo_curves, no_kern, json_out, jobs, each,
+                   checkpoint, as_solid, corner_radius, weights, variable, tolerance, no_tidy, no_hint, ufo_curves, no_kern, json_out, jobs, each,
                    shard, summary, fail_fast, force):
     """One glyph image (or a few of one font) -> a whole font in its style.
 
@@ -971,7 +974,7 @@ def style_transfer(obj, refs, output, fmt, family, style, ref_char, chars, refin
         converter = TransferEach(fmt=fmt or "ttf", ufo_curves=ufo_curves, family=family, style=style,
                                  ref_char=ref_char, chars=chars, refine_steps=refine, checkpoint=checkpoint,
                                  settings=_outline_settings(tolerance, no_tidy), kern=not no_kern, hint=not no_hint,
-                                 as_solid=as_solid)
+                                 as_solid=as_solid, corner_radius=corner_radius)
         run_each(obj, each, output, converter, jobs, force, fail_fast, shard, summary)
         return
     if not refs:
@@ -997,7 +1000,8 @@ def style_transfer(obj, refs, output, fmt, family, style, ref_char, chars, refin
                                ref_char=ref_char, chars=chars,
                                refine_steps=refine, svg_dir=svg_dir, curves=curves_out, preview=preview,
                                checkpoint=checkpoint, settings=_outline_settings(tolerance, no_tidy), kern=not no_kern,
-                               hint=not no_hint, as_solid=as_solid, weights=weights, variable=variable,
+                               hint=not no_hint, as_solid=as_solid, corner_radius=corner_radius, weights=weights,
+                               variable=variable,
                                force=force, ufo_curves=ufo_curves)
         report = run_style_transfer(job, log=obj.info, warn=lambda m: click.echo(f"Warning: {m}", err=True),
                                     workers=workers)

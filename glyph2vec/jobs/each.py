@@ -90,6 +90,7 @@ class TransferEach:
     kern: bool = True  # a kern feature from the outlines
     hint: bool = True  # a TrueType font hinted by ttfautohint
     as_solid: bool = False  # every reference taken as a solid letter (no outline, inline or stencil reading)
+    corner_radius: float | None = None  # convex corners rounded to this radius (None: read from the references)
 
     def outputs(self, font) -> list[str]:
         return [f"{font.name}.{self.fmt}"]
@@ -108,7 +109,7 @@ class TransferEach:
                                ufo_curves=self.ufo_curves, family=family_of(self.family, font), style=self.style,
                                ref_char=self.ref_char, chars=self.chars, refine_steps=self.refine_steps,
                                checkpoint=self.checkpoint, settings=self.settings, kern=self.kern, hint=self.hint,
-                               as_solid=self.as_solid)
+                               as_solid=self.as_solid, corner_radius=self.corner_radius)
         with OutlineWorkers(threads) as workers:
             use_threads(threads)
             report = run_style_transfer(job, warn=warnings.append, workers=workers)

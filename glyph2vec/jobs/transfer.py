@@ -50,6 +50,8 @@ class StyleTransferJob:
     kern: bool = True  # a GPOS kern feature from the outlines
     hint: bool = True  # a TrueType font hinted by ttfautohint
     as_solid: bool = False  # take every reference as a solid letter (no outline, inline or stencil reading)
+    corner_radius: float | None = None  # convex corners rounded to this radius, font units (None: read from the
+    #   references, fonts.corners.reference_radius; 0: as the model draws them)
     weights: tuple | None = None  # a family: one font a weight (100-900), written into the folder ``output``
     variable: bool = False  # with weights: one variable TTF (axis wght), its designspace and UFO masters instead
     force: bool = False
@@ -109,11 +111,15 @@ def run_style_transfer(job: StyleTransferJob, log=lambda m: None, warn=lambda m:
             raise InputError(f"{job.refs[0]}: --weights makes solid faces; give a solid reference, or --as-solid")
         return _write_family(job, model, np.stack(images), given, chars, report, log, workers)
     steps = DEFAULT_STYLE_REFINE_STEPS if job.refine_steps is None else job.refine_steps
-    params = transfer_params(model, np.stack(images), given, chars, steps, FOLLOW_REF_STEPS, report.timings)
+    extra = _unasked(chars, given) if line is None else ""
+    params = transfer_params(model, np.stack(images), given, chars + extra, steps, FOLLOW_REF_STEPS, report.timings)
+    read_only = {c: params.pop(c) for c in extra}  # reference letters not asked for: their corners are read only
     report.leans_on = leaned_on(model, np.stack(images), given, bank_fonts(job.checkpoint))
     t = time.perf_counter()
     if line is None:
         outs = fit_outlines(params, job.settings, workers=workers)
+        read = {**outs, **(fit_outlines(read_only, job.settings) if read_only else {})}
+        outs = _cornered(outs, _corner_radius(job, read, images, given, log))
     else:  # each glyph drawn back as its contour, a line as wide as the references'
         from ..fonts.whole import whole_curve_ramp
         from ..shapes.convention import DEFAULT
@@ -170,7 +176,13 @@ def _write_family(job: StyleTransferJob, model, refs: np.ndarray, given: list, c
     t = time.perf_counter()
     weights, rows = list(job.weights), bank_fonts(job.checkpoint)
     # a variable font's default master is the reference's own weight, which must lie inside the asked range
-    own, by_weight = family_params(model, refs, given, chars, weights, rows, report.timings, with_own=job.variable)
+    extra = _unasked(chars, given)
+    own, by_weight = family_params(model, refs, given, chars + extra, weights, rows, report.timings,
+                                   with_own=job.variable)
+    nearest = min(by_weight, key=lambda w: abs(w - own))  # the references' corners are read on this weight
+    read_only = {c: by_weight[nearest][c] for c in extra}
+    by_weight = {w: {c: P for c, P in params.items() if c not in extra} for w, params in by_weight.items()}
+    read_only = fit_outlines(read_only, job.settings) if read_only else {}
     if job.variable and not min(weights) <= own <= max(weights):
         raise InputError(f"--weights {','.join(map(str, weights))}: the range does not hold the reference's weight "
                          f"({own}, {WEIGHT_NAMES[own]}), a variable font's default master")
@@ -180,10 +192,11 @@ def _write_family(job: StyleTransferJob, model, refs: np.ndarray, given: list, c
     log(report.notes[-1])
     report.leans_on = leaned_on(model, refs, given, rows)
     if job.variable:
-        return _write_variable(job, own, by_weight, report, workers)
+        return _write_variable(job, own, by_weight, report, workers, (nearest, read_only, refs, given, log))
     targets = family_targets(job)
     t = time.perf_counter()
     outs = {w: fit_outlines(params, job.settings, workers=workers) for w, params in by_weight.items()}
+    outs = _cornered_family(job, outs, nearest, read_only, refs, given, log)
     report.timings["outline"] = time.perf_counter() - t
     t = time.perf_counter()
     with staged_folder(job.output) as stage:
@@ -199,15 +212,18 @@ def _write_family(job: StyleTransferJob, model, refs: np.ndarray, given: list, c
     return report
 
 
-def _write_variable(job: StyleTransferJob, own: int, by_weight: dict, report: JobReport, workers) -> JobReport:
+def _write_variable(job: StyleTransferJob, own: int, by_weight: dict, report: JobReport, workers,
+                    corners: tuple) -> JobReport:
     """A variable font of a family: every weight fitted as its static font is, then the reference's
     weight's points moved onto each other weight's outlines (:mod:`glyph2vec.fonts.masters`), written as
-    UFO masters, a designspace and the variable TTF, together into the folder ``job.output``."""
+    UFO masters, a designspace and the variable TTF, together into the folder ``job.output``. ``corners``: what
+    :func:`_cornered_family` reads the references' corners from."""
     from ..fonts.masters import compatible, master_outlines, write_variable
     from ..fonts.metadata import postscript_name
 
     t = time.perf_counter()
     fitted = {w: fit_outlines(P, job.settings, workers=workers) for w, P in by_weight.items()}
+    fitted = _cornered_family(job, fitted, *corners)
     default = fitted[own]
     masters = {w: default if w == own else master_outlines(default, o, workers) for w, o in fitted.items()}
     bad = compatible(list(masters.values()))
@@ -224,6 +240,40 @@ def _write_variable(job: StyleTransferJob, own: int, by_weight: dict, report: Jo
     report.timings["write"] = time.perf_counter() - t
     report.glyphs = len(default)
     return report
+
+
+def _corner_radius(job: StyleTransferJob, read: dict, images, given: list, log) -> float:
+    """The radius the font's convex corners are rounded to: ``job.corner_radius``, else the references' own
+    (:func:`glyph2vec.fonts.corners.reference_radius`: ``read``, the outlines of the weight they were drawn
+    at, against their canvases ``images``)."""
+    from ..fonts.corners import reference_radius
+
+    radius = job.corner_radius
+    if radius is None:
+        radius = reference_radius([read[c] for c in given], list(images))
+        if radius:
+            log(f"the references' corners are round: the font's convex corners are rounded to {radius:g} units")
+    return radius
+
+
+def _cornered(outs: dict, radius: float) -> dict:
+    """A font's outlines with their convex corners rounded to ``radius`` (:func:`glyph2vec.fonts.corners.rounded`)."""
+    from ..fonts.corners import rounded
+
+    return {c: rounded(o, radius) for c, o in outs.items()} if radius else outs
+
+
+def _cornered_family(job: StyleTransferJob, outs: dict, nearest: int, read_only: dict, refs, given: list,
+                     log) -> dict:
+    """Every weight's outlines with the references' corners, read on the weight ``nearest`` theirs (and
+    ``read_only``, its outlines of reference letters not asked for)."""
+    radius = _corner_radius(job, {**outs[nearest], **read_only}, refs, given, log)
+    return {w: _cornered(o, radius) for w, o in outs.items()}
+
+
+def _unasked(chars: str, given: list) -> str:
+    """The reference letters that ``chars`` does not ask for (generated too, to read their corners on)."""
+    return "".join(c for c in dict.fromkeys(given) if c not in chars)
 
 
 @lru_cache(maxsize=1)

@@ -1,0 +1,77 @@
+"""The reference's corners (glyph2vec.fonts.corners): convex corners rounded on analytic outlines, concave
+ones kept, and a round-ended reference told from a square one by its image alone."""
+
+import math
+
+import numpy as np
+import pytest
+from fontTools.pens.areaPen import AreaPen
+from fontTools.pens.recordingPen import replayRecording
+
+from glyph2vec.fonts.corners import reference_radius, rounded
+from glyph2vec.fonts.coverage import outline_coverage
+from glyph2vec.fonts.outline import GlyphOutline
+from glyph2vec.learning.metrics import turning
+
+
+def _outline(*contours) -> GlyphOutline:
+    """Polygons (font units, TrueType orientation: clockwise outside) as an outline."""
+    rec = []
+    for pts in contours:
+        rec.append(("moveTo", (tuple(pts[0]),)))
+        rec += [("lineTo", (tuple(p),)) for p in pts[1:]]
+        rec.append(("closePath", ()))
+    xs, ys = [p[0] for c in contours for p in c], [p[1] for c in contours for p in c]
+    return GlyphOutline(tuple(rec), (min(xs), min(ys), max(xs), max(ys)), int(max(xs) + 60))
+
+
+def _area(o: GlyphOutline) -> float:
+    pen = AreaPen()
+    replayRecording(o.recording, pen)
+    return -pen.value  # clockwise outside: AreaPen counts it negative
+
+
+SQUARE = [(0, 0), (0, 400), (400, 400), (400, 0)]  # clockwise: the ink on the right
+HOLE = [(100, 100), (300, 100), (300, 300), (100, 300)]  # counter-clockwise: a counter
+
+
+@pytest.mark.parametrize("r", [20.0, 50.0])
+def test_convex_corners_rounded_concave_ones_kept(r):
+    o = _outline(SQUARE, HOLE)
+    out = rounded(o, r)
+    # each outer corner loses the triangle of legs r less the parabolic arc's 2/3 of it: r^2 / 6; the counter's
+    # corners are concave (the ink turns round them) and keep their area
+    assert _area(out) == pytest.approx(400 ** 2 - 200 ** 2 - 4 * r * r / 6, abs=0.5)
+    assert out.bounds == pytest.approx((0, 0, 400, 400)) and out.advance == o.advance
+    ons = [p for op, pts in out.recording if op in ("moveTo", "lineTo", "qCurveTo") for p in pts[-1:]]
+    assert (400, 400) not in ons and (100, 100) in ons and (r, 400) in ons
+    # a circle's fillet would turn smoothly: no sharp turn left outside, the counter's four remain
+    assert turning(o.recording, 700)[1] == 8 and turning(out.recording, 700)[1] == 4
+
+
+def test_an_l_keeps_its_inner_corner_and_a_thin_end_meets_in_the_middle():
+    ell = [(0, 0), (0, 500), (80, 500), (80, 80), (300, 80), (300, 0)]  # clockwise; (80, 80) turns left
+    out = rounded(_outline(ell), 60.0)
+    ons = [pts[-1] for op, pts in out.recording if op in ("moveTo", "lineTo", "qCurveTo")]
+    assert (80.0, 80.0) in ons
+    # the stem's end is 80 wide: each corner takes half of it, so the end is one arc, no line left between
+    assert (40.0, 500.0) in ons and not any(op == "lineTo" and pts[-1][1] == 500.0 for op, pts in out.recording)
+    assert rounded(_outline(ell), 0.0) == _outline(ell)
+
+
+def _stadium(width: float, height: float, x0: float = 150.0, y0: float = 50.0, n: int = 24) -> list:
+    """A stroke with round ends (half circles of radius width / 2), clockwise, as a fine polygon."""
+    r = width / 2
+    top = [(x0 + r - r * math.cos(a), y0 + height - r + r * math.sin(a)) for a in np.linspace(0, math.pi, n)]
+    bottom = [(x0 + r + r * math.cos(a), y0 + r - r * math.sin(a)) for a in np.linspace(0, math.pi, n)]
+    return top + bottom
+
+
+def test_a_round_ended_reference_reads_round_a_square_one_square():
+    square = _outline([(150, 50), (150, 650), (290, 650), (290, 50)])  # the model's square-ended stroke
+    round_image = 1.0 - outline_coverage(_outline(_stadium(140, 600)), 64)  # the canvas: 1 = paper
+    square_image = 1.0 - outline_coverage(square, 64)
+    r = reference_radius([square], [round_image])
+    assert 40.0 <= r <= 80.0  # the ends' radius is 70: the parabola's legs reach a circle's at about that
+    assert reference_radius([square], [square_image]) == 0.0
+    assert reference_radius([], []) == 0.0
