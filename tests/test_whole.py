@@ -142,6 +142,22 @@ def test_an_outline_faces_letter_is_made_whole_before_its_contour_is_drawn():
     assert ink_topology(ink_of(untidied.values)).pieces == 2
 
 
+@pytest.mark.parametrize("gap, rings", [(30, 1), (100, 2)])
+def test_an_outline_faces_hole_too_narrow_to_draw_round_is_filled(gap, rings):
+    # a slab with a slit: a slit narrower than two lines (inscribed radius 15 < the line's 20) would be drawn
+    # as a blob or a ring round a pinhole, a piece of its own; a counter 100 wide is drawn round as it is
+    from glyph2vec.fonts.whole import ink_as_outlined
+    from glyph2vec.shapes.raster import contour_ramp
+    from glyph2vec.shapes.topology import ink_topology
+
+    resolved = OutlineSettings().resolved(from_curves=True)
+    pitch = 2.0 / resolved.resolution
+    x = 150 + gap / 2
+    slab = glyph((0, 150 - gap / 2, 0, 700), (x, 400, 0, 700), (0, 400, 0, 100), (0, 400, 600, 700))
+    got = ink_topology(ink_as_outlined(resolved, pitch)(contour_ramp(slab, pitch, 20 / S).values))
+    assert got == Topology(rings, rings)
+
+
 def test_evaluate_topology_scores_a_font_glyph_by_glyph(box_font_factory, tmp_path):
     # a font of boxes (every glyph one piece, no counter) through `evaluate topology`: the JSON names the
     # letters whose true glyphs are off their letters' usual topology (the boxes of letters with counters)

@@ -244,12 +244,17 @@ def curve_ramp(params, pitch: float, level: float = 0.0, window: Window | None =
 LEVEL_MARGIN = 4
 
 
+#: A hole of a glyph drawn as its contour is filled when its inscribed radius is under this many line widths.
+NARROWEST_HOLE = 1.0
+
+
 def contour_ramp(params, pitch: float, width: float, clean: float = 0.0, spur: float = 0.0,
                  least_hole: float = 0.0, smooth: float = 0.0, ramp=None):
     """Curve parameters drawn as their contour, an outline face's glyph: a line ``width`` field units
     wide centred on the glyph's edge, as a :class:`~glyph2vec.shapes.contours.Ramp`. The glyph is first
     cleaned as its outline would be (closed by ``clean``, opened by ``spur``, holes under ``least_hole``
-    square field units filled: :func:`~glyph2vec.shapes.contours.close_open`) and its edge smoothed (a
+    square field units filled: :func:`~glyph2vec.shapes.contours.close_open`, and holes too narrow to draw
+    round, :data:`NARROWEST_HOLE`) and its edge smoothed (a
     Gaussian of ``smooth`` field units over the ramp), so that no seam gets a line of its own and the line
     does not wobble; the line is measured from it by its distance transform (the field's own values deep
     inside a glyph are no distance where primitives meet). ``ramp``: the glyph's own ramp on ``pitch``
@@ -267,6 +272,10 @@ def contour_ramp(params, pitch: float, width: float, clean: float = 0.0, spur: f
     x0, y0, x1, y1 = plain.window
     holes, n = ndimage.label(values <= 0.5)
     small = np.bincount(holes.ravel()) * pitch * pitch < least_hole
+    # a hole no wider than two lines is no counter to draw round: the line would fill it (a blob, or a ring
+    # round a pinhole, a piece of its own inside the letter: a slit at a crotch, a seam's pinhole)
+    inradius = ndimage.maximum(ndimage.distance_transform_edt(holes > 0), holes, np.arange(n + 1))
+    small |= np.asarray(inradius) * pitch < NARROWEST_HOLE * width
     small[0] = False
     small[holes[0, 0]] = False  # the paper outside the glyph
     values = np.where(small[holes], 1.0, values)
