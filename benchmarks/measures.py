@@ -229,7 +229,7 @@ def generated_outlines(transfer, recon, val: GlyphDataset, n_fonts: int = 12, jo
     ``evaluate transfer``'s seeded val fonts and references:
 
     * ``style_transfer``: the font ``style-transfer`` writes from the one seeded capital (its convex corners
-      rounded as the reference's read: :func:`glyph2vec.fonts.corners.reference_radius`);
+      drawn as the reference's are read: :func:`glyph2vec.fonts.corners.reference_style`);
     * ``vectorize``: the true glyphs (64×64) as ``vectorize`` writes them (the outline following
       the image); ``vectorize_no_follow``: the encoder's curves' own outline (``--no-follow``);
     * ``true``: the true font's outlines (wiggle against its own H's height).
@@ -237,11 +237,11 @@ def generated_outlines(transfer, recon, val: GlyphDataset, n_fonts: int = 12, jo
     Also SSIM and L1 (0–255) of the written style-transfer font re-rendered at 64×64 against the true
     glyphs, per subset, and the outlines themselves (for FontForge). ``previous`` (OutlineSettings):
     the style-transfer font also written with these, as ``style_transfer_previous``. ``per_font``:
-    each font's sharp turns per glyph, by method and for the true font, and the corner radius read."""
+    each font's sharp turns per glyph, by method and for the true font, and the corner style read."""
     from glyph2vec.images.follow import follow_fields
     from glyph2vec.files import split_font_path
     from glyph2vec.models.inference import FOLLOW_REF_STEPS, transfer_params
-    from glyph2vec.fonts.corners import reference_radius, rounded
+    from glyph2vec.fonts.corners import reference_style
     from glyph2vec.fonts.outline import fit_outline_list
 
     chars = transfer.cfg.chars
@@ -264,8 +264,8 @@ def generated_outlines(transfer, recon, val: GlyphDataset, n_fonts: int = 12, jo
         followed = follow_fields(enc, truth)
         ri = chars.index(refs[k])
         st = fit_outline_list([(P[c], c) for c in chars], jobs=jobs)
-        radius = reference_radius([st[ri]], [truth[ri]])  # the references' corners, as style-transfer reads them
-        outs = {"style_transfer": [rounded(o, radius) for o in st],
+        style = reference_style([st[ri]], [truth[ri]], [refs[k]])  # the reference's corners, as style-transfer reads them
+        outs = {"style_transfer": [style(o) for o in st],
                 "vectorize": fit_outline_list([(fl, c) for fl, c in zip(followed, chars)], jobs=jobs),
                 "vectorize_no_follow": fit_outline_list([(enc[i].numpy(), c) for i, c in enumerate(chars)], jobs=jobs)}
         if previous:
@@ -288,7 +288,7 @@ def generated_outlines(transfer, recon, val: GlyphDataset, n_fonts: int = 12, jo
                     written[name][sub][0].append(1.0 - outline_coverage(outs[name][i], S))
                     written[name][sub][1].append(truth[i])
         per_font.append({"font": Path(split_font_path(val.paths[f])[0]).name, "reference": refs[k],
-                         "sharp_turns": {name: float(np.mean(v)) for name, v in sharp.items()}, "radius": radius})
+                         "sharp_turns": {name: float(np.mean(v)) for name, v in sharp.items()}, "corners": style})
     out = {"fonts": int(len(fonts)), "reference_letters": "".join(refs), "outlines": kept, "rows": {}, "written": {},
            "per_font": per_font}
     for name, subs in rows.items():

@@ -128,6 +128,13 @@ def bench_subsets(lines: list[str], model, glyphs: int = 130) -> None:
     lines.append("")
 
 
+def _corners(style) -> str:
+    """A corner style (glyph2vec.fonts.corners.CornerStyle) in a table cell."""
+    if style.grid is not None:
+        return f"pixels of {style.grid.pitch:.0f} units"
+    return f"radius {style.radius:g}" if style.radius else "square"
+
+
 def bench_generated(lines: list[str], recon, transfer_ckpt: Path, n_fonts: int = 12) -> None:
     """Outlines written from generated curves (style-transfer, vectorize --no-follow) beside the true
     fonts' and vectorize's: wiggle, sharp turns, points per subset; written SSIM; FontForge."""
@@ -151,7 +158,7 @@ def bench_generated(lines: list[str], recon, transfer_ckpt: Path, n_fonts: int =
               "/ turning(step = cap height / 25) − 1 (turning: the sum of |direction change| of the outline "
               "resampled at a uniform arc-length step; cap height: the height of the font's H); mean over "
               "glyphs. Sharp turns (> 45° at the fine step) and points per glyph; beside each the true fonts' on "
-              "the same glyphs. Rows: the style-transfer font (curves' outline defaults, `outline.CURVES`, convex corners rounded as the reference's read: `fonts.corners.reference_radius`); the "
+              "the same glyphs. Rows: the style-transfer font (curves' outline defaults, `outline.CURVES`, its corners drawn as the reference's are read: `fonts.corners.reference_style`, a pixel face's grid or round corners' radius); the "
               "same curves through the previous defaults (`outline.FOLLOWED`, what style-transfer used before); "
               "the true glyphs through `vectorize` (following the image) and `vectorize --no-follow` (the "
               "encoder's curves, `outline.CURVES`).", "",
@@ -172,14 +179,14 @@ def bench_generated(lines: list[str], recon, transfer_ckpt: Path, n_fonts: int =
                      f" | {sharp} | {pts} | {'—' if key == 'true' else share(ff)} |")
     lines += ["", "Sharp turns per glyph (all 62 characters) font by font, × the true font's (the table above "
               "pools every glyph, so the faces with many sharp turns weigh most there).", "",
-              "| font (reference) | corner radius read | true | style-transfer | vectorize --no-follow | vectorize |",
+              "| font (reference) | corners read | true | style-transfer | vectorize --no-follow | vectorize |",
               "|---|---|---|---|---|---|"]
     ratios = {key: [] for key in ("style_transfer", "vectorize_no_follow", "vectorize")}
     for row in r["per_font"]:
         st = row["sharp_turns"]
         for key in ratios:
             ratios[key].append(st[key] / st["true"])
-        lines.append(f"| {row['font']} ({row['reference']}) | {row['radius']:g} | {st['true']:.1f} | " + " | ".join(
+        lines.append(f"| {row['font']} ({row['reference']}) | {_corners(row['corners'])} | {st['true']:.1f} | " + " | ".join(
             f"{st[key]:.1f} ({st[key] / st['true']:.2f})" for key in ratios) + " |")
     lines += ["", "Median over fonts of the ratio, and the fonts within 0.9–1.1× of their true font: " + "; ".join(
         f"{names[key]} {np.median(v):.2f}×, {sum(0.9 <= x <= 1.1 for x in v)} of {len(v)}"

@@ -926,7 +926,8 @@ def _check_weights(weights: tuple, style: str, single: dict) -> None:
                    "font, and an inline or stencil one is refused.")
 @click.option("--corner-radius", type=click.FloatRange(min=0.0), default=None,
               help="Round the font's convex corners to this radius, font units at a cap height of 700 (0: as the "
-                   "model draws them) [default: read from the references: square corners stay square].")
+                   "model draws them) [default: read from the references: square corners stay square, round "
+                   "ones are rounded, a pixel face's glyphs are drawn on its grid of pixels].")
 @click.option("--weights", type=IntList(), default=None, metavar="W,W,...",
               help="A family: one font a weight (100-900, e.g. 300,400,700), written into the folder -o as "
                    "Family-Light.ttf ...; the reference's own weight is read from the training fonts nearest it.")

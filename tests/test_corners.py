@@ -75,3 +75,61 @@ def test_a_round_ended_reference_reads_round_a_square_one_square():
     assert 40.0 <= r <= 80.0  # the ends' radius is 70: the parabola's legs reach a circle's at about that
     assert reference_radius([square], [square_image]) == 0.0
     assert reference_radius([], []) == 0.0
+
+
+# --------------------------------------------------------------------------- pixel faces
+
+from glyph2vec.fonts.corners import PixelGrid, on_grid, read_grid  # noqa: E402
+from glyph2vec.shapes.convention import DEFAULT  # noqa: E402
+from glyph2vec.shapes.topology import recording_topology  # noqa: E402
+
+PX = 3 * 2 * DEFAULT.units_per_field / 64  # a pixel face's pixel: 3 canvas pixels of the 64 x 64 reference
+
+
+def _cells_outline(cells, pitch=PX, x0=-250.0, y0=0.0) -> GlyphOutline:
+    """Cells (column, row from the baseline up) of a grid as an outline of squares, overlaps removed."""
+    import pathops
+    from fontTools.pens.recordingPen import RecordingPen
+
+    path = pathops.Path()
+    pen = path.getPen()
+    for c, r in cells:
+        x, y = x0 + c * pitch, y0 + r * pitch
+        for p in [(x, y), (x, y + pitch), (x + pitch, y + pitch), (x + pitch, y)]:
+            (pen.lineTo if p != (x, y) else pen.moveTo)(p)
+        pen.closePath()
+    path = pathops.simplify(path, fix_winding=True, clockwise=True)
+    rec = RecordingPen()
+    path.draw(rec)
+    xs = [p[0] for _, pts in rec.value for p in pts]
+    ys = [p[1] for _, pts in rec.value for p in pts]
+    return GlyphOutline(tuple(rec.value), (min(xs), min(ys), max(xs), max(ys)), int(max(xs) + 60))
+
+
+# a pixel K: a stem of 2 x 12 cells, an arm and a leg stepping a cell a row, two cells thick
+K_CELLS = ([(c, r) for c in range(2) for r in range(14)] + [(2 + k + j, 7 + k) for k in range(7) for j in range(2)]
+           + [(2 + k + j, 6 - k) for k in range(7) for j in range(2)])
+
+
+def test_a_pixel_faces_reference_reads_its_grid_a_smooth_one_none():
+    image = 1.0 - outline_coverage(_cells_outline(K_CELLS), 64)
+    grid = read_grid(image, "K")
+    assert grid is not None and grid.pitch == pytest.approx(PX, rel=0.03)
+    assert (grid.y0 / PX) % 1 == pytest.approx(0, abs=0.05) or (grid.y0 / PX) % 1 == pytest.approx(1, abs=0.05)
+    assert read_grid(image, "H") is None  # a letter of straight strokes tells no grid from a slab face's
+    smooth = 1.0 - outline_coverage(_outline(_stadium(140, 600)), 64)
+    assert read_grid(smooth, "O") is None
+
+
+def test_a_glyph_drawn_on_the_grid_keeps_its_pieces_and_only_steps():
+    grid = PixelGrid(60.0, 0.0)
+    # a slanted stroke 20 units wide (a third of a cell: at half coverage it would fall to pieces) and a blob
+    bar = [(100, 0), (400, 600), (420, 600), (120, 0)]
+    square = [(600, 0), (600, 180), (780, 180), (780, 0)]
+    out = on_grid(_outline(bar, square), grid)
+    assert recording_topology(out.recording, 100, 1000) == recording_topology(_outline(bar, square).recording, 100, 1000)
+    pts = [p for op, ps in out.recording if op != "closePath" for p in ps]
+    assert all(op in ("moveTo", "lineTo", "closePath") for op, _ in out.recording)
+    assert all(abs(y / 60 - round(y / 60)) < 1e-6 for _, y in pts)  # every edge on a grid row
+    xs = sorted({round(x, 4) for x, _ in pts})
+    assert all(abs((x - xs[0]) / 60 - round((x - xs[0]) / 60)) < 1e-6 for x in xs)  # and on the glyph's columns

@@ -5,7 +5,7 @@ whole letters, corner style). Pure functions of recordings and images; numpy and
 
 from __future__ import annotations
 
-from dataclasses import replace
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -185,25 +185,263 @@ def rounded(outline: GlyphOutline, radius: float) -> GlyphOutline:
 #: "Generated outlines"): every face with square corners read 0, the round-ended faces 20-45.
 RADII = (0.0, 10.0, 15.0, 20.0, 25.0, 30.0, 40.0, 50.0, 60.0, 80.0)
 #: A radius is taken only where it draws the references nearer than square corners by this share of the
-#: square corners' L1: the round-ended faces of the bench gained 2-4%; the README's square-cornered ABeeZee
-#: 0.01% at 10 units, two textured faces 0.9% (their bumps' roundness is beyond one letter's few corners).
-LEAST_GAIN = 0.015
+#: square corners' L1 near the corners (:data:`CORNER_REACH`). On the generated-outline bench's 12 val fonts
+#: the round-ended faces gained 4.7-23% (comic neue, ecliptic, induni, latin modern sans), two textured faces
+#: 3.2-3.3% (their bumps' roundness is beyond one letter's few corners), every square face lost (3-300%).
+LEAST_GAIN = 0.04
+
+
+#: The references are compared with their rounded outlines within this many font units of the convex
+#: corners only (the largest radius's reach): elsewhere the rounding changes nothing, and the model's own
+#: misfit there would drown the corners' few pixels.
+CORNER_REACH = 80.0
+
+
+def convex_corners(outline: GlyphOutline) -> list[tuple[float, float]]:
+    """The on-curve points where an outline turns convexly by :data:`CORNER_TURN` or more (what
+    :func:`rounded` rounds)."""
+    out = []
+    for contour in contours_of(outline.recording) or []:
+        segs = _segments(contour)
+        for k in range(len(segs)):
+            din, dout = _tangent(segs[k - 1], True), _tangent(segs[k], False)
+            cross = din[0] * dout[1] - din[1] * dout[0]
+            if cross < 0 and np.degrees(np.arctan2(abs(cross), float(np.dot(din, dout)))) >= CORNER_TURN:
+                out.append((float(segs[k][0][0]), float(segs[k][0][1])))
+    return out
+
+
+def _near_corners(outline: GlyphOutline, size: int, reach: float, convention=None) -> np.ndarray:
+    """The pixels of a ``size`` canvas (the field square, as :func:`glyph2vec.fonts.coverage.outline_coverage`
+    draws the outline on it) within ``reach`` font units of the outline's convex corners."""
+    from ..shapes.convention import DEFAULT
+
+    convention = convention or DEFAULT
+    s = convention.units_per_field
+    k = size / 2.0 / s  # canvas pixels a font unit
+    rows, cols = np.mgrid[0:size, 0:size] + 0.5
+    mask = np.zeros((size, size), bool)
+    for x, y in convex_corners(outline):
+        a, _, _, d, e, f = convention.font_to_field(s, outline.x_shift)
+        col, row = (a * x + e + 1.0) * size / 2.0, (d * y + f + 1.0) * size / 2.0
+        mask |= (cols - col) ** 2 + (rows - row) ** 2 <= (reach * k) ** 2
+    return mask
 
 
 def reference_radius(outlines: list, images: list, radii=RADII) -> float:
     """The corner radius of a face read from its references: the radius (of ``radii``) whose rounding of the
     references' own generated outlines (font units, :class:`GlyphOutline`) draws their images (S x S canvases
-    in the dataset convention, 1 = paper) nearest, by the L1 of FreeType's coverage summed over the
-    references; the smallest radius of the nearest, and 0 unless it gains :data:`LEAST_GAIN`. A round end and a square one differ by a few of a
-    64 x 64 canvas's pixels at each corner, which is what the sum reads."""
+    in the dataset convention, 1 = paper) nearest, by the L1 of FreeType's coverage within
+    :data:`CORNER_REACH` of the corners, summed over the references; the smallest radius of the nearest, and
+    0 unless it gains :data:`LEAST_GAIN` of the square corners' L1 there."""
     from .coverage import outline_coverage
 
-    if not outlines:
+    pairs = [(o, im, _near_corners(o, im.shape[-1], CORNER_REACH)) for o, im in zip(outlines, images) if o.recording]
+    pairs = [(o, im, m) for o, im, m in pairs if m.any()]
+    if not pairs:
         return 0.0
-    errors = []
-    for r in radii:
-        errors.append(sum(float(np.abs(1.0 - outline_coverage(rounded(o, r), im.shape[-1]) - im).sum())
-                          for o, im in zip(outlines, images) if o.recording))
+    errors = [sum(float(np.abs(1.0 - outline_coverage(rounded(o, r), im.shape[-1]) - im)[m].sum()) for o, im, m in pairs)
+              for r in radii]
     best = int(np.argmin(errors))
     square = errors[radii.index(0.0)] if 0.0 in radii else errors[0]
     return float(radii[best]) if errors[best] < (1.0 - LEAST_GAIN) * square else 0.0
+
+
+# --------------------------------------------------------------------------- pixel faces
+
+@dataclass(frozen=True)
+class PixelGrid:
+    """The square pixels a pixel face is drawn on, in font units (y up)."""
+
+    pitch: float  # a pixel's side
+    y0: float  # a horizontal grid line (the grid's phase; the x phase is each glyph's own)
+
+
+#: Pixel sides (canvas pixels of the 64 x 64 reference) a pixel face's grid is looked for at.
+GRID_PITCHES = np.arange(2.0, 8.0001, 0.05)
+#: Sub-pixel edge positions are told apart to this share of a canvas pixel.
+SITE_STEP = 0.25
+#: A reference is read as drawn on a grid when, on both axes, its edges' distinct positions (at least
+#: LEAST_SITES of them) lie on one lattice with a circular mean resultant of at least PIXEL_SCORE. Measured
+#: on the 207 val fonts' capitals with curves or diagonals (those with enough sites): the two pixel faces'
+#: letters 0.62-0.97, every other face's at most 0.59 (a J of a square sans).
+PIXEL_SCORE = 0.6
+LEAST_SITES = 10
+#: Letters of straight upright and level strokes only: any grid that holds their few edges fits them, so
+#: a slab serif's H reads like a pixel face's; they say nothing of a grid.
+STRAIGHT_LETTERS = "EFHILT"
+
+
+def _edge_sites(ink: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The distinct sub-pixel positions (canvas pixels from the left, and from the top) where rows, and
+    columns, of an ink image (1 = ink) cross half ink."""
+    out = []
+    for a in (ink, ink.T):
+        left, right = a[:, :-1], a[:, 1:]
+        rows, cols = np.nonzero((left - 0.5) * (right - 0.5) < 0)
+        pos = cols + 0.5 + (left[rows, cols] - 0.5) / (left[rows, cols] - right[rows, cols])
+        out.append(np.unique(np.round(pos / SITE_STEP) * SITE_STEP))
+    return out[0], out[1]
+
+
+def read_grid(image: np.ndarray, char: str | None, convention=None) -> PixelGrid | None:
+    """A pixel face's grid read from one reference canvas (S x S, 1 = paper), or None when the reference
+    is not drawn on one (or is a letter of straight strokes only, :data:`STRAIGHT_LETTERS`). The pitch
+    is the largest of the best-fitting lattices (a lattice of pitch g is also one of g / 2)."""
+    from ..shapes.convention import DEFAULT
+
+    convention = convention or DEFAULT
+    if char is None or char in STRAIGHT_LETTERS:
+        return None
+    sx, sy = _edge_sites(1.0 - np.asarray(image, np.float64))
+    if len(sx) < LEAST_SITES or len(sy) < LEAST_SITES:
+        return None
+    score = np.array([min(abs(np.exp(2j * np.pi * sx / g).mean()), abs(np.exp(2j * np.pi * sy / g).mean()))
+                      for g in GRID_PITCHES])
+    if score.max() < PIXEL_SCORE:
+        return None
+    g = float(GRID_PITCHES[max(np.nonzero(score >= score.max() - 0.02)[0])])
+    phase = float(np.angle(np.exp(2j * np.pi * sy / g).mean())) / (2 * np.pi) * g  # a grid row, canvas pixels
+    field_per_px = 2.0 / image.shape[-1]
+    s = convention.units_per_field
+    return PixelGrid(g * field_per_px * s, s * (convention.baseline_y - (-1.0 + phase * field_per_px)))
+
+
+#: Each glyph's cells are read from FreeType's coverage this many samples a cell side, and the glyph's own
+#: x phase chosen of this many.
+CELL_SAMPLES = 4
+X_PHASES = 8
+#: (least piece, least counter) in square font units that a glyph's topology counts (the outline policy's
+#: speck and hole areas, :data:`glyph2vec.fonts.policy.CURVES`).
+LEAST_AREAS = (100.0, 1000.0)
+
+
+def _cells(recording, grid: PixelGrid, x0: float, cols: int, y_bottom: float, rows: int) -> np.ndarray:
+    """The coverage of each grid cell (rows from the top) of a recording over cols x rows cells from
+    (x0, y_bottom)."""
+    from fontTools.pens.freetypePen import FreeTypePen
+    from fontTools.pens.recordingPen import replayRecording
+
+    pen = FreeTypePen(None)
+    replayRecording(recording, pen)
+    k = CELL_SAMPLES / grid.pitch
+    fine = pen.array(width=cols * CELL_SAMPLES, height=rows * CELL_SAMPLES,
+                     transform=(k, 0, 0, k, -x0 * k, -y_bottom * k))
+    return fine.reshape(rows, CELL_SAMPLES, cols, CELL_SAMPLES).mean(axis=(1, 3))
+
+
+#: Coverage levels a cell is taken as ink at, highest first: a stroke thinner than half a cell is kept by a
+#: lower level where the highest would break the glyph in pieces (a pixel face's hairline is one cell wide).
+CELL_LEVELS = (0.5, 0.4, 0.3, 0.2, 0.1)
+
+
+def _cell_topology(ink: np.ndarray) -> tuple[int, int]:
+    """(pieces, counters) of a cell mask as its outline has them: ink cells meeting at a corner only are two
+    pieces, paper cells meeting at a corner only two counters."""
+    from scipy import ndimage
+
+    padded = np.pad(ink, 1)
+    pieces = ndimage.label(padded)[1]
+    paper, n = ndimage.label(~padded)
+    return pieces, n - 1  # the paper round the glyph is no counter
+
+
+def on_grid(outline: GlyphOutline, grid: PixelGrid) -> GlyphOutline:
+    """An outline drawn on a pixel face's grid: each cell ink where the outline covers half of it or more
+    (less where that would break the glyph or lose a piece: :data:`CELL_LEVELS`), at the glyph's own x phase
+    (of :data:`X_PHASES`) that keeps its pieces, at the highest level, then its counters, with the fewest
+    half-covered cells; the cells' union as lines only, TrueType orientation."""
+    import pathops
+    from fontTools.pens.boundsPen import BoundsPen
+    from fontTools.pens.recordingPen import RecordingPen, replayRecording
+
+    from ..shapes.topology import recording_topology
+
+    if not outline.recording or outline.bounds is None:
+        return outline
+    want = recording_topology(outline.recording, *LEAST_AREAS)
+    p = grid.pitch
+    xmin, ymin, xmax, ymax = outline.bounds
+    j0 = int(np.floor((ymin - grid.y0) / p)) - 1
+    rows = int(np.ceil((ymax - grid.y0) / p)) + 1 - j0
+    y_bottom = grid.y0 + j0 * p
+    best = None
+    for k in range(X_PHASES):
+        x0 = np.floor(xmin / p) * p - p + k * p / X_PHASES
+        cols = int(np.ceil((xmax - x0) / p)) + 1
+        cov = _cells(outline.recording, grid, x0, cols, y_bottom, rows)
+        for i, level in enumerate(CELL_LEVELS):  # the highest level with the glyph's own pieces (else nearest)
+            ink = cov >= level
+            pieces, counters = _cell_topology(ink)
+            score = (abs(pieces - want.pieces), i, abs(want.counters - counters), float(np.minimum(cov, 1 - cov).sum()))
+            if best is None or score < best[0]:
+                best = (score, x0, ink)
+            if pieces == want.pieces:
+                break
+    _, x0, ink = best
+    path = pathops.Path()
+    pen = path.getPen()
+    for r, c in zip(*np.nonzero(ink)):
+        left, top = x0 + c * p, y_bottom + (rows - r) * p
+        pen.moveTo((left, top - p))
+        pen.lineTo((left, top))
+        pen.lineTo((left + p, top))
+        pen.lineTo((left + p, top - p))
+        pen.closePath()
+    if not ink.any():
+        return outline
+    path = pathops.simplify(path, fix_winding=True, clockwise=True)
+    rec = RecordingPen()
+    path.draw(rec)
+    contours = [_without_collinear(c) for c in (contours_of(rec.value) or [])]
+    recording = recording_of([[[round(x, 2), round(y, 2), kind] for x, y, kind in c] for c in contours if len(c) >= 3])
+    bp = BoundsPen(None)
+    replayRecording(recording, bp)
+    return replace(outline, recording=recording, bounds=bp.bounds)
+
+
+def _without_collinear(contour: list) -> list:
+    """A polygon's points less those on the straight line between their neighbours."""
+    out = list(contour)
+    changed = True
+    while changed and len(out) > 3:
+        changed = False
+        for i in range(len(out)):
+            a, b, c = out[i - 1], out[i], out[(i + 1) % len(out)]
+            if abs((b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0])) < 1e-6:
+                del out[i]
+                changed = True
+                break
+    return out
+
+
+# --------------------------------------------------------------------------- a face's corners
+
+@dataclass(frozen=True)
+class CornerStyle:
+    """How a font's corners are drawn, as its references have them: convex corners rounded to ``radius``,
+    or every glyph drawn on a pixel face's ``grid``; called on an outline, the outline so drawn."""
+
+    radius: float = 0.0  # font units (0: the corners as the model draws them)
+    grid: PixelGrid | None = None  # a pixel face's grid (the radius then unused)
+
+    def __call__(self, outline: GlyphOutline) -> GlyphOutline:
+        return on_grid(outline, self.grid) if self.grid is not None else rounded(outline, self.radius)
+
+    def describe(self) -> str | None:
+        """What the style does to a font, for the job's log; None when it leaves the outlines as they are."""
+        if self.grid is not None:
+            return f"a pixel face: every glyph is drawn on its grid of {self.grid.pitch:.0f}-unit pixels"
+        return f"round corners: the font's convex corners are rounded to {self.radius:g} units" if self.radius else None
+
+
+def reference_style(outlines: list, images: list, chars: list) -> CornerStyle:
+    """A face's corners read from its references (their own generated outlines, their canvases and letters):
+    a pixel face's grid when every reference that can tell (:data:`STRAIGHT_LETTERS` cannot) is drawn on
+    one (:func:`read_grid`; the median pitch, the first one's rows), else the round corners' radius
+    (:func:`reference_radius`)."""
+    telling = [(im, c) for im, c in zip(images, chars) if c is not None and c not in STRAIGHT_LETTERS]
+    grids = [read_grid(im, c) for im, c in telling]
+    if grids and all(g is not None for g in grids):
+        return CornerStyle(grid=PixelGrid(float(np.median([g.pitch for g in grids])), grids[0].y0))
+    return CornerStyle(radius=reference_radius(outlines, images))

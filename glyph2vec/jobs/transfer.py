@@ -51,7 +51,7 @@ class StyleTransferJob:
     hint: bool = True  # a TrueType font hinted by ttfautohint
     as_solid: bool = False  # take every reference as a solid letter (no outline, inline or stencil reading)
     corner_radius: float | None = None  # convex corners rounded to this radius, font units (None: read from the
-    #   references, fonts.corners.reference_radius; 0: as the model draws them)
+    #   references, fonts.corners.reference_style: round, square or a pixel face; 0: as the model draws them)
     weights: tuple | None = None  # a family: one font a weight (100-900), written into the folder ``output``
     variable: bool = False  # with weights: one variable TTF (axis wght), its designspace and UFO masters instead
     force: bool = False
@@ -119,7 +119,7 @@ def run_style_transfer(job: StyleTransferJob, log=lambda m: None, warn=lambda m:
     if line is None:
         outs = fit_outlines(params, job.settings, workers=workers)
         read = {**outs, **(fit_outlines(read_only, job.settings) if read_only else {})}
-        outs = _cornered(outs, _corner_radius(job, read, images, given, log))
+        outs = _cornered(outs, _corner_style(job, read, images, given, log))
     else:  # each glyph drawn back as its contour, a line as wide as the references'
         from ..fonts.whole import whole_curve_ramp
         from ..shapes.convention import DEFAULT
@@ -242,33 +242,38 @@ def _write_variable(job: StyleTransferJob, own: int, by_weight: dict, report: Jo
     return report
 
 
-def _corner_radius(job: StyleTransferJob, read: dict, images, given: list, log) -> float:
-    """The radius the font's convex corners are rounded to: ``job.corner_radius``, else the references' own
-    (:func:`glyph2vec.fonts.corners.reference_radius`: ``read``, the outlines of the weight they were drawn
-    at, against their canvases ``images``)."""
-    from ..fonts.corners import reference_radius
+def _corner_style(job: StyleTransferJob, read: dict, images, given: list, log, pixels: bool = True):
+    """How the font's corners are drawn (:class:`glyph2vec.fonts.corners.CornerStyle`): rounded to
+    ``job.corner_radius`` when given, else as the references have them (:func:`glyph2vec.fonts.corners.
+    reference_style`: ``read``, the outlines of the weight they were drawn at, against their canvases
+    ``images``); ``pixels`` False: no pixel grid (a variable font's masters, whose points must match)."""
+    from dataclasses import replace
 
-    radius = job.corner_radius
-    if radius is None:
-        radius = reference_radius([read[c] for c in given], list(images))
-        if radius:
-            log(f"the references' corners are round: the font's convex corners are rounded to {radius:g} units")
-    return radius
+    from ..fonts.corners import CornerStyle, reference_style
+
+    if job.corner_radius is not None:
+        return CornerStyle(radius=job.corner_radius)
+    style = reference_style([read[c] for c in given], list(images), list(given))
+    if style.grid is not None and not pixels:
+        log("the references are a pixel face's: a variable font's masters are drawn smooth (write static weights "
+            "for pixels)")
+        style = replace(style, grid=None)
+    if style.describe():
+        log(f"the references' corners: {style.describe()}")
+    return style
 
 
-def _cornered(outs: dict, radius: float) -> dict:
-    """A font's outlines with their convex corners rounded to ``radius`` (:func:`glyph2vec.fonts.corners.rounded`)."""
-    from ..fonts.corners import rounded
-
-    return {c: rounded(o, radius) for c, o in outs.items()} if radius else outs
+def _cornered(outs: dict, style) -> dict:
+    """A font's outlines with the corners of ``style`` (:class:`glyph2vec.fonts.corners.CornerStyle`)."""
+    return {c: style(o) for c, o in outs.items()} if style.describe() else outs
 
 
 def _cornered_family(job: StyleTransferJob, outs: dict, nearest: int, read_only: dict, refs, given: list,
                      log) -> dict:
     """Every weight's outlines with the references' corners, read on the weight ``nearest`` theirs (and
     ``read_only``, its outlines of reference letters not asked for)."""
-    radius = _corner_radius(job, {**outs[nearest], **read_only}, refs, given, log)
-    return {w: _cornered(o, radius) for w, o in outs.items()}
+    style = _corner_style(job, {**outs[nearest], **read_only}, refs, given, log, pixels=not job.variable)
+    return {w: _cornered(o, style) for w, o in outs.items()}
 
 
 def _unasked(chars: str, given: list) -> str:
