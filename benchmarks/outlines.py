@@ -188,6 +188,11 @@ def bench_generated(lines: list[str], recon, transfer_ckpt: Path, n_fonts: int =
             ratios[key].append(st[key] / st["true"])
         lines.append(f"| {row['font']} ({row['reference']}) | {_corners(row['corners'])} | {st['true']:.1f} | " + " | ".join(
             f"{st[key]:.1f} ({st[key] / st['true']:.2f})" for key in ratios) + " |")
+    lines += ["", "Corners read (`fonts.corners.reference_style`, from the one 64×64 reference): **square** leaves the "
+              "model's corners; **radius r**: every convex corner rounded by an arc of radius r, the radius whose "
+              "rounding of the generated reference letter draws the reference nearest near its corners (at least 4% "
+              "nearer than square); **pixels**: the reference's edges lie on one lattice (both axes) and every glyph "
+              "is drawn on that grid, its pieces kept."]
     lines += ["", "Median over fonts of the ratio, and the fonts within 0.9–1.1× of their true font: " + "; ".join(
         f"{names[key]} {np.median(v):.2f}×, {sum(0.9 <= x <= 1.1 for x in v)} of {len(v)}"
         for key, v in ratios.items()) + "."]

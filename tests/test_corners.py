@@ -133,3 +133,39 @@ def test_a_glyph_drawn_on_the_grid_keeps_its_pieces_and_only_steps():
     assert all(abs(y / 60 - round(y / 60)) < 1e-6 for _, y in pts)  # every edge on a grid row
     xs = sorted({round(x, 4) for x, _ in pts})
     assert all(abs((x - xs[0]) / 60 - round((x - xs[0]) / 60)) < 1e-6 for x in xs)  # and on the glyph's columns
+
+
+def _pixel_k(rows: int = 10, cell: int = 16) -> np.ndarray:
+    """A pixel face's K drawn at ``cell`` pixels a grid cell, ``rows`` cells high: a gray image, ink 0."""
+    cells = [(c, r) for c in range(2) for r in range(rows)]
+    half = rows // 2
+    cells += [(2 + k + j, half + k) for k in range(rows - half) for j in range(2)]
+    cells += [(2 + k + j, half - 1 - k) for k in range(half) for j in range(2)]
+    width, height = (max(c for c, _ in cells) + 3) * cell + 40, rows * cell + 40
+    image = np.full((height, width), 255, np.uint8)
+    for c, r in cells:
+        y, x = height - 20 - (r + 1) * cell, 20 + c * cell
+        image[y:y + cell, x:x + cell] = 0
+    return image
+
+
+def test_style_transfer_from_a_pixel_face_writes_a_pixel_font(tmp_path):
+    from click.testing import CliRunner
+    from fontTools.ttLib import TTFont
+    from PIL import Image
+
+    from glyph2vec.cli import main
+
+    ref = tmp_path / "K.png"
+    Image.fromarray(_pixel_k()).save(ref)
+    r = CliRunner().invoke(main, ["style-transfer", str(ref), "-o", str(tmp_path / "p.ttf"), "--chars", "HOag"])
+    assert r.exit_code == 0, r.output
+    assert "a pixel face" in r.output and "70-unit pixels" in r.output  # 700 units of cap height in 10 rows
+    glyf = TTFont(tmp_path / "p.ttf")["glyf"]
+    for name in ("H", "O", "a", "g"):
+        g = glyf[name]
+        assert g.numberOfContours > 0 and all(f & 1 for f in g.flags)  # steps only: every point on the curve
+    r = CliRunner().invoke(main, ["style-transfer", str(ref), "-o", str(tmp_path / "s.ttf"), "--chars", "O",
+                                  "--corner-radius", "0"])
+    assert r.exit_code == 0 and "pixel face" not in r.output
+    assert not all(f & 1 for f in TTFont(tmp_path / "s.ttf")["glyf"]["O"].flags)  # the model's own curves

@@ -1,7 +1,9 @@
 """The reference's corners: a fitted outline's convex corners rounded to a radius (what a font editor's
-"round corners" filter does), and that radius read from a reference letter's own image, so that a
-round-ended face's generated glyphs keep round ends where the model's fields draw square ones (issue:
-whole letters, corner style). Pure functions of recordings and images; numpy and FreeType only."""
+"round corners" filter does), that radius read from a reference letter's own image, and a pixel face's
+grid read from its reference, every glyph then drawn on it; so that a round-ended face's generated glyphs
+keep round ends and a pixel face's its steps where the model's fields draw square corners and smooth
+curves (issue: whole letters, corner style). Pure functions of recordings and images; numpy, FreeType
+and skia-pathops."""
 
 from __future__ import annotations
 

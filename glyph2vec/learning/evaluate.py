@@ -223,6 +223,7 @@ def evaluate_topology(model, val: GlyphDataset, n_fonts: int = 30, settings: dic
     usual topology (:func:`glyph2vec.fonts.whole.letter_topology`: more pieces, fewer counters or more
     than one counter more: texture holes, symbols, stencils), the seconds
     the outlines took; ``keep``: the outlines too."""
+    from ..fonts.corners import reference_style
     from ..fonts.outline import fit_outline_list
     from ..fonts.policy import OutlineSettings
     from ..fonts.whole import least_units, letter_topology
@@ -248,6 +249,9 @@ def evaluate_topology(model, val: GlyphDataset, n_fonts: int = 30, settings: dic
         for name, s in settings.items():
             t0 = time.perf_counter()
             outs = fit_outline_list([(P[c], c) for c in chars], s)
+            ri = chars.index(ref)  # the reference's corners (round, or a pixel face's grid), as style-transfer reads them
+            style = reference_style([outs[ri]], [truth[ri]], [ref])
+            outs = [style(o) for o in outs]
             got = {c: recording_topology(o.recording, *least) for c, o in zip(chars, outs)}
             row[name] = {"seconds": time.perf_counter() - t0,
                          "broken": "".join(c for c in true if got[c].pieces > true[c].pieces),
