@@ -222,6 +222,26 @@ def _outline_measures(recording, cap_height: float) -> tuple[float | None, int, 
             sum(len(a) for op, a in recording if op != "closePath"))
 
 
+#: The cap height (pixels) a user's reference is drawn at in :func:`drawn_corners`.
+USER_CAP_PX = 200
+
+
+def drawn_corners(transfer, path: str, char: str):
+    """The corners ``style-transfer`` reads from a font's letter drawn at a cap height of USER_CAP_PX (as a user
+    gives a reference: a source with pixels for a canvas 4x finer), as a CornerStyle."""
+    from benchmarks.drawings import _drawn
+    from glyph2vec.fonts.corners import reference_style
+    from glyph2vec.fonts.outline import fit_outline_list
+    from glyph2vec.jobs.transfer import fine_references, read_references
+    from glyph2vec.models.inference import FOLLOW_REF_STEPS, transfer_params
+
+    gray = _drawn(path, char, USER_CAP_PX).astype(np.float32)
+    images, given = read_references(transfer, [gray], [f"{char}.png"], char)
+    P = transfer_params(transfer, np.stack(images), given, char, 0, FOLLOW_REF_STEPS)
+    outline = fit_outline_list([(P[char], char)], jobs=1)[0]
+    return reference_style([outline], images, given, fine_references([gray], given, [f"{char}.png"]))
+
+
 def generated_outlines(transfer, recon, val: GlyphDataset, n_fonts: int = 12, jobs: int | None = None,
                        previous=None) -> dict:
     """Wiggle, sharp turns (> 45°) and points per glyph, per subset, of the outlines written from
@@ -288,6 +308,7 @@ def generated_outlines(transfer, recon, val: GlyphDataset, n_fonts: int = 12, jo
                     written[name][sub][0].append(1.0 - outline_coverage(outs[name][i], S))
                     written[name][sub][1].append(truth[i])
         per_font.append({"font": Path(split_font_path(val.paths[f])[0]).name, "reference": refs[k],
+                         "corners_drawn": drawn_corners(transfer, val.paths[f], refs[k]),
                          "sharp_turns": {name: float(np.mean(v)) for name, v in sharp.items()}, "corners": style})
     out = {"fonts": int(len(fonts)), "reference_letters": "".join(refs), "outlines": kept, "rows": {}, "written": {},
            "per_font": per_font}

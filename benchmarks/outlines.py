@@ -179,20 +179,23 @@ def bench_generated(lines: list[str], recon, transfer_ckpt: Path, n_fonts: int =
                      f" | {sharp} | {pts} | {'—' if key == 'true' else share(ff)} |")
     lines += ["", "Sharp turns per glyph (all 62 characters) font by font, × the true font's (the table above "
               "pools every glyph, so the faces with many sharp turns weigh most there).", "",
-              "| font (reference) | corners read | true | style-transfer | vectorize --no-follow | vectorize |",
-              "|---|---|---|---|---|---|"]
+              "| font (reference) | corners read | read from 200 px | true | style-transfer | vectorize --no-follow | vectorize |",
+              "|---|---|---|---|---|---|---|"]
     ratios = {key: [] for key in ("style_transfer", "vectorize_no_follow", "vectorize")}
     for row in r["per_font"]:
         st = row["sharp_turns"]
         for key in ratios:
             ratios[key].append(st[key] / st["true"])
-        lines.append(f"| {row['font']} ({row['reference']}) | {_corners(row['corners'])} | {st['true']:.1f} | " + " | ".join(
+        lines.append(f"| {row['font']} ({row['reference']}) | {_corners(row['corners'])} | {_corners(row['corners_drawn'])} | {st['true']:.1f} | " + " | ".join(
             f"{st[key]:.1f} ({st[key] / st['true']:.2f})" for key in ratios) + " |")
     lines += ["", "Corners read (`fonts.corners.reference_style`, from the one 64×64 reference): **square** leaves the "
               "model's corners; **radius r**: every convex corner rounded by an arc of radius r, the radius whose "
               "rounding of the generated reference letter draws the reference nearest near its corners (at least 4% "
               "nearer than square); **pixels**: the reference's edges lie on one lattice (both axes) and every glyph "
-              "is drawn on that grid, its pieces kept."]
+              "is drawn on that grid, its pieces kept. **Read from 200 px**: the same letter drawn at a cap height of 200 px, "
+              "as a user gives a reference (`benchmarks.measures.drawn_corners`): its canvas 4× finer shows its own "
+              "corners, round when their traced median radius is 20 units or more and a radius draws it 1.5% nearer "
+              "(`fonts.corners.fine_radius`)."]
     lines += ["", "Median over fonts of the ratio, and the fonts within 0.9–1.1× of their true font: " + "; ".join(
         f"{names[key]} {np.median(v):.2f}×, {sum(0.9 <= x <= 1.1 for x in v)} of {len(v)}"
         for key, v in ratios.items()) + "."]

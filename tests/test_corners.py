@@ -169,3 +169,17 @@ def test_style_transfer_from_a_pixel_face_writes_a_pixel_font(tmp_path):
                                   "--corner-radius", "0"])
     assert r.exit_code == 0 and "pixel face" not in r.output
     assert not all(f & 1 for f in TTFont(tmp_path / "s.ttf")["glyf"]["O"].flags)  # the model's own curves
+
+
+def test_a_fine_reference_is_read_by_its_own_corners():
+    from glyph2vec.fonts.corners import reference_style, traced_radii
+
+    square = _outline([(150, 50), (150, 650), (290, 650), (290, 50)])  # the model's square-ended stroke
+    stadium = _outline(_stadium(140, 600, n=64))
+    fine_round, fine_square = (1.0 - outline_coverage(o, 256) for o in (stadium, square))
+    assert np.median(traced_radii(fine_round)) == pytest.approx(70, rel=0.15)  # the ends' radius
+    assert np.median(traced_radii(fine_square)) < 10  # a square corner: the anti-aliasing's few units
+    coarse = [1.0 - outline_coverage(o, 64) for o in (stadium, square)]
+    assert reference_style([square], [coarse[0]], ["I"], [fine_round]).radius >= 40
+    assert reference_style([square], [coarse[1]], ["I"], [fine_square]).radius == 0
+    assert reference_style([square], [coarse[1]], ["I"], [None]).radius == 0  # no fine canvas: the canvas's reading

@@ -230,12 +230,12 @@ def _near_corners(outline: GlyphOutline, size: int, reach: float, convention=Non
     return mask
 
 
-def reference_radius(outlines: list, images: list, radii=RADII) -> float:
+def reference_radius(outlines: list, images: list, radii=RADII, least_gain: float = LEAST_GAIN) -> float:
     """The corner radius of a face read from its references: the radius (of ``radii``) whose rounding of the
     references' own generated outlines (font units, :class:`GlyphOutline`) draws their images (S x S canvases
     in the dataset convention, 1 = paper) nearest, by the L1 of FreeType's coverage within
     :data:`CORNER_REACH` of the corners, summed over the references; the smallest radius of the nearest, and
-    0 unless it gains :data:`LEAST_GAIN` of the square corners' L1 there."""
+    0 unless it gains ``least_gain`` (:data:`LEAST_GAIN`) of the square corners' L1 there."""
     from .coverage import outline_coverage
 
     pairs = [(o, im, _near_corners(o, im.shape[-1], CORNER_REACH)) for o, im in zip(outlines, images) if o.recording]
@@ -246,7 +246,7 @@ def reference_radius(outlines: list, images: list, radii=RADII) -> float:
               for r in radii]
     best = int(np.argmin(errors))
     square = errors[radii.index(0.0)] if 0.0 in radii else errors[0]
-    return float(radii[best]) if errors[best] < (1.0 - LEAST_GAIN) * square else 0.0
+    return float(radii[best]) if errors[best] < (1.0 - least_gain) * square else 0.0
 
 
 # --------------------------------------------------------------------------- pixel faces
@@ -437,13 +437,87 @@ class CornerStyle:
         return f"round corners: the font's convex corners are rounded to {self.radius:g} units" if self.radius else None
 
 
-def reference_style(outlines: list, images: list, chars: list) -> CornerStyle:
-    """A face's corners read from its references (their own generated outlines, their canvases and letters):
+def reference_style(outlines: list, images: list, chars: list, fines: list | None = None) -> CornerStyle:
+    """A face's corners read from its references (their own generated outlines, their canvases, letters and,
+    where their sources have the pixels, finer canvases of the same placement, ``normalize.normalise_fine``):
     a pixel face's grid when every reference that can tell (:data:`STRAIGHT_LETTERS` cannot) is drawn on
     one (:func:`read_grid`; the median pitch, the first one's rows), else the round corners' radius
-    (:func:`reference_radius`)."""
+    (:func:`fine_radius` when every reference has a fine canvas, else :func:`reference_radius`)."""
     telling = [(im, c) for im, c in zip(images, chars) if c is not None and c not in STRAIGHT_LETTERS]
     grids = [read_grid(im, c) for im, c in telling]
     if grids and all(g is not None for g in grids):
         return CornerStyle(grid=PixelGrid(float(np.median([g.pitch for g in grids])), grids[0].y0))
+    if fines and all(f is not None for f in fines):
+        return CornerStyle(radius=fine_radius(outlines, fines))
     return CornerStyle(radius=reference_radius(outlines, images))
+
+
+#: A fine reference's corners are round when its own traced corners' median radius is at least ROUNDEST_SQUARE
+#: font units and a radius draws it FINE_GAIN nearer than square corners near the corners. Measured on the
+#: generated-outline bench's 12 references drawn at a cap height of 200 px (canvases 4x finer): square faces'
+#: corners trace at 8-10 units (andika's S and gyneric's T, whose cuts are oblique, at 35 and 30) and gain
+#: 0-0.5% from rounding; the round-ended faces trace at 34-69 units and gain 2-17%.
+ROUNDEST_SQUARE = 20.0
+FINE_GAIN = 0.015
+#: A traced corner is where the outline turns convexly by CORNER_SWEEP degrees or more within CORNER_WINDOW
+#: font units of arc.
+CORNER_WINDOW = 80.0
+CORNER_SWEEP = 60.0
+
+
+def traced_radii(canvas: np.ndarray, convention=None) -> list[float]:
+    """The radius (font units) of each convex corner of a reference's own ink (a canvas of any size, 1 =
+    paper, the dataset's placement): where its traced edge turns by :data:`CORNER_SWEEP` within
+    :data:`CORNER_WINDOW`, the arc over which the middle half of that turn happens, over the turn (a circle's
+    radius for an arc, a few units for a square corner's anti-aliasing)."""
+    from skimage.measure import find_contours
+
+    from ..shapes.bezier import polygon_area
+    from ..shapes.convention import DEFAULT
+
+    convention = convention or DEFAULT
+    unit = 2.0 * convention.units_per_field / canvas.shape[-1]  # font units a pixel
+    step = 2.0
+    polys = [np.stack([c[:, 1] * unit, -c[:, 0] * unit], axis=1)  # y up
+             for c in find_contours(1.0 - np.asarray(canvas, np.float64), 0.5, positive_orientation="high")]
+    # every contour has the ink on the same side: the outer ones' area, the largest, says which
+    side = 1.0 if sum(polygon_area(p) for p in polys) > 0 else -1.0  # counter-clockwise outside: the ink on the left
+    out = []
+    for poly in polys:
+        seg = np.linalg.norm(np.diff(poly, axis=0), axis=1)
+        arc = np.concatenate([[0.0], np.cumsum(seg)])
+        if arc[-1] < 4 * CORNER_WINDOW:
+            continue
+        at = np.arange(0.0, arc[-1], step)
+        res = np.stack([np.interp(at, arc, poly[:, 0]), np.interp(at, arc, poly[:, 1])], axis=1)
+        d = np.diff(np.vstack([res, res[:1]]), axis=0)
+        ang = np.arctan2(d[:, 1], d[:, 0])
+        turn = side * ((np.diff(np.concatenate([ang, ang[:1]])) + np.pi) % (2 * np.pi) - np.pi)  # convex > 0
+        n, k = len(turn), int(CORNER_WINDOW / step / 2)
+        total = np.concatenate([[0.0], np.cumsum(np.concatenate([turn, turn, turn]))])
+        sweep = total[np.arange(n) + n + k + 1] - total[np.arange(n) + n - k]
+        used = np.zeros(n, bool)
+        for i in np.argsort(-sweep):
+            if sweep[i] < np.radians(CORNER_SWEEP):
+                break
+            ids = np.arange(i - k, i + k + 1) % n
+            if used[ids].any():
+                continue
+            used[ids] = True
+            run = np.cumsum(np.clip(turn[ids], 0.0, None))
+            middle = (np.searchsorted(run, 0.75 * run[-1]) - np.searchsorted(run, 0.25 * run[-1]) + 1) * step
+            out.append(2.0 * middle / sweep[i])
+    return out
+
+
+def fine_radius(outlines: list, fines: list, radii=RADII) -> float:
+    """The corner radius of a face read from fine canvases of its references: the radius of ``radii`` whose
+    rounding of the references' generated outlines draws them nearest near the corners (as
+    :func:`reference_radius`, at the fine canvases' size), taken when it gains :data:`FINE_GAIN` and the
+    references' own traced corners (:func:`traced_radii`) have a median radius of :data:`ROUNDEST_SQUARE`
+    or more; else 0. With the pixels a round end has, the reference's own edge says round or square, and
+    the generated letter says by how much."""
+    traced = [r for f in fines for r in traced_radii(f)]
+    if not traced or float(np.median(traced)) < ROUNDEST_SQUARE:
+        return 0.0
+    return reference_radius(outlines, fines, radii, FINE_GAIN)

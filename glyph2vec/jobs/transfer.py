@@ -109,7 +109,8 @@ def run_style_transfer(job: StyleTransferJob, log=lambda m: None, warn=lambda m:
     if job.weights:
         if line is not None:
             raise InputError(f"{job.refs[0]}: --weights makes solid faces; give a solid reference, or --as-solid")
-        return _write_family(job, model, np.stack(images), given, chars, report, log, workers)
+        return _write_family(job, model, np.stack(images), given, chars, report, log, workers,
+                             fine_references(grays, given, job.refs))
     steps = DEFAULT_STYLE_REFINE_STEPS if job.refine_steps is None else job.refine_steps
     extra = _unasked(chars, given) if line is None else ""
     params = transfer_params(model, np.stack(images), given, chars + extra, steps, FOLLOW_REF_STEPS, report.timings)
@@ -119,7 +120,7 @@ def run_style_transfer(job: StyleTransferJob, log=lambda m: None, warn=lambda m:
     if line is None:
         outs = fit_outlines(params, job.settings, workers=workers)
         read = {**outs, **(fit_outlines(read_only, job.settings) if read_only else {})}
-        outs = _cornered(outs, _corner_style(job, read, images, given, log))
+        outs = _cornered(outs, _corner_style(job, read, images, given, log, fine_references(grays, given, job.refs)))
     else:  # each glyph drawn back as its contour, a line as wide as the references'
         from ..fonts.whole import whole_curve_ramp
         from ..shapes.convention import DEFAULT
@@ -167,7 +168,7 @@ def run_style_transfer(job: StyleTransferJob, log=lambda m: None, warn=lambda m:
 
 
 def _write_family(job: StyleTransferJob, model, refs: np.ndarray, given: list, chars: str, report: JobReport, log,
-                  workers) -> JobReport:
+                  workers, fines: list) -> JobReport:
     """A family of one font a weight (:func:`glyph2vec.models.inference.family_params`), written together
     into the folder ``job.output`` (all of them, or none)."""
     from ..models.family import WEIGHT_NAMES
@@ -192,11 +193,11 @@ def _write_family(job: StyleTransferJob, model, refs: np.ndarray, given: list, c
     log(report.notes[-1])
     report.leans_on = leaned_on(model, refs, given, rows)
     if job.variable:
-        return _write_variable(job, own, by_weight, report, workers, (nearest, read_only, refs, given, log))
+        return _write_variable(job, own, by_weight, report, workers, (nearest, read_only, refs, given, log, fines))
     targets = family_targets(job)
     t = time.perf_counter()
     outs = {w: fit_outlines(params, job.settings, workers=workers) for w, params in by_weight.items()}
-    outs = _cornered_family(job, outs, nearest, read_only, refs, given, log)
+    outs = _cornered_family(job, outs, nearest, read_only, refs, given, log, fines)
     report.timings["outline"] = time.perf_counter() - t
     t = time.perf_counter()
     with staged_folder(job.output) as stage:
@@ -242,18 +243,20 @@ def _write_variable(job: StyleTransferJob, own: int, by_weight: dict, report: Jo
     return report
 
 
-def _corner_style(job: StyleTransferJob, read: dict, images, given: list, log, pixels: bool = True):
+def _corner_style(job: StyleTransferJob, read: dict, images, given: list, log, fines: list | None = None,
+                  pixels: bool = True):
     """How the font's corners are drawn (:class:`glyph2vec.fonts.corners.CornerStyle`): rounded to
     ``job.corner_radius`` when given, else as the references have them (:func:`glyph2vec.fonts.corners.
     reference_style`: ``read``, the outlines of the weight they were drawn at, against their canvases
-    ``images``); ``pixels`` False: no pixel grid (a variable font's masters, whose points must match)."""
+    ``images`` and, where the sources have the pixels, their finer canvases ``fines``); ``pixels`` False: no
+    pixel grid (a variable font's masters, whose points must match)."""
     from dataclasses import replace
 
     from ..fonts.corners import CornerStyle, reference_style
 
     if job.corner_radius is not None:
         return CornerStyle(radius=job.corner_radius)
-    style = reference_style([read[c] for c in given], list(images), list(given))
+    style = reference_style([read[c] for c in given], list(images), list(given), fines)
     if style.grid is not None and not pixels:
         log("the references are a pixel face's: a variable font's masters are drawn smooth (write static weights "
             "for pixels)")
@@ -269,11 +272,26 @@ def _cornered(outs: dict, style) -> dict:
 
 
 def _cornered_family(job: StyleTransferJob, outs: dict, nearest: int, read_only: dict, refs, given: list,
-                     log) -> dict:
+                     log, fines: list | None = None) -> dict:
     """Every weight's outlines with the references' corners, read on the weight ``nearest`` theirs (and
     ``read_only``, its outlines of reference letters not asked for)."""
-    style = _corner_style(job, {**outs[nearest], **read_only}, refs, given, log, pixels=not job.variable)
+    style = _corner_style(job, {**outs[nearest], **read_only}, refs, given, log, fines, pixels=not job.variable)
     return {w: _cornered(o, style) for w, o in outs.items()}
+
+
+#: A reference's fine canvas (its corners read on it) is at most this many times the canvas's side.
+FINE_DETAIL = 4
+
+
+def fine_references(grays: list, chars: list, paths) -> list:
+    """Each reference on a canvas as many times finer as its source has pixels for (at most FINE_DETAIL;
+    None for a source no larger than the canvas), placed as on the canvas
+    (:func:`glyph2vec.images.normalize.normalise_fine`)."""
+    out = []
+    for g, c, p in zip(grays, chars, paths):
+        got = normalize.normalise_fine([(g, c, str(p))], most_detail=FINE_DETAIL)[0]
+        out.append(None if isinstance(got, Exception) else got[1])
+    return out
 
 
 def _unasked(chars: str, given: list) -> str:
