@@ -112,6 +112,18 @@ def _split_at_extrema(seg: np.ndarray) -> list:
     return out
 
 
+def _convex_turns(segs: list) -> list[float]:
+    """For each segment, the degrees the contour turns at its start where that is a convex corner (a right
+    turn, the ink on the right) of :data:`CORNER_TURN` or more; else 0."""
+    out = []
+    for k in range(len(segs)):
+        din, dout = _tangent(segs[k - 1], True), _tangent(segs[k], False)
+        cross = din[0] * dout[1] - din[1] * dout[0]
+        turn = float(np.degrees(np.arctan2(abs(cross), float(np.dot(din, dout)))))
+        out.append(turn if cross < 0 and turn >= CORNER_TURN else 0.0)
+    return out
+
+
 def rounded_contour(contour: list, radius: float) -> list:
     """A closed contour (points ``[x, y, kind]``, TrueType orientation: the ink on the right) with each
     convex corner turning at least :data:`CORNER_TURN` replaced by a quadratic arc tangent to both sides
@@ -124,11 +136,8 @@ def rounded_contour(contour: list, radius: float) -> list:
     tables = [_arc_table(s) for s in segs]
     lengths = [t[1][-1] for t in tables]
     legs = np.zeros(n)  # the leg at the start of segment k (the corner between k-1 and k)
-    for k in range(n):
-        din, dout = _tangent(segs[k - 1], True), _tangent(segs[k], False)
-        cross, dot = din[0] * dout[1] - din[1] * dout[0], float(np.dot(din, dout))
-        turn = np.degrees(np.arctan2(abs(cross), dot))
-        if cross < 0 and turn >= CORNER_TURN:  # a right turn: convex with the ink on the right
+    for k, turn in enumerate(_convex_turns(segs)):
+        if turn:
             legs[k] = min(radius * np.tan(np.radians(min(turn, 170.0)) / 2),
                           SEGMENT_SHARE * lengths[k - 1], SEGMENT_SHARE * lengths[k])
     if not legs.any():
@@ -205,11 +214,7 @@ def convex_corners(outline: GlyphOutline) -> list[tuple[float, float]]:
     out = []
     for contour in contours_of(outline.recording) or []:
         segs = _segments(contour)
-        for k in range(len(segs)):
-            din, dout = _tangent(segs[k - 1], True), _tangent(segs[k], False)
-            cross = din[0] * dout[1] - din[1] * dout[0]
-            if cross < 0 and np.degrees(np.arctan2(abs(cross), float(np.dot(din, dout)))) >= CORNER_TURN:
-                out.append((float(segs[k][0][0]), float(segs[k][0][1])))
+        out += [(float(seg[0][0]), float(seg[0][1])) for seg, turn in zip(segs, _convex_turns(segs)) if turn]
     return out
 
 
@@ -269,6 +274,9 @@ SITE_STEP = 0.25
 #: letters 0.62-0.97, every other face's at most 0.59 (a J of a square sans).
 PIXEL_SCORE = 0.6
 LEAST_SITES = 10
+#: Pitches scoring within this of the best fit it as well (a lattice of pitch g is also one of g / 2): the
+#: largest is the grid's.
+PITCH_TIE = 0.02
 #: Letters of straight upright and level strokes only: any grid that holds their few edges fits them, so
 #: a slab serif's H reads like a pixel face's; they say nothing of a grid.
 STRAIGHT_LETTERS = "EFHILT"
@@ -302,7 +310,7 @@ def read_grid(image: np.ndarray, char: str | None, convention=None) -> PixelGrid
                       for g in GRID_PITCHES])
     if score.max() < PIXEL_SCORE:
         return None
-    g = float(GRID_PITCHES[max(np.nonzero(score >= score.max() - 0.02)[0])])
+    g = float(GRID_PITCHES[max(np.nonzero(score >= score.max() - PITCH_TIE)[0])])
     phase = float(np.angle(np.exp(2j * np.pi * sy / g).mean())) / (2 * np.pi) * g  # a grid row, canvas pixels
     field_per_px = 2.0 / image.shape[-1]
     s = convention.units_per_field
