@@ -11,8 +11,9 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
+from .coverage import grid_coverage
 from .outline import GlyphOutline
-from .tidy import contours_of, recording_of
+from .tidy import contours_of, recording_bounds, recording_of
 
 #: Degrees the outline must turn at an on-curve point for the point to be a corner (the tidy step's
 #: ``corner_turn``: a smooth point's handles are in line within a few degrees).
@@ -182,13 +183,8 @@ def rounded(outline: GlyphOutline, radius: float) -> GlyphOutline:
     contours = contours_of(outline.recording)
     if contours is None:
         return outline
-    from fontTools.pens.boundsPen import BoundsPen
-    from fontTools.pens.recordingPen import replayRecording
-
     rec = recording_of([[[round(x, 2), round(y, 2), k] for x, y, k in rounded_contour(c, radius)] for c in contours])
-    pen = BoundsPen(None)
-    replayRecording(rec, pen)
-    return replace(outline, recording=rec, bounds=pen.bounds)
+    return replace(outline, recording=rec, bounds=recording_bounds(rec))
 
 
 #: The radii (font units) a reference's corners are read at: 0 (as the model draws them, square) up to a
@@ -228,8 +224,8 @@ def _near_corners(outline: GlyphOutline, size: int, reach: float, convention=Non
     k = size / 2.0 / s  # canvas pixels a font unit
     rows, cols = np.mgrid[0:size, 0:size] + 0.5
     mask = np.zeros((size, size), bool)
+    a, _, _, d, e, f = convention.font_to_field(s, outline.x_shift)
     for x, y in convex_corners(outline):
-        a, _, _, d, e, f = convention.font_to_field(s, outline.x_shift)
         col, row = (a * x + e + 1.0) * size / 2.0, (d * y + f + 1.0) * size / 2.0
         mask |= (cols - col) ** 2 + (rows - row) ** 2 <= (reach * k) ** 2
     return mask
@@ -329,14 +325,7 @@ LEAST_AREAS = (100.0, 1000.0)
 def _cells(recording, grid: PixelGrid, x0: float, cols: int, y_bottom: float, rows: int) -> np.ndarray:
     """The coverage of each grid cell (rows from the top) of a recording over cols x rows cells from
     (x0, y_bottom)."""
-    from fontTools.pens.freetypePen import FreeTypePen
-    from fontTools.pens.recordingPen import replayRecording
-
-    pen = FreeTypePen(None)
-    replayRecording(recording, pen)
-    k = CELL_SAMPLES / grid.pitch
-    fine = pen.array(width=cols * CELL_SAMPLES, height=rows * CELL_SAMPLES,
-                     transform=(k, 0, 0, k, -x0 * k, -y_bottom * k))
+    fine = grid_coverage(recording, x0, y_bottom, cols * CELL_SAMPLES, rows * CELL_SAMPLES, grid.pitch / CELL_SAMPLES)
     return fine.reshape(rows, CELL_SAMPLES, cols, CELL_SAMPLES).mean(axis=(1, 3))
 
 
@@ -362,8 +351,7 @@ def on_grid(outline: GlyphOutline, grid: PixelGrid) -> GlyphOutline:
     (of :data:`X_PHASES`) that keeps its pieces, at the highest level, then its counters, with the fewest
     half-covered cells; the cells' union as lines only, TrueType orientation."""
     import pathops
-    from fontTools.pens.boundsPen import BoundsPen
-    from fontTools.pens.recordingPen import RecordingPen, replayRecording
+    from fontTools.pens.recordingPen import RecordingPen
 
     from ..shapes.topology import recording_topology
 
@@ -403,11 +391,9 @@ def on_grid(outline: GlyphOutline, grid: PixelGrid) -> GlyphOutline:
     path = pathops.simplify(path, fix_winding=True, clockwise=True)
     rec = RecordingPen()
     path.draw(rec)
-    contours = [_without_collinear(c) for c in (contours_of(rec.value) or [])]
-    recording = recording_of([[[round(x, 2), round(y, 2), kind] for x, y, kind in c] for c in contours if len(c) >= 3])
-    bp = BoundsPen(None)
-    replayRecording(recording, bp)
-    return replace(outline, recording=recording, bounds=bp.bounds)
+    contours = [_without_collinear(c) for c in contours_of(rec.value) or []]  # (skia keeps a few, off by rounding)
+    recording = recording_of([[[round(x, 2), round(y, 2), kind] for x, y, kind in c] for c in contours])
+    return replace(outline, recording=recording, bounds=recording_bounds(recording))
 
 
 def _without_collinear(contour: list) -> list:
@@ -480,27 +466,22 @@ def traced_radii(canvas: np.ndarray, convention=None) -> list[float]:
     radius for an arc, a few units for a square corner's anti-aliasing)."""
     from skimage.measure import find_contours
 
-    from ..shapes.bezier import polygon_area
+    from ..shapes.bezier import polygon_area, resampled_turns
     from ..shapes.convention import DEFAULT
 
     convention = convention or DEFAULT
     unit = 2.0 * convention.units_per_field / canvas.shape[-1]  # font units a pixel
     step = 2.0
-    polys = [np.stack([c[:, 1] * unit, -c[:, 0] * unit], axis=1)  # y up
+    polys = [np.stack([c[:-1, 1] * unit, -c[:-1, 0] * unit], axis=1)  # y up; a closed contour's end repeats its start
              for c in find_contours(1.0 - np.asarray(canvas, np.float64), 0.5, positive_orientation="high")]
     # every contour has the ink on the same side: the outer ones' area, the largest, says which
     side = 1.0 if sum(polygon_area(p) for p in polys) > 0 else -1.0  # counter-clockwise outside: the ink on the left
     out = []
     for poly in polys:
-        seg = np.linalg.norm(np.diff(poly, axis=0), axis=1)
-        arc = np.concatenate([[0.0], np.cumsum(seg)])
-        if arc[-1] < 4 * CORNER_WINDOW:
+        turn = resampled_turns(poly, step, 4 * CORNER_WINDOW)
+        if turn is None:
             continue
-        at = np.arange(0.0, arc[-1], step)
-        res = np.stack([np.interp(at, arc, poly[:, 0]), np.interp(at, arc, poly[:, 1])], axis=1)
-        d = np.diff(np.vstack([res, res[:1]]), axis=0)
-        ang = np.arctan2(d[:, 1], d[:, 0])
-        turn = side * ((np.diff(np.concatenate([ang, ang[:1]])) + np.pi) % (2 * np.pi) - np.pi)  # convex > 0
+        turn = side * turn  # convex > 0
         n, k = len(turn), int(CORNER_WINDOW / step / 2)
         total = np.concatenate([[0.0], np.cumsum(np.concatenate([turn, turn, turn]))])
         sweep = total[np.arange(n) + n + k + 1] - total[np.arange(n) + n - k]

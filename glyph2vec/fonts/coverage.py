@@ -46,12 +46,25 @@ def recording_coverage(recording, size: int, transform) -> np.ndarray:
     ``transform`` maps the recording's coordinates to FreeType's bitmap space
     (origin bottom-left, y up, one unit per pixel).
     """
+    return recording_coverage_rect(recording, size, size, transform)
+
+
+def recording_coverage_rect(recording, width: int, height: int, transform) -> np.ndarray:
+    """:func:`recording_coverage` on a ``width`` x ``height`` bitmap: coverage (height, width)."""
     from fontTools.pens.freetypePen import FreeTypePen
     from fontTools.pens.recordingPen import replayRecording
 
     pen = FreeTypePen(None)
     replayRecording(recording, pen)
-    return pen.array(width=size, height=size, transform=transform)
+    return pen.array(width=width, height=height, transform=transform)
+
+
+def grid_coverage(recording, x0: float, y0: float, width: int, height: int, pitch: float) -> np.ndarray:
+    """A recording (font units) rendered by FreeType on the grid of ``pitch`` font units a pixel whose
+    bottom-left corner is (x0, y0), ``width`` x ``height`` pixels: coverage (height, width), 1 = ink, row 0
+    at the top."""
+    k = 1.0 / pitch
+    return recording_coverage_rect(recording, width, height, (k, 0, 0, k, -x0 * k, -y0 * k))
 
 
 def outline_coverage(outline: GlyphOutline, size: int, convention: Convention = DEFAULT) -> np.ndarray:

@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from .coverage import grid_coverage
 from .outline import GlyphOutline
 
 #: Font units searched along the normal, either way, for the other master's edge; and the search step.
@@ -26,18 +27,6 @@ MOVE_STEP = 2.0
 TARGET_PITCH = 2.0
 
 
-def _coverage(recording, x0: float, y0: float, width: int, height: int, pitch: float) -> np.ndarray:
-    """An outline rendered by FreeType on the grid of ``pitch`` font units from (x0, y0), ``width`` x
-    ``height`` pixels: coverage (height, width), 1 = ink, row 0 at the top."""
-    from fontTools.pens.freetypePen import FreeTypePen
-    from fontTools.pens.recordingPen import replayRecording
-
-    pen = FreeTypePen(None)
-    replayRecording(recording, pen)
-    k = 1.0 / pitch
-    return pen.array(width=width, height=height, transform=(k, 0, 0, k, -x0 * k, -y0 * k))
-
-
 def _outline_sampler(target: GlyphOutline, x_shift: float):
     """A function of font-unit points (N, 2) of a glyph placed at ``x_shift`` (the font x of the field's
     x = 0) -> the coverage of ``target``, the same glyph of another master as it is written (1 ink, 0 paper)."""
@@ -46,7 +35,7 @@ def _outline_sampler(target: GlyphOutline, x_shift: float):
     pad = MOVE_REACH + 4 * TARGET_PITCH
     x0, y0, x1, y1 = (target.bounds[0] - pad, target.bounds[1] - pad, target.bounds[2] + pad, target.bounds[3] + pad)
     w, h = int(np.ceil((x1 - x0) / TARGET_PITCH)), int(np.ceil((y1 - y0) / TARGET_PITCH))
-    cover = _coverage(target.recording, x0, y0, w, h, TARGET_PITCH)  # row 0 at the top (y1)
+    cover = grid_coverage(target.recording, x0, y0, w, h, TARGET_PITCH)  # row 0 at the top (y1)
     dx = target.x_shift - x_shift  # the same field point in the target's placing
 
     def sample(pts: np.ndarray) -> np.ndarray:
@@ -90,7 +79,7 @@ class _Edge:
         bx0, by0, bx1, by1 = target.bounds
         self.x0, self.y0 = bx0 - dx - pad, by0 - pad
         w, self.h = int(np.ceil((bx1 - bx0 + 2 * pad) / FIT_PITCH)), int(np.ceil((by1 - by0 + 2 * pad) / FIT_PITCH))
-        c = _coverage(target.recording, bx0 - pad, self.y0, w, self.h, FIT_PITCH)
+        c = grid_coverage(target.recording, bx0 - pad, self.y0, w, self.h, FIT_PITCH)
         self.cover, self.width = c, w
         self.area = float(c.sum()) * FIT_PITCH ** 2  # square font units
         ink = c >= 0.5
@@ -111,7 +100,7 @@ class _Edge:
 
     def mismatch(self, recording) -> float:
         """The area (square font units) where an outline in the moving placing and the target differ."""
-        c = _coverage(recording, self.x0, self.y0, self.width, self.h, FIT_PITCH)
+        c = grid_coverage(recording, self.x0, self.y0, self.width, self.h, FIT_PITCH)
         return float(np.abs(c - self.cover).sum()) * FIT_PITCH ** 2
 
     def at(self, pts: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

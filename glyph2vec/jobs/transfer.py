@@ -106,11 +106,11 @@ def run_style_transfer(job: StyleTransferJob, log=lambda m: None, warn=lambda m:
     if line is not None:  # an outline face: the model is shown the letters its lines go round
         images = _place_references([filled(g, d) for g, d in zip(grays, drawings)], given, job.refs)
     report.timings["normalise"] = time.perf_counter() - t
+    fines = fine_references(grays, given, job.refs) if line is None else None  # the references' corners read on them
     if job.weights:
         if line is not None:
             raise InputError(f"{job.refs[0]}: --weights makes solid faces; give a solid reference, or --as-solid")
-        return _write_family(job, model, np.stack(images), given, chars, report, log, workers,
-                             fine_references(grays, given, job.refs))
+        return _write_family(job, model, np.stack(images), given, chars, report, log, workers, fines)
     steps = DEFAULT_STYLE_REFINE_STEPS if job.refine_steps is None else job.refine_steps
     extra = _unasked(chars, given) if line is None else ""
     params = transfer_params(model, np.stack(images), given, chars + extra, steps, FOLLOW_REF_STEPS, report.timings)
@@ -120,7 +120,7 @@ def run_style_transfer(job: StyleTransferJob, log=lambda m: None, warn=lambda m:
     if line is None:
         outs = fit_outlines(params, job.settings, workers=workers)
         read = {**outs, **(fit_outlines(read_only, job.settings) if read_only else {})}
-        outs = _cornered(outs, _corner_style(job, read, images, given, log, fine_references(grays, given, job.refs)))
+        outs = _cornered(outs, _corner_style(job, read, images, given, log, fines))
     else:  # each glyph drawn back as its contour, a line as wide as the references'
         from ..fonts.whole import whole_curve_ramp
         from ..shapes.convention import DEFAULT
@@ -192,12 +192,15 @@ def _write_family(job: StyleTransferJob, model, refs: np.ndarray, given: list, c
                         "nearest it; the other weights move as their families do")
     log(report.notes[-1])
     report.leans_on = leaned_on(model, refs, given, rows)
-    if job.variable:
-        return _write_variable(job, own, by_weight, report, workers, (nearest, read_only, refs, given, log, fines))
-    targets = family_targets(job)
     t = time.perf_counter()
     outs = {w: fit_outlines(params, job.settings, workers=workers) for w, params in by_weight.items()}
-    outs = _cornered_family(job, outs, nearest, read_only, refs, given, log, fines)
+    # every weight drawn with the references' corners, read on the weight nearest theirs (a variable font's
+    # masters without a pixel grid: their points must match)
+    style = _corner_style(job, {**outs[nearest], **read_only}, refs, given, log, fines, pixels=not job.variable)
+    outs = {w: _cornered(o, style) for w, o in outs.items()}
+    if job.variable:
+        return _write_variable(job, own, outs, report, workers, t)
+    targets = family_targets(job)
     report.timings["outline"] = time.perf_counter() - t
     t = time.perf_counter()
     with staged_folder(job.output) as stage:
@@ -213,18 +216,16 @@ def _write_family(job: StyleTransferJob, model, refs: np.ndarray, given: list, c
     return report
 
 
-def _write_variable(job: StyleTransferJob, own: int, by_weight: dict, report: JobReport, workers,
-                    corners: tuple) -> JobReport:
-    """A variable font of a family: every weight fitted as its static font is, then the reference's
-    weight's points moved onto each other weight's outlines (:mod:`glyph2vec.fonts.masters`), written as
-    UFO masters, a designspace and the variable TTF, together into the folder ``job.output``. ``corners``: what
-    :func:`_cornered_family` reads the references' corners from."""
+def _write_variable(job: StyleTransferJob, own: int, fitted: dict, report: JobReport, workers,
+                    started: float) -> JobReport:
+    """A variable font of a family: every weight fitted as its static font is (``fitted``: {weight: outlines},
+    their fit ``started`` at that time), then the reference's weight's points moved onto each other weight's
+    outlines (:mod:`glyph2vec.fonts.masters`), written as UFO masters, a designspace and the variable TTF,
+    together into the folder ``job.output``."""
     from ..fonts.masters import compatible, master_outlines, write_variable
     from ..fonts.metadata import postscript_name
 
-    t = time.perf_counter()
-    fitted = {w: fit_outlines(P, job.settings, workers=workers) for w, P in by_weight.items()}
-    fitted = _cornered_family(job, fitted, *corners)
+    t = started
     default = fitted[own]
     masters = {w: default if w == own else master_outlines(default, o, workers) for w, o in fitted.items()}
     bad = compatible(list(masters.values()))
@@ -269,14 +270,6 @@ def _corner_style(job: StyleTransferJob, read: dict, images, given: list, log, f
 def _cornered(outs: dict, style) -> dict:
     """A font's outlines with the corners of ``style`` (:class:`glyph2vec.fonts.corners.CornerStyle`)."""
     return {c: style(o) for c, o in outs.items()} if style.describe() else outs
-
-
-def _cornered_family(job: StyleTransferJob, outs: dict, nearest: int, read_only: dict, refs, given: list,
-                     log, fines: list | None = None) -> dict:
-    """Every weight's outlines with the references' corners, read on the weight ``nearest`` theirs (and
-    ``read_only``, its outlines of reference letters not asked for)."""
-    style = _corner_style(job, {**outs[nearest], **read_only}, refs, given, log, fines, pixels=not job.variable)
-    return {w: _cornered(o, style) for w, o in outs.items()}
 
 
 #: A reference's fine canvas (its corners read on it) is at most this many times the canvas's side.

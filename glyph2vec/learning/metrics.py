@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..shapes.bezier import flatten_recording
+from ..shapes.bezier import flatten_recording, resampled_turns
 
 
 def ssim_batch(a: np.ndarray, b: np.ndarray) -> np.ndarray:
@@ -73,19 +73,9 @@ SHARP_TURN = 45.0
 def _resampled_turns(recording, step: float, min_length: float) -> list[np.ndarray]:
     """Per contour of length >= ``min_length``: the absolute direction changes (degrees) of the
     outline resampled at a uniform arc-length ``step``."""
-    out = []
-    for poly in flatten_recording(recording, min(step, min_length / 3) / 4):
-        closed = np.vstack([poly, poly[:1]])
-        seg = np.linalg.norm(np.diff(closed, axis=0), axis=1)
-        arc = np.concatenate([[0.0], np.cumsum(seg)])
-        if arc[-1] < min_length:
-            continue
-        s = np.arange(0.0, arc[-1], step)
-        res = np.stack([np.interp(s, arc, closed[:, 0]), np.interp(s, arc, closed[:, 1])], axis=1)
-        d = np.diff(np.vstack([res, res[:1]]), axis=0)
-        ang = np.arctan2(d[:, 1], d[:, 0])
-        out.append(np.degrees(np.abs((np.diff(np.concatenate([ang, ang[:1]])) + np.pi) % (2 * np.pi) - np.pi)))
-    return out
+    turns = (resampled_turns(poly, step, min_length)
+             for poly in flatten_recording(recording, min(step, min_length / 3) / 4))
+    return [np.degrees(np.abs(t)) for t in turns if t is not None]
 
 
 def turning(recording, cap_height: float) -> tuple[float, int]:

@@ -460,6 +460,21 @@ def fit_closed_spline(points, pen, settings: FitSettings = FitSettings(), trim: 
     draw_segments(out, pen, tol)
 
 
+def resampled_turns(poly: np.ndarray, step: float, min_length: float = 0.0) -> np.ndarray | None:
+    """A closed polyline (N, 2, its start not repeated at its end) resampled at a uniform arc-length ``step``:
+    the signed direction change at each sample (radians, counter-clockwise > 0); None when the polyline is
+    shorter than ``min_length``."""
+    closed = np.vstack([poly, poly[:1]])
+    arc = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(closed, axis=0), axis=1))])
+    if arc[-1] < min_length:
+        return None
+    s = np.arange(0.0, arc[-1], step)
+    res = np.stack([np.interp(s, arc, closed[:, 0]), np.interp(s, arc, closed[:, 1])], axis=1)
+    d = np.diff(np.vstack([res, res[:1]]), axis=0)
+    ang = np.arctan2(d[:, 1], d[:, 0])
+    return (np.diff(np.concatenate([ang, ang[:1]])) + np.pi) % (2 * np.pi) - np.pi
+
+
 def flatten_recording(recording, flatness: float) -> list[np.ndarray]:
     """A pen recording -> closed polylines (N, 2), curves sampled with chords about ``flatness`` long."""
     from fontTools.pens.basePen import decomposeQuadraticSegment
