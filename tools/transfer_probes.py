@@ -32,13 +32,10 @@ if __name__ == "__main__":
     from glyph2vec.models.checkpoint import load_checkpoint
     from glyph2vec.shapes import implicit
 
-    model = load_checkpoint(I.default_transfer_checkpoint(), I.TRANSFER_KINDS)[0]
     val = load_dataset(Path("data/val62.npz"))
-    chars = model.cfg.chars
-    rng = np.random.default_rng(E.TRANSFER_SEED)  # the references evaluate_transfer draws
-    fonts = np.sort(rng.choice(len(val), size=30, replace=False))
-    upper = "".join(c for c in chars if c.isupper())
-    refs = [upper[i] for i in rng.integers(0, len(upper), size=len(fonts))]
+    model = load_checkpoint(I.default_transfer_checkpoint(), I.TRANSFER_KINDS)[0]
+    chars, upper = model.cfg.chars, "".join(c for c in model.cfg.chars if c.isupper())
+    fonts, refs = E.seeded_references(len(val), 30, chars)  # evaluate transfer's fonts and capitals
     truth = val.images[fonts].astype(np.float32) / 255.0
     shipped = {name: getattr(model, name) for name in ("retrieve", "codes_for", "bank")}
     buffers = {k: getattr(model, k).clone() for k in ("bank_q", "bank_scale", "bank_basis", "code_mean", "code_std")}
