@@ -11,6 +11,8 @@ PROBE is one of
     rerank+code:M        the same, ranked by image L1 and code distance, each over its least
     k:K1,K2,...          K neighbours (the model is trained with 4); several: their codes averaged
     noise:N@S            the codes averaged over N draws of Gaussian noise of S spreads on the reference's code
+    split:R@O            the neighbours retrieved by the reference's code refined R steps, the offset and the
+                         correction from it refined O steps (shipped: 30@30)
     bank:full            the bank's codes replaced by the encoder's full float codes of the training glyphs
     bank:D               the bank rebuilt with D principal components (int8)
 """
@@ -37,7 +39,7 @@ if __name__ == "__main__":
     chars, upper = model.cfg.chars, "".join(c for c in model.cfg.chars if c.isupper())
     fonts, refs = E.seeded_references(len(val), 30, chars)  # evaluate transfer's fonts and capitals
     truth = val.images[fonts].astype(np.float32) / 255.0
-    shipped = {name: getattr(model, name) for name in ("retrieve", "codes_for", "bank")}
+    shipped = {name: getattr(model, name) for name in ("retrieve", "codes_for", "bank", "nearest")}
     buffers = {k: getattr(model, k).clone() for k in ("bank_q", "bank_scale", "bank_basis", "code_mean", "code_std")}
     state = {}
 
@@ -66,6 +68,9 @@ if __name__ == "__main__":
         for k in range(len(ref_idx)):  # a reference letter takes its own code
             out = torch.where((idx == ref_idx[k])[:, None], z_refs[k], out)
         return out
+
+    def nearest_by_other(z_refs, ref_idx, exclude=None):
+        return shipped["nearest"](state["z_retrieval"], ref_idx, exclude)
 
     def train_codes():
         path = Path("data/train62_codes.pt")
@@ -97,6 +102,9 @@ if __name__ == "__main__":
                 draws, spread = int(n), float(s)
             state.update(Ks=Ks, draws=draws, spread=spread)
             model.codes_for = averaged
+        elif kind == "split":
+            state["split"] = tuple(int(v) for v in arg.split("@"))
+            model.nearest = nearest_by_other
         elif kind == "bank":
             Z = train_codes()
             if arg == "full":
@@ -116,7 +124,13 @@ if __name__ == "__main__":
         for k in range(len(fonts)):
             imgs = truth[k][[chars.index(refs[k])]]
             state["images"] = imgs
-            P = I.transfer_params(model, imgs, [refs[k]], chars, 0, I.FOLLOW_REF_STEPS)
+            steps = I.CODE_REFINE_STEPS
+            if kind == "split":
+                retrieval, steps = state["split"]
+                with torch.no_grad():
+                    state["z_retrieval"] = I.refine_code(model.recon, model.encode(torch.as_tensor(imgs)[:, None]),
+                                                         imgs, retrieval, I.CODE_REFINE_LR)
+            P = I.transfer_params(model, imgs, [refs[k]], chars, 0, I.FOLLOW_REF_STEPS, code_steps=steps)
             preds.append(implicit.exact_raster(torch.from_numpy(np.stack([P[c] for c in chars])), val.size).numpy())
         r = row_scores(np.stack(preds), truth, chars, upper, None)
         print(f"{probe}: SSIM A-Z {r['upper']['ssim']:.4f} L1 {r['upper']['l1_255']:.2f}, all 62 "
