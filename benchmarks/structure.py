@@ -184,6 +184,30 @@ def structure(path: Path) -> dict:
     return {"zone": zone_deviation(font), "semi": semi_per_glyph(font), "stem": stem_cv(str(path))}
 
 
+def font_measures(path: Path) -> tuple[dict, dict]:
+    """A font file's wiggle and sharp turns a glyph (``glyph2vec.learning.metrics``, against its own cap height)
+    beside its :func:`structure`, and each character's topology
+    (:func:`glyph2vec.learning.evaluate.font_topologies`), over A-Z a-z 0-9."""
+    from fontTools.pens.recordingPen import RecordingPen
+    from fontTools.ttLib import TTFont
+
+    from glyph2vec.learning.evaluate import font_topologies
+    from glyph2vec.learning.metrics import turning, wiggle
+
+    font = TTFont(str(path))
+    gs, cmap, cap = font.getGlyphSet(), font.getBestCmap(), cap_height(font)
+    wig, sharp = [], []
+    for c in ALNUM:
+        pen = RecordingPen()
+        gs[cmap[ord(c)]].draw(pen)
+        w = wiggle(pen.value, cap)
+        if w is not None:
+            wig.append(w)
+        sharp.append(turning(pen.value, cap)[1])
+    return ({"wiggle": float(np.mean(wig)), "sharp": float(np.mean(sharp)), **structure(path)},
+            font_topologies(str(path), ALNUM))
+
+
 # --------------------------------------------------------------------------- fontbakery's outline checks, uncut
 
 #: fontbakery's outline checks' constants (fontbakery/checks/outline.py), here without its cut-off of

@@ -27,33 +27,11 @@ FACES = (("deb-comic-neue-regular.otf", "C"), ("deb-latin-modern-sans-demi-cond-
 TEXT = "Hamburg Rag 0123 aegs"
 
 
-def measures(path: Path) -> tuple[dict, list]:
-    from fontTools.pens.recordingPen import RecordingPen
-    from fontTools.ttLib import TTFont
-
-    from benchmarks.structure import cap_height, structure
-    from glyph2vec.learning.metrics import turning, wiggle
-    from glyph2vec.models.config import ALNUM
-    from glyph2vec.shapes.topology import recording_topology
-
-    font = TTFont(str(path))
-    gs, cmap, cap = font.getGlyphSet(), font.getBestCmap(), cap_height(font)
-    wig, sharp, topo = [], [], []
-    for c in ALNUM:
-        pen = RecordingPen()
-        gs[cmap[ord(c)]].draw(pen)
-        w = wiggle(pen.value, cap)
-        if w is not None:
-            wig.append(w)
-        sharp.append(turning(pen.value, cap)[1])
-        topo.append(recording_topology(pen.value, 100 * (cap / 700) ** 2, 1000 * (cap / 700) ** 2))
-    return {"wiggle": float(np.mean(wig)), "sharp": float(np.mean(sharp)), **structure(path)}, topo
-
-
 def main() -> None:
     from fontTools.ttLib import TTFont
     from PIL import Image
 
+    from benchmarks.structure import font_measures as measures
     from benchmarks.drawings import _drawn, save_stacked
     from benchmarks.family import set_line
 
@@ -83,7 +61,7 @@ def main() -> None:
                 print(f"  {label} ({read.split('corners: ')[-1]}): wiggle {m['wiggle']:.4f}, sharp turns "
                       f"{m['sharp']:.1f}, zone misses {m['zone']:.3f}, semi-upright lines a glyph {m['semi']:.3f}, "
                       f"stem CV {m['stem']:.4f}; glyphs with the true font's pieces and counters "
-                      f"{sum(x == y for x, y in zip(t, tt))} of {len(tt)}")
+                      f"{sum(t.get(c) == tt[c] for c in tt)} of {len(tt)}")
             rows += [Image.fromarray(set_line(TTFont(str(p)), TEXT, 200))
                      for p in (true, written["model's corners"][0], written["corners read"][0])]
     save_stacked(rows, a.out, gap=10)

@@ -15,7 +15,6 @@ import sys
 import tempfile
 from pathlib import Path
 
-import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
@@ -23,33 +22,12 @@ WEIGHTS = (300, 700)
 TEXT = "Hamburg Rag 0123 aegs"
 
 
-def measures(path: Path) -> tuple[dict, list]:
-    from fontTools.pens.recordingPen import RecordingPen
-    from fontTools.ttLib import TTFont
-
-    from benchmarks.structure import cap_height, structure
-    from glyph2vec.learning.metrics import wiggle
-    from glyph2vec.models.config import ALNUM
-    from glyph2vec.shapes.topology import recording_topology
-
-    font = TTFont(str(path))
-    gs, cmap, cap = font.getGlyphSet(), font.getBestCmap(), cap_height(font)
-    wig, topo = [], []
-    for c in ALNUM:
-        pen = RecordingPen()
-        gs[cmap[ord(c)]].draw(pen)
-        w = wiggle(pen.value, cap)
-        if w is not None:
-            wig.append(w)
-        topo.append(recording_topology(pen.value, 100, 1000))
-    return {"wiggle": float(np.mean(wig)), **structure(path)}, topo
-
-
 def main() -> None:
     from fontTools.ttLib import TTFont
     from fontTools.varLib.instancer import instantiateVariableFont
     from PIL import Image
 
+    from benchmarks.structure import font_measures as measures
     from benchmarks.drawings import save_stacked
     from benchmarks.family import set_line
 
@@ -72,7 +50,7 @@ def main() -> None:
             for label, m in (("static font", ms), ("variable instance", mi)):
                 print(f"{w} {label}: wiggle {m['wiggle']:.4f}, zone misses {m['zone']:.3f}, semi-upright lines a "
                       f"glyph {m['semi']:.3f}, stem CV {m['stem']:.4f}")
-            print(f"{w} glyphs with the static font's pieces and counters: {sum(a == b for a, b in zip(ts, ti))} "
+            print(f"{w} glyphs with the static font's pieces and counters: {sum(ti.get(c) == ts[c] for c in ts)} "
                   f"of {len(ts)}")
             rows += [Image.fromarray(set_line(TTFont(str(p)), TEXT, 200)) for p in (static, inst)]
     save_stacked(rows, a.out, gap=10)
