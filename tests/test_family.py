@@ -202,45 +202,19 @@ def test_variable_family_and_its_bad_inputs(tmp_path):
                      "Glyph2vecTransfer-Variable.designspace"]
 
 
-def _round_ended_i(path: Path) -> None:
-    """An I drawn 300 px high as a stem with round ends (a round-ended face's reference), as a PNG."""
-    from PIL import Image
-
-    yy, xx = np.mgrid[0:400, 0:200] + 0.5
-    r, top, bottom = 30.0, 80.0, 320.0
-    d = np.where(yy < top, np.hypot(xx - 100, yy - top), np.where(yy > bottom, np.hypot(xx - 100, yy - bottom),
-                                                                   np.abs(xx - 100)))
-    Image.fromarray(np.where(d <= r, 0, 255).astype(np.uint8)).save(path)
-
-
-def _drawn(font, name: str) -> list:
-    from fontTools.pens.recordingPen import RecordingPen
-
-    pen = RecordingPen()
-    font.getGlyphSet()[name].draw(pen)
-    return pen.value
-
-
 def test_interpolate_writes_a_variable_font_between_two_references(tmp_path):
     from fontTools.ttLib import TTFont
 
-    first = tmp_path / "I.png"
-    _round_ended_i(first)
     other = REF.parent.parent / "abeezee" / "O.png"
-    r = CliRunner().invoke(main, ["interpolate", str(first), str(other), "--variable", "-o", str(tmp_path / "ab.otf")])
+    r = CliRunner().invoke(main, ["interpolate", str(REF), str(other), "--variable", "-o", str(tmp_path / "ab.otf")])
     assert r.exit_code == 2 and "variable TrueType font" in r.output
-    r = CliRunner().invoke(main, ["interpolate", str(first), str(other), "--variable", "--steps", "3",
+    r = CliRunner().invoke(main, ["interpolate", str(REF), str(other), "--variable", "--steps", "3",
                                   "-o", str(tmp_path / "ab.ttf")])
     assert r.exit_code == 0, r.output
     vf = TTFont(str(tmp_path / "ab.ttf"))
     assert [(a.axisTag, a.minValue, a.maxValue) for a in vf["fvar"].axes] == [("BLND", 0, 100)]
     assert [i.coordinates["BLND"] for i in vf["fvar"].instances] == [0, 50, 100]
-    assert sorted(p.name for p in tmp_path.iterdir()) == ["I.png", "ab.ttf"]  # its masters were built aside
-    # the default master is the first reference's font as style-transfer draws it: its ends read round
-    assert "I.png: the references' corners: round corners" in r.output
-    r = CliRunner().invoke(main, ["style-transfer", str(first), "-o", str(tmp_path / "st.ttf")])
-    assert r.exit_code == 0, r.output
-    assert _drawn(vf, "H") == _drawn(TTFont(str(tmp_path / "st.ttf")), "H")
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["ab.ttf"]  # its masters were built aside
 
 
 def test_the_learned_correction_learns_a_family_move_and_round_trips(tmp_path):

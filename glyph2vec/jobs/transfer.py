@@ -120,7 +120,7 @@ def run_style_transfer(job: StyleTransferJob, log=lambda m: None, warn=lambda m:
     if line is None:
         outs = fit_outlines(params, job.settings, workers=workers)
         read = {**outs, **(fit_outlines(read_only, job.settings) if read_only else {})}
-        outs = _cornered(outs, _corner_style(job.corner_radius, read, images, given, log, fines))
+        outs = _cornered(outs, _corner_style(job, read, images, given, log, fines))
     else:  # each glyph drawn back as its contour, a line as wide as the references'
         from ..fonts.whole import whole_curve_ramp
         from ..shapes.convention import DEFAULT
@@ -196,8 +196,7 @@ def _write_family(job: StyleTransferJob, model, refs: np.ndarray, given: list, c
     outs = {w: fit_outlines(params, job.settings, workers=workers) for w, params in by_weight.items()}
     # every weight drawn with the references' corners, read on the weight nearest theirs (a variable font's
     # masters without a pixel grid: their points must match)
-    style = _corner_style(job.corner_radius, {**outs[nearest], **read_only}, refs, given, log, fines,
-                          pixels=not job.variable)
+    style = _corner_style(job, {**outs[nearest], **read_only}, refs, given, log, fines, pixels=not job.variable)
     outs = {w: _cornered(o, style) for w, o in outs.items()}
     if job.variable:
         return _write_variable(job, own, outs, report, workers, t)
@@ -245,10 +244,10 @@ def _write_variable(job: StyleTransferJob, own: int, fitted: dict, report: JobRe
     return report
 
 
-def _corner_style(radius: float | None, read: dict, images, given: list, log, fines: list | None = None,
+def _corner_style(job: StyleTransferJob, read: dict, images, given: list, log, fines: list | None = None,
                   pixels: bool = True):
     """How the font's corners are drawn (:class:`glyph2vec.fonts.corners.CornerStyle`): rounded to
-    ``radius`` when given (a job's ``corner_radius``), else as the references have them (:func:`glyph2vec.fonts.corners.
+    ``job.corner_radius`` when given, else as the references have them (:func:`glyph2vec.fonts.corners.
     reference_style`: ``read``, the outlines of the weight they were drawn at, against their canvases
     ``images`` and, where the sources have the pixels, their finer canvases ``fines``); ``pixels`` False: no
     pixel grid (a variable font's masters, whose points must match)."""
@@ -256,8 +255,8 @@ def _corner_style(radius: float | None, read: dict, images, given: list, log, fi
 
     from ..fonts.corners import CornerStyle, reference_style
 
-    if radius is not None:
-        return CornerStyle(radius=radius)
+    if job.corner_radius is not None:
+        return CornerStyle(radius=job.corner_radius)
     style = reference_style([read[c] for c in given], list(images), list(given), fines)
     if style.grid is not None and not pixels:
         log("the references are a pixel face's: a variable font's masters are drawn smooth (write static weights "
@@ -357,10 +356,9 @@ BLEND_AXIS = ("BLND", "Blend", 0, 100)
 def run_style_blend(refs: tuple, output: Path, steps: int, settings: OutlineSettings = OutlineSettings(),
                     family: str = "Glyph2vec Blend", checkpoint: Path | None = None, force: bool = False,
                     log=lambda m: None, workers=None) -> JobReport:
-    """``interpolate A.png B.png --variable``: each reference's whole font (as ``style-transfer`` makes it, its
-    corners as that reference has them but for a pixel grid: the masters' points must match), the first's
-    points moved onto the second's outlines, as one variable TTF with the axis BLEND_AXIS and ``steps`` named
-    instances along it."""
+    """``interpolate A.png B.png --variable``: each reference's whole font (as ``style-transfer`` makes it),
+    the first's points moved onto the second's outlines, as one variable TTF with the axis BLEND_AXIS and
+    ``steps`` named instances along it."""
     import tempfile
 
     from ..fonts.masters import compatible, master_outlines, write_variable
@@ -369,16 +367,13 @@ def run_style_blend(refs: tuple, output: Path, steps: int, settings: OutlineSett
     check_writable(output, force)
     grays = [normalize.read_image(p) for p in refs]
     model = transfer_model(checkpoint)
-    fonts = []
+    params = []
     for g, p in zip(grays, refs):
         images, given = read_references(model, [g], [p], None, log, log)
-        params = transfer_params(model, np.stack(images), given, model.cfg.chars, 0, FOLLOW_REF_STEPS, report.timings)
-        outs = fit_outlines(params, settings, workers=workers)
-        style = _corner_style(None, outs, images, given, lambda m, p=p: log(f"{p}: {m}"),
-                              fine_references([g], given, [p]), pixels=False)
-        fonts.append(_cornered(outs, style))
-    default = fonts[0]
-    other = master_outlines(default, fonts[1], workers)
+        params.append(transfer_params(model, np.stack(images), given, model.cfg.chars, 0, FOLLOW_REF_STEPS,
+                                      report.timings))
+    default = fit_outlines(params[0], settings, workers=workers)
+    other = master_outlines(default, fit_outlines(params[1], settings, workers=workers), workers)
     bad = compatible([default, other])
     if bad:
         raise InputError(f"the masters of {', '.join(bad[:5])} are not point-compatible; no font written")
