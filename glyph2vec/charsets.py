@@ -12,6 +12,17 @@ DIGITS = "0123456789"
 CHAR_SETS = {"upper": UPPER, "lower": LOWER, "digits": DIGITS, "alnum": UPPER + LOWER + DIGITS}
 
 
+def unknown_set_name(spec: str) -> None:
+    """Raise :class:`InputError` when a ``--chars`` that names a letter twice reads as a misspelt set name
+    (a word of three or more lowercase letters, such as ``nosuchset``) rather than as characters."""
+    for token in spec.split():
+        words = token.split("+")
+        if any(w not in CHAR_SETS and len(w) > 2 and w.isascii() and w.isalpha() and w.islower()
+               and len(set(w)) < len(w) for w in words):
+            raise InputError(f"--chars {spec!r}: not a set name (the names: {', '.join(CHAR_SETS)}; join them "
+                             "with +), and as characters it names a letter twice")
+
+
 def parse_chars(spec: str) -> str:
     """``--chars``: a set name (``alnum``, ``upper``, ``lower``, ``digits``), names joined by ``+``,
     or the characters themselves. Raises :class:`InputError` for an empty, repeated or
@@ -28,6 +39,8 @@ def parse_chars(spec: str) -> str:
         raise InputError(f"--chars {spec!r}: {bad[0]!r} is not a printable character "
                            f"(set names: {', '.join(CHAR_SETS)})")
     repeated = sorted({c for c in chars if chars.count(c) > 1})
+    if repeated and chars == spec:
+        unknown_set_name(spec)
     if repeated:
         raise InputError(f"--chars {spec!r}: {''.join(repeated)!r} given more than once")
     return chars

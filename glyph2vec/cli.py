@@ -16,6 +16,8 @@ import click
 
 from . import __version__
 from .errors import plural
+from .files import refuse_inputs_as_outputs
+from .limits import MAX_FRAMES, MAX_IMAGE_SIDE, MAX_STRIP_PIXELS
 
 # --------------------------------------------------------------------------- options, defined once
 
@@ -49,8 +51,14 @@ VECTORIZE_REFINE_STEPS = 0
 def refine_opt(default: int):
     return click.option("--refine", type=click.IntRange(min=0), default=default, show_default=True,
                         help="Test-time refinement steps on the curve parameters (0: the encoder's guess).")
-size_opt = click.option("--size", type=click.IntRange(min=1, max=16384), default=2048, show_default=True,
+size_opt = click.option("--size", type=click.IntRange(min=1, max=MAX_IMAGE_SIDE), default=2048, show_default=True,
                         help="Image side in pixels.")
+
+
+def png_output(output: Path) -> None:
+    """A PNG's ``-o`` names a .png file (the format is PNG whatever the name, so the name must say so)."""
+    if output.suffix.lower() != ".png":
+        raise click.UsageError(f"-o {output}: writes a PNG image; give a name ending in .png")
 in_path = click.Path(exists=False, path_type=Path)
 def _tolerance_opt():
     from .fonts.policy import CURVES, FOLLOWED  # plain Python: no numpy, no torch
@@ -80,6 +88,24 @@ def _outline_settings(tolerance: float | None, tidy_off: bool = False):
     from dataclasses import replace
 
     return replace(settings, tidy=None) if tidy_off else settings
+
+
+def font_name(ctx, param, value):
+    """``--family`` / ``--style``: refused when empty or holding a control character
+    (:func:`glyph2vec.names.check_font_name`); a family whose PostScript name must be cut says so."""
+    from .errors import Glyph2vecError
+    from .names import check_font_name, postscript_note
+
+    if value is None:
+        return None
+    try:
+        check_font_name(value, f"--{param.name}")
+    except Glyph2vecError as exc:
+        raise click.BadParameter(str(exc).split(": ", 1)[-1], ctx, param) from None
+    note = postscript_note(value, "Regular") if param.name == "family" else None
+    if note:
+        click.echo(f"Warning: {note}", err=True)
+    return value
 
 
 class Ctx:
@@ -135,13 +161,16 @@ class CharSet(click.ParamType):
 
 
 def emit_json(metrics: dict, path: Path | None) -> None:
-    """Print the metrics as JSON, and write them to ``path`` too when given."""
+    """Print the metrics as JSON, and write them to ``path`` too when given (checked before the work by
+    :func:`check_output`)."""
     import json
+
+    from .files import write_atomic
 
     text = json.dumps(metrics, indent=1)
     click.echo(text)
     if path:
-        path.write_text(text + "\n", encoding="utf-8")
+        write_atomic(path, text + "\n")
 
 
 
@@ -178,17 +207,24 @@ class Shell(click.Group):
     here, once for all commands (``--debug`` shows the traceback instead)."""
 
     def invoke(self, ctx):
-        from .errors import Glyph2vecError
+        from .errors import Glyph2vecError, os_error_line
+        from .interrupts import exit_status, stops_raised
 
         try:
-            return super().invoke(ctx)
+            with stops_raised():  # SIGTERM and SIGHUP end a command as Ctrl-C does
+                return super().invoke(ctx)
         except Glyph2vecError as exc:
             if ctx.obj is not None and ctx.obj.traceback:
                 raise
             raise click.ClickException(str(exc)) from None
-        except KeyboardInterrupt:
-            click.echo("interrupted", err=True)
-            sys.exit(130)
+        except OSError as exc:  # a full disk, a folder that is a file, a file gone: the file and the problem
+            if ctx.obj is not None and ctx.obj.traceback:
+                raise
+            raise click.ClickException(os_error_line(exc)) from None
+        except KeyboardInterrupt as exc:
+            name = getattr(exc, "name", "SIGINT")
+            click.echo("interrupted" if name == "SIGINT" else f"stopped ({name})", err=True)
+            sys.exit(exit_status(exc))
 
 
 @click.group(cls=Shell, context_settings={"help_option_names": ["-h", "--help"]})
@@ -201,7 +237,8 @@ def main(ctx, quiet, verbose, debug):
     """glyph2vec: glyph images <-> implicit quadratic curves <-> SVG and fonts.
 
     Exit status: 0 success, 1 an input or output problem (one line on stderr names the file),
-    2 a usage error, 130 interrupted."""
+    2 a usage error, 128 + the signal's number when stopped from outside (130 Ctrl-C, 143 SIGTERM,
+    129 SIGHUP; a batch writes its summary so far first)."""
     ctx.obj = Ctx(0 if quiet else 1 + verbose, debug)
 
 
@@ -223,6 +260,7 @@ def _load_curves(path: Path):
 @click.pass_obj
 def render(obj, curves_file, size, char, output, force):
     """Render one glyph of a curves file to a PNG at any size."""
+    png_output(output)
     from .shapes.raster import render as render_field, save_png
 
     curves = _load_curves(curves_file)
@@ -241,8 +279,8 @@ def render(obj, curves_file, size, char, output, force):
 @main.command()
 @click.argument("curves_file", type=in_path)
 @output_any
-@click.option("--family", default=None, help="Font family name [default: a UFO's own, else Glyph2vec].")
-@click.option("--style", default=None, help="Font style name [default: a UFO's own, else Regular].")
+@click.option("--family", default=None, callback=font_name, help="Font family name [default: a UFO's own, else Glyph2vec].")
+@click.option("--style", default=None, callback=font_name, help="Font style name [default: a UFO's own, else Regular].")
 @click.option("--now", "stamp_now", is_flag=True,
               help="Stamp head.created/modified with the current time (default: a fixed date, reproducible bytes).")
 @tolerance_opt
@@ -331,13 +369,13 @@ def dataset_build(obj, inputs, output, chars, size, jobs, force):
 @click.pass_obj
 def dataset_show(obj, data, output, fonts, force):
     """Contact sheet of a dataset: one row per font."""
-    from PIL import Image
-
+    png_output(output)
+    from .files import png_bytes, write_atomic
     from .learning.dataset import contact_sheet, load_dataset
 
     ds = load_dataset(data)
     check_output(output, force)
-    Image.fromarray(contact_sheet(ds, fonts)).save(output)
+    write_atomic(output, png_bytes(contact_sheet(ds, fonts)))
     obj.info(f"wrote {output}")
 
 
@@ -535,6 +573,7 @@ def train_latent(obj, warm, neighbours, mlp_width, mlp_layers, bank_dims, lambda
 def reconstruct(obj, image, size, output, checkpoint, refine, no_tidy, force):
     """Reconstruct a glyph image at any resolution (e.g. 64x64 in, 2048x2048 out), rendered from the
     outline a font gets from the curves (the decoder's seams smoothed away, the outline tidied)."""
+    png_output(output)
     from .fonts.outline import fit_outline_list
     from .fonts.coverage import outline_coverage
     from .shapes.raster import save_png
@@ -660,16 +699,18 @@ class Progress:
 def run_each(obj, root: Path, outdir: Path, converter, jobs: int | None, force: bool, fail_fast: bool,
              part, summary: Path | None) -> None:
     """Run a batch (:func:`glyph2vec.jobs.batch.run_batch`) with its progress, summary and exit status."""
-    from .jobs.batch import FAILED, SKIPPED, WRITTEN, default_summary, find_fonts, run_batch, shard
+    from .jobs.batch import (FAILED, SKIPPED, WRITTEN, check_batch_paths, default_summary, find_fonts, run_batch,
+                             shard)
     from .parallel import usable_cpus
 
     fonts = find_fonts(root, exclude=outdir)
     if part is not None:
         fonts = shard(fonts, *part)
     summary = summary or default_summary(outdir, part)
+    check_batch_paths(root, outdir, summary, fonts, converter, force)
     progress = Progress(obj)
     t = time.perf_counter()
-    results = run_batch(fonts, outdir, converter, jobs or usable_cpus(), force, fail_fast, summary,
+    results = run_batch(fonts, outdir, converter, jobs or usable_cpus(), force, fail_fast, summary, part,
                         on_start=progress.start, on_result=progress.result)
     counts = {s: sum(r.status == s for r in results) for s in (WRITTEN, SKIPPED, FAILED)}
     obj.info(f"{plural(len(fonts), 'font')}: {counts[WRITTEN]} written, {counts[SKIPPED]} skipped, "
@@ -685,9 +726,9 @@ def run_each(obj, root: Path, outdir: Path, converter, jobs: int | None, force: 
               help="Also write a font (.ttf .otf .woff2, or a .ufo source) from images whose names name characters.")
 @click.option("--format", "fmt", type=click.Choice(["ttf", "otf", "woff2", "ufo"]), default=None,
               help="With --each: the fonts' format [default: ttf].")
-@click.option("--family", default="Glyph2vec", show_default=True,
+@click.option("--family", default="Glyph2vec", show_default=True, callback=font_name,
               help="Font family name (with --each: followed by each font's name).")
-@click.option("--style", default="Regular", show_default=True, help="Font style name.")
+@click.option("--style", default="Regular", show_default=True, callback=font_name, help="Font style name.")
 @checkpoint
 @refine_opt(VECTORIZE_REFINE_STEPS)
 @click.option("--jobs", type=click.IntRange(min=1), default=None,
@@ -750,6 +791,7 @@ def vectorize(obj, inputs, output, font, fmt, family, style, checkpoint, refine,
     paths = collect_images(inputs)
     if not paths:
         fail("no images found in " + ", ".join(map(str, inputs)))
+    refuse_inputs_as_outputs([output, font, preview], inputs)
     # the outline workers start first: they import the back end while torch and the model load
     with OutlineWorkers(None if glyphs_expected(paths) >= PARALLEL_MIN_GLYPHS else 1) as workers:
         from .images.follow import FollowSettings
@@ -830,7 +872,15 @@ def template(obj, output, chars, samples, ligatures, paper, cell, force):
     fmt = output.suffix.lower().lstrip(".")
     if fmt not in TEMPLATE_FORMATS:
         fail(f"{output}: unknown template type {output.suffix!r} (use .pdf, .png or .svg)")
-    files = template_files(TemplateSpec(chars, samples, ligatures, paper, cell), output, fmt)
+    from .errors import Glyph2vecError
+    from .images.template import layout
+
+    spec = TemplateSpec(chars, samples, ligatures, paper, cell)
+    try:
+        layout(spec)  # the options' values checked: a bad one is a usage error (exit 2)
+    except Glyph2vecError as exc:
+        raise click.UsageError(str(exc)) from None
+    files = template_files(spec, output, fmt)
     for path in files:
         check_writable(path, force)
     for path, data in files.items():
@@ -852,6 +902,7 @@ def preprocess(obj, inputs, output, fail_fast, force):
     paths = collect_images(inputs)
     if not paths:
         fail("no images found in " + ", ".join(map(str, inputs)))
+    refuse_inputs_as_outputs([output], inputs)
     report = run_preprocess(paths, output, force, fail_fast)
     _report_failures(obj, report)
     if report.glyphs:
@@ -904,9 +955,9 @@ def _check_weights(weights: tuple, style: str, single: dict) -> None:
             "for the fonts.", "any")
 @click.option("--format", "fmt", type=click.Choice(["ttf", "otf", "woff2", "ufo"]), default=None,
               help="Font format [default: from the suffix of -o].")
-@click.option("--family", default="Glyph2vec Transfer", show_default=True,
+@click.option("--family", default="Glyph2vec Transfer", show_default=True, callback=font_name,
               help="Font family name (with --each: followed by each font's name).")
-@click.option("--style", default="Regular", show_default=True, help="Font style name.")
+@click.option("--style", default="Regular", show_default=True, callback=font_name, help="Font style name.")
 @click.option("--char", "ref_char", default=None,
               help="The reference's letter (one reference; default: from its file name, else recognised).")
 @click.option("--chars", type=CharSet(), default=None,
@@ -1002,7 +1053,7 @@ def style_transfer(obj, refs, output, fmt, family, style, ref_char, chars, refin
                                refine_steps=refine, svg_dir=svg_dir, curves=curves_out, preview=preview,
                                checkpoint=checkpoint, settings=_outline_settings(tolerance, no_tidy), kern=not no_kern,
                                hint=not no_hint, as_solid=as_solid, corner_radius=corner_radius, weights=weights,
-                               variable=variable,
+                               variable=variable, report_json=json_out,
                                force=force, ufo_curves=ufo_curves)
         report = run_style_transfer(job, log=obj.info, warn=lambda m: click.echo(f"Warning: {m}", err=True),
                                     workers=workers)
@@ -1017,19 +1068,14 @@ def style_transfer(obj, refs, output, fmt, family, style, ref_char, chars, refin
     if report.leans_on:  # provenance: a design sold as new should know what it was retrieved from
         obj.info(f"leans on {plural(len(report.leans_on), 'training font')} (each {report.leans_on[0].weight:.0%} of "
                  "the retrieved answer): " + "; ".join(f"{f.family} {f.style} ({f.license})" for f in report.leans_on))
-    if json_out:
-        import json
-
-        from .files import write_atomic
-
-        write_atomic(json_out, json.dumps(report.as_dict(), indent=1) + "\n")
     obj.debug("stages: " + ", ".join(f"{k} {v:.2f} s" for k, v in report.timings.items()))
 
 
 @main.command()
 @click.argument("image_a", type=in_path)
 @click.argument("image_b", type=in_path)
-@click.option("--steps", type=click.IntRange(min=2), default=8, show_default=True, help="Frames, ends included.")
+@click.option("--steps", type=click.IntRange(min=2, max=MAX_FRAMES), default=8, show_default=True,
+              help="Frames, ends included (with --variable: named instances).")
 @click.option("--size", type=click.IntRange(min=16, max=4096), default=128, show_default=True,
               help="Side of each frame in pixels.")
 @output_file
@@ -1059,6 +1105,10 @@ def interpolate(obj, image_a, image_b, steps, size, output, svg_dir, variable, c
                                  checkpoint=None, force=force, log=obj.info)
         obj.info(f"wrote {output} ({plural(report.glyphs, 'glyph')}, axis BLND with {steps} instances)")
         return
+    png_output(output)
+    if steps * size * size > MAX_STRIP_PIXELS:
+        raise click.UsageError(f"--steps {steps} --size {size}: a strip of {steps * size * size / 1e6:.0f} million "
+                               f"pixels; at most {MAX_STRIP_PIXELS // 1_000_000} million (fewer steps or a smaller size)")
     check_output(output, force)
     model = _load_model(checkpoint)
     written = write_frames(walk(model, _load_image(image_a), _load_image(image_b), steps), output, size, svg_dir, force,
@@ -1077,6 +1127,7 @@ def interpolate(obj, image_a, image_b, steps, size, output, svg_dir, variable, c
 @click.pass_obj
 def explain(obj, image, output, size, checkpoint, refine, force):
     """Show the input, the reconstruction and each primitive on its own."""
+    png_output(output)
     from .jobs.figures import explain_sheet
     from .shapes.raster import save_png
 
@@ -1106,9 +1157,12 @@ def evaluate():
               help="Also score a VAE baseline checkpoint on the same glyphs.")
 @click.option("--json", "json_out", type=click.Path(dir_okay=False, path_type=Path), default=None,
               help="Write the metrics as JSON here.")
+@force
 @click.pass_obj
-def evaluate_recon(obj, data, hires, checkpoint, glyphs, refine, with_potrace, vae, json_out):
+def evaluate_recon(obj, data, hires, checkpoint, glyphs, refine, with_potrace, vae, json_out, force):
     """SSIM and L1 of the model raster and of the exported vectors; IoU against potrace."""
+    if json_out is not None:
+        check_output(json_out, force)
     from .learning.dataset import load_dataset
     from .learning.evaluate import evaluate_reconstruction
 
@@ -1143,10 +1197,13 @@ def evaluate_recon(obj, data, hires, checkpoint, glyphs, refine, with_potrace, v
               help="Also score LPIPS, given torchvision's AlexNet weights and the LPIPS linear layers (alex.pth); "
                    "nothing is downloaded.")
 @click.option("--json", "json_out", type=click.Path(dir_okay=False, path_type=Path), default=None)
+@force
 @click.pass_obj
 def evaluate_transfer_cmd(obj, data, train_data, checkpoint, recon_ckpt, fonts, refine_steps, vector_fonts,
-                          lpips_files, json_out):
+                          lpips_files, json_out, force):
     """One-shot transfer scores (SSIM, L1) beside the rows a user gets without a trained transfer model."""
+    if json_out is not None:
+        check_output(json_out, force)
     from .learning.dataset import load_dataset
     from .learning.evaluate import evaluate_transfer
     from .models.inference import TRANSFER_KINDS
@@ -1176,9 +1233,12 @@ def evaluate_transfer_cmd(obj, data, train_data, checkpoint, recon_ckpt, fonts, 
 @click.option("--fonts", type=click.IntRange(min=1), default=30, show_default=True,
               help="Fonts (evaluate transfer's seeded sample and reference capitals).")
 @click.option("--json", "json_out", type=click.Path(dir_okay=False, path_type=Path), default=None)
+@force
 @click.pass_obj
-def evaluate_topology_cmd(obj, data, checkpoint, fonts, json_out):
+def evaluate_topology_cmd(obj, data, checkpoint, fonts, json_out, force):
     """Whole letters: glyphs written with more pieces or fewer counters than the true font's, font by font."""
+    if json_out is not None:
+        check_output(json_out, force)
     from .learning.dataset import load_dataset
     from .learning.evaluate import evaluate_topology
     from .models.checkpoint import load_checkpoint

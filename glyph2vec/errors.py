@@ -23,3 +23,10 @@ class ConfigError(Glyph2vecError, ValueError):
 class InputError(Glyph2vecError, ValueError):
     """Bad user input (an image, a curves file, a font, an option's value); the message names the file
     and the problem."""
+
+
+def os_error_line(exc: OSError) -> str:
+    """An operating system's error as one line naming the file: ``out/a.ttf: No space left on device``."""
+    what = exc.strerror or str(exc) or type(exc).__name__
+    names = [n for n in (exc.filename, getattr(exc, "filename2", None)) if n is not None]
+    return f"{': '.join(map(str, names))}: {what}" if names else what

@@ -30,7 +30,11 @@ def split_font_path(path) -> tuple[Path, int]:
 
 
 def char_from_stem(stem: str) -> str | None:
-    """'A' / 'A_' / 'U+0041' / 'uni0041' -> 'A'; 'a' -> 'a'; anything else -> None."""
+    """'A' / 'A_' / 'U+0041' / 'uni0041' -> 'A'; 'a' -> 'a'; anything else -> None. A name decomposed
+    (NFD, as macOS may store ``é``) reads as its composed letter."""
+    import unicodedata
+
+    stem = unicodedata.normalize("NFC", stem)
     if len(stem) == 1 and stem.isprintable() and not stem.isspace():
         return stem
     m = _UFO_CAPITAL.match(stem)
@@ -50,7 +54,9 @@ def char_from_filename(path) -> str | None:
 
 
 def file_stem(ch: str) -> str:
-    """A file stem for a character that cannot clash with another's on a case-insensitive disk."""
+    """A file stem for one character that cannot clash with another's on a case-insensitive disk."""
+    if not isinstance(ch, str) or len(ch) != 1:
+        raise InputError(f"{ch!r}: not one character (a glyph's file is named by key_stem)")
     if ch.isascii() and ch.isupper():
         return f"{ch}_"
     if ch.isascii() and (ch.islower() or ch.isdigit()):
@@ -58,14 +64,44 @@ def file_stem(ch: str) -> str:
     return f"U+{ord(ch):04X}"
 
 
+#: The longest stem a glyph's file may have (file systems take 255 bytes a name; room for a suffix).
+MAX_STEM = 200
+#: The letters a glyph's file stem is made of: no separator, no drive, nothing a shell or a disk reads.
+_STEM_ALPHABET = re.compile(r"^[A-Za-z0-9_+][A-Za-z0-9_+.]*$")
+
+
 def key_stem(key: str) -> str:
     """The file stem of a glyph key (:mod:`glyph2vec.charsets`): a character's :func:`file_stem`; a
-    ligature's letters' stems joined by ``_`` (``f_i``); an alternate's with ``.alt1`` after it."""
-    from .charsets import key_sample, key_text
+    ligature's letters' stems joined by ``_`` (``f_i``); an alternate's with ``.alt1`` after it.
 
+    The one way a glyph key becomes a file name, for every writer: whatever the key (an absolute path,
+    ``../..``, capitals, any script), the stem is made of ASCII letters, digits, ``_ + .`` only, never
+    starts with a dot and holds no separator, so a file named by it stays in its folder. A key that is
+    not a glyph key, or whose stem would be over :data:`MAX_STEM` long, raises :class:`InputError`."""
+    from .charsets import is_glyph_key, key_sample, key_text
+
+    if not is_glyph_key(key):
+        raise InputError(f"glyph key {key!r} is not a character, a ligature's characters, or either with a "
+                         "sample number ('a 1')")
     text, sample = key_text(key), key_sample(key)
     stem = file_stem(text) if len(text) == 1 else "_".join(file_stem(c) for c in text)
-    return stem if sample == 0 else f"{stem}.alt{sample}"
+    stem = stem if sample == 0 else f"{stem}.alt{sample}"
+    if len(stem) > MAX_STEM:
+        raise InputError(f"glyph key {key[:20]!r}...: its file name would be {len(stem)} characters long "
+                         f"(at most {MAX_STEM})")
+    if not _STEM_ALPHABET.match(stem) or ".." in stem:  # cannot happen by the rule above; kept as the guard
+        raise InputError(f"glyph key {key!r}: no safe file name")
+    return stem
+
+
+def glyph_file(folder, key: str, suffix: str) -> Path:
+    """``folder/<key_stem(key)><suffix>``: the file of a glyph in a folder of glyph files (SVGs, PNGs),
+    which lies in ``folder`` whatever the key."""
+    folder = Path(folder)
+    path = folder / f"{key_stem(key)}{suffix}"
+    if path.parent != folder or path.name in ("", ".", ".."):
+        raise InputError(f"glyph key {key!r}: no safe file name")
+    return path
 
 
 def write_atomic(path, data: bytes | str) -> None:
@@ -94,6 +130,33 @@ def refuse_overwrite(path: Path, force: bool) -> None:
     """The one overwrite rule: nothing that exists is written over without ``force``."""
     if Path(path).exists() and not force:
         raise InputError(f"{path}: already exists (use --force to overwrite)")
+
+
+def refuse_inputs_as_outputs(outputs, inputs) -> None:
+    """Outputs that would write over their own inputs are refused before any work: an output that is an
+    input, holds one (a folder written into that an input lies in) or lies inside an input folder (where
+    a rerun would read it back). ``None`` entries are skipped; links are resolved first."""
+    resolved_inputs = [(i, os.path.realpath(i), Path(i).is_dir()) for i in inputs if i is not None]
+    for o in outputs:
+        if o is None:
+            continue
+        ro = os.path.realpath(o)
+        for i, ri, is_dir in resolved_inputs:
+            if ro == ri:
+                raise InputError(f"{o}: is the input {i} (write the output elsewhere)")
+            if _within(ri, ro):
+                raise InputError(f"{o}: holds the input {i} (write the output elsewhere)")
+            if is_dir and _within(ro, ri):
+                raise InputError(f"{o}: lies inside the input folder {i}, where a later run would read it back "
+                                 "(write the output elsewhere)")
+
+
+def _within(path: str, folder: str) -> bool:
+    """Whether ``path`` lies inside ``folder`` (both resolved), the folder itself not counted."""
+    try:
+        return path != folder and os.path.commonpath([path, folder]) == folder
+    except ValueError:  # other drives (Windows)
+        return False
 
 
 def check_writable(path: Path, force: bool) -> None:
@@ -207,6 +270,60 @@ def staged_folder(path):
                 os.replace(item, target)
     finally:
         shutil.rmtree(stage, ignore_errors=True)
+
+
+class LockedError(InputError):
+    """Another process holds a lock this one needs (another batch writing into the same folder)."""
+
+
+@contextmanager
+def held_lock(path, shared: bool = False, holder: str = "another process"):
+    """Hold a lock file for the block: exclusive, or ``shared`` with other shared holders (POSIX; on
+    Windows a shared lock is not taken, only exclusive ones are). The operating system drops the lock
+    when its process ends however it ends, so a lock left by a killed process is simply taken over.
+    A lock held elsewhere raises :class:`LockedError` at once (naming the holder's pid where it wrote
+    one), rather than waiting."""
+    path = Path(path)
+    fd = os.open(path, os.O_RDWR | os.O_CREAT, 0o666)
+    try:
+        if not _try_lock(fd, shared):
+            pid = _read_pid(path)
+            raise LockedError(f"{path.parent}: {holder}{f' (pid {pid})' if pid else ''} is writing here; wait for "
+                              "it to end, or write elsewhere")
+        if not shared:
+            os.ftruncate(fd, 0)
+            os.write(fd, f"{os.getpid()}\n".encode())
+        yield
+    finally:
+        os.close(fd)  # closing the file drops the lock
+
+
+def _try_lock(fd: int, shared: bool) -> bool:
+    try:
+        import fcntl
+    except ImportError:  # Windows: a byte-range lock on the first byte, exclusive only
+        if shared:
+            return True
+        import msvcrt
+
+        try:
+            msvcrt.locking(fd, msvcrt.LK_NBLCK, 1)
+            return True
+        except OSError:
+            return False
+    try:
+        fcntl.flock(fd, (fcntl.LOCK_SH if shared else fcntl.LOCK_EX) | fcntl.LOCK_NB)
+        return True
+    except BlockingIOError:
+        return False
+
+
+def _read_pid(path: Path) -> int | None:
+    try:
+        text = path.read_text(encoding="ascii").strip()
+    except (OSError, UnicodeDecodeError):
+        return None
+    return int(text) if text.isdigit() else None
 
 
 def _umask() -> int:

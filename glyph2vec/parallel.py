@@ -23,34 +23,70 @@ def usable_cpus() -> int:
     return os.cpu_count() or 1
 
 
-def _ignore_interrupts() -> None:
-    """A worker leaves Ctrl-C to its parent (which reports it once and stops the pool)."""
-    import signal
+#: How often a worker looks whether its parent is still there, seconds (it ends itself within this of
+#: its parent's death, however the parent died: SIGKILL, a crash, out of memory).
+PARENT_POLL_S = 0.5
 
-    signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+def _worker_start() -> None:
+    """A worker leaves stops from outside (Ctrl-C, SIGTERM, SIGHUP) to its parent, which reports them once
+    and ends the pool; and it watches its parent, ending itself when the parent is gone."""
+    import signal
+    import threading
+
+    for name in ("SIGINT", "SIGTERM", "SIGHUP"):
+        if hasattr(signal, name):
+            signal.signal(getattr(signal, name), signal.SIG_IGN)
+    threading.Thread(target=_watch_parent, name="glyph2vec-parent-watch", daemon=True).start()
+
+
+def _watch_parent() -> None:
+    """End this worker as soon as its parent process has ended (its sentinel is ready, on every platform;
+    a POSIX parent's pid also changes to the reaper's)."""
+    import multiprocessing
+    from multiprocessing.connection import wait
+
+    parent = multiprocessing.parent_process()
+    ppid = os.getppid()
+    while True:
+        if parent is not None and wait([parent.sentinel], timeout=PARENT_POLL_S):
+            break
+        if parent is None and not _sleep_alive(ppid):
+            break
+        if os.name == "posix" and os.getppid() != ppid:
+            break
+    os._exit(1)
+
+
+def _sleep_alive(ppid: int) -> bool:
+    import time
+
+    time.sleep(PARENT_POLL_S)
+    return os.getppid() == ppid
 
 
 def process_pool(workers: int) -> ProcessPoolExecutor:
     """A pool of ``workers`` spawned processes (the same start method on every platform) that leave
-    Ctrl-C to this process."""
+    stops from outside to this process and end themselves when it is gone."""
     import multiprocessing
 
     return ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context("spawn"),
-                               initializer=_ignore_interrupts)
+                               initializer=_worker_start)
 
 
 def stop_pool(pool: ProcessPoolExecutor) -> None:
     """Stop a pool now: work not started is cancelled and the workers are ended (Ctrl-C, a fatal error),
-    rather than waited for. ``terminate_workers`` where Python has it (3.14+), else each process's own
-    ``terminate`` (the same on every platform)."""
-    terminate = getattr(pool, "terminate_workers", None)
-    if terminate is not None:
-        terminate()
+    rather than waited for. The workers ignore SIGTERM (:func:`_worker_start`), so they are killed:
+    ``kill_workers`` where Python has it (3.14+), else each process's own ``kill`` (the same on every
+    platform)."""
+    kill = getattr(pool, "kill_workers", None)
+    if kill is not None:
+        kill()
         return
     processes = list((getattr(pool, "_processes", None) or {}).values())
     pool.shutdown(wait=False, cancel_futures=True)
     for p in processes:
         if p.is_alive():
-            p.terminate()
+            p.kill()
     for p in processes:
         p.join(timeout=5)

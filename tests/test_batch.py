@@ -202,14 +202,25 @@ def test_shards_cover_every_font_exactly_once_in_any_order(tmp_path):
         batch.parse_shard("0/3")
 
 
-def test_names_that_would_clash_are_listed_not_merged(tmp_path):
+def test_names_that_would_clash_are_refused_naming_both(tmp_path):
     root = _fake_root(tmp_path, ["alice"])
     (root / "Alice.png").write_bytes(b"png")
     (root / ".hidden").mkdir()
-    fonts = batch.find_fonts(root)
-    assert [(f.name, bool(f.problem)) for f in fonts] == [("Alice", False), ("alice", True)]
-    results = batch.run_batch(fonts, tmp_path / "out", Copy())
-    assert [r.status for r in results] == ["written", "failed"] and "would write the same" in results[1].message
+    with pytest.raises(InputError, match=r"alice and .*Alice\.png: both would be written as the font"):
+        batch.find_fonts(root)
+
+
+def test_names_keep_their_script_and_decomposed_names_read_composed(tmp_path):
+    """``Ärger`` stays ``Ärger`` (it used to become ``_rger``, and two such names one ``_``); a name stored
+    decomposed (NFD, as macOS may) is the composed one, so it clashes with it in one line."""
+    import unicodedata
+
+    root = _fake_root(tmp_path, ["Ärger", "Öl", "ξένος"])
+    assert [f.name for f in batch.find_fonts(root)] == ["Ärger", "Öl", "ξένος"]
+    (root / unicodedata.normalize("NFD", "Öl")).mkdir()
+    (root / unicodedata.normalize("NFD", "Öl") / "A.png").write_bytes(b"png")
+    with pytest.raises(InputError, match="both would be written as the font 'Öl'"):
+        batch.find_fonts(root)
 
 
 def test_an_interrupted_batch_run_again_finishes_without_rewriting_the_done_fonts(tmp_path):

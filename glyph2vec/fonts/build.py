@@ -10,6 +10,7 @@ from pathlib import Path
 
 from ..charsets import key_sample, key_text
 from ..files import write_atomic
+from ..names import cff_text
 from ..shapes.convention import DEFAULT, Convention
 from .metadata import (LANGUAGE_SYSTEMS, VENDOR_ID, FontWriteError, font_metadata, glyph_name, style_link,
                        win_metrics)
@@ -63,7 +64,7 @@ def build_font(outlines: dict[str, GlyphOutline], fmt: str, family: str = "Glyph
             drawn[name] = pen.glyph(dropImpliedOnCurves=True)
     structure = font_structure(outlines)
     if cff:
-        fb.setupCFF(meta.ps_name, {"FullName": f"{family} {style}", "ItalicAngle": -structure.italic_angle},
+        fb.setupCFF(meta.ps_name, {"FullName": cff_text(f"{family} {style}"), "ItalicAngle": -structure.italic_angle},
                     drawn, cff_private(structure))
     else:
         fb.setupGlyf(drawn)

@@ -12,6 +12,7 @@ from fontTools.pens.recordingPen import RecordingPen
 
 from ..charsets import glyph_key, key_sample, key_text
 from ..errors import Glyph2vecError
+from ..names import postscript_name
 from ..shapes.convention import DEFAULT, Convention
 from .outline import GlyphOutline
 
@@ -133,12 +134,6 @@ def style_link(family: str, style: str) -> tuple[str, str, dict]:
                                                                      "typographicSubfamily": style}
 
 
-def postscript_name(family: str, style: str) -> str:
-    ps_family = "".join(ch for ch in family if ch.isalnum() or ch in "-_") or "Glyph2vec"
-    ps_style = "".join(ch for ch in style if ch.isalnum()) or "Regular"
-    return f"{ps_family}-{ps_style}"
-
-
 def win_metrics(boxes) -> tuple[int, int]:
     """(usWinAscent, usWinDescent): exactly the glyphs' extent (Windows clips outside it; fontbakery
     wants no more), of their boxes (xMin, yMin, xMax, yMax), None for an empty glyph."""
@@ -175,8 +170,13 @@ def font_metadata(outlines: dict[str, GlyphOutline], family: str = "Glyph2vec", 
     """The metadata of a font of outlines by glyph key (:mod:`glyph2vec.charsets`: characters, and their
     alternates and ligatures, which take no code point and come after them). A letter whose other case is not among the
     outlines stands for it too (a capitals-only font types capitals for lowercase: a unicase font)."""
-    if not family.strip():
-        raise FontWriteError("the family name is empty")
+    from ..names import check_font_name
+
+    try:
+        check_font_name(family, "the family name")
+        check_font_name(style, "the style name")
+    except Glyph2vecError as exc:
+        raise FontWriteError(str(exc)) from None
     c = convention
     glyphs = {".notdef": (notdef(c), []), "space": (GlyphOutline((), None, c.upm // 4), [0x20, 0xA0])}
     for key, outline in sorted(outlines.items(), key=lambda kv: (key_sample(kv[0]), len(key_text(kv[0])), kv[0])):

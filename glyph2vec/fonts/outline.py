@@ -151,8 +151,14 @@ class OutlineWorkers:
         return self
 
     def __exit__(self, kind, exc, tb) -> None:
-        if self.pool is not None:
-            self.pool.shutdown(wait=kind is None, cancel_futures=kind is not None)
+        from ..parallel import stop_pool
+
+        if self.pool is None:
+            return
+        if kind is None:
+            self.pool.shutdown(wait=True)
+        else:  # an error or a stop from outside: the workers are ended now, not waited for
+            stop_pool(self.pool)
 
 
 def fit_outline_list(items: list, settings: OutlineSettings = OutlineSettings(), jobs: int | None = None,

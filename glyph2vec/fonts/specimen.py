@@ -18,6 +18,7 @@ from ..files import write_atomic
 class SpecimenError(Glyph2vecError):
     """A font to set cannot be read."""
 
+
 ALPHABET_LINES = ("ABCDEFGHIJKLMNOPQRSTUVWXYZ", "abcdefghijklmnopqrstuvwxyz", "0123456789")
 SAMPLE = "Hamburgefonstiv 0123456789"
 PANGRAM = "The quick brown fox jumps over the lazy dog"
@@ -38,18 +39,25 @@ def truetype(path: Path, px: int):
     buf = io.BytesIO()
     font.save(buf)
     buf.seek(0)
-    return ImageFont.truetype(buf, px)
+    try:
+        return ImageFont.truetype(buf, px)
+    except OSError as exc:  # FreeType refuses it
+        raise SpecimenError(f"{path}: not a font FreeType can set ({exc})") from None
 
 
 def _open(path: Path):
     from fontTools.ttLib import TTFont
 
     try:
-        return TTFont(str(path))
+        font = TTFont(str(path), lazy=False)  # every table read now: a truncated one fails here, in one line
+        for tag in font.keys():
+            font[tag]
+        return font
     except FileNotFoundError:
         raise SpecimenError(f"{path}: no such font file") from None
     except Exception as exc:  # noqa: BLE001 - fontTools raises many kinds for a broken file
-        raise SpecimenError(f"{path}: not a readable font ({type(exc).__name__})") from None
+        why = str(exc).strip().splitlines()[0][:120] if str(exc).strip() else type(exc).__name__
+        raise SpecimenError(f"{path}: not a readable font, truncated or corrupt ({why})") from None
 
 
 def _lines(font_path: Path, waterfall: bool = True) -> list[tuple[str, int]]:

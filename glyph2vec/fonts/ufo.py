@@ -25,6 +25,7 @@ from fontTools.pens.recordingPen import RecordingPen
 from fontTools.pens.reverseContourPen import ReverseContourPen
 
 from .. import __version__
+from ..limits import MAX_COORDINATE, MAX_GLYPHS, MAX_POINTS
 from ..shapes.convention import DEFAULT, Convention
 from .build import kerning_pairs
 from .metadata import (LANGUAGE_SYSTEMS, VENDOR_ID, FontWriteError, font_metadata, glyph_name, key_of_glyph_name,
@@ -216,6 +217,23 @@ def _bad_glyph(path: Path, name: str, exc: Exception) -> UFOError:
     return UFOError(f"{path}: glyph {name} ({where}) {problem}")
 
 
+def _check_points(path: Path, glyph) -> None:
+    """A UFO glyph's points and advance: at most :data:`MAX_POINTS`, each finite and within
+    :data:`MAX_COORDINATE` units of the origin; else one line naming the glyph."""
+    import math
+
+    points = [(pt.x, pt.y) for contour in glyph.contours for pt in contour]
+    points += [(c.transformation[4], c.transformation[5]) for c in glyph.components]
+    if len(points) > MAX_POINTS:
+        raise UFOError(f"{path}: glyph {glyph.name} has {len(points)} points; at most {MAX_POINTS}")
+    for x, y in points + [(glyph.width, 0.0)]:
+        if not (math.isfinite(x) and math.isfinite(y)):
+            raise UFOError(f"{path}: glyph {glyph.name} has a point or an advance that is not a number ({x}, {y})")
+        if max(abs(x), abs(y)) > MAX_COORDINATE:
+            raise UFOError(f"{path}: glyph {glyph.name} has a point or an advance {max(abs(x), abs(y)):g} units "
+                           f"from the origin; at most {MAX_COORDINATE}")
+
+
 def read_ufo(path: Path) -> UFOSource:
     """A UFO (e.g. one a designer edited) -> its outlines (each glyph's first Unicode names its
     character), kerning flattened to character pairs, and names. Cubic outlines are converted to
@@ -239,6 +257,8 @@ def read_ufo(path: Path) -> UFOSource:
             glyphs.append(font[name])
         except Exception as exc:  # noqa: BLE001 - a broken .glif fails in fontTools' parser
             raise _bad_glyph(path, name, exc) from None
+    if len(glyphs) > MAX_GLYPHS:
+        raise UFOError(f"{path}: {len(glyphs)} glyphs; at most {MAX_GLYPHS}")
     outlines, char_of = {}, {}
     for g in glyphs:
         if g.name in (".notdef", "space"):
@@ -246,6 +266,7 @@ def read_ufo(path: Path) -> UFOSource:
         ch = chr(g.unicodes[0]) if g.unicodes else key_of_glyph_name(g.name)  # alternates and ligatures by name
         if ch is None:
             continue
+        _check_points(path, g)
         rec = RecordingPen()
         g.draw(Cu2QuPen(rec, max_err=1.0, reverse_direction=True))  # back to TrueType's winding
         bp = BoundsPen(None)

@@ -28,18 +28,20 @@ import numpy as np
 from ..shapes.convention import DEFAULT, Convention, char_metrics
 from ..errors import InputError
 from ..files import char_from_filename
+from ..limits import MAX_INPUT_PIXELS
 
 IMAGE_SUFFIXES = (".png", ".jpg", ".jpeg", ".bmp", ".gif", ".tif", ".tiff", ".webp", ".svg")
 #: Pixel value (0 ink .. 1 paper) below which a pixel counts as ink.
 INK_THRESHOLD = 0.5
-#: Largest image accepted, in pixels (Pillow's own bomb limit is 89 M; 40 M is a 6300 px square).
-MAX_INPUT_PIXELS = 40_000_000
 #: Side at which SVG input is rasterised.
 SVG_RASTER_SIDE = 512
 #: Ink components smaller than this share of the largest one are specks (scan noise) and removed.
 SPECK_SHARE = 0.02
 #: An image whose gray levels vary less than this is one flat tone (blank, or all ink).
 UNIFORM_STD = 0.02
+#: An image of nearly one tone still holds a mark (a small letter on a large page) when at least this
+#: many pixels lie half the gray range away from its median tone (a letter of 20 px has hundreds).
+LEAST_MARK_PIXELS = 64
 #: Share of the image that, once inked, makes it "all ink" (nothing to trace).
 ALL_INK_SHARE = 0.9
 #: Components at least this share of the largest, side by side with no horizontal overlap, in an
@@ -69,7 +71,8 @@ SHARED_FRAME_SPREAD = 0.08
 def read_image(path: Path) -> np.ndarray:
     """Any supported image file -> float32 gray (H, W), paper = 1 (transparency flattened onto white).
 
-    PNG, JPEG, BMP, TIFF, WebP, GIF (first frame), any mode (1-bit, gray, RGB, RGBA, palette,
+    PNG, JPEG, BMP, TIFF, WebP, GIF (one frame; an animation is refused), turned upright by its EXIF
+    orientation (a phone's photo), any mode (1-bit, gray, RGB, RGBA, palette,
     16-bit), and SVG (rasterised). Raises :class:`InputError` naming the file."""
     from PIL import Image, UnidentifiedImageError
 
@@ -90,9 +93,12 @@ def read_image(path: Path) -> np.ndarray:
                                      f"(at most {MAX_INPUT_PIXELS // 1_000_000} million pixels)")
                 if w == 0 or h == 0:
                     raise InputError(f"{path}: the image is empty (0 pixels)")
-                im.seek(0)
+                frames = getattr(im, "n_frames", 1)
+                if frames > 1:
+                    raise InputError(f"{path}: holds {frames} frames (an animation or several pages); "
+                                     "save the one to read as a still image")
                 im.load()
-                return to_gray(im)
+                return to_gray(_upright(im))
     except InputError:
         raise
     except (Image.DecompressionBombError, Image.DecompressionBombWarning):
@@ -101,6 +107,16 @@ def read_image(path: Path) -> np.ndarray:
         raise InputError(f"{path}: not a readable image (unknown format)") from None
     except (OSError, ValueError, SyntaxError, EOFError) as exc:
         raise InputError(f"{path}: not a readable image (truncated or corrupt: {exc})") from None
+
+
+def _upright(im):
+    """The image as it is meant to be seen: a photo's EXIF orientation (a phone held sideways) applied."""
+    from PIL import ImageOps
+
+    try:
+        return ImageOps.exif_transpose(im)
+    except (OSError, ValueError, SyntaxError):  # a broken EXIF block: the pixels as stored
+        return im
 
 
 def _read_svg(path: Path) -> np.ndarray:
@@ -260,9 +276,14 @@ class Measured:
         return (self.box[1] - self.box[0]) / span if span > 0 else None
 
 
+def _marked_pixels(gray: np.ndarray) -> int:
+    """Pixels half the gray range away from the image's median tone (ink on paper, or paper in ink)."""
+    return int(np.count_nonzero(np.abs(gray - np.median(gray)) > 0.5))
+
+
 def measure(gray: np.ndarray, char: str | None = None, name: str = "image") -> Measured:
     """gray -> polarity -> background -> ink -> checks -> box. Raises :class:`InputError`."""
-    if float(gray.std()) < UNIFORM_STD:  # one flat tone: nothing to trace
+    if float(gray.std()) < UNIFORM_STD and _marked_pixels(gray) < LEAST_MARK_PIXELS:  # one flat tone: nothing to trace
         raise InputError(f"{name}: the image is all ink (nothing to trace)" if gray.mean() < 0.5
                          else f"{name}: the image has no ink (blank)")
     a, inverted = fix_polarity(gray)
@@ -513,12 +534,41 @@ def load_glyph_image(path: Path, char: str | None = None, convention: Convention
 
 
 def collect_images(inputs) -> list[Path]:
-    """Image files of the inputs: files as given, folders searched (sorted, recursively)."""
-    out = []
+    """Image files of the inputs: files as given, folders searched (sorted, recursively). A link is not
+    followed out of the folder it lies in, nor a linked folder at all (no loop, no file outside); a file
+    given twice (or by a link and by its name) is read once."""
+    import os
+
+    out, seen = [], set()
+
+    def add(p: Path) -> None:
+        key = os.path.normcase(os.path.realpath(p))
+        if key not in seen:
+            seen.add(key)
+            out.append(p)
+
     for item in inputs:
         item = Path(item)
         if item.is_dir():
-            out += sorted(p for p in item.rglob("*") if p.suffix.lower() in IMAGE_SUFFIXES and p.is_file())
+            top = os.path.realpath(item)
+            found = []
+            for folder, dirs, files in os.walk(item):  # linked folders are not walked into
+                dirs.sort()
+                for name in files:
+                    p = Path(folder) / name
+                    if p.suffix.lower() not in IMAGE_SUFFIXES or not p.is_file():
+                        continue
+                    if p.is_symlink() and not _inside(os.path.realpath(p), top):
+                        continue  # a link out of the folder
+                    found.append(p)
+            for p in sorted(found):
+                add(p)
         else:
-            out.append(item)
+            add(item)
     return out
+
+
+def _inside(path: str, folder: str) -> bool:
+    import os
+
+    return os.path.commonpath([path, folder]) == folder

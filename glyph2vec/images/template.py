@@ -17,7 +17,7 @@ from __future__ import annotations
 import zlib
 from dataclasses import dataclass
 
-from ..charsets import glyph_key, parse_entries, parse_ligatures
+from ..charsets import glyph_key, parse_entries, parse_ligatures, unknown_set_name
 from ..errors import InputError
 from ..shapes.convention import DEFAULT, Convention
 
@@ -154,6 +154,7 @@ def layout(spec: TemplateSpec) -> Layout:
                             f"on {spec.paper}")
     texts = parse_entries(spec.chars)
     if any(texts.count(t) > 1 for t in texts):
+        unknown_set_name(spec.chars)
         raise TemplateError(f"--chars {spec.chars!r}: a character named twice (use --samples for several samples)")
     ligs = parse_ligatures(spec.ligatures) if spec.ligatures.strip() else []
     clash = [t for t in ligs if t in texts]

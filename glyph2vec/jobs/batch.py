@@ -26,14 +26,17 @@ import json
 import os
 import shutil
 import time
+from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
 
 from ..errors import InputError
-from ..files import make_output_dir, safe_stem, write_atomic
+from ..files import held_lock, make_output_dir, write_atomic
 
 #: The folder inside a batch's output folder that holds its records and its staging folders.
 STATE_DIR = ".glyph2vec-batch"
+#: The lock file a batch holds in STATE_DIR while it runs (a share's: ``lock-K-of-N`` beside it).
+LOCK_FILE = "lock"
 #: The summary written beside the fonts unless ``--summary`` says where (a shard's: ``summary-K-of-N.csv``).
 SUMMARY_FILE = "summary.csv"
 #: The summary's columns, in order.
@@ -53,7 +56,6 @@ class BatchFont:
     name: str
     source: Path  # the folder or image file in the batch's root
     inputs: tuple  # the image files it is made from (a folder's, searched recursively; or the file)
-    problem: str = ""  # set when the font cannot be made at all (its name clashes with another's)
 
     @property
     def is_folder(self) -> bool:
@@ -84,37 +86,66 @@ class FontResult:
 
 def find_fonts(root: Path, exclude: Path | None = None) -> list[BatchFont]:
     """The fonts of a batch's root folder, sorted by name: each subfolder (its images, searched
-    recursively) and each image file is one font, named by its stem. Hidden entries and ``exclude``
-    (the batch's own output folder, when it lies in the root) are left out. Two entries that would
-    write the same name (case-insensitively: ``alice/`` and ``Alice.png``) are both kept, the second
-    with its problem, so that the summary lists it."""
+    recursively) and each image file is one font, named by its stem (:func:`batch_name`: any script
+    kept). Hidden entries and ``exclude`` are left out; a link is followed only to a folder or file
+    inside the root that is not the root or above it (no loop, nothing outside). Two entries that
+    would write the same name (case-insensitively: ``alice/`` and ``Alice.png``) raise
+    :class:`InputError` naming both, before any work."""
     from ..images.normalize import IMAGE_SUFFIXES, collect_images
 
     root = Path(root)
     if not root.is_dir():
         raise InputError(f"{root}: not a folder (--each takes a folder of fonts: subfolders or sheet images)")
+    top = os.path.realpath(root)
     skip = Path(exclude).resolve() if exclude is not None else None
     fonts, taken = [], {}
     for entry in sorted(root.iterdir(), key=lambda p: p.name):
         if entry.name.startswith(".") or (skip is not None and entry.resolve() == skip):
             continue
+        if entry.is_symlink() and not _link_inside(entry, top):
+            continue  # a link out of the root, to it or above it: not followed
         if entry.is_dir():
             inputs = tuple(collect_images([entry]))
             if not inputs:
                 continue  # a folder of something else
-            name = safe_stem(entry.name)
+            name = batch_name(entry.name)
         elif entry.is_file() and entry.suffix.lower() in IMAGE_SUFFIXES:
-            inputs, name = (entry,), safe_stem(entry.stem)
+            inputs, name = (entry,), batch_name(entry.stem)
         else:
             continue
         key = name.casefold()
-        problem = (f"{entry}: would write the same {name} as {taken[key]} (rename one)" if key in taken else "")
-        taken.setdefault(key, entry)
-        fonts.append(BatchFont(name, entry, inputs, problem))
+        if key in taken:
+            raise InputError(f"{entry} and {taken[key]}: both would be written as the font {name!r} (rename one)")
+        taken[key] = entry
+        fonts.append(BatchFont(name, entry, inputs))
     if not fonts:
         raise InputError(f"{root}: no fonts found (give a folder holding one subfolder of glyph images, "
                          "or one image, per font)")
     return fonts
+
+
+def _link_inside(entry: Path, top: str) -> bool:
+    """Whether a link in the root points inside it, to neither the root nor a folder above it."""
+    target = os.path.realpath(entry)
+    try:
+        return target != top and os.path.commonpath([target, top]) == top
+    except ValueError:  # another drive
+        return False
+
+
+#: The longest font name of a batch (its output's stem).
+MAX_NAME = 120
+
+
+def batch_name(stem: str) -> str:
+    """A batch font's name, from its folder's or file's name: composed (NFC), letters and digits of any
+    script kept, with ``- _ + .``; anything else (a separator, a control or a space) becomes ``_``, and
+    a dot at either end is dropped (hidden on POSIX, dropped by Windows) (``Ärger`` stays ``Ärger``)."""
+    import unicodedata
+
+    text = unicodedata.normalize("NFC", stem)
+    out = "".join(c if (c.isalnum() or c in "-_+.") else "_" for c in text).strip(".")
+    return out[:MAX_NAME] or "_"
 
 
 def parse_shard(text: str) -> tuple[int, int]:
@@ -135,6 +166,36 @@ def shard(fonts: list[BatchFont], k: int, n: int) -> list[BatchFont]:
     task of a scheduler can take its own with no coordination."""
     ordered = sorted(fonts, key=lambda f: f.name)
     return [f for i, f in enumerate(ordered) if i % n == k - 1]
+
+
+def check_batch_paths(root: Path, outdir: Path, summary: Path, fonts: list[BatchFont], converter,
+                      force: bool) -> None:
+    """A batch's output folder and summary, checked before any work: neither is, holds or lies inside the
+    root of fonts; the summary is none of the fonts' outputs, and an existing file other than an earlier
+    batch's summary is not replaced without ``force``."""
+    from ..files import refuse_inputs_as_outputs
+
+    refuse_inputs_as_outputs([outdir, summary], [root])
+    target = os.path.realpath(summary)
+    for font in fonts:
+        for o in converter.outputs(font):
+            out = os.path.realpath(Path(outdir) / o)
+            if target == out or target.startswith(out + os.sep):
+                raise InputError(f"--summary {summary}: is the output of the font {font.name} (name another file)")
+    if Path(summary).is_dir():
+        raise InputError(f"--summary {summary}: a folder; give a file name")
+    if Path(summary).exists() and not force and not _is_summary(summary):
+        raise InputError(f"--summary {summary}: already exists and is not a batch's summary (use --force to "
+                         "overwrite)")
+
+
+def _is_summary(path: Path) -> bool:
+    """Whether a file is a summary an earlier batch wrote (its first line is the summary's header)."""
+    try:
+        with open(path, encoding="utf-8", newline="") as f:
+            return f.readline().rstrip("\r\n") == ",".join(SUMMARY_FIELDS)
+    except (OSError, UnicodeDecodeError):
+        return False
 
 
 def default_summary(outdir: Path, part: tuple[int, int] | None) -> Path:
@@ -208,9 +269,6 @@ def plan_batch(fonts: list[BatchFont], outdir: Path, converter, force: bool) -> 
     for font in fonts:
         outs = converter.outputs(font)
         output = str(Path(outdir) / outs[0])
-        if font.problem:
-            known[font.name] = FontResult(font.name, str(font.source), output, FAILED, message=font.problem)
-            continue
         record = _read_record(outdir, font.name)
         present = [o for o in outs if (Path(outdir) / o).exists()]
         same = (record is not None and record.get("options") == key and record.get("signature") == _signature(font))
@@ -284,7 +342,7 @@ def write_summary(path: Path, results: list[FontResult]) -> None:
 
 
 def run_batch(fonts: list[BatchFont], outdir: Path, converter, jobs: int = 1, force: bool = False,
-              fail_fast: bool = False, summary: Path | None = None,
+              fail_fast: bool = False, summary: Path | None = None, part: tuple[int, int] | None = None,
               on_start=lambda total, todo: None, on_result=lambda result, done, total: None) -> list[FontResult]:
     """Convert a batch's fonts into ``outdir``; every font's result (sorted by name; NOT_DONE where
     ``fail_fast`` stopped first), also written to ``summary`` (default :func:`default_summary` unsharded).
@@ -294,11 +352,35 @@ def run_batch(fonts: list[BatchFont], outdir: Path, converter, jobs: int = 1, fo
     ``jobs`` 1, or one font to do, the font is converted here. A font that fails is listed and the
     others go on (``fail_fast``: no new font starts after it). ``on_start(total, to_convert)`` and
     ``on_result(result, done, total)`` report progress. An interruption stops the workers, leaves
-    every finished font whole and no staging folder behind, writes the summary so far, and is raised."""
+    every finished font whole and no staging folder behind, writes the summary so far, and is raised.
+    ``part``: the share of a sharded batch these fonts are (:func:`batch_lock`)."""
     outdir = Path(outdir)
     make_output_dir(outdir)
     make_output_dir(outdir / STATE_DIR)
     summary = Path(summary) if summary is not None else default_summary(outdir, None)
+    with batch_lock(outdir, part):
+        return _run_locked(fonts, outdir, converter, jobs, force, fail_fast, summary, on_start, on_result)
+
+
+@contextmanager
+def batch_lock(outdir: Path, part: tuple[int, int] | None = None):
+    """One batch at a time on an output folder: a batch holds ``OUTDIR/.glyph2vec-batch/lock`` for its
+    run, and a second one on the folder is refused in one line (:class:`glyph2vec.files.LockedError`).
+    The shares of a sharded batch (``--shard K/N``, disjoint fonts) run side by side: each holds the
+    folder's lock shared and its own share's lock alone. A lock whose process has died is taken over."""
+    state = Path(outdir) / STATE_DIR
+    if part is None or part == (1, 1):
+        with held_lock(state / LOCK_FILE, holder="another batch"):
+            yield
+        return
+    with held_lock(state / LOCK_FILE, shared=True, holder="a batch of the whole folder"):
+        with held_lock(state / f"{LOCK_FILE}-{part[0]}-of-{part[1]}", holder=f"another batch of share {part[0]}/{part[1]}"):
+            yield
+
+
+def _run_locked(fonts: list[BatchFont], outdir: Path, converter, jobs: int, force: bool, fail_fast: bool,
+                summary: Path, on_start, on_result) -> list[FontResult]:
+    """:func:`run_batch`'s work, with the folder's lock held."""
     plan = plan_batch(fonts, outdir, converter, force)
     results = dict(plan.known)
     total = len(fonts)

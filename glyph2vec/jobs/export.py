@@ -5,7 +5,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from ..errors import InputError
-from ..files import file_stem, staged_folder, write_atomic
+from ..files import glyph_file, staged_folder, write_atomic
 from ..fonts.build import FIXED_TIMESTAMP
 from ..fonts.outline import GlyphOutline, fit_outlines
 from ..fonts.policy import OutlineSettings
@@ -35,7 +35,8 @@ def export_outlines(outs: dict[str, GlyphOutline], output: Path, family: str = "
         return [output]
     if suffix:
         raise InputError(f"{output}: unknown output type {suffix!r} (use .ttf, .otf, .woff2, .ufo or a directory)")
+    names = {ch: glyph_file(output, ch, ".svg").name for ch in outs}  # every name checked before any is written
     with staged_folder(output) as stage:
         for ch, o in outs.items():
-            write_atomic(stage / f"{file_stem(ch)}.svg", svg_document(o))
-    return [output / f"{file_stem(ch)}.svg" for ch in outs]
+            write_atomic(stage / names[ch], svg_document(o))
+    return [output / names[ch] for ch in outs]

@@ -10,7 +10,7 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import InputError
-from ..files import (char_from_filename, check_output_dir, check_writable, file_stem, refuse_existing, staged_folder,
+from ..files import (char_from_filename, check_output_dir, check_writable, glyph_file, refuse_existing, refuse_inputs_as_outputs, staged_folder,
                      write_atomic)
 from ..fonts.build import write_font
 from ..fonts.outline import fit_outlines
@@ -18,6 +18,7 @@ from ..fonts.policy import OutlineSettings, for_lines
 from ..fonts.svg import svg_document
 from ..fonts.write import write_outlines
 from ..images import normalize
+from ..interrupts import stops_deferred
 from ..images.drawing import Style, filled, line_units, read_drawing
 from ..models.inference import (FOLLOW_REF_STEPS, LOW_CONFIDENCE, bank_fonts, default_transfer_checkpoint, leaned_on,
                                 recognise, transfer_params)
@@ -54,13 +55,21 @@ class StyleTransferJob:
     #   references, fonts.corners.reference_style: round, square or a pixel face; 0: as the model draws them)
     weights: tuple | None = None  # a family: one font a weight (100-900), written into the folder ``output``
     variable: bool = False  # with weights: one variable TTF (axis wght), its designspace and UFO masters instead
+    report_json: Path | None = None  # the report written as JSON here too (--json)
     force: bool = False
+
+
+def write_report_json(report: JobReport, path: Path) -> None:
+    """``--json``: the report (files, timings, the training fonts leaned on), atomically."""
+    import json
+
+    write_atomic(path, json.dumps(report.as_dict(), indent=1) + "\n")
 
 
 def family_targets(job: StyleTransferJob) -> dict:
     """What a family job writes into its folder: each weight's font (``Family-Light.ttf`` ...), or for a
     variable font its designspace, the variable TTF and (by weight) the UFO masters."""
-    from ..fonts.metadata import postscript_name
+    from ..names import postscript_name
 
     out = Path(job.output)
     if job.variable:
@@ -85,7 +94,8 @@ def run_style_transfer(job: StyleTransferJob, log=lambda m: None, warn=lambda m:
     if job.weights:  # a family: a folder of fonts, checked before any work
         check_output_dir(job.output)
         refuse_existing(list(family_targets(job).values()), job.force)
-    for out in [None if job.weights else job.output, job.curves, job.preview]:
+    refuse_inputs_as_outputs([job.output, job.svg_dir, job.curves, job.preview, job.report_json], job.refs)
+    for out in [None if job.weights else job.output, job.curves, job.preview, job.report_json]:
         if out is not None:
             check_writable(out, job.force)
 
@@ -97,7 +107,7 @@ def run_style_transfer(job: StyleTransferJob, log=lambda m: None, warn=lambda m:
     chars = job.chars or model.cfg.chars
     if job.svg_dir is not None:  # every SVG's name is checked before anything is written
         check_output_dir(job.svg_dir)
-        refuse_existing([Path(job.svg_dir) / f"{file_stem(c)}.svg" for c in chars], job.force)
+        refuse_existing([glyph_file(job.svg_dir, c, ".svg") for c in chars], job.force)
     t = time.perf_counter()
     if job.ref_char is not None and job.ref_char not in model.cfg.chars:
         raise InputError(f"--char {job.ref_char!r}: the model has no {job.ref_char!r} (it knows {model.cfg.chars})")
@@ -110,7 +120,10 @@ def run_style_transfer(job: StyleTransferJob, log=lambda m: None, warn=lambda m:
     if job.weights:
         if line is not None:
             raise InputError(f"{job.refs[0]}: --weights makes solid faces; give a solid reference, or --as-solid")
-        return _write_family(job, model, np.stack(images), given, chars, report, log, workers, fines)
+        report = _write_family(job, model, np.stack(images), given, chars, report, log, workers, fines)
+        if job.report_json is not None:
+            write_report_json(report, job.report_json)
+        return report
     steps = DEFAULT_STYLE_REFINE_STEPS if job.refine_steps is None else job.refine_steps
     extra = _unasked(chars, given) if line is None else ""
     params = transfer_params(model, np.stack(images), given, chars + extra, steps, FOLLOW_REF_STEPS, report.timings)
@@ -134,6 +147,15 @@ def run_style_transfer(job: StyleTransferJob, log=lambda m: None, warn=lambda m:
                  for c, P in params.items()}  # each solid letter made whole before it is drawn as its contour
         outs = fit_outlines(drawn, for_lines(job.settings, line), workers=workers)
     report.timings["outline"] = time.perf_counter() - t
+    report.glyphs = len(outs)
+    with stops_deferred():  # the font and its SVGs, curves, preview and report are written together
+        _write_outputs(job, outs, params, model, report)
+    return report
+
+
+def _write_outputs(job: StyleTransferJob, outs: dict, params: dict, model, report: JobReport) -> None:
+    """One font's outputs (their names checked before any work): the font, then the SVGs, the curves, the
+    preview and the JSON report."""
     t = time.perf_counter()
     write_outlines(outs, job.output, job.fmt, family=job.family, style=job.style, kern=job.kern,
                    ufo_curves=job.ufo_curves, hint=job.hint,
@@ -143,8 +165,8 @@ def run_style_transfer(job: StyleTransferJob, log=lambda m: None, warn=lambda m:
     if job.svg_dir is not None:
         with staged_folder(job.svg_dir) as stage:  # (their names were checked before anything was written)
             for c, o in outs.items():
-                write_atomic(stage / f"{file_stem(c)}.svg", svg_document(o))
-        report.written += [Path(job.svg_dir) / f"{file_stem(c)}.svg" for c in outs]
+                write_atomic(glyph_file(stage, c, ".svg"), svg_document(o))
+        report.written += [glyph_file(job.svg_dir, c, ".svg") for c in outs]
     if job.curves is not None:
         save_curves(Curves(params, model.cfg.recon.v, model.cfg.recon.p), job.curves)
         report.written.append(job.curves)
@@ -163,8 +185,8 @@ def run_style_transfer(job: StyleTransferJob, log=lambda m: None, warn=lambda m:
             specimen_png(job.output, job.preview)
         report.written.append(job.preview)
         report.timings["preview"] = time.perf_counter() - t
-    report.glyphs = len(outs)
-    return report
+    if job.report_json is not None:
+        write_report_json(report, job.report_json)
 
 
 def _write_family(job: StyleTransferJob, model, refs: np.ndarray, given: list, chars: str, report: JobReport, log,
@@ -223,7 +245,7 @@ def _write_variable(job: StyleTransferJob, own: int, fitted: dict, report: JobRe
     outlines (:mod:`glyph2vec.fonts.masters`), written as UFO masters, a designspace and the variable TTF,
     together into the folder ``job.output``."""
     from ..fonts.masters import compatible, master_outlines, write_variable
-    from ..fonts.metadata import postscript_name
+    from ..names import postscript_name
 
     t = started
     default = fitted[own]

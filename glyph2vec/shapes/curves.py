@@ -27,6 +27,7 @@ from .convention import CONVENTION_VERSION, DEFAULT, Convention
 from ..charsets import is_glyph_key
 from ..errors import Glyph2vecError
 from ..files import write_atomic
+from ..limits import MAX_COEFFICIENT, MAX_CURVES, MAX_CURVES_FILE_BYTES, MAX_GLYPHS, MAX_PRIMITIVES
 
 FORMAT = "glyph2vec-curves"
 FORMAT_VERSION = 1
@@ -55,6 +56,8 @@ class Curves:
                 raise CurvesError(f"glyph {ch!r} has shape {np.shape(P)}, expected ({self.v}, {self.p}, 6)")
             if not np.all(np.isfinite(P)):
                 raise CurvesError(f"glyph {ch!r} has non-finite parameters")
+            if np.abs(P).max(initial=0.0) > MAX_COEFFICIENT:
+                raise CurvesError(f"glyph {ch!r} has parameters over {MAX_COEFFICIENT:g} in size")
 
     def to_json(self, convention: Convention = DEFAULT) -> str:
         doc = {"format": FORMAT, "format_version": FORMAT_VERSION, "v": self.v, "p": self.p,
@@ -69,25 +72,45 @@ def save_curves(curves: Curves, path: Path) -> None:
     write_atomic(path, curves.to_json() + "\n")
 
 
+def _shown(value) -> str:
+    """A JSON value as a message shows it: ``7``, ``"1" (a string)``, ``null``."""
+    return json.dumps(value) + (" (a string)" if isinstance(value, str) else "")
+
+
 def load_curves(path: Path) -> Curves:
     path = Path(path)
     try:
+        size = path.stat().st_size
+        if size > MAX_CURVES_FILE_BYTES:
+            raise CurvesError(f"{path}: {size / 1e6:.0f} MB is too large a curves file "
+                              f"(at most {MAX_CURVES_FILE_BYTES // 1_000_000} MB)")
         doc = json.loads(path.read_text(encoding="utf-8"))
     except FileNotFoundError:
         raise CurvesError(f"{path}: no such file") from None
-    except (OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:
+    except (OSError, UnicodeDecodeError, json.JSONDecodeError, RecursionError) as exc:
         raise CurvesError(f"{path}: not a JSON file ({exc})") from None
     if not isinstance(doc, dict) or doc.get("format") != FORMAT:
         raise CurvesError(f"{path}: not a glyph2vec curves file (no \"format\": \"{FORMAT}\")")
-    if doc.get("format_version") != FORMAT_VERSION:
-        raise CurvesError(f"{path}: curves format version {doc.get('format_version')}, expected {FORMAT_VERSION}")
+    version = doc.get("format_version")
+    if type(version) is not int or version != FORMAT_VERSION:
+        raise CurvesError(f"{path}: curves format version {_shown(version)}, expected the number {FORMAT_VERSION}")
     conv = doc.get("convention", {})
-    if conv.get("version") != CONVENTION_VERSION:
-        raise CurvesError(f"{path}: convention version {conv.get('version')}, expected {CONVENTION_VERSION}")
+    version = conv.get("version") if isinstance(conv, dict) else None
+    if type(version) is not int or version != CONVENTION_VERSION:
+        raise CurvesError(f"{path}: convention version {_shown(version)}, expected the number {CONVENTION_VERSION}")
     try:
         v, p = int(doc["v"]), int(doc["p"])
+        if not (1 <= v <= MAX_PRIMITIVES and 1 <= p <= MAX_CURVES):
+            raise CurvesError(f"{path}: {v} shapes of {p} curves a glyph; at most {MAX_PRIMITIVES} shapes of "
+                              f"{MAX_CURVES} curves")
+        if not isinstance(doc["glyphs"], dict):
+            raise TypeError("\"glyphs\" is not an object")
+        if len(doc["glyphs"]) > MAX_GLYPHS:
+            raise CurvesError(f"{path}: {len(doc['glyphs'])} glyphs; at most {MAX_GLYPHS}")
         glyphs = {ch: np.asarray(P, dtype=np.float32) for ch, P in doc["glyphs"].items()}
-    except (KeyError, TypeError, ValueError) as exc:
+    except CurvesError:
+        raise
+    except (KeyError, TypeError, ValueError, OverflowError) as exc:
         raise CurvesError(f"{path}: malformed curves file ({type(exc).__name__}: {exc})") from None
     try:
         return Curves(glyphs, v, p)

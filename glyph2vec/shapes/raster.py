@@ -64,6 +64,11 @@ def field_image(params, height: int, width: int | None = None, window: Window = 
     return out
 
 
+#: Above this many pixels an image's coverage is computed in bands of rows (memory bounded by a band;
+#: images up to 4096 x 4096 are computed whole, as before).
+BAND_PIXELS = 4096 * 4096
+
+
 @torch.no_grad()
 def coverage(params, height: int, width: int | None = None, window: Window = (-1.0, -1.0, 1.0, 1.0),
              supersample: int = DEFAULT_SUPERSAMPLE, tile_points: int = DEFAULT_TILE_POINTS) -> np.ndarray:
@@ -73,9 +78,17 @@ def coverage(params, height: int, width: int | None = None, window: Window = (-1
         raise ValueError(f"image size must be positive, got {height}x{width}")
     if supersample < 1:
         raise ValueError(f"supersample must be >= 1, got {supersample}")
-    p = _as_params(params)
     x0, y0, x1, y1 = window
     pw, ph = (x1 - x0) / width, (y1 - y0) / height
+    if height * width > BAND_PIXELS and height > CELL:  # a poster-sized image: band by band, in bounded memory
+        rows = max(CELL, BAND_PIXELS // width // CELL * CELL)
+        out = np.empty((height, width), np.float32)
+        for r in range(0, height, rows):
+            n = min(rows, height - r)
+            out[r:r + n] = coverage(params, n, width, (x0, y0 + r * ph, x1, y0 + (r + n) * ph), supersample,
+                                    tile_points)
+        return out
+    p = _as_params(params)
     s = supersample
     if height * width <= FULL_SUPERSAMPLE_MAX or s == 1:
         if s == 1:
@@ -158,9 +171,11 @@ def to_uint8(image: np.ndarray) -> np.ndarray:
 
 
 def save_png(image: np.ndarray, path: Path) -> None:
-    from PIL import Image
+    """A float image (0 ink .. 1 paper) as an 8-bit gray PNG, written atomically (the old file or the
+    whole new one, whatever stops the write)."""
+    from ..files import png_bytes, write_atomic
 
-    Image.fromarray(to_uint8(image), mode="L").save(path)
+    write_atomic(path, png_bytes(to_uint8(image)))
 
 
 # --------------------------------------------------------------------------- the ramp of the outline
