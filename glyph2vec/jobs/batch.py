@@ -293,18 +293,18 @@ def plan_batch(fonts: list[BatchFont], outdir: Path, converter, force: bool) -> 
 def _convert(converter, font: BatchFont, stage: Path, threads: int) -> FontResult:
     """One font converted into its staging folder (in a worker or here): its result, FAILED with the
     one-line reason when the job refused it."""
-    from ..errors import Glyph2vecError
+    from ..errors import Glyph2vecError, os_error_line
 
     t = time.perf_counter()
-    _remove(stage)
-    stage.mkdir(parents=True)
     output = str(stage.parent.parent / converter.outputs(font)[0])
     try:
+        _remove(stage)
+        stage.mkdir(parents=True)
         report = converter.convert(font, stage, threads)
-    except Glyph2vecError as exc:
+    except (Glyph2vecError, OSError) as exc:  # a bad input, or a full disk: this font fails, the batch goes on
         _remove(stage)
         return FontResult(font.name, str(font.source), output, FAILED, seconds=time.perf_counter() - t,
-                          message=str(exc))
+                          message=str(exc) if isinstance(exc, Glyph2vecError) else os_error_line(exc))
     missing = [o for o in converter.outputs(font) if not (stage / o).exists()]
     if missing:  # e.g. no image of the folder names a character: the job wrote SVGs but no font
         _remove(stage)
