@@ -4,7 +4,8 @@
                              [--only PART ...]
 
 Run from the repository root. The parts (backend, dataset, model, outlines, fonts, inputs, large,
-sheets, transfer, generated, ufo, fontbakery, fuzz, startup, batch, structure, drawings, templates, family, whole) live in the
+sheets, transfer, generated, ufo, fontbakery, fuzz, startup, batch, structure, drawings, templates, family, whole,
+hostile) live in the
 modules of this folder
 (``generated`` in outlines, ``ufo`` and ``fontbakery`` in fonts); sections whose inputs are missing (the
 corpus, the datasets) are reported as skipped, and ``--skip`` keeps a part's previous sections.
@@ -20,8 +21,8 @@ from pathlib import Path
 
 from glyph2vec import __version__
 
-from benchmarks import (backend, batch, dataset, drawings, family, fonts, fuzz, inputs, large, model, outlines, sheets,
-                        startup, structure, templates, transfer, whole)
+from benchmarks import (backend, batch, dataset, drawings, family, fonts, fuzz, hostile, inputs, large, model, outlines,
+                        sheets, startup, structure, templates, transfer, whole)
 
 
 #: Each part of the bench and the headings of the sections it writes (what ``--skip`` keeps).
@@ -46,6 +47,7 @@ PARTS = {
     "templates": ("## Handwriting templates",),
     "family": ("## Families",),
     "whole": ("## Whole letters",),
+    "hostile": ("## Hostile inputs",),
 }
 
 
@@ -135,6 +137,7 @@ def main(argv=None) -> None:
         "templates": lambda: templates.bench_templates(lines, recon, a.corpus),
         "family": lambda: family.bench_family(lines, a.corpus),
         "whole": lambda: whole.bench_whole(lines, a.transfer),
+        "hostile": lambda: hostile.bench_hostile(lines),
     }
     for part, run in runs.items():
         t = time.time()

@@ -166,8 +166,20 @@ def render(params, height: int, width: int | None = None, window: Window = (-1.0
     return 1.0 - coverage(params, height, width, window, supersample, tile_points)
 
 
+#: Pixels converted to 8 bits at a time (the float temporaries of a poster-sized image stay small).
+UINT8_CHUNK = 1 << 22
+
+
 def to_uint8(image: np.ndarray) -> np.ndarray:
-    return np.round(np.clip(image, 0.0, 1.0) * 255.0).astype(np.uint8)
+    """A float image in [0, 1] as 8-bit gray, converted a band of rows at a time."""
+    image = np.asarray(image)
+    if image.ndim < 2:
+        return np.round(np.clip(image, 0.0, 1.0) * 255.0).astype(np.uint8)
+    out = np.empty(image.shape, np.uint8)
+    rows = max(1, UINT8_CHUNK // max(1, image[0].size))
+    for r in range(0, image.shape[0], rows):
+        out[r:r + rows] = np.round(np.clip(image[r:r + rows], 0.0, 1.0) * 255.0)
+    return out
 
 
 def save_png(image: np.ndarray, path: Path) -> None:
