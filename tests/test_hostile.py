@@ -297,30 +297,34 @@ def _archive(root: Path, n: int) -> Path:
 linux_only = pytest.mark.skipif(not Path("/proc/self/stat").exists(), reason="reads processes from /proc (Linux)")
 
 
+def _stopped(args, cwd: Path, sig: int, workers: int, ready=lambda: True) -> tuple:
+    """Run a command, and once ``workers`` spawned workers are up and ``ready()`` holds, send it ``sig``:
+    (its exit status, its stderr, the processes that were below it)."""
+    proc = _start(args, cwd)
+    try:
+        assert _wait_for(lambda: len(_workers(proc.pid)) >= workers, 60), "the workers never started"
+        kids = _descendants(proc.pid)
+        assert _wait_for(ready, 120), "what was waited for never came"
+        proc.send_signal(sig)
+        _, err = proc.communicate(timeout=30)
+    finally:
+        proc.kill()
+    return proc.returncode, err, kids
+
+
 @linux_only
 @pytest.mark.workers
 def test_sigterm_of_a_two_worker_batch_stops_it_like_ctrl_c(tmp_path):
     """Exit 143 with a message, the fonts done so far whole and in the summary, no staging, no process left."""
     root, out = _archive(tmp_path / "root", 4), tmp_path / "out"
-    proc = _start(["vectorize", "--each", str(root), "-o", str(out), "--jobs", "2"], tmp_path)
-    try:
-        assert _wait_for(lambda: len(_workers(proc.pid)) >= 2, 60), "the workers never started"
-        kids = _descendants(proc.pid)
-        assert _wait_for(lambda: any(out.glob("*.ttf")), 120), "no font was written"
-        proc.send_signal(signal.SIGTERM)
-        _, err = proc.communicate(timeout=30)
-    finally:
-        proc.kill()
-    assert proc.returncode == 143, err
-    assert "stopped (SIGTERM)" in err and "Traceback" not in err
-    assert (out / "summary.csv").exists()
-    rows = (out / "summary.csv").read_text().splitlines()[1:]
-    statuses = [r.split(",")[3] for r in rows]
+    rc, err, kids = _stopped(["vectorize", "--each", str(root), "-o", str(out), "--jobs", "2"], tmp_path,
+                             signal.SIGTERM, 2, lambda: any(out.glob("*.ttf")))
+    assert rc == 143 and "stopped (SIGTERM)" in err and "Traceback" not in err, err
+    rows = [r.split(",") for r in (out / "summary.csv").read_text().splitlines()[1:]]
+    statuses = [r[3] for r in rows]
     assert len(rows) == 4 and "written" in statuses and set(statuses) <= {"written", "not done"}, rows
-    for name in (r.split(",")[0] for r in rows if r.split(",")[3] == "written"):
-        assert (out / f"{name}.ttf").stat().st_size > 0
-    leftovers = [p for p in out.rglob("*") if p.name.endswith((".stage", ".partial", ".tmp"))]
-    assert not leftovers
+    assert all((out / f"{r[0]}.ttf").stat().st_size > 0 for r in rows if r[3] == "written")
+    assert not [p for p in out.rglob("*") if p.name.endswith((".stage", ".partial", ".tmp"))]
     assert _wait_for(lambda: not _alive(kids), 5), f"workers left: {_alive(kids)}"
 
 
@@ -328,15 +332,8 @@ def test_sigterm_of_a_two_worker_batch_stops_it_like_ctrl_c(tmp_path):
 @pytest.mark.workers
 def test_workers_end_within_seconds_when_their_parent_is_killed(tmp_path):
     root, out = _archive(tmp_path / "root", 3), tmp_path / "out"
-    proc = _start(["vectorize", "--each", str(root), "-o", str(out), "--jobs", "2"], tmp_path)
-    try:
-        assert _wait_for(lambda: len(_workers(proc.pid)) >= 2, 60), "the workers never started"
-        kids = _workers(proc.pid)
-        time.sleep(1.0)  # at work
-        proc.send_signal(signal.SIGKILL)
-        proc.wait(timeout=10)
-    finally:
-        proc.kill()
+    _, _, kids = _stopped(["vectorize", "--each", str(root), "-o", str(out), "--jobs", "2"], tmp_path,
+                          signal.SIGKILL, 2, lambda: time.sleep(1.0) or True)  # at work
     assert _wait_for(lambda: not _alive(kids), 5), f"workers outlived their parent: {_alive(kids)}"
 
 
@@ -345,18 +342,10 @@ def test_workers_end_within_seconds_when_their_parent_is_killed(tmp_path):
 def test_sigterm_of_a_style_transfer_leaves_no_staging_and_no_worker(tmp_path):
     out = tmp_path / "out"
     out.mkdir()
-    proc = _start(["style-transfer", str(ABEEZEE / "H.png"), "-o", str(out / "f.ttf"), "--svg-dir",
-                   str(out / "svgs"), "--jobs", "2"], tmp_path)
-    try:
-        assert _wait_for(lambda: len(_workers(proc.pid)) >= 1, 60), "the outline workers never started"
-        kids = _descendants(proc.pid)
-        time.sleep(2.0)
-        proc.send_signal(signal.SIGTERM)
-        _, err = proc.communicate(timeout=30)
-    finally:
-        proc.kill()
-    assert proc.returncode in (143, 0), err  # 0: it had finished before the stop came
-    if proc.returncode == 143:
+    rc, err, kids = _stopped(["style-transfer", str(ABEEZEE / "H.png"), "-o", str(out / "f.ttf"), "--svg-dir",
+                              str(out / "svgs"), "--jobs", "2"], tmp_path, signal.SIGTERM, 1)
+    assert rc in (143, 0), err  # 0: it had finished before the stop came
+    if rc == 143:
         assert "stopped (SIGTERM)" in err and "Traceback" not in err
         assert (out / "f.ttf").exists() == (out / "svgs").exists()  # written together, or neither
     assert not [p for p in out.rglob("*") if p.name.startswith(".")]
