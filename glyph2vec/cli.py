@@ -16,7 +16,7 @@ import click
 
 from . import __version__
 from .errors import plural
-from .files import refuse_inputs_as_outputs
+from .files import refuse_inputs_as_outputs, unique_paths
 from .limits import MAX_FRAMES, MAX_IMAGE_SIDE, MAX_STRIP_PIXELS
 
 # --------------------------------------------------------------------------- options, defined once
@@ -1051,7 +1051,7 @@ def style_transfer(obj, refs, output, fmt, family, style, ref_char, chars, refin
         from .models.inference import use_threads
 
         use_threads(jobs)  # the CPUs this process may use, as vectorize
-        job = StyleTransferJob(refs=tuple(refs), output=output, fmt=fmt, family=family, style=style,
+        job = StyleTransferJob(refs=tuple(unique_paths(refs)), output=output, fmt=fmt, family=family, style=style,
                                ref_char=ref_char, chars=chars,
                                refine_steps=refine, svg_dir=svg_dir, curves=curves_out, preview=preview,
                                checkpoint=checkpoint, settings=_outline_settings(tolerance, no_tidy), kern=not no_kern,

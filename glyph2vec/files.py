@@ -105,15 +105,24 @@ def glyph_file(folder, key: str, suffix: str) -> Path:
 
 
 def write_atomic(path, data: bytes | str) -> None:
-    """Write a file so that it is either the old one or the complete new one: a temporary file in
-    the same folder, flushed to disk, then renamed over ``path``."""
-    path = Path(path)
+    """Write a file so that it is either the old one or the complete new one (:func:`atomic_file`)."""
     raw = data.encode("utf-8") if isinstance(data, str) else data
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+    with atomic_file(path) as f:
+        f.write(raw)
+
+
+@contextmanager
+def atomic_file(path):
+    """A binary file to write ``path`` through, atomically: a temporary file in the same folder, flushed
+    to disk and renamed over ``path`` when the block ends; an error or a stop inside the block removes
+    it and leaves ``path`` as it was. The one atomic write of every writer."""
+    path = Path(path)
+    sweep_stale(path)
+    fd, tmp = tempfile.mkstemp(prefix=staging_prefix(path), suffix=".tmp", dir=path.parent)
     try:
         os.chmod(tmp, 0o666 & ~_umask())  # mkstemp makes it private (0600); give it what open() would
         with os.fdopen(fd, "wb") as f:
-            f.write(raw)
+            yield f
             f.flush()
             os.fsync(f.fileno())
         os.replace(tmp, path)
@@ -130,6 +139,18 @@ def refuse_overwrite(path: Path, force: bool) -> None:
     """The one overwrite rule: nothing that exists is written over without ``force``."""
     if Path(path).exists() and not force:
         raise InputError(f"{path}: already exists (use --force to overwrite)")
+
+
+def unique_paths(paths) -> list[Path]:
+    """The paths in order, each file once: a file given twice, or by a link and by its name, is kept at
+    its first mention."""
+    out, seen = [], set()
+    for p in paths:
+        key = os.path.normcase(os.path.realpath(p))
+        if key not in seen:
+            seen.add(key)
+            out.append(Path(p))
+    return out
 
 
 def refuse_inputs_as_outputs(outputs, inputs) -> None:
@@ -255,7 +276,8 @@ def staged_folder(path):
         raise InputError(f"{path}: exists and is not a folder")
     parent = path.parent
     make_output_dir(parent)
-    stage = Path(tempfile.mkdtemp(prefix=f".{path.name}.", suffix=".partial", dir=parent))
+    sweep_stale(path)
+    stage = Path(tempfile.mkdtemp(prefix=staging_prefix(path), suffix=".partial", dir=parent))
     try:
         yield stage
         if not path.exists():
@@ -324,6 +346,47 @@ def _read_pid(path: Path) -> int | None:
     except (OSError, UnicodeDecodeError):
         return None
     return int(text) if text.isdigit() else None
+
+
+def staging_prefix(path: Path) -> str:
+    """The name a staging file or folder beside ``path`` starts with: ``.<name>.<pid>.``, so that one left
+    by a process that was killed (SIGKILL, a power cut) can be told and swept (:func:`sweep_stale`)."""
+    return f".{Path(path).name}.{os.getpid()}."
+
+
+def sweep_stale(path: Path) -> None:
+    """Remove the staging files and folders beside ``path`` left by processes that have died (POSIX;
+    elsewhere nothing is swept). A live process's staging is never touched."""
+    path = Path(path)
+    if os.name != "posix" or not path.parent.is_dir():
+        return
+    head = f".{path.name}."
+    try:
+        names = [e.name for e in os.scandir(path.parent) if e.name.startswith(head)]
+    except OSError:
+        return
+    for name in names:
+        pid = name[len(head):].split(".", 1)[0]
+        if pid.isdigit() and int(pid) != os.getpid() and not _alive(int(pid)):
+            target = path.parent / name
+            shutil.rmtree(target, ignore_errors=True) if target.is_dir() else _unlink_quietly(target)
+
+
+def _alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except OSError:  # another user's process: alive
+        return True
+    return True
+
+
+def _unlink_quietly(path: Path) -> None:
+    try:
+        path.unlink()
+    except OSError:
+        pass
 
 
 def _umask() -> int:

@@ -597,3 +597,49 @@ def test_the_messages_say_what_is_wrong(tmp_path):
     with pytest.raises(CurvesError, match=r'version "1" \(a string\), expected the number 1'):
         load_curves(tmp_path / "s.json")
     assert not list(tmp_path.glob("*.ttf")) and not list(tmp_path.glob("*.pdf"))
+
+
+def test_sighup_and_sigterm_raise_the_stop_with_their_exit_status():
+    from glyph2vec.interrupts import Interrupted, stops_raised
+
+    for name, status in (("SIGHUP", 129), ("SIGTERM", 143), ("SIGINT", 130)):
+        if not hasattr(signal, name):
+            continue
+        before = signal.getsignal(getattr(signal, name))
+        with pytest.raises(Interrupted) as stop:
+            with stops_raised():
+                os.kill(os.getpid(), getattr(signal, name))
+                time.sleep(1.0)
+        assert stop.value.exit_status == status and stop.value.name == name
+        assert signal.getsignal(getattr(signal, name)) == before  # put back afterwards
+
+
+def test_a_sheet_with_hostile_letters_writes_only_inside_its_output(tmp_path):
+    """A sheet's letters name its SVGs (and label its preview) through the same safe names."""
+    sheet = ROOT / "examples" / "sheet" / "abeezee-sheet.jpg"
+    from glyph2vec.images.sheet import split_sheet
+    from glyph2vec.images.normalize import read_image
+
+    n = len(split_sheet(read_image(sheet), str(sheet)).glyphs)
+    hostile = ["/", ".", "\\", "~", ":", "*", "?", '"', "<", ">", "|", "{..}"]
+    chars = " ".join((hostile * (n // len(hostile) + 1))[:n - 1]) + " ." if n > 1 else "/"
+    before = _all_files(tmp_path)
+    r = CliRunner().invoke(main, ["vectorize", str(sheet), "-o", str(tmp_path / "out"), "--chars", chars,
+                                  "--preview", str(tmp_path / "preview.png")])
+    assert r.exit_code in (0, 1), r.output
+    new = _all_files(tmp_path) - before
+    assert new and all((tmp_path / "out") in p.parents or p == tmp_path / "preview.png" for p in new), new
+
+
+@linux_only
+def test_staging_left_by_a_killed_process_is_swept_by_the_next_write(tmp_path):
+    dead = subprocess.run([sys.executable, "-c", "import os; print(os.getpid())"], capture_output=True,
+                          text=True).stdout.strip()
+    (tmp_path / f".f.ttf.{dead}.abc.tmp").write_bytes(b"half a font")
+    (tmp_path / f".svgs.{dead}.abc.partial").mkdir()
+    mine = tmp_path / f".f.ttf.{os.getpid()}.xyz.tmp"  # a live process's (this one's) is kept
+    mine.write_bytes(b"in use")
+    files.write_atomic(tmp_path / "f.ttf", b"font")
+    with files.staged_folder(tmp_path / "svgs") as stage:
+        (stage / "a.svg").write_text("<svg/>")
+    assert sorted(p.name for p in tmp_path.iterdir()) == sorted(["f.ttf", "svgs", mine.name])

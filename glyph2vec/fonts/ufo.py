@@ -25,6 +25,7 @@ from fontTools.pens.recordingPen import RecordingPen
 from fontTools.pens.reverseContourPen import ReverseContourPen
 
 from .. import __version__
+from ..files import staging_prefix, sweep_stale
 from ..limits import MAX_COORDINATE, MAX_GLYPHS, MAX_POINTS
 from ..shapes.convention import DEFAULT, Convention
 from .build import kerning_pairs
@@ -162,7 +163,8 @@ def write_ufo(outlines: dict[str, GlyphOutline], path: Path, **kwargs) -> None:
     it (an existing UFO there is replaced only once the new one is complete)."""
     path = Path(path)
     font = build_ufo(outlines, **kwargs)
-    tmp = Path(tempfile.mkdtemp(prefix=f".{path.name}.", dir=path.parent))
+    sweep_stale(path)
+    tmp = Path(tempfile.mkdtemp(prefix=staging_prefix(path), dir=path.parent))
     try:
         font.save(tmp / path.name)
         if path.exists():

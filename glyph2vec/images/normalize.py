@@ -539,14 +539,9 @@ def collect_images(inputs) -> list[Path]:
     given twice (or by a link and by its name) is read once."""
     import os
 
-    out, seen = [], set()
+    from ..files import unique_paths
 
-    def add(p: Path) -> None:
-        key = os.path.normcase(os.path.realpath(p))
-        if key not in seen:
-            seen.add(key)
-            out.append(p)
-
+    out = []
     for item in inputs:
         item = Path(item)
         if item.is_dir():
@@ -561,11 +556,10 @@ def collect_images(inputs) -> list[Path]:
                     if p.is_symlink() and not _inside(os.path.realpath(p), top):
                         continue  # a link out of the folder
                     found.append(p)
-            for p in sorted(found):
-                add(p)
+            out += sorted(found)
         else:
-            add(item)
-    return out
+            out.append(item)
+    return unique_paths(out)
 
 
 def _inside(path: str, folder: str) -> bool:

@@ -17,7 +17,6 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Callable, Iterable, Sequence
 
-import os
 
 import numpy as np
 
@@ -198,19 +197,19 @@ def build_dataset(
 
 
 def save_dataset(ds: GlyphDataset, path: Path) -> None:
-    """Write atomically (temp file, then rename)."""
-    path = Path(path)
-    tmp = path.with_name(path.name + ".tmp.npz")
-    np.savez(
-        tmp,
-        images=ds.images,
-        paths=np.array(ds.paths, dtype=str),
-        chars=np.array(ds.chars),
-        size=np.array(ds.size),
-        convention_version=np.array(CONVENTION_VERSION),
-        format_version=np.array(DATASET_FORMAT_VERSION),
-    )
-    os.replace(tmp, path)
+    """Write atomically (:func:`glyph2vec.files.atomic_file`)."""
+    from ..files import atomic_file
+
+    with atomic_file(path) as f:
+        np.savez(
+            f,
+            images=ds.images,
+            paths=np.array(ds.paths, dtype=str),
+            chars=np.array(ds.chars),
+            size=np.array(ds.size),
+            convention_version=np.array(CONVENTION_VERSION),
+            format_version=np.array(DATASET_FORMAT_VERSION),
+        )
 
 
 def load_dataset(path: Path) -> GlyphDataset:
