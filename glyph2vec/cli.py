@@ -207,7 +207,7 @@ class Shell(click.Group):
     here, once for all commands (``--debug`` shows the traceback instead)."""
 
     def invoke(self, ctx):
-        from .errors import Glyph2vecError, os_error_line
+        from .errors import Glyph2vecError, one_line, os_error_line
         from .interrupts import exit_status, stops_raised
 
         try:
@@ -216,11 +216,11 @@ class Shell(click.Group):
         except Glyph2vecError as exc:
             if ctx.obj is not None and ctx.obj.traceback:
                 raise
-            raise click.ClickException(str(exc)) from None
+            raise click.ClickException(one_line(str(exc))) from None
         except OSError as exc:  # a full disk, a folder that is a file, a file gone: the file and the problem
             if ctx.obj is not None and ctx.obj.traceback:
                 raise
-            raise click.ClickException(os_error_line(exc)) from None
+            raise click.ClickException(one_line(os_error_line(exc))) from None
         except KeyboardInterrupt as exc:
             name = getattr(exc, "name", "SIGINT")
             click.echo("interrupted" if name == "SIGINT" else f"stopped ({name})", err=True)
@@ -595,8 +595,10 @@ fail_fast = click.option("--fail-fast", is_flag=True,
 
 def _report_failures(obj, report) -> None:
     """Each input that failed: one line in the one error form (``Error: <file>: <problem>``)."""
+    from .errors import one_line
+
     for line in report.failures:
-        click.echo(f"Error: {line}", err=True)
+        click.echo(f"Error: {one_line(line)}", err=True)
 
 
 # --------------------------------------------------------------------------- batches (--each)

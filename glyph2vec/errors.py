@@ -30,3 +30,12 @@ def os_error_line(exc: OSError) -> str:
     what = exc.strerror or str(exc) or type(exc).__name__
     names = [n for n in (exc.filename, getattr(exc, "filename2", None)) if n is not None]
     return f"{': '.join(map(str, names))}: {what}" if names else what
+
+
+def one_line(message: str) -> str:
+    """A message as one printable line: a line break or control character inside it (a file or glyph name
+    can hold one) is shown escaped (``\\x85``), so an error stays one line naming its file."""
+    import unicodedata
+
+    return "".join(c.encode("unicode_escape").decode("ascii") if unicodedata.category(c) in ("Cc", "Zl", "Zp")
+                   else c for c in message)

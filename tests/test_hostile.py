@@ -643,3 +643,40 @@ def test_staging_left_by_a_killed_process_is_swept_by_the_next_write(tmp_path):
     with files.staged_folder(tmp_path / "svgs") as stage:
         (stage / "a.svg").write_text("<svg/>")
     assert sorted(p.name for p in tmp_path.iterdir()) == sorted(["f.ttf", "svgs", mine.name])
+
+
+_NAME = st.text(st.characters(blacklist_categories=("Cs",)), min_size=1, max_size=12)
+_COORD = st.one_of(*[st.floats(-100, 800)] * 8, st.sampled_from([math.nan, math.inf, -math.inf, 1e12, 0.0]))
+_CODE = st.one_of(st.integers(0x21, 0x7E), st.integers(0xA0, 0x17F), st.integers(0, 0x10FFFF))
+
+
+@given(st.lists(st.tuples(_NAME, _CODE, st.lists(st.tuples(_COORD, _COORD), min_size=3,
+                                                                     max_size=6)), min_size=1, max_size=3),
+       st.sampled_from(["svgs", "f.ufo", "f.ttf"]))
+@settings(max_examples=25, deadline=None, suppress_health_check=list(HealthCheck))
+def test_fuzzed_ufos_write_nothing_outside_the_output_or_fail_in_one_line(tmp_path_factory, glyphs, target):
+    import ufoLib2
+
+    tmp = tmp_path_factory.mktemp("ufo")
+    font = ufoLib2.Font()
+    for name, cp, points in glyphs:
+        if name in font or name in (".notdef",):
+            continue
+        g = font.newGlyph(name)
+        g.unicodes, g.width = [cp], 600
+        pen = g.getPen()
+        pen.moveTo(points[0])
+        for pt in points[1:]:
+            pen.lineTo(pt)
+        pen.closePath()
+    try:
+        font.save(tmp / "in.ufo")
+    except Exception:  # noqa: BLE001 - a UFO that ufoLib2 itself will not write is no input
+        return
+    before = _all_files(tmp)
+    r = CliRunner().invoke(main, ["export", str(tmp / "in.ufo"), "-o", str(tmp / target), "--no-hint"])
+    assert r.exception is None or isinstance(r.exception, SystemExit), r.output
+    assert r.exit_code in (0, 1), r.output
+    if r.exit_code == 1:
+        assert r.output.startswith("Error: ") and len(r.output.strip().splitlines()) == 1, r.output
+    assert all(tmp / target in p.parents or p == tmp / target for p in _all_files(tmp) - before)

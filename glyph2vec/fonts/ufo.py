@@ -25,6 +25,7 @@ from fontTools.pens.recordingPen import RecordingPen
 from fontTools.pens.reverseContourPen import ReverseContourPen
 
 from .. import __version__
+from ..charsets import is_glyph_key
 from ..files import staging_prefix, sweep_stale
 from ..limits import MAX_COORDINATE, MAX_GLYPHS, MAX_POINTS
 from ..shapes.convention import DEFAULT, Convention
@@ -266,7 +267,7 @@ def read_ufo(path: Path) -> UFOSource:
         if g.name in (".notdef", "space"):
             continue
         ch = chr(g.unicodes[0]) if g.unicodes else key_of_glyph_name(g.name)  # alternates and ligatures by name
-        if ch is None:
+        if ch is None or not is_glyph_key(ch):  # a control character's glyph (CR, NUL) is no glyph of ours
             continue
         _check_points(path, g)
         rec = RecordingPen()
