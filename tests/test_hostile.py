@@ -316,13 +316,13 @@ def _stopped(args, cwd: Path, sig: int, workers: int, ready=lambda: True) -> tup
 @pytest.mark.workers
 def test_sigterm_of_a_two_worker_batch_stops_it_like_ctrl_c(tmp_path):
     """Exit 143 with a message, the fonts done so far whole and in the summary, no staging, no process left."""
-    root, out = _archive(tmp_path / "root", 4), tmp_path / "out"
+    root, out = _archive(tmp_path / "root", 8), tmp_path / "out"
     rc, err, kids = _stopped(["vectorize", "--each", str(root), "-o", str(out), "--jobs", "2"], tmp_path,
                              signal.SIGTERM, 2, lambda: any(out.glob("*.ttf")))
     assert rc == 143 and "stopped (SIGTERM)" in err and "Traceback" not in err, err
     rows = [r.split(",") for r in (out / "summary.csv").read_text().splitlines()[1:]]
     statuses = [r[3] for r in rows]
-    assert len(rows) == 4 and "written" in statuses and set(statuses) <= {"written", "not done"}, rows
+    assert len(rows) == 8 and "written" in statuses and set(statuses) <= {"written", "not done"}, rows
     assert all((out / f"{r[0]}.ttf").stat().st_size > 0 for r in rows if r[3] == "written")
     assert not [p for p in out.rglob("*") if p.name.endswith((".stage", ".partial", ".tmp"))]
     assert _wait_for(lambda: not _alive(kids), 5), f"workers left: {_alive(kids)}"
