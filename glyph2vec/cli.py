@@ -687,13 +687,19 @@ class Progress:
         else:
             line = f"{head}: {plural(r.glyphs, 'glyph')} in {r.seconds:.1f} s" + (
                 f" ({plural(len(r.warnings), 'warning')}: see the summary)" if r.warnings else "")
+        detail = [f"  {x}" for x in r.readings] + ([f"  {r.leans_on}"] if r.leans_on else [])
         if not self.tty:
             if self.obj.verbosity >= 1 or r.status == FAILED:
                 click.echo(line, file=self.stream)
+            if self.obj.verbosity >= 1 and r.status != SKIPPED:
+                for x in detail:
+                    click.echo(x, file=self.stream)
             return
         self.stream.write("\r\x1b[K")
-        if r.status == FAILED or (r.warnings and self.obj.verbosity >= 1):
+        if r.status == FAILED or ((r.warnings or r.readings) and self.obj.verbosity >= 1):
             self.stream.write(line + "\n")
+        if self.obj.verbosity >= 1 and r.status != SKIPPED:
+            self.stream.write("".join(x + "\n" for x in detail))
         if self.obj.verbosity >= 1 and done < total:
             filled = round(20 * done / total)
             self.stream.write(f"[{'#' * filled}{'-' * (20 - filled)}] {done}/{total}  {r.name}  "
@@ -1071,8 +1077,7 @@ def style_transfer(obj, refs, output, fmt, family, style, ref_char, chars, refin
         if extra is not None:
             obj.info(f"wrote {extra}")
     if report.leans_on:  # provenance: a design sold as new should know what it was retrieved from
-        obj.info(f"leans on {plural(len(report.leans_on), 'training font')} (each {report.leans_on[0].weight:.0%} of "
-                 "the retrieved answer): " + "; ".join(f"{f.family} {f.style} ({f.license})" for f in report.leans_on))
+        obj.info(report.leans_on_line())
     obj.debug("stages: " + ", ".join(f"{k} {v:.2f} s" for k, v in report.timings.items()))
 
 

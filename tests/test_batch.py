@@ -125,8 +125,15 @@ def test_style_transfer_each_makes_one_font_a_reference_as_single_calls_do(tmp_p
     r = CliRunner().invoke(main, ["style-transfer", "--each", str(refs), "-o", str(tmp_path / "out"),
                                   "--chars", "HOna", "--jobs", "1", "--force"])
     assert r.exit_code == 0, r.output
-    assert [(row["name"], row["status"], row["glyphs"]) for row in _summary(tmp_path / "out" / "summary.csv")] == [
+    rows = _summary(tmp_path / "out" / "summary.csv")
+    assert [(row["name"], row["status"], row["glyphs"]) for row in rows] == [
         ("pair", "written", "4"), ("plain", "written", "4")]
+    # what a single run says, a batch says too: the classifier's reading of an unnamed reference, and the
+    # training fonts leaned on with their licences, in the log and in the summary
+    assert rows[1]["readings"].startswith(f"{refs / 'plain.png'}: read as 'R' (p = ") and rows[0]["readings"] == ""
+    assert all(row["leans_on"].startswith("leans on 4 training fonts") and "(OFL-1.1)" in row["leans_on"]
+               for row in rows)
+    assert f"  {refs / 'plain.png'}: read as 'R'" in r.output and r.output.count("  leans on 4 training fonts") == 2
     single = tmp_path / "single.ttf"
     r = CliRunner().invoke(main, ["style-transfer", str(refs / "plain.png"), "-o", str(single), "--chars", "HOna",
                                   "--family", "Glyph2vec Transfer plain"])

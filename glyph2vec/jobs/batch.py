@@ -40,7 +40,8 @@ LOCK_FILE = "lock"
 #: The summary written beside the fonts unless ``--summary`` says where (a shard's: ``summary-K-of-N.csv``).
 SUMMARY_FILE = "summary.csv"
 #: The summary's columns, in order.
-SUMMARY_FIELDS = ("name", "input", "output", "status", "glyphs", "warnings", "seconds", "message")
+SUMMARY_FIELDS = ("name", "input", "output", "status", "glyphs", "warnings", "seconds", "message", "readings",
+                  "leans_on")
 
 # A font's status in the summary.
 WRITTEN = "written"  # converted and written by this run
@@ -74,11 +75,14 @@ class FontResult:
     warnings: tuple = ()  # one line each: inputs of the font that were left out, readings in doubt
     seconds: float = 0.0
     message: str = ""  # why it failed
+    readings: tuple = ()  # the classifier's readings of its letters (JobReport.readings), one line each
+    leans_on: str = ""  # style-transfer: the training fonts it leans on, with licences (JobReport.leans_on_line)
 
     def row(self) -> dict:
         return {"name": self.name, "input": self.input, "output": self.output, "status": self.status,
                 "glyphs": self.glyphs, "warnings": len(self.warnings), "seconds": f"{self.seconds:.2f}",
-                "message": self.message or " | ".join(self.warnings)}
+                "message": self.message or " | ".join(self.warnings), "readings": " | ".join(self.readings),
+                "leans_on": self.leans_on}
 
 
 # --------------------------------------------------------------------------- finding and sharing fonts
@@ -275,7 +279,8 @@ def plan_batch(fonts: list[BatchFont], outdir: Path, converter, force: bool) -> 
         if not force and same and record.get("state") == "done" and len(present) == len(outs):
             known[font.name] = FontResult(font.name, str(font.source), output, SKIPPED, record.get("glyphs", 0),
                                           tuple(record.get("warnings", ())), record.get("seconds", 0.0),
-                                          "done by an earlier run")
+                                          "done by an earlier run", tuple(record.get("readings", ())),
+                                          record.get("leans_on", ""))
             continue
         if present and not force and not (record is not None and record.get("state") == "moving"):
             first = Path(outdir) / present[0]
@@ -312,7 +317,8 @@ def _convert(converter, font: BatchFont, stage: Path, threads: int) -> FontResul
         return FontResult(font.name, str(font.source), output, FAILED, report.glyphs,
                           seconds=time.perf_counter() - t, message=why)
     return FontResult(font.name, str(font.source), output, WRITTEN, report.glyphs,
-                      tuple(report.failures + report.warnings), time.perf_counter() - t)
+                      tuple(report.failures + report.warnings), time.perf_counter() - t,
+                      readings=tuple(report.readings), leans_on=report.leans_on_line())
 
 
 def _commit(outdir: Path, font: BatchFont, converter, result: FontResult) -> None:
@@ -320,6 +326,7 @@ def _commit(outdir: Path, font: BatchFont, converter, result: FontResult) -> Non
     outs = converter.outputs(font)
     record = {"input": str(font.source), "options": _options_key(converter), "signature": _signature(font),
               "outputs": outs, "glyphs": result.glyphs, "warnings": list(result.warnings),
+              "readings": list(result.readings), "leans_on": result.leans_on,
               "seconds": round(result.seconds, 3), "state": "moving"}
     _write_record(outdir, font.name, record)
     stage = _stage_path(outdir, font.name)

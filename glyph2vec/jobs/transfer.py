@@ -111,7 +111,7 @@ def run_style_transfer(job: StyleTransferJob, log=lambda m: None, warn=lambda m:
     t = time.perf_counter()
     if job.ref_char is not None and job.ref_char not in model.cfg.chars:
         raise InputError(f"--char {job.ref_char!r}: the model has no {job.ref_char!r} (it knows {model.cfg.chars})")
-    images, given = read_references(model, grays, job.refs, job.ref_char, log, warn)
+    images, given = read_references(model, grays, job.refs, job.ref_char, log, warn, report.readings)
     line, drawings = (None, None) if job.as_solid else _outline_line(grays, given, job.refs, log)
     if line is not None:  # an outline face: the model is shown the letters its lines go round
         images = _place_references([filled(g, d) for g, d in zip(grays, drawings)], given, job.refs)
@@ -351,9 +351,10 @@ def _outline_line(grays: list, chars: list, paths, log) -> tuple:
 
 
 def read_references(model, grays: list, paths, ref_char: str | None = None, log=lambda m: None,
-                    warn=lambda m: None) -> tuple[list, list]:
+                    warn=lambda m: None, readings: list | None = None) -> tuple[list, list]:
     """References of one font -> (each placed on the canvas, its letter): the letter from ``ref_char``
-    or its file name, else read by the model's classifier (said, and warned when unsure)."""
+    or its file name, else read by the model's classifier (said, and warned when unsure; each reading
+    also added to ``readings``)."""
     given = [ref_char] if ref_char else [char_from_filename(p) for p in paths]
     given = [c if c is not None and c in model.cfg.chars else None for c in given]  # others: recognised
     images = _place_references(grays, given, paths)
@@ -363,6 +364,8 @@ def read_references(model, grays: list, paths, ref_char: str | None = None, log=
             if c is None:
                 given[k] = r.char
                 msg = f"{paths[k]}: read as {r.char!r} (p = {r.probability:.2f})"
+                if readings is not None:
+                    readings.append(msg + ("; unsure" if r.probability < LOW_CONFIDENCE else ""))
                 (warn if r.probability < LOW_CONFIDENCE else log)(
                     msg + ("; low confidence: name the letter with --char or the file name (A.png)"
                            if r.probability < LOW_CONFIDENCE else ""))

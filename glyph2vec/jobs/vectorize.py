@@ -75,7 +75,8 @@ def read_font_images(plan: list, report: JobReport, fail_fast: bool, recogniser=
     if recogniser is not None and unnamed:
         guesses = recognise(recogniser, np.stack([images[k][0] for k in unnamed]))
         readings = accept_readings(guesses, [str(plan[k][0]) for k in unnamed], {c for c in chars if c is not None},
-                                   "input", lambda c: f"name the file, e.g. {file_stem(c)}.png", report.notes)
+                                   "input", lambda c: f"name the file, e.g. {file_stem(c)}.png", report.notes,
+                                   readings=report.readings)
         for k, c in zip(unnamed, readings):
             chars[k] = c
         images = normalize.normalise_fine([(g, ch, str(p)) for g, ch, (p, _, _) in zip(grays, chars, plan)],
@@ -116,10 +117,12 @@ def read_sheet(path: Path, chars: str | None, report: JobReport, recogniser=None
         unknown = [c for c, _ in sh.place_glyphs(page, [None] * len(page.glyphs))]
         guesses = recognise(recogniser, np.stack(unknown))
         where = [f"{name}: row {g.row + 1}, glyph {_column(page, k) + 1}" for k, g in enumerate(page.glyphs)]
+        before = len(report.notes)
         given = accept_readings(guesses, where, set(), "glyph", lambda c: "name the letters with --chars",
                                 report.notes, confident_notes=False)
         report.notes.append(f"{name}: read {sum(c is not None for c in given)} of {len(page.glyphs)} glyphs "
                             "by the classifier")
+        report.readings += report.notes[-1:] + report.notes[before:-1]  # a sheet's: the count, and those left out
     placed = sh.place_glyphs(page, [key_char(c) if c is not None else None for c in given], most_detail=most_detail)
     stem = safe_stem(Path(path).stem)
     good, labels = [], []
