@@ -926,19 +926,25 @@ def preprocess(obj, inputs, output, fail_fast, force):
 @click.argument("font", type=click.Path(dir_okay=False, path_type=Path))
 @output_opt("specimen.png or specimen.html")
 @click.option("--compare", type=click.Path(dir_okay=False, path_type=Path), default=None,
-              help="A second font set under each line (e.g. the true font).")
+              help="A second font set under each line (e.g. the true font), labelled by its name.")
+@click.option("--text", default=None, help="Text to set in place of the sample and the pangram (and in the "
+                                           "waterfall).")
 @force
 @click.pass_obj
-def specimen(obj, font, output, compare, force):
-    """Set a font in text: the alphabet, "Hamburgefonstiv 0123456789", a pangram and a waterfall (12-200 px)."""
+def specimen(obj, font, output, compare, text, force):
+    """Set a font in text: the alphabet, "Hamburgefonstiv 0123456789" (or --text), a pangram and a waterfall
+    (12-200 px). The characters the font lacks are named at the top (they are left out of the lines); a
+    unicase font (capitals typed for lowercase) shows its alphabet once."""
     from .files import check_writable
     from .fonts.specimen import specimen_html, specimen_png
 
+    if text is not None and not text.strip():
+        raise click.UsageError("--text: the text is empty")
     check_writable(output, force)
     suffix = output.suffix.lower()
     if suffix not in (".png", ".html", ".htm"):
         fail(f"{output}: unknown specimen type {output.suffix!r} (use .png or .html)")
-    (specimen_png if suffix == ".png" else specimen_html)(font, output, compare)
+    (specimen_png if suffix == ".png" else specimen_html)(font, output, compare, text)
     obj.info(f"wrote {output}")
 
 
