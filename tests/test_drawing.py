@@ -69,6 +69,21 @@ def test_inline_and_stencil_letters_are_told_apart():
     assert "stencil" in d.describe() and "2 pieces" in d.describe()
 
 
+def test_an_outline_face_drawn_too_small_is_not_called_a_stencil():
+    """At 64 px an outline face's hairline contour breaks into pieces: it is refused saying it may be an
+    outline face drawn too small, not as a stencil."""
+    small = np.asarray(Image.fromarray(np.uint8(_gray(_line(_o(), 6)) * 255)).resize((64, 64), Image.BILINEAR),
+                       np.float32) / 255.0
+    small = np.where(small < 0.5, 0.0, 1.0).astype(np.float32)
+    small[30:34, :] = 1.0  # the hairline broken where it thins
+    d = read_drawing(small, "O")
+    assert d.style is Style.STENCIL and d.maybe_small_outline, d
+    assert "may be an outline (hollow) face drawn too small" in d.describe() and "stencil" not in d.describe()
+    big = _o()
+    big[:, 126:134] = False
+    assert not read_drawing(_gray(big), "O").maybe_small_outline  # a stencil's strokes are not lines
+
+
 def _save(ink, path):
     Image.fromarray(np.uint8(_gray(ink) * 255)).save(path)
     return path

@@ -128,7 +128,7 @@ def test_smooth_distance_field_reaches_every_primitive():
     P = torch.randn(1, 4, 3, 6).requires_grad_(True)
     pts = torch.rand(500, 2) * 2 - 1
     hard = implicit.distance_field(P, pts)
-    gaps = [float((implicit.distance_field(P, pts, t) - hard).abs().max()) for t in (0.05, 0.005, 0.0005)]
+    gaps = [float((implicit.distance_field(P, pts, t) - hard).abs().max().detach()) for t in (0.05, 0.005, 0.0005)]
     assert gaps[0] > gaps[1] > gaps[2] and gaps[2] < 0.005
     for tau, all_get_gradient in ((0.0, False), (0.5, True)):
         P.grad = None

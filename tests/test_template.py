@@ -204,7 +204,7 @@ def test_template_command_and_a_filled_page_to_a_font(tmp_path):
     out, font = tmp_path / "out", tmp_path / "hand.ttf"
     r = CliRunner().invoke(main, ["vectorize", str(tmp_path / "filled.jpg"), "-o", str(out), "--font", str(font)])
     assert r.exit_code == 0, r.output
-    assert "empty cell left out: O  (2)" in r.output
+    assert "empty cell left out: O (2)" in r.output
     assert sorted(p.name for p in out.iterdir()) == ["I_.alt1.svg", "I_.svg", "O_.svg", "curves.json", "f.alt1.svg",
                                                      "f.svg", "f_i.svg", "i.alt1.svg", "i.svg"]
     order = TTFont(str(font)).getGlyphOrder()

@@ -43,6 +43,9 @@ LINE_MOST = 0.09
 #: piece of its ink is wider than LINE_SPREAD lines.
 BODY_LEAST = 1.6
 LINE_SPREAD = 1.5
+#: An ink height (pixels) below which a letter in thin pieces may be an outline face whose hairline broke
+#: apart, rather than a stencil.
+LEAST_OUTLINE_PX = 100
 #: An inline's white line is at most this share of the ink's widest stroke and runs along at least this
 #: share of the ink height.
 INLINE_WIDTH, INLINE_LENGTH = 0.6, 1.0
@@ -56,12 +59,22 @@ class Drawing:
     line: float = 0.0  # an outline letter's line width (0 for the others)
     pieces: int = 1  # ink pieces that are not specks
     holes: int = 0  # enclosed paper regions that are not specks
+    height: float = 0.0  # the ink's height, pixels (set for a stencil)
+
+    @property
+    def maybe_small_outline(self) -> bool:
+        """A stencil reading whose pieces are all as thin as an outline face's line, in an image too small
+        to tell (a hairline contour breaks apart on a small canvas)."""
+        return self.style is Style.STENCIL and self.line > 0 and self.height < LEAST_OUTLINE_PX
 
     def describe(self) -> str:
         if self.style is Style.OUTLINE:
             return f"an outline (hollow) letter, its line {100 * self.line:.1f}% of its height wide"
         if self.style is Style.INLINE:
             return "an inline letter (a white line runs inside or around its strokes)"
+        if self.maybe_small_outline:
+            return (f"a letter in {self.pieces} pieces as thin as lines: it may be an outline (hollow) face drawn "
+                    f"too small to read ({self.height:.0f} px tall; give it {LEAST_OUTLINE_PX} px or more)")
         if self.style is Style.STENCIL:
             return f"a stencil letter (its strokes are cut into {self.pieces} pieces)"
         return "a solid letter"
@@ -133,8 +146,10 @@ def read_drawing(gray: np.ndarray, char: str | None = None) -> Drawing:
             w = _width(r.paper == k)
             if w <= INLINE_WIDTH * widest_piece and paper_sizes[k] / max(w, 1.0) >= INLINE_LENGTH * height:
                 return Drawing(Style.INLINE, 0.0, big, len(enclosed))
-    if big > pieces:
-        return Drawing(Style.STENCIL, 0.0, big, len(enclosed))
+    if big > pieces:  # pieces as thin as an outline face's line: a hairline contour broken apart (drawn small)
+        widest = max(_width(r.ink == k) for k in np.nonzero(sizes >= STENCIL_PIECE * area)[0] + 1)
+        return Drawing(Style.STENCIL, widest / height if widest <= LINE_MOST * height else 0.0, big,
+                       len(enclosed), height)
     return Drawing(Style.SOLID, 0.0, big, len(enclosed))
 
 

@@ -50,6 +50,9 @@ BOX_GRAY, GUIDE_GRAY, LABEL_GRAY, TITLE_GRAY = 0.72, 0.80, 0.62, 0.55
 PRINT_DARKEST = min(BOX_GRAY, GUIDE_GRAY, LABEL_GRAY, TITLE_GRAY)
 #: Line widths, mm.
 BOX_LINE, GUIDE_LINE = 0.25, 0.2
+#: The baseline, the line a writer sits each letter on: three guides wide, as dark as the labels (still
+#: lighter than any ink the reader takes: PRINT_DARKEST).
+BASELINE_LINE, BASELINE_GRAY = 3 * GUIDE_LINE, LABEL_GRAY
 #: Default and least writing-area side, mm.
 DEFAULT_CELL, LEAST_CELL = 20.0, 10.0
 #: Output formats of a template.
@@ -137,7 +140,7 @@ def _label(key: str) -> str:
     from ..charsets import key_sample, key_text
 
     text, sample = key_text(key), key_sample(key)
-    return text + (f"  ({sample + 1})" if sample else "")
+    return text + (f" ({sample + 1})" if sample else "")
 
 
 def layout(spec: TemplateSpec) -> Layout:
@@ -269,7 +272,10 @@ def draw_page(layout_: Layout, page: Page, sink) -> None:
         sink.text(cell.x + 1.0, cell.y - 1.0, LABEL_TYPE, LABEL_GRAY, cell.label)
         for name, caps in guides.items():
             y = cell.guide(caps)
-            sink.line(cell.x, y, cell.x + cell.width, y, GUIDE_GRAY, GUIDE_LINE * (2 if name == "baseline" else 1))
+            if name == "baseline":  # the line to write on: clearly heavier and darker than the other guides
+                sink.line(cell.x, y, cell.x + cell.width, y, BASELINE_GRAY, BASELINE_LINE)
+            else:
+                sink.line(cell.x, y, cell.x + cell.width, y, GUIDE_GRAY, GUIDE_LINE)
 
 
 #: Type size of the sinks' text: the em, as a multiple of the size asked (cap-to-descender, mm).

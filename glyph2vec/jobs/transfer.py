@@ -334,6 +334,8 @@ def _outline_line(grays: list, chars: list, paths, log) -> tuple:
     outline and solid letters mixed, is refused in one line naming the reference."""
     drawings = [read_drawing(g, c) for g, c in zip(grays, chars)]
     for d, p in zip(drawings, paths):
+        if d.maybe_small_outline:
+            raise InputError(f"{p}: {d.describe()}, or --as-solid to take it as it is")
         if d.style in (Style.INLINE, Style.STENCIL):
             raise InputError(f"{p}: {d.describe()}; glyph2vec writes solid and outline faces only: give a letter "
                              "of the face drawn solid, or --as-solid to take it as it is")
