@@ -18,8 +18,10 @@ LIGATURES = "fi fl ff th"
 #: A cell's glyph is its drawing when their ink boxes (mm) overlap by this IoU.
 READ_BOX_IOU = 0.9
 #: A drawing deeper than this under the baseline (cap heights) runs beyond the canvas (0.444 caps, less its
-#: one-pixel margin) and is shrunk about its baseline to be taken whole.
+#: one-pixel margin): it is drawn smaller on the canvas and its outline brought back to its written size.
 LEAST_BELOW = 0.42
+#: The letters whose written size is measured (they reach under the baseline).
+DESCENDING = "gjpqy"
 VARIANTS = {
     "clean page": lambda a, s: a,
     "flatbed scan (0.8° askew, blur, grey paper, noise, JPEG q85)": flatbed_scan,
@@ -62,6 +64,17 @@ def _ymin(font_path: Path, name: str) -> float | None:
     bp = BoundsPen(gs)
     gs[name].draw(bp)
     return None if bp.bounds is None else bp.bounds[1]
+
+
+def _height(font_path: Path, name: str) -> float | None:
+    """A written glyph's ink height, in cap heights (700 units)."""
+    from fontTools.pens.boundsPen import BoundsPen
+    from fontTools.ttLib import TTFont
+
+    gs = TTFont(str(font_path)).getGlyphSet()
+    bp = BoundsPen(gs)
+    gs[name].draw(bp)
+    return None if bp.bounds is None else (bp.bounds[3] - bp.bounds[1]) / 700.0
 
 
 def _shaped(path: Path, text: str) -> list[str]:
@@ -119,8 +132,9 @@ def bench_templates(lines: list[str], recon, corpus: Path = Path("../shared/font
     spec = TemplateSpec(chars="alnum", samples=2, ligatures=LIGATURES)
     lay = layout(spec)
     cells = sum(len(p.cells) for p in lay.pages)
-    stats = {v: {"right": 0, "cells": 0, "iou": [], "lig_iou": [], "base": [], "s": [], "valid": 0, "shrunk": 0}
-             for v in VARIANTS}
+    stats = {v: {"right": 0, "cells": 0, "iou": [], "lig_iou": [], "base": [], "s": [], "valid": 0, "shrunk": 0,
+                 "size": [], "warnings": 0} for v in VARIANTS}
+    cap_of = {c.key: c.cap for p in lay.pages for c in p.cells}
     metrics = char_metrics()
     on_line = {c for c in CHAR_SETS["alnum"] if abs(metrics[c]["bottom"]) <= ON_BASELINE}  # letters on the line
     folder = {"iou": [], "base": []}
@@ -164,8 +178,10 @@ def bench_templates(lines: list[str], recon, corpus: Path = Path("../shared/font
                         st["right"] += int(d.key in got and _same_ink(got[d.key], d.box))
                 out = tmp / f"t{fi}-{vi}.ttf"
                 t = time.perf_counter()
-                vectorize(recon, paths[::-1], tmp / f"tv{fi}-{vi}", font=out, follow=FollowSettings())  # pages in any order
+                report = vectorize(recon, paths[::-1], tmp / f"tv{fi}-{vi}", font=out,
+                                   follow=FollowSettings())  # pages in any order
                 st["s"].append(time.perf_counter() - t)
+                st["warnings"] += sum(n.startswith("warning") for n in report.notes)
                 st["valid"] += int(_ots(out))
                 for k, d in drawn.items():
                     mask = glyph_mask(out, glyph_name(k))
@@ -176,6 +192,8 @@ def bench_templates(lines: list[str], recon, corpus: Path = Path("../shared/font
                         st["base"].append(abs(y / 700.0 - d.bottom))
                     if y is not None and len(key_text(k)) == 1 and d.bottom < -LEAST_BELOW:
                         st["shrunk"] += 1
+                    if key_text(k) in DESCENDING and y is not None:  # written size against the drawing's
+                        st["size"].append(_height(out, glyph_name(k)) / ((d.box[1] - d.box[0]) / cap_of[k]))
                 if fi == 0:
                     shaping.append((vname, _shaped(out, "banana little"), _shaped(out, "fine")))
                     if vi == 0:
@@ -202,20 +220,25 @@ def bench_templates(lines: list[str], recon, corpus: Path = Path("../shared/font
               "once). **Baseline error**, of the letters that stand on the baseline (" + "".join(sorted(on_line)) +
               "): where the written glyph's ink bottom stands against where the drawing's stood over the printed guide "
               "line, in cap heights; the folder's peer places each letter by its typical bottom (a folder has no "
-              "line). **Shrunk**: drawings whose descender the jitter pushed deeper than the canvas reaches "
-              f"({LEAST_BELOW} caps under the baseline): taken whole, made smaller about the baseline.", "",
+              "line). **Beyond the canvas**: drawings whose descender reaches deeper than the canvas "
+              f"({LEAST_BELOW} caps under the baseline): drawn smaller on the canvas, their outline brought back to "
+              f"their written size. **Written size**: the written glyph's ink height over the drawing's, of every "
+              f"{' '.join(DESCENDING)} (median, least and most). **Warnings**: cells whose ink ran over their box "
+              "(all pages, every font).", "",
               "| page | read as its character | glyph IoU (letters) | ligatures' IoU | baseline error, cap heights "
-              "(mean / 95th percentile / max) | shrunk to fit | OTS | s for both pages (in process) |", "|---|---|---|---|---|---|---|---|"]
+              "(mean / 95th percentile / max) | beyond the canvas | written size of g j p q y (median / least / most) "
+              "| warnings | OTS | s for all pages (in process) |", "|---|---|---|---|---|---|---|---|---|---|"]
     for vname, st in stats.items():
         b = np.asarray(st["base"])
         lines.append(f"| {vname} | {st['right']}/{st['cells']} ({100 * st['right'] / max(st['cells'], 1):.1f}%) | "
                      f"{np.mean(st['iou']):.4f} | {np.mean(st['lig_iou']):.4f} | {b.mean():.4f} / {np.quantile(b, 0.95):.4f} / "
-                     f"{b.max():.4f} | {st['shrunk']} | {st['valid']}/{n} | {np.mean(st['s']):.1f} |")
+                     f"{b.max():.4f} | {st['shrunk']} | {np.median(st['size']):.1%} / {min(st['size']):.1%} / "
+                     f"{max(st['size']):.1%} | {st['warnings']} | {st['valid']}/{n} | {np.mean(st['s']):.1f} |")
     fb_ = np.asarray(folder["base"])
     lines.append(f"| the same drawings as folders | — | {np.mean(folder['iou']):.4f} | — | {fb_.mean():.4f} / "
-                 f"{np.quantile(fb_, 0.95):.4f} / {fb_.max():.4f} | | | |")
+                 f"{np.quantile(fb_, 0.95):.4f} / {fb_.max():.4f} | | | | | |")
     s_all = [v for st in stats.values() for v in st["s"]]
-    lines += ["", f"Speed: {np.mean(s_all):.1f} s for both pages (128 glyphs) in process, against `python -c \"import "
+    lines += ["", f"Speed: {np.mean(s_all):.1f} s for all pages (128 glyphs) in process, against `python -c \"import "
               f"torch\"` {torch_s:.1f} s in the same run ({np.mean(s_all) / torch_s:.1f}×).", "",
               "Shaping (HarfBuzz, the first font's fonts): "]
     for vname, banana, fine in shaping:

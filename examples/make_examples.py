@@ -69,7 +69,7 @@ subprocess.run(run + ["vectorize", *map(str, pages), "-o", "/tmp/glyph2vec-hand"
 def set_line(font_path, lines, out, px=100):
     """Lines of text set in a font at ``px`` (HarfBuzz shaping through Pillow's raqm layout: calt, liga)."""
     font = ImageFont.truetype(str(font_path), px, layout_engine=ImageFont.Layout.RAQM)
-    im = Image.new("L", (1900, int(px * 1.35) * len(lines) + px // 3), 255)
+    im = Image.new("L", (1900, int(px * 1.35) * len(lines) + px // 2), 255)  # room for the last line's descenders
     d = ImageDraw.Draw(im)
     for k, text in enumerate(lines):
         d.text((px // 3, px // 6 + k * int(px * 1.35)), text, font=font, fill=0)

@@ -77,6 +77,9 @@ tolerance_opt = _tolerance_opt()
 no_tidy = click.option("--no-tidy", is_flag=True,
                        help="Leave the outlines as fitted (default: tidied as a designer would: letters on "
                             "their zones, straight lines level or upright, stems of one width; see README).")
+no_unicase = click.option("--no-unicase", is_flag=True,
+                          help="A font of one case types nothing for the other (default: a letter whose other case "
+                               "the font lacks stands for it, so a font of capitals types capitals for lowercase).")
 no_hint = click.option("--no-hint", is_flag=True,
                        help="Write a TrueType font without hints (default: hinted by ttfautohint from its zones).")
 
@@ -288,10 +291,11 @@ def render(obj, curves_file, size, char, output, force):
 @no_hint
 @ufo_curves
 @no_kern
+@no_unicase
 @force
 @click.pass_obj
 def export(obj, curves_file, output, family, style, stamp_now, tolerance, no_tidy, no_hint, ufo_curves, no_kern,
-           force):
+           no_unicase, force):
     """Export a curves file, or a UFO (a designer's edited source), as a font (.ttf .otf .woff2 .ufo)
     or SVGs into a directory. A UFO's own kerning is kept (else it is computed from the outlines)."""
     from .fonts.build import FIXED_TIMESTAMP
@@ -314,11 +318,12 @@ def export(obj, curves_file, output, family, style, stamp_now, tolerance, no_tid
         written = export_outlines(ufo.outlines, output, family=family or ufo.family or DEFAULT_FAMILY,
                                   style=style or ufo.style or DEFAULT_STYLE, timestamp=stamp, kern=not no_kern,
                                   pairs=ufo.pairs, ufo_curves=ufo_curves, source={"ufo": curves_file},
-                                  hint=not no_hint)
+                                  hint=not no_hint, unicase=not no_unicase)
     else:
         written = run_export(curves, output, family=family or DEFAULT_FAMILY, style=style or DEFAULT_STYLE,
                              settings=_outline_settings(tolerance, no_tidy),
-                             timestamp=stamp, kern=not no_kern, ufo_curves=ufo_curves, hint=not no_hint)
+                             timestamp=stamp, kern=not no_kern, ufo_curves=ufo_curves, hint=not no_hint,
+                             unicase=not no_unicase)
     obj.info(f"wrote {plural(len(written), 'file')} to {output}")
 
 
@@ -750,6 +755,7 @@ def run_each(obj, root: Path, outdir: Path, converter, jobs: int | None, force: 
 @no_hint
 @ufo_curves
 @no_kern
+@no_unicase
 @click.option("--no-recognise", is_flag=True,
               help="Do not read the letter of images whose names name none (default: the shipped transfer "
                    "model's classifier reads it; confident readings join the font).")
@@ -771,7 +777,7 @@ def run_each(obj, root: Path, outdir: Path, converter, jobs: int | None, force: 
 @force
 @click.pass_obj
 def vectorize(obj, inputs, output, font, fmt, family, style, checkpoint, refine, jobs, tolerance, no_tidy, no_hint,
-              ufo_curves, no_kern, no_recognise, no_follow, sheet_chars, preview, template_pages, each, shard, summary,
+              ufo_curves, no_kern, no_unicase, no_recognise, no_follow, sheet_chars, preview, template_pages, each, shard, summary,
               fail_fast, force):
     """Glyph images (files or folders) of one font -> one SVG each, a curves file and optionally a font.
 
@@ -790,7 +796,7 @@ def vectorize(obj, inputs, output, font, fmt, family, style, checkpoint, refine,
                                   settings=_outline_settings(tolerance, no_tidy), kern=not no_kern, hint=not no_hint,
                                   recognise=not no_recognise,
                                   follow=not no_follow, ufo_curves=ufo_curves, sheet_chars=sheet_chars,
-                                  family=family, style=style)
+                                  family=family, style=style, unicase=not no_unicase)
         run_each(obj, each, output, converter, jobs, force, fail_fast, shard, summary)
         return
     if not inputs:
@@ -816,7 +822,8 @@ def vectorize(obj, inputs, output, font, fmt, family, style, checkpoint, refine,
                                fail_fast, family=family, style=style, kern=not no_kern, hint=not no_hint,
                                recogniser=recogniser,
                                follow=None if no_follow else FollowSettings(), ufo_curves=ufo_curves,
-                               sheet_chars=sheet_chars, preview=preview, workers=workers, template=template_pages)
+                               sheet_chars=sheet_chars, preview=preview, workers=workers, template=template_pages,
+                               unicase=not no_unicase)
     for line in report.notes:
         obj.info(line)
     _report_failures(obj, report)
@@ -1007,6 +1014,7 @@ def _check_weights(weights: tuple, style: str, single: dict) -> None:
 @no_hint
 @ufo_curves
 @no_kern
+@no_unicase
 @click.option("--json", "json_out", type=click.Path(dir_okay=False, path_type=Path), default=None,
               help="Also write the report as JSON here: files, timings, and every training font the output leans on "
                    "(file, family, license, weight).")
@@ -1017,7 +1025,8 @@ def _check_weights(weights: tuple, style: str, single: dict) -> None:
 @force
 @click.pass_obj
 def style_transfer(obj, refs, output, fmt, family, style, ref_char, chars, refine, svg_dir, curves_out, preview,
-                   checkpoint, as_solid, corner_radius, weights, variable, tolerance, no_tidy, no_hint, ufo_curves, no_kern, json_out, jobs, each,
+                   checkpoint, as_solid, corner_radius, weights, variable, tolerance, no_tidy, no_hint, ufo_curves, no_kern,
+                   no_unicase, json_out, jobs, each,
                    shard, summary, fail_fast, force):
     """One glyph image (or a few of one font) -> a whole font in its style.
 
@@ -1043,7 +1052,7 @@ def style_transfer(obj, refs, output, fmt, family, style, ref_char, chars, refin
         converter = TransferEach(fmt=fmt or "ttf", ufo_curves=ufo_curves, family=family, style=style,
                                  ref_char=ref_char, chars=chars, refine_steps=refine, checkpoint=checkpoint,
                                  settings=_outline_settings(tolerance, no_tidy), kern=not no_kern, hint=not no_hint,
-                                 as_solid=as_solid, corner_radius=corner_radius)
+                                 as_solid=as_solid, corner_radius=corner_radius, unicase=not no_unicase)
         run_each(obj, each, output, converter, jobs, force, fail_fast, shard, summary)
         return
     if not refs:
@@ -1070,7 +1079,7 @@ def style_transfer(obj, refs, output, fmt, family, style, ref_char, chars, refin
                                refine_steps=refine, svg_dir=svg_dir, curves=curves_out, preview=preview,
                                checkpoint=checkpoint, settings=_outline_settings(tolerance, no_tidy), kern=not no_kern,
                                hint=not no_hint, as_solid=as_solid, corner_radius=corner_radius, weights=weights,
-                               variable=variable, report_json=json_out,
+                               variable=variable, report_json=json_out, unicase=not no_unicase,
                                force=force, ufo_curves=ufo_curves)
         report = run_style_transfer(job, log=obj.info, warn=lambda m: click.echo(f"Warning: {m}", err=True),
                                     workers=workers)

@@ -54,3 +54,15 @@ def test_the_waterfall_is_not_cut_and_the_second_font_is_labelled_by_its_name(ca
     assert ">true<" not in (tmp_path / "c.html").read_text()
     r = CliRunner().invoke(main, ["specimen", str(caps), "-o", str(tmp_path / "c.png"), "--compare", str(caps)])
     assert r.exit_code == 0 and Image.open(tmp_path / "c.png").width == 2400
+
+
+def test_a_capitals_only_font_is_unicase_unless_told(caps, tmp_path):
+    from fontTools.ttLib import TTFont
+
+    cmap = TTFont(str(caps)).getBestCmap()
+    assert cmap[ord("b")] == cmap[ord("B")]  # the lowercase code point types the capital
+    r = CliRunner().invoke(main, ["-q", "export", str(SHAPES), "-o", str(tmp_path / "n.ttf"), "--no-unicase"])
+    assert r.exit_code == 0, r.output
+    cmap = TTFont(str(tmp_path / "n.ttf")).getBestCmap()
+    assert ord("B") in cmap and ord("b") not in cmap
+    assert "b" in specimen.lacking(tmp_path / "n.ttf")

@@ -18,14 +18,24 @@ DPI = 150
 K = DPI / MM_PER_INCH
 
 
+#: The stem drawn for a p: from the x height to this many cap heights under the baseline (deeper than the
+#: canvas's 0.44: it must keep its written size).
+P_DEPTH = 0.58
+
+
 def _draw(page_im: Image.Image, cell, shift_caps: float = 0.0, spill: bool = False) -> None:
-    """A letter drawn into a cell: a stem (I), a ring (O), two stems (a ligature), standing on the
-    printed baseline moved up by ``shift_caps``; ``spill``: a stroke running out of the box."""
+    """A letter drawn into a cell: a stem (I), a ring (O), two stems (a ligature), a descending stem with a
+    bowl (p), standing on the printed baseline moved up by ``shift_caps``; ``spill``: a stroke running
+    out of the box."""
     d = ImageDraw.Draw(page_im)
     cap, base = cell.cap * K, (cell.baseline - shift_caps * cell.cap) * K
     mid = (cell.x + cell.width / 2) * K
     stem = 0.16 * cap
-    if cell.key.startswith("O"):
+    if cell.key.startswith("p"):
+        d.rectangle([mid - 0.3 * cap, base - 0.7 * cap, mid - 0.3 * cap + stem, base + P_DEPTH * cap], fill=20)
+        d.ellipse([mid - 0.3 * cap, base - 0.7 * cap, mid + 0.35 * cap, base], fill=20)
+        d.ellipse([mid - 0.3 * cap + stem, base - 0.7 * cap + stem, mid + 0.35 * cap - stem, base - stem], fill=255)
+    elif cell.key.startswith("O"):
         d.ellipse([mid - 0.45 * cap, base - cap, mid + 0.45 * cap, base], fill=20)
         d.ellipse([mid - 0.45 * cap + stem, base - cap + stem, mid + 0.45 * cap - stem, base - stem], fill=255)
     elif len(cell.key.split(" ")[0]) > 1:
@@ -75,7 +85,7 @@ SPEC = TemplateSpec(chars="IO", samples=2, ligatures="fi", cell=30.0)
 def test_layout_code_round_trip():
     spec = TemplateSpec(chars="alnum", samples=2, ligatures="fi fl ff th")
     lay = layout(spec)
-    assert len(lay.pages) == 2 and sum(len(p.cells) for p in lay.pages) == 62 * 2 + 4
+    assert len(lay.pages) == 3 and sum(len(p.cells) for p in lay.pages) == 62 * 2 + 4  # room for descenders
     keys = [c.key for p in lay.pages for c in p.cells]
     assert keys[:2] == ["A", "B"] and keys[62] == "A 1" and keys[-4:] == ["fi", "fl", "ff", "th"]
     lig = lay.pages[-1].cells[-1]
@@ -84,6 +94,9 @@ def test_layout_code_round_trip():
         rows = code_bits(spec, number, 2)
         assert code_rows(rows[0]) == len(rows) - 1
         assert decode_code(rows[1:]) == (number, 2, spec)
+    old = TemplateSpec(chars="alnum", samples=2, ligatures="fi fl ff th", geometry=1)  # printed before: still read
+    assert decode_code(code_bits(old, 0, 2)[1:]) == (0, 2, old) and old.text().startswith("g2v1|")
+    assert len(layout(old).pages) == 2
     rows = code_bits(spec, 1, 2)
     rows[2][5] ^= 1  # one module misread: the CRC refuses it
     assert decode_code(rows[1:]) is None
@@ -215,3 +228,32 @@ def test_template_command_and_a_filled_page_to_a_font(tmp_path):
     assert [order[i.codepoint] for i in buf.glyph_infos] == ["I", "I.alt1", "f_i"]
     r = CliRunner().invoke(main, ["vectorize", str(tmp_path / "t.pdf"), "--template", "-o", str(tmp_path / "bad")])
     assert r.exit_code == 1 and "Traceback" not in r.output and not (tmp_path / "bad").exists()
+
+
+@pytest.mark.parametrize("geometry", [2, 1])
+def test_a_descender_deeper_than_the_canvas_keeps_its_written_size(tmp_path, geometry):
+    """A p written 0.58 cap heights under the line (the canvas holds 0.44) is written at its size and place:
+    in today's boxes without a warning; in a box printed by an earlier version (0.44 under the line) with
+    one, and still at its size."""
+    from click.testing import CliRunner
+    from fontTools.pens.boundsPen import BoundsPen
+    from fontTools.ttLib import TTFont
+
+    from glyph2vec.cli import main
+
+    spec = TemplateSpec(chars="Ip", cell=30.0, geometry=geometry)
+    a, _ = _filled(spec)
+    Image.fromarray(np.uint8(a * 255)).save(tmp_path / "page.png")
+    r = CliRunner().invoke(main, ["vectorize", str(tmp_path / "page.png"), "-o", str(tmp_path / "out"), "--font",
+                                  str(tmp_path / "f.ttf")])
+    assert r.exit_code == 0, r.output
+    assert ("runs over its box" in r.output) == (geometry == 1), r.output
+    gs = TTFont(str(tmp_path / "f.ttf")).getGlyphSet()
+    box = {}
+    for name in ("I", "p"):
+        pen = BoundsPen(gs)
+        gs[name].draw(pen)
+        box[name] = pen.bounds
+    cap = box["I"][3] - box["I"][1]
+    assert abs((box["p"][3] - box["p"][1]) / cap - (0.7 + P_DEPTH)) <= 0.05 * (0.7 + P_DEPTH)
+    assert abs(box["p"][1] / cap + P_DEPTH) <= 0.03  # its written depth under the baseline

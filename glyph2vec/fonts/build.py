@@ -26,7 +26,7 @@ BINARY_FORMATS = ("ttf", "otf", "woff2")
 
 def build_font(outlines: dict[str, GlyphOutline], fmt: str, family: str = "Glyph2vec", style: str = "Regular",
                version: str = "1.000", convention: Convention = DEFAULT, timestamp: int | None = FIXED_TIMESTAMP,
-               kern: bool = True, pairs: dict | None = None, hint: bool = True):
+               kern: bool = True, pairs: dict | None = None, hint: bool = True, unicase: bool = True):
     """Build a TTFont from per-character outlines; ``fmt`` is ttf, otf or woff2.
 
     The font carries its measured structure (:func:`glyph2vec.fonts.tidy.font_structure`): its italic
@@ -45,7 +45,7 @@ def build_font(outlines: dict[str, GlyphOutline], fmt: str, family: str = "Glyph
     if fmt not in BINARY_FORMATS:
         raise FontWriteError(f"unknown font format {fmt!r} (use one of {', '.join(BINARY_FORMATS)})")
     c = convention
-    meta = font_metadata(outlines, family, style, version, c)
+    meta = font_metadata(outlines, family, style, version, c, unicase)
     cff = fmt == "otf"
     glyphs = {name: outline for name, (outline, _) in meta.glyphs.items()}
     order = list(glyphs)

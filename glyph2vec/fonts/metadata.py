@@ -166,10 +166,11 @@ class FontMetadata:
 
 
 def font_metadata(outlines: dict[str, GlyphOutline], family: str = "Glyph2vec", style: str = "Regular",
-                  version: str = "1.000", convention: Convention = DEFAULT) -> FontMetadata:
+                  version: str = "1.000", convention: Convention = DEFAULT, unicase: bool = True) -> FontMetadata:
     """The metadata of a font of outlines by glyph key (:mod:`glyph2vec.charsets`: characters, and their
-    alternates and ligatures, which take no code point and come after them). A letter whose other case is not among the
-    outlines stands for it too (a capitals-only font types capitals for lowercase: a unicase font)."""
+    alternates and ligatures, which take no code point and come after them). ``unicase``: a letter whose other
+    case is not among the outlines stands for it too (a capitals-only font types capitals for lowercase: a
+    unicase font); False: it does not (the other case types nothing)."""
     from ..names import check_font_name
 
     try:
@@ -181,7 +182,7 @@ def font_metadata(outlines: dict[str, GlyphOutline], family: str = "Glyph2vec", 
     glyphs = {".notdef": (notdef(c), []), "space": (GlyphOutline((), None, c.upm // 4), [0x20, 0xA0])}
     for key, outline in sorted(outlines.items(), key=lambda kv: (key_sample(kv[0]), len(key_text(kv[0])), kv[0])):
         glyphs[glyph_name(key)] = (outline, [ord(key)] if len(key) == 1 else [])  # alternates and ligatures: no code point
-    for ch in sorted(k for k in outlines if len(k) == 1):
+    for ch in sorted(k for k in outlines if len(k) == 1 and unicase):
         other = ch.swapcase()
         if ch.isalpha() and len(other) == 1 and other != ch and other not in outlines:
             glyphs[glyph_name(ch)][1].append(ord(other))

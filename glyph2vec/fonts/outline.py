@@ -15,6 +15,7 @@ from fontTools.pens.boundsPen import BoundsPen
 from fontTools.pens.recordingPen import RecordingPen
 
 from ..errors import Glyph2vecError
+from ..progress import SILENT, Progress
 from ..shapes.convention import DEFAULT, Convention, char_metrics
 from .policy import OutlineSettings
 
@@ -32,6 +33,21 @@ class GlyphOutline:
         from fontTools.pens.recordingPen import replayRecording
 
         replayRecording(self.recording, pen)
+
+    def scaled(self, factor: float) -> "GlyphOutline":
+        """The outline ``factor`` times as large about its ink's left edge on the baseline (its side
+        bearings kept, its points on whole units): a glyph drawn smaller on the canvas than it was written
+        (a descender deeper than the canvas holds) brought back to its written size and place."""
+        if factor == 1.0 or self.bounds is None:
+            return self
+        x0 = self.bounds[0]
+        rec = tuple((op, tuple((round(x0 + (x - x0) * factor), round(y * factor)) for x, y in args))
+                    for op, args in self.recording)
+        bp = BoundsPen(None)
+        for op, args in rec:
+            getattr(bp, op)(*args)
+        right = self.advance - self.bounds[2]
+        return GlyphOutline(rec, bp.bounds, int(round(bp.bounds[2] + right)), x0 + (self.x_shift - x0) * factor)
 
 
 def side_bearings(char: str | None, convention: Convention = DEFAULT) -> tuple[float, float]:
@@ -113,13 +129,13 @@ def _outline_job(job: tuple) -> GlyphOutline:
 
 
 def fit_outlines(params: dict, settings: OutlineSettings = OutlineSettings(), jobs: int | None = None,
-                 workers: "OutlineWorkers | None" = None) -> dict:
+                 workers: "OutlineWorkers | None" = None, progress: Progress = SILENT) -> dict:
     """{glyph key: P} -> {glyph key: outline} (:func:`fit_outline_list`; an alternate is spaced and tidied
     as its letter, a ligature as a glyph of no known letter)."""
     from ..charsets import key_char
 
     keys = list(params)
-    return dict(zip(keys, fit_outline_list([(params[k], key_char(k)) for k in keys], settings, jobs, workers)))
+    return dict(zip(keys, fit_outline_list([(params[k], key_char(k)) for k in keys], settings, jobs, workers, progress=progress)))
 
 
 def _warm() -> list[str]:
@@ -162,13 +178,14 @@ class OutlineWorkers:
 
 
 def fit_outline_list(items: list, settings: OutlineSettings = OutlineSettings(), jobs: int | None = None,
-                     workers: OutlineWorkers | None = None, one_font: bool = True) -> list:
+                     workers: OutlineWorkers | None = None, one_font: bool = True,
+                     progress: Progress = SILENT) -> list:
     """[(P, a sampled field or a ramp, char or None)] of one font -> its outlines: a model's stem letters
     brought to one stem by their fields' level (:mod:`glyph2vec.fonts.level`), fitted
     (:func:`fit_each`), then tidied as one font (:func:`glyph2vec.fonts.tidy.tidy_outlines`: zones,
     straight lines, stems, clean points) unless ``settings.tidy`` is None; ``one_font`` False: glyphs
     of no common font (the frames of a walk), each tidied alone. The one outline path of every
-    writer: fonts, UFOs and SVGs."""
+    writer: fonts, UFOs and SVGs. ``progress`` is told the glyphs fitted (:class:`glyph2vec.progress.Progress`)."""
     from ..shapes.contours import Ramp, SampledField
 
     tidy = settings.tidy
@@ -178,8 +195,9 @@ def fit_outline_list(items: list, settings: OutlineSettings = OutlineSettings(),
         followed = all(isinstance(P, SampledField) or (isinstance(P, Ramp) and not P.from_curves) for P, _ in items)
         # the followed fields' tolerances by their median pitch (a font's glyphs are followed alike)
         tidy = followed_tidy(float(np.median([P.pitch for P, _ in items]))) if followed and items else TIDY_CURVES
+    progress.stage("outlines", len(items))
     if not tidy:
-        return fit_each(items, settings, jobs, workers)
+        return fit_each(items, settings, jobs, workers, progress)
     curves = [k for k, (P, _) in enumerate(items) if P is not None and not isinstance(P, (SampledField, Ramp))]
     params = {k: items[k][0] for k in curves}
     levels = {}
@@ -191,7 +209,8 @@ def fit_outline_list(items: list, settings: OutlineSettings = OutlineSettings(),
             if level:
                 ramp, levels[k] = levelled_ramp(items[k][0], level, resolved)
                 items[k] = (ramp, items[k][1])
-    fitted = fit_each(items, settings, jobs, workers)
+    fitted = fit_each(items, settings, jobs, workers, progress)
+    progress.stage("tidying")
     if curves and (tidy.join_depth or tidy.open_depth):
         fitted = _made_whole(fitted, items, params, levels, tidy, settings, workers)
     from .tidy import tidy_outlines
@@ -255,7 +274,7 @@ def _made_whole(fitted: list, items: list, params: dict, levels: dict, tidy, set
     return fitted
 
 def fit_each(items: list, settings: OutlineSettings = OutlineSettings(), jobs: int | None = None,
-             workers: OutlineWorkers | None = None) -> list:
+             workers: OutlineWorkers | None = None, progress: Progress = SILENT) -> list:
     """[(P, a sampled field or a ramp, char or None)] -> outlines, fitted on ``jobs`` CPUs (default: the
     CPUs this process may use; 1: here alone), or with ``workers`` started ahead: the workers take their
     shares, this process the last one. The outlines are the same as fitted one by one.
@@ -267,7 +286,11 @@ def fit_each(items: list, settings: OutlineSettings = OutlineSettings(), jobs: i
     from ..shapes.contours import Ramp, SampledField, glyph_ramp
 
     def here(part: list) -> list:
-        return [glyph_outline(P, DEFAULT, settings, c) for P, c in part]
+        out = []
+        for P, c in part:
+            out.append(glyph_outline(P, DEFAULT, settings, c))
+            progress.advance()
+        return out
 
     if len(items) < PARALLEL_MIN_GLYPHS:
         return here(items)
@@ -282,7 +305,7 @@ def fit_each(items: list, settings: OutlineSettings = OutlineSettings(), jobs: i
             for P, c in items[:share]]
     try:
         return _shared(workers, _outline_job, sent, lambda: here(items[share:]),
-                       max(1, share // (4 * (workers.jobs - 1))))
+                       max(1, share // (4 * (workers.jobs - 1))), progress)
     finally:
         if own:
             workers.pool.shutdown(wait=True)
@@ -297,15 +320,19 @@ def each_shared(workers: OutlineWorkers | None, job, items: list) -> list:
     return _shared(workers, job, items[:share], lambda: [job(i) for i in items[share:]])
 
 
-def _shared(workers: OutlineWorkers, job, sent: list, mine, chunksize: int = 1) -> list:
+def _shared(workers: OutlineWorkers, job, sent: list, mine, chunksize: int = 1, progress: Progress = SILENT) -> list:
     """``job`` over ``sent`` on the workers while ``mine()`` does the rest here: their results, then
-    this process's."""
+    this process's (each of theirs counted to ``progress`` as it comes)."""
     from concurrent.futures.process import BrokenProcessPool
 
     try:
         theirs = workers.pool.map(job, sent, chunksize=chunksize)
         here = mine()
-        return list(theirs) + here
+        got = []
+        for result in theirs:
+            got.append(result)
+            progress.advance()
+        return got + here
     except BrokenProcessPool:  # a worker was killed (out of memory, by the system): say so in one line
         raise Glyph2vecError("an outline worker process stopped before it finished (out of memory?); "
                              "nothing was written") from None

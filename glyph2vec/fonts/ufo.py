@@ -92,7 +92,8 @@ def _groups(pairs: dict[tuple[str, str], int]) -> tuple[dict, dict]:
 
 def build_ufo(outlines: dict[str, GlyphOutline], family: str = "Glyph2vec", style: str = "Regular",
               version: str = "1.000", convention: Convention = DEFAULT, kern: bool = True,
-              curves: str = "quadratic", source: dict | None = None, pairs: dict | None = None):
+              curves: str = "quadratic", source: dict | None = None, pairs: dict | None = None,
+              unicase: bool = True):
     """A ufoLib2 Font of per-character outlines, holding what :func:`glyph2vec.fonts.build.build_font` puts in a TTF.
     ``curves``: "quadratic" (the TTF's own points) or "cubic"; ``source``: what the font was made
     from (checkpoint, references), kept in lib under :data:`LIB_KEY`; ``pairs``: the kerning
@@ -102,7 +103,7 @@ def build_ufo(outlines: dict[str, GlyphOutline], family: str = "Glyph2vec", styl
     if curves not in CURVE_KINDS:
         raise UFOError(f"unknown curve kind {curves!r} (use one of {', '.join(CURVE_KINDS)})")
     c = convention
-    meta = font_metadata(outlines, family, style, version, c)
+    meta = font_metadata(outlines, family, style, version, c, unicase)
     font = ufoLib2.Font()
     for name, (outline, unicodes) in meta.glyphs.items():
         g = font.newGlyph(name)

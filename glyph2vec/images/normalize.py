@@ -347,6 +347,16 @@ def _placement(m: Measured, cap_pixels: float | None, convention: Convention,
     return k, w * k, h * k, base_row - bottom * src_cap * k
 
 
+def fit_shrink(m: Measured, cap_pixels: float | None, convention: Convention = DEFAULT,
+               baseline_row: float | None = None) -> float:
+    """How much smaller than its written size :func:`place` draws a glyph to fit it on the canvas (1: not
+    at all; 0.55: a descender that reaches far below the baseline, drawn at 55%)."""
+    c = convention
+    src_cap = cap_pixels or (m.box[1] - m.box[0])
+    written = c.cap_height * c.canvas / 2.0 / src_cap
+    return min(1.0, _placement(m, cap_pixels, convention, baseline_row)[0] / written)
+
+
 def noise_level(gray: np.ndarray) -> float:
     """An image's noise in gray levels (0-1): the median absolute diagonal Haar detail over 0.6745
     (Donoho's estimate) over the 2 x 2 blocks of surely paper or surely ink (no edge in them) that

@@ -21,7 +21,7 @@ import numpy as np
 
 from ..charsets import key_char
 from ..errors import plural
-from .normalize import INK_THRESHOLD, Measured, detail, ground_of, place
+from .normalize import INK_THRESHOLD, Measured, detail, fit_shrink, ground_of, place
 from .template import (CODE_COLUMNS, CODE_MODULE, MARK, PAPERS, PRINT_DARKEST, Layout, TemplateError,
                        code_origin, code_rows, decode_code, layout)
 
@@ -43,7 +43,7 @@ MOST_FORESHORTENING = 1.3
 #: Ink of a cell reaching this far beyond its writing area (mm) is reported as running over its border.
 OVERRUN_MM = 1.0
 #: Ink components smaller than this (mm^2) are specks of the paper, not writing.
-SPECK_MM2 = 0.4
+SPECK_MM2 = 0.2
 #: Paper kept round a glyph's ink (antialiasing), mm.
 FRINGE_MM = 0.3
 
@@ -347,6 +347,14 @@ def placed(rp: ReadPage, most_detail: int = 1) -> list:
     return out
 
 
+def shrinks(rp: ReadPage) -> list[float]:
+    """Each glyph of a read page (as :func:`placed` gives them): how much smaller than written the canvas
+    holds it (:func:`glyph2vec.images.normalize.fit_shrink`; under 1 for ink deeper or higher than the
+    canvas reaches, such as a long descender), so that its outline can be brought back to its written
+    size and place."""
+    return [fit_shrink(m, cap, baseline_row=base) for _, m, cap, base, _ in rp.glyphs]
+
+
 def page_notes(rp: ReadPage) -> list[str]:
     """What a user is told of a read page: empty cells and ink over a border."""
     notes = []
@@ -355,7 +363,7 @@ def page_notes(rp: ReadPage) -> list[str]:
         labels = ", ".join(c.label for c in rp.empty[:12]) + (" ..." if len(rp.empty) > 12 else "")
         notes.append(f"{where}: {plural(len(rp.empty), 'empty cell')} left out: {labels}")
     for c in rp.overruns:
-        notes.append(f"warning: {where}: the ink of {c.label!r} runs over its box; taken whole")
+        notes.append(f"warning: {where}: the ink of {c.label!r} runs over its box; taken whole, at its written size")
     return notes
 
 

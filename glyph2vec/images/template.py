@@ -2,8 +2,8 @@
 pure geometry in millimetres (y down), drawn as PDF, PNG or SVG.
 
 A page holds, in reading order, one cell per character and sample (a ligature's cell two wide): a light
-box, its label in small type above a writing area that spans the canvas the models read (from
-:data:`WRITE_BELOW` caps under the baseline to :data:`WRITE_ABOVE` caps over it), and light guide lines
+box, its label in small type above a writing area that spans the canvas the models read and room for
+descenders (from :data:`WRITE_BELOW` caps under the baseline to :data:`WRITE_ABOVE` caps over it), and guide lines
 for the baseline, x height, cap height and descender. The printed box, labels and lines are lighter
 than :data:`PRINT_DARKEST` so that reading drops them with the paper. Four corner marks (a ring round a
 dot, as a QR code's) and a *layout code* make a page readable from a photograph: the code, a grid of
@@ -35,9 +35,15 @@ CODE_GAP = 6.0  # mm between the top-left mark and the code
 #: The code's first row: a magic number (16 bits), then its data rows (8 bits) and their check (8 bits).
 CODE_MAGIC = 0x4732
 ROWS_CHECK = 0xA5
-#: Writing area of a cell, in cap heights around the baseline: the models' canvas (1.333 over, 0.444 under).
+#: Writing area of a cell, in cap heights over the baseline: the models' canvas (1.333).
 WRITE_ABOVE = (1.0 + DEFAULT.baseline_y) / DEFAULT.cap_height
-WRITE_BELOW = (1.0 - DEFAULT.baseline_y) / DEFAULT.cap_height
+#: ... and under it, by the layout's geometry (its code's ``g2vN``): 1, the models' canvas (0.444, which
+#: a written descender overran); 2, room for the corpus's deepest descenders: the deepest of g j p q y
+#: reaches 0.313 cap heights in the median training font, 0.525 in the 99th percentile, and 0.6 holds
+#: 99.4% of them (tools/descender_depth.py). The cap height is the same in both (a taller cell).
+WRITE_BELOW = {1: (1.0 - DEFAULT.baseline_y) / DEFAULT.cap_height, 2: 0.6}
+#: The geometry new templates are printed with; every geometry of WRITE_BELOW is read.
+GEOMETRY = 2
 #: Label band above each writing area, mm, and its type size, mm.
 LABEL = 4.5
 LABEL_TYPE = 3.0
@@ -74,17 +80,20 @@ class TemplateSpec:
     samples: int = 1  # cells a character (the second and later become alternates)
     ligatures: str = ""  # ligatures, space separated ("fi fl"), one cell each
     paper: str = "a4"  # a key of PAPERS
-    cell: float = DEFAULT_CELL  # writing-area side, mm
+    cell: float = DEFAULT_CELL  # writing-area width, mm (its height: the cap height's share of it, WRITE_*)
+    geometry: int = GEOMETRY  # how far under the baseline its cells reach (a key of WRITE_BELOW)
 
     def text(self) -> str:
-        return "|".join(["g2v1", self.chars, str(self.samples), self.ligatures, self.paper, f"{self.cell:g}"])
+        return "|".join([f"g2v{self.geometry}", self.chars, str(self.samples), self.ligatures, self.paper,
+                         f"{self.cell:g}"])
 
     @classmethod
     def from_text(cls, text: str) -> "TemplateSpec":
         parts = text.split("|")
-        if len(parts) != 6 or parts[0] != "g2v1":
+        tags = {f"g2v{g}": g for g in WRITE_BELOW}
+        if len(parts) != 6 or parts[0] not in tags:
             raise ValueError("not a glyph2vec layout")
-        return cls(parts[1], int(parts[2]), parts[3], parts[4], float(parts[5]))
+        return cls(parts[1], int(parts[2]), parts[3], parts[4], float(parts[5]), tags[parts[0]])
 
 
 @dataclass(frozen=True)
@@ -150,6 +159,8 @@ def layout(spec: TemplateSpec) -> Layout:
         raise TemplateError(f"--paper {spec.paper!r}: use one of {', '.join(PAPERS)}")
     if spec.samples < 1:
         raise TemplateError(f"--samples {spec.samples}: at least 1")
+    if spec.geometry not in WRITE_BELOW:
+        raise TemplateError(f"a layout of geometry {spec.geometry}: this version reads {sorted(WRITE_BELOW)}")
     w, h = PAPERS[spec.paper]
     room = w - 2 * MARGIN
     if not LEAST_CELL <= spec.cell <= (room - CELL_GAP) / 2:
@@ -164,8 +175,9 @@ def layout(spec: TemplateSpec) -> Layout:
     if clash:
         raise TemplateError(f"--ligatures {clash[0]!r} is in --chars already")
     keys = [glyph_key(t, s) for s in range(spec.samples) for t in texts] + ligs
-    cap = spec.cell / (WRITE_ABOVE + WRITE_BELOW)
-    pitch_x, pitch_y = spec.cell + CELL_GAP, LABEL + spec.cell + CELL_GAP
+    cap = spec.cell / (WRITE_ABOVE + WRITE_BELOW[1])  # the cap height of every geometry
+    height = cap * (WRITE_ABOVE + WRITE_BELOW[spec.geometry])
+    pitch_x, pitch_y = spec.cell + CELL_GAP, LABEL + height + CELL_GAP
     columns = int((room + CELL_GAP) // pitch_x)
     code_height = len(code_bits(spec, 99, 99)) * CODE_MODULE  # (the page numbers' digits: at most)
     top = MARGIN + max(MARK, code_height) + HEADER
@@ -181,7 +193,7 @@ def layout(spec: TemplateSpec) -> Layout:
             pages.append(Page(len(pages), tuple(cells)))
             cells, r, c = [], 0, 0
         width = span * spec.cell + (span - 1) * CELL_GAP
-        cells.append(Cell(key, _label(key), r, c, left + c * pitch_x, top + r * pitch_y + LABEL, width, spec.cell, cap))
+        cells.append(Cell(key, _label(key), r, c, left + c * pitch_x, top + r * pitch_y + LABEL, width, height, cap))
         c += span
     pages.append(Page(len(pages), tuple(cells)))
     return Layout(spec, (w, h), tuple(pages))

@@ -212,9 +212,16 @@ def default_summary(outdir: Path, part: tuple[int, int] | None) -> Path:
 # --------------------------------------------------------------------------- records
 
 
+#: Options added to the converters after batches were first recorded: left out of the record's key at these
+#: values (their defaults), so that a batch run again by a newer version still knows its done fonts.
+LATER_OPTIONS = {"unicase": True}
+
+
 def _options_key(converter) -> str:
     """The options that shape a batch's output, as a short hash (a record made with others differs)."""
-    blob = json.dumps(dataclasses.asdict(converter), sort_keys=True, default=str)
+    options = {k: v for k, v in dataclasses.asdict(converter).items()
+               if not (k in LATER_OPTIONS and v == LATER_OPTIONS[k])}
+    blob = json.dumps(options, sort_keys=True, default=str)
     return hashlib.sha256(f"{type(converter).__name__}:{blob}".encode()).hexdigest()[:16]
 
 

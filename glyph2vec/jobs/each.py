@@ -39,6 +39,7 @@ class VectorizeEach:
     sheet_chars: str | None = None  # the letters of every sheet, in reading order (None: read)
     family: str = "Glyph2vec"  # each font's family: this, then the font's name (family_of)
     style: str = "Regular"
+    unicase: bool = True  # a letter whose other case the font lacks stands for it
 
     def outputs(self, font) -> list[str]:
         names = [f"{font.name}.{self.fmt}", font.name]
@@ -70,7 +71,7 @@ class VectorizeEach:
                              recogniser=recogniser, follow=FollowSettings() if self.follow else None,
                              ufo_curves=self.ufo_curves, sheet_chars=sheet_chars,
                              preview=None if font.is_folder else stage / (font.name + PREVIEW_SUFFIX),
-                             workers=workers, page=page)
+                             workers=workers, page=page, unicase=self.unicase)
 
 
 @dataclass(frozen=True)
@@ -91,6 +92,7 @@ class TransferEach:
     hint: bool = True  # a TrueType font hinted by ttfautohint
     as_solid: bool = False  # every reference taken as a solid letter (no outline, inline or stencil reading)
     corner_radius: float | None = None  # convex corners rounded to this radius (None: read from the references)
+    unicase: bool = True  # a letter whose other case the font lacks stands for it
 
     def outputs(self, font) -> list[str]:
         return [f"{font.name}.{self.fmt}"]
@@ -109,7 +111,7 @@ class TransferEach:
                                ufo_curves=self.ufo_curves, family=family_of(self.family, font), style=self.style,
                                ref_char=self.ref_char, chars=self.chars, refine_steps=self.refine_steps,
                                checkpoint=self.checkpoint, settings=self.settings, kern=self.kern, hint=self.hint,
-                               as_solid=self.as_solid, corner_radius=self.corner_radius)
+                               as_solid=self.as_solid, corner_radius=self.corner_radius, unicase=self.unicase)
         with OutlineWorkers(threads) as workers:
             use_threads(threads)
             report = run_style_transfer(job, warn=warnings.append, workers=workers)

@@ -16,22 +16,23 @@ from ..shapes.curves import Curves
 
 def export(curves: Curves, output: Path, family: str = "Glyph2vec", style: str = "Regular",
            settings: OutlineSettings = OutlineSettings(), timestamp: int | None = FIXED_TIMESTAMP,
-           kern: bool = True, ufo_curves: str = "quadratic", hint: bool = True) -> list[Path]:
+           kern: bool = True, ufo_curves: str = "quadratic", hint: bool = True, unicase: bool = True) -> list[Path]:
     """Write a font (by suffix: .ttf .otf .woff2 .ufo) or, for a directory, one SVG per glyph."""
     return export_outlines(fit_outlines(curves.glyphs, settings), output, family=family, style=style, timestamp=timestamp,
-                           kern=kern, ufo_curves=ufo_curves, hint=hint)
+                           kern=kern, ufo_curves=ufo_curves, hint=hint, unicase=unicase)
 
 
 def export_outlines(outs: dict[str, GlyphOutline], output: Path, family: str = "Glyph2vec", style: str = "Regular",
                     timestamp: int | None = FIXED_TIMESTAMP, kern: bool = True, pairs: dict | None = None,
-                    ufo_curves: str = "quadratic", source: dict | None = None, hint: bool = True) -> list[Path]:
+                    ufo_curves: str = "quadratic", source: dict | None = None, hint: bool = True,
+                    unicase: bool = True) -> list[Path]:
     """Outlines -> a font (by suffix) or one SVG per glyph into a directory; ``pairs``: the kerning to
     write instead of the outlines' own (a UFO's)."""
     output = Path(output)
     suffix = output.suffix.lower()
     if suffix in WRITE_SUFFIXES:
         write_outlines(outs, output, suffix[1:], family=family, style=style, timestamp=timestamp, kern=kern,
-                       pairs=pairs, ufo_curves=ufo_curves, source=source, hint=hint)
+                       pairs=pairs, ufo_curves=ufo_curves, source=source, hint=hint, unicase=unicase)
         return [output]
     if suffix:
         raise InputError(f"{output}: unknown output type {suffix!r} (use .ttf, .otf, .woff2, .ufo or a directory)")

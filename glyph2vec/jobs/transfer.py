@@ -56,6 +56,7 @@ class StyleTransferJob:
     weights: tuple | None = None  # a family: one font a weight (100-900), written into the folder ``output``
     variable: bool = False  # with weights: one variable TTF (axis wght), its designspace and UFO masters instead
     report_json: Path | None = None  # the report written as JSON here too (--json)
+    unicase: bool = True  # a letter whose other case the font lacks stands for it (fonts.metadata.font_metadata)
     force: bool = False
 
 
@@ -158,7 +159,7 @@ def _write_outputs(job: StyleTransferJob, outs: dict, params: dict, model, repor
     preview and the JSON report."""
     t = time.perf_counter()
     write_outlines(outs, job.output, job.fmt, family=job.family, style=job.style, kern=job.kern,
-                   ufo_curves=job.ufo_curves, hint=job.hint,
+                   ufo_curves=job.ufo_curves, hint=job.hint, unicase=job.unicase,
                    source={"checkpoint": job.checkpoint or "shipped transfer.pt",
                            "references": ", ".join(map(str, job.refs))})
     report.written.append(job.output)
@@ -179,7 +180,8 @@ def _write_outputs(job: StyleTransferJob, outs: dict, params: dict, model, repor
             import tempfile
 
             with tempfile.TemporaryDirectory() as d:
-                write_font(outs, Path(d) / "preview.ttf", "ttf", family=job.family, style=job.style, kern=job.kern)
+                write_font(outs, Path(d) / "preview.ttf", "ttf", family=job.family, style=job.style, kern=job.kern,
+                           unicase=job.unicase)
                 specimen_png(Path(d) / "preview.ttf", job.preview)
         else:
             specimen_png(job.output, job.preview)
@@ -228,7 +230,7 @@ def _write_family(job: StyleTransferJob, model, refs: np.ndarray, given: list, c
     with staged_folder(job.output) as stage:
         for w, o in outs.items():
             write_outlines(o, stage / targets[w].name, job.fmt, family=job.family, style=weight_style(w), kern=job.kern,
-                           ufo_curves=job.ufo_curves, hint=job.hint,
+                           ufo_curves=job.ufo_curves, hint=job.hint, unicase=job.unicase,
                            source={"checkpoint": job.checkpoint or "shipped transfer.pt",
                                    "references": ", ".join(map(str, job.refs)), "weight": w,
                                    "reference weight": own})

@@ -134,18 +134,21 @@ def read_sheet(path: Path, chars: str | None, report: JobReport, recogniser=None
     return page, labels, good
 
 
-def read_template(pages: list, report: JobReport, most_detail: int = 1) -> list:
+def read_template(pages: list, report: JobReport, most_detail: int = 1, shrunk: list | None = None) -> list:
     """Read template pages (:func:`glyph2vec.images.scan.template_pages`) -> the good glyphs as
     :func:`read_font_images` gives them, [(path, glyph key, stem, canvas, fine)], every cell placed by
     its printed baseline and cap height; empty cells, ink over a border and missing pages go to
-    ``report.notes``."""
-    from ..images.scan import missing_pages, page_notes, placed
+    ``report.notes``; ``shrunk`` gets each glyph's :func:`glyph2vec.images.scan.shrinks` (its outline is
+    brought back to its written size by them)."""
+    from ..images.scan import missing_pages, page_notes, placed, shrinks
 
     good = []
     for rp in pages:
         report.notes += page_notes(rp)
         for cell, canvas, fine in placed(rp, most_detail):
             good.append((Path(rp.name), cell.key, key_stem(cell.key), canvas, fine))
+        if shrunk is not None:
+            shrunk += shrinks(rp)
     gone = missing_pages(pages)
     if gone:
         report.notes.append(f"warning: {plural(len(gone), 'page')} of the template not given: "
@@ -165,7 +168,7 @@ def vectorize(model, paths: list[Path], output: Path, font: Path | None = None, 
               follow: FollowSettings | None = FollowSettings(),
               ufo_curves: str = "quadratic", sheet_chars: str | None = None,
               preview: Path | None = None, workers=None, page=None, hint: bool = True,
-              template: bool = False) -> JobReport:
+              template: bool = False, unicase: bool = True) -> JobReport:
     """Glyph images of one font -> one SVG each, ``curves.json`` and optionally a font.
 
     The outlines follow the images where the model's curves do not (:mod:`glyph2vec.images.follow`;
@@ -207,8 +210,9 @@ def vectorize(model, paths: list[Path], output: Path, font: Path | None = None, 
     output = Path(output)
     check_output_dir(output)
     most_detail = follow.most_detail if follow is not None else 1
+    shrunk = []  # a template's glyphs: how much smaller than written the canvas holds each
     if pages is not None:
-        good = read_template(pages, report, most_detail)
+        good = read_template(pages, report, most_detail, shrunk)
         refuse_existing([output / CURVES_FILE] + [output / f"{g[2]}.svg" for g in good], force)
     elif sheet_mode:
         page, labels, good = read_sheet(paths[0], sheet_chars, report, recogniser, most_detail, page)
@@ -233,6 +237,8 @@ def vectorize(model, paths: list[Path], output: Path, font: Path | None = None, 
     t = time.perf_counter()
     fitted = fit_outline_list([(shape, key_char(g[1]) if g[1] else None) for g, shape in zip(good, shapes)], settings,
                               workers=workers)  # an alternate fitted and tidied as its letter
+    if shrunk:  # ink the canvas could not hold at its written size (a long descender) brought back to it
+        fitted = [o.scaled(1.0 / k) if k < 1.0 else o for o, k in zip(fitted, shrunk)]
     report.timings["outline"] = time.perf_counter() - t
     t = time.perf_counter()
     glyphs = {ch: params for (_, ch, *_), params in zip(good, P.detach().numpy()) if ch is not None}
@@ -250,7 +256,8 @@ def vectorize(model, paths: list[Path], output: Path, font: Path | None = None, 
         if font is not None:
             if outlines_by_char:
                 write_outlines(outlines_by_char, font, Path(font).suffix.lower()[1:], family=family, style=style,
-                               kern=kern, ufo_curves=ufo_curves, source={"images": len(good)}, hint=hint)
+                               kern=kern, ufo_curves=ufo_curves, source={"images": len(good)}, hint=hint,
+                               unicase=unicase)
                 report.written.append(Path(font))
             else:
                 report.failures.append(f"{font}: no image is named after a character (A.png, U+0041.png); "
