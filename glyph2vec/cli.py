@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import sys
 import time
+from contextlib import closing
 from pathlib import Path
 
 import click
@@ -17,6 +18,7 @@ import click
 from . import __version__
 from .errors import plural
 from .files import refuse_inputs_as_outputs, unique_paths
+from .progress import Progress
 from .limits import MAX_FRAMES, MAX_IMAGE_SIDE, MAX_STRIP_PIXELS
 
 # --------------------------------------------------------------------------- options, defined once
@@ -115,14 +117,26 @@ class Ctx:
     def __init__(self, verbosity: int, traceback: bool = False):
         self.verbosity = verbosity  # 0: errors only (-q), 1: what was written, 2+: detail (-v)
         self.traceback = traceback  # --debug: an error shows its traceback
+        self.status = None  # the progress line drawn on the terminal (TerminalProgress), cleared for a message
+
+    def echo(self, msg: str) -> None:
+        """A line on stderr, the progress line (if any) cleared for it and drawn again under it."""
+        if self.status is not None:
+            self.status.clear()
+        click.echo(msg, err=True)
+        if self.status is not None and self.status.on:
+            self.status.draw(force=True)
 
     def info(self, msg: str) -> None:
         if self.verbosity >= 1:
-            click.echo(msg, err=True)
+            self.echo(msg)
+
+    def warn(self, msg: str) -> None:
+        self.echo(f"Warning: {msg}")
 
     def debug(self, msg: str) -> None:
         if self.verbosity >= 2:
-            click.echo(msg, err=True)
+            self.echo(msg)
 
 
 def fail(msg: str):
@@ -656,21 +670,27 @@ def refuse_with_each(each, given: dict) -> None:
             raise click.UsageError(f"{name} does not go with --each (each font's files are named by the batch)")
 
 
-class Progress:
-    """A batch's progress on stderr: a bar redrawn in place on a terminal (fonts done / total, the last
-    font, the time left), one line per font otherwise (a log). Failures are always shown."""
+class BatchProgress:
+    """A batch's progress on stderr: on a terminal a bar redrawn in place from the start (fonts done / total,
+    the fonts being made, the time left), one line per font otherwise (a log). Failures are always shown."""
 
     def __init__(self, obj, stream=None):
         self.obj = obj
         self.stream = stream or sys.stderr
         self.tty = self.stream.isatty()
         self.t0 = time.perf_counter()
-        self.todo = self.converted = 0
+        self.todo = self.converted = self.done = self.total = 0
+        self.running: list[str] = []
 
     def start(self, total: int, todo: int) -> None:
-        self.t0, self.todo = time.perf_counter(), todo
+        self.t0, self.todo, self.total = time.perf_counter(), todo, total
         if self.obj.verbosity >= 1 and not self.tty:
             click.echo(f"{plural(total, 'font')}, {todo} to convert", err=True)
+        self._bar()
+
+    def begin(self, name: str) -> None:
+        self.running.append(name)
+        self._bar()
 
     def _eta(self) -> str:
         if not self.converted:
@@ -678,9 +698,22 @@ class Progress:
         left = (time.perf_counter() - self.t0) / self.converted * max(self.todo - self.converted, 0)
         return f"{int(left) // 60}:{int(left) % 60:02d}"
 
+    def _bar(self) -> None:
+        """The bar, on a terminal: fonts done of the total, those being made, the time left."""
+        if not self.tty or self.obj.verbosity < 1 or self.done >= self.total:
+            return
+        filled = round(20 * self.done / self.total)
+        making = f"  making {', '.join(self.running[:3])}{' ...' if len(self.running) > 3 else ''}" if self.running else ""
+        self.stream.write(f"\r\x1b[K[{'#' * filled}{'-' * (20 - filled)}] {self.done}/{self.total}{making}  "
+                          f"ETA {self._eta()}")
+        self.stream.flush()
+
     def result(self, r, done: int, total: int) -> None:
         from .jobs.batch import FAILED, SKIPPED
 
+        self.done = done
+        if r.name in self.running:
+            self.running.remove(r.name)
         if r.status != SKIPPED:
             self.converted += 1
         width = len(str(total))
@@ -705,11 +738,49 @@ class Progress:
             self.stream.write(line + "\n")
         if self.obj.verbosity >= 1 and r.status != SKIPPED:
             self.stream.write("".join(x + "\n" for x in detail))
-        if self.obj.verbosity >= 1 and done < total:
-            filled = round(20 * done / total)
-            self.stream.write(f"[{'#' * filled}{'-' * (20 - filled)}] {done}/{total}  {r.name}  "
-                              f"ETA {self._eta()}")
+        self._bar()
         self.stream.flush()
+
+
+class TerminalProgress(Progress):
+    """One run's progress on stderr, when it is a terminal (and not under ``-q``): the stage and the glyphs
+    done, one line redrawn in place at most REDRAW_S apart, cleared at the end; nothing in a log."""
+
+    #: The least time between two redraws of the line, seconds.
+    REDRAW_S = 0.1
+
+    def __init__(self, obj, stream=None):
+        self.stream = stream or sys.stderr
+        self.on = obj.verbosity >= 1 and self.stream.isatty()
+        self.name, self.total, self.count, self.last, self.t0 = "", None, 0, 0.0, time.perf_counter()
+        if self.on:
+            obj.status = self
+
+    def stage(self, name: str, total: int | None = None) -> None:
+        self.name, self.total, self.count = name, total, 0
+        self.draw(force=True)
+
+    def advance(self, n: int = 1) -> None:
+        self.count += n
+        self.draw(force=self.count == self.total)
+
+    def draw(self, force: bool = False) -> None:
+        now = time.perf_counter()
+        if not self.on or (not force and now - self.last < self.REDRAW_S):
+            return
+        self.last = now
+        count = f" {min(self.count, self.total)}/{self.total}" if self.total else ""
+        self.stream.write(f"\r\x1b[K{self.name}{count}  ({now - self.t0:.0f} s)")
+        self.stream.flush()
+
+    def clear(self) -> None:
+        if self.on:
+            self.stream.write("\r\x1b[K")
+            self.stream.flush()
+
+    def close(self) -> None:
+        self.clear()
+        self.on = False
 
 
 def run_each(obj, root: Path, outdir: Path, converter, jobs: int | None, force: bool, fail_fast: bool,
@@ -724,10 +795,10 @@ def run_each(obj, root: Path, outdir: Path, converter, jobs: int | None, force: 
         fonts = shard(fonts, *part)
     summary = summary or default_summary(outdir, part)
     check_batch_paths(root, outdir, summary, fonts, converter, force)
-    progress = Progress(obj)
+    progress = BatchProgress(obj)
     t = time.perf_counter()
     results = run_batch(fonts, outdir, converter, jobs or usable_cpus(), force, fail_fast, summary, part,
-                        on_start=progress.start, on_result=progress.result)
+                        on_start=progress.start, on_result=progress.result, on_begin=progress.begin)
     counts = {s: sum(r.status == s for r in results) for s in (WRITTEN, SKIPPED, FAILED)}
     obj.info(f"{plural(len(fonts), 'font')}: {counts[WRITTEN]} written, {counts[SKIPPED]} skipped, "
              f"{counts[FAILED]} failed in {time.perf_counter() - t:.1f} s; summary in {summary}")
@@ -809,8 +880,10 @@ def vectorize(obj, inputs, output, font, fmt, family, style, checkpoint, refine,
     if not paths:
         fail("no images found in " + ", ".join(map(str, inputs)))
     refuse_inputs_as_outputs([output, font, preview], inputs)
+    progress = TerminalProgress(obj)
+    progress.stage("loading the model")
     # the outline workers start first: they import the back end while torch and the model load
-    with OutlineWorkers(None if glyphs_expected(paths) >= PARALLEL_MIN_GLYPHS else 1) as workers:
+    with OutlineWorkers(None if glyphs_expected(paths) >= PARALLEL_MIN_GLYPHS else 1) as workers, closing(progress):
         from .images.follow import FollowSettings
         from .jobs.vectorize import classifier_for, vectorize as run_vectorize
         from .models.inference import use_threads
@@ -823,7 +896,7 @@ def vectorize(obj, inputs, output, font, fmt, family, style, checkpoint, refine,
                                recogniser=recogniser,
                                follow=None if no_follow else FollowSettings(), ufo_curves=ufo_curves,
                                sheet_chars=sheet_chars, preview=preview, workers=workers, template=template_pages,
-                               unicase=not no_unicase)
+                               unicase=not no_unicase, progress=progress)
     for line in report.notes:
         obj.info(line)
     _report_failures(obj, report)
@@ -1069,7 +1142,9 @@ def style_transfer(obj, refs, output, fmt, family, style, ref_char, chars, refin
     # the outline workers start first: they import the back end while torch and the model load
     from .models.config import ALNUM
 
-    with OutlineWorkers(None if len(chars or ALNUM) >= PARALLEL_MIN_GLYPHS else 1) as workers:
+    progress = TerminalProgress(obj)
+    progress.stage("starting")
+    with OutlineWorkers(None if len(chars or ALNUM) >= PARALLEL_MIN_GLYPHS else 1) as workers, closing(progress):
         from .jobs.transfer import StyleTransferJob, run_style_transfer
         from .models.inference import use_threads
 
@@ -1081,8 +1156,7 @@ def style_transfer(obj, refs, output, fmt, family, style, ref_char, chars, refin
                                hint=not no_hint, as_solid=as_solid, corner_radius=corner_radius, weights=weights,
                                variable=variable, report_json=json_out, unicase=not no_unicase,
                                force=force, ufo_curves=ufo_curves)
-        report = run_style_transfer(job, log=obj.info, warn=lambda m: click.echo(f"Warning: {m}", err=True),
-                                    workers=workers)
+        report = run_style_transfer(job, log=obj.info, warn=obj.warn, workers=workers, progress=progress)
     if weights:
         obj.info(f"wrote {', '.join(map(str, report.written))} ({plural(report.glyphs, 'glyph')}) in "
                  f"{sum(report.timings.values()):.2f} s")

@@ -23,3 +23,16 @@ class Progress:
 
 #: The reporter of a job that reports nothing.
 SILENT = Progress()
+
+
+class Prefixed(Progress):
+    """Another reporter's stages named with ``prefix`` before them (a family's ``weight 700 (Bold): ``)."""
+
+    def __init__(self, inner: Progress, prefix: str):
+        self.inner, self.prefix = inner, prefix
+
+    def stage(self, name: str, total: int | None = None) -> None:
+        self.inner.stage(self.prefix + name, total)
+
+    def advance(self, n: int = 1) -> None:
+        self.inner.advance(n)

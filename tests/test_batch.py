@@ -279,20 +279,32 @@ def test_fail_fast_starts_no_font_after_a_failure(tmp_path):
     assert [row["status"] for row in _summary(tmp_path / "out" / "summary.csv")] == ["failed", "not done", "not done"]
 
 
-def test_on_a_terminal_the_progress_is_one_bar_redrawn_in_place():
+def test_on_a_terminal_the_progress_is_one_bar_redrawn_in_place_from_the_start():
+    """The bar shows before any font is done, with the fonts being made; each result redraws it in place."""
     import io
 
-    from glyph2vec.cli import Ctx, Progress
+    from glyph2vec.cli import BatchProgress, Ctx
 
     class Terminal(io.StringIO):
         def isatty(self):
             return True
 
     screen = Terminal()
-    progress = Progress(Ctx(1), screen)
+    progress = BatchProgress(Ctx(1), screen)
     progress.start(3, 3)
+    assert screen.getvalue().startswith("\r\x1b[K[--------------------] 0/3  ETA --:--")
+    progress.begin("a")
+    progress.begin("b")
+    assert screen.getvalue().endswith("0/3  making a, b  ETA --:--")
     for k, (name, status) in enumerate([("a", batch.WRITTEN), ("b", batch.FAILED), ("c", batch.WRITTEN)], 1):
+        if name == "c":
+            progress.begin("c")
         progress.result(batch.FontResult(name, name, f"{name}.ttf", status, 2, seconds=1.0, message="b: bad"), k, 3)
     text = screen.getvalue()
-    assert text.count("\r\x1b[K") == 3 and "\n" not in text.replace("[2/3] b: failed: b: bad\n", "")
-    assert "] 1/3  a  ETA " in text and "] 2/3  b  ETA " in text and text.endswith("\r\x1b[K")
+    assert "\n" not in text.replace("[2/3] b: failed: b: bad\n", "")
+    assert "] 1/3  making b  ETA " in text and "] 2/3  ETA " in text and text.endswith("\r\x1b[K")
+    quiet = Terminal()
+    progress = BatchProgress(Ctx(0), quiet)
+    progress.start(1, 1)
+    progress.begin("a")
+    assert quiet.getvalue() == ""

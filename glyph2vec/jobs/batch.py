@@ -357,15 +357,16 @@ def write_summary(path: Path, results: list[FontResult]) -> None:
 
 def run_batch(fonts: list[BatchFont], outdir: Path, converter, jobs: int = 1, force: bool = False,
               fail_fast: bool = False, summary: Path | None = None, part: tuple[int, int] | None = None,
-              on_start=lambda total, todo: None, on_result=lambda result, done, total: None) -> list[FontResult]:
+              on_start=lambda total, todo: None, on_result=lambda result, done, total: None,
+              on_begin=lambda name: None) -> list[FontResult]:
     """Convert a batch's fonts into ``outdir``; every font's result (sorted by name; NOT_DONE where
     ``fail_fast`` stopped first), also written to ``summary`` (default :func:`default_summary` unsharded).
 
     ``jobs`` fonts are converted at once, each in a spawned worker process that loads the models
     once and uses one thread (memory: one loaded model set a worker, whatever the batch's size); with
     ``jobs`` 1, or one font to do, the font is converted here. A font that fails is listed and the
-    others go on (``fail_fast``: no new font starts after it). ``on_start(total, to_convert)`` and
-    ``on_result(result, done, total)`` report progress. An interruption stops the workers, leaves
+    others go on (``fail_fast``: no new font starts after it). ``on_start(total, to_convert)``,
+    ``on_begin(name)`` (a font is started) and ``on_result(result, done, total)`` report progress. An interruption stops the workers, leaves
     every finished font whole and no staging folder behind, writes the summary so far, and is raised.
     ``part``: the share of a sharded batch these fonts are (:func:`batch_lock`)."""
     outdir = Path(outdir)
@@ -373,7 +374,7 @@ def run_batch(fonts: list[BatchFont], outdir: Path, converter, jobs: int = 1, fo
     make_output_dir(outdir / STATE_DIR)
     summary = Path(summary) if summary is not None else default_summary(outdir, None)
     with batch_lock(outdir, part):
-        return _run_locked(fonts, outdir, converter, jobs, force, fail_fast, summary, on_start, on_result)
+        return _run_locked(fonts, outdir, converter, jobs, force, fail_fast, summary, on_start, on_result, on_begin)
 
 
 @contextmanager
@@ -393,7 +394,7 @@ def batch_lock(outdir: Path, part: tuple[int, int] | None = None):
 
 
 def _run_locked(fonts: list[BatchFont], outdir: Path, converter, jobs: int, force: bool, fail_fast: bool,
-                summary: Path, on_start, on_result) -> list[FontResult]:
+                summary: Path, on_start, on_result, on_begin=lambda name: None) -> list[FontResult]:
     """:func:`run_batch`'s work, with the folder's lock held."""
     plan = plan_batch(fonts, outdir, converter, force)
     results = dict(plan.known)
@@ -418,11 +419,13 @@ def _run_locked(fonts: list[BatchFont], outdir: Path, converter, jobs: int, forc
     try:
         if jobs <= 1 or len(todo) <= 1:
             for font in todo:
+                on_begin(font.name)
                 finish(font, _convert(converter, font, _stage_path(outdir, font.name), jobs))
                 if fail_fast and failed:
                     break
         else:
-            _run_in_workers(todo, outdir, converter, min(jobs, len(todo)), fail_fast, finish, lambda: failed)
+            _run_in_workers(todo, outdir, converter, min(jobs, len(todo)), fail_fast, finish, lambda: failed,
+                            on_begin)
     except BaseException:
         for font in todo:
             if font.name not in results:
@@ -441,7 +444,8 @@ def _write_summary_of(summary: Path, fonts, results: dict, converter, outdir: Pa
     return rows
 
 
-def _run_in_workers(todo: list, outdir: Path, converter, workers: int, fail_fast: bool, finish, failed) -> None:
+def _run_in_workers(todo: list, outdir: Path, converter, workers: int, fail_fast: bool, finish, failed,
+                    on_begin=lambda name: None) -> None:
     """The fonts converted by ``workers`` spawned processes, one font each at a time, in name order;
     each result committed here as it comes."""
     from concurrent.futures import FIRST_COMPLETED, wait
@@ -458,6 +462,7 @@ def _run_in_workers(todo: list, outdir: Path, converter, workers: int, fail_fast
             while queue and len(running) < workers and not (fail_fast and failed()):
                 font = queue.pop(0)
                 running[pool.submit(_convert, converter, font, _stage_path(outdir, font.name), 1)] = font
+                on_begin(font.name)
             if not running:
                 break
             finished, _ = wait(running, return_when=FIRST_COMPLETED)

@@ -9,7 +9,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..errors import InputError
+from ..errors import InputError, plural
 from ..files import (char_from_filename, check_output_dir, check_writable, glyph_file, refuse_existing, refuse_inputs_as_outputs, staged_folder,
                      write_atomic)
 from ..fonts.build import write_font
@@ -19,6 +19,7 @@ from ..fonts.svg import svg_document
 from ..fonts.write import write_outlines
 from ..images import normalize
 from ..interrupts import stops_deferred
+from ..progress import SILENT, Prefixed, Progress
 from ..images.drawing import Style, filled, line_units, read_drawing
 from ..models.inference import (FOLLOW_REF_STEPS, LOW_CONFIDENCE, bank_fonts, default_transfer_checkpoint, leaned_on,
                                 recognise, transfer_params)
@@ -87,9 +88,11 @@ def weight_style(weight: int) -> str:
     return WEIGHT_NAMES[min(900, max(100, int(round(weight / 100)) * 100))]
 
 
-def run_style_transfer(job: StyleTransferJob, log=lambda m: None, warn=lambda m: None, workers=None) -> JobReport:
+def run_style_transfer(job: StyleTransferJob, log=lambda m: None, warn=lambda m: None, workers=None,
+                       progress: Progress = SILENT) -> JobReport:
     """The ``style-transfer`` job: references -> a whole font (and optional SVGs, curves, preview).
-    ``workers``: outline workers started ahead (:class:`glyph2vec.fonts.outline.OutlineWorkers`)."""
+    ``workers``: outline workers started ahead (:class:`glyph2vec.fonts.outline.OutlineWorkers`);
+    ``progress``: told each stage and the glyphs done (:class:`glyph2vec.progress.Progress`)."""
     t0 = time.perf_counter()
     report = JobReport()
     if job.weights:  # a family: a folder of fonts, checked before any work
@@ -100,9 +103,11 @@ def run_style_transfer(job: StyleTransferJob, log=lambda m: None, warn=lambda m:
         if out is not None:
             check_writable(out, job.force)
 
+    progress.stage(f"reading {plural(len(job.refs), 'reference')}")
     grays = [normalize.read_image(p) for p in job.refs]  # bad input fails before anything is loaded
     report.timings["read"] = time.perf_counter() - t0
     t = time.perf_counter()
+    progress.stage("loading the model")
     model = transfer_model(job.checkpoint)
     report.timings["load"] = time.perf_counter() - t
     chars = job.chars or model.cfg.chars
@@ -121,19 +126,21 @@ def run_style_transfer(job: StyleTransferJob, log=lambda m: None, warn=lambda m:
     if job.weights:
         if line is not None:
             raise InputError(f"{job.refs[0]}: --weights makes solid faces; give a solid reference, or --as-solid")
-        report = _write_family(job, model, np.stack(images), given, chars, report, log, workers, fines)
+        report = _write_family(job, model, np.stack(images), given, chars, report, log, workers, fines, progress)
         if job.report_json is not None:
             write_report_json(report, job.report_json)
         return report
     steps = DEFAULT_STYLE_REFINE_STEPS if job.refine_steps is None else job.refine_steps
     extra = _unasked(chars, given) if line is None else ""
+    progress.stage(f"the model draws {plural(len(chars), 'glyph')}")
     params = transfer_params(model, np.stack(images), given, chars + extra, steps, FOLLOW_REF_STEPS, report.timings)
     read_only = {c: params.pop(c) for c in extra}  # reference letters not asked for: their corners are read only
     report.leans_on = leaned_on(model, np.stack(images), given, bank_fonts(job.checkpoint))
     t = time.perf_counter()
     if line is None:
-        outs = fit_outlines(params, job.settings, workers=workers)
+        outs = fit_outlines(params, job.settings, workers=workers, progress=progress)
         read = {**outs, **(fit_outlines(read_only, job.settings) if read_only else {})}
+        progress.stage("corners")
         outs = _cornered(outs, _corner_style(job, read, images, given, log, fines))
     else:  # each glyph drawn back as its contour, a line as wide as the references'
         from ..fonts.whole import whole_curve_ramp
@@ -146,9 +153,10 @@ def run_style_transfer(job: StyleTransferJob, log=lambda m: None, warn=lambda m:
                                  cleaned.spur_radius / s, (cleaned.hole_area or cleaned.speck_area) / s ** 2,
                                  LINE_SMOOTH * cleaned.smooth / s, ramp=whole_curve_ramp(P, c, job.settings))
                  for c, P in params.items()}  # each solid letter made whole before it is drawn as its contour
-        outs = fit_outlines(drawn, for_lines(job.settings, line), workers=workers)
+        outs = fit_outlines(drawn, for_lines(job.settings, line), workers=workers, progress=progress)
     report.timings["outline"] = time.perf_counter() - t
     report.glyphs = len(outs)
+    progress.stage(f"writing {Path(job.output).name}")
     with stops_deferred():  # the font and its SVGs, curves, preview and report are written together
         _write_outputs(job, outs, params, model, report)
     return report
@@ -192,7 +200,7 @@ def _write_outputs(job: StyleTransferJob, outs: dict, params: dict, model, repor
 
 
 def _write_family(job: StyleTransferJob, model, refs: np.ndarray, given: list, chars: str, report: JobReport, log,
-                  workers, fines: list) -> JobReport:
+                  workers, fines: list, progress: Progress = SILENT) -> JobReport:
     """A family of one font a weight (:func:`glyph2vec.models.inference.family_params`), written together
     into the folder ``job.output`` (all of them, or none)."""
     from ..models.family import WEIGHT_NAMES
@@ -202,6 +210,7 @@ def _write_family(job: StyleTransferJob, model, refs: np.ndarray, given: list, c
     weights, rows = list(job.weights), bank_fonts(job.checkpoint)
     # a variable font's default master is the reference's own weight, which must lie inside the asked range
     extra = _unasked(chars, given)
+    progress.stage(f"the model draws {plural(len(chars), 'glyph')} in {len(weights)} weights")
     own, by_weight = family_params(model, refs, given, chars + extra, weights, rows, report.timings,
                                    with_own=job.variable)
     nearest = min(by_weight, key=lambda w: abs(w - own))  # the references' corners are read on this weight
@@ -217,14 +226,18 @@ def _write_family(job: StyleTransferJob, model, refs: np.ndarray, given: list, c
     log(report.notes[-1])
     report.leans_on = leaned_on(model, refs, given, rows)
     t = time.perf_counter()
-    outs = {w: fit_outlines(params, job.settings, workers=workers) for w, params in by_weight.items()}
+    outs = {w: fit_outlines(params, job.settings, workers=workers,
+                            progress=Prefixed(progress, f"weight {w} ({weight_style(w)}): "))
+            for w, params in by_weight.items()}
+    progress.stage("corners")
     # every weight drawn with the references' corners, read on the weight nearest theirs (a variable font's
     # masters without a pixel grid: their points must match)
     style = _corner_style(job, {**outs[nearest], **read_only}, refs, given, log, fines, pixels=not job.variable)
     outs = {w: _cornered(o, style) for w, o in outs.items()}
     if job.variable:
-        return _write_variable(job, own, outs, report, workers, t)
+        return _write_variable(job, own, outs, report, workers, t, progress)
     targets = family_targets(job)
+    progress.stage(f"writing {len(outs)} fonts")
     report.timings["outline"] = time.perf_counter() - t
     t = time.perf_counter()
     with staged_folder(job.output) as stage:
@@ -241,7 +254,7 @@ def _write_family(job: StyleTransferJob, model, refs: np.ndarray, given: list, c
 
 
 def _write_variable(job: StyleTransferJob, own: int, fitted: dict, report: JobReport, workers,
-                    started: float) -> JobReport:
+                    started: float, progress: Progress = SILENT) -> JobReport:
     """A variable font of a family: every weight fitted as its static font is (``fitted``: {weight: outlines},
     their fit ``started`` at that time), then the reference's weight's points moved onto each other weight's
     outlines (:mod:`glyph2vec.fonts.masters`), written as UFO masters, a designspace and the variable TTF,
@@ -251,7 +264,11 @@ def _write_variable(job: StyleTransferJob, own: int, fitted: dict, report: JobRe
 
     t = started
     default = fitted[own]
-    masters = {w: default if w == own else master_outlines(default, o, workers) for w, o in fitted.items()}
+    progress.stage(f"masters on the {own} ({weight_style(own)}) outlines", len(fitted))
+    masters = {}
+    for w, o in fitted.items():
+        masters[w] = default if w == own else master_outlines(default, o, workers)
+        progress.advance()
     bad = compatible(list(masters.values()))
     if bad:  # the point moves keep every point: this would be a bug, not the user's input
         raise InputError(f"the masters of {', '.join(bad[:5])} are not point-compatible; no font written")
@@ -259,6 +276,7 @@ def _write_variable(job: StyleTransferJob, own: int, fitted: dict, report: JobRe
     t = time.perf_counter()
     refuse_existing([Path(job.output) / f"{postscript_name(job.family, weight_style(w))}.ufo" for w in masters],
                     job.force)  # the reference's own master too, which no --weights named
+    progress.stage("writing the variable font and its masters")
     with staged_folder(job.output) as stage:
         written = write_variable(masters, own, stage, job.family, weight_style, kern=job.kern)
     report.written += [Path(job.output) / written["variable"].name, Path(job.output) / written["designspace"].name]

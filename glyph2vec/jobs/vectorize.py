@@ -9,6 +9,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ..progress import SILENT, Progress
 from ..errors import InputError, plural
 from ..files import (check_output_dir, check_writable, file_stem, key_stem, plan_names, png_bytes, refuse_existing,
                      safe_stem, staged_folder, write_atomic)
@@ -168,7 +169,7 @@ def vectorize(model, paths: list[Path], output: Path, font: Path | None = None, 
               follow: FollowSettings | None = FollowSettings(),
               ufo_curves: str = "quadratic", sheet_chars: str | None = None,
               preview: Path | None = None, workers=None, page=None, hint: bool = True,
-              template: bool = False, unicase: bool = True) -> JobReport:
+              template: bool = False, unicase: bool = True, progress: Progress = SILENT) -> JobReport:
     """Glyph images of one font -> one SVG each, ``curves.json`` and optionally a font.
 
     The outlines follow the images where the model's curves do not (:mod:`glyph2vec.images.follow`;
@@ -185,8 +186,9 @@ def vectorize(model, paths: list[Path], output: Path, font: Path | None = None, 
     taken as such, and refused when they are not) give their cells' glyphs, a letter's second sample an
     alternate, a ligature's cell its ligature (:func:`read_template`). ``workers``: outline workers
     started ahead (:class:`glyph2vec.fonts.outline.OutlineWorkers`); ``page``: the one image already
-    split (:func:`glyph2vec.images.sheet.sheet_of`)."""
+    split (:func:`glyph2vec.images.sheet.sheet_of`); ``progress``: told each stage and the glyphs done."""
     t0 = time.perf_counter()
+    progress.stage(f"reading {plural(len(paths), 'image')}")
     report = JobReport()
     pages = None
     if page is None and sheet_chars is None:
@@ -228,15 +230,18 @@ def vectorize(model, paths: list[Path], output: Path, font: Path | None = None, 
     if not good:  # nothing to write: no folder, no font (the failures say why)
         return report
     t = time.perf_counter()
+    progress.stage(f"the model reads {plural(len(good), 'glyph')}")
     batch = np.stack([g[3] for g in good])
     P = refine(model, encode(model, batch), batch, refine_steps)
     report.timings["encode+refine"] = time.perf_counter() - t
     t = time.perf_counter()
+    if follow is not None:
+        progress.stage(f"following the edges of {plural(len(good), 'glyph')}")
     shapes = list(P.numpy()) if follow is None else follow_fields(P, batch, follow, [g[4] for g in good])
     report.timings["follow"] = time.perf_counter() - t
     t = time.perf_counter()
     fitted = fit_outline_list([(shape, key_char(g[1]) if g[1] else None) for g, shape in zip(good, shapes)], settings,
-                              workers=workers)  # an alternate fitted and tidied as its letter
+                              workers=workers, progress=progress)  # an alternate fitted and tidied as its letter
     if shrunk:  # ink the canvas could not hold at its written size (a long descender) brought back to it
         fitted = [o.scaled(1.0 / k) if k < 1.0 else o for o, k in zip(fitted, shrunk)]
     report.timings["outline"] = time.perf_counter() - t
@@ -244,6 +249,7 @@ def vectorize(model, paths: list[Path], output: Path, font: Path | None = None, 
     glyphs = {ch: params for (_, ch, *_), params in zip(good, P.detach().numpy()) if ch is not None}
     outlines_by_char = {g[1]: outline for g, outline in zip(good, fitted) if g[1] is not None}
     report.glyphs = len(good)
+    progress.stage("writing")
     if preview is not None:
         from ..images.sheet import preview_png
 
