@@ -786,8 +786,8 @@ class TerminalProgress(Progress):
 def run_each(obj, root: Path, outdir: Path, converter, jobs: int | None, force: bool, fail_fast: bool,
              part, summary: Path | None) -> None:
     """Run a batch (:func:`glyph2vec.jobs.batch.run_batch`) with its progress, summary and exit status."""
-    from .jobs.batch import (FAILED, SKIPPED, WRITTEN, check_batch_paths, default_summary, find_fonts, run_batch,
-                             shard)
+    from .jobs.batch import (FAILED, SKIPPED, WRITTEN, check_batch_paths, default_jobs, default_summary, find_fonts,
+                             run_batch, shard)
     from .parallel import usable_cpus
 
     fonts = find_fonts(root, exclude=outdir)
@@ -797,7 +797,8 @@ def run_each(obj, root: Path, outdir: Path, converter, jobs: int | None, force: 
     check_batch_paths(root, outdir, summary, fonts, converter, force)
     progress = BatchProgress(obj)
     t = time.perf_counter()
-    results = run_batch(fonts, outdir, converter, jobs or usable_cpus(), force, fail_fast, summary, part,
+    jobs = jobs or default_jobs(fonts, converter, usable_cpus())
+    results = run_batch(fonts, outdir, converter, jobs, force, fail_fast, summary, part,
                         on_start=progress.start, on_result=progress.result, on_begin=progress.begin)
     counts = {s: sum(r.status == s for r in results) for s in (WRITTEN, SKIPPED, FAILED)}
     obj.info(f"{plural(len(fonts), 'font')}: {counts[WRITTEN]} written, {counts[SKIPPED]} skipped, "
@@ -820,7 +821,8 @@ def run_each(obj, root: Path, outdir: Path, converter, jobs: int | None, force: 
 @refine_opt(VECTORIZE_REFINE_STEPS)
 @click.option("--jobs", type=click.IntRange(min=1), default=None,
               help="CPUs to use: torch threads for one font; with --each, fonts converted at once, each in a "
-                   "worker of about 0.5 GB [default: the CPUs this process may use].")
+                   "worker of about 0.5 GB [default: the CPUs this process may use; with --each, one worker "
+                   "per 60 glyphs to make, at most one a CPU].")
 @tolerance_opt
 @no_tidy
 @no_hint
@@ -1093,7 +1095,8 @@ def _check_weights(weights: tuple, style: str, single: dict) -> None:
                    "(file, family, license, weight).")
 @click.option("--jobs", type=click.IntRange(min=1), default=None,
               help="CPUs to use: torch threads for one font; with --each, fonts made at once, each in a worker "
-                   "of about 0.5 GB [default: the CPUs this process may use].")
+                   "of about 0.5 GB [default: the CPUs this process may use; with --each, one worker per 60 "
+                   "glyphs to make, at most one a CPU].")
 @each_options("reference image (or subfolder of references of one style)")
 @force
 @click.pass_obj

@@ -308,3 +308,16 @@ def test_on_a_terminal_the_progress_is_one_bar_redrawn_in_place_from_the_start()
     progress.start(1, 1)
     progress.begin("a")
     assert quiet.getvalue() == ""
+
+def test_the_default_jobs_start_a_worker_only_for_enough_glyphs(tmp_path):
+    """One worker per WORKER_GLYPHS glyphs to make, at most one a CPU and one a font: a batch of a few small
+    fonts is made in this process (never slower than --jobs 1: benchmarks/jobs.py)."""
+    from glyph2vec.jobs.each import TransferEach, VectorizeEach
+
+    root = _fake_root(tmp_path, ["a", "b", "c"])
+    fonts = batch.find_fonts(root)
+    assert batch.default_jobs(fonts, VectorizeEach(), 2) == 1  # 3 glyphs: one process
+    assert batch.default_jobs(fonts, TransferEach(), 2) == 2  # 3 x 62 glyphs: both CPUs
+    assert batch.default_jobs(fonts, TransferEach(), 16) == 3  # no more workers than fonts
+    assert batch.default_jobs(fonts, TransferEach(chars="HO"), 16) == 1
+    assert batch.default_jobs(fonts[:1], TransferEach(), 16) == 1

@@ -202,6 +202,23 @@ def _is_summary(path: Path) -> bool:
         return False
 
 
+#: A batch worker is worth starting for this many glyphs to make, or more: its start (a fresh interpreter
+#: importing torch and loading the models, 2-3x `import torch`) costs what about 60 glyphs do. Measured by
+#: benchmarks/jobs.py (BENCHMARKS.md, "Batch workers"): 3 fonts of 13 capitals (39 glyphs) made faster by one
+#: process than by two workers on a loaded machine, 3 references' fonts (186 glyphs) faster by two workers.
+WORKER_GLYPHS = 60
+
+
+def default_jobs(fonts: list[BatchFont], converter, cpus: int) -> int:
+    """How many fonts a batch makes at once unless ``--jobs`` says: the CPUs this process may use, no more
+    than the fonts, and one worker per :data:`WORKER_GLYPHS` glyphs to make, so that a batch of small fonts
+    is made in this process (never slower than ``--jobs 1``, quiet or loaded: benchmarks/jobs.py). The
+    machine's load average is not used: it lags a minute behind, and a batch run right after another
+    would take the last one's load for its own."""
+    work = sum(converter.glyphs(font) for font in fonts)
+    return max(1, min(cpus, len(fonts), work // WORKER_GLYPHS))
+
+
 def default_summary(outdir: Path, part: tuple[int, int] | None) -> Path:
     """Where the summary goes unless told: ``OUTDIR/summary.csv``, or one file per shard."""
     if part is None or part == (1, 1):

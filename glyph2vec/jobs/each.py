@@ -13,6 +13,9 @@ from ..fonts.policy import OutlineSettings
 
 #: A sheet's split, shown beside its font in a batch: ``<name>-preview.png``.
 PREVIEW_SUFFIX = "-preview.png"
+#: The glyphs of a font whose count is not known before it is read (a sheet) or not given (style-transfer's
+#: whole set, A-Z a-z 0-9).
+SHEET_GLYPHS = 62
 
 
 def family_of(family: str, font) -> str:
@@ -44,6 +47,10 @@ class VectorizeEach:
     def outputs(self, font) -> list[str]:
         names = [f"{font.name}.{self.fmt}", font.name]
         return names if font.is_folder else names + [font.name + PREVIEW_SUFFIX]
+
+    def glyphs(self, font) -> int:
+        """The glyphs a font makes, about: a folder's images; a sheet's, as many as a sheet of A-Z a-z 0-9."""
+        return len(font.inputs) if font.is_folder else SHEET_GLYPHS
 
     def convert(self, font, stage: Path, threads: int):
         """One font of the batch, written into ``stage`` under :meth:`outputs`' names: a JobReport."""
@@ -96,6 +103,10 @@ class TransferEach:
 
     def outputs(self, font) -> list[str]:
         return [f"{font.name}.{self.fmt}"]
+
+    def glyphs(self, font) -> int:
+        """The glyphs a font makes: its characters."""
+        return len(self.chars) if self.chars else SHEET_GLYPHS
 
     def convert(self, font, stage: Path, threads: int):
         """One font of the batch, written into ``stage`` under :meth:`outputs`' name: a JobReport."""
