@@ -5,7 +5,7 @@
 
 Run from the repository root. The parts (backend, dataset, model, outlines, fonts, inputs, large,
 sheets, transfer, generated, ufo, fontbakery, fuzz, startup, batch, structure, drawings, templates, family, whole,
-hostile, jobs) live in the
+hostile, jobs, profile) live in the
 modules of this folder
 (``generated`` in outlines, ``ufo`` and ``fontbakery`` in fonts); sections whose inputs are missing (the
 corpus, the datasets) are reported as skipped, and ``--skip`` keeps a part's previous sections.
@@ -22,7 +22,7 @@ from pathlib import Path
 from glyph2vec import __version__
 
 from benchmarks import (backend, batch, dataset, drawings, family, fonts, fuzz, hostile, inputs, jobs, large, model,
-                        outlines, sheets, startup, structure, templates, transfer, whole)
+                        outlines, profile, sheets, startup, structure, templates, transfer, whole)
 
 
 #: Each part of the bench and the headings of the sections it writes (what ``--skip`` keeps).
@@ -49,6 +49,7 @@ PARTS = {
     "whole": ("## Whole letters",),
     "hostile": ("## Hostile inputs",),
     "jobs": ("## Batch workers",),
+    "profile": ("## Profile",),
 }
 
 
@@ -140,6 +141,7 @@ def main(argv=None) -> None:
         "whole": lambda: whole.bench_whole(lines, a.transfer),
         "hostile": lambda: hostile.bench_hostile(lines),
         "jobs": lambda: jobs.bench_jobs(lines),
+        "profile": lambda: profile.bench_profile(lines, a.corpus),
     }
     for part, run in runs.items():
         t = time.time()

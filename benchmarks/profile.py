@@ -1,0 +1,150 @@
+"""Where the time of ``vectorize`` and of the README's main command goes: each run in process on one CPU
+(no outline workers, so that the profiler sees every glyph), under ``cProfile``, stage by stage (the job's
+own timings) and function by function (the ten of glyph2vec's own with the most cumulative and the most own
+time). Inputs: the 26 capitals of seeded val fonts drawn at a cap height of 400 px, clean and as scans
+(``benchmarks/large.py``), and rendered on the 64x64 canvas; the README's reference R.
+
+    make bench ONLY=profile     (or: python -m benchmarks.profile [--fonts 2], which prints the section)
+"""
+
+from __future__ import annotations
+
+import argparse
+import cProfile
+import pstats
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).parent.parent
+#: Fonts profiled (seeded val fonts, the first of benchmarks.large's seeded list): the ranking of the
+#: functions is what the profile is for, and two fonts give it in about a minute.
+PROFILE_FONTS = 2
+#: Functions listed per table.
+TOP = 10
+#: Whose functions are listed.
+PACKAGE = "glyph2vec"
+
+
+def _folders(corpus: Path, tmp: Path, n_fonts: int) -> dict[str, list[Path]]:
+    """{input kind: image paths}: each seeded font's capitals at 400 px (clean, scan) and on the 64 canvas."""
+    from PIL import Image
+
+    from benchmarks.large import UPPER, draw, scan, seeded_fonts
+    from benchmarks.measures import true_outline
+    from glyph2vec.fonts.read import open_font_path, render_font
+
+    kinds: dict[str, list[Path]] = {"400 px clean": [], "400 px scan": [], "64x64": []}
+    for fi, font in enumerate(seeded_fonts(corpus)[:n_fonts]):
+        canvas = render_font(open_font_path(font), UPPER, 64)
+        for name in kinds:
+            (tmp / name / str(fi)).mkdir(parents=True)
+        for ci, c in enumerate(UPPER):
+            clean = draw(*true_outline(font, c), 400)
+            for name, gray in (("400 px clean", clean), ("400 px scan", scan(clean, 400, 1357 + 1000 * fi + ci))):
+                path = tmp / name / str(fi) / f"{c}.png"
+                Image.fromarray(np.uint8(np.round(gray * 255))).save(path)
+                kinds[name].append(path)
+            path = tmp / "64x64" / str(fi) / f"{c}.png"
+            Image.fromarray(np.asarray(canvas.images[ci], np.uint8)).save(path)
+            kinds["64x64"].append(path)
+    return kinds
+
+
+def _top(stats: pstats.Stats, key: int, n: int = TOP) -> list[tuple[str, float, float, int]]:
+    """The package's own functions with the most ``key`` time (2: own, 3: cumulative): (name, own s,
+    cumulative s, calls)."""
+    rows = []
+    for (path, line, name), (_, calls, own, cum, _) in stats.stats.items():
+        if f"/{PACKAGE}/" in path:
+            module = path.split(f"/{PACKAGE}/", 1)[1].removesuffix(".py").replace("/", ".")
+            rows.append((f"{module}.{name}", own, cum, calls))
+    rows.sort(key=lambda r: -r[key - 1])
+    return rows[:n]
+
+
+def _table(rows, glyphs: int) -> list[str]:
+    out = ["| function | own s | cumulative s | ms a glyph (cumulative) | calls |", "|---|---|---|---|---|"]
+    out += [f"| `{name}` | {own:.2f} | {cum:.2f} | {1000 * cum / glyphs:.1f} | {calls} |"
+            for name, own, cum, calls in rows]
+    return out
+
+
+def profile_runs(corpus: Path, n_fonts: int = PROFILE_FONTS) -> list[str]:
+    """The section's lines."""
+    from glyph2vec.jobs.transfer import StyleTransferJob, run_style_transfer
+    from glyph2vec.jobs.vectorize import vectorize
+    from glyph2vec.models.checkpoint import load_checkpoint
+    from glyph2vec.models.inference import default_checkpoint, use_threads
+    from glyph2vec.models.recon import ReconModel
+
+    from glyph2vec import parallel
+
+    use_threads(1)
+    parallel.usable_cpus = lambda: 1  # one CPU: no outline workers, every glyph fitted where the profiler sees it
+    recon = load_checkpoint(default_checkpoint(), ReconModel)[0]
+    lines = []
+    with tempfile.TemporaryDirectory() as tmp:
+        tmp = Path(tmp)
+        kinds = _folders(corpus, tmp, n_fonts)
+        (tmp / "out").mkdir()
+        runs = {}
+        for name, paths in kinds.items():
+            by_font = {}
+            for p in paths:
+                by_font.setdefault(p.parent, []).append(p)
+
+            def run(by_font=by_font, name=name):
+                timings = {}
+                for k, (folder, ps) in enumerate(sorted(by_font.items())):
+                    report = vectorize(recon, ps, tmp / "out" / name / str(k), font=tmp / "out" / f"{name}-{k}.ttf",
+                                       force=True)
+                    for stage, s in report.timings.items():
+                        timings[stage] = timings.get(stage, 0.0) + s
+                return timings, len(paths)
+
+            runs[f"vectorize, {name} ({n_fonts} fonts x 26 capitals)"] = run
+        ref = ROOT / "examples" / "reference" / "R.png"
+
+        def main_command():
+            report = run_style_transfer(StyleTransferJob(refs=(ref,), output=tmp / "font.ttf", force=True))
+            return dict(report.timings), report.glyphs
+
+        runs["the README's main command (style-transfer examples/reference/R.png, 62 glyphs)"] = main_command
+        for title, run in runs.items():
+            profiler = cProfile.Profile()
+            t = time.perf_counter()
+            profiler.enable()
+            timings, glyphs = run()
+            profiler.disable()
+            wall = time.perf_counter() - t
+            stats = pstats.Stats(profiler)
+            stages = ", ".join(f"{k} {1000 * v / glyphs:.0f}" for k, v in timings.items())
+            lines += [f"### {title}", "",
+                      f"{wall:.1f} s under the profiler, {1000 * wall / glyphs:.0f} ms a glyph; by stage, ms a glyph: "
+                      f"{stages}.", "", "Most cumulative time:", "", *_table(_top(stats, 3), glyphs), "",
+                      "Most own time:", "", *_table(_top(stats, 2), glyphs), ""]
+    return lines
+
+
+def bench_profile(lines: list[str], corpus: Path) -> None:
+    if not (corpus / "val").is_dir():
+        lines += ["## Profile", "", f"Skipped: no corpus at {corpus}.", ""]
+        return
+    t = time.time()
+    body = profile_runs(corpus)
+    lines += ["## Profile", "",
+              f"`make bench ONLY=profile` (`benchmarks/profile.py`, {time.time() - t:.0f} s): each run in process on one "
+              "CPU under `cProfile` (no outline workers, so that every glyph is seen; the profiler's own cost makes "
+              "every figure larger than the unprofiled runs of \"Large drawings and scans\", the ranking is what "
+              "counts). Stages are the jobs' own timings; functions are glyph2vec's own.", "", *body]
+
+
+if __name__ == "__main__":
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--corpus", type=Path, default=Path("../shared/fonts"))
+    ap.add_argument("--fonts", type=int, default=PROFILE_FONTS)
+    a = ap.parse_args()
+    print("\n".join(profile_runs(a.corpus, a.fonts)))
