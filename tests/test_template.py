@@ -257,3 +257,25 @@ def test_a_descender_deeper_than_the_canvas_keeps_its_written_size(tmp_path, geo
     cap = box["I"][3] - box["I"][1]
     assert abs((box["p"][3] - box["p"][1]) / cap - (0.7 + P_DEPTH)) <= 0.05 * (0.7 + P_DEPTH)
     assert abs(box["p"][1] / cap + P_DEPTH) <= 0.03  # its written depth under the baseline
+
+
+def test_an_outline_is_scaled_about_its_left_edge_on_the_baseline():
+    from fontTools.pens.recordingPen import RecordingPen
+
+    from glyph2vec.fonts.outline import GlyphOutline
+
+    rec = RecordingPen()
+    rec.moveTo((100, -200))
+    rec.lineTo((100, 500))
+    rec.qCurveTo((300, 600), (400, 300), None)  # an all-off-curve end, as TrueType contours may have
+    rec.closePath()
+    from fontTools.pens.boundsPen import BoundsPen
+
+    bp = BoundsPen(None)
+    rec.replay(bp)
+    o = GlyphOutline(tuple(rec.value), bp.bounds, 450, 0.0)
+    big = o.scaled(1.5)
+    assert big.bounds[0] == 100 and big.bounds[1] == -300  # the left edge and the baseline stay put
+    assert abs((big.advance - big.bounds[2]) - (o.advance - o.bounds[2])) <= 0.5  # the right side bearing kept
+    assert big.recording[2] == ("qCurveTo", ((400, 900), (550, 450), None))
+    assert o.scaled(1.0) is o

@@ -41,8 +41,10 @@ class GlyphOutline:
         if factor == 1.0 or self.bounds is None:
             return self
         x0 = self.bounds[0]
-        rec = tuple((op, tuple((round(x0 + (x - x0) * factor), round(y * factor)) for x, y in args))
-                    for op, args in self.recording)
+        def scale(pt):  # a TrueType contour of off-curve points only ends its qCurveTo with None
+            return None if pt is None else (round(x0 + (pt[0] - x0) * factor), round(pt[1] * factor))
+
+        rec = tuple((op, tuple(scale(pt) for pt in args)) for op, args in self.recording)
         bp = BoundsPen(None)
         for op, args in rec:
             getattr(bp, op)(*args)

@@ -22,7 +22,7 @@ import numpy as np
 
 from ..shapes.convention import CONVENTION_VERSION
 from ..charsets import UPPER, parse_chars
-from ..parallel import process_pool, usable_cpus
+from ..parallel import process_pool, stop_pool, usable_cpus
 from .metrics import iou
 from ..errors import Glyph2vecError
 from ..fonts.read import READ_SUFFIXES, FontReadError, open_fonts, render_font
@@ -189,9 +189,14 @@ def build_dataset(
         for t in tasks:
             consume(_render_path(t))
     else:
-        with process_pool(jobs) as pool:
+        pool = process_pool(jobs)
+        try:
             for results in pool.map(_render_path, tasks, chunksize=8):
                 consume(results)
+        except BaseException:  # Ctrl-C, SIGTERM, an error: the workers are ended now, not waited for
+            stop_pool(pool)
+            raise
+        pool.shutdown(wait=True)
     images = np.stack(kept_images) if kept_images else np.zeros((0, len(chars), size, size), np.uint8)
     return GlyphDataset(images, tuple(kept_paths), chars, size), report
 
