@@ -299,19 +299,19 @@ class LockedError(InputError):
 
 
 @contextmanager
-def held_lock(path, shared: bool = False, holder: str = "another process"):
+def held_lock(path, shared: bool = False, holder: str = "another process", where=None):
     """Hold a lock file for the block: exclusive, or ``shared`` with other shared holders (POSIX; on
     Windows a shared lock is not taken, only exclusive ones are). The operating system drops the lock
     when its process ends however it ends, so a lock left by a killed process is simply taken over.
     A lock held elsewhere raises :class:`LockedError` at once (naming the holder's pid where it wrote
-    one), rather than waiting."""
+    one) and ``where`` (the folder the lock guards; default: the lock file's), rather than waiting."""
     path = Path(path)
     fd = os.open(path, os.O_RDWR | os.O_CREAT, 0o666)
     try:
         if not _try_lock(fd, shared):
             pid = _read_pid(path)
-            raise LockedError(f"{path.parent}: {holder}{f' (pid {pid})' if pid else ''} is writing here; wait for "
-                              "it to end, or write elsewhere")
+            raise LockedError(f"{where or path.parent}: {holder}{f' (pid {pid})' if pid else ''} is writing here; "
+                              "wait for it to end, or write elsewhere")
         if not shared:
             os.ftruncate(fd, 0)
             os.write(fd, f"{os.getpid()}\n".encode())

@@ -402,11 +402,12 @@ def batch_lock(outdir: Path, part: tuple[int, int] | None = None):
     folder's lock shared and its own share's lock alone. A lock whose process has died is taken over."""
     state = Path(outdir) / STATE_DIR
     if part is None or part == (1, 1):
-        with held_lock(state / LOCK_FILE, holder="another batch"):
+        with held_lock(state / LOCK_FILE, holder="another batch", where=outdir):
             yield
         return
-    with held_lock(state / LOCK_FILE, shared=True, holder="a batch of the whole folder"):
-        with held_lock(state / f"{LOCK_FILE}-{part[0]}-of-{part[1]}", holder=f"another batch of share {part[0]}/{part[1]}"):
+    with held_lock(state / LOCK_FILE, shared=True, holder="a batch of the whole folder", where=outdir):
+        with held_lock(state / f"{LOCK_FILE}-{part[0]}-of-{part[1]}", where=outdir,
+                       holder=f"another batch of share {part[0]}/{part[1]}"):
             yield
 
 
