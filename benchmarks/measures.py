@@ -231,7 +231,7 @@ def drawn_corners(transfer, path: str, char: str):
     gives a reference: a source with pixels for a canvas 4x finer), as a CornerStyle."""
     from benchmarks.drawings import _drawn
     from glyph2vec.fonts.corners import reference_style
-    from glyph2vec.fonts.outline import fit_outline_list
+    from glyph2vec.fonts.pipeline import fit_outline_list
     from glyph2vec.jobs.transfer import fine_references, read_references
     from glyph2vec.models.inference import FOLLOW_REF_STEPS, transfer_params
 
@@ -262,7 +262,7 @@ def generated_outlines(transfer, recon, val: GlyphDataset, n_fonts: int = 12, jo
     from glyph2vec.files import split_font_path
     from glyph2vec.models.inference import FOLLOW_REF_STEPS, transfer_params
     from glyph2vec.fonts.corners import reference_style
-    from glyph2vec.fonts.outline import fit_outline_list
+    from glyph2vec.fonts.pipeline import fit_outline_list
 
     chars = transfer.cfg.chars
     rng = np.random.default_rng(TRANSFER_SEED)  # the same draw as evaluate_transfer

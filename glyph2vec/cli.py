@@ -595,7 +595,7 @@ def reconstruct(obj, image, size, output, checkpoint, refine, no_tidy, force):
     png_output(output)
     import numpy as np
 
-    from .fonts.outline import fit_outline_list
+    from .fonts.pipeline import fit_outline_list
     from .fonts.coverage import outline_coverage
     from .shapes.raster import save_png
 

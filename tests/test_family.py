@@ -130,7 +130,7 @@ def test_masters_moved_onto_another_field_are_compatible_and_fit_it(tmp_path):
     from fontTools.ttLib import TTFont
 
     from glyph2vec.fonts.masters import _Edge, compatible, crossing, master_outlines, write_variable
-    from glyph2vec.fonts.outline import fit_outlines
+    from glyph2vec.fonts.pipeline import fit_outlines
     from glyph2vec.fonts.tidy import contours_of
     from glyph2vec.fonts.policy import OutlineSettings
 

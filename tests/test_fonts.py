@@ -136,7 +136,8 @@ def test_written_fonts_have_what_release_checks_ask_for(shapes, tmp_path, suffix
 
 @pytest.mark.workers
 def test_outlines_fitted_in_worker_processes_are_the_same(shapes):
-    from glyph2vec.fonts.outline import PARALLEL_MIN_GLYPHS, fit_outlines
+    from glyph2vec.fonts.outline import PARALLEL_MIN_GLYPHS
+    from glyph2vec.fonts.pipeline import fit_outlines
 
     params = {ch: shapes["OHDBLJ"[i % 6]] for i, ch in enumerate("ABCDEFGHIJ")}
     params["A"] = np.zeros_like(params["A"])

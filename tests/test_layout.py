@@ -74,3 +74,31 @@ def test_every_module_and_folder_says_its_job_and_is_in_the_architecture():
         assert text and len(text.split()) >= 4, f"{name} has no docstring saying what it is for"
         listed = f"`{path.parent.name}/`" if path.name == "__init__.py" and path.parent != PKG else f"`{name}`"
         assert listed in doc, f"docs/ARCHITECTURE.md does not list {listed} (python tools/architecture.py)"
+
+
+def _module_name(path: Path) -> str:
+    rel = path.relative_to(PKG).with_suffix("")
+    return ".".join(["glyph2vec", *rel.parts]).removesuffix(".__init__")
+
+
+def test_no_module_imports_itself_round_a_circle():
+    """No circle of imports, inside a folder either (lazy imports count): a circle is a module doing two
+    jobs, one of them another's."""
+    graph = {_module_name(p): {t for _, t in _imports(p)} for p in MODULES}
+    state, circles = {}, []
+
+    def visit(m, trail):
+        state[m] = "open"
+        for t in sorted(graph.get(m, ())):
+            if t not in graph or t == m:
+                continue
+            if state.get(t) == "open":
+                circles.append(trail[trail.index(t):] + [t])
+            elif t not in state:
+                visit(t, trail + [t])
+        state[m] = "done"
+
+    for m in sorted(graph):
+        if m not in state:
+            visit(m, [m])
+    assert not circles, "import circles: " + "; ".join(" -> ".join(c) for c in circles)

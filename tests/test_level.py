@@ -4,7 +4,7 @@ parameters: boxes whose widths are known exactly."""
 import pytest
 
 from glyph2vec.fonts.level import glyph_stem, levelled_ramp, stem_levels
-from glyph2vec.fonts.outline import fit_outline_list
+from glyph2vec.fonts.pipeline import fit_outline_list
 from glyph2vec.fonts.policy import TIDY_CURVES, OutlineSettings
 from glyph2vec.shapes.convention import DEFAULT
 from glyph2vec.shapes.raster import curve_ramp, left_runs

@@ -6,7 +6,7 @@ a hill just short of zero is opened; the letters' own topology (an i in two piec
 import pytest
 from fontTools.pens.recordingPen import RecordingPen
 
-from glyph2vec.fonts.outline import fit_outline_list
+from glyph2vec.fonts.pipeline import fit_outline_list
 from glyph2vec.fonts.policy import TIDY_CURVES, OutlineSettings
 from glyph2vec.fonts.whole import letter_topology
 from glyph2vec.shapes.convention import DEFAULT

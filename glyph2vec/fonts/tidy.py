@@ -1,5 +1,5 @@
 """The tidy step: what a type designer does first to a traced or generated font, done on every fitted
-outline before any writer (:func:`glyph2vec.fonts.outline.fit_outline_list`), under
+outline before any writer (:func:`glyph2vec.fonts.pipeline.fit_outline_list`), under
 :class:`~glyph2vec.fonts.policy.TidySettings`.
 
 - **Zones.** The font's own baseline, x-height, cap height, ascender and descender are measured from

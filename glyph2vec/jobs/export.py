@@ -7,7 +7,8 @@ from pathlib import Path
 from ..errors import InputError
 from ..files import glyph_file, staged_folder, write_atomic
 from ..fonts.build import FIXED_TIMESTAMP
-from ..fonts.outline import GlyphOutline, fit_outlines
+from ..fonts.outline import GlyphOutline
+from ..fonts.pipeline import fit_outlines
 from ..fonts.policy import OutlineSettings
 from ..fonts.svg import svg_document
 from ..fonts.write import WRITE_SUFFIXES, write_outlines

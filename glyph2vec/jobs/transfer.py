@@ -13,7 +13,7 @@ from ..errors import InputError, plural
 from ..files import (char_from_filename, check_output_dir, check_writable, glyph_file, refuse_existing, refuse_inputs_as_outputs, staged_folder,
                      write_atomic)
 from ..fonts.build import write_font
-from ..fonts.outline import fit_outlines
+from ..fonts.pipeline import fit_outlines
 from ..fonts.policy import OutlineSettings, for_lines
 from ..fonts.svg import svg_document
 from ..fonts.write import write_outlines

@@ -13,7 +13,7 @@ from ..progress import SILENT, Progress
 from ..errors import InputError, plural
 from ..files import (check_output_dir, check_writable, file_stem, key_stem, plan_names, png_bytes, refuse_existing,
                      safe_stem, staged_folder, write_atomic)
-from ..fonts.outline import fit_outline_list
+from ..fonts.pipeline import fit_outline_list
 from ..fonts.policy import OutlineSettings
 from ..fonts.svg import svg_document
 from ..fonts.write import WRITE_SUFFIXES, write_outlines

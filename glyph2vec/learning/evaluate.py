@@ -224,7 +224,7 @@ def evaluate_topology(model, val: GlyphDataset, n_fonts: int = 30, settings: dic
     than one counter more: texture holes, symbols, stencils), the seconds
     the outlines took; ``keep``: the outlines too."""
     from ..fonts.corners import reference_style
-    from ..fonts.outline import fit_outline_list
+    from ..fonts.pipeline import fit_outline_list
     from ..fonts.policy import OutlineSettings
     from ..fonts.whole import least_units, letter_topology
     from ..models.inference import FOLLOW_REF_STEPS, transfer_params

@@ -19,6 +19,7 @@ import torch
 import torch.nn.functional as F
 
 from . import implicit
+from .ramp import Ramp, Window, close_open
 
 #: Points evaluated at once (x v x p x 4 bytes: 131072 x 96 x 4 = 50 MB).
 DEFAULT_TILE_POINTS = 1 << 17
@@ -29,7 +30,6 @@ DEFAULT_SUPERSAMPLE = 4
 #: Block side (pixels) for skipping regions far from the boundary in large renders.
 CELL = 8
 
-Window = tuple  # (x0, y0, x1, y1) in field units; row 0 at y0
 
 
 def _as_params(params) -> torch.Tensor:
@@ -237,14 +237,12 @@ def active_distance(P: torch.Tensor, pts: torch.Tensor) -> torch.Tensor:
 
 @torch.no_grad()
 def curve_ramp(params, pitch: float, level: float = 0.0, window: Window | None = None):
-    """Curve parameters (v, p, 6) as a :class:`~glyph2vec.shapes.contours.Ramp` over their ink
+    """Curve parameters (v, p, 6) as a :class:`~glyph2vec.shapes.ramp.Ramp` over their ink
     window: 1 inside, 0 outside, linear across one pixel at the boundary (:func:`active_distance`,
     sub-pixel position kept). Evaluated coarse-to-fine: only pixels near the boundary see the fine
     grid. ``level`` (field units): the glyph is where the field is at most ``level`` instead of 0, so
     every edge moves out by it (> 0: bolder, < 0: lighter) and the shape is kept. ``window``: the grid's
     window (on the pitch's grid; default: the ink's, :func:`ink_window`). None when the glyph is empty."""
-    from .contours import Ramp
-
     P = torch.as_tensor(params, dtype=torch.float32)
     if window is None:
         window = ink_window(P, pitch, LEVEL_MARGIN + int(math.ceil(max(level, 0.0) / pitch)))
@@ -278,9 +276,9 @@ NARROWEST_HOLE = 1.0
 def contour_ramp(params, pitch: float, width: float, clean: float = 0.0, spur: float = 0.0,
                  least_hole: float = 0.0, smooth: float = 0.0, ramp=None):
     """Curve parameters drawn as their contour, an outline face's glyph: a line ``width`` field units
-    wide centred on the glyph's edge, as a :class:`~glyph2vec.shapes.contours.Ramp`. The glyph is first
+    wide centred on the glyph's edge, as a :class:`~glyph2vec.shapes.ramp.Ramp`. The glyph is first
     cleaned as its outline would be (closed by ``clean``, opened by ``spur``, holes under ``least_hole``
-    square field units filled: :func:`~glyph2vec.shapes.contours.close_open`, and holes too narrow to draw
+    square field units filled: :func:`~glyph2vec.shapes.ramp.close_open`, and holes too narrow to draw
     round, :data:`NARROWEST_HOLE`) and its edge smoothed (a
     Gaussian of ``smooth`` field units over the ramp), so that no seam gets a line of its own and the line
     does not wobble; the line is measured from it by its distance transform (the field's own values deep
@@ -288,8 +286,6 @@ def contour_ramp(params, pitch: float, width: float, clean: float = 0.0, spur: f
     (default :func:`curve_ramp`'s; e.g. made whole, :mod:`glyph2vec.fonts.whole`). None when the glyph is
     empty."""
     from scipy import ndimage
-
-    from .contours import close_open
 
     plain = curve_ramp(params, pitch) if ramp is None else ramp
     if plain is None:
