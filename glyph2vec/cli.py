@@ -72,7 +72,7 @@ def _tolerance_opt():
 
 
 #: Fitting tolerance of exported outlines, font units; unset = fonts.outline's default for the outline's
-#: source (``outline.CURVES`` / ``outline.FOLLOWED``, measured in BENCHMARKS.md).
+#: source (``fonts.policy.CURVES`` / ``fonts.policy.FOLLOWED``, measured in BENCHMARKS.md).
 tolerance_opt = _tolerance_opt()
 
 
@@ -1192,7 +1192,8 @@ def style_transfer(obj, refs, output, fmt, family, style, ref_char, chars, refin
 @click.pass_obj
 def interpolate(obj, image_a, image_b, steps, size, output, svg_dir, variable, checkpoint, no_tidy, force):
     """Linear interpolation between the latents of two glyph images, as a strip (or, --variable, a
-    variable font between the two references' styles)."""
+    variable font between the two references' styles; then --checkpoint names the transfer model that
+    draws both fonts)."""
     from .models.inference import interpolate as walk
     from .jobs.frames import write_frames
 
@@ -1201,10 +1202,13 @@ def interpolate(obj, image_a, image_b, steps, size, output, svg_dir, variable, c
             raise click.UsageError(f"-o {output}: --variable writes a variable TrueType font (.ttf)")
         if svg_dir is not None:
             raise click.UsageError("--svg-dir does not go with --variable")
+        if click.get_current_context().get_parameter_source("size") is not click.core.ParameterSource.DEFAULT:
+            raise click.UsageError("--size sets the strip's frames; a variable font has no pixel size")
         from .jobs.transfer import run_style_blend
 
+        # --checkpoint: the transfer model that draws the two references' fonts (default: the shipped one)
         report = run_style_blend((image_a, image_b), output, steps, _outline_settings(None, no_tidy),
-                                 checkpoint=None, force=force, log=obj.info)
+                                 checkpoint=checkpoint, force=force, log=obj.info)
         obj.info(f"wrote {output} ({plural(report.glyphs, 'glyph')}, axis BLND with {steps} instances)")
         return
     png_output(output)

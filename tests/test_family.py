@@ -215,6 +215,15 @@ def test_interpolate_writes_a_variable_font_between_two_references(tmp_path):
     assert [(a.axisTag, a.minValue, a.maxValue) for a in vf["fvar"].axes] == [("BLND", 0, 100)]
     assert [i.coordinates["BLND"] for i in vf["fvar"].instances] == [0, 50, 100]
     assert sorted(p.name for p in tmp_path.iterdir()) == ["ab.ttf"]  # its masters were built aside
+    # --checkpoint is the transfer model that draws both fonts (it was silently ignored); --size has no
+    # meaning for a font and says so
+    (tmp_path / "bad.pt").write_bytes(b"not a checkpoint")
+    r = CliRunner().invoke(main, ["interpolate", str(REF), str(other), "--variable", "--checkpoint",
+                                  str(tmp_path / "bad.pt"), "-o", str(tmp_path / "c.ttf")])
+    assert r.exit_code == 1 and "bad.pt" in r.output and not (tmp_path / "c.ttf").exists()
+    r = CliRunner().invoke(main, ["interpolate", str(REF), str(other), "--variable", "--size", "256",
+                                  "-o", str(tmp_path / "d.ttf")])
+    assert r.exit_code == 2 and "--size" in r.output
 
 
 def test_the_learned_correction_learns_a_family_move_and_round_trips(tmp_path):
