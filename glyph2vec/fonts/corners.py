@@ -13,7 +13,8 @@ import numpy as np
 
 from .coverage import grid_coverage
 from .outline import GlyphOutline
-from .tidy import contours_of, recording_bounds, recording_of
+from .outline import recording_bounds
+from .tidy import contours_of, recording_of
 
 #: Degrees the outline must turn at an on-curve point for the point to be a corner (the tidy step's
 #: ``corner_turn``: a smooth point's handles are in line within a few degrees).

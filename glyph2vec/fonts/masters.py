@@ -15,7 +15,7 @@ from __future__ import annotations
 import numpy as np
 
 from .coverage import grid_coverage
-from .outline import GlyphOutline
+from .outline import GlyphOutline, recording_bounds
 
 #: Font units searched along the normal, either way, for the other master's edge; and the search step.
 MOVE_REACH = 160.0
@@ -259,9 +259,6 @@ def moved_outline(outline: GlyphOutline, target: GlyphOutline | None) -> GlyphOu
     that crosses itself beyond what :func:`_uncrossed` undoes, or misses the target by more than
     FIT_CHECK of its area, each point moved along its normal onto the edge (:func:`_point_moves`) is
     tried too, and the nearer to the target kept."""
-    from fontTools.pens.boundsPen import BoundsPen
-    from fontTools.pens.recordingPen import replayRecording
-
     from .tidy import contours_of, recording_of
 
     contours = contours_of(outline.recording) if outline.recording else None
@@ -285,13 +282,11 @@ def moved_outline(outline: GlyphOutline, target: GlyphOutline | None) -> GlyphOu
     snapped = _snapped(moved, [(P, on) for P, on, _ in start], target, dx)
     if not crossing(recording_of(snapped)):
         moved = snapped
-    rec = recording_of(moved)
-    bp = BoundsPen(None)
-    replayRecording(rec, bp)
-    if bp.bounds is None:
+    bounds = recording_bounds(recording_of(moved))
+    if bounds is None:
         return outline
     shifted = recording_of([[[x + dx, y, k] for x, y, k in c] for c in moved])
-    b = (bp.bounds[0] + dx, bp.bounds[1], bp.bounds[2] + dx, bp.bounds[3])
+    b = (bounds[0] + dx, bounds[1], bounds[2] + dx, bounds[3])
     return GlyphOutline(shifted, b, target.advance, target.x_shift)
 
 

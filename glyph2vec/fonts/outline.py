@@ -20,6 +20,16 @@ from ..shapes.convention import DEFAULT, Convention, char_metrics
 from .policy import OutlineSettings
 
 
+def recording_bounds(recording) -> tuple | None:
+    """(xMin, yMin, xMax, yMax) of a pen recording's outline (fontTools' BoundsPen), None when it has none:
+    the one measure of an outline's bounds."""
+    from fontTools.pens.recordingPen import replayRecording
+
+    bp = BoundsPen(None)
+    replayRecording(recording, bp)
+    return bp.bounds
+
+
 @dataclass(frozen=True)
 class GlyphOutline:
     """A fitted outline in font units (y up), TrueType orientation, no overlaps."""
@@ -34,6 +44,13 @@ class GlyphOutline:
 
         replayRecording(self.recording, pen)
 
+    @classmethod
+    def from_recording(cls, recording, advance: int, x_shift: float = 0.0) -> "GlyphOutline":
+        """The outline of a pen recording, its bounds measured (:func:`recording_bounds`); a recording
+        with no outline gives an empty glyph (no contours, no bounds)."""
+        bounds = recording_bounds(recording) if recording else None
+        return cls(tuple(recording) if bounds else (), bounds, advance, x_shift)
+
     def scaled(self, factor: float) -> "GlyphOutline":
         """The outline ``factor`` times as large about its ink's left edge on the baseline (its side
         bearings kept, its points on whole units): a glyph drawn smaller on the canvas than it was written
@@ -45,11 +62,9 @@ class GlyphOutline:
             return None if pt is None else (round(x0 + (pt[0] - x0) * factor), round(pt[1] * factor))
 
         rec = tuple((op, tuple(scale(pt) for pt in args)) for op, args in self.recording)
-        bp = BoundsPen(None)
-        for op, args in rec:
-            getattr(bp, op)(*args)
+        bounds = recording_bounds(rec)
         right = self.advance - self.bounds[2]
-        return GlyphOutline(rec, bp.bounds, int(round(bp.bounds[2] + right)), x0 + (self.x_shift - x0) * factor)
+        return GlyphOutline(rec, bounds, int(round(bounds[2] + right)), x0 + (self.x_shift - x0) * factor)
 
 
 def side_bearings(char: str | None, convention: Convention = DEFAULT) -> tuple[float, float]:
@@ -107,11 +122,7 @@ def glyph_outline(params, convention: Convention = DEFAULT, settings: OutlineSet
     path = pathops.simplify(path, fix_winding=True, clockwise=True)
     rec = RecordingPen()
     path.draw(rec)
-    bounds = None
-    if rec.value:
-        bp = BoundsPen(None)
-        rec.replay(bp)
-        bounds = bp.bounds
+    bounds = recording_bounds(rec.value) if rec.value else None
     if bounds is None:
         return GlyphOutline((), None, int(round(left + right)))
     advance = int(round(bounds[2] + right))

@@ -17,6 +17,7 @@ from ..errors import Glyph2vecError
 from ..files import split_font_path
 from ..shapes.convention import DEFAULT, Convention
 from .coverage import field_to_pixels
+from .outline import recording_bounds
 
 
 #: Font files read for datasets (a collection gives one font per face).
@@ -92,12 +93,11 @@ def render_font(font: TTFont, chars: str, size: int, convention: Convention = DE
         for ch, name in zip(chars, names):
             rec = DecomposingRecordingPen(glyphset)
             glyphset[name].draw(rec)
-            bp = BoundsPen(None)
-            rec.replay(bp)
-            if bp.bounds is None or bp.bounds[2] <= bp.bounds[0] or bp.bounds[3] <= bp.bounds[1]:
+            box = recording_bounds(rec.value)
+            if box is None or box[2] <= box[0] or box[3] <= box[1]:
                 raise FontReadError("empty-outline", repr(ch))
             recordings.append(rec)
-            boxes.append(bp.bounds)
+            boxes.append(box)
         cap_units = _cap_height_units(font, chars, boxes, glyphset, cmap)
     except FontReadError:
         raise

@@ -24,6 +24,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
+from .outline import recording_bounds
 from .policy import TidySettings
 
 #: Letters whose bottom, or top, is flat on a zone in nearly every face: (zone, edge, letters).
@@ -452,15 +453,6 @@ def _clean(c: list) -> list:
 
 
 # --------------------------------------------------------------------------- a font
-
-
-def recording_bounds(rec) -> tuple | None:
-    from fontTools.pens.boundsPen import BoundsPen
-    from fontTools.pens.recordingPen import replayRecording
-
-    bp = BoundsPen(None)
-    replayRecording(rec, bp)
-    return bp.bounds
 
 
 def tidy_outlines(outlines: list, chars: list, settings: TidySettings = TidySettings()) -> list:

@@ -245,7 +245,6 @@ def read_ufo(path: Path) -> UFOSource:
     (outer clockwise), as :func:`glyph2vec.fonts.outline.glyph_outline`'s. A broken or incomplete UFO
     raises :class:`UFOError` naming the file of it at fault."""
     import ufoLib2
-    from fontTools.pens.boundsPen import BoundsPen
     from fontTools.pens.cu2quPen import Cu2QuPen
 
     path = Path(path)
@@ -273,9 +272,7 @@ def read_ufo(path: Path) -> UFOSource:
         _check_points(path, g)
         rec = RecordingPen()
         g.draw(Cu2QuPen(rec, max_err=1.0, reverse_direction=True))  # back to TrueType's winding
-        bp = BoundsPen(None)
-        rec.replay(bp)
-        outlines[ch] = GlyphOutline(tuple(rec.value) if bp.bounds else (), bp.bounds, int(round(g.width)))
+        outlines[ch] = GlyphOutline.from_recording(rec.value, int(round(g.width)))
         char_of[g.name] = ch
     if not outlines:
         raise UFOError(f"{path}: the UFO has no glyph with a Unicode value")
