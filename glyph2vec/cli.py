@@ -1031,7 +1031,7 @@ def specimen(obj, font, output, compare, text, force):
 
 
 #: The weights a family may ask for (OS/2 usWeightClass).
-LIGHTEST, HEAVIEST = 100, 900
+from .names import HEAVIEST_WEIGHT as HEAVIEST, LIGHTEST_WEIGHT as LIGHTEST  # noqa: E402 - plain Python
 
 
 def _check_weights(weights: tuple, style: str, single: dict) -> None:

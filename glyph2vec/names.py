@@ -1,4 +1,4 @@
-"""Font names: what a family or style name may hold (no control character, not empty), and the names
+"""Font names and weights: what a family or style name may hold (no control character, not empty), and the names
 each format derives from them: the PostScript name (printable ASCII without ``[](){}<>/%`` or spaces,
 at most 63 characters, as the OpenType spec and CFF require) and the ASCII text of a CFF font's
 strings. Plain Python, so the command line checks a name before importing anything."""
@@ -13,6 +13,15 @@ from .errors import InputError
 MAX_POSTSCRIPT = 63
 #: Characters a PostScript name may not hold besides spaces and controls (the OpenType spec, name ID 6).
 _PS_FORBIDDEN = set("[](){}<>/%")
+#: The weights a family may have (OS/2 usWeightClass), lightest and heaviest.
+LIGHTEST_WEIGHT, HEAVIEST_WEIGHT = 100, 900
+
+
+def nearest_weight(weight: float) -> int:
+    """A weight as the nearest hundred a font can be, within LIGHTEST_WEIGHT-HEAVIEST_WEIGHT."""
+    return int(min(HEAVIEST_WEIGHT, max(LIGHTEST_WEIGHT, round(weight / 100) * 100)))
+
+
 #: The PostScript names of nameless parts.
 DEFAULT_PS_FAMILY, DEFAULT_PS_STYLE = "Glyph2vec", "Regular"
 

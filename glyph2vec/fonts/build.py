@@ -98,7 +98,7 @@ def build_font(outlines: dict[str, GlyphOutline], fmt: str, family: str = "Glyph
     fb.font["OS/2"].recalcUnicodeRanges(fb.font)
     fb.font["OS/2"].recalcCodePageRanges(fb.font)
     if not cff:
-        fb.font["prep"] = _smart_dropout_prep()
+        fb.font["prep"] = smart_dropout_prep()
     fb.setupPost(italicAngle=-structure.italic_angle)
     _add_features(fb.font, outlines, pairs if kern else {})
     if timestamp is not None:
@@ -208,7 +208,7 @@ def _add_features(font, outlines: dict[str, GlyphOutline], pairs: dict | None = 
         addOpenTypeFeaturesFromString(font, LANGUAGE_SYSTEMS + fea)
 
 
-def _smart_dropout_prep():
+def smart_dropout_prep():
     """A TrueType 'prep' program turning on dropout control at every size (what fontbakery asks for)."""
     from fontTools.ttLib import newTable
     from fontTools.ttLib.tables import ttProgram

@@ -12,8 +12,8 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from .coverage import grid_coverage
-from .outline import GlyphOutline
-from .outline import recording_bounds
+from .outline import GlyphOutline, recording_bounds
+from .policy import CURVES, DEFAULT_SPECK_AREA
 from .tidy import contours_of, recording_of
 
 #: Degrees the outline must turn at an on-curve point for the point to be a corner (the tidy step's
@@ -320,7 +320,7 @@ CELL_SAMPLES = 4
 X_PHASES = 8
 #: (least piece, least counter) in square font units that a glyph's topology counts (the outline policy's
 #: speck and hole areas, :data:`glyph2vec.fonts.policy.CURVES`).
-LEAST_AREAS = (100.0, 1000.0)
+LEAST_AREAS = (DEFAULT_SPECK_AREA, CURVES["hole_area"])
 
 
 def _cells(recording, grid: PixelGrid, x0: float, cols: int, y_bottom: float, rows: int) -> np.ndarray:

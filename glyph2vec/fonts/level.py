@@ -84,7 +84,7 @@ def levelled_ramp(params, level: float, settings: OutlineSettings, convention: C
     close a counter."""
     from ..shapes.raster import curve_ramp
 
-    pitch = 2.0 / settings.resolution
+    pitch = settings.pitch
     plain = curve_ramp(params, pitch)
     if plain is None or level == 0.0:
         return plain, 0.0

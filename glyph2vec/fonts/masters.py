@@ -499,11 +499,11 @@ def _finish_variable(vf, tag: str, name: str, values: list, style_of, default) -
     font carries."""
     from fontTools.otlLib.builder import buildStatTable
 
-    from .build import _smart_dropout_prep
+    from .build import smart_dropout_prep
 
     buildStatTable(vf, [{"tag": tag, "name": name, "values": [
         {"value": v, "name": style_of(v), "flags": ELIDABLE if v == default else 0} for v in values]}], macNames=False)
-    vf["prep"] = _smart_dropout_prep()
+    vf["prep"] = smart_dropout_prep()
 
 
 def write_variable(masters: dict, default_weight: float, folder, family: str, style_of, kern: bool = True,

@@ -99,7 +99,7 @@ def glyph_outline(params, convention: Convention = DEFAULT, settings: OutlineSet
     sampled = isinstance(params, SampledField) or (isinstance(params, Ramp) and not params.from_curves)
     settings = settings.resolved(from_curves=not sampled, pitch=params.pitch if sampled else None)
     s = convention.units_per_field
-    polys = clean_contours(params, 2.0 / settings.resolution, settings.clean_radius / s, settings.spur_radius / s)
+    polys = clean_contours(params, settings.pitch, settings.clean_radius / s, settings.spur_radius / s)
     a, _, _, d, _, f = convention.field_to_font()
     # half the tolerance for the fit, half left for the grid and the rounding to integer units
     fit = FitSettings(tolerance=settings.tolerance / 2, corner_angle=settings.corner_angle,
@@ -207,7 +207,7 @@ def fit_each(items: list, settings: OutlineSettings = OutlineSettings(), jobs: i
     if workers.pool is None:
         return here(items)
     share = len(items) * (workers.jobs - 1) // workers.jobs  # the workers'; the rest is fitted here
-    pitch = 2.0 / settings.resolution
+    pitch = settings.pitch
     sent = [(P if isinstance(P, (SampledField, Ramp)) else glyph_ramp(np.asarray(P), pitch), settings, c)
             for P, c in items[:share]]
     try:

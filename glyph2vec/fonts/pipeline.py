@@ -118,7 +118,7 @@ def _made_whole(fitted: list, items: list, params: dict, levels: dict, tidy, set
         got = recording_topology(fitted[k].recording, *least)
         if got.pieces <= want.pieces and got.counters >= want.counters:
             continue
-        ramp = items[k][0] if isinstance(items[k][0], Ramp) else curve_ramp(P, 2.0 / resolved.resolution)
+        ramp = items[k][0] if isinstance(items[k][0], Ramp) else curve_ramp(P, resolved.pitch)
         if ramp is None:
             continue
         field = field_on(P, ramp) - levels.get(k, 0.0) / DEFAULT.units_per_field

@@ -118,6 +118,11 @@ class OutlineSettings:
     tidy: TidySettings | bool | None = True  # the tidy step over the font (True: TIDY_CURVES or TIDY_FOLLOWED
     #   by source; None or False: --no-tidy)
 
+    @property
+    def pitch(self) -> float:
+        """The contour grid's pitch, field units (the field square is 2 across)."""
+        return 2.0 / self.resolution
+
     def resolved(self, from_curves: bool, pitch: float | None = None) -> "OutlineSettings":
         """These settings with every None taken from the source's defaults; a sampled field finer
         than vectorize's 64x64 follow (``pitch``, field units) scales FOLLOWED's lengths down with

@@ -121,7 +121,7 @@ def whole_curve_ramp(params, char: str | None, settings: OutlineSettings, conven
     from .policy import TIDY_CURVES
 
     resolved = settings.resolved(from_curves=True)
-    ramp = curve_ramp(params, 2.0 / resolved.resolution)
+    ramp = curve_ramp(params, resolved.pitch)
     tidy = TIDY_CURVES if settings.tidy is True else settings.tidy  # a model's curves by source
     letter = key_char(char) if char is not None else None
     if not tidy or ramp is None or letter is None or letter_topology(letter) is None:

@@ -19,6 +19,7 @@ from ..fonts.svg import svg_document
 from ..fonts.write import write_outlines
 from ..images import normalize
 from ..interrupts import stops_deferred
+from ..names import nearest_weight
 from ..progress import SILENT, Prefixed, Progress
 from ..images.drawing import Style, filled, line_units, read_drawing
 from ..models.inference import (FOLLOW_REF_STEPS, LOW_CONFIDENCE, bank_fonts, default_transfer_checkpoint, leaned_on,
@@ -85,7 +86,7 @@ def weight_style(weight: int) -> str:
     """The style name of a weight: 300 Light, 400 Regular, 700 Bold (the nearest hundred's name)."""
     from ..models.family import WEIGHT_NAMES
 
-    return WEIGHT_NAMES[min(900, max(100, int(round(weight / 100)) * 100))]
+    return WEIGHT_NAMES[nearest_weight(weight)]
 
 
 def run_style_transfer(job: StyleTransferJob, log=lambda m: None, warn=lambda m: None, workers=None,
@@ -149,7 +150,7 @@ def run_style_transfer(job: StyleTransferJob, log=lambda m: None, warn=lambda m:
 
         s = DEFAULT.units_per_field
         cleaned = job.settings.resolved(from_curves=True)  # the seams the outline would close, closed first
-        drawn = {c: contour_ramp(P, 2.0 / job.settings.resolution, line / s, cleaned.clean_radius / s,
+        drawn = {c: contour_ramp(P, job.settings.pitch, line / s, cleaned.clean_radius / s,
                                  cleaned.spur_radius / s, (cleaned.hole_area or cleaned.speck_area) / s ** 2,
                                  LINE_SMOOTH * cleaned.smooth / s, ramp=whole_curve_ramp(P, c, job.settings))
                  for c, P in params.items()}  # each solid letter made whole before it is drawn as its contour

@@ -32,6 +32,7 @@ import torch
 
 import torch.nn as nn
 
+from ..names import nearest_weight
 from ..errors import InputError
 from .config import WeightShiftConfig
 
@@ -85,7 +86,7 @@ def nearest_fonts(model, z_refs: torch.Tensor, ref_idx: torch.Tensor) -> np.ndar
 def reference_weight(order: np.ndarray, fams: BankFamilies, voters: int = WEIGHT_VOTERS) -> int:
     """The reference's weight: the median weight of its nearest bank fonts, to the hundred (100-900)."""
     w = float(np.median(fams.weight[order[:voters]]))
-    return int(min(900, max(100, round(w / 100) * 100)))
+    return nearest_weight(w)
 
 
 def weight_offset(model, order: np.ndarray, fams: BankFamilies, source: int, target: int,
