@@ -21,7 +21,7 @@ from ..images import normalize
 from ..images.follow import FollowSettings, follow_fields
 from ..charsets import key_char, parse_entries, sample_keys
 from ..images.sheet import sheet_of
-from ..models.inference import accept_readings, encode, recognise, refine
+from ..models.inference import LOW_CONFIDENCE, encode, recognise, refine
 from ..shapes.curves import Curves, save_curves
 from .report import JobReport
 
@@ -57,6 +57,33 @@ def recon_model(checkpoint: Path | None = None):
     from ..models.recon import ReconModel
 
     return load_checkpoint(checkpoint or default_checkpoint(), ReconModel)[0]
+
+
+def accept_readings(guesses: list, where: list[str], taken: set, noun: str, hint, notes: list,
+                    confident_notes: bool = True, readings: list | None = None) -> list[str | None]:
+    """The classifier's readings of images, most confident first: an uncertain one (under
+    LOW_CONFIDENCE) or one of a letter already ``taken`` is noted and left out (None); ``where`` names
+    each image in the notes, ``hint(char)`` says how to name it instead; every reading is also added
+    to ``readings`` (``where: read as 'O' (p = 0.85)``, ``; unsure`` or ``; left out`` after it)."""
+    out = [None] * len(guesses)
+    for k in sorted(range(len(guesses)), key=lambda k: -guesses[k].probability):
+        r = guesses[k]
+        if readings is not None:
+            fate = "; unsure, left out" if r.probability < LOW_CONFIDENCE else (
+                "; another's letter, left out" if r.char in taken else "")
+            readings.append(f"{where[k]}: read as {r.char!r} (p = {r.probability:.2f}){fate}")
+        if r.probability < LOW_CONFIDENCE:
+            notes.append(f"{where[k]}: looks like {r.char!r} (p = {r.probability:.2f}), too uncertain: "
+                         f"left out of the font ({hint(r.char)})")
+        elif r.char in taken:
+            notes.append(f"{where[k]}: read as {r.char!r} (p = {r.probability:.2f}), which another {noun} "
+                         "already is: left out of the font")
+        else:
+            out[k] = r.char
+            taken.add(r.char)
+            if confident_notes:
+                notes.append(f"{where[k]}: read as {r.char!r} (p = {r.probability:.2f})")
+    return out
 
 
 def read_font_images(plan: list, report: JobReport, fail_fast: bool, recogniser=None, most_detail: int = 1) -> list:

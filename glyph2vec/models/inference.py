@@ -371,33 +371,6 @@ INK_SIZE, INK_SUPERSAMPLE = 64, 2
 INK_MARGIN = 1.25
 
 
-def accept_readings(guesses: list, where: list[str], taken: set, noun: str, hint, notes: list,
-                    confident_notes: bool = True, readings: list | None = None) -> list[str | None]:
-    """The classifier's readings of images, most confident first: an uncertain one (under
-    LOW_CONFIDENCE) or one of a letter already ``taken`` is noted and left out (None); ``where`` names
-    each image in the notes, ``hint(char)`` says how to name it instead; every reading is also added
-    to ``readings`` (``where: read as 'O' (p = 0.85)``, ``; unsure`` or ``; left out`` after it)."""
-    out = [None] * len(guesses)
-    for k in sorted(range(len(guesses)), key=lambda k: -guesses[k].probability):
-        r = guesses[k]
-        if readings is not None:
-            fate = "; unsure, left out" if r.probability < LOW_CONFIDENCE else (
-                "; another's letter, left out" if r.char in taken else "")
-            readings.append(f"{where[k]}: read as {r.char!r} (p = {r.probability:.2f}){fate}")
-        if r.probability < LOW_CONFIDENCE:
-            notes.append(f"{where[k]}: looks like {r.char!r} (p = {r.probability:.2f}), too uncertain: "
-                         f"left out of the font ({hint(r.char)})")
-        elif r.char in taken:
-            notes.append(f"{where[k]}: read as {r.char!r} (p = {r.probability:.2f}), which another {noun} "
-                         "already is: left out of the font")
-        else:
-            out[k] = r.char
-            taken.add(r.char)
-            if confident_notes:
-                notes.append(f"{where[k]}: read as {r.char!r} (p = {r.probability:.2f})")
-    return out
-
-
 def interpolate(model, image_a: np.ndarray, image_b: np.ndarray, steps: int) -> torch.Tensor:
     """The linear walk between two glyph images' latents: curve parameters (steps, v, p, 6), ends included."""
     with torch.no_grad():
