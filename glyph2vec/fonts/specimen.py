@@ -27,8 +27,10 @@ WATERFALL = (12, 18, 24, 36, 48, 72, 100, 150, 200)  # px
 #: Pixel sizes of the alphabet and sample lines.
 ALPHABET_PX, SAMPLE_PX = 64, 110
 MARGIN = 24
-#: Pixel size of the line naming the characters a font lacks.
+#: Pixel size of the line naming the characters a font lacks, and its gray (the labels' tone: nothing
+#: the specimen prints besides the font's own glyphs is as dark as them).
 LACKING_PX = 24
+NOTE_GRAY = 128
 
 
 def truetype(path: Path, px: int):
@@ -129,7 +131,7 @@ def specimen_image(font_path: Path, compare: Path | None = None, width: int = 24
     if missing:
         im = Image.new("L", (width, LACKING_PX + 16), 255)
         ImageDraw.Draw(im).text((4, 8), f"not in the font ({len(missing)}): {' '.join(missing)}",
-                                font=ImageFont.load_default(size=LACKING_PX), fill=0)
+                                font=ImageFont.load_default(size=LACKING_PX), fill=NOTE_GRAY)
         rows.append(np.asarray(im))
     for t, px in lines:
         for path, head in heads.items():
@@ -177,7 +179,7 @@ def specimen_html(font_path: Path, out: Path, compare: Path | None = None, text:
             + " ".join(faces)
             + " body{margin:24px;background:#fff;color:#000} .line{white-space:nowrap;line-height:1.3}"
               " .px{font:11px sans-serif;color:#888;display:inline-block;min-width:60px;padding-right:8px}"
-              " .lacks{font:13px sans-serif}"
+              " .lacks{font:13px sans-serif;color:#808080}"
               " .g{font-family:'G2VSpecimen'} .c{font-family:'G2VCompare'}"
               "</style></head><body>" + "\n".join(body) + "</body></html>\n")
     write_atomic(out, html)
