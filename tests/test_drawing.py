@@ -97,7 +97,7 @@ def _contours(font: TTFont, char: str) -> int:
 
 def test_style_transfer_writes_an_outline_font_from_an_outline_reference_and_refuses_a_stencil(tmp_path):
     ref = _save(_line(_h(), 8), tmp_path / "H.png")
-    r = CliRunner().invoke(main, ["style-transfer", str(ref), "-o", str(tmp_path / "f.ttf")])
+    r = CliRunner().invoke(main, ["style-transfer", str(ref), "-o", str(tmp_path / "f.ttf"), "--chars", "HIO"])
     assert r.exit_code == 0, r.output
     assert "outline (hollow)" in r.output
     font = TTFont(tmp_path / "f.ttf")
@@ -110,5 +110,8 @@ def test_style_transfer_writes_an_outline_font_from_an_outline_reference_and_ref
     assert r.exit_code == 1 and "Traceback" not in r.output
     assert len(r.output.strip().splitlines()) == 1 and "O.png: a stencil letter" in r.output
     assert not (tmp_path / "s.ttf").exists()
-    r = CliRunner().invoke(main, ["style-transfer", str(ref), "-o", str(tmp_path / "s.ttf"), "--as-solid"])
-    assert r.exit_code == 0 and (tmp_path / "s.ttf").exists()
+    r = CliRunner().invoke(main, ["style-transfer", str(ref), "-o", str(tmp_path / "s.ttf"), "--as-solid",
+                                  "--chars", "HO"])
+    assert r.exit_code == 0 and "outline" not in r.output, r.output
+    solid = TTFont(tmp_path / "s.ttf")  # taken as a solid letter: drawn solid, not as contours
+    assert _contours(solid, "H") == 1 and _contours(solid, "O") == 2

@@ -55,12 +55,26 @@ def test_fonts_are_valid_and_reopen(outlines, tmp_path, fmt):
     # advance = ink box + side bearings
     adv, lsb = f["hmtx"]["H"]
     assert adv == pytest.approx(outlines["H"].bounds[2] + 60, abs=1)
-    font = ImageFont.truetype(str(path), 100)
-    assert font.getbbox("H")[2] > 0
+    font = ImageFont.truetype(str(path), 100)  # FreeType sets the H where its outline says, at 100 px an em
+    from PIL import Image, ImageDraw
+
+    im = Image.new("L", (200, 150), 255)
+    ImageDraw.Draw(im).text((0, 0), "H", font=font, fill=0)
+    cols = np.nonzero((np.asarray(im) < 128).any(axis=0))[0]
+    x0, _, x1, _ = outlines["H"].bounds
+    assert abs(cols[0] - x0 / 10) <= 1.5 and abs(cols[-1] + 1 - x1 / 10) <= 1.5
+    assert abs(font.getlength("H") - adv / 10) <= 0.5
 
 
-def test_glyph_names_from_agl():
-    assert glyph_name("A") == "A" and glyph_name("&") == "ampersand" and glyph_name("\u0416") == "uni0416"
+def test_glyph_names_of_every_kind_of_key_round_trip():
+    """A character's AGL name, a ligature's joined names, an alternate's .altN, a code point beyond the BMP:
+    each read back as its key."""
+    from glyph2vec.fonts.metadata import key_of_glyph_name
+
+    names = {"A": "A", "&": "ampersand", "\u0416": "uni0416", "fi": "f_i", "a 2": "a.alt2", "\U0001F600": "u1F600",
+             "f_i": "f_underscore_i"}
+    assert {k: glyph_name(k) for k in names} == names
+    assert all(key_of_glyph_name(n) == k for k, n in names.items())
 
 
 @pytest.mark.parametrize("fmt", FORMATS)

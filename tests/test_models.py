@@ -1,4 +1,5 @@
 import pickle
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -167,7 +168,7 @@ def test_refinement_lowers_the_loss(small_ds, field):
     assert after < 0.7 * before
 
 
-def test_shipped_checkpoint_loads_and_vectorizes(tmp_path):
+def test_the_shipped_checkpoint_carries_its_training_cost_through_slimming(tmp_path):
     model, blob = load_checkpoint(default_checkpoint(), ReconModel)
     assert blob["format_version"] == 1 and "config" in blob and "optimizer" not in blob
     # what all of its training stages cost travels with it, and survives re-slimming
@@ -179,6 +180,9 @@ def test_shipped_checkpoint_loads_and_vectorizes(tmp_path):
     assert training_cost_text(cost).startswith(f"{len(cost['stages'])} training stages")
     slim_checkpoint(default_checkpoint(), tmp_path / "again.pt", ReconModel)
     assert load_checkpoint(tmp_path / "again.pt", ReconModel)[1]["training_cost"] == cost
+
+
+def test_vectorize_writes_the_good_images_names_them_by_the_rule_and_lists_the_bad(tmp_path):
     src = tmp_path / "in"
     src.mkdir()
     Image.open("examples/abeezee/O.png").save(src / "O.png")
@@ -193,15 +197,18 @@ def test_shipped_checkpoint_loads_and_vectorizes(tmp_path):
     assert_valid_font(tmp_path / "f.ttf")
     cmap = TTFont(str(tmp_path / "f.ttf")).getBestCmap()
     assert ord("O") in cmap and ord("H") in cmap
-    # the O is reconstructed with a hole: the centre is paper, the ring is ink
-    img = load_glyph_image(src / "O.png")
+
+
+def test_the_shipped_model_reconstructs_an_o_with_its_hole():
+    model = load_checkpoint(default_checkpoint(), ReconModel)[0]
+    img = load_glyph_image(Path("examples/abeezee/O.png"))
     with torch.no_grad():
         P = model(torch.from_numpy(img)[None, None])[0]
     from glyph2vec.shapes.raster import render
     rec = render(P, 64)
     ink_true, ink_rec = img < 0.5, rec < 0.5
     assert (ink_true & ink_rec).sum() / (ink_true | ink_rec).sum() > 0.7
-    assert rec[30, 32] > 0.5
+    assert rec[30, 32] > 0.5  # the centre is paper, the ring is ink
 
 
 def test_foreign_images_are_normalised(tmp_path):

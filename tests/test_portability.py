@@ -118,21 +118,15 @@ def test_readme_main_command_runs_as_on_a_mac(as_on_a_mac, tmp_path):
 
 
 @pytest.mark.workers
-def test_vectorize_of_a_folder_runs_as_on_a_mac(as_on_a_mac, tmp_path):
-    r = CliRunner().invoke(main, ["vectorize", str(EXAMPLES / "abeezee"), "-o", str(tmp_path / "v"),
-                                  "--font", str(tmp_path / "v.otf")])
-    assert r.exit_code == 0, r.output
-    assert len(list((tmp_path / "v").glob("*.svg"))) == 26
-    assert_valid_font(tmp_path / "v.otf")
-    assert as_on_a_mac == [1]
-
-
-@pytest.mark.workers
-def test_vectorize_of_a_sheet_runs_as_on_a_mac(as_on_a_mac, tmp_path):
+def test_vectorize_runs_as_on_a_mac(as_on_a_mac, tmp_path):
+    """vectorize's path (a sheet of 62 glyphs, read, followed and fitted beside one spawned worker, and a
+    CFF font); a folder of images takes the same outline path after reading."""
     r = CliRunner().invoke(main, ["vectorize", str(EXAMPLES / "sheet" / "abeezee-sheet.jpg"), "-o", str(tmp_path / "s"),
-                                  "--chars", "ABCDEFGHIJKLM NOPQRSTUVWXYZ abcdefghijklm nopqrstuvwxyz 0123456789"])
+                                  "--chars", "ABCDEFGHIJKLM NOPQRSTUVWXYZ abcdefghijklm nopqrstuvwxyz 0123456789",
+                                  "--font", str(tmp_path / "s.otf")])
     assert r.exit_code == 0, r.output
     assert len(list((tmp_path / "s").glob("*.svg"))) == 62
+    assert_valid_font(tmp_path / "s.otf")
     assert as_on_a_mac == [1]
 
 

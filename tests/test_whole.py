@@ -105,8 +105,13 @@ def test_a_model_font_already_whole_is_written_as_without_the_step():
 
     glyphs = load_curves(Path(__file__).parent / "data" / "generated.json").glyphs
     items = [(P, c) for c, P in glyphs.items()]
-    for (_, c), a, b in zip(items, topology_outlines(items, True), topology_outlines(items, False)):
+    # and one broken glyph beside them, so that the step is seen to run in the same call: only it changes
+    items.append((glyph(*STEM, (40, 60, 290, 350, 15)), "l"))
+    with_step, without = topology_outlines(items, True), topology_outlines(items, False)
+    for (_, c), a, b in zip(items[:-1], with_step, without):
         assert a.recording == b.recording, c
+    assert recording_topology(without[-1].recording, 100, 1000) == Topology(2, 0)
+    assert recording_topology(with_step[-1].recording, 100, 1000) == Topology(1, 0)
 
 
 def topology_outlines(items, whole):
