@@ -2,7 +2,7 @@
 "round corners" filter does), that radius read from a reference letter's own image, and a pixel face's
 grid read from its reference, every glyph then drawn on it; so that a round-ended face's generated glyphs
 keep round ends and a pixel face's its steps where the model's fields draw square corners and smooth
-curves (issue: whole letters, corner style). Pure functions of recordings and images; numpy, FreeType
+curves. Pure functions of recordings and images; numpy, FreeType
 and skia-pathops."""
 
 from __future__ import annotations
@@ -189,13 +189,10 @@ def rounded(outline: GlyphOutline, radius: float) -> GlyphOutline:
 
 
 #: The radii (font units) a reference's corners are read at: 0 (as the model draws them, square) up to a
-#: round-ended stroke's half width. Chosen on the generated-outline bench's 12 val fonts (BENCHMARKS.md,
-#: "Generated outlines"): every face with square corners read 0, the round-ended faces 20-45.
+#: round-ended stroke's half width (BENCHMARKS.md, "Measured choices").
 RADII = (0.0, 10.0, 15.0, 20.0, 25.0, 30.0, 40.0, 50.0, 60.0, 80.0)
 #: A radius is taken only where it draws the references nearer than square corners by this share of the
-#: square corners' L1 near the corners (:data:`CORNER_REACH`). On the generated-outline bench's 12 val fonts
-#: the round-ended faces gained 4.7-23% (comic neue, ecliptic, induni, latin modern sans), two textured faces
-#: 3.2-3.3% (their bumps' roundness is beyond one letter's few corners), every square face lost (3-300%).
+#: square corners' L1 near the corners (:data:`CORNER_REACH`; BENCHMARKS.md, "Measured choices").
 LEAST_GAIN = 0.04
 
 

@@ -1,5 +1,5 @@
 """Generated glyphs' stems made one width by the level of their field, before they are fitted (the tidy
-step's exact tool for a model's curves, issue: typeface structure).
+step's exact tool for a model's curves).
 
 A model draws each glyph of a font on its own, and its stems come out a few percent apart (an ``H``
 84 units, an ``E`` 90, an ``n`` 79). Moving a glyph's zero level to ``level`` thickens or thins the

@@ -10,10 +10,7 @@ from dataclasses import dataclass, replace
 DEFAULT_SPECK_AREA = 100.0
 
 #: Outline settings by source, named once. ``FOLLOWED``: a field that follows an input image
-#: (vectorize's default). Chosen by measurement (BENCHMARKS.md): on the bench's 104 followed capitals
-#: tolerance 4 units gave 1.65x the true font's points, 6 units 1.47x for 0.002 IoU at 256; corners
-#: at 40 degrees gave 1.16x the true outlines' sharp turns, 55 1.05x (60 misses the 67-degree junction
-#: of the two discs of the analytic B, the test shapes).
+#: (vectorize's default), chosen by measurement (BENCHMARKS.md, "Measured choices").
 FOLLOWED = dict(tolerance=6.0, corner_angle=55.0, clean_radius=8.0, spur_radius=4.0, smooth=8.0)
 
 #: The pitch (field units) of the field FOLLOWED was chosen on: a 64x64 image followed 4x finer.

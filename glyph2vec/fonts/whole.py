@@ -1,6 +1,6 @@
 """Whole letters: a model's glyph whose fitted outline has more pieces, or fewer counters, than its
 letter has in most training fonts is made whole where its own field shows the way, and fitted again
-(issue: whole letters; :func:`glyph2vec.fonts.pipeline.fit_outline_list`). An ``e`` whose bar the field
+(:func:`glyph2vec.fonts.pipeline.fit_outline_list`). An ``e`` whose bar the field
 draws as a valley just short of zero gets that bar; an ``e`` whose eye the field leaves as a hill just
 short of zero gets its eye; a gap or a filled bowl the field does not show stays as drawn
 (:func:`glyph2vec.shapes.topology.whole_ramp`). An outline face's solid letters are made whole before

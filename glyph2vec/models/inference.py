@@ -158,8 +158,7 @@ def refine(model, params: torch.Tensor, images: np.ndarray, steps: int, lr: floa
     return _fit_to_images(model, params, lambda P: P, images, steps, lr)
 
 
-#: Adam learning rate of test-time style refinement (the style vector f): on 8 val fonts, 20 steps
-#: at 1.5e-2 raised SSIM A–Z 0.8302 -> 0.8339 (5e-3: 0.8332; 5e-2 lowered it on 2 fonts, 0.855 -> 0.838).
+#: Adam learning rate of test-time style refinement (the style vector f; BENCHMARKS.md, "Measured choices").
 STYLE_REFINE_LR = 1.5e-2
 
 
@@ -215,8 +214,7 @@ def refine_code(recon, z: torch.Tensor, images: np.ndarray, steps: int, lr: floa
 
 #: Refinement of the references' codes before retrieval and correction (:func:`refine_code`): steps and
 #: Adam rate, chosen on evaluate transfer's 30 val fonts (``tools/code_refine_ab.py``; BENCHMARKS.md,
-#: "One-shot style transfer"): SSIM A-Z 0.8652 with none, 0.8657 at 15 steps, 0.8671 at 30, 0.8668 at 60
-#: (0.8666 at 5e-3, 0.8668 for 30 at 2e-2), for about 0.1 s a font.
+#: "Measured choices").
 CODE_REFINE_STEPS = 30
 CODE_REFINE_LR = 1e-2
 

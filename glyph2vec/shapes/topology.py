@@ -1,5 +1,5 @@
 """A glyph's topology (its pieces and counters) counted, and a field's broken strokes and closed
-counters put right where the field itself shows where they belong (issue: whole letters).
+counters put right where the field itself shows where they belong .
 
 A model's field draws a hairline as a valley that stops short of zero, and a counter it closed as a
 hill that stops short of zero: the field knows where the stroke and the hole are, the zero level
