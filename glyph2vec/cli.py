@@ -409,8 +409,9 @@ def train():
 def _train_options(fn):
     """Options shared by every ``train`` command (defined once; defaults from :class:`TrainConfig`)."""
     from .learning.config import TrainConfig
+    from .models.config import ReconConfig
 
-    d = TrainConfig()
+    d, r = TrainConfig(), ReconConfig()
     opts = [
         click.option("--data", type=in_path, required=True, help="Training dataset (.npz)."),
         click.option("--val", type=in_path, required=True, help="Validation dataset (.npz)."),
@@ -422,8 +423,9 @@ def _train_options(fn):
         click.option("--lr", type=float, default=d.lr, show_default=True, help="Adam learning rate."),
         click.option("--lr-final", type=float, default=d.lr_final, show_default=True,
                      help="Learning rate at the end."),
-        click.option("--width", type=click.IntRange(min=4), default=32, show_default=True, help="Encoder base width."),
-        click.option("--blocks", type=IntList(), default="1,1,1,1", show_default=True,
+        click.option("--width", type=click.IntRange(min=4), default=r.width, show_default=True,
+                     help="Encoder base width."),
+        click.option("--blocks", type=IntList(), default=",".join(map(str, r.blocks)), show_default=True,
                      help="Residual blocks per stage."),
         click.option("--seed", type=int, default=d.seed, show_default=True),
         click.option("--val-every", type=click.IntRange(min=1), default=d.val_every, show_default=True),

@@ -22,7 +22,8 @@ class ReconConfig:
     p: int = 6  # curves per primitive
     canvas: int = 64  # input image side in pixels
     width: int = 32  # channels of the first ResNet stage (the paper's ResNet-18: 64)
-    blocks: tuple = (2, 2, 2, 2)  # residual blocks per stage (ResNet-18: 2, 2, 2, 2)
+    blocks: tuple = (1, 1, 1, 1)  # residual blocks per stage (the shipped models'; ResNet-18: 2, 2, 2, 2;
+    #   docs/TRAINING_NOTES.md compares them)
     latent: int = 256  # size of z
     hidden: int = 256  # width of the two M_param layers
     field: str = "exact"  # training field, one of FIELDS: "exact" = sigmoid(sharpness * min/max),
