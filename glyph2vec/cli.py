@@ -320,10 +320,6 @@ def export(obj, curves_file, output, family, style, stamp_now, tolerance, no_tid
         curves = _load_curves(curves_file)
         if not curves.glyphs:
             fail(f"{curves_file}: the file has no glyphs")
-    if output.suffix:
-        check_output(output, force)
-    elif output.exists() and any(output.iterdir()) and not force:
-        fail(f"{output}: directory is not empty (use --force to overwrite)")
     stamp = None if stamp_now else FIXED_TIMESTAMP
     if is_ufo:
         from .fonts.ufo import read_ufo
@@ -332,12 +328,12 @@ def export(obj, curves_file, output, family, style, stamp_now, tolerance, no_tid
         written = export_outlines(ufo.outlines, output, family=family or ufo.family or DEFAULT_FAMILY,
                                   style=style or ufo.style or DEFAULT_STYLE, timestamp=stamp, kern=not no_kern,
                                   pairs=ufo.pairs, ufo_curves=ufo_curves, source={"ufo": curves_file},
-                                  hint=not no_hint, unicase=not no_unicase)
+                                  hint=not no_hint, unicase=not no_unicase, force=force)
     else:
         written = run_export(curves, output, family=family or DEFAULT_FAMILY, style=style or DEFAULT_STYLE,
                              settings=_outline_settings(tolerance, no_tidy),
                              timestamp=stamp, kern=not no_kern, ufo_curves=ufo_curves, hint=not no_hint,
-                             unicase=not no_unicase)
+                             unicase=not no_unicase, force=force)
     obj.info(f"wrote {plural(len(written), 'file')} to {output}")
 
 

@@ -680,3 +680,18 @@ def test_fuzzed_ufos_write_nothing_outside_the_output_or_fail_in_one_line(tmp_pa
     if r.exit_code == 1:
         assert r.output.startswith("Error: ") and len(r.output.strip().splitlines()) == 1, r.output
     assert all(tmp / target in p.parents or p == tmp / target for p in _all_files(tmp) - before)
+
+
+def test_export_into_a_folder_keeps_other_files_and_refuses_its_own_names_without_force(tmp_path):
+    out = tmp_path / "svgs"
+    out.mkdir()
+    (out / "notes.txt").write_text("mine")
+    r = CliRunner().invoke(main, ["export", str(SHAPES), "-o", str(out)])
+    assert r.exit_code == 0, r.output
+    assert (out / "notes.txt").read_text() == "mine" and (out / "O_.svg").exists()
+    (out / "O_.svg").write_text("edited by hand")
+    r = CliRunner().invoke(main, ["export", str(SHAPES), "-o", str(out)])
+    assert r.exit_code == 1 and ".svg: already exists (use --force" in r.output
+    assert (out / "O_.svg").read_text() == "edited by hand"
+    r = CliRunner().invoke(main, ["export", str(SHAPES), "-o", str(out), "--force"])
+    assert r.exit_code == 0 and (out / "O_.svg").read_text().startswith("<svg")
