@@ -591,18 +591,12 @@ def reconstruct(obj, image, size, output, checkpoint, refine, no_tidy, force):
     """Reconstruct a glyph image at any resolution (e.g. 64x64 in, 2048x2048 out), rendered from the
     outline a font gets from the curves (the decoder's seams smoothed away, the outline tidied)."""
     png_output(output)
-    import numpy as np
-
-    from .fonts.pipeline import fit_outline_list
-    from .fonts.coverage import outline_coverage
+    from .jobs.figures import reconstruction
     from .shapes.raster import save_png
 
     check_output(output, force)
-    model = _load_model(checkpoint)
-    P = _curves_of(model, _load_image(image), refine)
-    outline = fit_outline_list([(P.numpy(), None)], _outline_settings(None, no_tidy))[0]
-    ink = outline_coverage(outline, size)
-    save_png(np.subtract(1.0, ink, out=ink), output)  # paper = 1, in place (a poster-sized image is large)
+    image = reconstruction(_load_model(checkpoint), _load_image(image), size, refine, _outline_settings(None, no_tidy))
+    save_png(image, output)
     obj.info(f"wrote {output} ({size}x{size})")
 
 

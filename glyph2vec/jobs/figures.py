@@ -1,4 +1,5 @@
-"""Figures of what a model does: the explain sheet (input, reconstruction and each primitive alone)."""
+"""Figures of what a model does: a glyph image reconstructed at any size (``reconstruct``) and the explain
+sheet (input, reconstruction and each primitive alone)."""
 
 from __future__ import annotations
 
@@ -26,3 +27,17 @@ def explain_sheet(image: np.ndarray, params: torch.Tensor, size: int) -> np.ndar
     sep = np.full((size, 2), 0.6, np.float32)
     rows = [np.hstack(sum(([p, sep] for p in panels[r * per_row:(r + 1) * per_row]), [])) for r in range(2)]
     return np.vstack([rows[0], np.full((2, rows[0].shape[1]), 0.6, np.float32), rows[1]])
+
+
+def reconstruction(model, image: np.ndarray, size: int, refine_steps: int, settings) -> np.ndarray:
+    """``reconstruct``: a glyph image (the canvas) -> the outline a font gets of the model's curves for it
+    (the decoder's seams smoothed away, tidied unless ``settings.tidy`` is None) rendered by FreeType at
+    ``size`` x ``size``: float image, paper = 1 (made in place: a poster-sized image is large)."""
+    from ..fonts.coverage import outline_coverage
+    from ..fonts.pipeline import fit_outline_list
+    from ..models.inference import curves_of
+
+    P = curves_of(model, image, refine_steps)
+    outline = fit_outline_list([(P.numpy(), None)], settings)[0]
+    ink = outline_coverage(outline, size)
+    return np.subtract(1.0, ink, out=ink)
