@@ -854,15 +854,14 @@ def vectorize(obj, inputs, output, font, fmt, family, style, checkpoint, refine,
     OUTDIR/<name>.ttf with its SVGs in OUTDIR/<name>/."""
     refuse_with_each(each, {"INPUTS": inputs, "--font": font, "--preview": preview, "--shard": shard,
                             "--summary": summary, "--format": fmt, "--template": template_pages})
-    if each is not None:
-        from .jobs.each import VectorizeEach
+    from .jobs.each import VectorizeEach
 
-        converter = VectorizeEach(fmt=fmt or "ttf", checkpoint=checkpoint, refine_steps=refine,
-                                  settings=_outline_settings(tolerance, no_tidy), kern=not no_kern, hint=not no_hint,
-                                  recognise=not no_recognise,
-                                  follow=not no_follow, ufo_curves=ufo_curves, sheet_chars=sheet_chars,
-                                  family=family, style=style, unicase=not no_unicase)
-        run_each(obj, each, output, converter, jobs, force, fail_fast, shard, summary)
+    options = VectorizeEach(fmt=fmt or "ttf", checkpoint=checkpoint, refine_steps=refine,  # each option mapped once
+                            settings=_outline_settings(tolerance, no_tidy), kern=not no_kern, hint=not no_hint,
+                            recognise=not no_recognise, follow=not no_follow, ufo_curves=ufo_curves,
+                            sheet_chars=sheet_chars, family=family, style=style, unicase=not no_unicase)
+    if each is not None:
+        run_each(obj, each, output, options, jobs, force, fail_fast, shard, summary)
         return
     if not inputs:
         raise click.UsageError("give the glyph images (files or folders), or --each ROOT for a batch of fonts")
@@ -878,19 +877,15 @@ def vectorize(obj, inputs, output, font, fmt, family, style, checkpoint, refine,
     progress.stage("loading the model")
     # the outline workers start first: they import the back end while torch and the model load
     with OutlineWorkers(None if glyphs_expected(paths) >= PARALLEL_MIN_GLYPHS else 1) as workers, closing(progress):
-        from .images.follow import FollowSettings
-        from .jobs.vectorize import classifier_for, vectorize as run_vectorize
+        from .jobs.vectorize import classifier_for, recon_model, vectorize as run_vectorize
         from .models.inference import use_threads
 
         use_threads(jobs)
-        model = _load_model(checkpoint)
-        recogniser = None if no_recognise else classifier_for(paths, sheet_chars)
-        report = run_vectorize(model, paths, output, font, refine, _outline_settings(tolerance, no_tidy), force,
-                               fail_fast, family=family, style=style, kern=not no_kern, hint=not no_hint,
-                               recogniser=recogniser,
-                               follow=None if no_follow else FollowSettings(), ufo_curves=ufo_curves,
-                               sheet_chars=sheet_chars, preview=preview, workers=workers, template=template_pages,
-                               unicase=not no_unicase, progress=progress)
+        model = recon_model(options.checkpoint)
+        recogniser = classifier_for(paths, sheet_chars) if options.recognise else None
+        report = run_vectorize(model, paths, output, font, force=force, fail_fast=fail_fast, family=family,
+                               recogniser=recogniser, sheet_chars=sheet_chars, preview=preview, workers=workers,
+                               template=template_pages, progress=progress, **options.vectorize_options())
     for line in report.notes:
         obj.info(line)
     _report_failures(obj, report)

@@ -52,10 +52,18 @@ class VectorizeEach:
         """The glyphs a font makes, about: a folder's images; a sheet's, as many as a sheet of A-Z a-z 0-9."""
         return len(font.inputs) if font.is_folder else SHEET_GLYPHS
 
+    def vectorize_options(self) -> dict:
+        """The keyword options :func:`glyph2vec.jobs.vectorize.vectorize` takes of these: one mapping, for
+        every font of a batch and for a single run alike."""
+        from ..images.follow import FollowSettings
+
+        return dict(refine_steps=self.refine_steps, settings=self.settings, style=self.style, kern=self.kern,
+                    hint=self.hint, follow=FollowSettings() if self.follow else None, ufo_curves=self.ufo_curves,
+                    unicase=self.unicase)
+
     def convert(self, font, stage: Path, threads: int):
         """One font of the batch, written into ``stage`` under :meth:`outputs`' names: a JobReport."""
         from ..fonts.outline import PARALLEL_MIN_GLYPHS, OutlineWorkers
-        from ..images.follow import FollowSettings
         from ..images.sheet import sheet_of
         from ..models.inference import use_threads
         from .vectorize import classifier_for, recon_model, vectorize
@@ -73,12 +81,10 @@ class VectorizeEach:
             use_threads(threads)
             recogniser = classifier_for(paths, sheet_chars) if self.recognise else None
             return vectorize(recon_model(self.checkpoint), paths, stage / font.name,
-                             stage / f"{font.name}.{self.fmt}", self.refine_steps, self.settings,
-                             family=family_of(self.family, font), style=self.style, kern=self.kern, hint=self.hint,
-                             recogniser=recogniser, follow=FollowSettings() if self.follow else None,
-                             ufo_curves=self.ufo_curves, sheet_chars=sheet_chars,
+                             stage / f"{font.name}.{self.fmt}", family=family_of(self.family, font),
+                             recogniser=recogniser, sheet_chars=sheet_chars,
                              preview=None if font.is_folder else stage / (font.name + PREVIEW_SUFFIX),
-                             workers=workers, page=page, unicase=self.unicase)
+                             workers=workers, page=page, **self.vectorize_options())
 
 
 @dataclass(frozen=True)
