@@ -20,6 +20,7 @@ from .errors import plural
 from .files import refuse_inputs_as_outputs, unique_paths
 from .progress import Progress
 from .limits import MAX_FRAMES, MAX_IMAGE_SIDE, MAX_STRIP_PIXELS
+from .names import HEAVIEST_WEIGHT, LIGHTEST_WEIGHT
 
 # --------------------------------------------------------------------------- options, defined once
 
@@ -953,14 +954,11 @@ def template(obj, output, chars, samples, ligatures, paper, cell, force):
     if fmt not in TEMPLATE_FORMATS:
         fail(f"{output}: unknown template type {output.suffix!r} (use .pdf, .png or .svg)")
     from .errors import Glyph2vecError
-    from .images.template import layout
 
-    spec = TemplateSpec(chars, samples, ligatures, paper, cell)
-    try:
-        layout(spec)  # the options' values checked: a bad one is a usage error (exit 2)
+    try:  # the options' values are checked as the layout is made: a bad one is a usage error (exit 2)
+        files = template_files(TemplateSpec(chars, samples, ligatures, paper, cell), output, fmt)
     except Glyph2vecError as exc:
         raise click.UsageError(str(exc)) from None
-    files = template_files(spec, output, fmt)
     for path in files:
         check_writable(path, force)
     for path, data in files.items():
@@ -1018,7 +1016,7 @@ def specimen(obj, font, output, compare, text, force):
 
 
 #: The weights a family may ask for (OS/2 usWeightClass).
-from .names import HEAVIEST_WEIGHT as HEAVIEST, LIGHTEST_WEIGHT as LIGHTEST  # noqa: E402 - plain Python
+LIGHTEST, HEAVIEST = LIGHTEST_WEIGHT, HEAVIEST_WEIGHT
 
 
 def _check_weights(weights: tuple, style: str, single: dict) -> None:

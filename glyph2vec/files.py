@@ -97,11 +97,7 @@ def key_stem(key: str) -> str:
 def glyph_file(folder, key: str, suffix: str) -> Path:
     """``folder/<key_stem(key)><suffix>``: the file of a glyph in a folder of glyph files (SVGs, PNGs),
     which lies in ``folder`` whatever the key."""
-    folder = Path(folder)
-    path = folder / f"{key_stem(key)}{suffix}"
-    if path.parent != folder or path.name in ("", ".", ".."):
-        raise InputError(f"glyph key {key!r}: no safe file name")
-    return path
+    return Path(folder) / f"{key_stem(key)}{suffix}"
 
 
 def write_atomic(path, data: bytes | str) -> None:
@@ -165,15 +161,16 @@ def refuse_inputs_as_outputs(outputs, inputs) -> None:
         for i, ri, is_dir in resolved_inputs:
             if ro == ri:
                 raise InputError(f"{o}: is the input {i} (write the output elsewhere)")
-            if _within(ri, ro):
+            if is_within(ri, ro):
                 raise InputError(f"{o}: holds the input {i} (write the output elsewhere)")
-            if is_dir and _within(ro, ri):
+            if is_dir and is_within(ro, ri):
                 raise InputError(f"{o}: lies inside the input folder {i}, where a later run would read it back "
                                  "(write the output elsewhere)")
 
 
-def _within(path: str, folder: str) -> bool:
-    """Whether ``path`` lies inside ``folder`` (both resolved), the folder itself not counted."""
+def is_within(path: str, folder: str) -> bool:
+    """Whether ``path`` lies inside ``folder`` (both resolved: :func:`os.path.realpath`), the folder itself
+    not counted; paths on other drives (Windows) are not inside."""
     try:
         return path != folder and os.path.commonpath([path, folder]) == folder
     except ValueError:  # other drives (Windows)
@@ -321,9 +318,10 @@ def held_lock(path, shared: bool = False, holder: str = "another process", where
 
 
 def _try_lock(fd: int, shared: bool) -> bool:
-    try:
-        import fcntl
-    except ImportError:  # Windows: a byte-range lock on the first byte, exclusive only
+    """Take an advisory lock on an open file without waiting: ``flock`` on POSIX systems (Linux, macOS, the
+    BSDs), shared or exclusive; on Windows ``msvcrt.locking`` of its first byte, exclusive only (a shared
+    lock is not taken there)."""
+    if os.name == "nt":
         if shared:
             return True
         import msvcrt
@@ -333,6 +331,8 @@ def _try_lock(fd: int, shared: bool) -> bool:
             return True
         except OSError:
             return False
+    import fcntl  # POSIX, macOS included (not on Windows, handled above)
+
     try:
         fcntl.flock(fd, (fcntl.LOCK_SH if shared else fcntl.LOCK_EX) | fcntl.LOCK_NB)
         return True

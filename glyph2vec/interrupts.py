@@ -41,16 +41,17 @@ def _raise(signum, frame):
 
 
 @contextmanager
-def stops_raised():
-    """Inside the block, SIGINT, SIGTERM and SIGHUP raise :class:`Interrupted`; the handlers before it are
-    restored after it. Outside the main thread (where no handler can be set) it does nothing."""
+def _stops_handled_by(handler):
+    """Inside the block, SIGINT, SIGTERM and SIGHUP go to ``handler`` (a stop ignored by whoever started us,
+    as nohup does, stays ignored); the handlers before it are restored after it. Outside the main thread
+    (where no handler can be set) it does nothing."""
     if threading.current_thread() is not threading.main_thread():
         yield
         return
     before = {s: signal.getsignal(s) for s in STOP_SIGNALS}
     for s in STOP_SIGNALS:
-        if before[s] is not signal.SIG_IGN:  # a stop ignored by whoever started us (nohup) stays ignored
-            signal.signal(s, _raise)
+        if before[s] is not signal.SIG_IGN:
+            signal.signal(s, handler)
     try:
         yield
     finally:
@@ -59,22 +60,18 @@ def stops_raised():
 
 
 @contextmanager
+def stops_raised():
+    """Inside the block, SIGINT, SIGTERM and SIGHUP raise :class:`Interrupted`."""
+    with _stops_handled_by(_raise):
+        yield
+
+
+@contextmanager
 def stops_deferred():
     """Inside the block a stop is only noted; it is raised (as :class:`Interrupted`) when the block ends, so
-    that what the block writes is written whole (a font and its SVGs, curves, preview and report). Outside
-    the main thread it does nothing."""
-    if threading.current_thread() is not threading.main_thread():
-        yield
-        return
+    that what the block writes is written whole (a font and its SVGs, curves, preview and report)."""
     noted: list[int] = []
-    before = {s: signal.getsignal(s) for s in STOP_SIGNALS}
-    for s in STOP_SIGNALS:
-        if before[s] is not signal.SIG_IGN:
-            signal.signal(s, lambda signum, frame: noted.append(signum))
-    try:
+    with _stops_handled_by(lambda signum, frame: noted.append(signum)):
         yield
-    finally:
-        for s, h in before.items():
-            signal.signal(s, h if h is not None else signal.SIG_DFL)
     if noted:
         raise Interrupted(noted[0])

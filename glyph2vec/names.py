@@ -11,8 +11,6 @@ from .errors import InputError
 
 #: The longest PostScript name (OpenType 'name' ID 6, CFF FontName).
 MAX_POSTSCRIPT = 63
-#: Characters a PostScript name may not hold besides spaces and controls (the OpenType spec, name ID 6).
-_PS_FORBIDDEN = set("[](){}<>/%")
 #: The weights a family may have (OS/2 usWeightClass), lightest and heaviest.
 LIGHTEST_WEIGHT, HEAVIEST_WEIGHT = 100, 900
 
@@ -43,19 +41,25 @@ def _ascii(text: str) -> str:
     return unicodedata.normalize("NFKD", text).encode("ascii", "ignore").decode("ascii")
 
 
+def _postscript_parts(family: str, style: str) -> tuple[str, str]:
+    """The family's and the style's PostScript parts, whole: printable ASCII, accents folded, spaces and
+    anything a PostScript name may not hold left out (the family keeps ``-`` and ``_``)."""
+    ps_family = "".join(c for c in _ascii(family) if c.isalnum() or c in "-_") or DEFAULT_PS_FAMILY
+    ps_style = "".join(c for c in _ascii(style) if c.isalnum()) or DEFAULT_PS_STYLE
+    return ps_family, ps_style
+
+
 def postscript_name(family: str, style: str) -> str:
     """``Family-Style`` of printable ASCII (accents folded, spaces and forbidden characters left out),
     cut to :data:`MAX_POSTSCRIPT` characters (:func:`postscript_note` says when)."""
-    ps_family = "".join(c for c in _ascii(family) if c.isalnum() or c in "-_") or DEFAULT_PS_FAMILY
-    ps_style = "".join(c for c in _ascii(style) if c.isalnum()) or DEFAULT_PS_STYLE
+    ps_family, ps_style = _postscript_parts(family, style)
     ps_family = ps_family[:MAX_POSTSCRIPT - 1 - min(len(ps_style), MAX_POSTSCRIPT // 2)]
     return f"{ps_family}-{ps_style}"[:MAX_POSTSCRIPT]
 
 
 def postscript_note(family: str, style: str) -> str | None:
     """A warning when the PostScript name had to be cut to :data:`MAX_POSTSCRIPT` characters, else None."""
-    full = len("".join(c for c in _ascii(family) if c.isalnum() or c in "-_")) + 1 + len(
-        "".join(c for c in _ascii(style) if c.isalnum()))
+    full = len("-".join(_postscript_parts(family, style)))
     if full <= MAX_POSTSCRIPT:
         return None
     return (f"the PostScript name of {family[:30]!r}... would be {full} characters; cut to {MAX_POSTSCRIPT} "

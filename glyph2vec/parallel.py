@@ -23,46 +23,29 @@ def usable_cpus() -> int:
     return os.cpu_count() or 1
 
 
-#: How often a worker looks whether its parent is still there, seconds (it ends itself within this of
-#: its parent's death, however the parent died: SIGKILL, a crash, out of memory).
-PARENT_POLL_S = 0.5
-
-
 def _worker_start() -> None:
     """A worker leaves stops from outside (Ctrl-C, SIGTERM, SIGHUP) to its parent, which reports them once
     and ends the pool; and it watches its parent, ending itself when the parent is gone."""
     import signal
     import threading
 
-    for name in ("SIGINT", "SIGTERM", "SIGHUP"):
-        if hasattr(signal, name):
-            signal.signal(getattr(signal, name), signal.SIG_IGN)
+    from .interrupts import STOP_SIGNALS
+
+    for s in STOP_SIGNALS:
+        signal.signal(s, signal.SIG_IGN)
     threading.Thread(target=_watch_parent, name="glyph2vec-parent-watch", daemon=True).start()
 
 
 def _watch_parent() -> None:
-    """End this worker as soon as its parent process has ended (its sentinel is ready, on every platform;
-    a POSIX parent's pid also changes to the reaper's)."""
+    """End this worker as soon as its parent process has ended, however it ended (SIGKILL, a crash, out of
+    memory): the parent's sentinel becomes ready then, on every platform."""
     import multiprocessing
     from multiprocessing.connection import wait
 
     parent = multiprocessing.parent_process()
-    ppid = os.getppid()
-    while True:
-        if parent is not None and wait([parent.sentinel], timeout=PARENT_POLL_S):
-            break
-        if parent is None and not _sleep_alive(ppid):
-            break
-        if os.name == "posix" and os.getppid() != ppid:
-            break
-    os._exit(1)
-
-
-def _sleep_alive(ppid: int) -> bool:
-    import time
-
-    time.sleep(PARENT_POLL_S)
-    return os.getppid() == ppid
+    if parent is not None:  # a spawned worker always has one
+        wait([parent.sentinel])
+        os._exit(1)
 
 
 def process_pool(workers: int) -> ProcessPoolExecutor:

@@ -8,6 +8,7 @@ from __future__ import annotations
 import base64
 import io
 import math
+from functools import lru_cache
 from pathlib import Path
 
 import numpy as np
@@ -37,32 +38,46 @@ def truetype(path: Path, px: int):
     """A Pillow font from a TTF, OTF or WOFF2 file (WOFF2 decompressed in memory)."""
     from PIL import ImageFont
 
-    path = Path(path)
-    font = _open(path)
-    if font.flavor is not None:
-        font.flavor = None
-    buf = io.BytesIO()
-    font.save(buf)
-    buf.seek(0)
     try:
-        return ImageFont.truetype(buf, px)
+        return ImageFont.truetype(io.BytesIO(_sfnt(Path(path))), px)
     except OSError as exc:  # FreeType refuses it
         raise SpecimenError(f"{path}: not a font FreeType can set ({exc})") from None
 
 
-def _open(path: Path):
+def _sfnt(path: Path) -> bytes:
+    """A font file's bytes as plain sfnt (WOFF2 decompressed), every table read once to see it is whole:
+    read once a file (and once again after it changes), whatever the number of lines set in it."""
+    try:
+        stamp = path.stat().st_mtime_ns
+    except FileNotFoundError:
+        raise SpecimenError(f"{path}: no such font file") from None
+    return _read_sfnt(str(path), stamp)
+
+
+@lru_cache(maxsize=8)
+def _read_sfnt(path: str, stamp: int) -> bytes:
     from fontTools.ttLib import TTFont
 
     try:
-        font = TTFont(str(path), lazy=False)  # every table read now: a truncated one fails here, in one line
+        font = TTFont(path, lazy=False)  # every table read now: a truncated one fails here, in one line
         for tag in font.keys():
             font[tag]
-        return font
+        font.flavor = None
+        buf = io.BytesIO()
+        font.save(buf)
+        return buf.getvalue()
     except FileNotFoundError:
         raise SpecimenError(f"{path}: no such font file") from None
     except Exception as exc:  # noqa: BLE001 - fontTools raises many kinds for a broken file
         why = str(exc).strip().splitlines()[0][:120] if str(exc).strip() else type(exc).__name__
         raise SpecimenError(f"{path}: not a readable font, truncated or corrupt ({why})") from None
+
+
+def _open(path: Path):
+    """The font of a file, read once (:func:`_sfnt`)."""
+    from fontTools.ttLib import TTFont
+
+    return TTFont(io.BytesIO(_sfnt(Path(path))))
 
 
 def _lines(font_path: Path, waterfall: bool = True, text: str | None = None) -> list[tuple[str, int]]:

@@ -549,7 +549,7 @@ def collect_images(inputs) -> list[Path]:
     given twice (or by a link and by its name) is read once."""
     import os
 
-    from ..files import unique_paths
+    from ..files import is_within, unique_paths
 
     out = []
     for item in inputs:
@@ -563,7 +563,7 @@ def collect_images(inputs) -> list[Path]:
                     p = Path(folder) / name
                     if p.suffix.lower() not in IMAGE_SUFFIXES or not p.is_file():
                         continue
-                    if p.is_symlink() and not _inside(os.path.realpath(p), top):
+                    if p.is_symlink() and not is_within(os.path.realpath(p), top):
                         continue  # a link out of the folder
                     found.append(p)
             out += sorted(found)
@@ -571,8 +571,3 @@ def collect_images(inputs) -> list[Path]:
             out.append(item)
     return unique_paths(out)
 
-
-def _inside(path: str, folder: str) -> bool:
-    import os
-
-    return os.path.commonpath([path, folder]) == folder

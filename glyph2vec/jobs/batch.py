@@ -31,7 +31,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from ..errors import InputError
-from ..files import held_lock, make_output_dir, write_atomic
+from ..files import held_lock, is_within, make_output_dir, write_atomic
 
 #: The folder inside a batch's output folder that holds its records and its staging folders.
 STATE_DIR = ".glyph2vec-batch"
@@ -106,7 +106,7 @@ def find_fonts(root: Path, exclude: Path | None = None) -> list[BatchFont]:
     for entry in sorted(root.iterdir(), key=lambda p: p.name):
         if entry.name.startswith(".") or (skip is not None and entry.resolve() == skip):
             continue
-        if entry.is_symlink() and not _link_inside(entry, top):
+        if entry.is_symlink() and not is_within(os.path.realpath(entry), top):
             continue  # a link out of the root, to it or above it: not followed
         if entry.is_dir():
             inputs = tuple(collect_images([entry]))
@@ -126,15 +126,6 @@ def find_fonts(root: Path, exclude: Path | None = None) -> list[BatchFont]:
         raise InputError(f"{root}: no fonts found (give a folder holding one subfolder of glyph images, "
                          "or one image, per font)")
     return fonts
-
-
-def _link_inside(entry: Path, top: str) -> bool:
-    """Whether a link in the root points inside it, to neither the root nor a folder above it."""
-    target = os.path.realpath(entry)
-    try:
-        return target != top and os.path.commonpath([target, top]) == top
-    except ValueError:  # another drive
-        return False
 
 
 #: The longest font name of a batch (its output's stem).
@@ -184,7 +175,7 @@ def check_batch_paths(root: Path, outdir: Path, summary: Path, fonts: list[Batch
     for font in fonts:
         for o in converter.outputs(font):
             out = os.path.realpath(Path(outdir) / o)
-            if target == out or target.startswith(out + os.sep):
+            if target == out or is_within(target, out):
                 raise InputError(f"--summary {summary}: is the output of the font {font.name} (name another file)")
     if Path(summary).is_dir():
         raise InputError(f"--summary {summary}: a folder; give a file name")

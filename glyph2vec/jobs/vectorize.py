@@ -162,21 +162,18 @@ def read_sheet(path: Path, chars: str | None, report: JobReport, recogniser=None
     return page, labels, good
 
 
-def read_template(pages: list, report: JobReport, most_detail: int = 1, shrunk: list | None = None) -> list:
+def read_template(pages: list, report: JobReport, most_detail: int = 1) -> list:
     """Read template pages (:func:`glyph2vec.images.scan.template_pages`) -> the good glyphs as
     :func:`read_font_images` gives them, [(path, glyph key, stem, canvas, fine)], every cell placed by
     its printed baseline and cap height; empty cells, ink over a border and missing pages go to
-    ``report.notes``; ``shrunk`` gets each glyph's :func:`glyph2vec.images.scan.shrinks` (its outline is
-    brought back to its written size by them)."""
-    from ..images.scan import missing_pages, page_notes, placed, shrinks
+    ``report.notes``."""
+    from ..images.scan import missing_pages, page_notes, placed
 
     good = []
     for rp in pages:
         report.notes += page_notes(rp)
         for cell, canvas, fine in placed(rp, most_detail):
             good.append((Path(rp.name), cell.key, key_stem(cell.key), canvas, fine))
-        if shrunk is not None:
-            shrunk += shrinks(rp)
     gone = missing_pages(pages)
     if gone:
         report.notes.append(f"warning: {plural(len(gone), 'page')} of the template not given: "
@@ -239,9 +236,12 @@ def vectorize(model, paths: list[Path], output: Path, font: Path | None = None, 
     output = Path(output)
     check_output_dir(output)
     most_detail = follow.most_detail if follow is not None else 1
-    shrunk = []  # a template's glyphs: how much smaller than written the canvas holds each
+    shrunk = []  # a template's glyphs (in read_template's order): how much smaller than written the canvas holds each
     if pages is not None:
-        good = read_template(pages, report, most_detail, shrunk)
+        from ..images.scan import shrinks
+
+        good = read_template(pages, report, most_detail)
+        shrunk = [k for rp in pages for k in shrinks(rp)]
         refuse_existing([output / CURVES_FILE] + [output / f"{g[2]}.svg" for g in good], force)
     elif sheet_mode:
         page, labels, good = read_sheet(paths[0], sheet_chars, report, recogniser, most_detail, page)
