@@ -21,9 +21,6 @@ from pathlib import Path
 
 from glyph2vec import __version__
 
-from benchmarks import (backend, batch, dataset, drawings, family, fonts, fuzz, hostile, inputs, jobs, large, model,
-                        outlines, profile, sheets, startup, structure, templates, transfer, whole)
-
 
 #: Each part of the bench and the headings of the sections it writes (what ``--skip`` keeps).
 PARTS = {
@@ -96,6 +93,11 @@ def main(argv=None) -> None:
     if a.only is not None:
         a.skip = [p for p in PARTS if p not in a.only]
     import torch
+
+    # imported here, not at the top: a worker the jobs spawn imports this module as its parent's main, and
+    # should import no more than a user's ``glyph2vec`` command does (no torch, no benchmark)
+    from benchmarks import (backend, batch, dataset, drawings, family, fonts, fuzz, hostile, inputs, jobs, large,
+                            model, outlines, profile, sheets, startup, structure, templates, transfer, whole)
 
     previous = previous_sections(a.out)
     lines = ["# Benchmarks", "",

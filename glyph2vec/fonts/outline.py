@@ -183,8 +183,8 @@ class OutlineWorkers:
 def fit_each(items: list, settings: OutlineSettings = OutlineSettings(), jobs: int | None = None,
              workers: OutlineWorkers | None = None, progress: Progress = SILENT) -> list:
     """[(P, a sampled field or a ramp, char or None)] -> outlines, fitted on ``jobs`` CPUs (default: the
-    CPUs this process may use; 1: here alone), or with ``workers`` started ahead: the workers take their
-    shares, this process the last one. The outlines are the same as fitted one by one.
+    CPUs this process may use; 1: here alone), or with ``workers`` started ahead: the glyphs are shared
+    out as the workers come free (:func:`_shared`). The outlines are the same as fitted one by one.
 
     Curve parameters become their ramps here (:func:`glyph2vec.shapes.contours.glyph_ramp`, the only
     step that needs torch), so the workers, started by :func:`glyph2vec.parallel.process_pool` (spawn,
@@ -192,27 +192,21 @@ def fit_each(items: list, settings: OutlineSettings = OutlineSettings(), jobs: i
 
     from ..shapes.contours import Ramp, SampledField, glyph_ramp
 
-    def here(part: list) -> list:
-        out = []
-        for P, c in part:
-            out.append(glyph_outline(P, DEFAULT, settings, c))
-            progress.advance()
-        return out
-
-    if len(items) < PARALLEL_MIN_GLYPHS:
-        return here(items)
+    if len(items) < PARALLEL_MIN_GLYPHS or (workers is not None and workers.pool is None):
+        return _here(_outline_job, [(P, settings, c) for P, c in items], progress)
     own = workers is None
     if own:
         workers = OutlineWorkers(min(jobs, len(items)) if jobs else None)
     if workers.pool is None:
-        return here(items)
-    share = len(items) * (workers.jobs - 1) // workers.jobs  # the workers'; the rest is fitted here
+        return _here(_outline_job, [(P, settings, c) for P, c in items], progress)
     pitch = settings.pitch
-    sent = [(P if isinstance(P, (SampledField, Ramp)) else glyph_ramp(np.asarray(P), pitch), settings, c)
-            for P, c in items[:share]]
+
+    def sent(item):
+        P, c = item
+        return P if isinstance(P, (SampledField, Ramp)) else glyph_ramp(np.asarray(P), pitch), settings, c
+
     try:
-        return _shared(workers, _outline_job, sent, lambda: here(items[share:]),
-                       max(1, share // (4 * (workers.jobs - 1))), progress)
+        return _shared(workers, _outline_job, items, progress, prepare=sent)
     finally:
         if own:
             workers.pool.shutdown(wait=True)
@@ -223,26 +217,47 @@ def each_shared(workers: OutlineWorkers | None, job, items: list) -> list:
     function of a module that does not import torch)."""
     if workers is None or workers.pool is None or len(items) < 2:
         return [job(i) for i in items]
-    share = len(items) * (workers.jobs - 1) // workers.jobs  # the workers'; the rest is done here
-    return _shared(workers, job, items[:share], lambda: [job(i) for i in items[share:]])
+    return _shared(workers, job, items)
 
 
-def _shared(workers: OutlineWorkers, job, sent: list, mine, chunksize: int = 1, progress: Progress = SILENT) -> list:
-    """``job`` over ``sent`` on the workers while ``mine()`` does the rest here: their results, then
-    this process's (each of theirs counted to ``progress`` as it comes)."""
+def _here(job, items: list, progress: Progress = SILENT) -> list:
+    out = []
+    for item in items:
+        out.append(job(item))
+        progress.advance()
+    return out
+
+
+def _shared(workers: OutlineWorkers, job, items: list, progress: Progress = SILENT, prepare=None) -> list:
+    """``[job(prepare(item)) for item in items]``, shared as the work goes: every item is queued for the
+    workers, which take them from the front, while this process takes them from the back for as long as
+    no worker has taken them (a queued item not yet started is withdrawn, ``Future.cancel``), so that
+    neither side waits on the other for more than an item. Each of the workers' results is counted to
+    ``progress`` as it is collected. ``prepare``: what a worker is sent for an item (default: the item)."""
     from concurrent.futures.process import BrokenProcessPool
 
+    sent, futures = [], []
     try:
-        theirs = workers.pool.map(job, sent, chunksize=chunksize)
-        here = mine()
-        got = []
-        for result in theirs:
-            got.append(result)
+        for item in items:
+            sent.append(prepare(item) if prepare is not None else item)
+            futures.append(workers.pool.submit(job, sent[-1]))
+        results: list = [None] * len(items)
+        mine = [False] * len(items)
+        for k in range(len(items) - 1, -1, -1):
+            if not futures[k].cancel():  # a worker has it: the rest, in front of it, are theirs too
+                break
+            results[k], mine[k] = job(sent[k]), True
             progress.advance()
-        return got + here
+        for k, future in enumerate(futures):
+            if not mine[k]:
+                results[k] = future.result()
+                progress.advance()
+        return results
     except BrokenProcessPool:  # a worker was killed (out of memory, by the system): say so in one line
         raise Glyph2vecError("an outline worker process stopped before it finished (out of memory?); "
                              "nothing was written") from None
     except BaseException:  # Ctrl-C (the workers ignore it) or a worker's error: stop what has not started
+        for future in futures:
+            future.cancel()
         workers.pool.shutdown(wait=False, cancel_futures=True)
         raise

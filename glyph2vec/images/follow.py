@@ -30,6 +30,7 @@ from dataclasses import dataclass
 import numpy as np
 import torch
 import torch.nn.functional as F
+from scipy.ndimage import maximum_filter, minimum_filter
 
 from ..shapes import implicit
 from ..shapes.contours import SampledField
@@ -116,8 +117,7 @@ def blend(model_d: np.ndarray, image_d: np.ndarray, images: np.ndarray, settings
     reach = settings.reach * images.shape[-1] * settings.upsample // model_d.shape[-1]  # in image pixels
     reach += 1 - reach % 2  # odd: a centred window
     if reach > 1:  # a max filter over reach x reach image pixels
-        r = torch.from_numpy(np.ascontiguousarray(residual, dtype=np.float32))[:, None]
-        residual = F.max_pool2d(r, reach, stride=1, padding=reach // 2)[:, 0].numpy()
+        residual = maximum_filter(np.asarray(residual, dtype=np.float32), size=(1, reach, reach), mode="nearest")
     w = np.clip((_upsample(residual, f, lanczos=False) if f > 1 else residual) / settings.agree, 0.0, 1.0)
     return (1.0 - w) * model_d + w * image_d
 
@@ -166,10 +166,10 @@ def confidence(image: np.ndarray, factor: int, settings: FollowSettings) -> np.n
     canvas pixels >= ``sure_edge``). Low on blurred hairlines, faint or broken strokes and smudges."""
     level = np.clip(np.abs(image - 0.5) / settings.sure_level, 0.0, 1.0)
     k = 2 * max(1, round(settings.edge_reach * factor)) + 1
-    t = torch.from_numpy(np.ascontiguousarray(image, dtype=np.float32))[:, None]
-    hi = F.max_pool2d(t, k, stride=1, padding=k // 2)
-    lo = -F.max_pool2d(-t, k, stride=1, padding=k // 2)
-    edge = np.clip(((hi - lo)[:, 0].numpy()) / settings.sure_edge, 0.0, 1.0)
+    t = np.asarray(image, dtype=np.float32)
+    window = (1, k, k)  # each image's own k x k neighbourhood (edges repeated: the same max and min)
+    edge = np.clip((maximum_filter(t, window, mode="nearest") - minimum_filter(t, window, mode="nearest"))
+                   / settings.sure_edge, 0.0, 1.0)
     return np.maximum(level, edge)
 
 

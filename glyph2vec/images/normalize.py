@@ -173,14 +173,16 @@ def ground_of(a: np.ndarray, side: int, sizes) -> np.ndarray:
     back), then enlarged again. ``sizes(f, small_shape)``: (max filter side, blur radius) in the reduced
     copy's pixels, ``f`` its reduction."""
     from PIL import Image, ImageFilter
+    from scipy.ndimage import maximum_filter
 
     h, w = a.shape
     f = max(1, max(h, w) // side)
     H, W = -(-h // f) * f, -(-w // f) * f
     small = np.pad(a, ((0, H - h), (0, W - w)), mode="edge").reshape(H // f, f, W // f, f).max(axis=(1, 3))
-    im = Image.fromarray(np.round(small * 255).astype(np.uint8))
     k, blur = sizes(f, small.shape)
-    ground = im.filter(ImageFilter.MaxFilter(k)).filter(ImageFilter.GaussianBlur(blur))
+    # the max filter separable (scipy's; Pillow's MaxFilter is the same, edges repeated, in k^2 a pixel)
+    im = Image.fromarray(maximum_filter(np.round(small * 255).astype(np.uint8), size=k, mode="nearest"))
+    ground = im.filter(ImageFilter.GaussianBlur(blur))
     if f > 1:
         ground = ground.resize((W, H), Image.BILINEAR)
     return np.asarray(ground, dtype=np.float32)[:h, :w] / 255.0
@@ -366,8 +368,11 @@ def noise_level(gray: np.ndarray) -> float:
     if n == 0 or m == 0:
         return 0.0
     b = np.asarray(gray[:n, :m], dtype=np.float32).reshape(n // 2, 2, m // 2, 2)
-    lo, hi = b.min(axis=(1, 3)), b.max(axis=(1, 3))
     from scipy.ndimage import maximum_filter, minimum_filter
+
+    corners = (b[:, 0, :, 0], b[:, 0, :, 1], b[:, 1, :, 0], b[:, 1, :, 1])  # elementwise: a block reduce is slow
+    lo = np.minimum(np.minimum(corners[0], corners[1]), np.minimum(corners[2], corners[3]))
+    hi = np.maximum(np.maximum(corners[0], corners[1]), np.maximum(corners[2], corners[3]))
 
     # each block and the 8 around it, edges repeated
     near_lo, near_hi = minimum_filter(lo, size=3, mode="nearest"), maximum_filter(hi, size=3, mode="nearest")

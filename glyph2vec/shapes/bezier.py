@@ -116,22 +116,28 @@ def _unit(v: np.ndarray) -> np.ndarray:
     return v / n if n > 1e-12 else np.zeros(2)
 
 
-def _cubic_at(c: np.ndarray, u: np.ndarray) -> np.ndarray:
+def _basis(u: np.ndarray) -> tuple:
+    """The cubic Bernstein weights at parameters ``u`` (N,), with ``1 - u``: (m, m^3, 3m^2u, 3mu^2, u^3),
+    computed once a parameterisation and shared by the fit, its error and its Newton step."""
     m = 1 - u
-    return ((m ** 3)[:, None] * c[0] + (3 * m * m * u)[:, None] * c[1] + (3 * m * u * u)[:, None] * c[2]
-            + (u ** 3)[:, None] * c[3])
+    return m, m ** 3, 3 * m * m * u, 3 * m * u * u, u ** 3
 
 
-def _cubic_ls(pts: np.ndarray, u: np.ndarray, t0: np.ndarray, t1: np.ndarray) -> np.ndarray:
+def _cubic_at(c: np.ndarray, basis: tuple) -> np.ndarray:
+    _, w0, w1, w2, w3 = basis
+    return w0[:, None] * c[0] + w1[:, None] * c[1] + w2[:, None] * c[2] + w3[:, None] * c[3]
+
+
+def _cubic_ls(pts: np.ndarray, basis: tuple, t0: np.ndarray, t1: np.ndarray) -> np.ndarray:
     """The cubic (4, 2) from pts[0] to pts[-1] leaving along ``t0`` and arriving against ``t1`` whose
-    two handle lengths fit the points at parameters ``u`` in least squares."""
+    two handle lengths fit the points at the parameters of ``basis`` (:func:`_basis`) in least squares."""
     p0, p3 = pts[0], pts[-1]
-    m = 1 - u
-    b1, b2 = 3 * m * m * u, 3 * m * u * u
+    _, w0, b1, b2, w3 = basis
     a1, a2 = b1[:, None] * t0, b2[:, None] * t1
-    rest = pts - ((m ** 3 + b1)[:, None] * p0 + (b2 + u ** 3)[:, None] * p3)
-    c00, c01, c11 = (a1 * a1).sum(), (a1 * a2).sum(), (a2 * a2).sum()
-    x0, x1 = (a1 * rest).sum(), (a2 * rest).sum()
+    rest = pts - ((w0 + b1)[:, None] * p0 + (b2 + w3)[:, None] * p3)
+    total = np.add.reduce  # ndarray.sum's own reduction, without its wrapper (called some 10^5 times a font)
+    c00, c01, c11 = total(a1 * a1, None), total(a1 * a2, None), total(a2 * a2, None)
+    x0, x1 = total(a1 * rest, None), total(a2 * rest, None)
     det = c00 * c11 - c01 * c01
     chord = float(np.hypot(*(p3 - p0)))
     h0 = h1 = chord / 3
@@ -139,18 +145,23 @@ def _cubic_ls(pts: np.ndarray, u: np.ndarray, t0: np.ndarray, t1: np.ndarray) ->
         h0, h1 = (x0 * c11 - x1 * c01) / det, (c00 * x1 - c01 * x0) / det
     if not (1e-6 * chord < h0 < 2 * chord and 1e-6 * chord < h1 < 2 * chord):  # degenerate: the Gems' rule
         h0 = h1 = chord / 3
-    return np.stack([p0, p0 + h0 * t0, p3 + h1 * t1, p3])
+    c = np.empty((4, 2))
+    c[0], c[1], c[2], c[3] = p0, p0 + h0 * t0, p3 + h1 * t1, p3
+    return c
 
 
-def _newton(c: np.ndarray, pts: np.ndarray, u: np.ndarray) -> np.ndarray:
-    m = 1 - u
-    q = _cubic_at(c, u)
+def _newton(c: np.ndarray, pts: np.ndarray, u: np.ndarray, basis: tuple, q: np.ndarray) -> np.ndarray:
+    """One Newton step of each point's parameter toward its nearest point on the cubic ``c``; ``q`` is
+    the cubic at ``u`` (:func:`_cubic_at` of ``basis``)."""
+    m = basis[0]
     d1 = 3 * ((m * m)[:, None] * (c[1] - c[0]) + (2 * m * u)[:, None] * (c[2] - c[1]) + (u * u)[:, None] * (c[3] - c[2]))
     d2 = 6 * (m[:, None] * (c[2] - 2 * c[1] + c[0]) + u[:, None] * (c[3] - 2 * c[2] + c[1]))
     r = q - pts
-    den = (d1 * d1).sum(1) + (r * d2).sum(1)
-    step = np.where(np.abs(den) > 1e-12, (r * d1).sum(1) / np.where(np.abs(den) > 1e-12, den, 1.0), 0.0)
-    out = np.clip(u - step, 0.0, 1.0)
+    total = np.add.reduce
+    den = total(d1 * d1, 1) + total(r * d2, 1)
+    live = np.abs(den) > 1e-12
+    step = np.where(live, total(r * d1, 1) / np.where(live, den, 1.0), 0.0)
+    out = np.minimum(np.maximum(u - step, 0.0), 1.0)
     out[0], out[-1] = 0.0, 1.0
     return np.maximum.accumulate(out)
 
@@ -160,14 +171,17 @@ def fit_cubics(pts: np.ndarray, t0: np.ndarray, t1: np.ndarray, tol: float, dept
     along the unit tangent ``t0`` and arriving against ``t1`` (pointing back into the curve); split
     at the worst point, with a shared tangent there, until they fit."""
     u = _chord_params(pts)
-    c = _cubic_ls(pts, u, t0, t1)
+    basis = _basis(u)
+    c = _cubic_ls(pts, basis, t0, t1)
     for _ in range(CUBIC_NEWTON_ROUNDS + 1):
-        err = np.hypot(*(_cubic_at(c, u) - pts).T)
+        q = _cubic_at(c, basis)
+        err = np.hypot(*(q - pts).T)
         if err.max() <= tol:
             return [c]
-        u = _newton(c, pts, u)
-        c = _cubic_ls(pts, u, t0, t1)
-    err = np.hypot(*(_cubic_at(c, u) - pts).T)
+        u = _newton(c, pts, u, basis, q)
+        basis = _basis(u)
+        c = _cubic_ls(pts, basis, t0, t1)
+    err = np.hypot(*(_cubic_at(c, basis) - pts).T)
     if err.max() <= tol or len(pts) < 4 or depth > 12:
         return [c]
     k = int(np.clip(np.argmax(err[1:-1]) + 1, 1, len(pts) - 2))
@@ -349,7 +363,11 @@ def _intersect(l1, l2) -> np.ndarray | None:
 
 
 def _arc(pts: np.ndarray) -> np.ndarray:
-    return np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(pts, axis=0), axis=1))])
+    """Arc length at each point of an open polyline (N, 2) from its first: (N,)."""
+    d = pts[1:] - pts[:-1]
+    out = np.zeros(len(pts))
+    np.cumsum(np.sqrt(d[:, 0] * d[:, 0] + d[:, 1] * d[:, 1]), out=out[1:])  # np.linalg.norm's sum, unchecked
+    return out
 
 
 #: A corner's tangent on each side is fitted over this many trims beyond the corner's rounding, or over
