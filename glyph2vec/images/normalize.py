@@ -167,6 +167,20 @@ def fix_polarity(a: np.ndarray) -> tuple[np.ndarray, bool]:
 GROUND_SIDE = 128
 
 
+def block_reduce(a: np.ndarray, f: int, op=np.maximum) -> np.ndarray:
+    """``op`` (np.maximum or np.minimum) over each f x f block of an image (H, W) whose sides are multiples
+    of ``f``: (H / f, W / f). Elementwise over the f^2 strided views (a reduction over a reshaped image's
+    two block axes is 25x slower); the same values."""
+    x = a.reshape(a.shape[0] // f, f, a.shape[1] // f, f)
+    rows = x[:, 0]
+    for i in range(1, f):
+        rows = op(rows, x[:, i])
+    out = rows[:, :, 0]
+    for j in range(1, f):
+        out = op(out, rows[:, :, j])
+    return out
+
+
 def ground_of(a: np.ndarray, side: int, sizes) -> np.ndarray:
     """The paper's level under an image (H, W), paper 1: a max filter removes the strokes, a blur smooths
     what is left; both on a copy reduced by block maxima to about ``side`` pixels (strokes cannot come
@@ -178,7 +192,7 @@ def ground_of(a: np.ndarray, side: int, sizes) -> np.ndarray:
     h, w = a.shape
     f = max(1, max(h, w) // side)
     H, W = -(-h // f) * f, -(-w // f) * f
-    small = np.pad(a, ((0, H - h), (0, W - w)), mode="edge").reshape(H // f, f, W // f, f).max(axis=(1, 3))
+    small = block_reduce(np.pad(a, ((0, H - h), (0, W - w)), mode="edge"), f)
     k, blur = sizes(f, small.shape)
     # the max filter separable (scipy's; Pillow's MaxFilter is the same, edges repeated, in k^2 a pixel)
     im = Image.fromarray(maximum_filter(np.round(small * 255).astype(np.uint8), size=k, mode="nearest"))
@@ -367,12 +381,11 @@ def noise_level(gray: np.ndarray) -> float:
     n, m = gray.shape[0] // 2 * 2, gray.shape[1] // 2 * 2
     if n == 0 or m == 0:
         return 0.0
-    b = np.asarray(gray[:n, :m], dtype=np.float32).reshape(n // 2, 2, m // 2, 2)
+    g = np.asarray(gray[:n, :m], dtype=np.float32)
+    b = g.reshape(n // 2, 2, m // 2, 2)
     from scipy.ndimage import maximum_filter, minimum_filter
 
-    corners = (b[:, 0, :, 0], b[:, 0, :, 1], b[:, 1, :, 0], b[:, 1, :, 1])  # elementwise: a block reduce is slow
-    lo = np.minimum(np.minimum(corners[0], corners[1]), np.minimum(corners[2], corners[3]))
-    hi = np.maximum(np.maximum(corners[0], corners[1]), np.maximum(corners[2], corners[3]))
+    lo, hi = block_reduce(g, 2, np.minimum), block_reduce(g, 2)
 
     # each block and the 8 around it, edges repeated
     near_lo, near_hi = minimum_filter(lo, size=3, mode="nearest"), maximum_filter(hi, size=3, mode="nearest")
