@@ -20,6 +20,10 @@ N_FONTS = 40
 SEED = 2468
 CAP_PX = 100
 ALNUM = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789"
+#: Small fonts: this many of the bench's folders cut to their capitals (the batch's own cost shows most where a
+#: font is little work).
+SMALL_FONTS = 12
+UPPER = ALNUM[:26]
 #: Interval of the memory sampler, seconds.
 SAMPLE_S = 0.05
 
@@ -125,10 +129,18 @@ def measure(corpus: Path, n_fonts: int = N_FONTS) -> dict:
         fonts = _fonts(corpus, n_fonts)
         names = [f.stem for f in fonts]
         _draw_inputs(fonts, tmp / "folders", tmp / "refs")
+        small = names[:SMALL_FONTS]
+        for n in small:
+            (tmp / "caps" / n).mkdir(parents=True)
+            for c in UPPER:
+                (tmp / "caps" / n / f"{c}.png").write_bytes((tmp / "folders" / n / f"{c}.png").read_bytes())
         torch_s = min(_run([[sys.executable, "-c", "import torch"]], env)[0] for _ in range(3))
         for job, src, fam in (("vectorize", tmp / "folders", "Glyph2vec"),
-                              ("style-transfer", tmp / "refs", "Glyph2vec Transfer")):
-            loop_dir, each_dir = tmp / f"{job}-loop", tmp / f"{job}-each"
+                              ("style-transfer", tmp / "refs", "Glyph2vec Transfer"),
+                              ("vectorize", tmp / "caps", "Glyph2vec")):
+            names = small if src.name == "caps" else [f.stem for f in fonts]
+            key = f"{job} (capitals)" if src.name == "caps" else job
+            loop_dir, each_dir = tmp / f"{key}-loop", tmp / f"{key}-each"
             loop_dir.mkdir()
             if job == "vectorize":
                 loop = [cli + [job, str(src / n), "-o", str(loop_dir / n), "--font", str(loop_dir / f"{n}.ttf"),
@@ -141,7 +153,7 @@ def measure(corpus: Path, n_fonts: int = N_FONTS) -> dict:
             loop_s, loop_mem = _run(loop, env, ok)
             each_s, each_mem = _run([cli + [job, "--each", str(src), "-o", str(each_dir)]], env, ok)
             half = each_s / 2
-            out[job] = {"loop_s": loop_s, "each_s": each_s, "loop_peak": max(m for _, m in loop_mem),
+            out[key] = {"loop_s": loop_s, "each_s": each_s, "loop_peak": max(m for _, m in loop_mem),
                         "each_peak": max(m for _, m in each_mem),
                         "each_peak_first_half": max(m for t, m in each_mem if t <= half),
                         "each_peak_second_half": max(m for t, m in each_mem if t > half),
@@ -163,15 +175,19 @@ def bench_batch(lines: list[str], corpus: Path, n_fonts: int = N_FONTS) -> None:
               f"as a folder of its 62 glyphs drawn at a cap height of {CAP_PX} px, and each as one seeded capital "
               "(a folder of one reference). One call with `--each` (default `--jobs`: the "
               f"{m['cpus']} CPUs) against a shell loop of single calls over the same inputs, each call a fresh process "
+              f"as a user's loop runs them; and {SMALL_FONTS} of the folders cut to their 26 capitals (small fonts, where "
+              "a batch's own cost weighs most), vectorized the same two ways, each call a fresh process "
               "as a user's loop runs them. Peak memory: the resident memory of the whole process tree (the batch's "
               f"workers included), sampled every {SAMPLE_S * 1000:.0f} ms. `python -c \"import torch\"` took "
               f"{m['torch_s']:.2f} s in the same run. Command: `make bench ONLY=batch`.", "",
               "| job | loop of single calls | `--each` | `--each` / loop | fonts a minute (loop → `--each`) "
               "| peak memory (loop → `--each`) | `--each` peak, first half → second half of the run "
               "| fonts the same bytes |", "|---|---|---|---|---|---|---|---|"]
-    for job, row in ((j, m[j]) for j in ("vectorize", "style-transfer")):
+    labels = {"vectorize": "`vectorize`", "style-transfer": "`style-transfer`",
+              "vectorize (capitals)": f"`vectorize`, {SMALL_FONTS} fonts of 26 capitals"}
+    for job, row in ((j, m[j]) for j in labels):
         n = row["fonts"]
-        lines.append(f"| `{job}` | {row['loop_s']:.1f} s ({row['loop_s'] / n / m['torch_s']:.2f}× `import torch` a font)"
+        lines.append(f"| {labels[job]} | {row['loop_s']:.1f} s ({row['loop_s'] / n / m['torch_s']:.2f}× `import torch` a font)"
                      f" | {row['each_s']:.1f} s ({row['each_s'] / n / m['torch_s']:.2f}× a font) "
                      f"| {row['each_s'] / row['loop_s']:.2f} | {60 * n / row['loop_s']:.1f} → "
                      f"{60 * n / row['each_s']:.1f} | {row['loop_peak'] / gib:.2f} → {row['each_peak'] / gib:.2f} GiB "

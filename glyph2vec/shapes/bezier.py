@@ -37,12 +37,18 @@ class FitSettings:
     corner_span: float = 4.0  # arc length on each side used to measure turning, in point units
 
 
+def _near(a, b, atol: float = 1e-8, rtol: float = 1e-5) -> bool:
+    """``np.allclose`` of two finite points (2,), without its array machinery (called some 10^4 times a
+    font): |a - b| <= atol + rtol * |b| on both axes, in the same float64 arithmetic."""
+    return all(abs(x - y) <= atol + rtol * abs(y) for x, y in zip(a.tolist(), b.tolist()))
+
+
 def _dedupe(points: np.ndarray) -> np.ndarray:
     """Drop repeated consecutive points and a closing duplicate: (N, 2) -> (M, 2)."""
     keep = np.ones(len(points), dtype=bool)
     keep[1:] = np.any(np.abs(np.diff(points, axis=0)) > 1e-9, axis=1)
     pts = points[keep]
-    if len(pts) > 1 and np.allclose(pts[0], pts[-1]):
+    if len(pts) > 1 and _near(pts[0], pts[-1]):
         pts = pts[:-1]
     return pts
 
@@ -235,7 +241,7 @@ def fit_piece(pts: np.ndarray, tol: float, t0: np.ndarray | None = None, t1: np.
     length = np.hypot(*chord)
     if len(pts) <= 2 or (length > 0 and (np.abs((pts[:, 0] - a[0]) * chord[1] - (pts[:, 1] - a[1]) * chord[0])
                                          / length).max() <= tol):
-        return [np.stack([a, (a + b) / 2, b])]
+        return [np.array([a, (a + b) / 2, b])]
     reach = max(2.0 * tol, 0.02 * float(_arc(pts)[-1]))
     t0 = _end_tangent(pts, reach) if t0 is None else t0
     t1 = _end_tangent(pts[::-1], reach) if t1 is None else t1
@@ -255,7 +261,7 @@ def fit_piece(pts: np.ndarray, tol: float, t0: np.ndarray | None = None, t1: np.
             q = np.asarray(curve_to_quadratic([tuple(p) for p in c], quad_tol), dtype=float)
             offs = q[1:-1]
             ons = [q[0]] + [(offs[m] + offs[m + 1]) / 2 for m in range(len(offs) - 1)] + [q[-1]]
-            segs += [np.stack([ons[m], offs[m], ons[m + 1]]) for m in range(len(offs))]
+            segs += [np.array([ons[m], offs[m], ons[m + 1]]) for m in range(len(offs))]
     return segs
 
 
@@ -286,7 +292,7 @@ def split_at_extrema(seg: np.ndarray) -> list[np.ndarray]:
     if len(ts) == 2 and ts[1] - ts[0] < EXTREMUM_MARGIN:  # two extrema together: one split
         ts = ts[:1]
     if not ts:
-        return [np.stack([A, B, E])]
+        return [np.array([A, B, E])]
     return [np.asarray(s, dtype=float) for s in splitQuadraticAtT(tuple(A), tuple(B), tuple(E), *ts)]
 
 
@@ -331,7 +337,7 @@ def draw_segments(segs: list[np.ndarray], pen, tol: float) -> None:
             continue
         offs.append(pt(op[2]))
         nxt = ops[k + 1] if k + 1 < len(ops) else None
-        implied = nxt is not None and nxt[0] == "quad" and np.allclose(op[3], (op[2] + nxt[2]) / 2, atol=1e-6)
+        implied = nxt is not None and nxt[0] == "quad" and _near(op[3], (op[2] + nxt[2]) / 2, atol=1e-6)
         if not implied:
             pen.qCurveTo(*offs, pt(op[3]))
             offs = []
@@ -469,7 +475,7 @@ def fit_closed_spline(points, pen, settings: FitSettings = FitSettings(), trim: 
                 inner = smooth_polyline(np.vstack([start, inner, end]), smooth, False)[1:-1]
             step = max(1, len(inner) // MAX_FIT_POINTS)
             data = np.vstack([start, inner[::step], end]) if len(inner) else np.stack([start, end])
-            if np.allclose(start, end) and len(data) <= 2:
+            if _near(start, end) and len(data) <= 2:
                 continue
             segs += fit_piece(data, tol)
     out = []
