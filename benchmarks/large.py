@@ -132,6 +132,20 @@ def potrace_outline(gray: np.ndarray, mkbitmap_radius: float | None, blur: float
     return rec.value
 
 
+def vtracer_seconds(paths: list[Path]) -> float | None:
+    """Seconds vtracer (PyPI's, in process, binary colour mode, its defaults otherwise) takes to trace the
+    images into SVGs; None where it is not installed (``pip install .[bench]``)."""
+    try:
+        import vtracer
+    except ImportError:
+        return None
+    with tempfile.TemporaryDirectory() as tmp:
+        t = time.perf_counter()
+        for p in paths:
+            vtracer.convert_image_to_svg_py(str(p), str(Path(tmp) / f"{p.stem}.svg"), colormode="binary")
+        return time.perf_counter() - t
+
+
 def _points(recording) -> int:
     return sum(len(a) for op, a in recording if op != "closePath")
 
@@ -171,49 +185,56 @@ def run_large(recon, corpus: Path, n_fonts: int = N_FONTS, caps=CAPS, vectorize_
 
     from glyph2vec.shapes.convention import DEFAULT
     from benchmarks.measures import true_outline
+    from glyph2vec.fonts.outline import OutlineWorkers
     from glyph2vec.jobs.vectorize import vectorize
 
     rows: dict = {}
-    units = DEFAULT.cap_height_units  # the written fonts' cap height
-    for cap in caps:
-        for kind in kinds:
-            r = rows.setdefault((cap, kind), {"ours": [], "potrace": [], "true": [], "timings": {}, "potrace_s": 0.0,
-                                              "glyphs": 0, "scale": [], "baseline": [], "fonts": []})
-            for fi, font in enumerate(fonts or seeded_fonts(corpus, n_fonts)):
-                outlines = {c: true_outline(font, c) for c in UPPER}
-                clean = {c: draw(*outlines[c], cap) for c in UPPER}
-                grays = {c: scan(clean[c], cap, SEED + 1000 * fi + ci, kind) if kind != "clean" else clean[c]
-                         for ci, c in enumerate(UPPER)}
-                with tempfile.TemporaryDirectory() as tmp:
-                    tmp = Path(tmp)
-                    (tmp / "in").mkdir()
-                    paths = []
+    # the outline workers started once, as the command line starts them before its job (while torch loads)
+    with OutlineWorkers() as workers:
+        units = DEFAULT.cap_height_units  # the written fonts' cap height
+        for cap in caps:
+            for kind in kinds:
+                r = rows.setdefault((cap, kind), {"ours": [], "potrace": [], "true": [], "timings": {},
+                                                  "potrace_s": 0.0, "vtracer_s": 0.0, "glyphs": 0, "scale": [],
+                                                  "baseline": [], "fonts": []})
+                for fi, font in enumerate(fonts or seeded_fonts(corpus, n_fonts)):
+                    outlines = {c: true_outline(font, c) for c in UPPER}
+                    clean = {c: draw(*outlines[c], cap) for c in UPPER}
+                    grays = {c: scan(clean[c], cap, SEED + 1000 * fi + ci, kind) if kind != "clean" else clean[c]
+                             for ci, c in enumerate(UPPER)}
+                    with tempfile.TemporaryDirectory() as tmp:
+                        tmp = Path(tmp)
+                        (tmp / "in").mkdir()
+                        paths = []
+                        for c in UPPER:
+                            paths.append(tmp / "in" / f"{c}.png")
+                            Image.fromarray(np.uint8(np.round(grays[c] * 255))).save(paths[-1])
+                        ttf = (keep or tmp) / f"{Path(font).stem}-{cap}-{kind}.ttf"
+                        report = vectorize(recon, paths, tmp / "out", font=ttf, kern=False, force=True,
+                                           workers=workers, **(vectorize_kwargs or {}))
+                        for stage, sec in report.timings.items():
+                            r["timings"][stage] = r["timings"].get(stage, 0.0) + sec
+                        vt = vtracer_seconds(paths)
+                        r["vtracer_s"] = None if vt is None or r["vtracer_s"] is None else r["vtracer_s"] + vt
+                        written = {c: true_outline(str(ttf), c) for c in UPPER}
+                        r["fonts"].append(ttf)
+                    t = time.perf_counter()
+                    traced = {c: potrace_outline(grays[c], None if kind == "clean" else mkbitmap_radius(clean[c]),
+                                                 0.0 if kind == "clean" else MKBITMAP_BLUR * cap, cap) for c in UPPER}
+                    r["potrace_s"] += time.perf_counter() - t
+                    r["glyphs"] += len(UPPER)
+                    true_h = _height(outlines["H"][0]) / outlines["H"][1]
+                    r["scale"].append(_height(written["H"][0]) / units / true_h - 1)
+                    offs = []
                     for c in UPPER:
-                        paths.append(tmp / "in" / f"{c}.png")
-                        Image.fromarray(np.uint8(np.round(grays[c] * 255))).save(paths[-1])
-                    ttf = (keep or tmp) / f"{Path(font).stem}-{cap}-{kind}.ttf"
-                    report = vectorize(recon, paths, tmp / "out", font=ttf, kern=False, force=True,
-                                       **(vectorize_kwargs or {}))
-                    for stage, sec in report.timings.items():
-                        r["timings"][stage] = r["timings"].get(stage, 0.0) + sec
-                    written = {c: true_outline(str(ttf), c) for c in UPPER}
-                    r["fonts"].append(ttf)
-                t = time.perf_counter()
-                traced = {c: potrace_outline(grays[c], None if kind == "clean" else mkbitmap_radius(clean[c]),
-                                             0.0 if kind == "clean" else MKBITMAP_BLUR * cap, cap) for c in UPPER}
-                r["potrace_s"] += time.perf_counter() - t
-                r["glyphs"] += len(UPPER)
-                r["scale"].append(_height(written["H"][0]) / units / (_height(outlines["H"][0]) / outlines["H"][1]) - 1)
-                offs = []
-                for c in UPPER:
-                    rec, cap_units = outlines[c]
-                    truth = mask_of(rec, flip=False)
-                    r["true"].append(measures(rec, cap_units, truth, False)[1:])
-                    r["ours"].append(measures(written[c][0], written[c][1], truth, False))
-                    r["potrace"].append(measures(traced[c], POTRACE_UNITS * cap * (1 if kind == "clean" else 2),
-                                                 truth, False))
-                    offs.append(_bounds(written[c][0])[1] / units - _bounds(rec)[1] / cap_units)
-                r["baseline"].append(float(np.median(offs)))
+                        rec, cap_units = outlines[c]
+                        truth = mask_of(rec, flip=False)
+                        r["true"].append(measures(rec, cap_units, truth, False)[1:])
+                        r["ours"].append(measures(written[c][0], written[c][1], truth, False))
+                        r["potrace"].append(measures(traced[c], POTRACE_UNITS * cap * (1 if kind == "clean" else 2),
+                                                     truth, False))
+                        offs.append(_bounds(written[c][0])[1] / units - _bounds(rec)[1] / cap_units)
+                    r["baseline"].append(float(np.median(offs)))
     return rows
 
 
@@ -397,21 +418,31 @@ def bench_large(lines: list[str], recon, corpus: Path, n_fonts: int = N_FONTS) -
               "outline's. Targets (issue): clean IoU ≥ potrace's; scans and photos ≥ max(0.96, potrace's + 0.02); wiggle within "
               "0.01 of the true font's, sharp turns 0.9–1.1×, points ≤ 1.5×, FontForge clean ≥ 95%.", "",
               "| input | IoU vectorize | IoU potrace | wiggle vectorize / potrace (true) | sharp turns vectorize / "
-              "potrace (true) | points vectorize / potrace (true) | FontForge clean | ms a glyph: read + follow + "
-              "outline (all) / potrace |", "|---|---|---|---|---|---|---|---|"]
+              "potrace (true) | points vectorize / potrace (true) | FontForge clean |", "|---|---|---|---|---|---|---|"]
     for (cap, kind), r in rows.items():
         o, p, t = (np.array(r[k], dtype=float) for k in ("ours", "potrace", "true"))
-        n = r["glyphs"]
-        tm = r["timings"]
-        ms = {k: 1000 * v / n for k, v in tm.items()}
         lines.append(
             f"| {kind}, cap {cap} px | **{o[:, 0].mean():.4f}** | {p[:, 0].mean():.4f} | "
             f"{np.nanmean(o[:, 1]):.3f} / {np.nanmean(p[:, 1]):.3f} ({np.nanmean(t[:, 0]):.3f}) | "
             f"{o[:, 2].mean():.1f} ({o[:, 2].mean() / t[:, 1].mean():.2f}×) / {p[:, 2].mean():.1f} "
             f"({t[:, 1].mean():.1f}) | {o[:, 3].mean():.0f} ({o[:, 3].mean() / t[:, 2].mean():.2f}×) / "
-            f"{p[:, 3].mean():.0f} ({t[:, 2].mean():.0f}) | {share(ff[(cap, kind)])} | "
-            f"{ms.get('read', 0):.0f} + {ms.get('follow', 0):.0f} + {ms.get('outline', 0) + ms.get('write', 0):.0f} "
-            f"({sum(ms.values()):.0f}) / {1000 * r['potrace_s'] / n:.0f} |")
+            f"{p[:, 3].mean():.0f} ({t[:, 2].mean():.0f}) | {share(ff[(cap, kind)])} |")
+    lines += ["", "Speed on the same images in the same run, ms a glyph: vectorize in process by stage (the job's own "
+              "timings; the outline workers started once for the run, as the command line starts them before its job), "
+              "potrace as whole processes (a `potrace` call a glyph, `mkbitmap` first on scans and photos: "
+              "the binaries' own start included), vtracer in process (PyPI's, binary colour mode). Targets (issue 50): "
+              "the outline step ≤ 40 ms at 400 px, clean and scanned; all of vectorize ≤ 10× potrace on clean "
+              "drawings and ≤ 3× potrace + mkbitmap on scans.", "",
+              "| input | read | follow | outline | write | vectorize (all) | potrace | vtracer | vectorize / potrace |",
+              "|---|---|---|---|---|---|---|---|---|"]
+    for (cap, kind), r in rows.items():
+        n = r["glyphs"]
+        ms = {k: 1000 * v / n for k, v in r["timings"].items()}
+        pot = 1000 * r["potrace_s"] / n
+        vt = f"{1000 * r['vtracer_s'] / n:.0f}" if r["vtracer_s"] is not None else "not installed"
+        lines.append(f"| {kind}, cap {cap} px | {ms.get('read', 0):.0f} | {ms.get('follow', 0):.0f} | "
+                     f"**{ms.get('outline', 0):.0f}** | {ms.get('write', 0):.0f} | {sum(ms.values()):.0f} | {pot:.0f} | "
+                     f"{vt} | **{sum(ms.values()) / pot:.1f}×** |")
     lines += ["", "The scale and baseline vectorize guessed for each font (no metrics given: each image is cropped "
               "to its ink): scale error = the written H's height over the written cap height relative to the "
               "true font's, − 1; baseline offset = the median over the letters of the written bottom minus the "
@@ -431,6 +462,7 @@ def bench_large(lines: list[str], recon, corpus: Path, n_fonts: int = N_FONTS) -
               f"26 capitals of {Path(seeded_fonts(corpus)[0]).name}: drawn at 400 px **{sp['400']:.2f} s**, the same "
               f"letters as a 64×64 folder in the canvas convention {sp['64']:.2f} s (**{sp['400'] / sp['64']:.2f}×**; "
               f"target ≤ 2×); `python -c \"import torch\"` {sp['torch']:.2f} s in the same run "
-              f"({sp['400'] / sp['torch']:.1f}× and {sp['64'] / sp['torch']:.1f}× it).", "",
+              f"({sp['400'] / sp['torch']:.1f}× and {sp['64'] / sp['torch']:.1f}× it); the 400 px run is "
+              f"{1000 * sp['400'] / len(UPPER):.0f} ms a glyph as a whole process, its start included.", "",
               f"Specimen at 400 px (input | vectorize | potrace after mkbitmap | true outline; two fonts' scans and one's "
               f"photo): `{SPECIMEN_PNG}`.", ""]
