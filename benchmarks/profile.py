@@ -129,6 +129,82 @@ def profile_runs(corpus: Path, n_fonts: int = PROFILE_FONTS) -> list[str]:
     return lines
 
 
+#: Whole-process runs of the start-up breakdown (the best is reported).
+STARTUP_RUNS = 3
+#: The imports whose cumulative time the start-up breakdown lists (``python -X importtime``).
+STARTUP_IMPORTS = ("torch", "numpy", "scipy", "skimage", "PIL", "fontTools", "pathops", "click",
+                   "glyph2vec.jobs.vectorize")
+
+
+def _best_of(cmd: list[str], runs: int = STARTUP_RUNS) -> float:
+    import subprocess
+    import sys
+
+    best = float("inf")
+    for _ in range(runs):
+        t = time.perf_counter()
+        subprocess.run([sys.executable, *cmd], check=True, capture_output=True)
+        best = min(best, time.perf_counter() - t)
+    return best
+
+
+def startup_breakdown() -> list[str]:
+    """Where a small job's seconds go, as a whole process: the README's 64x64 folder of 26 capitals
+    (``vectorize examples/abeezee``) beside ``python -c "import torch"`` in the same sitting, its job's stages
+    (``-vv``), its imports (``python -X importtime``), the checkpoint's load, and what is left (the
+    interpreter's start and end, the outline worker's spawn)."""
+    import re
+    import subprocess
+    import sys
+
+    folder = ROOT / "examples" / "abeezee"
+    with tempfile.TemporaryDirectory() as tmp:
+        tmp = Path(tmp)
+
+        def job(k: str) -> list[str]:
+            return ["-m", "glyph2vec", "-q", "vectorize", str(folder), "-o", str(tmp / k), "--font",
+                    str(tmp / f"{k}.ttf"), "--force"]
+
+        torch_s = _best_of(["-c", "import torch"])
+        whole = _best_of(job("a"))
+        torch_after = _best_of(["-c", "import torch"])
+        verbose = subprocess.run([sys.executable, *job("b")[:2], "-vv", *job("b")[3:]], check=True,
+                                 capture_output=True, text=True).stderr
+        stages = dict((k, float(v)) for k, v in re.findall(r"(\S+) (\d+\.\d+) s", verbose.split("stages:")[-1]))
+        imports = subprocess.run([sys.executable, "-X", "importtime", *job("c")], check=True, capture_output=True,
+                                 text=True).stderr
+        cumulative = {}
+        for line in imports.splitlines():
+            parts = [p.strip() for p in line.removeprefix("import time:").split("|")]
+            if len(parts) == 3 and parts[2] in STARTUP_IMPORTS and parts[1].isdigit():
+                cumulative.setdefault(parts[2], int(parts[1]) / 1e6)
+        load = subprocess.run([sys.executable, "-c",
+                               "import time; from glyph2vec.models.checkpoint import load_checkpoint; "
+                               "from glyph2vec.models.inference import default_checkpoint; "
+                               "from glyph2vec.models.recon import ReconModel; t = time.perf_counter(); "
+                               "load_checkpoint(default_checkpoint(), ReconModel); print(time.perf_counter() - t)"],
+                              check=True, capture_output=True, text=True).stdout
+    base = (torch_s + torch_after) / 2
+    total_imports = cumulative.get("glyph2vec.jobs.vectorize", 0.0)
+    rest = whole - total_imports - sum(stages.values()) - float(load)
+    rows = ["| part | seconds | × `import torch` |", "|---|---|---|",
+            f"| the whole process (best of {STARTUP_RUNS}) | **{whole:.2f}** | **{whole / base:.2f}×** |",
+            f"| `python -c \"import torch\"` (best of {STARTUP_RUNS}, before / after) | {torch_s:.2f} / {torch_after:.2f} "
+            "| 1 |"]
+    rows += [f"| import `{name}` (cumulative, under `-X importtime`) | {cumulative[name]:.2f} | "
+             f"{cumulative[name] / base:.2f}× |" for name in STARTUP_IMPORTS if cumulative.get(name, 0) >= 0.005]
+    rows += [f"| the job's stage `{k}` | {v:.2f} | {v / base:.2f}× |" for k, v in stages.items()]
+    rows += [f"| the checkpoint's load | {float(load):.3f} | {float(load) / base:.3f}× |",
+             f"| the rest: the interpreter's start and end, the command line, the outline worker's spawn "
+             f"(the whole, less the job's imports, stages and load) | {rest:.2f} | {rest / base:.2f}× |"]
+    return ["### Start-up: a 64×64 folder of 26 capitals as a whole process", "",
+            f"`python -m glyph2vec -q vectorize examples/abeezee -o DIR --font f.ttf`, beside `python -c \"import "
+            f"torch\"` measured just before and after it (their mean {base:.2f} s is the ratio's base); the imports "
+            "are nested (each counts what was first imported under it, so numpy is in torch's figure; `glyph2vec.jobs.vectorize` "
+            "holds torch and the rest; `-X importtime` slows them a little). "
+            "Target (issue 50): the whole process ≤ 1.8× `import torch`.", "", *rows, ""]
+
+
 def bench_profile(lines: list[str], corpus: Path) -> None:
     if not (corpus / "val").is_dir():
         lines += ["## Profile", "", f"Skipped: no corpus at {corpus}.", ""]
@@ -139,7 +215,8 @@ def bench_profile(lines: list[str], corpus: Path) -> None:
               f"`make bench ONLY=profile` (`benchmarks/profile.py`, {time.time() - t:.0f} s): each run in process on one "
               "CPU under `cProfile` (no outline workers, so that every glyph is seen; the profiler's own cost makes "
               "every figure larger than the unprofiled runs of \"Large drawings and scans\", the ranking is what "
-              "counts). Stages are the jobs' own timings; functions are glyph2vec's own.", "", *body]
+              "counts). Stages are the jobs' own timings; functions are glyph2vec's own.", "", *body,
+              *startup_breakdown()]
 
 
 if __name__ == "__main__":

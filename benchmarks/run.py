@@ -65,13 +65,28 @@ def previous_sections(path: Path) -> dict[str, str]:
 
 
 def keep_previous(lines: list[str], previous: dict[str, str], part: str) -> None:
-    """A skipped part's sections as the previous run wrote them, marked as kept."""
+    """A skipped part's sections as the previous run wrote them (their first line says when they were
+    measured, :data:`MEASURED`)."""
     for prefix in PARTS[part]:
         for head, body in previous.items():
             if head.startswith(prefix):
-                lines += [head, "", f"*(Kept from the previous `make bench`: this run skipped `{part}`.)*", "",
-                          body.replace("*(Kept from the previous `make bench`: this run skipped "
-                                       f"`{part}`.)*\n\n", ""), ""]
+                lines += [head, "", body, ""]
+
+
+#: The line under a section's heading that says when and how it was measured (kept with the section when a
+#: later run skips its part).
+MEASURED = "*Measured {date} by `make bench ONLY={part}`, glyph2vec {version}, on {machine}.*"
+
+
+def mark_measured(lines: list[str], start: int, part: str, measured: dict) -> None:
+    """Under each ``## `` heading a part wrote (from ``lines[start]``), the line saying when and how it was
+    measured."""
+    k = start
+    while k < len(lines):
+        if lines[k].startswith("## "):
+            lines[k + 1:k + 1] = ["", MEASURED.format(part=part, **measured)]
+            k += 2
+        k += 1
 
 
 def main(argv=None) -> None:
@@ -100,12 +115,15 @@ def main(argv=None) -> None:
                             model, outlines, profile, sheets, startup, structure, templates, transfer, whole)
 
     previous = previous_sections(a.out)
+    machine = (f"{platform.machine()} with {os.cpu_count()} cores, torch {torch.__version__} "
+               f"({torch.get_num_threads()} threads), "
+               + (f"GPU {torch.cuda.get_device_name(0)}" if torch.cuda.is_available() else "no GPU"))
+    measured = {"date": time.strftime("%Y-%m-%d"), "version": __version__, "machine": machine}
     lines = ["# Benchmarks", "",
-             f"Written by `make bench` (`python -m benchmarks.run`), glyph2vec {__version__}, "
-             f"{time.strftime('%Y-%m-%d')}, on {platform.machine()} with {os.cpu_count()} cores, "
-             f"torch {torch.__version__} ({torch.get_num_threads()} threads), "
-             + (f"GPU {torch.cuda.get_device_name(0)}." if torch.cuda.is_available() else "no GPU.")
-             + (f" Skipped this run (sections kept from the previous one): {', '.join(a.skip)}." if a.skip else ""), ""]
+             "Written by `make bench` (`python -m benchmarks.run`; `make bench ONLY=\"part ...\"` measures those parts "
+             "and keeps every other section as it was). Each section says on its first line when, by which command "
+             "and on what machine it was measured; its speed figures stand beside `python -c \"import torch\"` "
+             "measured in the same run.", ""]
     from glyph2vec.models.recon import ReconModel
     from glyph2vec.models.checkpoint import load_checkpoint
     from glyph2vec.models.inference import default_checkpoint
@@ -150,7 +168,9 @@ def main(argv=None) -> None:
         if part in a.skip:
             keep_previous(lines, previous, part)
             continue
+        start = len(lines)
         run()
+        mark_measured(lines, start, part, measured)
         print(f"{part}: {time.time() - t:.0f} s", flush=True)
     a.out.write_text("\n".join(lines) + "\n", encoding="utf-8")
     print(f"wrote {a.out}")

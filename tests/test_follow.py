@@ -104,3 +104,29 @@ def test_a_large_drawing_is_followed_at_its_own_detail():
     ink = fine < 0.5
     mine = followed.values <= 0
     assert (ink & mine).sum() / (ink | mine).sum() > 0.75
+
+
+@pytest.mark.parametrize("unsure_share", [0.003, 0.03])
+def test_confidence_at_unsure_pixels_alone_equals_the_whole_grid_filter(monkeypatch, unsure_share):
+    """The edge term measured pixel by pixel (few unsure pixels) is the whole-grid max/min filter's, edges
+    included: a blurred disc with a soft rim (unsure) and a sharp one, plus scattered mid-grey pixels."""
+    from glyph2vec.images import follow
+
+    rng = np.random.default_rng(7)
+    n = 96
+    yy, xx = np.mgrid[:n, :n]
+    r = np.hypot(yy - 40, xx - 50)
+    image = np.clip((r - 20) / 3 + 0.5, 0, 1).astype(np.float32)[None].repeat(2, 0)
+    image[1] = np.where(r < 30, 0.0, 1.0)
+    spots = rng.random(image.shape) < unsure_share
+    image[spots] = rng.uniform(0.3, 0.7, spots.sum())
+    image[:, 0, :5] = 0.5  # unsure pixels on the border: their windows repeat the edge
+    settings = FollowSettings()
+    monkeypatch.setattr(follow, "SPARSE_SHARE", 1.0)
+    monkeypatch.setattr(follow, "SPARSE_CHUNK", 100)  # several chunks
+    sparse = follow.confidence(image, 4, settings)
+    monkeypatch.setattr(follow, "SPARSE_SHARE", -1.0)
+    whole = follow.confidence(image, 4, settings)
+    assert sparse.dtype == whole.dtype == np.float32
+    assert np.array_equal(sparse, whole)
+    assert 0.0 < whole.min() < 1.0  # the soft rim is unsure: the test sees the edge term

@@ -256,3 +256,16 @@ def test_corner_detection_and_errors():
         fit_closed_spline(np.array([[0, 0], [1, 1]]), RecordingPen())
     with pytest.raises(FitError):
         fit_closed_spline(square, RecordingPen(), FitSettings(tolerance=0))
+
+
+def test_near_is_numpys_allclose_for_points():
+    import numpy as np
+
+    from glyph2vec.shapes.bezier import _near
+
+    rng = np.random.default_rng(11)
+    for _ in range(2000):
+        a = rng.normal(0, 10 ** rng.integers(-3, 4), 2)
+        b = a + rng.normal(0, 10 ** rng.integers(-10, 0), 2) * rng.integers(0, 2, 2)
+        for atol in (1e-8, 1e-6):
+            assert _near(a, b, atol=atol) == bool(np.allclose(a, b, atol=atol))

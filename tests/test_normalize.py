@@ -267,3 +267,13 @@ def test_a_scans_ink_is_black_at_its_own_level_not_at_its_darkest_noise():
     assert np.median(ink) < 0.05 and np.median(paper) > 0.95  # (its darkest noise as black left the ink at 0.2)
     cols = np.nonzero((flat < 0.5)[200])[0]
     assert abs(cols.max() - cols.min() + 1 - 201) <= 2
+
+
+def test_block_reduce_is_the_blocks_max_and_min():
+    from glyph2vec.images.normalize import block_reduce
+
+    a = np.random.default_rng(3).random((12, 18)).astype(np.float32)
+    for f in (1, 2, 3, 6):
+        blocks = a.reshape(12 // f, f, 18 // f, f)
+        assert np.array_equal(block_reduce(a, f), blocks.max(axis=(1, 3)))
+        assert np.array_equal(block_reduce(a, f, np.minimum), blocks.min(axis=(1, 3)))
