@@ -265,7 +265,7 @@ def test_near_is_numpys_allclose_for_points():
 
     rng = np.random.default_rng(11)
     for _ in range(2000):
-        a = rng.normal(0, 10 ** rng.integers(-3, 4), 2)
-        b = a + rng.normal(0, 10 ** rng.integers(-10, 0), 2) * rng.integers(0, 2, 2)
+        a = rng.normal(0, 10.0 ** rng.integers(-3, 4), 2)
+        b = a + rng.normal(0, 10.0 ** rng.integers(-10, 0), 2) * rng.integers(0, 2, 2)
         for atol in (1e-8, 1e-6):
             assert _near(a, b, atol=atol) == bool(np.allclose(a, b, atol=atol))
