@@ -121,6 +121,8 @@ def _written(d: Path, names: list[str], suffix: str) -> int:
 
 
 def measure(corpus: Path, n_fonts: int = N_FONTS) -> dict:
+    from glyph2vec.files import file_stem
+
     cli = [sys.executable, "-m", "glyph2vec", "-q"]
     env = {**os.environ, "SOURCE_DATE_EPOCH": "1700000000"}
     out = {}
@@ -133,7 +135,8 @@ def measure(corpus: Path, n_fonts: int = N_FONTS) -> dict:
         for n in small:
             (tmp / "caps" / n).mkdir(parents=True)
             for c in UPPER:
-                (tmp / "caps" / n / f"{c}.png").write_bytes((tmp / "folders" / n / f"{c}.png").read_bytes())
+                name = f"{file_stem(c)}.png"
+                (tmp / "caps" / n / name).write_bytes((tmp / "folders" / n / name).read_bytes())
         torch_s = min(_run([[sys.executable, "-c", "import torch"]], env)[0] for _ in range(3))
         for job, src, fam in (("vectorize", tmp / "folders", "Glyph2vec"),
                               ("style-transfer", tmp / "refs", "Glyph2vec Transfer"),

@@ -13,12 +13,9 @@ import numpy as np
 
 from .coverage import grid_coverage
 from .outline import GlyphOutline, recording_bounds
-from .policy import CURVES, DEFAULT_SPECK_AREA
+from .policy import CORNER_TURN, CURVES, DEFAULT_SPECK_AREA
 from .tidy import contours_of, recording_of
 
-#: Degrees the outline must turn at an on-curve point for the point to be a corner (the tidy step's
-#: ``corner_turn``: a smooth point's handles are in line within a few degrees).
-CORNER_TURN = 30.0
 #: A corner's rounding takes at most this share of each segment it cuts into (two rounded corners at the
 #: ends of a stroke's end meet in the middle of it: a round end).
 SEGMENT_SHARE = 0.5

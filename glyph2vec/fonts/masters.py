@@ -222,9 +222,10 @@ def _fitted(start: list, edge: _Edge) -> list:
     return [X[f:f + m] for f, m in zip(firsts, ns)]
 
 
-#: An on-curve point where the outline turns more than this (degrees) is a corner; its sides are probed
-#: this share of the way along them.
-CORNER_TURN = 25.0
+#: An on-curve point where the outline turns more than this (degrees) is matched between masters as a
+#: corner; its sides are probed this share of the way along them. Below the outline's own corner turn
+#: (:data:`glyph2vec.fonts.policy.CORNER_TURN`): a corner of one master may be a little rounder in another.
+MATCHED_CORNER_TURN = 25.0
 SIDE_PROBE = 0.3
 #: A corner moves at most this many times as far as its sides do (an acute apex's sides meet far out).
 CORNER_REACH = 1.5
@@ -342,7 +343,7 @@ def _point_moves(sample, P: np.ndarray, on: np.ndarray) -> np.ndarray:
     d_on = _moves(sample, P[on], (next_ - prev_)[on])
     t_in, t_out = (P - prev_)[on], (next_ - P)[on]
     cos = (t_in * t_out).sum(1) / np.maximum(np.linalg.norm(t_in, axis=1) * np.linalg.norm(t_out, axis=1), 1e-9)
-    corner = cos < np.cos(np.radians(CORNER_TURN))
+    corner = cos < np.cos(np.radians(MATCHED_CORNER_TURN))
     if corner.any():
         Pc = P[on][corner]
         m_in = _moves(sample, Pc - SIDE_PROBE * t_in[corner], t_in[corner])

@@ -32,6 +32,12 @@ FOLLOWED_PITCH = 2.0 / 256
 CURVES = dict(tolerance=20.0, corner_angle=55.0, clean_radius=12.0, spur_radius=8.0, smooth=16.0,
               hole_area=1000.0)
 
+#: Degrees an outline turns at an on-curve point for the point to be a corner, not a smooth point (a smooth
+#: point's handles are in line within a few degrees): the tidy step's (``TidySettings.corner_turn``) and the
+#: rounded corners' (:mod:`glyph2vec.fonts.corners`).
+CORNER_TURN = 30.0
+
+
 @dataclass(frozen=True)
 class TidySettings:
     """The tidy step's tolerances (:mod:`glyph2vec.fonts.tidy`), named once; lengths in font units of
@@ -42,7 +48,7 @@ class TidySettings:
     overshoot_most: float = 30.0  # a round letter passing a zone by up to this overshoots it
     bounce: float = 0.5  # flat letters spread (median deviation) over this x the tolerance: a bouncing design
     straight_angle: float = 5.0  # degrees: lines and handles this near horizontal or vertical become so
-    corner_turn: float = 30.0  # degrees: a point the outline turns this much at is a corner, not a smooth point
+    corner_turn: float = CORNER_TURN  # degrees: a point the outline turns this much at is a corner
     flat_cut_angle: float = 12.0  # degrees: a line this near flat from a point put on a zone goes onto it too
     flat_line: float = 20.0  # a level line this long is a flat edge (a shorter one may be a bowl's bottom)
     shortest_line: float = 2.0  # shorter lines are left as they are (a step of a pixel face)
