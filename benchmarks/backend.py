@@ -44,8 +44,8 @@ def bench_backend(lines: list[str]) -> None:
 
     from glyph2vec.shapes import raster
     from glyph2vec.shapes.curves import Curves, example_shapes
-    from glyph2vec.fonts.coverage import font_coverage
-    from glyph2vec.fonts.outline import glyph_outline
+    from glyph2vec.outlines.coverage import font_coverage
+    from glyph2vec.outlines.fit import glyph_outline
     from glyph2vec.jobs.export import export
 
     shapes = example_shapes()
@@ -69,7 +69,7 @@ def bench_backend(lines: list[str]) -> None:
     from glyph2vec.shapes.convention import DEFAULT as c
     from dataclasses import replace
 
-    from glyph2vec.fonts.policy import FOLLOWED, OutlineSettings
+    from glyph2vec.outlines.policy import FOLLOWED, OutlineSettings
 
     for label, settings in (("precise settings (`outline.FOLLOWED`, as an outline that follows an image)",
                              OutlineSettings(**FOLLOWED)),

@@ -72,7 +72,7 @@ def outline_fonts(corpus: Path, tmp: Path) -> dict:
     from fontTools.ttLib import TTFont
 
     from glyph2vec.fonts.read import open_font_path, render_font
-    from glyph2vec.shapes.topology import ink_topology
+    from glyph2vec.outlines.topology import ink_topology
 
     fonts = sorted((corpus / "val").glob("*.[ot]tf"))
     rng = np.random.default_rng(SEED + 1)

@@ -391,7 +391,7 @@ def bench_variable(lines: list[str], exe: str | None = None) -> None:
     lines += ["### Variable font", "",
               f"`style-transfer REF -o DIR --weights {VARIABLE_WEIGHTS} --variable`: every weight fitted as its static "
               "font is, then the reference's weight's points fitted to each other weight's outline (least squares "
-              "both ways, `fonts/masters.py`), UFO masters, a designspace and the variable TTF ufo2ft compiles. "
+              "both ways, `outlines/masters.py`), UFO masters, a designspace and the variable TTF ufo2ft compiles. "
               f"References: the README's and {VARIABLE_REFERENCES} val fonts' capitals (seed {VARIABLE_SEED}, 64×64 "
               "from `data/val62.npz`).", "",
               f"- `fontTools.varLib.interpolatable` on the designspaces: {problems_all} problems reported; the README "

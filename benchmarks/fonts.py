@@ -163,7 +163,7 @@ def bench_kerning(lines: list[str], recon, n_fonts: int = 30, refine: int = 0) -
     from glyph2vec.learning.dataset import load_dataset
     from benchmarks.measures import kerning_error, true_kerning, true_profiles
     from glyph2vec.images.follow import follow_fields
-    from glyph2vec.fonts.outline import glyph_outline
+    from glyph2vec.outlines.fit import glyph_outline
     from glyph2vec.fonts.kerning import CAPITAL_PAIRS, CONTROL_PAIRS, LOWERCASE_PAIRS, MIXED_PAIRS, kern_pairs, outline_profiles
     from glyph2vec.models.inference import encode, refine as refine_params
 

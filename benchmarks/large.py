@@ -41,7 +41,7 @@ def _height(recording) -> float:
 def draw(recording, cap_units: float, cap_px: int) -> np.ndarray:
     """A glyph's outline (font units, y up) drawn with FreeType at ``cap_px`` px a cap height, cropped to
     its ink box plus MARGIN cap heights: gray float32, paper = 1."""
-    from glyph2vec.fonts.coverage import recording_coverage
+    from glyph2vec.outlines.coverage import recording_coverage
 
     x0, y0, x1, y1 = _bounds(recording)
     k = cap_px / cap_units
@@ -79,7 +79,7 @@ def scan(gray: np.ndarray, cap_px: int, seed: int, kind: str = "scan") -> np.nda
 
 def mask_of(recording, flip: bool, side: int = 600) -> np.ndarray:
     """An outline rasterised with its ink box fitted into ``side`` (``flip``: its y runs down)."""
-    from glyph2vec.fonts.coverage import recording_coverage
+    from glyph2vec.outlines.coverage import recording_coverage
 
     bounds = _bounds(recording)
     if bounds is None:
@@ -185,7 +185,7 @@ def run_large(recon, corpus: Path, n_fonts: int = N_FONTS, caps=CAPS, vectorize_
 
     from glyph2vec.shapes.convention import DEFAULT
     from benchmarks.measures import true_outline
-    from glyph2vec.fonts.outline import OutlineWorkers
+    from glyph2vec.outlines.fit import OutlineWorkers
     from glyph2vec.jobs.vectorize import vectorize
 
     rows: dict = {}
@@ -246,7 +246,7 @@ BOUNCE, SWASHES, SWASH = 0.08, 3, 0.3
 def framed(recording, cap_units: float, cap_px: int, shift: float) -> np.ndarray:
     """A glyph drawn on a template's frame (1.8 x 1.8 cap heights, the baseline 1.4 cap heights down,
     centred), raised by ``shift`` cap heights: gray float32, paper = 1."""
-    from glyph2vec.fonts.coverage import recording_coverage
+    from glyph2vec.outlines.coverage import recording_coverage
 
     x0, _, x1, _ = _bounds(recording)
     k = cap_px / cap_units

@@ -16,8 +16,8 @@ from glyph2vec.learning.baselines import potrace_cover, potrace_trace
 from glyph2vec.learning.dataset import GlyphDataset
 from glyph2vec.learning.evaluate import TRANSFER_SEED, sample_glyphs
 from glyph2vec.learning.metrics import IOU_LEVEL, iou, scores, turning, wiggle
-from glyph2vec.fonts.coverage import outline_coverage
-from glyph2vec.fonts.outline import glyph_outline
+from glyph2vec.outlines.coverage import outline_coverage
+from glyph2vec.outlines.fit import glyph_outline
 from glyph2vec.models.inference import refine as refine_params
 from glyph2vec.shapes import implicit
 from glyph2vec.shapes.convention import DEFAULT
@@ -57,7 +57,7 @@ def outline_quality(model, ds: GlyphDataset, hires: GlyphDataset, n_glyphs: int 
     follow time and the departure from the curves' own outline); ``fine``: per glyph of ``ds`` in
     its flat order, the image on a finer canvas to follow (``normalize.normalise_fine``) or None.
     SSIM and L1 at the data size of the curves' exact field and of the written outline."""
-    from glyph2vec.fonts.policy import OutlineSettings
+    from glyph2vec.outlines.policy import OutlineSettings
 
     settings = settings or OutlineSettings()
     idx = sample_glyphs(ds, n_glyphs)
@@ -127,7 +127,7 @@ def side_bearing_error(font_paths: list[str], chars: str) -> dict:
     cap height; beside the error of one fixed side bearing for all (the convention's)."""
     from fontTools.pens.boundsPen import BoundsPen
 
-    from glyph2vec.fonts.outline import side_bearings
+    from glyph2vec.outlines.fit import side_bearings
     from glyph2vec.fonts.read import h_height, open_font_path
 
     ours, fixed, n = 0.0, 0.0, 0
@@ -230,8 +230,8 @@ def drawn_corners(transfer, path: str, char: str):
     """The corners ``style-transfer`` reads from a font's letter drawn at a cap height of USER_CAP_PX (as a user
     gives a reference: a source with pixels for a canvas 4x finer), as a CornerStyle."""
     from benchmarks.drawings import _drawn
-    from glyph2vec.fonts.corners import reference_style
-    from glyph2vec.fonts.pipeline import fit_outline_list
+    from glyph2vec.outlines.corners import reference_style
+    from glyph2vec.outlines.pipeline import fit_outline_list
     from glyph2vec.jobs.transfer import fine_references, read_references
     from glyph2vec.models.inference import FOLLOW_REF_STEPS, transfer_params
 
@@ -249,7 +249,7 @@ def generated_outlines(transfer, recon, val: GlyphDataset, n_fonts: int = 12, jo
     ``evaluate transfer``'s seeded val fonts and references:
 
     * ``style_transfer``: the font ``style-transfer`` writes from the one seeded capital (its convex corners
-      drawn as the reference's are read: :func:`glyph2vec.fonts.corners.reference_style`);
+      drawn as the reference's are read: :func:`glyph2vec.outlines.corners.reference_style`);
     * ``vectorize``: the true glyphs (64×64) as ``vectorize`` writes them (the outline following
       the image); ``vectorize_no_follow``: the encoder's curves' own outline (``--no-follow``);
     * ``true``: the true font's outlines (wiggle against its own H's height).
@@ -261,8 +261,8 @@ def generated_outlines(transfer, recon, val: GlyphDataset, n_fonts: int = 12, jo
     from glyph2vec.images.follow import follow_fields
     from glyph2vec.files import split_font_path
     from glyph2vec.models.inference import FOLLOW_REF_STEPS, transfer_params
-    from glyph2vec.fonts.corners import reference_style
-    from glyph2vec.fonts.pipeline import fit_outline_list
+    from glyph2vec.outlines.corners import reference_style
+    from glyph2vec.outlines.pipeline import fit_outline_list
 
     chars = transfer.cfg.chars
     rng = np.random.default_rng(TRANSFER_SEED)  # the same draw as evaluate_transfer

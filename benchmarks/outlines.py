@@ -18,8 +18,8 @@ def contact_sheet_240(model, ds, out: Path, n: int = 12) -> None:
 
     from glyph2vec.learning.evaluate import sample_glyphs
     from glyph2vec.images.follow import follow_fields
-    from glyph2vec.fonts.outline import glyph_outline
-    from glyph2vec.fonts.coverage import outline_coverage
+    from glyph2vec.outlines.fit import glyph_outline
+    from glyph2vec.outlines.coverage import outline_coverage
 
     idx = sample_glyphs(ds, n)
     tgt = ds.images.reshape(-1, ds.size, ds.size)[idx].astype(np.float32) / 255.0
@@ -129,7 +129,7 @@ def bench_subsets(lines: list[str], model, glyphs: int = 130) -> None:
 
 
 def _corners(style) -> str:
-    """A corner style (glyph2vec.fonts.corners.CornerStyle) in a table cell."""
+    """A corner style (glyph2vec.outlines.corners.CornerStyle) in a table cell."""
     if style.grid is not None:
         return f"pixels of {style.grid.pitch:.0f} units"
     return f"radius {style.radius:g}" if style.radius else "square"
@@ -140,7 +140,7 @@ def bench_generated(lines: list[str], recon, transfer_ckpt: Path, n_fonts: int =
     fonts' and vectorize's: wiggle, sharp turns, points per subset; written SSIM; FontForge."""
     from glyph2vec.learning.dataset import load_dataset
     from benchmarks.measures import SUBSETS, generated_outlines
-    from glyph2vec.fonts.policy import FOLLOWED, OutlineSettings
+    from glyph2vec.outlines.policy import FOLLOWED, OutlineSettings
     from glyph2vec.models.inference import TRANSFER_KINDS
     from glyph2vec.models.checkpoint import load_checkpoint
 
@@ -158,7 +158,7 @@ def bench_generated(lines: list[str], recon, transfer_ckpt: Path, n_fonts: int =
               "/ turning(step = cap height / 25) − 1 (turning: the sum of |direction change| of the outline "
               "resampled at a uniform arc-length step; cap height: the height of the font's H); mean over "
               "glyphs. Sharp turns (> 45° at the fine step) and points per glyph; beside each the true fonts' on "
-              "the same glyphs. Rows: the style-transfer font (curves' outline defaults, `outline.CURVES`, its corners drawn as the reference's are read: `fonts.corners.reference_style`, a pixel face's grid or round corners' radius); the "
+              "the same glyphs. Rows: the style-transfer font (curves' outline defaults, `outline.CURVES`, its corners drawn as the reference's are read: `outlines.corners.reference_style`, a pixel face's grid or round corners' radius); the "
               "same curves through the previous defaults (`outline.FOLLOWED`, what style-transfer used before); "
               "the true glyphs through `vectorize` (following the image) and `vectorize --no-follow` (the "
               "encoder's curves, `outline.CURVES`).", "",
@@ -188,14 +188,14 @@ def bench_generated(lines: list[str], recon, transfer_ckpt: Path, n_fonts: int =
             ratios[key].append(st[key] / st["true"])
         lines.append(f"| {row['font']} ({row['reference']}) | {_corners(row['corners'])} | {_corners(row['corners_drawn'])} | {st['true']:.1f} | " + " | ".join(
             f"{st[key]:.1f} ({st[key] / st['true']:.2f})" for key in ratios) + " |")
-    lines += ["", "Corners read (`fonts.corners.reference_style`, from the one 64×64 reference): **square** leaves the "
+    lines += ["", "Corners read (`outlines.corners.reference_style`, from the one 64×64 reference): **square** leaves the "
               "model's corners; **radius r**: every convex corner rounded by an arc of radius r, the radius whose "
               "rounding of the generated reference letter draws the reference nearest near its corners (at least 4% "
               "nearer than square); **pixels**: the reference's edges lie on one lattice (both axes) and every glyph "
               "is drawn on that grid, its pieces kept. **Read from 200 px**: the same letter drawn at a cap height of 200 px, "
               "as a user gives a reference (`benchmarks.measures.drawn_corners`): its canvas 4× finer shows its own "
               "corners, round when their traced median radius is 20 units or more and a radius draws it 1.5% nearer "
-              "(`fonts.corners.fine_radius`)."]
+              "(`outlines.corners.fine_radius`)."]
     lines += ["", "Median over fonts of the ratio, and the fonts within 0.9–1.1× of their true font: " + "; ".join(
         f"{names[key]} {np.median(v):.2f}×, {sum(0.9 <= x <= 1.1 for x in v)} of {len(v)}"
         for key, v in ratios.items()) + "."]

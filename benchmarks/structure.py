@@ -330,7 +330,7 @@ def _potrace_font(drawings: dict, out: Path) -> None:
     from fontTools.pens.transformPen import TransformPen
 
     from benchmarks.large import POTRACE_UNITS, potrace_outline
-    from glyph2vec.fonts.outline import GlyphOutline
+    from glyph2vec.outlines.outline import GlyphOutline
     from glyph2vec.fonts.write import write_outlines
 
     k = 700.0 / (DRAW_CAP * POTRACE_UNITS)

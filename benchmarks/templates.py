@@ -36,7 +36,7 @@ def glyph_mask(font_path: Path, name: str, cap_px: float = 200.0) -> np.ndarray:
     from fontTools.ttLib import TTFont
     from skimage.draw import polygon
 
-    from glyph2vec.shapes.bezier import flatten_recording
+    from glyph2vec.outlines.bezier import flatten_recording
 
     gs = TTFont(str(font_path)).getGlyphSet()
     rec = RecordingPen()

@@ -5,7 +5,7 @@
   `style-transfer` writes it, each glyph against the same glyph of the true font (overlaps removed,
   specks under 100 and holes under 1000 square units at a cap height of 700 not counted): **broken**
   when it has more pieces, **closed** when it has fewer counters. With the whole-letters step
-  (`fonts.whole`: a glyph in more pieces or with fewer counters than its letter has in 85% of the
+  (`outlines.mend`: a glyph in more pieces or with fewer counters than its letter has in 85% of the
   training fonts is joined along its field's lowest way, its open counter sealed at the field's saddle,
   its filled counter opened at the field's highest hill, each only within 1.5 canvas pixels of zero)
   and without it (`TidySettings(join_depth=0, open_depth=0)`). Faces whose own glyphs are off their
@@ -65,7 +65,7 @@ def hairline_px(images: np.ndarray, chars: str) -> float:
 
 
 def _settings():
-    from glyph2vec.fonts.policy import TIDY_CURVES, OutlineSettings
+    from glyph2vec.outlines.policy import OutlineSettings, TIDY_CURVES
 
     return {"without": OutlineSettings(tidy=replace(TIDY_CURVES, join_depth=0.0, open_depth=0.0)),
             "with": OutlineSettings()}

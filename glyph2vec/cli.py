@@ -3,7 +3,7 @@ jobs live in :mod:`glyph2vec.jobs`. Only the entry point and the tests import it
 
 It starts fast: importing this module imports click and the torch-free configuration modules only
 (option defaults come from :mod:`glyph2vec.learning.config`, :mod:`glyph2vec.models.config` and
-:mod:`glyph2vec.fonts.policy`), so ``--version`` and every ``--help`` answer without torch; each
+:mod:`glyph2vec.outlines.policy`), so ``--version`` and every ``--help`` answer without torch; each
 command imports what it runs."""
 
 from __future__ import annotations
@@ -64,7 +64,7 @@ def png_output(output: Path) -> None:
         raise click.UsageError(f"-o {output}: writes a PNG image; give a name ending in .png")
 in_path = click.Path(exists=False, path_type=Path)
 def _tolerance_opt():
-    from .fonts.policy import CURVES, FOLLOWED  # plain Python: no numpy, no torch
+    from .outlines.policy import CURVES, FOLLOWED
 
     return click.option("--tolerance", type=click.FloatRange(min=0.0, min_open=True), default=None,
                         help="Max distance of the fitted curves from the traced outline, font units "
@@ -72,8 +72,8 @@ def _tolerance_opt():
                              f"{FOLLOWED['tolerance']:g} following an image].")
 
 
-#: Fitting tolerance of exported outlines, font units; unset = fonts.outline's default for the outline's
-#: source (``fonts.policy.CURVES`` / ``fonts.policy.FOLLOWED``, measured in BENCHMARKS.md).
+#: Fitting tolerance of exported outlines, font units; unset = outlines.fit's default for the outline's
+#: source (``outlines.policy.CURVES`` / ``outlines.policy.FOLLOWED``, measured in BENCHMARKS.md).
 tolerance_opt = _tolerance_opt()
 
 
@@ -88,7 +88,7 @@ no_hint = click.option("--no-hint", is_flag=True,
 
 
 def _outline_settings(tolerance: float | None, tidy_off: bool = False):
-    from .fonts.policy import OutlineSettings
+    from .outlines.policy import OutlineSettings
 
     settings = OutlineSettings() if tolerance is None else OutlineSettings(tolerance=tolerance)
     from dataclasses import replace
@@ -866,7 +866,7 @@ def vectorize(obj, inputs, output, font, fmt, family, style, checkpoint, refine,
         return
     if not inputs:
         raise click.UsageError("give the glyph images (files or folders), or --each ROOT for a batch of fonts")
-    from .fonts.outline import PARALLEL_MIN_GLYPHS, OutlineWorkers
+    from .outlines.fit import OutlineWorkers, PARALLEL_MIN_GLYPHS
     from .images.normalize import collect_images
     from .images.sheet import glyphs_expected
 
@@ -1093,7 +1093,7 @@ def style_transfer(obj, refs, output, fmt, family, style, ref_char, chars, refin
 
     With --each REFS_DIR, every reference image of REFS_DIR (or subfolder of references of one style)
     becomes OUTDIR/<name>.ttf."""
-    from .fonts.outline import PARALLEL_MIN_GLYPHS, OutlineWorkers
+    from .outlines.fit import OutlineWorkers, PARALLEL_MIN_GLYPHS
 
     refuse_with_each(each, {"REFS": refs, "--svg-dir": svg_dir, "--curves": curves_out, "--preview": preview,
                             "--json": json_out, "--shard": shard, "--summary": summary, "--weights": weights})

@@ -9,7 +9,7 @@ from glyph2vec.charsets import glyph_key, parse_entries, parse_ligatures, sample
 from glyph2vec.errors import InputError
 from glyph2vec.fonts.build import kerning_pairs, with_alternates, write_font
 from glyph2vec.fonts.metadata import glyph_name, key_of_glyph_name
-from glyph2vec.fonts.outline import GlyphOutline
+from glyph2vec.outlines.outline import GlyphOutline
 
 from conftest import assert_valid_font
 

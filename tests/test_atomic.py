@@ -11,7 +11,7 @@ from fontTools.ttLib import TTFont
 
 import glyph2vec.files as files
 from glyph2vec.shapes.curves import Curves, example_shapes, load_curves, save_curves
-from glyph2vec.fonts.outline import glyph_outline
+from glyph2vec.outlines.fit import glyph_outline
 from glyph2vec.fonts.build import write_font
 
 #: The child writes the new font's bytes through write_atomic and says when it is inside fsync (the

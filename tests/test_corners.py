@@ -1,4 +1,4 @@
-"""The reference's corners (glyph2vec.fonts.corners): convex corners rounded on analytic outlines, concave
+"""The reference's corners (glyph2vec.outlines.corners): convex corners rounded on analytic outlines, concave
 ones kept, and a round-ended reference told from a square one by its image alone."""
 
 import math
@@ -8,9 +8,9 @@ import pytest
 from fontTools.pens.areaPen import AreaPen
 from fontTools.pens.recordingPen import replayRecording
 
-from glyph2vec.fonts.corners import reference_radius, rounded
-from glyph2vec.fonts.coverage import outline_coverage
-from glyph2vec.fonts.outline import GlyphOutline
+from glyph2vec.outlines.corners import reference_radius, rounded
+from glyph2vec.outlines.coverage import outline_coverage
+from glyph2vec.outlines.outline import GlyphOutline
 from glyph2vec.learning.metrics import turning
 
 
@@ -79,9 +79,9 @@ def test_a_round_ended_reference_reads_round_a_square_one_square():
 
 # --------------------------------------------------------------------------- pixel faces
 
-from glyph2vec.fonts.corners import PixelGrid, on_grid, read_grid  # noqa: E402
+from glyph2vec.outlines.corners import PixelGrid, on_grid, read_grid
 from glyph2vec.shapes.convention import DEFAULT  # noqa: E402
-from glyph2vec.shapes.topology import recording_topology  # noqa: E402
+from glyph2vec.outlines.topology import recording_topology
 
 PX = 3 * 2 * DEFAULT.units_per_field / 64  # a pixel face's pixel: 3 canvas pixels of the 64 x 64 reference
 
@@ -172,7 +172,7 @@ def test_style_transfer_from_a_pixel_face_writes_a_pixel_font(tmp_path):
 
 
 def test_a_fine_reference_is_read_by_its_own_corners():
-    from glyph2vec.fonts.corners import reference_style, traced_radii
+    from glyph2vec.outlines.corners import reference_style, traced_radii
 
     square = _outline([(150, 50), (150, 650), (290, 650), (290, 50)])  # the model's square-ended stroke
     stadium = _outline(_stadium(140, 600, n=64))

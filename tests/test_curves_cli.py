@@ -91,7 +91,7 @@ def test_export_formats_and_force(curves_file, tmp_path):
 
 def test_export_tolerance_trades_points_for_accuracy(curves_file, tmp_path):
     from fontTools.ttLib import TTFont
-    from glyph2vec.fonts.coverage import font_coverage
+    from glyph2vec.outlines.coverage import font_coverage
 
     points, cover = {}, {}
     for tol in ("1", "6"):
@@ -105,7 +105,7 @@ def test_export_tolerance_trades_points_for_accuracy(curves_file, tmp_path):
     # a looser fit needs fewer points ... (the extrema keep theirs: on the ring, 8 of them)
     assert points["6"] < 0.8 * points["1"]
     assert iou(cover["6"], cover["1"]) > 0.97  # ... for the same shape
-    from glyph2vec.fonts.policy import CURVES
+    from glyph2vec.outlines.policy import CURVES
     assert f"[default: {CURVES['tolerance']:g} from a model's curves" in " ".join(run("export", "--help").output.split())
     r = run("export", curves_file, "-o", tmp_path / "t0.ttf", "--tolerance", "0")
     assert r.exit_code == 2 and "--tolerance" in r.output and not (tmp_path / "t0.ttf").exists()

@@ -42,7 +42,7 @@ def test_too_wide_font_is_scaled_down_as_a_whole(box_font_factory):
 
 
 def test_written_font_renders_back_onto_its_field(shapes, tmp_path):
-    from glyph2vec.fonts.policy import FOLLOWED, OutlineSettings
+    from glyph2vec.outlines.policy import FOLLOWED, OutlineSettings
 
     curves = Curves({ch: shapes[ch] for ch in "HODBL"})
     # the mapping, at the precise fit, untidied (the tidy step would bring these unrelated shapes to one stem)

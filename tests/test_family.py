@@ -129,10 +129,11 @@ def test_masters_moved_onto_another_field_are_compatible_and_fit_it(tmp_path):
     from fontTools.pens.areaPen import AreaPen
     from fontTools.ttLib import TTFont
 
-    from glyph2vec.fonts.masters import _Edge, compatible, crossing, master_outlines, write_variable
-    from glyph2vec.fonts.pipeline import fit_outlines
-    from glyph2vec.fonts.tidy import contours_of
-    from glyph2vec.fonts.policy import OutlineSettings
+    from glyph2vec.outlines.masters import _Edge, compatible, crossing, master_outlines
+    from glyph2vec.fonts.variable import write_variable
+    from glyph2vec.outlines.pipeline import fit_outlines
+    from glyph2vec.outlines.tidy import contours_of
+    from glyph2vec.outlines.policy import OutlineSettings
 
     thin, thick = _rings_and_h()
     s = OutlineSettings()
@@ -174,7 +175,7 @@ def test_masters_moved_onto_another_field_are_compatible_and_fit_it(tmp_path):
 
 
 def test_crossings_are_found_on_long_straight_segments_and_not_where_contours_only_meet():
-    from glyph2vec.fonts.masters import crossings
+    from glyph2vec.outlines.masters import crossings
 
     bowtie = (("moveTo", ((0, 0),)), ("lineTo", ((1000, 1000),)), ("lineTo", ((1000, 0),)), ("lineTo", ((0, 1000),)),
               ("closePath", ()))

@@ -9,7 +9,7 @@ from scipy.spatial import cKDTree
 
 from glyph2vec.shapes.contours import SampledField, clean_contours, field_contours
 from glyph2vec.shapes.curves import box, disc, glyph
-from glyph2vec.fonts.outline import glyph_outline
+from glyph2vec.outlines.fit import glyph_outline
 from glyph2vec.images.follow import FollowSettings, departure, follow_fields
 
 CY = -0.0625

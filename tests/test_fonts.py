@@ -9,7 +9,7 @@ from PIL import ImageFont
 from glyph2vec.shapes.curves import Curves
 from glyph2vec.fonts.metadata import FontWriteError, glyph_name
 from glyph2vec.fonts.build import build_font, write_font
-from glyph2vec.fonts.outline import glyph_outline
+from glyph2vec.outlines.fit import glyph_outline
 from glyph2vec.fonts.svg import svg_document
 from glyph2vec.jobs.export import export
 
@@ -150,8 +150,8 @@ def test_written_fonts_have_what_release_checks_ask_for(shapes, tmp_path, suffix
 
 @pytest.mark.workers
 def test_outlines_fitted_in_worker_processes_are_the_same(shapes):
-    from glyph2vec.fonts.outline import PARALLEL_MIN_GLYPHS
-    from glyph2vec.fonts.pipeline import fit_outlines
+    from glyph2vec.outlines.fit import PARALLEL_MIN_GLYPHS
+    from glyph2vec.outlines.pipeline import fit_outlines
 
     params = {ch: shapes["OHDBLJ"[i % 6]] for i, ch in enumerate("ABCDEFGHIJ")}
     params["A"] = np.zeros_like(params["A"])
@@ -159,7 +159,7 @@ def test_outlines_fitted_in_worker_processes_are_the_same(shapes):
     assert len(params) >= PARALLEL_MIN_GLYPHS
     one, two = fit_outlines(params, jobs=1), fit_outlines(params, jobs=2)
     assert list(one) == list(two) and all(one[c] == two[c] for c in one)
-    from glyph2vec.fonts.outline import OutlineWorkers
+    from glyph2vec.outlines.fit import OutlineWorkers
 
     with OutlineWorkers(3) as workers:  # started ahead: two spawned workers take their shares, this process the rest
         assert workers.pool is not None and workers.jobs == 3
@@ -173,7 +173,7 @@ def test_curves_fill_holes_under_the_seam_area(radius_units, kept):
     radius 16 has 804) the hole is filled, above it (radius 24: 1810) kept; both are wider than the
     closing disk (radius 12), so only the area rule tells them apart. (The outline's smoothing over
     16 units shrinks a hole this small: 1518 of its 1810 square units.)"""
-    from glyph2vec.shapes.bezier import flatten_recording, polygon_area
+    from glyph2vec.outlines.bezier import flatten_recording, polygon_area
     from glyph2vec.shapes.convention import DEFAULT
     from glyph2vec.shapes.curves import disc, glyph
 

@@ -12,8 +12,8 @@ import pytest
 
 from glyph2vec.shapes.curves import load_curves
 from glyph2vec.learning.metrics import wiggle
-from glyph2vec.fonts.outline import glyph_outline
-from glyph2vec.fonts.policy import FOLLOWED, OutlineSettings
+from glyph2vec.outlines.fit import glyph_outline
+from glyph2vec.outlines.policy import FOLLOWED, OutlineSettings
 
 DATA = Path(__file__).parent / "data" / "generated.json"
 CAP = 700.0  # the written cap height, font units
@@ -83,13 +83,13 @@ def test_real_corners_stay_sharp(generated, char):
 def _holes(recording):
     """Areas (square font units) of the holes of an outline: its counter-clockwise contours
     (TrueType winding: outer contours run clockwise)."""
-    from glyph2vec.shapes.bezier import flatten_recording, polygon_area
+    from glyph2vec.outlines.bezier import flatten_recording, polygon_area
 
     return sorted(a for a in (polygon_area(p) for p in flatten_recording(recording, 2.0)) if a > 0)
 
 
 def test_a_seam_hole_is_filled_and_a_counter_kept(generated):
-    from glyph2vec.fonts.policy import CURVES, DEFAULT_SPECK_AREA
+    from glyph2vec.outlines.policy import CURVES, DEFAULT_SPECK_AREA
 
     # closed, the 4's field holds its counter (~39,000 square units) and a hole of ~290 between
     # the stroke and the stem, wider than the closing disk; kept as a speck is, both are there

@@ -8,13 +8,13 @@ from scipy.spatial import cKDTree
 from skimage.measure import find_contours
 
 from glyph2vec.shapes import raster
-from glyph2vec.shapes.bezier import FitError, FitSettings, find_corners, fit_closed_spline, split_at_extrema
+from glyph2vec.outlines.bezier import FitError, FitSettings, find_corners, fit_closed_spline, split_at_extrema
 from glyph2vec.shapes.contours import field_contours
 from glyph2vec.shapes.convention import DEFAULT
 from glyph2vec.shapes.curves import Curves
-from glyph2vec.fonts.outline import glyph_outline
-from glyph2vec.fonts.policy import FOLLOWED, OutlineSettings
-from glyph2vec.fonts.coverage import font_coverage
+from glyph2vec.outlines.fit import glyph_outline
+from glyph2vec.outlines.policy import FOLLOWED, OutlineSettings
+from glyph2vec.outlines.coverage import font_coverage
 from glyph2vec.jobs.export import export
 
 from glyph2vec.learning.metrics import iou
@@ -261,7 +261,7 @@ def test_corner_detection_and_errors():
 def test_near_is_numpys_allclose_for_points():
     import numpy as np
 
-    from glyph2vec.shapes.bezier import _near
+    from glyph2vec.outlines.bezier import _near
 
     rng = np.random.default_rng(11)
     for _ in range(2000):

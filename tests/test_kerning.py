@@ -6,7 +6,7 @@ import uharfbuzz as hb
 from fontTools.pens.recordingPen import RecordingPen
 from fontTools.ttLib import TTFont
 
-from glyph2vec.fonts.outline import GlyphOutline
+from glyph2vec.outlines.outline import GlyphOutline
 from glyph2vec.fonts.build import write_font
 from glyph2vec.fonts.kerning import KernSettings, kern_pairs, outline_profiles, pair_gaps, profile, scan_lines
 

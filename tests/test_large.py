@@ -73,7 +73,7 @@ def written(tmp_path, im: Image.Image, name: str):
 def ink_run(rec, k, origin, x_px: float) -> list[tuple[float, float]]:
     """The ink runs (top, bottom), drawing px, down the column at drawing x ``x_px``, read from
     the outline rasterised at 8 samples a drawing px."""
-    from glyph2vec.fonts.coverage import recording_coverage
+    from glyph2vec.outlines.coverage import recording_coverage
 
     side = 600 * 8
     s = 8 / k  # bitmap px per font unit

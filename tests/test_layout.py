@@ -1,5 +1,6 @@
 """The house: each folder is a layer, and imports point one way (down, or within a folder): the ground
-(errors, files, charsets, parallel, optim) <- shapes <- images, fonts <- models <- learning <- jobs <- cli.
+(errors, files, charsets, parallel, optim) <- shapes <- outlines <- images, fonts <- models <- learning <- jobs
+<- cli.
 Lazy imports inside functions count too. docs/ARCHITECTURE.md lists every module by its first line."""
 
 import ast
@@ -9,8 +10,8 @@ import pytest
 
 PKG = Path(__file__).parent.parent / "glyph2vec"
 #: Each folder's layer; a module may import from lower layers and from its own folder only.
-LAYERS = {"": 0, "shapes": 1, "images": 2, "fonts": 2, "models": 3, "learning": 4, "jobs": 5}
-TOP = {"cli": 6, "__main__": 7}
+LAYERS = {"": 0, "shapes": 1, "outlines": 2, "images": 3, "fonts": 3, "models": 4, "learning": 5, "jobs": 6}
+TOP = {"cli": 7, "__main__": 8}
 
 
 def _place(path: Path) -> tuple[str, int]:

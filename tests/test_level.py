@@ -1,11 +1,11 @@
-"""A model's glyphs brought to one stem by their field's level (glyph2vec.fonts.level), on analytic curve
+"""A model's glyphs brought to one stem by their field's level (glyph2vec.outlines.stems), on analytic curve
 parameters: boxes whose widths are known exactly."""
 
 import pytest
 
-from glyph2vec.fonts.level import glyph_stem, levelled_ramp, stem_levels
-from glyph2vec.fonts.pipeline import fit_outline_list
-from glyph2vec.fonts.policy import TIDY_CURVES, OutlineSettings
+from glyph2vec.outlines.stems import glyph_stem, levelled_ramp, stem_levels
+from glyph2vec.outlines.pipeline import fit_outline_list
+from glyph2vec.outlines.policy import OutlineSettings, TIDY_CURVES
 from glyph2vec.shapes.convention import DEFAULT
 from glyph2vec.shapes.raster import curve_ramp, left_runs
 

@@ -46,7 +46,7 @@ def test_version_and_every_help_answer_without_importing_torch():
 
 def test_help_shows_defaults_read_from_the_configs():
     """The defaults come from the config dataclasses (one place), read without torch."""
-    from glyph2vec.fonts.policy import CURVES
+    from glyph2vec.outlines.policy import CURVES
     from glyph2vec.learning.config import TrainConfig
     from glyph2vec.models.config import LatentTransferConfig
 
@@ -83,9 +83,9 @@ def test_workers_are_spawned_and_never_import_torch():
 def _worker_facts():
     import multiprocessing
 
-    import glyph2vec.fonts.outline  # what an outline worker imports
+    import glyph2vec.outlines.fit  # what an outline worker imports
 
-    assert glyph2vec.fonts.outline.glyph_outline
+    assert glyph2vec.outlines.fit.glyph_outline
 
     return multiprocessing.get_start_method(), "torch" in sys.modules
 

@@ -262,7 +262,7 @@ def test_a_descender_deeper_than_the_canvas_keeps_its_written_size(tmp_path, geo
 def test_an_outline_is_scaled_about_its_left_edge_on_the_baseline():
     from fontTools.pens.recordingPen import RecordingPen
 
-    from glyph2vec.fonts.outline import GlyphOutline
+    from glyph2vec.outlines.outline import GlyphOutline
 
     rec = RecordingPen()
     rec.moveTo((100, -200))

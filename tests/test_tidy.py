@@ -1,4 +1,4 @@
-"""The tidy step (glyph2vec.fonts.tidy): what a designer fixes first is fixed, what a design means is kept.
+"""The tidy step (glyph2vec.outlines.tidy): what a designer fixes first is fixed, what a design means is kept.
 Glyphs are drawn here as a fitter's outlines are (pathops, TrueType orientation), a few units off."""
 
 import math
@@ -11,9 +11,9 @@ from fontTools.pens.cu2quPen import Cu2QuPen
 from fontTools.pens.recordingPen import RecordingPen
 from fontTools.ttLib import TTFont
 
-from glyph2vec.fonts.outline import GlyphOutline
-from glyph2vec.fonts.policy import TidySettings
-from glyph2vec.fonts.tidy import contours_of, font_structure, lean_of, measure_zones, stems_of, tidy_outlines
+from glyph2vec.outlines.outline import GlyphOutline
+from glyph2vec.outlines.policy import TidySettings
+from glyph2vec.outlines.tidy import contours_of, font_structure, lean_of, measure_zones, stems_of, tidy_outlines
 from glyph2vec.fonts.write import write_outlines
 
 from conftest import assert_valid_font
@@ -204,7 +204,11 @@ def test_no_tidy_writes_the_outlines_as_fitted_and_no_hint_leaves_the_hints_out(
 
 
 def test_a_coarse_follow_is_tidied_within_its_own_pixel_and_a_fine_one_within_a_few_units():
-    from glyph2vec.fonts.policy import FOLLOWED_PITCH, TIDY_COARSE, TIDY_FOLLOWED, TIDY_FOLLOWED_PITCH, followed_tidy
+    from glyph2vec.outlines.policy import (FOLLOWED_PITCH,
+        TIDY_COARSE,
+        TIDY_FOLLOWED,
+        TIDY_FOLLOWED_PITCH,
+        followed_tidy)
 
     assert followed_tidy(FOLLOWED_PITCH) == TIDY_COARSE and followed_tidy(TIDY_FOLLOWED_PITCH / 2) == TIDY_FOLLOWED
     half = followed_tidy((FOLLOWED_PITCH + TIDY_FOLLOWED_PITCH) / 2)

@@ -9,7 +9,7 @@ from fontTools.ttLib import TTFont
 
 from glyph2vec.cli import main
 from glyph2vec.shapes.curves import Curves, save_curves
-from glyph2vec.fonts.coverage import font_coverage
+from glyph2vec.outlines.coverage import font_coverage
 
 from glyph2vec.learning.metrics import iou
 

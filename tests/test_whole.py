@@ -1,4 +1,4 @@
-"""Whole letters (glyph2vec.shapes.topology, glyph2vec.fonts.whole) on analytic curve parameters: a
+"""Whole letters (glyph2vec.outlines.topology, glyph2vec.outlines.mend) on analytic curve parameters: a
 stroke broken where its field runs as a valley just short of zero is joined, a gap the field does not
 bridge is kept, a counter left open by such a valley is sealed, a filled counter whose field rises to
 a hill just short of zero is opened; the letters' own topology (an i in two pieces) is kept."""
@@ -6,11 +6,11 @@ a hill just short of zero is opened; the letters' own topology (an i in two piec
 import pytest
 from fontTools.pens.recordingPen import RecordingPen
 
-from glyph2vec.fonts.pipeline import fit_outline_list
-from glyph2vec.fonts.policy import TIDY_CURVES, OutlineSettings
-from glyph2vec.fonts.whole import letter_topology
+from glyph2vec.outlines.pipeline import fit_outline_list
+from glyph2vec.outlines.policy import OutlineSettings, TIDY_CURVES
+from glyph2vec.outlines.mend import letter_topology
 from glyph2vec.shapes.convention import DEFAULT
-from glyph2vec.shapes.topology import Topology, recording_topology
+from glyph2vec.outlines.topology import Topology, recording_topology
 
 from boxes import box_glyph
 
@@ -131,9 +131,9 @@ def test_a_fonts_topologies_are_read_glyph_by_glyph(box_font_factory):
 
 def test_an_outline_faces_letter_is_made_whole_before_its_contour_is_drawn():
     # an outline face draws each solid letter as its contour: a broken l would give two rings
-    from glyph2vec.fonts.whole import ink_as_outlined, whole_curve_ramp
+    from glyph2vec.outlines.mend import ink_as_outlined, whole_curve_ramp
     from glyph2vec.shapes.raster import contour_ramp
-    from glyph2vec.shapes.topology import ink_topology
+    from glyph2vec.outlines.topology import ink_topology
 
     settings = OutlineSettings()
     resolved = settings.resolved(from_curves=True)
@@ -151,9 +151,9 @@ def test_an_outline_faces_letter_is_made_whole_before_its_contour_is_drawn():
 def test_an_outline_faces_hole_too_narrow_to_draw_round_is_filled(gap, rings):
     # a slab with a slit: a slit narrower than two lines (inscribed radius 15 < the line's 20) would be drawn
     # as a blob or a ring round a pinhole, a piece of its own; a counter 100 wide is drawn round as it is
-    from glyph2vec.fonts.whole import ink_as_outlined
+    from glyph2vec.outlines.mend import ink_as_outlined
     from glyph2vec.shapes.raster import contour_ramp
-    from glyph2vec.shapes.topology import ink_topology
+    from glyph2vec.outlines.topology import ink_topology
 
     resolved = OutlineSettings().resolved(from_curves=True)
     pitch = 2.0 / resolved.resolution

@@ -12,7 +12,7 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 PKG = ROOT / "glyph2vec"
 #: Folders from the ground up (the order of tests/test_layout.py's layers).
-ORDER = ["", "shapes", "images", "fonts", "models", "learning", "jobs"]
+ORDER = ["", "shapes", "outlines", "images", "fonts", "models", "learning", "jobs"]
 TITLES = {"": "the ground and the shell (`glyph2vec/`)"}
 
 
@@ -30,11 +30,25 @@ def main() -> None:
              "layer; a module imports from lower layers and from its own folder only (tested: "
              "`tests/test_layout.py`):", "",
              "```",
-             "cli  ->  jobs  ->  learning  ->  models  ->  images, fonts  ->  shapes  ->  ground",
+             "cli  ->  jobs  ->  learning  ->  models  ->  images, fonts  ->  outlines  ->  shapes  ->  ground",
              "```", "",
              "`models` stands on `shapes` and the ground alone. Import from the submodules "
-             "(`from glyph2vec.fonts.outline import glyph_outline`); the folders' `__init__` files import "
-             "nothing, so reading a configuration or answering `--help` costs no torch.", ""]
+             "(`from glyph2vec.outlines.fit import glyph_outline`); the folders' `__init__` files import "
+             "nothing, so reading a configuration or answering `--help` costs no torch.", "",
+             "**The outline pipeline** (`outlines/pipeline.py`, one chain for every writer). A glyph arrives as a "
+             "field: a model's curves (`shapes/`) or a drawing followed by `images/follow.py`. Under one "
+             "`OutlineSettings` (`outlines/policy.py`, resolved once for the source), a model's stem letters "
+             "have their stems evened by the level their field is outlined at (`outlines/stems.py`); each "
+             "glyph's zero level is traced and cleaned (`shapes/contours.py`) and fitted with quadratic splines "
+             "(`outlines/fit.py` over `outlines/bezier.py`, in outline workers when there are many); a glyph "
+             "with more pieces or fewer counters than its letter is mended where its field shows the way "
+             "(`outlines/mend.py`, counting with `outlines/topology.py`); the font is tidied as one "
+             "(`outlines/tidy.py`: zones, straight lines, stems), unless the tidy step would break a glyph's "
+             "topology; style-transfer then draws the references' corners (`outlines/corners.py`), and a "
+             "family's masters are made point-compatible (`outlines/masters.py`). What comes out is a "
+             "`GlyphOutline` (`outlines/outline.py`) that every writer in `fonts/` takes. To change how stems "
+             "are evened, open `outlines/stems.py`; how a glyph is fitted, `outlines/fit.py`; what a tidy "
+             "font looks like, `outlines/tidy.py`.", ""]
     for folder in ORDER:
         where = PKG / folder
         init = where / "__init__.py"

@@ -4,7 +4,7 @@
 
 For every character, the median over the training fonts of the ink's top and bottom and of its
 width, in cap heights above the baseline (bottom < 0 for descenders), and the median side
-bearings of the true fonts are not here (see glyph2vec.fonts.outline). Used to place a reference image
+bearings of the true fonts are not here (see glyph2vec.outlines.fit). Used to place a reference image
 of a known letter (image normalisation) the way fonts place that letter.
 """
 

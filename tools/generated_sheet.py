@@ -24,7 +24,7 @@ from glyph2vec.models.inference import TRANSFER_KINDS
 from glyph2vec.models.checkpoint import load_checkpoint
 from glyph2vec.models.inference import FOLLOW_REF_STEPS, default_transfer_checkpoint, transfer_params
 from glyph2vec.jobs.transfer import StyleTransferJob, run_style_transfer
-from glyph2vec.fonts.pipeline import fit_outlines
+from glyph2vec.outlines.pipeline import fit_outlines
 from glyph2vec.fonts.specimen import SAMPLE, truetype
 
 PX = 300

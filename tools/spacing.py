@@ -4,7 +4,7 @@
 
 For each character: the median over the fonts (every ``every``-th training font) of its left
 and right side bearings, in cap heights (the ink height of H). Written fonts space their
-glyphs with these (glyph2vec.fonts.outline.glyph_outline).
+glyphs with these (glyph2vec.outlines.fit.glyph_outline).
 """
 
 import json

@@ -14,7 +14,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
 if __name__ == "__main__":  # the outline workers are spawned: they import this file again
     from benchmarks.measures import generated_outlines
-    from glyph2vec.fonts.policy import OutlineSettings
+    from glyph2vec.outlines.policy import OutlineSettings
     from glyph2vec.learning.dataset import load_dataset
     from glyph2vec.models.checkpoint import load_checkpoint
     from glyph2vec.models.inference import TRANSFER_KINDS, default_checkpoint, default_transfer_checkpoint

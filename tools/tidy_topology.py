@@ -14,9 +14,9 @@ sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
 
 def topology(font, ch: str):
-    """(pieces, counters) of a glyph, overlaps removed (:func:`glyph2vec.shapes.topology.recording_topology`)."""
+    """(pieces, counters) of a glyph, overlaps removed (:func:`glyph2vec.outlines.topology.recording_topology`)."""
     from benchmarks.structure import _glyph_recording
-    from glyph2vec.shapes.topology import recording_topology
+    from glyph2vec.outlines.topology import recording_topology
 
     t = recording_topology(_glyph_recording(font, ch))
     return t.pieces, t.counters

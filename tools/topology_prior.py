@@ -1,7 +1,7 @@
 """Add each character's topology in the training fonts to glyph2vec/char_metrics.json (key
 ``topology``): for A–Z a–z 0–9, how many training fonts draw it in n pieces and with m counters
-(:func:`glyph2vec.shapes.topology.recording_topology`: overlaps removed; specks and pinholes left out). What a generated glyph is
-made whole towards (:mod:`glyph2vec.fonts.whole`).
+(:func:`glyph2vec.outlines.topology.recording_topology`: overlaps removed; specks and pinholes left out). What a generated glyph is
+made whole towards (:mod:`glyph2vec.outlines.mend`).
 
     python tools/topology_prior.py ../shared/fonts/train
 """
@@ -13,11 +13,11 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 from glyph2vec.charsets import CHAR_SETS  # noqa: E402
-from glyph2vec.shapes.topology import recording_topology  # noqa: E402
+from glyph2vec.outlines.topology import recording_topology
 
 ALNUM = CHAR_SETS["alnum"]
 #: Specks and pinholes not counted (square units at 1000 units an em): the written outlines' least areas
-#: (glyph2vec.fonts.policy: speck_area 100, CURVES hole_area 1000).
+#: (glyph2vec.outlines.policy: speck_area 100, CURVES hole_area 1000).
 LEAST_PIECE, LEAST_HOLE = 100.0, 1000.0
 
 

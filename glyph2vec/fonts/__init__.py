@@ -1,2 +1,2 @@
-"""Outlines to files: outline policy, TTF/OTF/WOFF2 and SVG writers, UFO sources, kerning and
-specimens. Above ``shapes``; no torch."""
+"""Outlines to files, and fonts read back: TTF/OTF/WOFF2 and SVG writers, UFO sources, the variable
+font, names, features, kerning and specimens. Above ``outlines``; no torch."""

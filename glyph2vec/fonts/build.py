@@ -14,8 +14,8 @@ from ..names import cff_text
 from ..shapes.convention import DEFAULT, Convention
 from .metadata import (LANGUAGE_SYSTEMS, VENDOR_ID, FontWriteError, font_metadata, glyph_name, style_link,
                        win_metrics)
-from .outline import GlyphOutline
-from .tidy import font_structure
+from ..outlines.outline import GlyphOutline
+from ..outlines.tidy import font_structure
 
 
 #: head.created / head.modified of reproducible fonts (seconds since 1904-01-01: 2024-01-01).
@@ -29,7 +29,7 @@ def build_font(outlines: dict[str, GlyphOutline], fmt: str, family: str = "Glyph
                kern: bool = True, pairs: dict | None = None, hint: bool = True, unicase: bool = True):
     """Build a TTFont from per-character outlines; ``fmt`` is ttf, otf or woff2.
 
-    The font carries its measured structure (:func:`glyph2vec.fonts.tidy.font_structure`): its italic
+    The font carries its measured structure (:func:`glyph2vec.outlines.tidy.font_structure`): its italic
     angle in ``post`` and the ``hhea`` caret; a CFF font its zones as ``BlueValues``/``OtherBlues`` and
     its stems as ``StdHW``/``StdVW``; a TrueType one (``hint``) is hinted by ttfautohint, which finds
     the same zones in its letters (:func:`autohint`).

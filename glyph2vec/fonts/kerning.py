@@ -27,7 +27,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..shapes.bezier import flatten_recording
+from ..outlines.bezier import flatten_recording
 
 #: The capital pairs that carry most kerning in practice.
 CAPITAL_PAIRS = ("AV", "AW", "AY", "AT", "LT", "LV", "LY", "TA", "VA", "WA", "YA", "FA", "PA")

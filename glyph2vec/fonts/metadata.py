@@ -14,7 +14,7 @@ from ..charsets import glyph_key, key_sample, key_text
 from ..errors import Glyph2vecError
 from ..names import postscript_name
 from ..shapes.convention import DEFAULT, Convention
-from .outline import GlyphOutline
+from ..outlines.outline import GlyphOutline
 
 
 class FontWriteError(Glyph2vecError):

@@ -16,8 +16,8 @@ from fontTools.ttLib import TTCollection, TTFont
 from ..errors import Glyph2vecError
 from ..files import split_font_path
 from ..shapes.convention import DEFAULT, Convention
-from .coverage import field_to_pixels
-from .outline import recording_bounds
+from ..outlines.coverage import field_to_pixels
+from ..outlines.outline import recording_bounds
 
 
 #: Font files read for datasets (a collection gives one font per face).

@@ -5,7 +5,7 @@ from __future__ import annotations
 from fontTools.pens.transformPen import TransformPen
 
 from ..shapes.convention import DEFAULT, Convention
-from .outline import GlyphOutline
+from ..outlines.outline import GlyphOutline
 
 
 #: The namespaces an SVG Tiny 1.2 document declares (as svgwrite, which wrote these files before, declared them).

@@ -32,7 +32,7 @@ from ..shapes.convention import DEFAULT, Convention
 from .build import kerning_pairs
 from .metadata import (LANGUAGE_SYSTEMS, VENDOR_ID, FontWriteError, font_metadata, glyph_name, key_of_glyph_name,
                        style_link, win_metrics)
-from .outline import GlyphOutline
+from ..outlines.outline import GlyphOutline
 
 #: Curve kinds a UFO's outlines may be written in.
 CURVE_KINDS = ("quadratic", "cubic")
@@ -149,7 +149,7 @@ def _structure_info(info, outlines: dict) -> None:
     """The font's measured structure in its fontinfo, as the binary fonts carry it: the italic angle and
     the PostScript blue zones and stems (the zones a font editor shows; ufo2ft writes them into CFF)."""
     from .build import cff_private
-    from .tidy import font_structure
+    from ..outlines.tidy import font_structure
 
     structure = font_structure(outlines)
     private = cff_private(structure)
@@ -242,7 +242,7 @@ def read_ufo(path: Path) -> UFOSource:
     """A UFO (e.g. one a designer edited) -> its outlines (each glyph's first Unicode names its
     character), kerning flattened to character pairs, and names. Cubic outlines are converted to
     quadratic (cu2qu, within 1 unit) so every format can be written; contours are wound TrueType's way
-    (outer clockwise), as :func:`glyph2vec.fonts.outline.glyph_outline`'s. A broken or incomplete UFO
+    (outer clockwise), as :func:`glyph2vec.outlines.fit.glyph_outline`'s. A broken or incomplete UFO
     raises :class:`UFOError` naming the file of it at fault."""
     import ufoLib2
     from fontTools.pens.cu2quPen import Cu2QuPen

@@ -6,7 +6,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from .build import BINARY_FORMATS, FIXED_TIMESTAMP, write_font
-from .outline import GlyphOutline
+from ..outlines.outline import GlyphOutline
 
 #: Font formats every writer takes (the suffix of the output names it).
 WRITE_FORMATS = BINARY_FORMATS + ("ufo",)

@@ -16,7 +16,7 @@ pixel off. The outline of a vectorised glyph is therefore taken from a field sam
 A drawing with more pixels than the canvas (a glyph of ``fine``, :func:`normalize.normalise_fine`) is
 followed on its own finer grid instead (:func:`_detailed`): its own zero crossing wherever it is sure
 of it (:func:`confidence`), the model's distance where it is not; the outline back end's lengths scale
-with that grid (``fonts.outline.OutlineSettings.resolved``).
+with that grid (``outlines.policy.OutlineSettings.resolved``).
 
 The result is a :class:`~glyph2vec.shapes.contours.SampledField` (field units, <= 0 inside), which the
 outline back end contours like the model's own field. How far it departs from the model's field

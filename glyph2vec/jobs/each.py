@@ -9,7 +9,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from ..errors import InputError
-from ..fonts.policy import OutlineSettings
+from ..outlines.policy import OutlineSettings
 
 #: A sheet's split, shown beside its font in a batch: ``<name>-preview.png``.
 PREVIEW_SUFFIX = "-preview.png"
@@ -63,7 +63,7 @@ class VectorizeEach:
 
     def convert(self, font, stage: Path, threads: int):
         """One font of the batch, written into ``stage`` under :meth:`outputs`' names: a JobReport."""
-        from ..fonts.outline import PARALLEL_MIN_GLYPHS, OutlineWorkers
+        from ..outlines.fit import OutlineWorkers, PARALLEL_MIN_GLYPHS
         from ..images.sheet import sheet_of
         from ..models.inference import use_threads
         from .vectorize import classifier_for, recon_model, vectorize
@@ -116,7 +116,7 @@ class TransferEach:
 
     def convert(self, font, stage: Path, threads: int):
         """One font of the batch, written into ``stage`` under :meth:`outputs`' name: a JobReport."""
-        from ..fonts.outline import OutlineWorkers
+        from ..outlines.fit import OutlineWorkers
         from ..models.inference import use_threads
         from .transfer import StyleTransferJob, run_style_transfer
 

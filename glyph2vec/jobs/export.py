@@ -7,9 +7,9 @@ from pathlib import Path
 from ..errors import InputError
 from ..files import check_output_dir, check_writable, glyph_file, refuse_existing, staged_folder, write_atomic
 from ..fonts.build import FIXED_TIMESTAMP
-from ..fonts.outline import GlyphOutline
-from ..fonts.pipeline import fit_outlines
-from ..fonts.policy import OutlineSettings
+from ..outlines.outline import GlyphOutline
+from ..outlines.pipeline import fit_outlines
+from ..outlines.policy import OutlineSettings
 from ..fonts.svg import svg_document
 from ..fonts.write import WRITE_SUFFIXES, write_outlines
 from ..shapes.curves import Curves

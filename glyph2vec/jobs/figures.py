@@ -33,8 +33,8 @@ def reconstruction(model, image: np.ndarray, size: int, refine_steps: int, setti
     """``reconstruct``: a glyph image (the canvas) -> the outline a font gets of the model's curves for it
     (the decoder's seams smoothed away, tidied unless ``settings.tidy`` is None) rendered by FreeType at
     ``size`` x ``size``: float image, paper = 1 (made in place: a poster-sized image is large)."""
-    from ..fonts.coverage import outline_coverage
-    from ..fonts.pipeline import fit_outline_list
+    from ..outlines.coverage import outline_coverage
+    from ..outlines.pipeline import fit_outline_list
     from ..models.inference import curves_of
 
     P = curves_of(model, image, refine_steps)

@@ -7,8 +7,8 @@ from pathlib import Path
 import numpy as np
 
 from ..files import check_writable, png_bytes, refuse_existing, staged_folder, write_atomic
-from ..fonts.pipeline import fit_outline_list
-from ..fonts.policy import OutlineSettings
+from ..outlines.pipeline import fit_outline_list
+from ..outlines.policy import OutlineSettings
 from ..fonts.svg import svg_document
 
 

@@ -13,8 +13,8 @@ from ..errors import InputError, plural
 from ..files import (char_from_filename, check_output_dir, check_writable, glyph_file, refuse_existing, refuse_inputs_as_outputs, staged_folder,
                      write_atomic)
 from ..fonts.build import write_font
-from ..fonts.pipeline import fit_outlines
-from ..fonts.policy import OutlineSettings, for_lines
+from ..outlines.pipeline import fit_outlines
+from ..outlines.policy import OutlineSettings, for_lines
 from ..fonts.svg import svg_document
 from ..fonts.write import write_outlines
 from ..images import normalize
@@ -54,7 +54,7 @@ class StyleTransferJob:
     hint: bool = True  # a TrueType font hinted by ttfautohint
     as_solid: bool = False  # take every reference as a solid letter (no outline, inline or stencil reading)
     corner_radius: float | None = None  # convex corners rounded to this radius, font units (None: read from the
-    #   references, fonts.corners.reference_style: round, square or a pixel face; 0: as the model draws them)
+    #   references, outlines.corners.reference_style: round, square or a pixel face; 0: as the model draws them)
     weights: tuple | None = None  # a family: one font a weight (100-900), written into the folder ``output``
     variable: bool = False  # with weights: one variable TTF (axis wght), its designspace and UFO masters instead
     report_json: Path | None = None  # the report written as JSON here too (--json)
@@ -92,7 +92,7 @@ def weight_style(weight: int) -> str:
 def run_style_transfer(job: StyleTransferJob, log=lambda m: None, warn=lambda m: None, workers=None,
                        progress: Progress = SILENT) -> JobReport:
     """The ``style-transfer`` job: references -> a whole font (and optional SVGs, curves, preview).
-    ``workers``: outline workers started ahead (:class:`glyph2vec.fonts.outline.OutlineWorkers`);
+    ``workers``: outline workers started ahead (:class:`glyph2vec.outlines.fit.OutlineWorkers`);
     ``progress``: told each stage and the glyphs done (:class:`glyph2vec.progress.Progress`)."""
     t0 = time.perf_counter()
     report = JobReport()
@@ -144,7 +144,7 @@ def run_style_transfer(job: StyleTransferJob, log=lambda m: None, warn=lambda m:
         progress.stage("corners")
         outs = _cornered(outs, _corner_style(job, read, images, given, log, fines))
     else:  # each glyph drawn back as its contour, a line as wide as the references'
-        from ..fonts.whole import whole_curve_ramp
+        from ..outlines.mend import whole_curve_ramp
         from ..shapes.convention import DEFAULT
         from ..shapes.raster import contour_ramp
 
@@ -258,9 +258,10 @@ def _write_variable(job: StyleTransferJob, own: int, fitted: dict, report: JobRe
                     started: float, progress: Progress = SILENT) -> JobReport:
     """A variable font of a family: every weight fitted as its static font is (``fitted``: {weight: outlines},
     their fit ``started`` at that time), then the reference's weight's points moved onto each other weight's
-    outlines (:mod:`glyph2vec.fonts.masters`), written as UFO masters, a designspace and the variable TTF,
+    outlines (:mod:`glyph2vec.outlines.masters`), written as UFO masters, a designspace and the variable TTF,
     together into the folder ``job.output``."""
-    from ..fonts.masters import compatible, master_outlines, write_variable
+    from ..outlines.masters import compatible, master_outlines
+    from ..fonts.variable import write_variable
     from ..names import postscript_name
 
     t = started
@@ -289,14 +290,14 @@ def _write_variable(job: StyleTransferJob, own: int, fitted: dict, report: JobRe
 
 def _corner_style(job: StyleTransferJob, read: dict, images, given: list, log, fines: list | None = None,
                   pixels: bool = True):
-    """How the font's corners are drawn (:class:`glyph2vec.fonts.corners.CornerStyle`): rounded to
-    ``job.corner_radius`` when given, else as the references have them (:func:`glyph2vec.fonts.corners.
+    """How the font's corners are drawn (:class:`glyph2vec.outlines.corners.CornerStyle`): rounded to
+    ``job.corner_radius`` when given, else as the references have them (:func:`glyph2vec.outlines.corners.
     reference_style`: ``read``, the outlines of the weight they were drawn at, against their canvases
     ``images`` and, where the sources have the pixels, their finer canvases ``fines``); ``pixels`` False: no
     pixel grid (a variable font's masters, whose points must match)."""
     from dataclasses import replace
 
-    from ..fonts.corners import CornerStyle, reference_style
+    from ..outlines.corners import CornerStyle, reference_style
 
     if job.corner_radius is not None:
         return CornerStyle(radius=job.corner_radius)
@@ -311,7 +312,7 @@ def _corner_style(job: StyleTransferJob, read: dict, images, given: list, log, f
 
 
 def _cornered(outs: dict, style) -> dict:
-    """A font's outlines with the corners of ``style`` (:class:`glyph2vec.fonts.corners.CornerStyle`)."""
+    """A font's outlines with the corners of ``style`` (:class:`glyph2vec.outlines.corners.CornerStyle`)."""
     return {c: style(o) for c, o in outs.items()} if style.describe() else outs
 
 
@@ -345,7 +346,7 @@ def transfer_model(checkpoint: Path | None = None):
 
 
 #: An outline face's line follows its solid letter's edge smoothed over this share of the curves' smoothing
-#: (the line's own fit is too fine to smooth it: fonts.policy.for_lines).
+#: (the line's own fit is too fine to smooth it: outlines.policy.for_lines).
 LINE_SMOOTH = 0.5
 
 
@@ -409,7 +410,8 @@ def run_style_blend(refs: tuple, output: Path, steps: int, settings: OutlineSett
     ``steps`` named instances along it."""
     import tempfile
 
-    from ..fonts.masters import compatible, master_outlines, write_variable
+    from ..outlines.masters import compatible, master_outlines
+    from ..fonts.variable import write_variable
 
     report = JobReport()
     check_writable(output, force)

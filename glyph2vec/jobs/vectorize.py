@@ -13,8 +13,8 @@ from ..progress import SILENT, Progress
 from ..errors import InputError, plural
 from ..files import (check_output_dir, check_writable, file_stem, key_stem, plan_names, png_bytes, refuse_existing,
                      safe_stem, staged_folder, write_atomic)
-from ..fonts.pipeline import fit_outline_list
-from ..fonts.policy import OutlineSettings
+from ..outlines.pipeline import fit_outline_list
+from ..outlines.policy import OutlineSettings
 from ..fonts.svg import svg_document
 from ..fonts.write import WRITE_SUFFIXES, write_outlines
 from ..images import normalize
@@ -209,7 +209,7 @@ def vectorize(model, paths: list[Path], output: Path, font: Path | None = None, 
     of a filled template (:mod:`glyph2vec.images.template`; found by their corner marks, or ``template``:
     taken as such, and refused when they are not) give their cells' glyphs, a letter's second sample an
     alternate, a ligature's cell its ligature (:func:`read_template`). ``workers``: outline workers
-    started ahead (:class:`glyph2vec.fonts.outline.OutlineWorkers`); ``page``: the one image already
+    started ahead (:class:`glyph2vec.outlines.fit.OutlineWorkers`); ``page``: the one image already
     split (:func:`glyph2vec.images.sheet.sheet_of`); ``progress``: told each stage and the glyphs done."""
     t0 = time.perf_counter()
     progress.stage(f"reading {plural(len(paths), 'image')}")

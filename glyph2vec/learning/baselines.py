@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..fonts.coverage import recording_coverage
+from ..outlines.coverage import recording_coverage
 
 
 def potrace_trace(gray: np.ndarray, upsample: int):

@@ -25,8 +25,8 @@ import torch
 
 from ..shapes import implicit
 from .dataset import GlyphDataset, same_glyphs
-from ..fonts.outline import glyph_outline
-from ..fonts.coverage import outline_coverage
+from ..outlines.fit import glyph_outline
+from ..outlines.coverage import outline_coverage
 from ..models.inference import refine as refine_params
 from .baselines import potrace_coverage
 from .metrics import IOU_LEVEL, iou, row_scores, scores
@@ -189,15 +189,15 @@ def seeded_references(n_val: int, n_fonts: int, chars: str) -> tuple[np.ndarray,
 
 
 def font_topologies(path: str, chars: str) -> dict:
-    """Each character's :class:`~glyph2vec.shapes.topology.Topology` in a font file (``path#index``),
+    """Each character's :class:`~glyph2vec.outlines.topology.Topology` in a font file (``path#index``),
     overlaps removed, specks and pinholes under the written outlines' least areas (speck 100, hole 1000
     square units at a cap height of 700) left out; characters the font lacks are not in it."""
     from fontTools.pens.recordingPen import DecomposingRecordingPen
 
-    from ..fonts.policy import CURVES, DEFAULT_SPECK_AREA
+    from ..outlines.policy import CURVES, DEFAULT_SPECK_AREA
     from ..fonts.read import h_height, open_font_path
     from ..shapes.convention import DEFAULT
-    from ..shapes.topology import recording_topology
+    from ..outlines.topology import recording_topology
 
     font = open_font_path(path)
     gs, cmap = font.getGlyphSet(), font.getBestCmap() or {}
@@ -220,15 +220,15 @@ def evaluate_topology(model, val: GlyphDataset, n_fonts: int = 30, settings: dic
     default: the written defaults). A glyph is **broken** when it has more pieces than the true glyph,
     its **counter closed** when it has fewer counters (overlaps removed; specks and pinholes under the
     outline's least areas not counted). Per font: the letters of each, the true glyphs off their letters'
-    usual topology (:func:`glyph2vec.fonts.whole.letter_topology`: more pieces, fewer counters or more
+    usual topology (:func:`glyph2vec.outlines.mend.letter_topology`: more pieces, fewer counters or more
     than one counter more: texture holes, symbols, stencils), the seconds
     the outlines took; ``keep``: the outlines too."""
-    from ..fonts.corners import reference_style
-    from ..fonts.pipeline import fit_outline_list
-    from ..fonts.policy import OutlineSettings
-    from ..fonts.whole import least_units, letter_topology
+    from ..outlines.corners import reference_style
+    from ..outlines.pipeline import fit_outline_list
+    from ..outlines.policy import OutlineSettings
+    from ..outlines.mend import least_units, letter_topology
     from ..models.inference import FOLLOW_REF_STEPS, transfer_params
-    from ..shapes.topology import recording_topology
+    from ..outlines.topology import recording_topology
 
     chars = model.cfg.chars
     if val.chars != chars:

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..shapes.bezier import flatten_recording, resampled_turns
+from ..outlines.bezier import flatten_recording, resampled_turns
 
 
 def ssim_batch(a: np.ndarray, b: np.ndarray) -> np.ndarray:

@@ -283,7 +283,7 @@ def contour_ramp(params, pitch: float, width: float, clean: float = 0.0, spur: f
     Gaussian of ``smooth`` field units over the ramp), so that no seam gets a line of its own and the line
     does not wobble; the line is measured from it by its distance transform (the field's own values deep
     inside a glyph are no distance where primitives meet). ``ramp``: the glyph's own ramp on ``pitch``
-    (default :func:`curve_ramp`'s; e.g. made whole, :mod:`glyph2vec.fonts.whole`). None when the glyph is
+    (default :func:`curve_ramp`'s; e.g. made whole, :mod:`glyph2vec.outlines.mend`). None when the glyph is
     empty."""
     from scipy import ndimage
 

@@ -1,6 +1,6 @@
 """The tidy step: what a type designer does first to a traced or generated font, done on every fitted
-outline before any writer (:func:`glyph2vec.fonts.pipeline.fit_outline_list`), under
-:class:`~glyph2vec.fonts.policy.TidySettings`.
+outline before any writer (:func:`glyph2vec.outlines.pipeline.fit_outline_list`), under
+:class:`~glyph2vec.outlines.policy.TidySettings`.
 
 - **Zones.** The font's own baseline, x-height, cap height, ascender and descender are measured from
   the letters flat there (:func:`measure_zones`), with the overshoot of the round letters. A flat

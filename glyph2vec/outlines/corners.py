@@ -210,7 +210,7 @@ def convex_corners(outline: GlyphOutline) -> list[tuple[float, float]]:
 
 
 def _near_corners(outline: GlyphOutline, size: int, reach: float, convention=None) -> np.ndarray:
-    """The pixels of a ``size`` canvas (the field square, as :func:`glyph2vec.fonts.coverage.outline_coverage`
+    """The pixels of a ``size`` canvas (the field square, as :func:`glyph2vec.outlines.coverage.outline_coverage`
     draws the outline on it) within ``reach`` font units of the outline's convex corners."""
     from ..shapes.convention import DEFAULT
 
@@ -313,7 +313,7 @@ def read_grid(image: np.ndarray, char: str | None, convention=None) -> PixelGrid
 CELL_SAMPLES = 4
 X_PHASES = 8
 #: (least piece, least counter) in square font units that a glyph's topology counts (the outline policy's
-#: speck and hole areas, :data:`glyph2vec.fonts.policy.CURVES`).
+#: speck and hole areas, :data:`glyph2vec.outlines.policy.CURVES`).
 LEAST_AREAS = (DEFAULT_SPECK_AREA, CURVES["hole_area"])
 
 
@@ -348,7 +348,7 @@ def on_grid(outline: GlyphOutline, grid: PixelGrid) -> GlyphOutline:
     import pathops
     from fontTools.pens.recordingPen import RecordingPen
 
-    from ..shapes.topology import recording_topology
+    from .topology import recording_topology
 
     if not outline.recording or outline.bounds is None:
         return outline
@@ -461,7 +461,7 @@ def traced_radii(canvas: np.ndarray, convention=None) -> list[float]:
     radius for an arc, a few units for a square corner's anti-aliasing)."""
     from skimage.measure import find_contours
 
-    from ..shapes.bezier import polygon_area, resampled_turns
+    from .bezier import polygon_area, resampled_turns
     from ..shapes.convention import DEFAULT
 
     convention = convention or DEFAULT

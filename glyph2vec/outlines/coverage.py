@@ -10,7 +10,7 @@ import numpy as np
 from fontTools.misc.transform import Transform
 from fontTools.ttLib import TTFont
 
-from ..shapes.convention import DEFAULT, Convention
+from ..shapes.convention import Convention, DEFAULT
 
 if TYPE_CHECKING:
     from .outline import GlyphOutline

@@ -1,9 +1,9 @@
 """Whole letters: a model's glyph whose fitted outline has more pieces, or fewer counters, than its
 letter has in most training fonts is made whole where its own field shows the way, and fitted again
-(:func:`glyph2vec.fonts.pipeline.fit_outline_list`). An ``e`` whose bar the field
+(:func:`glyph2vec.outlines.pipeline.fit_outline_list`). An ``e`` whose bar the field
 draws as a valley just short of zero gets that bar; an ``e`` whose eye the field leaves as a hill just
 short of zero gets its eye; a gap or a filled bowl the field does not show stays as drawn
-(:func:`glyph2vec.shapes.topology.whole_ramp`). An outline face's solid letters are made whole before
+(:func:`glyph2vec.outlines.topology.whole_ramp`). An outline face's solid letters are made whole before
 each is drawn as its contour (:func:`whole_curve_ramp`).
 
 The letters' topology is counted on the training fonts' outlines (``char_metrics.json`` key
@@ -18,7 +18,7 @@ from functools import lru_cache
 
 import numpy as np
 
-from ..shapes.convention import DEFAULT, Convention
+from ..shapes.convention import Convention, DEFAULT
 from .policy import OutlineSettings, TidySettings
 
 #: A letter is held to its pieces (at most) or its counters (at least) where this share of the
@@ -40,9 +40,9 @@ def _bound(counts: dict, at_most: bool) -> int:
 @lru_cache(maxsize=None)
 def letter_topology(char: str):
     """The pieces a letter has at most and the counters it has at least in :data:`PRIOR_SHARE` of the
-    training fonts (:class:`~glyph2vec.shapes.topology.Topology`), or None for a character not counted."""
+    training fonts (:class:`~glyph2vec.outlines.topology.Topology`), or None for a character not counted."""
     from ..shapes.convention import char_metrics_document
-    from ..shapes.topology import Topology
+    from .topology import Topology
 
     counts = char_metrics_document().get("topology", {}).get(char)
     if counts is None:
@@ -78,7 +78,7 @@ def least_areas(settings: OutlineSettings, pitch: float, convention: Convention 
 
 
 def _whole_settings(tidy: TidySettings, convention: Convention):
-    from ..shapes.topology import WholeSettings
+    from .topology import WholeSettings
 
     s = convention.units_per_field
     return WholeSettings(join_depth=tidy.join_depth / s, open_depth=tidy.open_depth / s,
@@ -88,10 +88,10 @@ def _whole_settings(tidy: TidySettings, convention: Convention):
 def made_whole(field: np.ndarray, ramp, char: str | None, tidy: TidySettings, settings: OutlineSettings,
                convention: Convention = DEFAULT):
     """A model's glyph (its ramp and its field at the ramp's pixel centres and level,
-    :func:`glyph2vec.shapes.topology.field_on`) made whole towards its letter's topology
+    :func:`glyph2vec.outlines.topology.field_on`) made whole towards its letter's topology
     (:func:`letter_topology`; ``settings`` resolved): (the ramp, pieces joined, counters opened).
     numpy only: the outline workers run it."""
-    from ..shapes.topology import whole_ramp
+    from .topology import whole_ramp
 
     want = letter_topology(char) if char else None
     if ramp is None or want is None or not (tidy.join_depth or tidy.open_depth):
@@ -104,7 +104,7 @@ def made_whole(field: np.ndarray, ramp, char: str | None, tidy: TidySettings, se
 def whole_outline_job(job: tuple):
     """An outline worker's share of the whole-letters step: (field, ramp, letter, key, tidy, settings) ->
     the glyph's outline made whole, or None when nothing could be done."""
-    from .outline import glyph_outline
+    from .fit import glyph_outline
 
     field, ramp, letter, key, tidy, settings = job
     ramp, joined, opened = made_whole(field, ramp, letter, tidy, settings.resolved(from_curves=True))
@@ -117,7 +117,7 @@ def whole_curve_ramp(params, char: str | None, settings: OutlineSettings, conven
     what an outline face's glyph is drawn from (its contour, :func:`glyph2vec.shapes.raster.contour_ramp`)."""
     from ..charsets import key_char
     from ..shapes.raster import curve_ramp
-    from ..shapes.topology import field_on
+    from .topology import field_on
     from .policy import TIDY_CURVES
 
     resolved = settings.resolved(from_curves=True)

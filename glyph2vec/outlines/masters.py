@@ -1,8 +1,8 @@
 """Point-compatible masters for a variable font: one fitted outline, the default master's, moved onto
 each other master's own outline (fitted and tidied as that weight's static font is), so that every
 master has the same contours, points and point order (what gvar interpolates between) and each instance
-at a master's weight is that weight's static font as near as the default's points can draw it; then
-written as UFO masters, a designspace and the variable TTF ufo2ft compiles from them.
+at a master's weight is that weight's static font as near as the default's points can draw it (written
+as UFO masters, a designspace and the variable TTF by :mod:`glyph2vec.fonts.variable`).
 
 The points are fitted to the other outline's edge (least squares, both ways: the curve onto the edge,
 the edge onto the curve, the moves even along a contour); where the fit crosses itself, each point moved
@@ -72,7 +72,7 @@ class _Edge:
     def __init__(self, target: GlyphOutline, x_shift: float):
         from scipy.ndimage import distance_transform_edt
 
-        from ..shapes.bezier import flatten_recording
+        from .bezier import flatten_recording
 
         dx = target.x_shift - x_shift  # the target's placing less the moving outline's
         pad = FIT_MATCH + 4 * FIT_PITCH  # beyond it no point is matched
@@ -224,7 +224,7 @@ def _fitted(start: list, edge: _Edge) -> list:
 
 #: An on-curve point where the outline turns more than this (degrees) is matched between masters as a
 #: corner; its sides are probed this share of the way along them. Below the outline's own corner turn
-#: (:data:`glyph2vec.fonts.policy.CORNER_TURN`): a corner of one master may be a little rounder in another.
+#: (:data:`glyph2vec.outlines.policy.CORNER_TURN`): a corner of one master may be a little rounder in another.
 MATCHED_CORNER_TURN = 25.0
 SIDE_PROBE = 0.3
 #: A corner moves at most this many times as far as its sides do (an acute apex's sides meet far out).
@@ -431,7 +431,7 @@ def crossings(recording, flatness: float = 4.0) -> np.ndarray:
     """Where an outline's contours cross themselves or each other: (K, 2) points, font units."""
     from scipy.spatial import cKDTree
 
-    from ..shapes.bezier import flatten_recording
+    from .bezier import flatten_recording
 
     polys = [_densified(np.asarray(p, float)) for p in flatten_recording(recording, flatness)]
     if not polys:
@@ -464,10 +464,10 @@ def crossings(recording, flatness: float = 4.0) -> np.ndarray:
 def master_outlines(default: dict, targets: dict, workers=None) -> dict:
     """{key: GlyphOutline} of the default master and of another, each fitted on its own -> that master's
     outlines as the default's points moved onto them (point-compatible with the default's); shared with
-    the outline workers (:class:`glyph2vec.fonts.outline.OutlineWorkers`) when given."""
-    from .outline import each_shared
+    the outline workers (:class:`glyph2vec.outlines.fit.OutlineWorkers`) when given."""
+    from .fit import map_shared
 
-    return dict(zip(default, each_shared(workers, _moved_pair, [(o, targets.get(k)) for k, o in default.items()])))
+    return dict(zip(default, map_shared(workers, _moved_pair, [(o, targets.get(k)) for k, o in default.items()])))
 
 
 def _moved_pair(pair: tuple) -> GlyphOutline:
@@ -488,70 +488,3 @@ def compatible(masters: list[dict]) -> list[str]:
         if any(s != shapes[0] for s in shapes[1:]):
             bad.append(k)
     return bad
-
-
-#: STAT's flag for the axis value a style name leaves out (a Regular's).
-ELIDABLE = 0x2
-
-
-def _finish_variable(vf, tag: str, name: str, values: list, style_of, default) -> None:
-    """What release checks ask of a variable font beyond what ufo2ft writes: a STAT table naming every
-    instance's axis value (the default's elidable), and the smart-dropout 'prep' every written TrueType
-    font carries."""
-    from fontTools.otlLib.builder import buildStatTable
-
-    from .build import smart_dropout_prep
-
-    buildStatTable(vf, [{"tag": tag, "name": name, "values": [
-        {"value": v, "name": style_of(v), "flags": ELIDABLE if v == default else 0} for v in values]}], macNames=False)
-    vf["prep"] = smart_dropout_prep()
-
-
-def write_variable(masters: dict, default_weight: float, folder, family: str, style_of, kern: bool = True,
-                   axis: tuple = ("wght", "Weight"), instances: list | None = None) -> dict:
-    """Masters {weight: {key: GlyphOutline}} -> in ``folder`` (which exists): one UFO a master, the
-    designspace (axis ``wght`` over the masters' weights, the default at ``default_weight``, an instance a
-    master) and the variable TTF ufo2ft compiles from it. -> {"designspace": path, "variable": path,
-    "masters": [paths]}."""
-    from pathlib import Path
-
-    import ufo2ft
-    from fontTools.designspaceLib import AxisDescriptor, DesignSpaceDocument, InstanceDescriptor, SourceDescriptor
-
-    from .build import kerning_pairs
-    from .metadata import postscript_name
-    from .ufo import build_ufo
-
-    folder = Path(folder)
-    pairs = kerning_pairs(masters[default_weight]) if kern else {}
-    doc = DesignSpaceDocument()
-    tag, name = axis
-    axis = AxisDescriptor()
-    axis.tag, axis.name = tag, name
-    axis.minimum, axis.default, axis.maximum = min(masters), default_weight, max(masters)
-    doc.addAxis(axis)
-    paths = []
-    fonts = {}
-    for w, outs in sorted(masters.items()):
-        ufo = build_ufo(outs, family=family, style=style_of(w), kern=kern, pairs=pairs)
-        path = folder / f"{postscript_name(family, style_of(w))}.ufo"
-        ufo.save(path, overwrite=True)
-        fonts[w] = ufo
-        src = SourceDescriptor()
-        src.path, src.filename, src.font = str(path), path.name, ufo
-        src.familyName, src.styleName, src.location = family, style_of(w), {name: w}
-        doc.addSource(src)
-        paths.append(path)
-    for w in (sorted(masters) if instances is None else instances):
-        inst = InstanceDescriptor()
-        inst.familyName, inst.styleName, inst.location = family, style_of(w), {name: w}
-        inst.postScriptFontName = postscript_name(family, style_of(w))
-        doc.addInstance(inst)
-    ds_path = folder / f"{postscript_name(family, 'Variable')}.designspace"
-    doc.write(str(ds_path))
-    vf = ufo2ft.compileVariableTTF(doc)
-    _finish_variable(vf, tag, name, [i.location[name] for i in doc.instances], style_of, default_weight)
-    vf_path = folder / f"{postscript_name(family, 'VF')}.ttf"
-    vf.save(str(vf_path))
-    return {"designspace": ds_path, "variable": vf_path, "masters": paths}
-

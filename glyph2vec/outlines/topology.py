@@ -76,7 +76,7 @@ def ink_topology(ink: np.ndarray, least_piece: float = 0.0, least_hole: float = 
 @dataclass(frozen=True)
 class WholeSettings:
     """How far :func:`whole_ramp` may go to make a glyph whole, field units (the written fonts' policy:
-    :class:`glyph2vec.fonts.policy.TidySettings`, through :mod:`glyph2vec.fonts.whole`)."""
+    :class:`glyph2vec.outlines.policy.TidySettings`, through :mod:`glyph2vec.outlines.mend`)."""
 
     join_depth: float  # a valley at most this far above zero along its lowest way is joined (0: never)
     open_depth: float  # a hill at most this far below zero is opened as a counter (0: never)
@@ -89,8 +89,8 @@ def field_on(params, ramp) -> np.ndarray:
     pixel centres of a ramp's grid, (H, W)."""
     import torch
 
-    from . import implicit
-    from .raster import active_distance
+    from ..shapes import implicit
+    from ..shapes.raster import active_distance
 
     h, w = ramp.values.shape
     pts = implicit.pixel_centres(h, w, ramp.window)

@@ -1,27 +1,27 @@
 """The outline pipeline: one font's glyphs, from a model's curves or a followed image to the outlines every
-writer takes (fonts, UFOs, SVGs), in one chain under one :class:`~glyph2vec.fonts.policy.OutlineSettings`:
+writer takes (fonts, UFOs, SVGs), in one chain under one :class:`~glyph2vec.outlines.policy.OutlineSettings`:
 
-1. **level** (:mod:`glyph2vec.fonts.level`): a model's stem letters brought to one stem width by the level
+1. **stems** (:mod:`glyph2vec.outlines.stems`): a model's stem letters brought to one stem width by the level
    their field is outlined at;
-2. **fit** (:func:`glyph2vec.fonts.outline.fit_each`, in the outline workers where started): each glyph's
-   zero level traced, cleaned and fitted with quadratic splines (:func:`glyph2vec.fonts.outline.glyph_outline`);
-3. **whole** (:mod:`glyph2vec.fonts.whole`): a glyph that came out in more pieces or with fewer counters than
+2. **fit** (:func:`glyph2vec.outlines.fit.fit_glyphs`, in the outline workers where started): each glyph's
+   zero level traced, cleaned and fitted with quadratic splines (:func:`glyph2vec.outlines.fit.glyph_outline`);
+3. **mend** (:mod:`glyph2vec.outlines.mend`): a glyph that came out in more pieces or with fewer counters than
    its letter has is made whole where its field shows the way, and fitted again;
-4. **tidy** (:mod:`glyph2vec.fonts.tidy`): zones, straight lines and stems of the font put right;
+4. **tidy** (:mod:`glyph2vec.outlines.tidy`): zones, straight lines and stems of the font put right;
 5. **topology check**: a glyph the tidy step would break keeps its fitted outline.
 
-The corners (:mod:`glyph2vec.fonts.corners`) are drawn after it by the style-transfer job. To change how
-stems are evened, open :mod:`glyph2vec.fonts.level`; how a glyph is traced and fitted,
-:mod:`glyph2vec.fonts.outline`; what a tidy font looks like, :mod:`glyph2vec.fonts.tidy`.
+The corners (:mod:`glyph2vec.outlines.corners`) are drawn after it by the style-transfer job. To change how
+stems are evened, open :mod:`glyph2vec.outlines.stems`; how a glyph is traced and fitted,
+:mod:`glyph2vec.outlines.fit`; what a tidy font looks like, :mod:`glyph2vec.outlines.tidy`.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from ..progress import SILENT, Progress
+from ..progress import Progress, SILENT
 from ..shapes.convention import DEFAULT
-from .outline import OutlineWorkers, each_shared, fit_each
+from .fit import OutlineWorkers, fit_glyphs, map_shared
 from .policy import OutlineSettings
 
 
@@ -39,8 +39,8 @@ def fit_outline_list(items: list, settings: OutlineSettings = OutlineSettings(),
                      workers: OutlineWorkers | None = None, one_font: bool = True,
                      progress: Progress = SILENT) -> list:
     """[(P, a sampled field or a ramp, char or None)] of one font -> its outlines: a model's stem letters
-    brought to one stem by their fields' level (:mod:`glyph2vec.fonts.level`), fitted
-    (:func:`fit_each`), then tidied as one font (:func:`glyph2vec.fonts.tidy.tidy_outlines`: zones,
+    brought to one stem by their fields' level (:mod:`glyph2vec.outlines.stems`), fitted
+    (:func:`fit_glyphs`), then tidied as one font (:func:`glyph2vec.outlines.tidy.tidy_outlines`: zones,
     straight lines, stems, clean points) unless ``settings.tidy`` is None; ``one_font`` False: glyphs
     of no common font (the frames of a walk), each tidied alone. The one outline path of every
     writer: fonts, UFOs and SVGs. ``progress`` is told the glyphs fitted (:class:`glyph2vec.progress.Progress`)."""
@@ -55,19 +55,19 @@ def fit_outline_list(items: list, settings: OutlineSettings = OutlineSettings(),
         tidy = followed_tidy(float(np.median([P.pitch for P, _ in items]))) if followed and items else TIDY_CURVES
     progress.stage("outlines", len(items))
     if not tidy:
-        return fit_each(items, settings, jobs, workers, progress)
+        return fit_glyphs(items, settings, jobs, workers, progress)
     curves = [k for k, (P, _) in enumerate(items) if P is not None and not isinstance(P, (SampledField, Ramp))]
     params = {k: items[k][0] for k in curves}
     levels = {}
-    if tidy.level_tolerance and curves and one_font:  # a model's stems evened by their fields' level (fonts.level)
-        from .level import levelled_ramp, stem_levels
+    if tidy.level_tolerance and curves and one_font:  # a model's stems evened by their fields' level (outlines.stems)
+        from .stems import levelled_ramp, stem_levels
 
         items, resolved = list(items), settings.resolved(from_curves=True)
         for k, level in zip(curves, stem_levels([items[k] for k in curves], tidy)):
             if level:
                 ramp, levels[k] = levelled_ramp(items[k][0], level, resolved)
                 items[k] = (ramp, items[k][1])
-    fitted = fit_each(items, settings, jobs, workers, progress)
+    fitted = fit_glyphs(items, settings, jobs, workers, progress)
     progress.stage("tidying")
     if curves and (tidy.join_depth or tidy.open_depth):
         fitted = _made_whole(fitted, items, params, levels, tidy, settings, workers)
@@ -84,8 +84,8 @@ def _topology_kept(fitted: list, tidied: list, settings: OutlineSettings) -> lis
     """The tidied outlines, but a glyph's fitted one where tidying changed its pieces or counters (points
     moved onto a zone or an italic stem line can make a thin stroke's two sides cross: the tidy step
     puts a glyph right, it must not break it)."""
-    from ..shapes.topology import recording_topology
-    from .whole import least_units
+    from .topology import recording_topology
+    from .mend import least_units
 
     least = least_units(settings)
     return [t if t is f or t.recording == f.recording
@@ -98,13 +98,13 @@ def _made_whole(fitted: list, items: list, params: dict, levels: dict, tidy, set
     """The fitted outlines of a model's glyphs (``params``: item index -> curve parameters, ``levels``: the
     level each was outlined at) that came out in more pieces or with fewer counters than their letters
     have in most training fonts, made whole where their fields show the way and fitted again
-    (:mod:`glyph2vec.fonts.whole`; shared with the outline workers when they are started); the others as
+    (:mod:`glyph2vec.outlines.mend`; shared with the outline workers when they are started); the others as
     they are. Counted on the outline itself, so only the few glyphs that need it pay for the field."""
     from ..charsets import key_char
     from ..shapes.contours import Ramp
     from ..shapes.raster import curve_ramp
-    from ..shapes.topology import field_on, recording_topology
-    from .whole import least_units, letter_topology, whole_outline_job
+    from .topology import field_on, recording_topology
+    from .mend import least_units, letter_topology, whole_outline_job
 
     resolved = settings.resolved(from_curves=True)
     least = least_units(settings)
@@ -124,7 +124,7 @@ def _made_whole(fitted: list, items: list, params: dict, levels: dict, tidy, set
         field = field_on(P, ramp) - levels.get(k, 0.0) / DEFAULT.units_per_field
         jobs.append((field, ramp, letter, c, tidy, settings))
         where.append(k)
-    done = each_shared(workers, whole_outline_job, jobs)
+    done = map_shared(workers, whole_outline_job, jobs)
     fitted = list(fitted)
     for k, o in zip(where, done):
         if o is not None:

@@ -1,6 +1,6 @@
 """A glyph's field becomes a font outline here (:func:`glyph_outline`, under the policy of
-:mod:`glyph2vec.fonts.policy`): the fitted outline's value type, and the pool that fits many
-glyphs in worker processes started safely on every platform (torch never enters a worker).
+:mod:`glyph2vec.outlines.policy`; the value it makes: :mod:`glyph2vec.outlines.outline`), and the pool
+that fits many glyphs in worker processes started safely on every platform (torch never enters a worker).
 
 The field -> font-units mapping, with its single y-flip, is :meth:`Convention.field_to_font`; this
 module only composes with it.
@@ -8,63 +8,14 @@ module only composes with it.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-
 import numpy as np
-from fontTools.pens.boundsPen import BoundsPen
 from fontTools.pens.recordingPen import RecordingPen
 
 from ..errors import Glyph2vecError
-from ..progress import SILENT, Progress
-from ..shapes.convention import DEFAULT, Convention, char_metrics
+from ..progress import Progress, SILENT
+from ..shapes.convention import Convention, DEFAULT, char_metrics
+from .outline import GlyphOutline, recording_bounds
 from .policy import OutlineSettings
-
-
-def recording_bounds(recording) -> tuple | None:
-    """(xMin, yMin, xMax, yMax) of a pen recording's outline (fontTools' BoundsPen), None when it has none:
-    the one measure of an outline's bounds."""
-    from fontTools.pens.recordingPen import replayRecording
-
-    bp = BoundsPen(None)
-    replayRecording(recording, bp)
-    return bp.bounds
-
-
-@dataclass(frozen=True)
-class GlyphOutline:
-    """A fitted outline in font units (y up), TrueType orientation, no overlaps."""
-
-    recording: tuple  # RecordingPen value
-    bounds: tuple | None  # (xMin, yMin, xMax, yMax) or None when empty
-    advance: int
-    x_shift: float = 0.0  # X = units_per_field * x + x_shift maps the field onto this outline
-
-    def draw(self, pen) -> None:
-        from fontTools.pens.recordingPen import replayRecording
-
-        replayRecording(self.recording, pen)
-
-    @classmethod
-    def from_recording(cls, recording, advance: int, x_shift: float = 0.0) -> "GlyphOutline":
-        """The outline of a pen recording, its bounds measured (:func:`recording_bounds`); a recording
-        with no outline gives an empty glyph (no contours, no bounds)."""
-        bounds = recording_bounds(recording) if recording else None
-        return cls(tuple(recording) if bounds else (), bounds, advance, x_shift)
-
-    def scaled(self, factor: float) -> "GlyphOutline":
-        """The outline ``factor`` times as large about its ink's left edge on the baseline (its side
-        bearings kept, its points on whole units): a glyph drawn smaller on the canvas than it was written
-        (a descender deeper than the canvas holds) brought back to its written size and place."""
-        if factor == 1.0 or self.bounds is None:
-            return self
-        x0 = self.bounds[0]
-        def scale(pt):  # a TrueType contour of off-curve points only ends its qCurveTo with None
-            return None if pt is None else (round(x0 + (pt[0] - x0) * factor), round(pt[1] * factor))
-
-        rec = tuple((op, tuple(scale(pt) for pt in args)) for op, args in self.recording)
-        bounds = recording_bounds(rec)
-        right = self.advance - self.bounds[2]
-        return GlyphOutline(rec, bounds, int(round(bounds[2] + right)), x0 + (self.x_shift - x0) * factor)
 
 
 def side_bearings(char: str | None, convention: Convention = DEFAULT) -> tuple[float, float]:
@@ -87,13 +38,13 @@ def glyph_outline(params, convention: Convention = DEFAULT, settings: OutlineSet
     spurs under ``clean_radius`` removed: :func:`glyph2vec.shapes.contours.clean_contours`), is mapped
     to font units by :meth:`Convention.field_to_font` (the y-flip), shifted so the ink starts at
     the left side bearing, fitted by least-squares cubics turned quadratic by cu2qu (corners kept sharp,
-    on-curve points at the extrema: :func:`glyph2vec.shapes.bezier.fit_closed_spline`) and cleaned by
+    on-curve points at the extrema: :func:`glyph2vec.outlines.bezier.fit_closed_spline`) and cleaned by
     skia-pathops (TrueType winding: outer contours clockwise). ``char`` spaces the glyph with
     that character's side bearings (:func:`side_bearings`).
     """
     import pathops
 
-    from ..shapes.bezier import FitSettings, fit_closed_spline, polygon_area
+    from .bezier import FitSettings, fit_closed_spline, polygon_area
     from ..shapes.contours import Ramp, SampledField, clean_contours
 
     sampled = isinstance(params, SampledField) or (isinstance(params, Ramp) and not params.from_curves)
@@ -146,7 +97,8 @@ def _warm() -> list[str]:
     import pathops
     from scipy import ndimage
 
-    from ..shapes import bezier, contours
+    from . import bezier
+    from ..shapes import contours
 
     return [m.__name__ for m in (pathops, ndimage, bezier, contours)]
 
@@ -180,7 +132,7 @@ class OutlineWorkers:
             stop_pool(self.pool)
 
 
-def fit_each(items: list, settings: OutlineSettings = OutlineSettings(), jobs: int | None = None,
+def fit_glyphs(items: list, settings: OutlineSettings = OutlineSettings(), jobs: int | None = None,
              workers: OutlineWorkers | None = None, progress: Progress = SILENT) -> list:
     """[(P, a sampled field or a ramp, char or None)] -> outlines, fitted on ``jobs`` CPUs (default: the
     CPUs this process may use; 1: here alone), or with ``workers`` started ahead: the glyphs are shared
@@ -212,7 +164,7 @@ def fit_each(items: list, settings: OutlineSettings = OutlineSettings(), jobs: i
             workers.pool.shutdown(wait=True)
 
 
-def each_shared(workers: OutlineWorkers | None, job, items: list) -> list:
+def map_shared(workers: OutlineWorkers | None, job, items: list) -> list:
     """``[job(item) for item in items]``, shared with the outline workers when there are any (``job`` a
     function of a module that does not import torch)."""
     if workers is None or workers.pool is None or len(items) < 2:

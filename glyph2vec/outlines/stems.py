@@ -6,14 +6,14 @@ A model draws each glyph of a font on its own, and its stems come out a few perc
 whole glyph by the same amount everywhere, so its shape is kept and its stem meets the font's. The
 stems are read from the field itself (:func:`glyph2vec.shapes.raster.left_runs`), on lines across the
 stem letters' lower half, so a stem that is no straight line (a brush face, an italic) is evened too;
-the straight ones are evened again on the outline by :func:`glyph2vec.fonts.tidy.even_stems`.
+the straight ones are evened again on the outline by :func:`glyph2vec.outlines.tidy.even_stems`.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from ..shapes.convention import DEFAULT, Convention
+from ..shapes.convention import Convention, DEFAULT
 from .policy import OutlineSettings, TidySettings
 
 #: The letters whose left stem is read and evened, capitals and lowercase apart: the stem letters a
@@ -67,11 +67,11 @@ def stem_levels(items: list, settings: TidySettings, convention: Convention = DE
 
 
 def _topology(ramp, settings: OutlineSettings, convention: Convention):
-    """Pieces and counters of a ramp as it will be outlined (:mod:`glyph2vec.fonts.whole`): closed and
+    """Pieces and counters of a ramp as it will be outlined (:mod:`glyph2vec.outlines.mend`): closed and
     opened as :func:`glyph2vec.shapes.contours.clean_contours` does, specks and holes under the settings'
     areas not counted (a level that opens a seam inside the ink opens a crack the closing fills again)."""
-    from ..shapes.topology import ink_topology
-    from .whole import ink_as_outlined, least_areas
+    from .topology import ink_topology
+    from .mend import ink_as_outlined, least_areas
 
     ink = ink_as_outlined(settings, ramp.pitch, convention)(ramp.values)
     return ink_topology(ink, *least_areas(settings, ramp.pitch, convention))

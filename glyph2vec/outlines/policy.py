@@ -34,13 +34,13 @@ CURVES = dict(tolerance=20.0, corner_angle=55.0, clean_radius=12.0, spur_radius=
 
 #: Degrees an outline turns at an on-curve point for the point to be a corner, not a smooth point (a smooth
 #: point's handles are in line within a few degrees): the tidy step's (``TidySettings.corner_turn``) and the
-#: rounded corners' (:mod:`glyph2vec.fonts.corners`).
+#: rounded corners' (:mod:`glyph2vec.outlines.corners`).
 CORNER_TURN = 30.0
 
 
 @dataclass(frozen=True)
 class TidySettings:
-    """The tidy step's tolerances (:mod:`glyph2vec.fonts.tidy`), named once; lengths in font units of
+    """The tidy step's tolerances (:mod:`glyph2vec.outlines.tidy`), named once; lengths in font units of
     the written fonts (a cap height of 700)."""
 
     zone_tolerance: float = 24.0  # a flat edge or extremum this near a zone is put on it (3.4% of the cap height;
@@ -61,9 +61,9 @@ class TidySettings:
     stem_tolerance: float = 0.16  # stems within this share of their cluster's width are made one width
     straight_curve: float = 2.0  # a curve whose handles lie this near its chord is a line
     level_tolerance: float = 0.2  # a model's glyph whose stem is within this share of its font's is made
-    #   that width by its field's level, before fitting (:mod:`glyph2vec.fonts.level`; 0: not)
+    #   that width by its field's level, before fitting (:mod:`glyph2vec.outlines.stems`; 0: not)
     join_depth: float = 29.0  # a model's glyph in more pieces than its letter has is joined along its field's
-    #   lowest way where that way stays this near zero (1.5 canvas pixels; :mod:`glyph2vec.fonts.whole`; 0: not)
+    #   lowest way where that way stays this near zero (1.5 canvas pixels; :mod:`glyph2vec.outlines.mend`; 0: not)
     open_depth: float = 29.0  # a counter its letter has and the glyph lacks is opened at its field's highest
     #   hill inside the ink where the hill comes this near zero (0: not)
     join_width: float = 19.0  # a joining stroke is at least this wide (a canvas pixel; more than the spurs CURVES
