@@ -202,7 +202,15 @@ def _detailed(model_d: np.ndarray, images: np.ndarray, factor: int, settings: Fo
     times to the same scale (its zero crossing unchanged)."""
     pitch = 2.0 / images.shape[-1]
     w = confidence(images, factor, settings)
-    return w * (images - 0.5) * pitch + (1.0 - w) * model_d / factor
+    # w * (images - 0.5) * pitch + (1 - w) * model_d / factor, in two arrays rather than seven (the same values)
+    own = images - 0.5
+    np.multiply(w, own, out=own)
+    own *= pitch
+    np.subtract(1.0, w, out=w)
+    w *= model_d
+    w /= factor
+    own += w
+    return own
 
 
 def follow_fields(params: torch.Tensor, images: np.ndarray, settings: FollowSettings = FollowSettings(),
