@@ -11,6 +11,7 @@ from __future__ import annotations
 import sys
 import time
 from contextlib import closing
+from dataclasses import replace
 from pathlib import Path
 
 import click
@@ -91,8 +92,6 @@ def _outline_settings(tolerance: float | None, tidy_off: bool = False):
     from .outlines.policy import OutlineSettings
 
     settings = OutlineSettings() if tolerance is None else OutlineSettings(tolerance=tolerance)
-    from dataclasses import replace
-
     return replace(settings, tidy=None) if tidy_off else settings
 
 
@@ -1105,16 +1104,20 @@ def style_transfer(obj, refs, output, fmt, family, style, ref_char, chars, refin
         raise click.UsageError("--variable writes a TrueType variable font (and UFO masters): leave out --format")
     if ref_char is not None and len(ref_char) != 1:
         fail("--char names the letter of a single reference image (one character)")
+    from .jobs.transfer_job import StyleTransferJob
+
+    job = StyleTransferJob(refs=tuple(unique_paths(refs)), output=output, fmt=fmt or "ttf", family=family, style=style,
+                           ref_char=ref_char, chars=chars, refine_steps=refine, svg_dir=svg_dir, curves=curves_out,
+                           preview=preview, checkpoint=checkpoint, settings=_outline_settings(tolerance, no_tidy),
+                           kern=not no_kern, hint=not no_hint, as_solid=as_solid, corner_radius=corner_radius,
+                           weights=weights, variable=variable, report_json=json_out, unicase=not no_unicase,
+                           force=force, ufo_curves=ufo_curves)
     if each is not None:
         from .jobs.each import TransferEach
 
         if output.suffix.lower() in (".ttf", ".otf", ".woff2") or output.is_file():
             raise click.UsageError(f"-o {output}: with --each, -o names the folder for the fonts")
-        converter = TransferEach(fmt=fmt or "ttf", ufo_curves=ufo_curves, family=family, style=style,
-                                 ref_char=ref_char, chars=chars, refine_steps=refine, checkpoint=checkpoint,
-                                 settings=_outline_settings(tolerance, no_tidy), kern=not no_kern, hint=not no_hint,
-                                 as_solid=as_solid, corner_radius=corner_radius, unicase=not no_unicase)
-        run_each(obj, each, output, converter, jobs, force, fail_fast, shard, summary)
+        run_each(obj, each, output, TransferEach(job), jobs, force, fail_fast, shard, summary)
         return
     if not refs:
         raise click.UsageError("give the reference image(s), or --each REFS_DIR for a batch of fonts")
@@ -1133,18 +1136,12 @@ def style_transfer(obj, refs, output, fmt, family, style, ref_char, chars, refin
     progress = TerminalProgress(obj)
     progress.stage("starting")
     with OutlineWorkers(None if len(chars or ALNUM) >= PARALLEL_MIN_GLYPHS else 1) as workers, closing(progress):
-        from .jobs.transfer import StyleTransferJob, run_style_transfer
+        from .jobs.transfer import run_style_transfer
         from .models.inference import use_threads
 
         use_threads(jobs)  # the CPUs this process may use, as vectorize
-        job = StyleTransferJob(refs=tuple(unique_paths(refs)), output=output, fmt=fmt, family=family, style=style,
-                               ref_char=ref_char, chars=chars,
-                               refine_steps=refine, svg_dir=svg_dir, curves=curves_out, preview=preview,
-                               checkpoint=checkpoint, settings=_outline_settings(tolerance, no_tidy), kern=not no_kern,
-                               hint=not no_hint, as_solid=as_solid, corner_radius=corner_radius, weights=weights,
-                               variable=variable, report_json=json_out, unicase=not no_unicase,
-                               force=force, ufo_curves=ufo_curves)
-        report = run_style_transfer(job, log=obj.info, warn=obj.warn, workers=workers, progress=progress)
+        report = run_style_transfer(replace(job, fmt=fmt), log=obj.info, warn=obj.warn, workers=workers,
+                                    progress=progress)
     if weights:
         obj.info(f"wrote {', '.join(map(str, report.written))} ({plural(report.glyphs, 'glyph')}) in "
                  f"{sum(report.timings.values()):.2f} s")

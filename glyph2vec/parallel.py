@@ -26,6 +26,8 @@ def usable_cpus() -> int:
 def _worker_start() -> None:
     """A worker leaves stops from outside (Ctrl-C, SIGTERM, SIGHUP) to its parent, which reports them once
     and ends the pool; and it watches its parent, ending itself when the parent is gone."""
+    import atexit
+    import gc
     import signal
     import threading
 
@@ -33,6 +35,7 @@ def _worker_start() -> None:
 
     for s in STOP_SIGNALS:
         signal.signal(s, signal.SIG_IGN)
+    atexit.register(gc.freeze)  # at its end, the collector's last passes over what it built are skipped
     threading.Thread(target=_watch_parent, name="glyph2vec-parent-watch", daemon=True).start()
 
 

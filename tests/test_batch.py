@@ -319,5 +319,7 @@ def test_the_default_jobs_start_a_worker_only_for_enough_glyphs(tmp_path):
     assert batch.default_jobs(fonts, VectorizeEach(), 2) == 1  # 3 glyphs: one process
     assert batch.default_jobs(fonts, TransferEach(), 2) == 2  # 3 x 62 glyphs: both CPUs
     assert batch.default_jobs(fonts, TransferEach(), 16) == 3  # no more workers than fonts
-    assert batch.default_jobs(fonts, TransferEach(chars="HO"), 16) == 1
+    from glyph2vec.jobs.transfer_job import StyleTransferJob
+
+    assert batch.default_jobs(fonts, TransferEach(StyleTransferJob(refs=(), output=tmp_path, chars="HO")), 16) == 1
     assert batch.default_jobs(fonts[:1], TransferEach(), 16) == 1

@@ -5,11 +5,12 @@ workers import the jobs (and torch) when they convert their first font."""
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 from ..errors import InputError
 from ..outlines.policy import OutlineSettings
+from .transfer_job import StyleTransferJob
 
 #: A sheet's split, shown beside its font in a batch: ``<name>-preview.png``.
 PREVIEW_SUFFIX = "-preview.png"
@@ -89,46 +90,31 @@ class VectorizeEach:
 
 @dataclass(frozen=True)
 class TransferEach:
-    """``style-transfer``'s options for every font of a batch (``style-transfer --each``): a reference
-    image, or a folder of references of one style, becomes ``<name>.<fmt>``."""
+    """``style-transfer``'s options for every font of a batch (``style-transfer --each``): one job, whose
+    references, output and family each font replaces (a reference image, or a folder of references of one
+    style, becomes ``<name>.<fmt>``)."""
 
-    fmt: str = "ttf"  # ttf, otf, woff2 or ufo
-    ufo_curves: str = "quadratic"  # a UFO's outlines: quadratic or cubic
-    family: str = "Glyph2vec Transfer"  # each font's family: this, then the font's name (family_of)
-    style: str = "Regular"
-    ref_char: str | None = None  # the letter of every single reference (None: its file name's, else read)
-    chars: str | None = None  # characters to generate (None: the model's set)
-    refine_steps: int | None = None  # style refinement steps (None: the job's measured default)
-    checkpoint: Path | None = None  # transfer checkpoint (None: the shipped one)
-    settings: OutlineSettings = OutlineSettings()
-    kern: bool = True  # a kern feature from the outlines
-    hint: bool = True  # a TrueType font hinted by ttfautohint
-    as_solid: bool = False  # every reference taken as a solid letter (no outline, inline or stencil reading)
-    corner_radius: float | None = None  # convex corners rounded to this radius (None: read from the references)
-    unicase: bool = True  # a letter whose other case the font lacks stands for it
+    job: StyleTransferJob = StyleTransferJob(refs=(), output=Path())
 
     def outputs(self, font) -> list[str]:
-        return [f"{font.name}.{self.fmt}"]
+        return [f"{font.name}.{self.job.fmt}"]
 
     def glyphs(self, font) -> int:
         """The glyphs a font makes: its characters."""
-        return len(self.chars) if self.chars else SHEET_GLYPHS
+        return len(self.job.chars) if self.job.chars else SHEET_GLYPHS
 
     def convert(self, font, stage: Path, threads: int):
         """One font of the batch, written into ``stage`` under :meth:`outputs`' name: a JobReport."""
-        from ..outlines.fit import OutlineWorkers
         from ..models.inference import use_threads
-        from .transfer import StyleTransferJob, run_style_transfer
+        from ..outlines.fit import OutlineWorkers
+        from .transfer import run_style_transfer
 
-        if self.ref_char is not None and len(font.inputs) != 1:
+        if self.job.ref_char is not None and len(font.inputs) != 1:
             raise InputError(f"{font.source}: --char names the letter of a single reference; this folder holds "
                              f"{len(font.inputs)} images")
         warnings = []
-        job = StyleTransferJob(refs=tuple(font.inputs), output=stage / self.outputs(font)[0], fmt=self.fmt,
-                               ufo_curves=self.ufo_curves, family=family_of(self.family, font), style=self.style,
-                               ref_char=self.ref_char, chars=self.chars, refine_steps=self.refine_steps,
-                               checkpoint=self.checkpoint, settings=self.settings, kern=self.kern, hint=self.hint,
-                               as_solid=self.as_solid, corner_radius=self.corner_radius, unicase=self.unicase)
+        job = replace(self.job, refs=tuple(font.inputs), output=stage / self.outputs(font)[0],
+                      family=family_of(self.job.family, font), force=False)
         with OutlineWorkers(threads) as workers:
             use_threads(threads)
             report = run_style_transfer(job, warn=warnings.append, workers=workers)

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass
 from functools import lru_cache
 from pathlib import Path
 
@@ -26,40 +25,13 @@ from ..models.inference import (FOLLOW_REF_STEPS, LOW_CONFIDENCE, bank_fonts, de
                                 recognise, transfer_params)
 from ..shapes.curves import Curves, save_curves
 from .report import JobReport
+from .transfer_job import StyleTransferJob
 
 
 #: Style refinement steps of ``style-transfer`` unless told otherwise: measured in BENCHMARKS.md on 30
 #: val fonts, 20 steps gave SSIM A–Z 0.8535 against 0.8537 without and 80 steps 0.8478, for +0.3 s
 #: and +0.4 s a font, so the default is none (the reference letters still follow their images).
 DEFAULT_STYLE_REFINE_STEPS = 0
-
-
-@dataclass(frozen=True)
-class StyleTransferJob:
-    refs: tuple  # reference image paths (one font)
-    output: Path  # the font to write
-    fmt: str = "ttf"  # ttf, otf, woff2 or ufo
-    ufo_curves: str = "quadratic"  # a UFO's outlines: quadratic (the TTF's points) or cubic
-    family: str = "Glyph2vec Transfer"
-    style: str = "Regular"
-    ref_char: str | None = None  # the letter of a single reference (else its file name's, else recognised)
-    chars: str | None = None  # characters to generate (None: the model's set)
-    refine_steps: int | None = None  # style refinement steps (None: DEFAULT_STYLE_REFINE_STEPS)
-    svg_dir: Path | None = None
-    curves: Path | None = None
-    preview: Path | None = None
-    checkpoint: Path | None = None
-    settings: OutlineSettings = OutlineSettings()
-    kern: bool = True  # a GPOS kern feature from the outlines
-    hint: bool = True  # a TrueType font hinted by ttfautohint
-    as_solid: bool = False  # take every reference as a solid letter (no outline, inline or stencil reading)
-    corner_radius: float | None = None  # convex corners rounded to this radius, font units (None: read from the
-    #   references, outlines.corners.reference_style: round, square or a pixel face; 0: as the model draws them)
-    weights: tuple | None = None  # a family: one font a weight (100-900), written into the folder ``output``
-    variable: bool = False  # with weights: one variable TTF (axis wght), its designspace and UFO masters instead
-    report_json: Path | None = None  # the report written as JSON here too (--json)
-    unicase: bool = True  # a letter whose other case the font lacks stands for it (fonts.metadata.font_metadata)
-    force: bool = False
 
 
 def write_report_json(report: JobReport, path: Path) -> None:
