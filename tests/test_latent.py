@@ -130,7 +130,9 @@ def test_style_transfer_runs_on_a_latent_checkpoint(fonts, tmp_path):
     save_checkpoint(tmp_path / "t.pt", m, {})
     Image.fromarray(fonts.images[1, 0]).save(tmp_path / "O.png")
     base = ["style-transfer", str(tmp_path / "O.png"), "--checkpoint", str(tmp_path / "t.pt")]
-    r = CliRunner().invoke(main, base + ["-o", str(tmp_path / "f.ttf")])
+    # untidied: an untrained model's glyphs come out in many pieces, which the tidy step's mending searches
+    # for seconds (the tidy step has its own tests, and test_transfer runs it through this command)
+    r = CliRunner().invoke(main, base + ["--no-tidy", "-o", str(tmp_path / "f.ttf")])
     assert r.exit_code == 0, r.output
     assert_valid_font(tmp_path / "f.ttf")
     r = CliRunner().invoke(main, base + ["--refine", "3", "-o", str(tmp_path / "g.ttf")])

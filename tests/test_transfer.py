@@ -139,8 +139,9 @@ def test_style_transfer_cli_writes_a_valid_font(two_fonts, tmp_path):
     assert r.exit_code == 1 and "unknown font type" in r.output and "Traceback" not in r.output
     # an unnamed reference is recognised by the classifier (an untrained one: low confidence, said so)
     Image.fromarray(two_fonts.images[1, 2]).save(tmp_path / "ref.png")
+    # untidied (the first run tidies): an untrained model's many pieces cost the mending seconds
     r = CliRunner().invoke(main, ["style-transfer", str(tmp_path / "ref.png"), "--checkpoint", str(tmp_path / "t.pt"),
-                                  "--refine", "0", "-o", str(tmp_path / "g.otf")])
+                                  "--refine", "0", "--no-tidy", "-o", str(tmp_path / "g.otf")])
     assert r.exit_code == 0, r.output
     assert "read as" in r.output
     assert_valid_font(tmp_path / "g.otf")
