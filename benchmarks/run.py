@@ -5,7 +5,7 @@
 
 Run from the repository root. The parts (backend, dataset, model, outlines, fonts, inputs, large,
 sheets, transfer, generated, ufo, fontbakery, fuzz, startup, batch, structure, drawings, templates, family, whole,
-hostile, jobs, profile) live in the
+hostile, jobs, marks, profile) live in the
 modules of this folder
 (``generated`` in outlines, ``ufo`` and ``fontbakery`` in fonts); sections whose inputs are missing (the
 corpus, the datasets) are reported as skipped, and ``--skip`` keeps a part's previous sections.
@@ -46,6 +46,7 @@ PARTS = {
     "whole": ("## Whole letters",),
     "hostile": ("## Hostile inputs",),
     "jobs": ("## Batch workers",),
+    "marks": ("## Punctuation placement",),
     "profile": ("## Profile",),
 }
 
@@ -112,7 +113,7 @@ def main(argv=None) -> None:
     # imported here, not at the top: a worker the jobs spawn imports this module as its parent's main, and
     # should import no more than a user's ``glyph2vec`` command does (no torch, no benchmark)
     from benchmarks import (backend, batch, dataset, drawings, family, fonts, fuzz, hostile, inputs, jobs, large,
-                            model, outlines, profile, sheets, startup, structure, templates, transfer, whole)
+                            marks, model, outlines, profile, sheets, startup, structure, templates, transfer, whole)
 
     previous = previous_sections(a.out)
     machine = (f"{platform.machine()} with {os.cpu_count()} cores, torch {torch.__version__} "
@@ -161,6 +162,7 @@ def main(argv=None) -> None:
         "whole": lambda: whole.bench_whole(lines, a.transfer),
         "hostile": lambda: hostile.bench_hostile(lines),
         "jobs": lambda: jobs.bench_jobs(lines),
+        "marks": lambda: marks.bench_marks(lines, a.corpus),
         "profile": lambda: profile.bench_profile(lines, a.corpus),
     }
     for part, run in runs.items():

@@ -277,3 +277,47 @@ def test_block_reduce_is_the_blocks_max_and_min():
         blocks = a.reshape(12 // f, f, 18 // f, f)
         assert np.array_equal(block_reduce(a, f), blocks.max(axis=(1, 3)))
         assert np.array_equal(block_reduce(a, f, np.minimum), blocks.min(axis=(1, 3)))
+
+
+def _ink_rows(g):
+    rows = np.nonzero((g < 0.5).any(axis=1))[0]
+    return int(rows.min()), int(rows.max())
+
+
+def test_a_frame_of_one_height_keeps_a_marks_height_whatever_each_images_width():
+    """Frames of one height and baseline (a page cut into boxes as wide as each glyph): a quote drawn at the
+    cap height stays there, a comma under the line; the letters set the scale and the baseline."""
+    letters = {ch: letter_image(400, (100, 50, 300 - 10 * k, 350)).crop((0, 0, 320 - 12 * k, 400))
+               for k, ch in enumerate("HFLTIE")}  # each its own width
+    quote = letter_image(400, (40, 50, 60, 140)).crop((0, 0, 100, 400))  # cap height 300 px: top 50, baseline 350
+    comma = letter_image(400, (40, 320, 60, 400)).crop((0, 0, 100, 400))  # from above the line to under it
+    images = [(np.asarray(im, np.float32) / 255, ch, f"{file_stem(ch)}.png")
+              for ch, im in [*letters.items(), ("'", quote), (",", comma)]]
+    assert len({g.shape for g, _, _ in images}) > 1 and len({g.shape[0] for g, _, _ in images}) == 1
+    out = dict(zip([ch for _, ch, _ in images], nz.normalise(images)))
+    cap_px = 36  # the canvas cap height; the baseline: row 48
+    assert _ink_rows(out["H"]) == (12, 47)
+    top, bottom = _ink_rows(out["'"])
+    assert top == pytest.approx(12, abs=1) and bottom == pytest.approx(12 + 90 * cap_px / 300, abs=1)
+    top, bottom = _ink_rows(out[","])
+    assert top == pytest.approx(48 - 30 * cap_px / 300, abs=1) and bottom == pytest.approx(48 + 50 * cap_px / 300, abs=1)
+
+
+def test_a_cropped_mark_is_placed_where_the_training_fonts_put_it():
+    """Cropped to its ink, a mark has lost where it sat: a quote goes near the cap height, a comma under the
+    line, a hyphen between the baseline and the x-height (char_metrics.json's ``marks``)."""
+    from glyph2vec.shapes.convention import char_metrics, glyph_metrics
+
+    marks = glyph_metrics()
+    assert all(c in marks for c in "'\",.-()") and "'" not in char_metrics()  # marks tell no scale
+    letters = [(np.asarray(letter_image(400, (100, 50, 300, 350)), np.float32)[40:360, 90:310] / 255, ch, f"{ch}.png")
+               for ch in "HFLTIE"]  # cropped capitals, cap height 300 px
+    crops = {"'": (20, 90), ",": (20, 80), "-": (60, 40)}  # (width, height) in px
+    images = letters + [(np.pad(np.zeros((h, w), np.float32), 15, constant_values=1.0), ch, f"{file_stem(ch)}.png")
+                        for ch, (w, h) in crops.items()]
+    out = dict(zip([ch for _, ch, _ in images], nz.normalise(images)))
+    base, cap_px = 48, 36
+    for ch in crops:
+        top, bottom = _ink_rows(out[ch])
+        assert bottom == pytest.approx(base - marks[ch]["bottom"] * cap_px, abs=1.5), ch
+    assert _ink_rows(out["'"])[0] < base - 0.9 * cap_px and _ink_rows(out[","])[1] > base + 2

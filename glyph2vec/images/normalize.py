@@ -25,7 +25,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..shapes.convention import DEFAULT, Convention, char_metrics
+from ..shapes.convention import DEFAULT, Convention, char_metrics, glyph_metrics
 from ..errors import InputError
 from ..files import char_from_filename
 from ..limits import MAX_INPUT_PIXELS
@@ -325,9 +325,10 @@ def shared_cap_pixels(items: list[Measured], convention: Convention = DEFAULT) -
 
 
 def shared_baseline(items: list[Measured], cap_pixels: float | None) -> float | None:
-    """The one baseline row of images that share a frame (same size, letters whose baselines agree:
-    :data:`SHARED_FRAME_SPREAD`), else None."""
-    if cap_pixels is None or len({m.gray.shape for m in items}) != 1:
+    """The one baseline row of images that share a frame (the same height, letters whose baselines agree:
+    :data:`SHARED_FRAME_SPREAD`), else None. Their widths may differ (a page cut into boxes as wide as
+    each glyph): a mark that is no letter (a quote, a parenthesis) keeps its height in the frame."""
+    if cap_pixels is None or len({m.gray.shape[0] for m in items}) != 1:
         return None
     rows = [r for r in (m.baseline_row(cap_pixels) for m in items) if r is not None]
     if len(rows) < MIN_LETTERS_FOR_SCALE:
@@ -346,7 +347,7 @@ def _placement(m: Measured, cap_pixels: float | None, convention: Convention,
     px = size / 2.0  # canvas pixels per field unit
     r0, r1, c0, c1 = m.box
     h, w = r1 - r0, c1 - c0
-    metrics = char_metrics().get(m.char) if m.char else None
+    metrics = glyph_metrics().get(m.char) if m.char else None  # a mark (a quote, a comma) too
     src_cap = cap_pixels or h  # source pixels per cap height
     if baseline_row is not None:  # the ink's bottom, cap heights above the baseline
         bottom = (baseline_row - r1) / src_cap
@@ -474,7 +475,7 @@ def on_canvas_placement(gray: np.ndarray, m: Measured, convention: Convention = 
         return False
     px = c.canvas / 2.0
     r0, r1, c0, c1 = m.box
-    metrics = char_metrics().get(m.char) if m.char else None
+    metrics = glyph_metrics().get(m.char) if m.char else None
     descends = metrics is not None and metrics["bottom"] < -0.05
     on_base = any_height or descends or abs(r1 - (c.baseline_y + 1.0) * px) <= 1.0
     return abs((c0 + c1) / 2.0 - c.canvas / 2.0) <= 1.0 and on_base

@@ -13,7 +13,7 @@ from fontTools.pens.recordingPen import RecordingPen
 
 from ..errors import Glyph2vecError
 from ..progress import Progress, SILENT
-from ..shapes.convention import Convention, DEFAULT, char_metrics
+from ..shapes.convention import Convention, DEFAULT, glyph_metrics
 from .outline import GlyphOutline, recording_bounds
 from .policy import OutlineSettings
 
@@ -22,7 +22,7 @@ def side_bearings(char: str | None, convention: Convention = DEFAULT) -> tuple[f
     """(left, right) side bearings in font units for a character: the training fonts' medians
     (``char_metrics.json``, in cap heights) at the written cap height; the convention's default
     for characters it does not list."""
-    m = char_metrics().get(char) if char else None
+    m = glyph_metrics().get(char) if char else None
     if m is None or "lsb" not in m:
         return float(convention.side_bearing_units), float(convention.side_bearing_units)
     return m["lsb"] * convention.cap_height_units, m["rsb"] * convention.cap_height_units

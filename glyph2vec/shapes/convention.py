@@ -76,7 +76,7 @@ DEFAULT = Convention()
 @lru_cache(maxsize=1)
 def char_metrics_document() -> dict:
     """``char_metrics.json`` as it is: what the training fonts say of each character (written by
-    ``tools/char_metrics.py``, ``tools/spacing.py`` and ``tools/topology_prior.py``)."""
+    ``tools/char_metrics.py``, ``tools/spacing.py``, ``tools/mark_metrics.py`` and ``tools/topology_prior.py``)."""
     text = (resources.files("glyph2vec") / "char_metrics.json").read_text(encoding="utf-8")
     return json.loads(text)
 
@@ -86,3 +86,13 @@ def char_metrics() -> dict:
     ``top`` and ``bottom`` of the ink above the baseline, ink ``width``, and the side bearings ``lsb`` /
     ``rsb``."""
     return char_metrics_document()["chars"]
+
+
+@lru_cache(maxsize=1)
+def glyph_metrics() -> dict:
+    """:func:`char_metrics` and the punctuation and symbols of printable ASCII (``char_metrics.json``'s
+    ``marks``, the same measures from the training fonts' outlines): where a glyph of any of them is placed
+    and how it is spaced. The letters and digits alone tell a set of images its scale and baseline
+    (:func:`char_metrics`): the marks' sizes differ too much from face to face."""
+    doc = char_metrics_document()
+    return {**doc.get("marks", {}), **doc["chars"]}
