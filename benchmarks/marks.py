@@ -79,7 +79,7 @@ def measure(corpus: Path, n_fonts: int = N_FONTS) -> dict:
     fonts = _fonts(corpus, n_fonts)
     out = {}
     for mode in MODES:
-        row = {"near": 0, "marks": 0, "errors": [], "by_mark": {c: [] for c in marks}}
+        row = {"near": 0, "marks": 0, "errors": [], "by_mark": {c: [] for c in marks}, "missing": []}
         for font in fonts:
             with tempfile.TemporaryDirectory() as tmp:
                 tmp = Path(tmp)
@@ -93,14 +93,20 @@ def measure(corpus: Path, n_fonts: int = N_FONTS) -> dict:
                             tmp / "in" / f"{file_stem(c)}.png")
                 vectorize(recon, sorted((tmp / "in").iterdir()), tmp / "out", font=tmp / "f.ttf", kern=False,
                           force=True)
+                from fontTools.ttLib import TTFont
+
+                written = TTFont(str(tmp / "f.ttf")).getBestCmap()
                 h_written = _bounds(true_outline(str(tmp / "f.ttf"), "H")[0])[3]
                 h_rec, h_units = true_outline(font, "H")
                 h_true = _bounds(h_rec)[3] / h_units
                 for c in marks:
                     if c not in truth:
                         continue
-                    rec, _ = true_outline(str(tmp / "f.ttf"), c)
                     row["marks"] += 1
+                    if ord(c) not in written:  # not written (an input refused): not placed
+                        row["missing"].append(f"{Path(font).stem} {c}")
+                        continue
+                    rec, _ = true_outline(str(tmp / "f.ttf"), c)
                     if not rec:
                         continue
                     b = _bounds(rec)
@@ -119,6 +125,8 @@ def lines_of(m: dict, n_fonts: int, seconds: float) -> list[str]:
         worst = sorted(((float(np.mean(v)), c) for c, v in r["by_mark"].items() if v), reverse=True)[:4]
         rows.append(f"| {mode} | **{r['near']} of {r['marks']}** | {float(np.median(r['errors'])):.3f} | "
                     + ", ".join(f"`{c}` {e:.2f}" for e, c in worst) + " |")
+    missing = sorted({x for r in m.values() for x in r["missing"]})
+    rows += ["", f"Not written (counted as not placed): {', '.join(missing)}." if missing else "Every mark was written."]
     return ["## Punctuation placement", "",
             f"`benchmarks/marks.py` ({seconds:.0f} s): the 94 printable ASCII characters of {n_fonts} seeded val fonts "
             f"(those with all of them) drawn at a cap height of {CAP_PX} px, each image a frame {FRAME:g} cap heights "
