@@ -269,3 +269,18 @@ def test_near_is_numpys_allclose_for_points():
         b = a + rng.normal(0, 10.0 ** rng.integers(-10, 0), 2) * rng.integers(0, 2, 2)
         for atol in (1e-8, 1e-6):
             assert _near(a, b, atol=atol) == bool(np.allclose(a, b, atol=atol))
+
+
+def test_resolved_outline_settings_are_their_own_type_and_refuse_an_unset_length():
+    from dataclasses import replace
+
+    import pytest
+
+    from glyph2vec.errors import ConfigError
+    from glyph2vec.outlines.policy import CURVES, OutlineSettings, ResolvedOutlineSettings
+
+    r = OutlineSettings(tolerance=7.0).resolved(from_curves=True)
+    assert isinstance(r, ResolvedOutlineSettings) and r.tolerance == 7.0 and r.smooth == CURVES["smooth"]
+    assert r.resolved(from_curves=False) is r  # resolved once, for its source
+    with pytest.raises(ConfigError, match="smooth"):
+        replace(r, smooth=None)

@@ -4,7 +4,9 @@ image (:data:`FOLLOWED`). Plain Python: the command line reads these defaults wi
 
 from __future__ import annotations
 
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, fields, replace
+
+from ..errors import ConfigError
 
 #: Contours enclosing less than this many square font units are specks and dropped.
 DEFAULT_SPECK_AREA = 100.0
@@ -126,14 +128,48 @@ class OutlineSettings:
         """The contour grid's pitch, field units (the field square is 2 across)."""
         return 2.0 / self.resolution
 
-    def resolved(self, from_curves: bool, pitch: float | None = None) -> "OutlineSettings":
+    def resolved(self, from_curves: bool, pitch: float | None = None) -> "ResolvedOutlineSettings":
         """These settings with every None taken from the source's defaults; a sampled field finer
         than vectorize's 64x64 follow (``pitch``, field units) scales FOLLOWED's lengths down with
         its pitch: a drawing followed at its own resolution keeps detail at that scale."""
         defaults = CURVES if from_curves else FOLLOWED
         if not from_curves and pitch is not None and pitch < FOLLOWED_PITCH:
             defaults = {k: v if k == "corner_angle" else v * pitch / FOLLOWED_PITCH for k, v in defaults.items()}
-        return replace(self, **{k: v for k, v in defaults.items() if getattr(self, k) is None})
+        given = {f.name: getattr(self, f.name) for f in fields(self)}
+        return ResolvedOutlineSettings(**{**given, **{k: v for k, v in defaults.items() if given[k] is None}})
+
+
+@dataclass(frozen=True)
+class ResolvedOutlineSettings:
+    """:class:`OutlineSettings` with every length and angle given for one source
+    (:meth:`OutlineSettings.resolved`): what the fit of a glyph reads. Its own type, so that a setting
+    left unset fails where the settings are made, not deep in a fit. The tidy step is still given as
+    :class:`OutlineSettings` gives it (``True``: by source, resolved over a whole font by the pipeline)."""
+
+    resolution: int  # contour grid cells per side of the field square
+    tolerance: float  # max curve deviation from the contour, font units
+    speck_area: float  # smaller contours are dropped, square font units
+    hole_area: float | None  # smaller holes are filled, square font units (None: only specks are)
+    corner_angle: float  # degrees of turning that make a corner
+    corner_span: float  # arc length on each side over which the turning is measured, font units
+    clean_radius: float  # closing radius, font units
+    spur_radius: float  # opening radius, font units
+    smooth: float  # Gaussian smoothing of the traced outline between corners, font units
+    tidy: TidySettings | bool | None  # the tidy step over the font, as OutlineSettings.tidy
+
+    def __post_init__(self):
+        unset = [f.name for f in fields(self) if f.name not in ("hole_area", "tidy") and getattr(self, f.name) is None]
+        if unset:
+            raise ConfigError(f"outline settings left unset: {', '.join(unset)}")
+
+    @property
+    def pitch(self) -> float:
+        """The contour grid's pitch, field units (the field square is 2 across)."""
+        return 2.0 / self.resolution
+
+    def resolved(self, from_curves: bool, pitch: float | None = None) -> "ResolvedOutlineSettings":
+        """Already resolved: these settings, whatever the source."""
+        return self
 
 
 #: Glyphs drawn as their contour (an outline face): the fit's tolerance, its closing, opening and smoothing,
@@ -143,7 +179,7 @@ LINE_SHARE_FIT = 0.2
 LINE_SHARE_TIDY = 0.4
 
 
-def for_lines(settings: OutlineSettings, line: float) -> OutlineSettings:
+def for_lines(settings: OutlineSettings, line: float) -> ResolvedOutlineSettings:
     """``settings`` (resolved as a model's curves) for glyphs drawn as their contour in a line ``line``
     font units wide (:func:`glyph2vec.shapes.raster.contour_ramp`)."""
     s = settings.resolved(from_curves=True)
