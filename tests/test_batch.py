@@ -283,7 +283,8 @@ def test_on_a_terminal_the_progress_is_one_bar_redrawn_in_place_from_the_start()
     """The bar shows before any font is done, with the fonts being made; each result redraws it in place."""
     import io
 
-    from glyph2vec.cli import BatchProgress, Ctx
+    from glyph2vec.cli import Ctx
+    from glyph2vec.jobs.terminal import BatchProgress
 
     class Terminal(io.StringIO):
         def isatty(self):
