@@ -1,5 +1,7 @@
 """The outline pipeline: one font's glyphs, from a model's curves or a followed image to the outlines every
-writer takes (fonts, UFOs, SVGs), in one chain under one :class:`~glyph2vec.outlines.policy.OutlineSettings`:
+writer takes (fonts, UFOs, SVGs), in one chain under one :class:`~glyph2vec.outlines.policy.OutlineSettings`.
+
+The chain:
 
 1. **stems** (:mod:`glyph2vec.outlines.stems`): a model's stem letters brought to one stem width by the level
    their field is outlined at;
