@@ -174,6 +174,10 @@ def main(argv=None) -> None:
         run()
         mark_measured(lines, start, part, measured)
         print(f"{part}: {time.time() - t:.0f} s", flush=True)
+    # sections no part writes (hand-written ones, such as "Measured choices") are kept as they were, at the end
+    for head, body in previous.items():
+        if not any(head.startswith(prefix) for heads in PARTS.values() for prefix in heads):
+            lines += [head, "", body, ""]
     a.out.write_text("\n".join(lines) + "\n", encoding="utf-8")
     print(f"wrote {a.out}")
 
