@@ -123,7 +123,10 @@ def test_style_transfer_cli_writes_a_valid_font(two_fonts, tmp_path):
     m.content_glyphs.copy_(torch.from_numpy(two_fonts.floats()[0])[:, None])
     save_checkpoint(tmp_path / "t.pt", m, {})
     Image.fromarray(two_fonts.images[1, 0]).save(tmp_path / "O.png")
-    base = ["style-transfer", str(tmp_path / "O.png"), "--checkpoint", str(tmp_path / "t.pt"), "--refine", "2"]
+    # untidied: an untrained model's glyphs come out in many pieces, which the tidy step's mending searches for
+    # seconds; the README's command runs the tidy step through this command (test_portability)
+    base = ["style-transfer", str(tmp_path / "O.png"), "--checkpoint", str(tmp_path / "t.pt"), "--refine", "2",
+            "--no-tidy"]
     r = CliRunner().invoke(main, base + ["-o", str(tmp_path / "f.ttf"), "--svg-dir", str(tmp_path / "svg"),
                                          "--preview", str(tmp_path / "p.png"), "--curves", str(tmp_path / "c.json")])
     assert r.exit_code == 0, r.output
@@ -139,7 +142,6 @@ def test_style_transfer_cli_writes_a_valid_font(two_fonts, tmp_path):
     assert r.exit_code == 1 and "unknown font type" in r.output and "Traceback" not in r.output
     # an unnamed reference is recognised by the classifier (an untrained one: low confidence, said so)
     Image.fromarray(two_fonts.images[1, 2]).save(tmp_path / "ref.png")
-    # untidied (the first run tidies): an untrained model's many pieces cost the mending seconds
     r = CliRunner().invoke(main, ["style-transfer", str(tmp_path / "ref.png"), "--checkpoint", str(tmp_path / "t.pt"),
                                   "--refine", "0", "--no-tidy", "-o", str(tmp_path / "g.otf")])
     assert r.exit_code == 0, r.output
