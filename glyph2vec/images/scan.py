@@ -111,20 +111,24 @@ def find_marks(level: np.ndarray) -> list[tuple[float, float]]:
 
 
 def homography(src: np.ndarray, dst: np.ndarray) -> np.ndarray:
-    """The 3x3 projective map taking the 4 points ``src`` (x, y) onto ``dst``."""
-    rows = []
-    for (x, y), (u, v) in zip(src, dst):
-        rows.append([x, y, 1, 0, 0, 0, -u * x, -u * y, -u])
-        rows.append([0, 0, 0, x, y, 1, -v * x, -v * y, -v])
-    _, _, vt = np.linalg.svd(np.asarray(rows, dtype=np.float64))
-    Hm = vt[-1].reshape(3, 3)
-    return Hm / Hm[2, 2]
+    """The 3x3 projective map taking the 4 points ``src`` (x, y) onto ``dst`` (scikit-image's
+    :class:`~skimage.transform.ProjectiveTransform`, estimated from the four pairs), normalised so that its
+    last entry is 1; the identity's scale when the points are degenerate (three in a line)."""
+    from skimage.transform import ProjectiveTransform
+
+    tf = ProjectiveTransform.from_estimate(np.asarray(src, np.float64), np.asarray(dst, np.float64))
+    if not tf:  # no projective map takes them there (a degenerate quadrilateral)
+        return np.full((3, 3), np.nan)
+    return tf.params / tf.params[2, 2]
 
 
 def project(Hm: np.ndarray, x, y):
-    """Points (x, y) through a homography."""
-    d = Hm[2, 0] * x + Hm[2, 1] * y + Hm[2, 2]
-    return (Hm[0, 0] * x + Hm[0, 1] * y + Hm[0, 2]) / d, (Hm[1, 0] * x + Hm[1, 1] * y + Hm[1, 2]) / d
+    """Points (x, y) through a homography (scikit-image's :class:`~skimage.transform.ProjectiveTransform`)."""
+    from skimage.transform import ProjectiveTransform
+
+    x, y = np.asarray(x, np.float64), np.asarray(y, np.float64)
+    out = ProjectiveTransform(matrix=Hm)(np.column_stack([x.ravel(), y.ravel()]))
+    return out[:, 0].reshape(x.shape), out[:, 1].reshape(y.shape)
 
 
 def _corners(marks: list, name: str) -> np.ndarray:
