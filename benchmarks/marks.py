@@ -64,6 +64,7 @@ def _image(recording, units: float, mode: str) -> np.ndarray:
 def measure(corpus: Path, n_fonts: int = N_FONTS) -> dict:
     """{mode: {"near": marks within NEAR, "marks": marks compared, "errors": |bottom| and |top| offsets,
     "worst": {mark: mean offset}}}."""
+    from fontTools.ttLib import TTFont
     from PIL import Image
 
     from benchmarks.large import _bounds
@@ -93,8 +94,6 @@ def measure(corpus: Path, n_fonts: int = N_FONTS) -> dict:
                             tmp / "in" / f"{file_stem(c)}.png")
                 vectorize(recon, sorted((tmp / "in").iterdir()), tmp / "out", font=tmp / "f.ttf", kern=False,
                           force=True)
-                from fontTools.ttLib import TTFont
-
                 written = TTFont(str(tmp / "f.ttf")).getBestCmap()
                 h_written = _bounds(true_outline(str(tmp / "f.ttf"), "H")[0])[3]
                 h_rec, h_units = true_outline(font, "H")

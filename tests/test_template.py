@@ -279,3 +279,10 @@ def test_an_outline_is_scaled_about_its_left_edge_on_the_baseline():
     assert abs((big.advance - big.bounds[2]) - (o.advance - o.bounds[2])) <= 0.5  # the right side bearing kept
     assert big.recording[2] == ("qCurveTo", ((400, 900), (550, 450), None))
     assert o.scaled(1.0) is o
+
+
+def test_no_homography_takes_four_points_onto_one_and_a_map_takes_them_where_asked():
+    square = np.array([(0, 0), (10, 0), (10, 10), (0, 10)], float)
+    assert homography(square, np.zeros((4, 2))) is None
+    Hm = homography(square, square * 2 + 1)
+    assert np.allclose(np.column_stack(project(Hm, square[:, 0], square[:, 1])), square * 2 + 1)

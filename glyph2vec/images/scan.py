@@ -110,16 +110,14 @@ def find_marks(level: np.ndarray) -> list[tuple[float, float]]:
     return found
 
 
-def homography(src: np.ndarray, dst: np.ndarray) -> np.ndarray:
+def homography(src: np.ndarray, dst: np.ndarray) -> np.ndarray | None:
     """The 3x3 projective map taking the 4 points ``src`` (x, y) onto ``dst`` (scikit-image's
     :class:`~skimage.transform.ProjectiveTransform`, estimated from the four pairs), normalised so that its
-    last entry is 1; the identity's scale when the points are degenerate (three in a line)."""
+    last entry is 1; None when scikit-image finds none (the marks all at one point: no page is read)."""
     from skimage.transform import ProjectiveTransform
 
     tf = ProjectiveTransform.from_estimate(np.asarray(src, np.float64), np.asarray(dst, np.float64))
-    if not tf:  # no projective map takes them there (a degenerate quadrilateral)
-        return np.full((3, 3), np.nan)
-    return tf.params / tf.params[2, 2]
+    return tf.params / tf.params[2, 2] if tf else None
 
 
 def project(Hm: np.ndarray, x, y):
@@ -201,7 +199,7 @@ def locate(level: np.ndarray, name: str):
         page_pts = np.array(_mark_centres(w, h))
         for turn in range(4):  # the page may be upside down or on its side
             Hm = homography(page_pts, np.roll(quad, -turn, axis=0))
-            got = read_code(level, Hm)
+            got = None if Hm is None else read_code(level, Hm)
             if got is None:
                 continue
             number, pages, spec = got

@@ -144,12 +144,10 @@ def fit_glyphs(items: list, settings: OutlineSettings = OutlineSettings(), jobs:
 
     from ..shapes.contours import Ramp, SampledField, glyph_ramp
 
-    if len(items) < PARALLEL_MIN_GLYPHS or (workers is not None and workers.pool is None):
-        return _here(_outline_job, [(P, settings, c) for P, c in items], progress)
-    own = workers is None
+    own = workers is None and len(items) >= PARALLEL_MIN_GLYPHS
     if own:
         workers = OutlineWorkers(min(jobs, len(items)) if jobs else None)
-    if workers.pool is None:
+    if len(items) < PARALLEL_MIN_GLYPHS or workers is None or workers.pool is None:
         return _here(_outline_job, [(P, settings, c) for P, c in items], progress)
     pitch = settings.pitch
 
