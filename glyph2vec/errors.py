@@ -16,6 +16,11 @@ class DataMismatchError(Glyph2vecError, ValueError):
     characters, other fonts, another target size, a batch that does not split)."""
 
 
+class OptionError(Glyph2vecError, ValueError):
+    """Options that cannot go together, or an option's value that the job cannot take (``--variable``
+    without two weights, ``-o`` of a PNG not named .png): a usage error, exit status 2."""
+
+
 class ConfigError(Glyph2vecError, ValueError):
     """A model or training configuration is impossible (e.g. style + content != latent)."""
 

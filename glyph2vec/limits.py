@@ -28,3 +28,7 @@ MAX_FRAMES = 256
 MAX_STRIP_PIXELS = 64_000_000
 #: Pixels of an input image (a page of a sheet or a template at 600 dpi is about 35 million).
 MAX_INPUT_PIXELS = 40_000_000
+#: The side of a dataset's glyph images and of explain's panels, pixels.
+MAX_SAMPLE_SIDE = 2_048
+#: The side of an interpolate strip's frames, pixels.
+MAX_FRAME_SIDE = 4_096

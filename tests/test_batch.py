@@ -283,15 +283,14 @@ def test_on_a_terminal_the_progress_is_one_bar_redrawn_in_place_from_the_start()
     """The bar shows before any font is done, with the fonts being made; each result redraws it in place."""
     import io
 
-    from glyph2vec.cli import Ctx
-    from glyph2vec.jobs.terminal import BatchProgress
+    from glyph2vec.jobs.terminal import BatchProgress, Console
 
     class Terminal(io.StringIO):
         def isatty(self):
             return True
 
     screen = Terminal()
-    progress = BatchProgress(Ctx(1), screen)
+    progress = BatchProgress(Console(1), screen)
     progress.start(3, 3)
     assert screen.getvalue().startswith("\r\x1b[K[--------------------] 0/3  ETA --:--")
     progress.begin("a")
@@ -305,7 +304,7 @@ def test_on_a_terminal_the_progress_is_one_bar_redrawn_in_place_from_the_start()
     assert "\n" not in text.replace("[2/3] b: failed: b: bad\n", "")
     assert "] 1/3  making b  ETA " in text and "] 2/3  ETA " in text and text.endswith("\r\x1b[K")
     quiet = Terminal()
-    progress = BatchProgress(Ctx(0), quiet)
+    progress = BatchProgress(Console(0), quiet)
     progress.start(1, 1)
     progress.begin("a")
     assert quiet.getvalue() == ""

@@ -11,7 +11,7 @@ import pytest
 PKG = Path(__file__).parent.parent / "glyph2vec"
 #: Each folder's layer; a module may import from lower layers and from its own folder only.
 LAYERS = {"": 0, "shapes": 1, "outlines": 2, "images": 3, "fonts": 3, "models": 4, "learning": 5, "jobs": 6}
-TOP = {"cli": 7, "__main__": 8}
+TOP = {"options": 7, "cli": 7, "__main__": 8}
 
 
 def _place(path: Path) -> tuple[str, int]:

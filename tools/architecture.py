@@ -30,7 +30,7 @@ def main() -> None:
              "layer; a module imports from lower layers and from its own folder only (tested: "
              "`tests/test_layout.py`):", "",
              "```",
-             "cli  ->  jobs  ->  learning  ->  models  ->  images, fonts  ->  outlines  ->  shapes  ->  ground",
+             "cli, options  ->  jobs  ->  learning  ->  models  ->  images, fonts  ->  outlines  ->  shapes  ->  ground",
              "```", "",
              "`models` stands on `shapes` and the ground alone. Import from the submodules "
              "(`from glyph2vec.outlines.fit import glyph_outline`); the folders' `__init__` files import "

@@ -7,7 +7,9 @@ dataclass of the job's options, :mod:`glyph2vec.jobs.each`) with two methods:
 
 - ``outputs(font)``: the names it writes in the batch's folder (``alice.ttf``, ``alice``);
 - ``convert(font, stage, threads)``: makes them inside ``stage`` and returns a
-  :class:`~glyph2vec.jobs.report.JobReport` (its models loaded once a process).
+  :class:`~glyph2vec.jobs.report.JobReport` (its models loaded once a process);
+- and, if its fields are not what its records are keyed by, ``record_options()``: the options that shape
+  a font's output (:func:`_options_key`).
 
 How a font's output stays whole: a worker writes into ``OUTDIR/.glyph2vec-batch/<name>.stage``; this
 process then records the font as *moving*, renames each output into place, and records it *done*
@@ -227,7 +229,8 @@ LATER_OPTIONS = {"unicase": True}
 
 def _options_key(converter) -> str:
     """The options that shape a batch's output, as a short hash (a record made with others differs)."""
-    options = {k: v for k, v in dataclasses.asdict(converter).items()
+    record = getattr(converter, "record_options", None)  # else its fields
+    options = {k: v for k, v in (record() if record else dataclasses.asdict(converter)).items()
                if not (k in LATER_OPTIONS and v == LATER_OPTIONS[k])}
     blob = json.dumps(options, sort_keys=True, default=str)
     return hashlib.sha256(f"{type(converter).__name__}:{blob}".encode()).hexdigest()[:16]

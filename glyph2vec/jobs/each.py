@@ -5,12 +5,12 @@ workers import the jobs (and torch) when they convert their first font."""
 
 from __future__ import annotations
 
-from dataclasses import dataclass, replace
+from dataclasses import asdict, dataclass, replace
 from pathlib import Path
 
 from ..errors import InputError
-from ..outlines.policy import OutlineSettings
 from .transfer_job import StyleTransferJob
+from .vectorize_job import VectorizeJob
 
 #: A sheet's split, shown beside its font in a batch: ``<name>-preview.png``.
 PREVIEW_SUFFIX = "-preview.png"
@@ -27,23 +27,23 @@ def family_of(family: str, font) -> str:
 
 @dataclass(frozen=True)
 class VectorizeEach:
-    """``vectorize``'s options for every font of a batch (``vectorize --each``): a folder or sheet is
-    written as ``<name>.<fmt>``, its SVGs and curves file in ``<name>/``, and a sheet's split as
-    ``<name>-preview.png``."""
+    """``vectorize``'s job for every font of a batch (``vectorize --each``): one job, whose inputs, output,
+    font, preview and family each font replaces (a folder or sheet is written as ``<name>.<fmt>``, its SVGs
+    and curves file in ``<name>/``, and a sheet's split as ``<name>-preview.png``)."""
 
-    fmt: str = "ttf"  # ttf, otf, woff2 or ufo
-    checkpoint: Path | None = None  # reconstruction checkpoint (None: the shipped one)
-    refine_steps: int = 0  # test-time refinement steps of the curves
-    settings: OutlineSettings = OutlineSettings()
-    kern: bool = True  # a kern feature from the outlines
-    hint: bool = True  # a TrueType font hinted by ttfautohint
-    recognise: bool = True  # images whose names name no letter are read by the shipped classifier
-    follow: bool = True  # the outline follows the image where the curves do not (False: the curves' own)
-    ufo_curves: str = "quadratic"  # a UFO's outlines: quadratic or cubic
-    sheet_chars: str | None = None  # the letters of every sheet, in reading order (None: read)
-    family: str = "Glyph2vec"  # each font's family: this, then the font's name (family_of)
-    style: str = "Regular"
-    unicase: bool = True  # a letter whose other case the font lacks stands for it
+    job: VectorizeJob = VectorizeJob()
+
+    @property
+    def fmt(self) -> str:
+        return self.job.fmt or "ttf"
+
+    def record_options(self) -> dict:
+        """The options that shape a font's output, as a batch's records key them (the same keys as before
+        the batch held a job, so that the fonts an earlier version made stay done)."""
+        j = self.job
+        return dict(fmt=self.fmt, checkpoint=j.checkpoint, refine_steps=j.refine_steps, settings=asdict(j.settings),
+                    kern=j.kern, hint=j.hint, recognise=j.recognise, follow=j.follow, ufo_curves=j.ufo_curves,
+                    sheet_chars=j.sheet_chars, family=j.family, style=j.style, unicase=j.unicase)
 
     def outputs(self, font) -> list[str]:
         names = [f"{font.name}.{self.fmt}", font.name]
@@ -53,39 +53,28 @@ class VectorizeEach:
         """The glyphs a font makes, about: a folder's images; a sheet's, as many as a sheet of A-Z a-z 0-9."""
         return len(font.inputs) if font.is_folder else SHEET_GLYPHS
 
-    def vectorize_options(self) -> dict:
-        """The keyword options :func:`glyph2vec.jobs.vectorize.vectorize` takes of these: one mapping, for
-        every font of a batch and for a single run alike."""
-        from ..images.follow import FollowSettings
-
-        return dict(refine_steps=self.refine_steps, settings=self.settings, style=self.style, kern=self.kern,
-                    hint=self.hint, follow=FollowSettings() if self.follow else None, ufo_curves=self.ufo_curves,
-                    unicase=self.unicase)
-
     def convert(self, font, stage: Path, threads: int):
         """One font of the batch, written into ``stage`` under :meth:`outputs`' names: a JobReport."""
         from ..outlines.fit import OutlineWorkers, PARALLEL_MIN_GLYPHS
         from ..images.sheet import sheet_of
         from ..models.inference import use_threads
-        from .vectorize import classifier_for, recon_model, vectorize
+        from .vectorize import vectorize_job
 
         paths = list(font.inputs)
-        sheet_chars = None if font.is_folder else self.sheet_chars
+        sheet_chars = None if font.is_folder else self.job.sheet_chars
         page = None
         if not font.is_folder and sheet_chars is None:
             page = sheet_of(paths[0])
             if page is None:
                 raise InputError(f"{font.source}: one glyph, not a sheet of letters (put each font's glyph "
                                  "images in a folder of their own)")
+        job = replace(self.job, inputs=tuple(paths), output=stage / font.name, font=stage / f"{font.name}.{self.fmt}",
+                      family=family_of(self.job.family, font), sheet_chars=sheet_chars, force=False,
+                      preview=None if font.is_folder else stage / (font.name + PREVIEW_SUFFIX))
         many = len(paths) >= PARALLEL_MIN_GLYPHS or not font.is_folder
         with OutlineWorkers(threads if many else 1) as workers:
             use_threads(threads)
-            recogniser = classifier_for(paths, sheet_chars) if self.recognise else None
-            return vectorize(recon_model(self.checkpoint), paths, stage / font.name,
-                             stage / f"{font.name}.{self.fmt}", family=family_of(self.family, font),
-                             recogniser=recogniser, sheet_chars=sheet_chars,
-                             preview=None if font.is_folder else stage / (font.name + PREVIEW_SUFFIX),
-                             workers=workers, page=page, **self.vectorize_options())
+            return vectorize_job(job, paths, workers, page)
 
 
 @dataclass(frozen=True)

@@ -1,7 +1,8 @@
-"""How a job's progress shows on a terminal (the command line's reporters): a batch's bar redrawn in place
-or its log, one line per font (:class:`BatchProgress`), and one run's stage and glyphs on one line
-(:class:`TerminalProgress`, a :class:`glyph2vec.progress.Progress`). Each takes the command line's
-context (``verbosity``; a run's line registers as its ``status`` so that messages clear it first)."""
+"""How a job talks to the person at the terminal: its messages on stderr by verbosity (:class:`Console`, the
+``ui`` every command's job runs with), a batch's bar redrawn in place or its log, one line per font
+(:class:`BatchProgress`), and one run's stage and glyphs on one line (:class:`TerminalProgress`, a
+:class:`glyph2vec.progress.Progress`; it registers as the console's ``status`` so that messages clear it
+first)."""
 
 from __future__ import annotations
 
@@ -12,6 +13,53 @@ import click
 
 from ..errors import plural
 from ..progress import Progress
+
+
+class Console:
+    """The command line's messages: ``info`` (what was written; not under ``-q``), ``debug`` (``-v``),
+    ``warn``, ``error`` (an input that failed) on stderr, ``out`` (metrics) on stdout."""
+
+    def __init__(self, verbosity: int, traceback: bool = False):
+        self.verbosity = verbosity  # 0: errors only (-q), 1: what was written, 2+: detail (-v)
+        self.traceback = traceback  # --debug: an error shows its traceback
+        self.status = None  # the progress line drawn on the terminal (TerminalProgress), cleared for a message
+
+    def echo(self, msg: str) -> None:
+        """A line on stderr, the progress line (if any) cleared for it and drawn again under it."""
+        if self.status is not None:
+            self.status.clear()
+        click.echo(msg, err=True)
+        if self.status is not None and self.status.on:
+            self.status.draw(force=True)
+
+    def info(self, msg: str) -> None:
+        if self.verbosity >= 1:
+            self.echo(msg)
+
+    def warn(self, msg: str) -> None:
+        self.echo(f"Warning: {msg}")
+
+    def debug(self, msg: str) -> None:
+        if self.verbosity >= 2:
+            self.echo(msg)
+
+    def error(self, line: str) -> None:
+        """An input that failed, in the one error form (``Error: <file>: <problem>``)."""
+        from ..errors import one_line
+
+        self.echo(f"Error: {one_line(line)}")
+
+    def out(self, text: str) -> None:
+        click.echo(text)
+
+    def progress(self) -> "TerminalProgress":
+        return TerminalProgress(self)
+
+    def run(self, job) -> None:
+        """Run a command's job (:mod:`glyph2vec.jobs.commands`); an input that failed exits with status 1."""
+        status = job.run(self)
+        if status:
+            sys.exit(status)
 
 
 class BatchProgress:

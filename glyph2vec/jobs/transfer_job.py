@@ -14,7 +14,7 @@ from ..outlines.policy import OutlineSettings
 class StyleTransferJob:
     refs: tuple  # reference image paths (one font)
     output: Path  # the font to write
-    fmt: str = "ttf"  # ttf, otf, woff2 or ufo
+    fmt: str | None = "ttf"  # ttf, otf, woff2 or ufo (the command line's None: the output's suffix's)
     ufo_curves: str = "quadratic"  # a UFO's outlines: quadratic (the TTF's points) or cubic
     family: str = "Glyph2vec Transfer"
     style: str = "Regular"

@@ -24,6 +24,7 @@ from ..images.sheet import sheet_of
 from ..models.inference import LOW_CONFIDENCE, encode, recognise, refine
 from ..shapes.curves import Curves, save_curves
 from .report import JobReport
+from .vectorize_job import VectorizeJob
 
 #: The curves file a vectorize folder holds beside its SVGs.
 CURVES_FILE = "curves.json"
@@ -298,6 +299,16 @@ def vectorize(model, paths: list[Path], output: Path, font: Path | None = None, 
     report.written += [output / f"{g[2]}.svg" for g in good] + [output / CURVES_FILE]
     report.timings["write"] = time.perf_counter() - t
     return report
+
+
+def vectorize_job(job: VectorizeJob, paths: list[Path], workers=None, page=None, fail_fast: bool = False,
+                  progress: Progress = SILENT) -> JobReport:
+    """A :class:`VectorizeJob`'s font (one run's, or a batch's font with its fields replaced): its model and
+    classifier, loaded once a process, and :func:`vectorize`."""
+    recogniser = classifier_for(paths, job.sheet_chars) if job.recognise else None
+    return vectorize(recon_model(job.checkpoint), paths, job.output, job.font, force=job.force, fail_fast=fail_fast,
+                     family=job.family, recogniser=recogniser, sheet_chars=job.sheet_chars, preview=job.preview,
+                     workers=workers, page=page, template=job.template, progress=progress, **job.vectorize_options())
 
 
 def preprocess(paths: list[Path], output: Path, force: bool = False, fail_fast: bool = False) -> JobReport:

@@ -123,6 +123,13 @@ class OutlineSettings:
     tidy: TidySettings | bool | None = True  # the tidy step over the font (True: TIDY_CURVES or TIDY_FOLLOWED
     #   by source; None or False: --no-tidy)
 
+    @classmethod
+    def chosen(cls, tolerance: float | None = None, tidy: bool = True) -> "OutlineSettings":
+        """The settings a user's options choose: ``--tolerance`` (None: the source's default) and, with
+        ``tidy`` False, ``--no-tidy``."""
+        settings = cls(tolerance=tolerance)
+        return settings if tidy else replace(settings, tidy=None)
+
     @property
     def pitch(self) -> float:
         """The contour grid's pitch, field units (the field square is 2 across)."""
