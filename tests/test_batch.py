@@ -323,3 +323,16 @@ def test_the_default_jobs_start_a_worker_only_for_enough_glyphs(tmp_path):
 
     assert batch.default_jobs(fonts, TransferEach(StyleTransferJob(refs=(), output=tmp_path, chars="HO")), 16) == 1
     assert batch.default_jobs(fonts[:1], TransferEach(), 16) == 1
+
+
+def test_a_vectorize_batch_keys_its_records_as_the_version_before_it_held_a_job():
+    """A batch run again by this version still knows the fonts an earlier one made: VectorizeEach's record key
+    is the one its fields gave before it held a VectorizeJob (pinned hashes), and follows the options."""
+    from glyph2vec.jobs.each import VectorizeEach
+    from glyph2vec.jobs.vectorize_job import VectorizeJob
+    from glyph2vec.outlines.policy import OutlineSettings
+
+    assert batch._options_key(VectorizeEach(VectorizeJob(output=Path("out")))) == "ac1c8410f2e25fb8"
+    given = VectorizeJob(fmt="otf", checkpoint=Path("m.pt"), settings=OutlineSettings(tolerance=3.0, tidy=None),
+                         sheet_chars="AB", family="X")
+    assert batch._options_key(VectorizeEach(given)) == "c62408cbe8b797fc"

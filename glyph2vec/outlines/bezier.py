@@ -359,10 +359,17 @@ def _tangent_line(pts: np.ndarray) -> tuple[np.ndarray, np.ndarray] | None:
     return c, vt[0]
 
 
-def _intersect(l1, l2) -> np.ndarray | None:
+#: Unit directions whose cross product is smaller than this (lines within ~10 degrees of parallel) meet in
+#: no sharp corner to rebuild (:func:`sharpen_corner`).
+SHARP_SINE = 0.17
+
+
+def intersect(l1, l2, least_sine: float = SHARP_SINE) -> np.ndarray | None:
+    """Where the line through p along d meets the line through q along e (``l1 = (p, d)``, ``l2 = (q, e)``;
+    d and e unit directions); None when the sine between them is under ``least_sine`` (near parallel)."""
     (p, d), (q, e) = l1, l2
     den = d[0] * e[1] - d[1] * e[0]
-    if abs(den) < 0.17:  # lines within ~10 degrees of parallel: no sharp corner to rebuild
+    if abs(den) < least_sine:
         return None
     t = ((q[0] - p[0]) * e[1] - (q[1] - p[1]) * e[0]) / den
     return p + t * d
@@ -398,7 +405,7 @@ def sharpen_corner(before: np.ndarray, after: np.ndarray, vertex: np.ndarray, tr
     la = _tangent_line(after[(aa >= trim) & (aa <= reach_a)])
     if lb is None or la is None:
         return vertex
-    x = _intersect(lb, la)
+    x = intersect(lb, la)
     if x is None or np.hypot(*(x - vertex)) > 1.5 * trim:
         return vertex
     return x

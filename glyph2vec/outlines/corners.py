@@ -10,7 +10,9 @@ from __future__ import annotations
 from dataclasses import dataclass, replace
 
 import numpy as np
+from fontTools.misc.bezierTools import splitQuadraticAtT
 
+from .bezier import intersect
 from .coverage import grid_coverage
 from .outline import GlyphOutline, recording_bounds
 from .policy import CORNER_TURN, CURVES, DEFAULT_SPECK_AREA
@@ -21,6 +23,9 @@ from .tidy import contours_of, recording_of
 SEGMENT_SHARE = 0.5
 #: Points along a quadratic segment where its arc length is tabulated.
 ARC_SAMPLES = 32
+#: A rounded corner's sides, unit directions, whose cross product is under this are parallel (no meeting
+#: point: the arc's handle is the corner itself).
+PARALLEL_SINE = 1e-9
 
 
 def _segments(contour: list) -> list[np.ndarray]:
@@ -57,12 +62,11 @@ def _arc_table(seg: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
 
 
 def _sub(seg: np.ndarray, u0: float, u1: float) -> np.ndarray:
-    """The piece of a segment between parameters u0 < u1 (a quadratic's by its blossom)."""
+    """The piece of a segment between parameters u0 < u1 (a quadratic's by fontTools' ``splitQuadraticAtT``)."""
     if len(seg) == 2:
         return np.stack([_at(seg, u0), _at(seg, u1)])
-    a, c, b = seg
-    mid = (1 - u0) * (1 - u1) * a + ((1 - u0) * u1 + u0 * (1 - u1)) * c + u0 * u1 * b
-    return np.stack([_at(seg, u0), mid, _at(seg, u1)])
+    pieces = splitQuadraticAtT(*map(tuple, seg), *[u for u in (u0, u1) if 0.0 < u < 1.0])
+    return np.asarray(pieces[1 if u0 > 0.0 else 0], dtype=float)
 
 
 def _tangent(seg: np.ndarray, end: bool) -> np.ndarray:
@@ -72,15 +76,6 @@ def _tangent(seg: np.ndarray, end: bool) -> np.ndarray:
         d = seg[-1] - seg[0]
     n = np.linalg.norm(d)
     return d / n if n else d
-
-
-def _meet(p: np.ndarray, dp: np.ndarray, q: np.ndarray, dq: np.ndarray) -> np.ndarray | None:
-    """Where the line through p along dp meets the line through q along dq (None when parallel)."""
-    den = dp[0] * dq[1] - dp[1] * dq[0]
-    if abs(den) < 1e-9:
-        return None
-    t = ((q[0] - p[0]) * dq[1] - (q[1] - p[1]) * dq[0]) / den
-    return p + t * dp
 
 
 #: An arc's extremum nearer its end than this (font units) is moved onto the end (the handle made level or
@@ -103,11 +98,9 @@ def _split_at_extrema(seg: np.ndarray) -> list:
             seg[1][axis] = seg[0][axis] if t < 0.5 else seg[2][axis]
         else:
             ts.append(float(t))
-    out, prev = [], 0.0
-    for t in sorted(ts) + [1.0]:
-        part = _sub(seg, prev, t)
+    out = []
+    for part in splitQuadraticAtT(*map(tuple, seg), *sorted(ts)):
         out += [[float(part[1][0]), float(part[1][1]), "q"], [float(part[2][0]), float(part[2][1]), "on"]]
-        prev = t
     return out
 
 
@@ -157,7 +150,7 @@ def rounded_contour(contour: list, radius: float) -> list:
             t1 = _tangent(_sub(prev, 0.0, pend) if pend > 0 else prev, True)
             t2 = _tangent(piece, False)
             corner = segs[k][0]
-            c = _meet(p1, t1, piece[0], t2)
+            c = intersect((p1, t1), (piece[0], t2), PARALLEL_SINE)
             if c is None or np.linalg.norm(c - corner) > 2 * legs[k]:
                 c = corner
             for q in _split_at_extrema(np.stack([p1, c, piece[0]]))[:-1]:  # no extremum inside an arc

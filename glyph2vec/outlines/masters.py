@@ -16,6 +16,7 @@ import numpy as np
 
 from .coverage import grid_coverage
 from .outline import GlyphOutline, recording_bounds
+from .policy import CORNER_TURN
 
 #: Font units searched along the normal, either way, for the other master's edge; and the search step.
 MOVE_REACH = 160.0
@@ -222,10 +223,12 @@ def _fitted(start: list, edge: _Edge) -> list:
     return [X[f:f + m] for f, m in zip(firsts, ns)]
 
 
-#: An on-curve point where the outline turns more than this (degrees) is matched between masters as a
-#: corner; its sides are probed this share of the way along them. Below the outline's own corner turn
-#: (:data:`glyph2vec.outlines.policy.CORNER_TURN`): a corner of one master may be a little rounder in another.
-MATCHED_CORNER_TURN = 25.0
+#: An on-curve point where the outline turns more than the outline's own corner turn
+#: (:data:`glyph2vec.outlines.policy.CORNER_TURN`) less this many degrees is matched between masters as a
+#: corner (a corner of one master may be a little rounder in another); its sides are probed SIDE_PROBE of
+#: the way along them.
+MATCHED_CORNER_SLACK = 5.0
+MATCHED_CORNER_TURN = CORNER_TURN - MATCHED_CORNER_SLACK
 SIDE_PROBE = 0.3
 #: A corner moves at most this many times as far as its sides do (an acute apex's sides meet far out).
 CORNER_REACH = 1.5
