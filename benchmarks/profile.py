@@ -133,7 +133,10 @@ def profile_runs(corpus: Path, n_fonts: int = PROFILE_FONTS) -> list[str]:
 STARTUP_RUNS = 3
 #: The imports whose cumulative time the start-up breakdown lists (``python -X importtime``).
 STARTUP_IMPORTS = ("torch", "numpy", "scipy", "skimage", "PIL", "fontTools", "pathops", "click",
-                   "glyph2vec.jobs.vectorize")
+                   "glyph2vec.models.inference", "glyph2vec.jobs.vectorize")
+#: The job's own imports, first made by the command (the outline worker imports neither): torch and the models
+#: under the first, the back end and the job under the second.
+JOB_IMPORTS = ("glyph2vec.models.inference", "glyph2vec.jobs.vectorize")
 
 
 def _best_of(cmd: list[str], runs: int = STARTUP_RUNS) -> float:
@@ -185,7 +188,7 @@ def startup_breakdown() -> list[str]:
                                "load_checkpoint(default_checkpoint(), ReconModel); print(time.perf_counter() - t)"],
                               check=True, capture_output=True, text=True).stdout
     base = (torch_s + torch_after) / 2
-    total_imports = cumulative.get("glyph2vec.jobs.vectorize", 0.0)
+    total_imports = sum(cumulative.get(name, 0.0) for name in JOB_IMPORTS)
     rest = whole - total_imports - sum(stages.values()) - float(load)
     rows = ["| part | seconds | × `import torch` |", "|---|---|---|",
             f"| the whole process (best of {STARTUP_RUNS}) | **{whole:.2f}** | **{whole / base:.2f}×** |",
@@ -196,12 +199,14 @@ def startup_breakdown() -> list[str]:
     rows += [f"| the job's stage `{k}` | {v:.2f} | {v / base:.2f}× |" for k, v in stages.items()]
     rows += [f"| the checkpoint's load | {float(load):.3f} | {float(load) / base:.3f}× |",
              f"| the rest: the interpreter's start and end, the command line, the outline worker's spawn "
-             f"(the whole, less the job's imports, stages and load) | {rest:.2f} | {rest / base:.2f}× |"]
+             f"(the whole, less the job's two imports, stages and load) | {rest:.2f} | {rest / base:.2f}× |"]
     return ["### Start-up: a 64×64 folder of 26 capitals as a whole process", "",
             f"`python -m glyph2vec -q vectorize examples/abeezee -o DIR --font f.ttf`, beside `python -c \"import "
             f"torch\"` measured just before and after it (their mean {base:.2f} s is the ratio's base); the imports "
-            "are nested (each counts what was first imported under it, so numpy is in torch's figure; `glyph2vec.jobs.vectorize` "
-            "holds torch and the rest; `-X importtime` slows them a little). "
+            "are nested (each counts what was first imported under it, so numpy is in torch's figure; "
+            "`glyph2vec.models.inference` holds torch, `glyph2vec.jobs.vectorize` the rest of the job's imports; the "
+            "outline worker's imports, made at the same time in its own process, are not counted; `-X importtime` "
+            "slows them a little). "
             "Target (issue 50): the whole process ≤ 1.8× `import torch`.", "", *rows, ""]
 
 

@@ -136,3 +136,32 @@ def test_export_runs_as_on_a_mac(as_on_a_mac, tmp_path):
     assert r.exit_code == 0, r.output
     assert_valid_font(tmp_path / "shapes.ttf")
     assert as_on_a_mac == []  # its 6 example shapes are fitted here: fewer than PARALLEL_MIN_GLYPHS
+
+
+def test_the_entry_point_ends_with_the_commands_status_and_everything_it_printed(tmp_path):
+    """The installed command ends the process itself once the command is over (no interpreter teardown):
+    its status is the command's (0, 1 for a bad input, 2 for a usage error) and its output all there, even
+    into a pipe closed early."""
+    import subprocess
+    import sys
+
+    def run(*args, **kw):
+        return subprocess.run([sys.executable, "-m", "glyph2vec", *args], capture_output=True, text=True,
+                              cwd=tmp_path, **kw)
+
+    ok = run("--version")
+    assert ok.returncode == 0 and ok.stdout.strip().startswith("glyph2vec, version")
+    bad = run("render", "missing.json", "-o", "out.png")
+    assert bad.returncode == 1 and bad.stderr.strip() == "Error: missing.json: no such file"
+    usage = run("render", "missing.json", "-o", "out.jpg")
+    assert usage.returncode == 2 and "writes a PNG image; give a name ending in .png" in usage.stderr
+    helped = run("vectorize", "--help")
+    assert helped.returncode == 0 and helped.stdout.rstrip().endswith("Show this message and exit.")
+    reader = subprocess.Popen([sys.executable, "-m", "glyph2vec", "--help"], stdout=subprocess.PIPE,
+                              stderr=subprocess.PIPE, cwd=tmp_path)
+    first = reader.stdout.read(10)
+    reader.stdout.close()  # a reader that stops early (| head)
+    assert first == b"Usage: pyt" and reader.wait(timeout=30) in (0, 1) and b"Traceback" not in reader.stderr.read()
+    from glyph2vec.__main__ import _status
+
+    assert [_status(None), _status(3)] == [0, 3]
