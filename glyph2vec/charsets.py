@@ -11,7 +11,10 @@ DIGITS = "0123456789"
 #: The punctuation and symbols of printable ASCII (what is neither a letter, a digit nor the space).
 PRINTABLE_MARKS = "".join(chr(c) for c in range(0x21, 0x7F) if not chr(c).isalnum())
 #: Named character sets for ``--chars`` (names may be joined with ``+``: ``upper+digits``).
-CHAR_SETS = {"upper": UPPER, "lower": LOWER, "digits": DIGITS, "alnum": UPPER + LOWER + DIGITS}
+#: The printable ASCII punctuation and symbols, in code point order (Python's ``string.punctuation``).
+PUNCT = "!\"#$%&'()*+,-./:;<=>?@[\\]^_`{|}~"
+CHAR_SETS = {"upper": UPPER, "lower": LOWER, "digits": DIGITS, "alnum": UPPER + LOWER + DIGITS, "punct": PUNCT,
+             "ascii": UPPER + LOWER + DIGITS + PUNCT}
 
 
 def unknown_set_name(spec: str) -> None:

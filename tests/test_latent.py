@@ -201,7 +201,7 @@ def test_the_shipped_bank_is_described_font_by_font():
 
     rows = bank_fonts()
     model = load_checkpoint(default_transfer_checkpoint(), TRANSFER_KINDS)[0]
-    assert len(rows) == model.bank_q.shape[0] == 2330
+    assert len(rows) == model.bank_q.shape[0] == 2170  # the training fonts with all 94 characters
     assert {"file", "family", "style", "license"} <= set(rows[0]) and all(r["license"] for r in rows)
     assert bank_fonts("other.pt") is None  # another checkpoint's bank is not this one
 

@@ -106,14 +106,18 @@ def as_on_a_mac(no_linux_calls, monkeypatch):
 
 @pytest.mark.workers
 def test_readme_main_command_runs_as_on_a_mac(as_on_a_mac, tmp_path):
-    """The README's main command (62 glyphs: over PARALLEL_MIN_GLYPHS), its outlines fitted beside one
+    """The README's main command (every character of the model: over PARALLEL_MIN_GLYPHS), its outlines fitted beside one
     spawned worker."""
     font = tmp_path / "font.ttf"
     r = CliRunner().invoke(main, ["style-transfer", str(EXAMPLES / "reference" / "R.png"), "-o", str(font),
                                   "--preview", str(tmp_path / "font.png")])
     assert r.exit_code == 0, r.output
     assert_valid_font(font)
-    assert len(TTFont(str(font)).getGlyphOrder()) == 62 + 2 and (tmp_path / "font.png").exists()
+    from glyph2vec.models.checkpoint import read_blob
+    from glyph2vec.models.inference import default_transfer_checkpoint
+
+    chars = read_blob(default_transfer_checkpoint())["config"]["chars"]  # every character the model draws
+    assert len(TTFont(str(font)).getGlyphOrder()) == len(chars) + 2 and (tmp_path / "font.png").exists()
     assert as_on_a_mac == [1]
 
 

@@ -171,19 +171,22 @@ def test_evaluate_topology_scores_a_font_glyph_by_glyph(box_font_factory, tmp_pa
     from click.testing import CliRunner
 
     from glyph2vec.cli import main
+    from glyph2vec.models.checkpoint import read_blob
     from glyph2vec.models.config import ALNUM
+    from glyph2vec.models.inference import default_transfer_checkpoint
 
+    chars = read_blob(default_transfer_checkpoint())["config"]["chars"]  # the shipped model's characters
     (tmp_path / "fonts").mkdir()
-    box_font_factory("fonts/boxes.ttf", chars=ALNUM)
+    box_font_factory("fonts/boxes.ttf", chars=chars)
     data, out = tmp_path / "d.npz", tmp_path / "t.json"
-    r = CliRunner().invoke(main, ["dataset", "build", str(tmp_path / "fonts"), "--chars", "alnum", "--jobs", "1",
+    r = CliRunner().invoke(main, ["dataset", "build", str(tmp_path / "fonts"), "--chars", chars, "--jobs", "1",
                                   "-o", str(data)])
     assert r.exit_code == 0, r.output
     r = CliRunner().invoke(main, ["evaluate", "topology", "--data", str(data), "--fonts", "1", "--json", str(out)])
     assert r.exit_code == 0, r.output
     row = json.loads(out.read_text())["rows"][0]
-    assert row["font"] == "boxes.ttf" and row["glyphs"] == 62 and len(row["reference"]) == 1
+    assert row["font"] == "boxes.ttf" and row["glyphs"] == len(chars) and len(row["reference"]) == 1
     # boxes where most fonts have a counter (o, B, 8 ...) are off; a box i (at most two pieces) is not
     assert {"o", "B", "8", "e"} <= set(row["true_off_letter"]) and "i" not in row["true_off_letter"]
     # a glyph is broken only when it has more pieces than the box, closed never (a box has no counter)
-    assert row["written"]["closed"] == "" and set(row["written"]["broken"]) <= set(ALNUM)
+    assert row["written"]["closed"] == "" and set(row["written"]["broken"]) <= set(chars)

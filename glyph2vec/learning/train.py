@@ -372,4 +372,6 @@ def latent_config(base: Path, chars: str, **fields):
     cfg = read_blob(base).get("config") or {}
     recon = ReconConfig(**cfg["recon"]) if "recon" in cfg else ReconConfig(**cfg)
     refs = "".join(c for c in chars if c.isupper()) or chars
-    return LatentTransferConfig(recon=recon, chars=chars, ref_chars=refs, **fields)
+    read = (cfg.get("classifier_chars") or cfg.get("chars") or chars) if "recon" in cfg else chars
+    return LatentTransferConfig(recon=recon, chars=chars, ref_chars=refs,
+                                classifier_chars="" if read == chars else read, **fields)

@@ -95,6 +95,8 @@ class LatentTransferConfig:
     dropout: float = 0.1  # training: dropout after each hidden layer but the last
     classifier_width: int = 16  # channels of C's first stage (as the disentangled model's C)
     classifier_size: int = 32  # C reads glyphs average-pooled to this side
+    classifier_chars: str = ""  # the characters C tells apart, in order ("": chars); a base's classifier is
+    #   kept as it was trained, so a model drawing more characters than its base reads the base's
     lambda_image: float = 0.0  # weight of L_rec: the decoded prediction against the target glyph's pixels,
     #   through the frozen M_param and the training field (a short fine-tune; 0: codes alone)
 

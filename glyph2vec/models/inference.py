@@ -175,7 +175,7 @@ def recognise(model, images: np.ndarray) -> list[Recognised]:
         raise InputError("this transfer model has no character classifier; name the reference's letter (--char)")
     probs = torch.softmax(model.classify(torch.as_tensor(images, dtype=torch.float32)[:, None]), dim=1)
     best = probs.max(dim=1)
-    return [Recognised(model.cfg.chars[i], float(p)) for p, i in zip(best.values, best.indices)]
+    return [Recognised(model.classifier_chars[i], float(p)) for p, i in zip(best.values, best.indices)]
 
 
 def refine_style(model, f: torch.Tensor, refs: torch.Tensor, ref_idx: torch.Tensor, steps: int,

@@ -52,7 +52,8 @@ class LatentTransferModel(nn.Module):
         self.recon = ReconModel(r)  # E_I and M_param, frozen
         for p in self.recon.parameters():
             p.requires_grad_(False)
-        self.classifier = Encoder(cfg.classifier_width, (1, 1, 1, 1), len(cfg.chars), cfg.classifier_size)  # C
+        self.classifier = Encoder(cfg.classifier_width, (1, 1, 1, 1), len(self.classifier_chars),
+                                  cfg.classifier_size)  # C
         for p in self.classifier.parameters():
             p.requires_grad_(False)
         C, L, D = len(cfg.chars), r.latent, cfg.bank_dims
@@ -163,8 +164,13 @@ class LatentTransferModel(nn.Module):
         """Reference glyphs (R, 1, S, S) of letters ref_idx (R,) -> params (N, v, p, 6) of letters idx (N,)."""
         return self.recon.decode(self.codes_for(self.encode(refs), ref_idx, idx))
 
+    @property
+    def classifier_chars(self) -> str:
+        """The characters C tells apart, in the order of its logits."""
+        return self.cfg.classifier_chars or self.cfg.chars
+
     def classify(self, x: torch.Tensor) -> torch.Tensor:
-        """Character logits of glyphs (B, 1, S, S) in [0, 1]: (B, C)."""
+        """Character logits of glyphs (B, 1, S, S) in [0, 1]: (B, len(classifier_chars))."""
         return self.classifier(F.adaptive_avg_pool2d(x, self.cfg.classifier_size))
 
     # ------------------------------------------------------------------ training

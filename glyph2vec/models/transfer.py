@@ -101,6 +101,11 @@ class TransferModel(nn.Module):
         """Glyphs (B, 1, S, S) average-pooled to the classifier's side."""
         return F.adaptive_avg_pool2d(x, self.cfg.classifier_size)
 
+    @property
+    def classifier_chars(self) -> str:
+        """The characters C tells apart, in the order of its logits."""
+        return self.cfg.chars
+
     def classify(self, x: torch.Tensor) -> torch.Tensor:
         """Character logits of glyphs (B, 1, S, S) in [0, 1]: (B, C)."""
         return self.classifier(self.pooled(x))
