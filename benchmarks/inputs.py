@@ -140,12 +140,12 @@ def bench_inputs(lines: list[str], recon, transfer_ckpt: Path, n_fonts: int = 12
                 if v.paths[f] not in names62:
                     continue
                 ref = v.images[f, upper.index(letter)].astype(np.float32) / 255.0
-                P = transfer_params(model, ref[None], [letter], model.cfg.chars, 0)
-                preds.append(implicit.exact_raster(torch.from_numpy(np.stack([P[c] for c in model.cfg.chars])),
+                P = transfer_params(model, ref[None], [letter], ds62.chars, 0)  # the letters the truth holds
+                preds.append(implicit.exact_raster(torch.from_numpy(np.stack([P[c] for c in ds62.chars])),
                                                    64).numpy())
                 truths.append(truth62[names62.index(v.paths[f])])
             if preds:
-                s = row_scores(np.stack(preds), np.stack(truths), model.cfg.chars, upper)["upper"]
+                s = row_scores(np.stack(preds), np.stack(truths), ds62.chars, upper)["upper"]
                 cell = f"{s['ssim']:.4f}", f"{s['l1_255']:.2f}"
         lines.append(f"| {name} | {qf['iou_mean']:.4f} ({qf['iou_p5']:.3f}) | {q['iou_mean']:.4f} ({q['iou_p5']:.3f}) | "
                      f"{cell[0]} | {cell[1]} |")

@@ -22,6 +22,9 @@ class SpecimenError(Glyph2vecError):
 
 
 ALPHABET_LINES = ("ABCDEFGHIJKLMNOPQRSTUVWXYZ", "abcdefghijklmnopqrstuvwxyz", "0123456789")
+#: The punctuation line: what the font has of the printable ASCII marks (a font without any has no such line,
+#: and none is named as lacking: a font of letters is not a font missing its punctuation).
+PUNCT_LINE = "!\"#$%&'()*+,-./:;<=>?@[\\]^_`{|}~"
 SAMPLE = "Hamburgefonstiv 0123456789"
 PANGRAM = "The quick brown fox jumps over the lazy dog"
 WATERFALL = (12, 18, 24, 36, 48, 72, 100, 150, 200)  # px
@@ -95,7 +98,7 @@ def _lines(font_path: Path, waterfall: bool = True, text: str | None = None) -> 
     alphabet = list(ALPHABET_LINES)
     if unicase(best):
         alphabet.remove(ALPHABET_LINES[1])
-    lines = [(has(line), ALPHABET_PX) for line in alphabet]
+    lines = [(has(line), ALPHABET_PX) for line in alphabet + [PUNCT_LINE]]
     sample = text if text is not None else SAMPLE
     lines += [(has(sample), SAMPLE_PX)] + ([(has(PANGRAM), 48)] if text is None else [])
     if waterfall:
