@@ -264,7 +264,7 @@ def generated_outlines(transfer, recon, val: GlyphDataset, n_fonts: int = 12, jo
     from glyph2vec.outlines.corners import reference_style
     from glyph2vec.outlines.pipeline import fit_outline_list
 
-    chars = transfer.cfg.chars
+    chars = val.chars  # the characters the truth holds (the model draws them among others)
     rng = np.random.default_rng(TRANSFER_SEED)  # the same draw as evaluate_transfer
     fonts = np.sort(rng.choice(len(val), size=min(60, len(val)), replace=False))
     upper = "".join(c for c in chars if c.isupper())

@@ -112,7 +112,7 @@ def profile_runs(corpus: Path, n_fonts: int = PROFILE_FONTS) -> list[str]:
             report = run_style_transfer(StyleTransferJob(refs=(ref,), output=tmp / "font.ttf", force=True))
             return dict(report.timings), report.glyphs
 
-        runs["the README's main command (style-transfer examples/reference/R.png, 62 glyphs)"] = main_command
+        runs[f"the README's main command (style-transfer examples/reference/R.png, {_glyphs()} glyphs)"] = main_command
         for title, run in runs.items():
             profiler = cProfile.Profile()
             t = time.perf_counter()
@@ -230,3 +230,11 @@ if __name__ == "__main__":
     ap.add_argument("--fonts", type=int, default=PROFILE_FONTS)
     a = ap.parse_args()
     print("\n".join(profile_runs(a.corpus, a.fonts)))
+
+
+def _glyphs() -> int:
+    """The glyphs the README's main command writes: every character of the shipped transfer model."""
+    from glyph2vec.models.checkpoint import read_blob
+    from glyph2vec.models.inference import default_transfer_checkpoint
+
+    return len(read_blob(default_transfer_checkpoint())["config"]["chars"])

@@ -41,7 +41,7 @@ def bench_startup(lines: list[str]) -> None:
                               capture_output=True, text=True).stdout.strip()
     with tempfile.TemporaryDirectory() as d:
         d = Path(d)
-        jobs = [("README's main command: `style-transfer examples/reference/R.png -o font.ttf` (62 glyphs)",
+        jobs = [(f"README's main command: `style-transfer examples/reference/R.png -o font.ttf` ({_glyphs()} glyphs)",
                  cli + ["-q", "style-transfer", "examples/reference/R.png", "-o", str(d / "f.ttf"), "--force"]),
                 ("`vectorize examples/abeezee -o DIR --font f.ttf` (26 glyphs, 64×64)",
                  cli + ["-q", "vectorize", "examples/abeezee", "-o", str(d / "v"), "--font", str(d / "v.ttf"),
@@ -60,3 +60,11 @@ def bench_startup(lines: list[str]) -> None:
               "within 10% of before the workers were spawned (1.93× `import torch` for the folder, 3.74× for the "
               "main command, measured on another machine; this session's A/B on one machine is in the session "
               "notes).", ""]
+
+
+def _glyphs() -> int:
+    """The glyphs the README's main command writes: every character of the shipped transfer model."""
+    from glyph2vec.models.checkpoint import read_blob
+    from glyph2vec.models.inference import default_transfer_checkpoint
+
+    return len(read_blob(default_transfer_checkpoint())["config"]["chars"])

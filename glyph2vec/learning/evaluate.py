@@ -230,9 +230,11 @@ def evaluate_topology(model, val: GlyphDataset, n_fonts: int = 30, settings: dic
     from ..models.inference import FOLLOW_REF_STEPS, transfer_params
     from ..outlines.topology import recording_topology
 
-    chars = model.cfg.chars
-    if val.chars != chars:
-        raise DataMismatchError(f"the validation data holds {val.chars!r}; the model generates {chars!r}")
+    chars = val.chars  # the characters the truth holds, each of them one the model draws
+    unknown = [c for c in chars if c not in model.cfg.chars]
+    if unknown:
+        raise DataMismatchError(f"the validation data holds {''.join(unknown)!r}, which the model does not draw "
+                                f"(it draws {model.cfg.chars!r})")
     settings = settings or {"written": OutlineSettings()}
     if fonts is None:
         fonts, refs = seeded_references(len(val), n_fonts, chars)
