@@ -744,6 +744,8 @@ class StyleTransferRun(BatchingRun):
             use_threads(self.jobs)  # the CPUs this process may use, as vectorize
             report = run_style_transfer(replace(job, fmt=fmt), log=ui.info, warn=ui.warn, workers=workers,
                                         progress=progress)
+        for line in report.warnings:  # what the job decided that the user should check
+            ui.warn(line)
         wrote = ", ".join(map(str, report.written)) if job.weights else str(job.output)
         ui.info(f"wrote {wrote} ({plural(report.glyphs, 'glyph')}) in {sum(report.timings.values()):.2f} s")
         for extra in (job.svg_dir, job.curves, job.preview):

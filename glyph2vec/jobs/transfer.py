@@ -244,7 +244,13 @@ def _write_variable(job: StyleTransferJob, own: int, fitted: dict, report: JobRe
         masters[w] = default if w == own else master_outlines(default, o, workers)
         progress.advance()
     bad = compatible(list(masters.values()))
-    if bad:  # the point moves keep every point: this would be a bug, not the user's input
+    if bad:  # a glyph whose points could not all be moved onto another weight keeps its own outline at every weight
+        for w in masters:
+            masters[w] = {k: default[k] if k in bad else o for k, o in masters[w].items()}
+        report.warnings.append(f"{', '.join(map(repr, bad[:5]))}: its masters could not be matched point for point; "
+                               f"it keeps the {own} ({weight_style(own)}) outline at every weight of the variable font")
+        bad = compatible(list(masters.values()))
+    if bad:  # one outline in every master: this would be a bug, not the user's input
         raise InputError(f"the masters of {', '.join(bad[:5])} are not point-compatible; no font written")
     report.timings["outline"] = time.perf_counter() - t
     t = time.perf_counter()
