@@ -280,3 +280,23 @@ def test_a_weight_move_that_would_thin_glyphs_away_or_fill_them_is_cut_back():
         assert ((r >= lo) & (r <= hi)).all()
         kept = torch.isclose(held, move).all(dim=1)  # a glyph within its bounds keeps its whole move
         assert torch.equal(kept, (raw >= lo) & (raw <= hi))
+
+
+def test_a_glyph_whose_masters_do_not_match_keeps_the_reference_weights_outline_in_every_master():
+    """matched(): a glyph whose masters differ in point structure (a square against a triangle) is given the
+    reference weight's outline in every master, so the font interpolates; the others are left as they are."""
+    from glyph2vec.outlines.masters import compatible, matched
+    from glyph2vec.outlines.outline import GlyphOutline
+
+    def shape(*pts):
+        rec = (("moveTo", (pts[0],)), *(("lineTo", (p,)) for p in pts[1:]), ("closePath", ()))
+        return GlyphOutline.from_recording(rec, 600)
+
+    square, wide = shape((0, 0), (0, 500), (500, 500), (500, 0)), shape((0, 0), (0, 500), (560, 500), (560, 0))
+    tri = shape((0, 0), (250, 500), (500, 0))
+    masters = {400: {"a": square, "b": square}, 700: {"a": tri, "b": wide}}
+    assert compatible(list(masters.values())) == ["a"]
+    out, kept = matched(masters, 400)
+    assert kept == ["a"] and out[700]["a"] is square and out[700]["b"] is wide and out[400] == masters[400]
+    assert compatible(list(out.values())) == []
+    assert matched(out, 400) == (out, [])

@@ -232,7 +232,7 @@ def _write_variable(job: StyleTransferJob, own: int, fitted: dict, report: JobRe
     their fit ``started`` at that time), then the reference's weight's points moved onto each other weight's
     outlines (:mod:`glyph2vec.outlines.masters`), written as UFO masters, a designspace and the variable TTF,
     together into the folder ``job.output``."""
-    from ..outlines.masters import compatible, master_outlines
+    from ..outlines.masters import compatible, master_outlines, matched
     from ..fonts.variable import write_variable
     from ..names import postscript_name
 
@@ -243,13 +243,11 @@ def _write_variable(job: StyleTransferJob, own: int, fitted: dict, report: JobRe
     for w, o in fitted.items():
         masters[w] = default if w == own else master_outlines(default, o, workers)
         progress.advance()
-    bad = compatible(list(masters.values()))
-    if bad:  # a glyph whose points could not all be moved onto another weight keeps its own outline at every weight
-        for w in masters:
-            masters[w] = {k: default[k] if k in bad else o for k, o in masters[w].items()}
-        report.warnings.append(f"{', '.join(map(repr, bad[:5]))}: its masters could not be matched point for point; "
+    masters, kept = matched(masters, own)  # a glyph whose points could not all be moved keeps its own outline
+    if kept:
+        report.warnings.append(f"{', '.join(map(repr, kept[:5]))}: its masters could not be matched point for point; "
                                f"it keeps the {own} ({weight_style(own)}) outline at every weight of the variable font")
-        bad = compatible(list(masters.values()))
+    bad = compatible(list(masters.values()))
     if bad:  # one outline in every master: this would be a bug, not the user's input
         raise InputError(f"the masters of {', '.join(bad[:5])} are not point-compatible; no font written")
     report.timings["outline"] = time.perf_counter() - t

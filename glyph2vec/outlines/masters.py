@@ -478,6 +478,17 @@ def _moved_pair(pair: tuple) -> GlyphOutline:
     return moved_outline(*pair)
 
 
+def matched(masters: dict, own) -> tuple[dict, list[str]]:
+    """Masters ({weight: {glyph key: outline}}) with each glyph whose masters differ in point structure
+    (:func:`compatible`) given the ``own`` master's outline in every master, so that the font interpolates
+    (that glyph does not change with the axis); and those glyphs."""
+    bad = compatible(list(masters.values()))
+    if not bad:
+        return masters, []
+    keep = masters[own]
+    return {w: {k: keep[k] if k in bad else o for k, o in m.items()} for w, m in masters.items()}, bad
+
+
 def compatible(masters: list[dict]) -> list[str]:
     """The glyphs whose masters differ in contours or point structure (empty: all interpolate)."""
     from .tidy import contours_of
