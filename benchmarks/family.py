@@ -115,6 +115,9 @@ def bench_family(lines: list[str], corpus: Path = Path("../shared/fonts")) -> No
     def raster(params: dict) -> np.ndarray:
         return exact_raster(torch.from_numpy(np.stack([params[c] for c in chars])), 64).numpy()
 
+    held = [model.cfg.chars.index(c) for c in chars]  # the bank's codes of the letters the truth holds
+    with torch.no_grad():
+        bank = model.bank()[:, held]  # dequantised once, not twice a pair
     table, chosen = [], []
     for source, target in ((400, 700), (400, 300)):
         pairs = _pairs(ds.paths, manifest, source, target)
@@ -139,13 +142,12 @@ def bench_family(lines: list[str], corpus: Path = Path("../shared/fonts")) -> No
             # the oracle: the bank font nearest the true regular (all its letters' codes), its family's target weight
             with torch.no_grad():
                 z = model.encode(torch.from_numpy(true_reg)[:, None])
-            held = [model.cfg.chars.index(c) for c in chars]  # the bank's codes of the letters the truth holds
-            near = int(((model.bank()[:, held] - z[None]) ** 2).sum(-1).sum(-1).argmin())
+            near = int(((bank - z[None]) ** 2).sum(-1).sum(-1).argmin())
             sib = fams.member(near, target)
             if sib is not None:
                 oracle_n += 1
                 with torch.no_grad():
-                    rows_["oracle"] = exact_raster(model.recon.decode(model.bank()[sib][held]), 64).numpy()
+                    rows_["oracle"] = exact_raster(model.recon.decode(bank[sib]), 64).numpy()
             true_ratio = s_tgt / s_reg if s_reg and s_tgt else None
             true_holes = holes(true_tgt)
             gen_reg_stem = stem_width(regular, chars)

@@ -5,7 +5,10 @@ data/val94.npz): a 94-character model on all of them, a 62-character one on thei
     git show 8b35ac4:glyph2vec/weights/transfer.pt > /tmp/transfer62.pt   (the model before, 62 characters)
     python tools/compare_transfer.py old=/tmp/transfer62.pt new=glyph2vec/weights/transfer.pt
 """
-import sys, json, time
+import json
+import os
+import sys
+import time
 from glyph2vec.learning.dataset import load_dataset, GlyphDataset
 from glyph2vec.learning.evaluate import evaluate_transfer
 from glyph2vec.models.checkpoint import load_checkpoint
@@ -22,7 +25,7 @@ if __name__ == "__main__":
         model = load_checkpoint(ck, TRANSFER_KINDS)[0]
         ds = val if len(model.cfg.chars) == 94 else val62
         t = time.time()
-        r = evaluate_transfer(model, ds, None, recon, 30, (0,), vector_fonts=int(__import__("os").environ.get("VF", "0")))
+        r = evaluate_transfer(model, ds, None, recon, 30, (0,), vector_fonts=int(os.environ.get("VF", "0")))
         out[name] = r
         for row, v in r["rows"].items():
             print(name, row, {k: (round(v[k]["ssim"], 4), round(v[k]["l1_255"], 2)) for k in v if isinstance(v[k], dict) and "ssim" in v[k]}, f"{time.time()-t:.0f}s", flush=True)
